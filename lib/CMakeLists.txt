@@ -1,0 +1,34 @@
+# One static library per module (lib/<module>/), so a module builds and tests on its own.
+# Dependencies point down the design's picture only: mocap -> data; compute -> covariance
+# -> likelihood/priors/constraints -> model -> optimise -> infer.
+function(tclvm_module name)
+  cmake_parse_arguments(ARG "" "" "DEPS;EXTRA_SOURCES" ${ARGN})
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp")
+  if(NOT srcs AND NOT ARG_EXTRA_SOURCES)
+    return()
+  endif()
+  add_library(tclvm_${name} STATIC ${srcs} ${ARG_EXTRA_SOURCES})
+  target_include_directories(tclvm_${name} PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_link_libraries(tclvm_${name} PUBLIC Eigen3::Eigen ${ARG_DEPS})
+  set_property(GLOBAL APPEND PROPERTY TCLVM_MODULES tclvm_${name})
+endfunction()
+
+set(generated_kernels "${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_kernels.cpp")
+tclvm_embed_kernels("${generated_kernels}")
+
+tclvm_module(util)
+tclvm_module(mocap DEPS tclvm_util)
+tclvm_module(data DEPS tclvm_mocap)
+tclvm_module(compute DEPS tclvm_util OpenCL::OpenCL clblast EXTRA_SOURCES "${generated_kernels}")
+tclvm_module(covariance DEPS tclvm_compute)
+tclvm_module(likelihood DEPS tclvm_covariance)
+tclvm_module(priors DEPS tclvm_covariance)
+tclvm_module(constraints DEPS tclvm_covariance)
+tclvm_module(model DEPS tclvm_likelihood tclvm_priors tclvm_constraints)
+tclvm_module(optimise DEPS tclvm_model NLopt::nlopt_cxx)
+tclvm_module(infer DEPS tclvm_model tclvm_optimise)
+
+# Everything, for the command and the experiment drivers.
+get_property(modules GLOBAL PROPERTY TCLVM_MODULES)
+add_library(tclvm_all INTERFACE)
+target_link_libraries(tclvm_all INTERFACE ${modules})

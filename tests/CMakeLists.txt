@@ -1,0 +1,32 @@
+find_package(Catch2 2 REQUIRED CONFIG)
+include(Catch)
+# Catch2's main is compiled once; tests/support/ holds the shared helpers (data paths,
+# the finite-difference gradient check).
+file(GLOB support_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp")
+add_library(tclvm_test_support STATIC ${support_srcs})
+target_include_directories(tclvm_test_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(tclvm_test_support PUBLIC Catch2::Catch2 Eigen3::Eigen)
+target_compile_definitions(tclvm_test_support PUBLIC TCLVM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# One test executable per module: tests/<module>/*.cpp -> test_<module>.
+file(GLOB module_dirs LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/*")
+foreach(dir IN LISTS module_dirs)
+  get_filename_component(module "${dir}" NAME)
+  if(NOT IS_DIRECTORY "${dir}" OR module STREQUAL "support" OR module STREQUAL "fixtures")
+    continue()
+  endif()
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS "${dir}/*.cpp")
+  if(NOT srcs)
+    continue()
+  endif()
+  add_executable(test_${module} ${srcs})
+  # A module's tests link that module alone, so one module's unfinished work never
+  # stops another's tests from building; tests of tools/experiments link everything.
+  if(TARGET tclvm_${module})
+    target_link_libraries(test_${module} PRIVATE tclvm_test_support tclvm_${module})
+  else()
+    target_link_libraries(test_${module} PRIVATE tclvm_test_support tclvm_all)
+  endif()
+  catch_discover_tests(test_${module} WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+    PROPERTIES ENVIRONMENT "TCLVM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endforeach()

@@ -1,0 +1,9 @@
+#pragma once
+// The subcommands of `tclvm`: each takes the arguments after its name and returns the
+// process exit code. Each lives in its own tools/cmd_<name>.cpp.
+#include <string>
+#include <vector>
+
+namespace tclvm::cli {
+using Args = std::vector<std::string>;
+}  // namespace tclvm::cli

@@ -1,0 +1,50 @@
+// tclvm: the command-line entry point. Dispatches to one subcommand per tools/cmd_*.cpp.
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "commands.h"
+
+namespace tclvm::cli {
+struct Command {
+  const char* name;
+  const char* summary;
+  int (*run)(const Args&);
+};
+
+// The subcommands, in the order `tclvm --help` lists them.
+static const std::vector<Command> kCommands = {
+};
+
+static void usage(std::FILE* out) {
+  std::fprintf(out, "usage: tclvm COMMAND [options]   (tclvm COMMAND --help for its options)\n\ncommands:\n");
+  for (const auto& c : kCommands) std::fprintf(out, "  %-10s %s\n", c.name, c.summary);
+}
+}  // namespace tclvm::cli
+
+int main(int argc, char** argv) {
+  using namespace tclvm::cli;
+  if (argc < 2) {
+    usage(stderr);
+    return 2;
+  }
+  const std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    usage(stdout);
+    return 0;
+  }
+  for (const auto& c : kCommands) {
+    if (name == c.name) {
+      try {
+        return c.run(Args(argv + 2, argv + argc));
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "tclvm %s: error: %s\n", c.name, e.what());
+        return 1;
+      }
+    }
+  }
+  std::fprintf(stderr, "tclvm: unknown command '%s'\n", name.c_str());
+  usage(stderr);
+  return 2;
+}
