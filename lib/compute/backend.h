@@ -1,0 +1,109 @@
+#pragma once
+// The compute backend: device matrices and the operations the models need, with two
+// implementations, CpuBackend (Eigen: the reference and the fallback) and OpenClBackend
+// (PoCL + CLBlast + kernels/*.cl). This header includes neither OpenCL nor CLBlast.
+//
+// Conventions: every matrix is dense, column-major, double. Vectors are n x 1 matrices.
+// Shapes are checked on every call; a mismatch throws tclvm::Error naming the operation,
+// the argument and both shapes.
+#include <Eigen/Dense>
+#include <memory>
+#include <string>
+
+namespace tclvm::compute {
+
+using Index = Eigen::Index;
+enum class Transpose { No, Yes };
+
+class Backend;
+
+// A matrix living on a backend (device memory for OpenCL, host memory for the CPU).
+// Copies share storage (a handle); Backend::copy makes a deep copy.
+class DeviceMatrix {
+ public:
+  struct Storage {
+    virtual ~Storage() = default;
+  };
+  DeviceMatrix() = default;
+  DeviceMatrix(Backend* backend, Index rows, Index cols, std::shared_ptr<Storage> storage)
+      : backend_(backend), rows_(rows), cols_(cols), storage_(std::move(storage)) {}
+
+  Index rows() const { return rows_; }
+  Index cols() const { return cols_; }
+  Index size() const { return rows_ * cols_; }
+  bool empty() const { return storage_ == nullptr; }
+  Backend* backend() const { return backend_; }
+  Storage* storage() const { return storage_.get(); }
+
+ private:
+  Backend* backend_ = nullptr;
+  Index rows_ = 0, cols_ = 0;
+  std::shared_ptr<Storage> storage_;
+};
+
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  // "cpu" or "opencl:PLATFORM:DEVICE"
+  virtual std::string name() const = 0;
+  // One line for a person: device name, compute units, memory.
+  virtual std::string description() const = 0;
+
+  // --- memory -------------------------------------------------------------------
+  virtual DeviceMatrix allocate(Index rows, Index cols) = 0;  // contents undefined
+  virtual DeviceMatrix upload(const Eigen::Ref<const Eigen::MatrixXd>& host) = 0;
+  virtual void download(const DeviceMatrix& m, Eigen::MatrixXd& host) = 0;
+  // Overwrites m (same shape) without reallocating: the optimiser's per-iteration upload.
+  virtual void write(const Eigen::Ref<const Eigen::MatrixXd>& host, DeviceMatrix& m) = 0;
+  virtual void copy(const DeviceMatrix& src, DeviceMatrix& dst) = 0;  // same shape
+  virtual void fill(double value, DeviceMatrix& m) = 0;
+  Eigen::MatrixXd download(const DeviceMatrix& m) {
+    Eigen::MatrixXd h;
+    download(m, h);
+    return h;
+  }
+  // Waits for queued work (a no-op on the CPU); used by benchmarks.
+  virtual void finish() {}
+
+  // --- dense linear algebra ------------------------------------------------------
+  // C = alpha op(A) op(B) + beta C
+  virtual void gemm(Transpose ta, Transpose tb, double alpha, const DeviceMatrix& A,
+                    const DeviceMatrix& B, double beta, DeviceMatrix& C) = 0;
+  // C = alpha op(A) op(A)^T + beta C, C symmetric: both triangles are written.
+  virtual void syrk(Transpose t, double alpha, const DeviceMatrix& A, double beta,
+                    DeviceMatrix& C) = 0;
+  // y = alpha op(A) x + beta y
+  virtual void gemv(Transpose t, double alpha, const DeviceMatrix& A, const DeviceMatrix& x,
+                    double beta, DeviceMatrix& y) = 0;
+  // B <- op(L)^-1 B, L lower triangular (m x m), B (m x n).
+  virtual void trsm_lower(Transpose t, const DeviceMatrix& L, DeviceMatrix& B) = 0;
+
+  // --- element-wise and reductions ----------------------------------------------
+  virtual void axpy(double alpha, const DeviceMatrix& X, DeviceMatrix& Y) = 0;  // Y += alpha X
+  virtual void scale(double alpha, DeviceMatrix& X) = 0;                         // X *= alpha
+  virtual void hadamard(const DeviceMatrix& A, DeviceMatrix& B) = 0;             // B = A .* B
+  virtual void scale_columns(const DeviceMatrix& v, DeviceMatrix& A) = 0;  // A(:,j) *= v[j]
+  virtual void scale_rows(const DeviceMatrix& v, DeviceMatrix& A) = 0;     // A(i,:) *= v[i]
+  // out[j] = sum_i A(i,j) B(i,j)   (out: cols x 1)
+  virtual void column_dots(const DeviceMatrix& A, const DeviceMatrix& B, DeviceMatrix& out) = 0;
+  virtual double sum(const DeviceMatrix& A) = 0;
+  virtual double dot(const DeviceMatrix& A, const DeviceMatrix& B) = 0;  // sum A .* B
+
+  // --- covariance primitives (fused device kernels) -------------------------------
+  // Squared-exponential cross block, X (n x q), Z (m x q), K (n x m):
+  //   K(i,j) = variance * exp(-0.5 * sum_d w[d] (X(i,d) - Z(j,d))^2)
+  virtual void sqexp_cross(const DeviceMatrix& X, const DeviceMatrix& Z,
+                           const Eigen::VectorXd& w, double variance, DeviceMatrix& K) = 0;
+  // Contractions with G = dL/dK (n x m), recomputing K on the fly (no n x m x q tensor).
+  // Each output that is non-null is ACCUMULATED into (+=):
+  //   dX(i,d) += -sum_j G(i,j) K(i,j) w[d] (X(i,d) - Z(j,d))
+  //   dZ(j,d) += +sum_i G(i,j) K(i,j) w[d] (X(i,d) - Z(j,d))
+  //   dw[d]   += -0.5 sum_ij G(i,j) K(i,j) (X(i,d) - Z(j,d))^2
+  //   *dvariance += sum_ij G(i,j) K(i,j) / variance
+  virtual void sqexp_contract(const DeviceMatrix& X, const DeviceMatrix& Z,
+                              const Eigen::VectorXd& w, double variance, const DeviceMatrix& G,
+                              DeviceMatrix* dX, DeviceMatrix* dZ, Eigen::VectorXd* dw,
+                              double* dvariance) = 0;
+};
+
+}  // namespace tclvm::compute

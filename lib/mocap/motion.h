@@ -1,0 +1,35 @@
+#pragma once
+// A motion: frames of the channel vector of one skeleton (AMC files).
+#include <Eigen/Dense>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "mocap/skeleton.h"
+
+namespace tclvm::mocap {
+
+struct Motion {
+  // T x C: row t is frame t's channel vector in Skeleton::channel_names() order, in the
+  // file's units (degrees for angles when the skeleton says so, ASF length units).
+  Eigen::MatrixXd channels;
+  std::vector<long> frame_numbers;   // as written in the file (1-based, increasing)
+  double frames_per_second = 120.0;  // CMU: 120 as captured; the 30fps/ folder holds every 4th
+  std::filesystem::path source;
+
+  long frame_count() const { return channels.rows(); }
+};
+
+// Parses an AMC file against its skeleton (bones mapped by name, any line order).
+// ParseError naming file, line and what was expected on: truncated frame, unknown bone,
+// wrong number of values, non-numeric token, missing root, empty file, duplicate or
+// non-increasing frame numbers, missing :FULLY-SPECIFIED / :DEGREES header.
+Motion read_amc(const std::filesystem::path& file, const Skeleton& skeleton);
+Motion parse_amc(const std::string& text, const std::string& file_name, const Skeleton& skeleton);
+
+// AMC text that read_amc turns back into exactly the same channels (shortest
+// round-trip decimal representation of every double).
+std::string format_amc(const Motion& motion, const Skeleton& skeleton);
+void write_amc(const std::filesystem::path& file, const Motion& motion, const Skeleton& skeleton);
+
+}  // namespace tclvm::mocap
