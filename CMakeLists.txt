@@ -13,7 +13,8 @@ option(TCLVM_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
 if(TCLVM_NATIVE)
   add_compile_options(-march=native)
 endif()
-add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# GCC 12 reports false -Wmaybe-uninitialized inside its own AVX-512 intrinsics under Eigen.
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-maybe-uninitialized)
 
 # The chosen stack, each through its own CMake package (or CMake's module for OpenCL).
 set(CL_TARGET_OPENCL_VERSION 120)
