@@ -23,6 +23,7 @@ struct Bone {
 
 struct Skeleton {
   std::string name;                 // ASF `:name`
+  std::string version = "1.10";     // ASF `:version`
   std::filesystem::path source;     // the file it was read from (empty when generated)
   double mass_unit = 1.0;           // :units mass
   double length_unit = 1.0;         // :units length

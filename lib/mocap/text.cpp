@@ -1,0 +1,113 @@
+#include "mocap/text.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+
+#include "util/error.h"
+
+namespace tclvm::mocap::text {
+
+std::vector<Line> split_lines(std::string_view text) {
+  std::vector<Line> lines;
+  long number = 1;
+  std::size_t start = 0;
+  const std::size_t n = text.size();
+  std::size_t i = 0;
+  while (i < n) {
+    const char c = text[i];
+    if (c == '\n' || c == '\r') {
+      lines.push_back({number++, text.substr(start, i - start)});
+      if (c == '\r' && i + 1 < n && text[i + 1] == '\n') ++i;  // CRLF is one ending
+      start = ++i;
+    } else {
+      ++i;
+    }
+  }
+  if (start < n) lines.push_back({number, text.substr(start)});
+  return lines;
+}
+
+static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; }
+
+std::vector<std::string_view> tokens(std::string_view line) {
+  std::vector<std::string_view> out;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && is_space(line[i])) ++i;
+    std::size_t j = i;
+    while (j < line.size() && !is_space(line[j])) ++j;
+    if (j > i) out.push_back(line.substr(i, j - i));
+    i = j;
+  }
+  return out;
+}
+
+std::optional<double> to_double(std::string_view token, bool allow_infinite) {
+  if (token.empty()) return std::nullopt;
+  if (token.front() == '+') token.remove_prefix(1);  // from_chars rejects a leading '+'
+  if (token.empty() || token.front() == '+') return std::nullopt;
+  double v = 0;
+  const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
+  if (ec != std::errc() || ptr != token.data() + token.size()) return std::nullopt;
+  if (std::isnan(v)) return std::nullopt;
+  if (std::isinf(v) && !allow_infinite) return std::nullopt;
+  return v;
+}
+
+std::optional<long> to_long(std::string_view token) {
+  if (token.empty()) return std::nullopt;
+  if (token.front() == '+') token.remove_prefix(1);
+  long v = 0;
+  const auto [ptr, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
+  if (ec != std::errc() || ptr != token.data() + token.size() || token.empty()) return std::nullopt;
+  return v;
+}
+
+std::string format_double(double v) {
+  char buf[64];
+  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  if (ec != std::errc()) throw Error("format_double: cannot format a double");
+  return std::string(buf, ptr);
+}
+
+std::string read_file(const std::filesystem::path& file, const char* what) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    std::error_code ec;
+    const bool exists = std::filesystem::exists(file, ec);
+    throw Error(std::string("cannot read ") + what + " '" + file.string() + "': " +
+                (exists ? "file exists but cannot be opened" : "no such file"));
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw Error(std::string("error while reading ") + what + " '" + file.string() + "'");
+  return ss.str();
+}
+
+void write_file(const std::filesystem::path& file, const std::string& content, const char* what) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  if (!out) throw Error(std::string("cannot write ") + what + " '" + file.string() + "'");
+  out << content;
+  out.close();
+  if (!out) throw Error(std::string("error while writing ") + what + " '" + file.string() + "'");
+}
+
+std::string quote(std::string_view s) {
+  std::string out = "'";
+  for (unsigned char c : s) {
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    }
+  }
+  return out + "'";
+}
+
+}  // namespace tclvm::mocap::text

@@ -1,0 +1,43 @@
+#pragma once
+// Text helpers shared by the motion-capture readers and writers (ASF, AMC, BVH): line
+// splitting that accepts CRLF, whitespace tokens, strict number parsing, and the
+// shortest decimal form of a double that reads back to the same double.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace tclvm::mocap::text {
+
+struct Line {
+  long number = 0;           // 1-based line number in the file
+  std::string_view content;  // without the line ending ("\n", "\r\n" or a lone "\r")
+};
+
+// Every line of text (views into it), CR/LF/CRLF endings removed.
+std::vector<Line> split_lines(std::string_view text);
+
+// Whitespace-separated tokens (spaces, tabs, stray CRs).
+std::vector<std::string_view> tokens(std::string_view line);
+
+// The whole token as a finite double (or +-inf when allow_infinite), else nullopt.
+// Accepts what strtod accepts for plain decimals, incl. "1e-015" and a leading '+'.
+std::optional<double> to_double(std::string_view token, bool allow_infinite = false);
+// The whole token as an integer, else nullopt.
+std::optional<long> to_long(std::string_view token);
+
+// Shortest decimal representation that parses back to exactly v (std::to_chars).
+std::string format_double(double v);
+
+// The whole file; tclvm::Error naming the path (and `what`, e.g. "ASF skeleton") when it
+// cannot be read.
+std::string read_file(const std::filesystem::path& file, const char* what);
+
+// Writes text to file; tclvm::Error naming the path on failure.
+void write_file(const std::filesystem::path& file, const std::string& text, const char* what);
+
+// "'abc'" with non-printable characters escaped, for error messages.
+std::string quote(std::string_view s);
+
+}  // namespace tclvm::mocap::text
