@@ -1,0 +1,260 @@
+#include "optimise/lbfgs.h"
+
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <memory>
+#include <nlopt.hpp>
+#include <optional>
+#include <sstream>
+
+#include "optimise/signal_guard.h"
+#include "util/error.h"
+
+namespace tclvm::optimise {
+
+void LbfgsOptions::validate() const {
+  auto bad = [](const std::string& field, const std::string& value, const std::string& accepted) {
+    throw Error("LbfgsOptions." + field + " = " + value + ": must be " + accepted);
+  };
+  if (max_iterations < 1) bad("max_iterations", std::to_string(max_iterations), ">= 1");
+  for (auto [name, v] : {std::pair{"ftol_rel", ftol_rel}, {"ftol_abs", ftol_abs}, {"xtol_rel", xtol_rel}})
+    if (!(v >= 0) || !std::isfinite(v)) bad(name, std::to_string(v), "finite and >= 0 (0 switches it off)");
+  if (memory < 1 || memory > 1000) bad("memory", std::to_string(memory), "in [1, 1000]");
+  if (segment_length < 0) bad("segment_length", std::to_string(segment_length), ">= 0 (0: no restarts)");
+  if (checkpoint_every < 0) bad("checkpoint_every", std::to_string(checkpoint_every), ">= 0 (0: never)");
+  if (checkpoint_every > 0 && segment_length > 0 && checkpoint_every % segment_length != 0)
+    bad("checkpoint_every", std::to_string(checkpoint_every),
+        "a multiple of segment_length (" + std::to_string(segment_length) +
+            ") so that every checkpoint falls on a segment boundary");
+  if (checkpoint_every > 0 && segment_length == 0)
+    bad("segment_length", "0", "> 0 when checkpoint_every > 0 (checkpoints sit on segment boundaries)");
+}
+
+std::string nlopt_result_name(int code) {
+  switch (code) {
+    case NLOPT_FAILURE: return "FAILURE";
+    case NLOPT_INVALID_ARGS: return "INVALID_ARGS";
+    case NLOPT_OUT_OF_MEMORY: return "OUT_OF_MEMORY";
+    case NLOPT_ROUNDOFF_LIMITED: return "ROUNDOFF_LIMITED";
+    case NLOPT_FORCED_STOP: return "FORCED_STOP";
+    case NLOPT_SUCCESS: return "SUCCESS";
+    case NLOPT_STOPVAL_REACHED: return "STOPVAL_REACHED";
+    case NLOPT_FTOL_REACHED: return "FTOL_REACHED";
+    case NLOPT_XTOL_REACHED: return "XTOL_REACHED";
+    case NLOPT_MAXEVAL_REACHED: return "MAXEVAL_REACHED";
+    case NLOPT_MAXTIME_REACHED: return "MAXTIME_REACHED";
+  }
+  return "UNKNOWN(" + std::to_string(code) + ")";
+}
+
+std::string nlopt_result_message(int code) {
+  switch (code) {
+    case NLOPT_FAILURE:
+      return "NLopt failed (generic failure; often a line search that found no decrease)";
+    case NLOPT_INVALID_ARGS: return "NLopt rejected its arguments (dimension, bounds or options)";
+    case NLOPT_OUT_OF_MEMORY: return "NLopt ran out of memory";
+    case NLOPT_ROUNDOFF_LIMITED:
+      return "stopped: rounding errors limit further progress (the point is usable)";
+    case NLOPT_FORCED_STOP: return "stopped on request (signal or error in the objective)";
+    case NLOPT_SUCCESS: return "converged (generic success)";
+    case NLOPT_STOPVAL_REACHED: return "converged: the objective reached the stop value";
+    case NLOPT_FTOL_REACHED: return "converged: objective change below ftol";
+    case NLOPT_XTOL_REACHED: return "converged: parameter change below xtol";
+    case NLOPT_MAXEVAL_REACHED: return "iteration limit reached";
+    case NLOPT_MAXTIME_REACHED: return "time limit reached";
+  }
+  return "unknown NLopt result code " + std::to_string(code);
+}
+
+std::string Summary::brief_report() const {
+  std::ostringstream s;
+  s.precision(10);
+  s << termination << ": " << message << "; " << iterations << " iterations in " << segments
+    << " segment(s), " << seconds << " s; objective " << initial_objective << " -> "
+    << final_objective;
+  return s.str();
+}
+
+namespace {
+
+struct RunState {
+  const Function* f;
+  const LbfgsOptions* options;
+  const Callbacks* callbacks;
+  nlopt::opt* opt = nullptr;
+  Eigen::VectorXd x, grad;
+  Eigen::VectorXd best_x;
+  double best_f = HUGE_VAL;
+  long iteration = 0;            // total evaluations
+  long run_evaluations = 0;      // evaluations in this call (for the rate)
+  std::chrono::steady_clock::time_point start;
+  std::exception_ptr error;
+  int signal = 0;
+  bool first = true;
+  double initial_f = 0;
+};
+
+double evaluate(unsigned n, const double* xp, double* gp, void* data) {
+  auto& s = *static_cast<RunState*>(data);
+  // NLopt's L-BFGS looks at force_stop only between its own steps and may call again:
+  // once stopped, answer without evaluating or counting.
+  if (s.error || s.signal) {
+    if (gp) std::fill(gp, gp + n, 0.0);
+    return HUGE_VAL;
+  }
+  Eigen::Map<const Eigen::VectorXd> xin(xp, n);
+  s.x = xin;
+  double value;
+  try {
+    value = (*s.f)(s.x, s.grad);
+    if (s.grad.size() != static_cast<Eigen::Index>(n))
+      throw Error("objective returned a gradient of size " + std::to_string(s.grad.size()) +
+                  " for " + std::to_string(n) + " parameters");
+    if (!std::isfinite(value))
+      throw NumericalError("objective is " + std::to_string(value) + " at iteration " +
+                           std::to_string(s.iteration + 1));
+    if (!s.grad.allFinite()) {
+      Eigen::Index bad = 0;
+      for (Eigen::Index i = 0; i < s.grad.size(); ++i)
+        if (!std::isfinite(s.grad[i])) { bad = i; break; }
+      throw NumericalError("gradient entry " + std::to_string(bad) + " is " +
+                           std::to_string(s.grad[bad]) + " at iteration " +
+                           std::to_string(s.iteration + 1));
+    }
+  } catch (...) {
+    s.error = std::current_exception();
+    s.opt->force_stop();
+    if (gp) std::fill(gp, gp + n, 0.0);
+    return HUGE_VAL;
+  }
+  if (gp) std::copy(s.grad.data(), s.grad.data() + n, gp);
+  ++s.iteration;
+  ++s.run_evaluations;
+  if (s.first) {
+    s.initial_f = value;
+    s.first = false;
+  }
+  if (value < s.best_f) {
+    s.best_f = value;
+    s.best_x = s.x;
+  }
+  if (s.callbacks->progress) {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - s.start).count();
+    Progress p;
+    p.iteration = s.iteration;
+    p.objective = value;
+    p.best_objective = s.best_f;
+    p.gradient_norm = s.grad.norm();
+    p.seconds_per_iteration = elapsed / s.run_evaluations;
+    p.eta_seconds = p.seconds_per_iteration * (s.options->max_iterations - s.iteration);
+    s.callbacks->progress(p);
+  }
+  if (s.options->stop_on_signal && SignalGuard::received()) {
+    s.signal = SignalGuard::received();
+    s.opt->force_stop();
+  }
+  return value;
+}
+
+}  // namespace
+
+Summary minimise_lbfgs(const Function& f, Eigen::VectorXd& x, const LbfgsOptions& options,
+                       const Callbacks& callbacks, long start_iteration) {
+  options.validate();
+  if (x.size() == 0) throw Error("minimise_lbfgs: empty parameter vector");
+  if (start_iteration < 0) throw Error("minimise_lbfgs: start_iteration < 0");
+  std::optional<SignalGuard> guard;
+  if (options.stop_on_signal) guard.emplace();
+
+  RunState s;
+  s.f = &f;
+  s.options = &options;
+  s.callbacks = &callbacks;
+  s.iteration = start_iteration;
+  s.best_x = x;
+  s.start = std::chrono::steady_clock::now();
+
+  Summary summary;
+  summary.iterations = start_iteration;
+  int result = 0;
+  bool stop = false;
+  while (!stop && s.iteration < options.max_iterations) {
+    long budget = options.max_iterations - s.iteration;
+    if (options.segment_length > 0)
+      budget = std::min(budget, options.segment_length - s.iteration % options.segment_length);
+    nlopt::opt opt(nlopt::LD_LBFGS, static_cast<unsigned>(x.size()));
+    s.opt = &opt;
+    opt.set_min_objective(&evaluate, &s);
+    opt.set_maxeval(static_cast<int>(budget));
+    opt.set_vector_storage(static_cast<unsigned>(options.memory));
+    if (options.ftol_rel > 0) opt.set_ftol_rel(options.ftol_rel);
+    if (options.ftol_abs > 0) opt.set_ftol_abs(options.ftol_abs);
+    if (options.xtol_rel > 0) opt.set_xtol_rel(options.xtol_rel);
+    // Each segment starts at the best point so far, whatever NLopt returned.
+    std::vector<double> xv(s.best_x.data(), s.best_x.data() + s.best_x.size());
+    double fmin = 0;
+    // The best point of THIS segment decides where the next one starts; reset the record
+    // so that segment boundaries depend only on the point they start from.
+    const double carried_f = s.best_f;
+    s.best_f = HUGE_VAL;
+    const long before = s.iteration;
+    try {
+      result = opt.optimize(xv, fmin);
+    } catch (const nlopt::forced_stop&) {
+      result = NLOPT_FORCED_STOP;
+    } catch (const nlopt::roundoff_limited&) {
+      result = NLOPT_ROUNDOFF_LIMITED;
+    } catch (const std::bad_alloc&) {
+      result = NLOPT_OUT_OF_MEMORY;
+    } catch (const std::invalid_argument&) {
+      result = NLOPT_INVALID_ARGS;
+    } catch (const std::runtime_error&) {
+      result = NLOPT_FAILURE;
+    }
+    s.opt = nullptr;
+    ++summary.segments;
+    if (s.best_f == HUGE_VAL) s.best_f = carried_f;  // nothing evaluated successfully
+    if (s.error) break;
+    if (s.signal) break;
+    if (result != NLOPT_MAXEVAL_REACHED) stop = true;
+    if (s.iteration == before) stop = true;  // no progress possible
+    if (options.checkpoint_every > 0 && callbacks.checkpoint &&
+        s.iteration % options.checkpoint_every == 0 && s.iteration < options.max_iterations && !stop)
+      callbacks.checkpoint(s.best_x, s.iteration, s.best_f, CheckpointReason::Periodic);
+  }
+  x = s.best_x;
+  summary.nlopt_result = result;
+  summary.iterations = s.iteration;
+  summary.initial_objective = s.initial_f;
+  summary.final_objective = s.best_f;
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - s.start).count();
+  if (s.error) {
+    summary.termination = "ERROR";
+    try {
+      std::rethrow_exception(s.error);
+    } catch (const NumericalError& e) {
+      summary.termination = "NUMERICAL_ERROR";
+      summary.message = e.what();
+    } catch (const std::exception& e) {
+      summary.message = e.what();
+    }
+    summary.message = "stopped by an error in the objective: " + summary.message;
+  } else if (s.signal) {
+    summary.interrupted = true;
+    summary.signal = s.signal;
+    summary.termination = "SIGNAL";
+    summary.message = std::string("stopped by ") + (s.signal == SIGINT ? "SIGINT" : s.signal == SIGTERM ? "SIGTERM" : "signal " + std::to_string(s.signal));
+    if (options.checkpoint_on_signal && callbacks.checkpoint)
+      callbacks.checkpoint(x, s.iteration, s.best_f, CheckpointReason::Signal);
+  } else {
+    summary.termination = nlopt_result_name(result);
+    summary.message = nlopt_result_message(result);
+    summary.converged = result == NLOPT_SUCCESS || result == NLOPT_STOPVAL_REACHED ||
+                        result == NLOPT_FTOL_REACHED || result == NLOPT_XTOL_REACHED;
+  }
+  return summary;
+}
+
+}  // namespace tclvm::optimise

@@ -1,0 +1,82 @@
+#pragma once
+// L-BFGS training (NLopt LD_LBFGS) over a packed parameter vector, with progress reports,
+// periodic checkpoints, clean stops on SIGINT/SIGTERM and exact resumption.
+//
+// An "iteration" here is one objective-plus-gradient evaluation: NLopt limits evaluations
+// (maxeval), not line-search iterations; L-BFGS mostly spends one evaluation per step.
+//
+// Exact resumption: NLopt keeps its L-BFGS memory private, so it cannot be saved. The run
+// is therefore cut into segments of `segment_length` evaluations, each a fresh NLopt run
+// starting from the best point of the previous one. A checkpoint written at a segment
+// boundary holds everything the rest of the run depends on (the point and the evaluation
+// count), so resuming from it gives exactly the iterates of an uninterrupted run with the
+// same segment length. A checkpoint written on a signal resumes from the interruption
+// point with fresh L-BFGS memory.
+#include <Eigen/Dense>
+#include <functional>
+#include <string>
+
+namespace tclvm::optimise {
+
+struct LbfgsOptions {
+  long max_iterations = 1000;   // total evaluations of the run, counting earlier segments
+  double ftol_rel = 0;          // NLopt relative objective tolerance (0: off)
+  double ftol_abs = 0;          // NLopt absolute objective tolerance (0: off)
+  double xtol_rel = 0;          // NLopt relative parameter tolerance (0: off)
+  int memory = 10;              // L-BFGS vector storage
+  long segment_length = 0;      // evaluations per NLopt run; 0: one run (no restarts)
+  long checkpoint_every = 0;    // checkpoint at every segment boundary that is a multiple (0: never)
+  bool checkpoint_on_signal = true;
+  bool stop_on_signal = true;   // install SIGINT/SIGTERM handlers during the run
+
+  // Throws tclvm::Error naming the field, its value and the accepted range.
+  void validate() const;
+};
+
+struct Progress {
+  long iteration;           // evaluations so far (this one included)
+  double objective;         // value at this evaluation
+  double best_objective;    // best value so far
+  double gradient_norm;     // Euclidean norm of the gradient at this evaluation
+  double seconds_per_iteration;  // mean over this run
+  double eta_seconds;       // to max_iterations at the current rate
+};
+
+enum class CheckpointReason { Periodic, Signal, Final };
+
+struct Callbacks {
+  // After every evaluation; may call SignalGuard-visible raise() to interrupt.
+  std::function<void(const Progress&)> progress;
+  // x is the best point so far, iteration the evaluations done; state to save alongside.
+  std::function<void(const Eigen::VectorXd& x, long iteration, double objective,
+                     CheckpointReason reason)> checkpoint;
+};
+
+struct Summary {
+  int nlopt_result = 0;       // last NLopt result code (nlopt_result), or 0 if none ran
+  std::string termination;    // "MAXEVAL_REACHED", "FTOL_REACHED", "SIGNAL", "NUMERICAL_ERROR", ...
+  std::string message;        // one sentence for a person
+  bool converged = false;     // stopped on a tolerance
+  bool interrupted = false;   // stopped by SIGINT/SIGTERM
+  int signal = 0;
+  long iterations = 0;        // total evaluations (earlier segments included)
+  long segments = 0;
+  double initial_objective = 0, final_objective = 0;
+  double seconds = 0;
+  std::string brief_report() const;
+};
+
+// Message for every NLopt result code (nlopt_result enum values -5..6).
+std::string nlopt_result_message(int code);
+std::string nlopt_result_name(int code);
+
+using Function = std::function<double(const Eigen::VectorXd& x, Eigen::VectorXd& grad)>;
+
+// Minimises f from x (overwritten by the best point found). start_iteration is the number
+// of evaluations already done (from a checkpoint). A tclvm::Error thrown by f (e.g. a
+// NumericalError) stops the run; the summary says so and x holds the best point before it.
+// Non-finite values or gradients are turned into a NumericalError naming the iteration.
+Summary minimise_lbfgs(const Function& f, Eigen::VectorXd& x, const LbfgsOptions& options,
+                       const Callbacks& callbacks = {}, long start_iteration = 0);
+
+}  // namespace tclvm::optimise

@@ -1,0 +1,171 @@
+// The L-BFGS wrapper: convergence, option validation, result messages, errors from the
+// objective, exact resumption across segments and the SIGINT checkpoint.
+#include <catch2/catch.hpp>
+#include <csignal>
+#include <limits>
+
+#include "optimise/lbfgs.h"
+#include "util/error.h"
+
+using namespace tclvm;
+using namespace tclvm::optimise;
+
+namespace {
+// Rosenbrock in n dimensions.
+double rosenbrock(const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+  g.setZero(x.size());
+  double f = 0;
+  for (Eigen::Index i = 0; i + 1 < x.size(); ++i) {
+    const double a = x[i + 1] - x[i] * x[i], b = 1 - x[i];
+    f += 100 * a * a + b * b;
+    g[i] += -400 * a * x[i] - 2 * b;
+    g[i + 1] += 200 * a;
+  }
+  return f;
+}
+Eigen::VectorXd start(int n) {
+  Eigen::VectorXd x(n);
+  for (int i = 0; i < n; ++i) x[i] = (i % 2 == 0) ? -1.2 : 1.0;
+  return x;
+}
+}  // namespace
+
+TEST_CASE("L-BFGS minimises the Rosenbrock function", "[optimise]") {
+  Eigen::VectorXd x = start(6);
+  LbfgsOptions o;
+  o.max_iterations = 2000;
+  o.ftol_rel = 1e-14;
+  o.stop_on_signal = false;
+  long calls = 0;
+  Callbacks cb;
+  cb.progress = [&](const Progress& p) {
+    ++calls;
+    CHECK(p.iteration == calls);
+    CHECK(p.best_objective <= p.objective);
+    CHECK(p.gradient_norm >= 0);
+    CHECK(p.eta_seconds >= 0);
+  };
+  const Summary s = minimise_lbfgs(rosenbrock, x, o, cb);
+  CHECK(s.converged);
+  CHECK(s.iterations == calls);
+  CHECK(s.final_objective < 1e-10);
+  CHECK((x.array() - 1).abs().maxCoeff() < 1e-4);
+  CHECK(s.final_objective < s.initial_objective);
+  CHECK_FALSE(s.brief_report().empty());
+}
+
+TEST_CASE("LbfgsOptions name the field and the accepted values", "[optimise]") {
+  LbfgsOptions o;
+  o.max_iterations = 0;
+  CHECK_THROWS_WITH(o.validate(), Catch::Contains("max_iterations") && Catch::Contains(">= 1"));
+  o = {};
+  o.ftol_rel = -1;
+  CHECK_THROWS_WITH(o.validate(), Catch::Contains("ftol_rel"));
+  o = {};
+  o.xtol_rel = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(o.validate(), Catch::Contains("xtol_rel"));
+  o = {};
+  o.memory = 0;
+  CHECK_THROWS_WITH(o.validate(), Catch::Contains("memory"));
+  o = {};
+  o.checkpoint_every = 10;
+  CHECK_THROWS_WITH(o.validate(), Catch::Contains("segment_length"));
+  o.segment_length = 4;
+  CHECK_THROWS_WITH(o.validate(), Catch::Contains("multiple of segment_length"));
+  o.segment_length = 5;
+  CHECK_NOTHROW(o.validate());
+}
+
+TEST_CASE("every NLopt result code has a name and a message", "[optimise]") {
+  for (int code = -5; code <= 6; ++code) {
+    if (code == 0) continue;
+    CHECK(nlopt_result_name(code).find("UNKNOWN") == std::string::npos);
+    CHECK(nlopt_result_message(code).find("unknown") == std::string::npos);
+  }
+  CHECK(nlopt_result_name(42).find("UNKNOWN") != std::string::npos);
+}
+
+TEST_CASE("a non-finite objective stops the run with a NumericalError summary", "[optimise]") {
+  Eigen::VectorXd x = start(4);
+  LbfgsOptions o;
+  o.max_iterations = 100;
+  o.stop_on_signal = false;
+  int n = 0;
+  auto f = [&](const Eigen::VectorXd& xx, Eigen::VectorXd& g) {
+    double v = rosenbrock(xx, g);
+    if (++n == 5) return std::numeric_limits<double>::quiet_NaN();
+    return v;
+  };
+  const Summary s = minimise_lbfgs(f, x, o);
+  CHECK(s.termination == "NUMERICAL_ERROR");
+  CHECK_THAT(s.message, Catch::Contains("iteration 5"));
+  CHECK(s.iterations == 4);
+  CHECK(std::isfinite(s.final_objective));
+  CHECK(x.allFinite());
+}
+
+TEST_CASE("segmented runs resume exactly from a boundary checkpoint", "[optimise]") {
+  LbfgsOptions o;
+  o.max_iterations = 60;
+  o.segment_length = 10;
+  o.checkpoint_every = 20;
+  o.stop_on_signal = false;
+  // Uninterrupted run, recording the checkpoint at iteration 20 and the iterates after it.
+  Eigen::VectorXd x = start(6), saved;
+  long saved_iter = -1;
+  std::vector<double> uninterrupted;
+  auto f_record = [&](const Eigen::VectorXd& xx, Eigen::VectorXd& g) {
+    double v = rosenbrock(xx, g);
+    uninterrupted.push_back(v);
+    return v;
+  };
+  Callbacks cb;
+  cb.checkpoint = [&](const Eigen::VectorXd& xc, long it, double, CheckpointReason r) {
+    CHECK(r == CheckpointReason::Periodic);
+    if (it == 20) {
+      saved = xc;
+      saved_iter = it;
+    }
+  };
+  const Summary full = minimise_lbfgs(f_record, x, o, cb);
+  REQUIRE(saved_iter == 20);
+  REQUIRE(full.iterations == 60);
+  // Resumed run from the checkpoint.
+  std::vector<double> resumed;
+  auto f_resumed = [&](const Eigen::VectorXd& xx, Eigen::VectorXd& g) {
+    double v = rosenbrock(xx, g);
+    resumed.push_back(v);
+    return v;
+  };
+  Eigen::VectorXd x2 = saved;
+  const Summary rest = minimise_lbfgs(f_resumed, x2, o, {}, saved_iter);
+  CHECK(rest.iterations == 60);
+  REQUIRE(resumed.size() == 40);
+  for (size_t i = 0; i < resumed.size(); ++i) CHECK(resumed[i] == uninterrupted[20 + i]);
+  CHECK((x2 - x).norm() == 0.0);
+}
+
+TEST_CASE("SIGINT during training writes a checkpoint and stops", "[optimise]") {
+  Eigen::VectorXd x = start(6);
+  LbfgsOptions o;
+  o.max_iterations = 500;
+  int checkpoints = 0;
+  long at = -1;
+  Callbacks cb;
+  cb.progress = [&](const Progress& p) {
+    if (p.iteration == 7) std::raise(SIGINT);
+  };
+  cb.checkpoint = [&](const Eigen::VectorXd& xc, long it, double f, CheckpointReason r) {
+    CHECK(r == CheckpointReason::Signal);
+    ++checkpoints;
+    at = it;
+    CHECK(xc.allFinite());
+  };
+  const Summary s = minimise_lbfgs(rosenbrock, x, o, cb);
+  CHECK(s.interrupted);
+  CHECK(s.signal == SIGINT);
+  CHECK(s.termination == "SIGNAL");
+  CHECK(checkpoints == 1);
+  CHECK(at == 7);
+  CHECK(s.iterations == 7);
+}
