@@ -66,6 +66,8 @@ class Backend {
   virtual void finish() {}
 
   // --- dense linear algebra ------------------------------------------------------
+  // BLAS semantics throughout: beta == 0 ignores the previous contents of the output.
+  // Outputs must not alias inputs unless an operation says so.
   // C = alpha op(A) op(B) + beta C
   virtual void gemm(Transpose ta, Transpose tb, double alpha, const DeviceMatrix& A,
                     const DeviceMatrix& B, double beta, DeviceMatrix& C) = 0;
@@ -88,6 +90,11 @@ class Backend {
   virtual void column_dots(const DeviceMatrix& A, const DeviceMatrix& B, DeviceMatrix& out) = 0;
   virtual double sum(const DeviceMatrix& A) = 0;
   virtual double dot(const DeviceMatrix& A, const DeviceMatrix& B) = 0;  // sum A .* B
+  // A(i,i) += alpha, A square (white noise, jitter).
+  virtual void add_diagonal(double alpha, DeviceMatrix& A) = 0;
+  virtual double trace(const DeviceMatrix& A) = 0;  // A square
+  // False when any entry is NaN or +-inf (the covariances' input check).
+  virtual bool all_finite(const DeviceMatrix& A) = 0;
 
   // --- covariance primitives (fused device kernels) -------------------------------
   // Squared-exponential cross block, X (n x q), Z (m x q), K (n x m):
@@ -100,6 +107,7 @@ class Backend {
   //   dZ(j,d) += +sum_i G(i,j) K(i,j) w[d] (X(i,d) - Z(j,d))
   //   dw[d]   += -0.5 sum_ij G(i,j) K(i,j) (X(i,d) - Z(j,d))^2
   //   *dvariance += sum_ij G(i,j) K(i,j) / variance
+  // dX and dZ may be the same matrix (the square block K(X, X), where X is both arguments).
   virtual void sqexp_contract(const DeviceMatrix& X, const DeviceMatrix& Z,
                               const Eigen::VectorXd& w, double variance, const DeviceMatrix& G,
                               DeviceMatrix* dX, DeviceMatrix* dZ, Eigen::VectorXd* dw,

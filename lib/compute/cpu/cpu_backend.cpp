@@ -1,0 +1,235 @@
+#include "compute/cpu/cpu_backend.h"
+
+#include <cmath>
+
+#include "compute/checks.h"
+
+namespace tclvm::compute {
+namespace {
+struct CpuStorage final : DeviceMatrix::Storage {
+  Eigen::MatrixXd m;
+};
+using Eigen::MatrixXd;
+}  // namespace
+
+std::string CpuBackend::description() const {
+  return "cpu: Eigen " + std::to_string(EIGEN_WORLD_VERSION) + "." +
+         std::to_string(EIGEN_MAJOR_VERSION) + "." + std::to_string(EIGEN_MINOR_VERSION) +
+         ", single thread (the reference backend)";
+}
+
+MatrixXd& CpuBackend::host(const DeviceMatrix& m, const char* op, const char* arg) {
+  require_on(this, op, arg, m);
+  return static_cast<CpuStorage*>(m.storage())->m;
+}
+
+DeviceMatrix CpuBackend::allocate(Index rows, Index cols) {
+  if (rows < 0 || cols < 0)
+    shape_error("allocate", "negative shape " + shape_str(rows, cols));
+  auto s = std::make_shared<CpuStorage>();
+  s->m.resize(rows, cols);
+  return DeviceMatrix(this, rows, cols, std::move(s));
+}
+
+DeviceMatrix CpuBackend::upload(const Eigen::Ref<const MatrixXd>& h) {
+  auto s = std::make_shared<CpuStorage>();
+  s->m = h;
+  return DeviceMatrix(this, h.rows(), h.cols(), std::move(s));
+}
+
+void CpuBackend::download(const DeviceMatrix& m, MatrixXd& h) { h = host(m, "download", "m"); }
+
+void CpuBackend::write(const Eigen::Ref<const MatrixXd>& h, DeviceMatrix& m) {
+  MatrixXd& d = host(m, "write", "m");
+  if (h.rows() != m.rows() || h.cols() != m.cols())
+    shape_error("write", "host matrix is " + shape_str(h.rows(), h.cols()) +
+                             ", device matrix m is " + shape_str(m));
+  d = h;
+}
+
+void CpuBackend::copy(const DeviceMatrix& src, DeviceMatrix& dst) {
+  const MatrixXd& s = host(src, "copy", "src");
+  MatrixXd& d = host(dst, "copy", "dst");
+  require_same_shape("copy", "src", src, "dst", dst);
+  d = s;
+}
+
+void CpuBackend::fill(double value, DeviceMatrix& m) { host(m, "fill", "m").setConstant(value); }
+
+// ---- dense linear algebra -----------------------------------------------------------
+
+void CpuBackend::gemm(Transpose ta, Transpose tb, double alpha, const DeviceMatrix& A,
+                      const DeviceMatrix& B, double beta, DeviceMatrix& C) {
+  const MatrixXd& a = host(A, "gemm", "A");
+  const MatrixXd& b = host(B, "gemm", "B");
+  MatrixXd& c = host(C, "gemm", "C");
+  check_gemm("gemm", ta, tb, A, B, C);
+  if (beta == 0) c.setZero(); else if (beta != 1) c *= beta;
+  const bool nA = ta == Transpose::No, nB = tb == Transpose::No;
+  if (nA && nB) c.noalias() += alpha * a * b;
+  else if (nA) c.noalias() += alpha * a * b.transpose();
+  else if (nB) c.noalias() += alpha * a.transpose() * b;
+  else c.noalias() += alpha * a.transpose() * b.transpose();
+}
+
+void CpuBackend::syrk(Transpose t, double alpha, const DeviceMatrix& A, double beta,
+                      DeviceMatrix& C) {
+  const MatrixXd& a = host(A, "syrk", "A");
+  MatrixXd& c = host(C, "syrk", "C");
+  const Index n = op_rows(t, A);
+  require_shape("syrk", "C", C, n, n);
+  if (beta == 0) c.setZero(); else if (beta != 1) c *= beta;
+  if (t == Transpose::No) c.selfadjointView<Eigen::Lower>().rankUpdate(a, alpha);
+  else c.selfadjointView<Eigen::Lower>().rankUpdate(a.transpose(), alpha);
+  c.triangularView<Eigen::StrictlyUpper>() = c.transpose();
+}
+
+void CpuBackend::gemv(Transpose t, double alpha, const DeviceMatrix& A, const DeviceMatrix& x,
+                      double beta, DeviceMatrix& y) {
+  const MatrixXd& a = host(A, "gemv", "A");
+  const MatrixXd& xv = host(x, "gemv", "x");
+  MatrixXd& yv = host(y, "gemv", "y");
+  require_vector("gemv", "x", x, op_cols(t, A));
+  require_vector("gemv", "y", y, op_rows(t, A));
+  auto xr = xv.reshaped();
+  auto yr = yv.reshaped();
+  if (beta == 0) yr.setZero(); else if (beta != 1) yr *= beta;
+  if (t == Transpose::No) yr.noalias() += alpha * a * xr;
+  else yr.noalias() += alpha * a.transpose() * xr;
+}
+
+void CpuBackend::trsm_lower(Transpose t, const DeviceMatrix& L, DeviceMatrix& B) {
+  const MatrixXd& l = host(L, "trsm_lower", "L");
+  MatrixXd& b = host(B, "trsm_lower", "B");
+  if (L.rows() != L.cols()) shape_error("trsm_lower", "L is " + shape_str(L) + ", not square");
+  if (B.rows() != L.rows())
+    shape_error("trsm_lower", "B is " + shape_str(B) + ", expected " +
+                                  std::to_string(L.rows()) + " rows (L is " + shape_str(L) + ")");
+  if (t == Transpose::No) l.triangularView<Eigen::Lower>().solveInPlace(b);
+  else l.transpose().triangularView<Eigen::Upper>().solveInPlace(b);
+}
+
+// ---- element-wise and reductions ---------------------------------------------------
+
+void CpuBackend::axpy(double alpha, const DeviceMatrix& X, DeviceMatrix& Y) {
+  const MatrixXd& x = host(X, "axpy", "X");
+  MatrixXd& y = host(Y, "axpy", "Y");
+  require_same_shape("axpy", "X", X, "Y", Y);
+  y += alpha * x;
+}
+
+void CpuBackend::scale(double alpha, DeviceMatrix& X) { host(X, "scale", "X") *= alpha; }
+
+void CpuBackend::hadamard(const DeviceMatrix& A, DeviceMatrix& B) {
+  const MatrixXd& a = host(A, "hadamard", "A");
+  MatrixXd& b = host(B, "hadamard", "B");
+  require_same_shape("hadamard", "A", A, "B", B);
+  b.array() *= a.array();
+}
+
+void CpuBackend::scale_columns(const DeviceMatrix& v, DeviceMatrix& A) {
+  const MatrixXd& vv = host(v, "scale_columns", "v");
+  MatrixXd& a = host(A, "scale_columns", "A");
+  require_vector("scale_columns", "v", v, A.cols());
+  a = a * vv.reshaped().asDiagonal();
+}
+
+void CpuBackend::scale_rows(const DeviceMatrix& v, DeviceMatrix& A) {
+  const MatrixXd& vv = host(v, "scale_rows", "v");
+  MatrixXd& a = host(A, "scale_rows", "A");
+  require_vector("scale_rows", "v", v, A.rows());
+  a = vv.reshaped().asDiagonal() * a;
+}
+
+void CpuBackend::column_dots(const DeviceMatrix& A, const DeviceMatrix& B, DeviceMatrix& out) {
+  const MatrixXd& a = host(A, "column_dots", "A");
+  const MatrixXd& b = host(B, "column_dots", "B");
+  MatrixXd& o = host(out, "column_dots", "out");
+  require_same_shape("column_dots", "A", A, "B", B);
+  require_vector("column_dots", "out", out, A.cols());
+  o.reshaped() = (a.array() * b.array()).colwise().sum().transpose();
+}
+
+double CpuBackend::sum(const DeviceMatrix& A) { return host(A, "sum", "A").sum(); }
+
+double CpuBackend::dot(const DeviceMatrix& A, const DeviceMatrix& B) {
+  const MatrixXd& a = host(A, "dot", "A");
+  const MatrixXd& b = host(B, "dot", "B");
+  require_same_shape("dot", "A", A, "B", B);
+  return (a.array() * b.array()).sum();
+}
+
+void CpuBackend::add_diagonal(double alpha, DeviceMatrix& A) {
+  MatrixXd& a = host(A, "add_diagonal", "A");
+  if (A.rows() != A.cols()) shape_error("add_diagonal", "A is " + shape_str(A) + ", not square");
+  a.diagonal().array() += alpha;
+}
+
+double CpuBackend::trace(const DeviceMatrix& A) {
+  const MatrixXd& a = host(A, "trace", "A");
+  if (A.rows() != A.cols()) shape_error("trace", "A is " + shape_str(A) + ", not square");
+  return a.trace();
+}
+
+bool CpuBackend::all_finite(const DeviceMatrix& A) { return host(A, "all_finite", "A").allFinite(); }
+
+// ---- covariance primitives ------------------------------------------------------------
+// Column by column: K(:, j) needs only X and Z(j, :), so nothing n x m x q is formed and
+// the inner loops are Eigen array expressions (vectorised exp).
+
+void CpuBackend::sqexp_cross(const DeviceMatrix& X, const DeviceMatrix& Z,
+                             const Eigen::VectorXd& w, double variance, DeviceMatrix& K) {
+  const MatrixXd& x = host(X, "sqexp_cross", "X");
+  const MatrixXd& z = host(Z, "sqexp_cross", "Z");
+  MatrixXd& k = host(K, "sqexp_cross", "K");
+  check_sqexp("sqexp_cross", X, Z, w, variance);
+  require_shape("sqexp_cross", "K", K, X.rows(), Z.rows());
+  const Index n = x.rows(), q = x.cols();
+  Eigen::ArrayXd r2(n);
+  for (Index j = 0; j < z.rows(); ++j) {
+    r2.setZero();
+    for (Index d = 0; d < q; ++d) r2 += w[d] * (x.col(d).array() - z(j, d)).square();
+    k.col(j) = variance * (-0.5 * r2).exp();
+  }
+}
+
+void CpuBackend::sqexp_contract(const DeviceMatrix& X, const DeviceMatrix& Z,
+                                const Eigen::VectorXd& w, double variance, const DeviceMatrix& G,
+                                DeviceMatrix* dX, DeviceMatrix* dZ, Eigen::VectorXd* dw,
+                                double* dvariance) {
+  const MatrixXd& x = host(X, "sqexp_contract", "X");
+  const MatrixXd& z = host(Z, "sqexp_contract", "Z");
+  const MatrixXd& g = host(G, "sqexp_contract", "G");
+  check_sqexp("sqexp_contract", X, Z, w, variance);
+  require_shape("sqexp_contract", "G", G, X.rows(), Z.rows());
+  const Index n = x.rows(), m = z.rows(), q = x.cols();
+  // Accumulate into local sums first: dX and dZ may be the same matrix.
+  MatrixXd gx = MatrixXd::Zero(dX ? n : 0, q), gz = MatrixXd::Zero(dZ ? m : 0, q);
+  Eigen::VectorXd gw = Eigen::VectorXd::Zero(q);
+  double gv = 0;
+  if (dX) require_shape("sqexp_contract", "dX", *dX, n, q);
+  if (dZ) require_shape("sqexp_contract", "dZ", *dZ, m, q);
+  if (dw && dw->size() != q)
+    shape_error("sqexp_contract", "dw has " + std::to_string(dw->size()) + " entries, expected " +
+                                      std::to_string(q));
+  Eigen::ArrayXd r2(n), t(n), diff(n);
+  for (Index j = 0; j < m; ++j) {
+    r2.setZero();
+    for (Index d = 0; d < q; ++d) r2 += w[d] * (x.col(d).array() - z(j, d)).square();
+    t = g.col(j).array() * variance * (-0.5 * r2).exp();  // G .* K, column j
+    if (dvariance) gv += t.sum();
+    if (!dX && !dZ && !dw) continue;
+    for (Index d = 0; d < q; ++d) {
+      diff = x.col(d).array() - z(j, d);
+      if (dX) gx.col(d).array() -= w[d] * t * diff;
+      if (dZ) gz(j, d) += w[d] * (t * diff).sum();
+      if (dw) gw[d] -= 0.5 * (t * diff.square()).sum();
+    }
+  }
+  if (dX) host(*dX, "sqexp_contract", "dX") += gx;
+  if (dZ) host(*dZ, "sqexp_contract", "dZ") += gz;
+  if (dw) *dw += gw;
+  if (dvariance) *dvariance += gv / variance;
+}
+
+}  // namespace tclvm::compute

@@ -1,0 +1,63 @@
+#include "covariance/checks.h"
+
+#include <cmath>
+
+#include "util/error.h"
+
+namespace tclvm::covariance {
+namespace {
+std::string shape(Index r, Index c) { return std::to_string(r) + "x" + std::to_string(c); }
+std::string num(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+}  // namespace
+
+void check_input(Backend& b, const std::string& who, const char* arg, const DeviceMatrix& X,
+                 Index dim) {
+  if (X.empty()) throw Error(who + ": argument " + arg + " is an empty (unallocated) matrix");
+  if (X.cols() != dim)
+    throw Error(who + ": argument " + arg + " is " + shape(X.rows(), X.cols()) + ", expected " +
+                std::to_string(dim) + " columns (the covariance's input dimension)");
+  if (!b.all_finite(X))
+    throw Error(who + ": argument " + arg + " (" + shape(X.rows(), X.cols()) +
+                ") contains NaN or infinite entries");
+}
+
+void check_block(const std::string& who, const char* arg, const DeviceMatrix& M, Index rows,
+                 Index cols) {
+  if (M.empty()) throw Error(who + ": argument " + arg + " is an empty (unallocated) matrix");
+  if (M.rows() != rows || M.cols() != cols)
+    throw Error(who + ": argument " + arg + " is " + shape(M.rows(), M.cols()) + ", expected " +
+                shape(rows, cols));
+}
+
+void check_dparams(const std::string& who, Eigen::Ref<Eigen::VectorXd> dparams, Index n) {
+  if (dparams.size() != n)
+    throw Error(who + ": dparams has " + std::to_string(dparams.size()) + " entries, expected " +
+                std::to_string(n) + " (num_params())");
+}
+
+double require_positive(const std::string& who, const std::string& param, double value) {
+  if (!std::isfinite(value) || value <= 0)
+    throw Error(who + ": hyperparameter " + param + " must be positive and finite, got " +
+                num(value));
+  return value;
+}
+
+double positive_from_log(const std::string& who, const std::string& param, double log_value) {
+  const double v = std::exp(log_value);
+  if (!std::isfinite(log_value) || !std::isfinite(v) || v <= 0)
+    throw Error(who + ": log " + param + " = " + num(log_value) +
+                " gives a hyperparameter that is not positive and finite");
+  return v;
+}
+
+void check_param_count(const std::string& who, const Eigen::VectorXd& p, Index n) {
+  if (p.size() != n)
+    throw Error(who + ".set_params: got " + std::to_string(p.size()) + " parameters, expected " +
+                std::to_string(n));
+}
+
+}  // namespace tclvm::covariance

@@ -1,0 +1,25 @@
+#pragma once
+// Argument checks shared by the covariances: inputs with the right number of columns and
+// no NaN/inf, output blocks of the right shape, hyperparameters that are positive.
+#include <string>
+
+#include "covariance/covariance.h"
+
+namespace tclvm::covariance {
+
+// X has `dim` columns and only finite entries. `who` is "rbf.cross", `arg` is "X".
+void check_input(Backend& b, const std::string& who, const char* arg, const DeviceMatrix& X,
+                 Index dim);
+// M is rows x cols.
+void check_block(const std::string& who, const char* arg, const DeviceMatrix& M, Index rows,
+                 Index cols);
+// dparams has the covariance's num_params() entries.
+void check_dparams(const std::string& who, Eigen::Ref<Eigen::VectorXd> dparams, Index n);
+// A natural-unit hyperparameter given by a user: positive and finite.
+double require_positive(const std::string& who, const std::string& param, double value);
+// exp(log_value), which must be positive and finite (no underflow to 0 or overflow).
+double positive_from_log(const std::string& who, const std::string& param, double log_value);
+// set_params' size check.
+void check_param_count(const std::string& who, const Eigen::VectorXd& p, Index n);
+
+}  // namespace tclvm::covariance
