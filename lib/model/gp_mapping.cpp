@@ -1,0 +1,189 @@
+#include "model/gp_mapping.h"
+
+#include <cmath>
+
+#include "likelihood/fitc_likelihood.h"
+#include "likelihood/full_gp_likelihood.h"
+#include "model/kernel_spec.h"
+#include "util/error.h"
+
+namespace tclvm::model {
+
+std::vector<Index> default_inducing_frames(Index N, Index M) {
+  if (M < 1 || M > N)
+    throw Error("inducing points: M = " + std::to_string(M) + " must be in [1, N = " + std::to_string(N) + "]");
+  std::vector<Index> idx(M);
+  for (Index k = 0; k < M; ++k) {
+    const double t = M == 1 ? 1.0 : 1.0 + double(N - 1) * double(k) / double(M - 1);
+    idx[k] = static_cast<Index>(std::round(t)) - 1;  // std::round: halves away from zero, as MATLAB
+  }
+  return idx;
+}
+
+GpMapping::GpMapping(compute::Backend& backend, const GpMappingConfig& config, const Eigen::MatrixXd& Y,
+                     Index q, Eigen::MatrixXd Z, std::vector<Index> tied)
+    : backend_(backend), config_(config), N_(Y.rows()), q_(q), Z_(std::move(Z)), tied_(std::move(tied)) {
+  if (!(config.beta > 0) || !std::isfinite(config.beta))
+    throw Error("GpMapping: initial beta = " + std::to_string(config.beta) + ", must be finite and > 0");
+  log_beta_ = std::log(config.beta);
+  kernel_ = make_kernel(config.kernel, q);
+  kparams_ = kernel_->params();
+  if (config.approx == "fitc") {
+    lik_ = std::make_unique<likelihood::FitcLikelihood>(backend, Y);
+    if (!tied_.empty()) {
+      for (Index i : tied_)
+        if (i < 0 || i >= N_)
+          throw Error("GpMapping: tied inducing frame " + std::to_string(i) + " outside [0, " +
+                      std::to_string(N_) + ")");
+      Z_.resize(static_cast<Index>(tied_.size()), q);
+    } else if (Z_.cols() != q || Z_.rows() < 1) {
+      throw Error("GpMapping: free inducing inputs Z are " + std::to_string(Z_.rows()) + "x" +
+                  std::to_string(Z_.cols()) + ", need M x " + std::to_string(q) + " with M >= 1");
+    }
+    M_ = Z_.rows();
+    Zd_ = backend.allocate(M_, q);
+    dZd_ = backend.allocate(M_, q);
+  } else if (config.approx == "full") {
+    lik_ = std::make_unique<likelihood::FullGpLikelihood>(backend, Y);
+    Z_.resize(0, q);
+    tied_.clear();
+    M_ = 0;
+  } else {
+    throw Error("GpMapping: approx '" + config.approx + "' (accepted: fitc, full)");
+  }
+  Xd_ = backend.allocate(N_, q);
+  dXd_ = backend.allocate(N_, q);
+}
+
+Index GpMapping::num_params() const {
+  return (tied() || M_ == 0 ? 0 : M_ * q_) + kernel_->num_params() + 1;
+}
+
+Eigen::VectorXd GpMapping::params() const {
+  Eigen::VectorXd p(num_params());
+  Index o = 0;
+  if (!tied() && M_ > 0) {
+    p.head(M_ * q_) = Eigen::Map<const Eigen::VectorXd>(Z_.data(), M_ * q_);
+    o = M_ * q_;
+  }
+  p.segment(o, kernel_->num_params()) = kparams_;
+  p[p.size() - 1] = log_beta_;
+  return p;
+}
+
+void GpMapping::set_params(const Eigen::VectorXd& p) {
+  if (p.size() != num_params())
+    throw Error("GpMapping::set_params: " + std::to_string(p.size()) + " values, expected " +
+                std::to_string(num_params()));
+  Index o = 0;
+  if (!tied() && M_ > 0) {
+    Z_ = Eigen::Map<const Eigen::MatrixXd>(p.data(), M_, q_);
+    o = M_ * q_;
+  }
+  kparams_ = p.segment(o, kernel_->num_params());
+  kernel_->set_params(kparams_);
+  log_beta_ = p[p.size() - 1];
+}
+
+std::vector<std::string> GpMapping::param_names() const {
+  std::vector<std::string> n;
+  if (!tied() && M_ > 0)
+    for (Index d = 0; d < q_; ++d)
+      for (Index j = 0; j < M_; ++j) n.push_back("Z[" + std::to_string(j) + "," + std::to_string(d) + "]");
+  for (auto& s : kernel_->param_names()) n.push_back("log " + s);
+  n.push_back("log beta");
+  return n;
+}
+
+void GpMapping::upload(const Eigen::MatrixXd& X) {
+  if (X.rows() != N_ || X.cols() != q_)
+    throw Error("GpMapping: X is " + std::to_string(X.rows()) + "x" + std::to_string(X.cols()) +
+                ", expected " + std::to_string(N_) + "x" + std::to_string(q_));
+  backend_.write(X, Xd_);
+  if (tied())
+    for (Index j = 0; j < M_; ++j) Z_.row(j) = X.row(tied_[j]);
+  if (M_ > 0) backend_.write(Z_, Zd_);
+}
+
+double GpMapping::evaluate(const Eigen::MatrixXd& X, Eigen::MatrixXd* dX, Eigen::Ref<Eigen::VectorXd> dparams) {
+  upload(X);
+  const Index nk = kernel_->num_params();
+  double value;
+  if (!dX) {
+    value = lik_->evaluate(Xd_, M_ > 0 ? &Zd_ : nullptr, *kernel_, log_beta_, nullptr);
+  } else {
+    backend_.fill(0, dXd_);
+    if (M_ > 0) backend_.fill(0, dZd_);
+    likelihood::LikelihoodGradient g;
+    g.dX = &dXd_;
+    g.dZ = M_ > 0 ? &dZd_ : nullptr;
+    value = lik_->evaluate(Xd_, g.dZ ? &Zd_ : nullptr, *kernel_, log_beta_, &g);
+    backend_.download(dXd_, dXh_);
+    *dX += dXh_;
+    Index o = 0;
+    if (M_ > 0) {
+      backend_.download(dZd_, dZh_);
+      if (tied()) {
+        for (Index j = 0; j < M_; ++j) dX->row(tied_[j]) += dZh_.row(j);
+      } else {
+        dparams.head(M_ * q_) = Eigen::Map<const Eigen::VectorXd>(dZh_.data(), M_ * q_);
+        o = M_ * q_;
+      }
+    }
+    dparams.segment(o, nk) = g.dparams;
+    dparams[o + nk] = g.dlog_beta;
+    if (config_.hyperprior) dparams.tail(nk + 1).array() += 1.0;
+  }
+  if (config_.hyperprior) value += kparams_.sum() + log_beta_;
+  return value;
+}
+
+void GpMapping::predict(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Xs, Eigen::MatrixXd& mean,
+                        Eigen::VectorXd& variance) {
+  upload(X);
+  lik_->evaluate(Xd_, M_ > 0 ? &Zd_ : nullptr, *kernel_, log_beta_, nullptr);
+  lik_->predict(Xs, Xd_, M_ > 0 ? &Zd_ : nullptr, *kernel_, mean, variance);
+}
+
+void GpMapping::save(Archive& a) const {
+  const std::string p = name() + ".";
+  a.put(p + "kind", kind());
+  a.put(p + "approx", config_.approx);
+  a.put(p + "kernel", config_.kernel);
+  a.put(p + "kernel_params", Eigen::MatrixXd(kparams_));
+  std::string names;
+  for (auto& s : kernel_->param_names()) names += (names.empty() ? "" : "\n") + s;
+  a.put(p + "kernel_param_names", names);
+  a.put(p + "log_beta", log_beta_);
+  a.put(p + "hyperprior", std::int64_t(config_.hyperprior ? 1 : 0));
+  a.put(p + "initial_beta", config_.beta);
+  a.put(p + "Z", Z_);
+  std::vector<std::int64_t> t(tied_.begin(), tied_.end());
+  a.put_ints(p + "tied_indices", t);
+  a.put(p + "jitter", lik_->jitter());
+}
+
+std::unique_ptr<GpMapping> GpMapping::load(compute::Backend& backend, const Archive& a,
+                                           const Eigen::MatrixXd& Y, Index q) {
+  const std::string p = "mapping.";
+  GpMappingConfig c;
+  c.approx = a.string(p + "approx");
+  c.kernel = a.string(p + "kernel");
+  c.hyperprior = a.integer(p + "hyperprior") != 0;
+  c.beta = a.scalar(p + "initial_beta");
+  const auto t = a.ints(p + "tied_indices");
+  std::vector<Index> tied(t.begin(), t.end());
+  auto m = std::make_unique<GpMapping>(backend, c, Y, q, a.matrix(p + "Z"), tied);
+  const Eigen::VectorXd kp = a.vector(p + "kernel_params");
+  if (kp.size() != m->kernel_->num_params())
+    throw Error(a.source() + ": mapping.kernel_params has " + std::to_string(kp.size()) +
+                " values, kernel '" + c.kernel + "' takes " + std::to_string(m->kernel_->num_params()));
+  m->kparams_ = kp;
+  m->kernel_->set_params(kp);
+  m->log_beta_ = a.scalar(p + "log_beta");
+  if (m->tied()) m->Z_ = a.matrix(p + "Z");
+  m->lik_->set_jitter(a.scalar(p + "jitter"));
+  return m;
+}
+
+}  // namespace tclvm::model

@@ -1,0 +1,77 @@
+#pragma once
+// The GP mapping from latent space to poses as an objective term:
+//   -log p(Y | X, Z, theta, beta) [+ the hyperparameter prior of eq. 5, sum_i ln theta_i
+//   over the covariance's positive hyperparameters and beta, i.e. p(theta) ∝ prod 1/theta_i].
+// Inducing inputs Z are free parameters, or tied to the latent positions of chosen training
+// frames (Z = X[indices], the published runs: round(linspace(1, N, M))), in which case
+// their gradient flows into dX and they are not parameters.
+// Parameters (in order): Z (M x q column-major, free only), covariance log-parameters, log beta.
+#include <memory>
+#include <optional>
+
+#include "compute/backend.h"
+#include "likelihood/likelihood.h"
+#include "model/objective_term.h"
+
+namespace tclvm::model {
+
+struct GpMappingConfig {
+  std::string approx = "fitc";                 // "fitc" | "full"
+  std::string kernel = "sum(rbf,bias,white)";
+  bool hyperprior = true;                      // eq. 5
+  double beta = 1e3;                           // initial noise precision (the protocol's)
+};
+
+class GpMapping final : public ObjectiveTerm {
+ public:
+  // Z: initial inducing inputs (M x q; ignored for "full"); tied: the 0-based frames Z is
+  // tied to (empty: free Z).
+  GpMapping(compute::Backend& backend, const GpMappingConfig& config, const Eigen::MatrixXd& Y,
+            Index q, Eigen::MatrixXd Z, std::vector<Index> tied);
+  std::string name() const override { return "mapping"; }
+  std::string kind() const override { return "gp_mapping"; }
+  Index num_params() const override;
+  Eigen::VectorXd params() const override;
+  void set_params(const Eigen::VectorXd& params) override;
+  std::vector<std::string> param_names() const override;
+  double evaluate(const Eigen::MatrixXd& X, Eigen::MatrixXd* dX,
+                  Eigen::Ref<Eigen::VectorXd> dparams) override;
+  void save(Archive& archive) const override;
+  static std::unique_ptr<GpMapping> load(compute::Backend& backend, const Archive& a,
+                                         const Eigen::MatrixXd& Y, Index q);
+
+  // Posterior mean (n x D, normalised units) and variance of f at new latent points, at the
+  // current parameters and training positions X.
+  void predict(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Xs, Eigen::MatrixXd& mean,
+               Eigen::VectorXd& variance);
+
+  const GpMappingConfig& config() const { return config_; }
+  bool tied() const { return !tied_.empty(); }
+  const std::vector<Index>& tied_indices() const { return tied_; }
+  // Current inducing inputs (for tied ones: as of the last evaluate/predict).
+  const Eigen::MatrixXd& Z() const { return Z_; }
+  const covariance::Covariance& kernel() const { return *kernel_; }
+  double log_beta() const { return log_beta_; }
+  likelihood::Likelihood& likelihood() { return *lik_; }
+
+ private:
+  void upload(const Eigen::MatrixXd& X);
+  compute::Backend& backend_;
+  GpMappingConfig config_;
+  Index N_, q_, M_;
+  std::unique_ptr<covariance::Covariance> kernel_;
+  // The log-parameters exactly as the optimiser set them: the covariance stores natural
+  // values, and log(exp(a)) != a in the last bit would break exact resumption.
+  Eigen::VectorXd kparams_;
+  std::unique_ptr<likelihood::Likelihood> lik_;
+  Eigen::MatrixXd Z_;
+  std::vector<Index> tied_;
+  double log_beta_;
+  compute::DeviceMatrix Xd_, Zd_, dXd_, dZd_;
+  Eigen::MatrixXd dXh_, dZh_;
+};
+
+// The frames round(linspace(1, N, M)) (1-based, as the published runs), returned 0-based.
+std::vector<Index> default_inducing_frames(Index N, Index M);
+
+}  // namespace tclvm::model

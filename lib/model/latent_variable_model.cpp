@@ -1,0 +1,244 @@
+#include "model/latent_variable_model.h"
+
+#include <cmath>
+#include <random>
+
+#include "model/gaussian_prior.h"
+#include "util/error.h"
+
+namespace tclvm::model {
+
+Eigen::MatrixXd pca_latent(const Eigen::MatrixXd& Y, Index q) {
+  if (q < 1 || q > Y.cols())
+    throw Error("PCA initialisation: latent dimension " + std::to_string(q) + " must be in [1, D = " +
+                std::to_string(Y.cols()) + "]");
+  const Eigen::MatrixXd Yc = Y.rowwise() - Y.colwise().mean();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Yc.transpose() * Yc);
+  Eigen::MatrixXd X(Y.rows(), q);
+  for (Index k = 0; k < q; ++k) {
+    Eigen::VectorXd v = es.eigenvectors().col(Y.cols() - 1 - k);  // ascending order
+    Index imax;
+    v.cwiseAbs().maxCoeff(&imax);
+    if (v[imax] < 0) v = -v;
+    X.col(k) = Yc * v;
+    const double sd = std::sqrt(X.col(k).squaredNorm() / std::max<Index>(Y.rows() - 1, 1));
+    if (sd > 0) X.col(k) /= sd;
+  }
+  return X;
+}
+
+Eigen::MatrixXd random_latent(Index N, Index q, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0.0, 0.1);
+  Eigen::MatrixXd X(N, q);
+  for (Index j = 0; j < q; ++j)
+    for (Index i = 0; i < N; ++i) X(i, j) = n(rng);
+  return X;
+}
+
+LatentVariableModel::LatentVariableModel(compute::Backend& backend, const ModelConfig& config,
+                                         Eigen::MatrixXd Y, Normalisation normalisation)
+    : backend_(backend), config_(config), Y_(std::move(Y)), norm_(std::move(normalisation)) {
+  const Index N = Y_.rows(), q = config.latent_dim;
+  if (q < 1) throw Error("model: latent dimension " + std::to_string(q) + " must be >= 1");
+  if (norm_.bias.size() == 0) norm_.bias = Eigen::VectorXd::Zero(Y_.cols());
+  if (norm_.scale.size() == 0) norm_.scale = Eigen::VectorXd::Ones(Y_.cols());
+  if (norm_.bias.size() != Y_.cols() || norm_.scale.size() != Y_.cols())
+    throw Error("model: normalisation has " + std::to_string(norm_.bias.size()) + "/" +
+                std::to_string(norm_.scale.size()) + " entries for D = " + std::to_string(Y_.cols()));
+  if (config.init == "pca") X_ = pca_latent(Y_, q);
+  else if (config.init == "random") X_ = random_latent(N, q, config.seed);
+  else throw Error("model: init '" + config.init + "' (accepted: pca, random)");
+  Eigen::MatrixXd Z;
+  std::vector<Index> tied;
+  if (config.mapping.approx == "fitc") {
+    if (config.inducing < 1 || config.inducing > N)
+      throw Error("model: inducing = " + std::to_string(config.inducing) + " must be in [1, N = " +
+                  std::to_string(N) + "]");
+    tied = default_inducing_frames(N, config.inducing);
+    if (!config.tie_inducing) {
+      Z.resize(config.inducing, q);
+      for (Index j = 0; j < config.inducing; ++j) Z.row(j) = X_.row(tied[j]);
+      tied.clear();
+    }
+  }
+  auto mapping = std::make_unique<GpMapping>(backend, config.mapping, Y_, q, Z, tied);
+  mapping_ = mapping.get();
+  terms_.push_back(std::move(mapping));
+  if (config.x_prior_variance > 0) terms_.push_back(std::make_unique<GaussianPrior>(config.x_prior_variance));
+}
+
+void LatentVariableModel::add_term(std::unique_ptr<ObjectiveTerm> term) {
+  for (auto& t : terms_)
+    if (t->name() == term->name()) throw Error("model: a term named '" + term->name() + "' exists already");
+  terms_.push_back(std::move(term));
+}
+
+void LatentVariableModel::set_X(const Eigen::MatrixXd& X) {
+  if (X.rows() != X_.rows() || X.cols() != X_.cols())
+    throw Error("model: set_X with " + std::to_string(X.rows()) + "x" + std::to_string(X.cols()) +
+                ", expected " + std::to_string(X_.rows()) + "x" + std::to_string(X_.cols()));
+  X_ = X;
+}
+
+Index LatentVariableModel::num_params() const {
+  Index n = X_.size();
+  for (auto& t : terms_) n += t->num_params();
+  return n;
+}
+
+Eigen::VectorXd LatentVariableModel::params() const {
+  Eigen::VectorXd p(num_params());
+  p.head(X_.size()) = Eigen::Map<const Eigen::VectorXd>(X_.data(), X_.size());
+  Index o = X_.size();
+  for (auto& t : terms_) {
+    p.segment(o, t->num_params()) = t->params();
+    o += t->num_params();
+  }
+  return p;
+}
+
+void LatentVariableModel::set_params(const Eigen::VectorXd& theta) {
+  if (theta.size() != num_params())
+    throw Error("model: parameter vector has " + std::to_string(theta.size()) + " entries, expected " +
+                std::to_string(num_params()));
+  X_ = Eigen::Map<const Eigen::MatrixXd>(theta.data(), X_.rows(), X_.cols());
+  Index o = X_.size();
+  for (auto& t : terms_) {
+    t->set_params(theta.segment(o, t->num_params()));
+    o += t->num_params();
+  }
+}
+
+std::vector<std::string> LatentVariableModel::param_names() const {
+  std::vector<std::string> n;
+  for (Index d = 0; d < X_.cols(); ++d)
+    for (Index i = 0; i < X_.rows(); ++i) n.push_back("X[" + std::to_string(i) + "," + std::to_string(d) + "]");
+  for (auto& t : terms_)
+    for (auto& s : t->param_names()) n.push_back(t->name() + "." + s);
+  return n;
+}
+
+double LatentVariableModel::objective(const Eigen::VectorXd& theta, Eigen::VectorXd* grad) {
+  set_params(theta);
+  double value = 0;
+  if (!grad) {
+    Eigen::VectorXd none;
+    for (auto& t : terms_) value += t->evaluate(X_, nullptr, none);
+    return value;
+  }
+  grad->resize(theta.size());
+  dX_.setZero(X_.rows(), X_.cols());
+  Index o = X_.size();
+  for (auto& t : terms_) {
+    value += t->evaluate(X_, &dX_, grad->segment(o, t->num_params()));
+    o += t->num_params();
+  }
+  grad->head(X_.size()) = Eigen::Map<const Eigen::VectorXd>(dX_.data(), dX_.size());
+  return value;
+}
+
+std::vector<std::pair<std::string, double>> LatentVariableModel::term_values() {
+  std::vector<std::pair<std::string, double>> v;
+  Eigen::VectorXd none;
+  for (auto& t : terms_) v.emplace_back(t->name(), t->evaluate(X_, nullptr, none));
+  return v;
+}
+
+void LatentVariableModel::predict(const Eigen::MatrixXd& Xs, Eigen::MatrixXd& mean_raw, Eigen::VectorXd& variance) {
+  Eigen::MatrixXd mean;
+  mapping_->predict(X_, Xs, mean, variance);
+  mean_raw = (mean.array().rowwise() / norm_.scale.transpose().array()).rowwise() + norm_.bias.transpose().array();
+}
+
+Archive LatentVariableModel::to_archive() const {
+  Archive a;
+  a.put("format.writer", std::string("tclvm ") + "0.1.0");
+  a.put("model.kind", std::string("gplvm"));
+  a.put("model.latent_dim", std::int64_t(config_.latent_dim));
+  a.put("model.inducing", std::int64_t(config_.inducing));
+  a.put("model.tie_inducing", std::int64_t(config_.tie_inducing));
+  a.put("model.init", config_.init);
+  a.put("model.seed", std::int64_t(config_.seed));
+  a.put("data.Y", Y_);
+  a.put("data.bias", Eigen::MatrixXd(norm_.bias));
+  a.put("data.scale", Eigen::MatrixXd(norm_.scale));
+  a.put("latent.X", X_);
+  std::string names, kinds;
+  for (auto& t : terms_) {
+    names += (names.empty() ? "" : "\n") + t->name();
+    kinds += (kinds.empty() ? "" : "\n") + t->kind();
+    t->save(a);
+  }
+  a.put("terms.names", names);
+  a.put("terms.kinds", kinds);
+  a.put("training.iterations", training.iterations);
+  a.put("training.objective", training.objective);
+  a.put("training.segment_length", training.segment_length);
+  a.put("training.termination", training.termination);
+  return a;
+}
+
+void LatentVariableModel::save(const std::string& path) const { to_archive().save(path); }
+
+std::unique_ptr<LatentVariableModel> LatentVariableModel::load(compute::Backend& backend, const std::string& path) {
+  return from_archive(backend, Archive::load(path));
+}
+
+static std::vector<std::string> split_lines(const std::string& s) {
+  std::vector<std::string> v;
+  std::string cur;
+  for (char c : s) {
+    if (c == '\n') {
+      v.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  if (!cur.empty()) v.push_back(cur);
+  return v;
+}
+
+std::unique_ptr<LatentVariableModel> LatentVariableModel::from_archive(compute::Backend& backend, const Archive& a) {
+  if (a.string("model.kind") != "gplvm")
+    throw Error(a.source() + ": model.kind '" + a.string("model.kind") + "' (this build reads: gplvm)");
+  ModelConfig c;
+  c.latent_dim = a.integer("model.latent_dim");
+  c.inducing = a.integer("model.inducing");
+  c.tie_inducing = a.integer("model.tie_inducing") != 0;
+  c.init = a.string("model.init");
+  c.seed = static_cast<unsigned>(a.integer("model.seed"));
+  c.mapping.approx = a.string("mapping.approx");
+  c.mapping.kernel = a.string("mapping.kernel");
+  c.mapping.hyperprior = a.integer("mapping.hyperprior") != 0;
+  c.mapping.beta = a.scalar("mapping.initial_beta");
+  const auto names = split_lines(a.string("terms.names"));
+  const auto kinds = split_lines(a.string("terms.kinds"));
+  if (names.size() != kinds.size() || names.empty() || kinds[0] != "gp_mapping")
+    throw Error(a.source() + ": terms.names/terms.kinds are inconsistent (the first term must be gp_mapping)");
+  c.x_prior_variance = 0;  // rebuilt from the file's terms below
+  Normalisation n{a.vector("data.bias"), a.vector("data.scale")};
+  auto m = std::make_unique<LatentVariableModel>(backend, c, a.matrix("data.Y"), n);
+  m->set_X(a.matrix("latent.X"));
+  m->terms_.clear();
+  auto mapping = GpMapping::load(backend, a, m->Y_, c.latent_dim);
+  m->mapping_ = mapping.get();
+  m->terms_.push_back(std::move(mapping));
+  for (std::size_t i = 1; i < names.size(); ++i) {
+    if (kinds[i] == "gaussian_prior") {
+      m->terms_.push_back(GaussianPrior::load(a, names[i]));
+      m->config_.x_prior_variance = static_cast<GaussianPrior&>(*m->terms_.back()).variance();
+    } else {
+      throw Error(a.source() + ": term '" + names[i] + "' has kind '" + kinds[i] +
+                  "', which this build cannot rebuild (known: gp_mapping, gaussian_prior)");
+    }
+  }
+  m->training.iterations = a.integer("training.iterations");
+  m->training.objective = a.scalar("training.objective");
+  m->training.segment_length = a.integer("training.segment_length");
+  m->training.termination = a.string("training.termination");
+  return m;
+}
+
+}  // namespace tclvm::model

@@ -1,0 +1,93 @@
+#pragma once
+// The GP-LVM (eq. 2 with FITC, section 4): latent positions X, a GP mapping to the
+// normalised poses Y, and the terms of the negative log posterior that add up to the
+// objective. The packed parameter vector the optimiser moves is
+//   [ X (N x q, column-major) | term 0's parameters | term 1's | ... ],
+// term 0 being the GP mapping. Further terms (dynamics, LLE) are added with add_term().
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "compute/backend.h"
+#include "model/archive.h"
+#include "model/gp_mapping.h"
+#include "model/objective_term.h"
+
+namespace tclvm::model {
+
+// Y_raw = Y / scale + bias per column (scale = 1 / standard deviation), as lib/data does.
+struct Normalisation {
+  Eigen::VectorXd bias, scale;  // D each
+};
+
+struct ModelConfig {
+  Index latent_dim = 3;
+  Index inducing = 100;          // M (FITC)
+  bool tie_inducing = true;      // Z = X[round(linspace(1, N, M))] (published); else free Z
+  std::string init = "pca";      // "pca" | "random"
+  unsigned seed = 1;             // random initialisation
+  double x_prior_variance = 1.0; // Gaussian prior on X (0: no prior)
+  GpMappingConfig mapping;
+};
+
+// Latent initialisation: PCA of Y scaled to unit variance per dimension (signs fixed so
+// the largest loading is positive), or N(0, 1e-2) seeded.
+Eigen::MatrixXd pca_latent(const Eigen::MatrixXd& Y, Index q);
+Eigen::MatrixXd random_latent(Index N, Index q, unsigned seed);
+
+class LatentVariableModel {
+ public:
+  LatentVariableModel(compute::Backend& backend, const ModelConfig& config, Eigen::MatrixXd Y,
+                      Normalisation normalisation);
+
+  Index num_params() const;
+  Eigen::VectorXd params() const;
+  void set_params(const Eigen::VectorXd& theta);
+  std::vector<std::string> param_names() const;
+  // The negative log posterior at theta (sets the model's parameters); grad resized.
+  double objective(const Eigen::VectorXd& theta, Eigen::VectorXd* grad);
+  // Value of each term at the current parameters, by name (for reports).
+  std::vector<std::pair<std::string, double>> term_values();
+
+  void add_term(std::unique_ptr<ObjectiveTerm> term);
+  const std::vector<std::unique_ptr<ObjectiveTerm>>& terms() const { return terms_; }
+  GpMapping& mapping() { return *mapping_; }
+
+  const Eigen::MatrixXd& X() const { return X_; }
+  void set_X(const Eigen::MatrixXd& X);
+  const Eigen::MatrixXd& Y() const { return Y_; }
+  const Normalisation& normalisation() const { return norm_; }
+  const ModelConfig& config() const { return config_; }
+  compute::Backend& backend() { return backend_; }
+
+  // Posterior mean of the poses at new latent points, in ORIGINAL units (normalisation
+  // undone), and the per-point variance of the normalised f.
+  void predict(const Eigen::MatrixXd& Xs, Eigen::MatrixXd& mean_raw, Eigen::VectorXd& variance);
+
+  // Training state saved with the model (iterations done, objective, segment length).
+  struct TrainingState {
+    std::int64_t iterations = 0;
+    double objective = 0;
+    std::int64_t segment_length = 0;
+    std::string termination;
+  };
+  TrainingState training;
+
+  void save(const std::string& path) const;
+  Archive to_archive() const;
+  // Rebuilds the model on a backend. Throws naming the record when a term kind is unknown.
+  static std::unique_ptr<LatentVariableModel> load(compute::Backend& backend, const std::string& path);
+  static std::unique_ptr<LatentVariableModel> from_archive(compute::Backend& backend, const Archive& a);
+
+ private:
+  compute::Backend& backend_;
+  ModelConfig config_;
+  Eigen::MatrixXd Y_;
+  Normalisation norm_;
+  Eigen::MatrixXd X_, dX_;
+  GpMapping* mapping_ = nullptr;
+  std::vector<std::unique_ptr<ObjectiveTerm>> terms_;
+  Eigen::VectorXd dterm_;
+};
+
+}  // namespace tclvm::model

@@ -1,0 +1,35 @@
+#include "optimise/train.h"
+
+#include "util/error.h"
+
+namespace tclvm::optimise {
+
+Summary train(model::LatentVariableModel& model, const TrainOptions& options,
+              const std::function<void(const Progress&)>& progress) {
+  options.lbfgs.validate();
+  if (options.lbfgs.checkpoint_every > 0 && options.checkpoint_path.empty())
+    throw Error("train: checkpoint_every = " + std::to_string(options.lbfgs.checkpoint_every) +
+                " needs a checkpoint path");
+  Eigen::VectorXd x = model.params();
+  auto f = [&](const Eigen::VectorXd& theta, Eigen::VectorXd& grad) { return model.objective(theta, &grad); };
+  Callbacks cb;
+  cb.progress = progress;
+  if (!options.checkpoint_path.empty())
+    cb.checkpoint = [&](const Eigen::VectorXd& xb, long it, double value, CheckpointReason reason) {
+      model.set_params(xb);
+      model.training.iterations = it;
+      model.training.objective = value;
+      model.training.segment_length = options.lbfgs.segment_length;
+      model.training.termination = reason == CheckpointReason::Signal ? "SIGNAL" : "CHECKPOINT";
+      model.save(options.checkpoint_path);
+    };
+  const Summary s = minimise_lbfgs(f, x, options.lbfgs, cb, model.training.iterations);
+  model.set_params(x);
+  model.training.iterations = s.iterations;
+  model.training.objective = s.final_objective;
+  model.training.segment_length = options.lbfgs.segment_length;
+  model.training.termination = s.termination;
+  return s;
+}
+
+}  // namespace tclvm::optimise

@@ -1,0 +1,21 @@
+#pragma once
+// Training a LatentVariableModel with L-BFGS: resumes from the model's own training state
+// (iterations done), writes checkpoints (the whole model file) every K iterations and on
+// SIGINT/SIGTERM, and leaves the best parameters in the model.
+#include <functional>
+#include <string>
+
+#include "model/latent_variable_model.h"
+#include "optimise/lbfgs.h"
+
+namespace tclvm::optimise {
+
+struct TrainOptions {
+  LbfgsOptions lbfgs;
+  std::string checkpoint_path;  // empty: no checkpoints
+};
+
+Summary train(model::LatentVariableModel& model, const TrainOptions& options,
+              const std::function<void(const Progress&)>& progress = {});
+
+}  // namespace tclvm::optimise

@@ -1,0 +1,157 @@
+// The GP-LVM objective: gradients of every parameter group (FITC free and tied inducing
+// points, the exact GP), the inducing-frame rule, initialisation, prediction, and the
+// model file (exact round trip; truncated, corrupt and newer files rejected).
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "compute/make_backend.h"
+#include "model/latent_variable_model.h"
+#include "support/paths.h"
+#include "util/error.h"
+#include "util/gradient_check.h"
+
+using namespace tclvm;
+using namespace tclvm::model;
+
+namespace {
+compute::Backend& cpu() {
+  static auto b = compute::make_backend("cpu");
+  return *b;
+}
+Eigen::MatrixXd loop_data(Index N, Index D, unsigned seed) {
+  std::srand(seed);
+  Eigen::MatrixXd W = Eigen::MatrixXd::Random(3, D);
+  Eigen::MatrixXd Y(N, D);
+  for (Index i = 0; i < N; ++i) {
+    const double t = 2 * M_PI * i / N;
+    Eigen::RowVector3d z(std::cos(t), std::sin(t), std::cos(2 * t) * 0.3);
+    Y.row(i) = (z * W).array().tanh().matrix() + 0.02 * Eigen::RowVectorXd::Random(D);
+  }
+  Y.rowwise() -= Y.colwise().mean();
+  return Y;
+}
+ModelConfig config(const std::string& approx, bool tie, Index M) {
+  ModelConfig c;
+  c.latent_dim = 2;
+  c.inducing = M;
+  c.tie_inducing = tie;
+  c.mapping.approx = approx;
+  c.mapping.beta = 50;
+  return c;
+}
+void check_model_gradient(LatentVariableModel& m) {
+  // Move off the PCA point and the default kernel so no gradient is trivially zero.
+  Eigen::VectorXd t = m.params();
+  std::srand(4);
+  t += 0.05 * Eigen::VectorXd::Random(t.size());
+  GradientCheckOptions o;
+  o.names = m.param_names();
+  const auto r = check_gradient([&](const Eigen::VectorXd& th, Eigen::VectorXd* g) { return m.objective(th, g); }, t, o);
+  INFO(r.report());
+  CHECK(r.ok);
+}
+}  // namespace
+
+TEST_CASE("default inducing frames are round(linspace(1, N, M)) made 0-based", "[model]") {
+  const auto idx = default_inducing_frames(2613, 100);
+  REQUIRE(idx.size() == 100);
+  CHECK(idx.front() == 0);
+  CHECK(idx.back() == 2612);
+  CHECK(idx[1] == 26);  // round(1 + 2612/99) = round(27.38) = 27 -> 26
+  CHECK(default_inducing_frames(5, 2) == std::vector<Index>{0, 4});
+  CHECK(default_inducing_frames(4, 3) == std::vector<Index>{0, 2, 3});  // 2.5 rounds up, as MATLAB
+  CHECK_THROWS_WITH(default_inducing_frames(5, 6), Catch::Contains("M = 6"));
+}
+
+TEST_CASE("FITC model gradients, tied inducing points", "[model][gradient]") {
+  LatentVariableModel m(cpu(), config("fitc", true, 7), loop_data(30, 4, 1), {});
+  check_model_gradient(m);
+}
+
+TEST_CASE("FITC model gradients, free inducing points", "[model][gradient]") {
+  LatentVariableModel m(cpu(), config("fitc", false, 6), loop_data(30, 4, 2), {});
+  check_model_gradient(m);
+}
+
+TEST_CASE("exact GP model gradients", "[model][gradient]") {
+  LatentVariableModel m(cpu(), config("full", true, 0), loop_data(25, 3, 3), {});
+  check_model_gradient(m);
+}
+
+TEST_CASE("PCA initialisation has unit-variance, uncorrelated columns", "[model]") {
+  const Eigen::MatrixXd Y = loop_data(60, 5, 5);
+  const Eigen::MatrixXd X = pca_latent(Y, 2);
+  const Eigen::MatrixXd C = X.transpose() * X / 59.0;
+  CHECK((C - Eigen::MatrixXd::Identity(2, 2)).cwiseAbs().maxCoeff() < 1e-10);
+  CHECK(random_latent(10, 2, 3) == random_latent(10, 2, 3));
+  CHECK(random_latent(10, 2, 3) != random_latent(10, 2, 4));
+}
+
+TEST_CASE("prediction at the training points reproduces the data, in original units", "[model]") {
+  const Eigen::MatrixXd Y = loop_data(40, 3, 6);
+  Normalisation n{Eigen::Vector3d(1, -2, 3), Eigen::Vector3d(2, 0.5, 4)};
+  ModelConfig c = config("full", true, 0);
+  c.mapping.beta = 1e4;
+  LatentVariableModel m(cpu(), c, Y, n);
+  Eigen::MatrixXd mean;
+  Eigen::VectorXd var;
+  m.predict(m.X(), mean, var);
+  const Eigen::MatrixXd raw = (Y.array().rowwise() / n.scale.transpose().array()).rowwise() + n.bias.transpose().array();
+  // The white term (variance exp(-2)) smooths like noise, so the fit is close, not exact.
+  CHECK((mean - raw).cwiseAbs().maxCoeff() < 0.2);
+  CHECK(var.minCoeff() > 0);
+  // FITC with Z at all training points predicts like the exact GP.
+  ModelConfig cf = config("fitc", true, 40);
+  cf.mapping.beta = 1e4;
+  LatentVariableModel mf(cpu(), cf, Y, n);
+  Eigen::MatrixXd meanf;
+  Eigen::VectorXd varf;
+  const Eigen::MatrixXd Xs = m.X().topRows(5).array() + 0.1;
+  m.predict(Xs, mean, var);
+  mf.predict(Xs, meanf, varf);
+  CHECK((mean - meanf).cwiseAbs().maxCoeff() < 0.05);
+}
+
+TEST_CASE("model files round-trip exactly and reject bad files", "[model][file]") {
+  const auto dir = test::temp_dir("model_file");
+  const std::string path = (dir / "m.tclvm").string();
+  Normalisation n{Eigen::VectorXd::LinSpaced(4, 0, 1), Eigen::VectorXd::LinSpaced(4, 1, 2)};
+  LatentVariableModel m(cpu(), config("fitc", false, 5), loop_data(20, 4, 7), n);
+  Eigen::VectorXd t = m.params();
+  t += 0.01 * Eigen::VectorXd::Random(t.size());
+  m.set_params(t);
+  m.training.iterations = 17;
+  m.training.objective = 3.25;
+  m.save(path);
+  auto l = LatentVariableModel::load(cpu(), path);
+  CHECK(l->params() == m.params());
+  CHECK(l->X() == m.X());
+  CHECK(l->Y() == m.Y());
+  CHECK(l->normalisation().scale == n.scale);
+  CHECK(l->training.iterations == 17);
+  CHECK(l->param_names() == m.param_names());
+  Eigen::VectorXd g1, g2;
+  CHECK(l->objective(l->params(), &g1) == m.objective(m.params(), &g2));
+  CHECK(g1 == g2);
+
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto write = [&](const std::string& name, const std::string& b) {
+    const std::string p = (dir / name).string();
+    std::ofstream(p, std::ios::binary) << b;
+    return p;
+  };
+  CHECK_THROWS_WITH(Archive::load(write("trunc.tclvm", bytes.substr(0, bytes.size() - 100))),
+                    Catch::Contains("truncated"));
+  CHECK_THROWS_WITH(Archive::load(write("short.tclvm", bytes.substr(0, 12))), Catch::Contains("truncated"));
+  std::string corrupt = bytes;
+  corrupt[bytes.size() / 2] ^= 0x5a;
+  CHECK_THROWS_WITH(Archive::load(write("corrupt.tclvm", corrupt)), Catch::Contains("checksum"));
+  std::string newer = bytes;
+  newer[8] = 2;  // version field (little-endian u32 after the magic)
+  CHECK_THROWS_WITH(Archive::load(write("newer.tclvm", newer)), Catch::Contains("newer"));
+  CHECK_THROWS_WITH(Archive::load(write("other.tclvm", "hello world, not a model")), Catch::Contains("not a tclvm model"));
+  CHECK_THROWS_WITH(Archive::load((dir / "missing.tclvm").string()), Catch::Contains("cannot open"));
+}
