@@ -1,0 +1,46 @@
+// Reductions of OpenClBackend. Each work-group reduces a strided share of the input in
+// local memory and writes one partial sum; the host adds the (few) partials in a fixed
+// order, so results are deterministic. The work-group size must be a power of two.
+#pragma OPENCL EXTENSION cl_khr_fp64 : enable
+
+// Tree reduction of scratch[0..L) into scratch[0]; every work-item of the group calls it.
+void tclvm_local_sum(__local double* scratch) {
+  const int lid = get_local_id(0);
+  for (int s = get_local_size(0) / 2; s > 0; s >>= 1) {
+    barrier(CLK_LOCAL_MEM_FENCE);
+    if (lid < s) scratch[lid] += scratch[lid + s];
+  }
+  barrier(CLK_LOCAL_MEM_FENCE);
+}
+
+// mode 0: sum of A[k * stride], k < count      (sum, trace with stride n + 1)
+// mode 1: sum of A[k] * B[k]                    (dot)
+// mode 2: number of k with A[k] NaN or infinite (all_finite)
+__kernel void tclvm_reduce(const long count, const long stride, const int mode,
+                           __global const double* A, __global const double* B,
+                           __global double* partial, __local double* scratch) {
+  const long step = get_global_size(0);
+  double acc = 0;
+  for (long k = get_global_id(0); k < count; k += step) {
+    const double a = A[k * stride];
+    if (mode == 0) acc += a;
+    else if (mode == 1) acc += a * B[k];
+    else acc += isfinite(a) ? 0.0 : 1.0;
+  }
+  scratch[get_local_id(0)] = acc;
+  tclvm_local_sum(scratch);
+  if (get_local_id(0) == 0) partial[get_group_id(0)] = scratch[0];
+}
+
+// out[j] = sum_i A(i, j) B(i, j): one work-group per column. Global (L, cols), local (L, 1).
+__kernel void tclvm_column_dots(const long rows, __global const double* A,
+                                __global const double* B, __global double* out,
+                                __local double* scratch) {
+  const long j = get_global_id(1);
+  double acc = 0;
+  for (long i = get_local_id(0); i < rows; i += get_local_size(0))
+    acc += A[i + j * rows] * B[i + j * rows];
+  scratch[get_local_id(0)] = acc;
+  tclvm_local_sum(scratch);
+  if (get_local_id(0) == 0) out[j] = scratch[0];
+}

@@ -1,0 +1,103 @@
+// The squared-exponential family's fused kernels: the cross block and its gradient
+// contractions, recomputing K(i, j) on the fly so that nothing n x m x q is ever stored.
+//   K(i, j) = variance * exp(-0.5 sum_d w[d] (X(i, d) - Z(j, d))^2)
+// X is n x q, Z is m x q, K and G are n x m, all column-major.
+// Work-items run along i (the contiguous index of X, K and G), so a work-group reads
+// consecutive addresses and PoCL can vectorise its work-item loop.
+#pragma OPENCL EXTENSION cl_khr_fp64 : enable
+
+#ifndef TCLVM_QCHUNK
+#define TCLVM_QCHUNK 8  // input dimensions accumulated per launch of the contractions
+#endif
+
+inline double tclvm_sqexp(const long i, const long j, const long n, const long m, const int q,
+                          __global const double* X, __global const double* Z,
+                          __constant double* w, const double variance) {
+  double r2 = 0;
+  for (int d = 0; d < q; ++d) {
+    const double diff = X[i + d * n] - Z[j + d * m];
+    r2 += w[d] * diff * diff;
+  }
+  return variance * exp(-0.5 * r2);
+}
+
+// Global (n rounded up, m).
+__kernel void tclvm_sqexp_cross(const long n, const long m, const int q,
+                                __global const double* X, __global const double* Z,
+                                __constant double* w, const double variance,
+                                __global double* K) {
+  const long i = get_global_id(0), j = get_global_id(1);
+  if (i >= n) return;
+  K[i + j * n] = tclvm_sqexp(i, j, n, m, q, X, Z, w, variance);
+}
+
+// dX(i, d) -= w[d] sum_j G(i, j) K(i, j) (X(i, d) - Z(j, d)) for d in [d0, d0 + dc).
+// One work-item per row i (global n rounded up): the sum over j is private, no reduction.
+__kernel void tclvm_sqexp_contract_dx(const long n, const long m, const int q, const int d0,
+                                      const int dc, __global const double* X,
+                                      __global const double* Z, __constant double* w,
+                                      const double variance, __global const double* G,
+                                      __global double* dX) {
+  const long i = get_global_id(0);
+  if (i >= n) return;
+  double acc[TCLVM_QCHUNK];
+  for (int c = 0; c < dc; ++c) acc[c] = 0;
+  for (long j = 0; j < m; ++j) {
+    const double t = G[i + j * n] * tclvm_sqexp(i, j, n, m, q, X, Z, w, variance);
+    for (int c = 0; c < dc; ++c) acc[c] += t * (X[i + (d0 + c) * n] - Z[j + (d0 + c) * m]);
+  }
+  for (int c = 0; c < dc; ++c) dX[i + (d0 + c) * n] -= w[d0 + c] * acc[c];
+}
+
+// Partial sums over i for the Z, w and variance gradients, for d in [d0, d0 + dc):
+//   partial[((c)          * m + j) * B + b] = sum_i t (X(i,d) - Z(j,d))        (dZ, c < dc)
+//   partial[((dc + c)     * m + j) * B + b] = sum_i t (X(i,d) - Z(j,d))^2      (dw)
+//   partial[((2 dc)       * m + j) * B + b] = sum_i t                          (dvariance)
+// with t = G(i, j) K(i, j), over the rows i = b L + lid + k B L that work-group (b, j)
+// visits. Global (L B, m), local (L, 1), L a power of two; scratch holds L (2 dc + 1).
+__kernel void tclvm_sqexp_contract_partial(const long n, const long m, const int q,
+                                           const int d0, const int dc,
+                                           __global const double* X, __global const double* Z,
+                                           __constant double* w, const double variance,
+                                           __global const double* G, __global double* partial,
+                                           __local double* scratch) {
+  const int lid = get_local_id(0), L = get_local_size(0);
+  const long b = get_group_id(0), B = get_num_groups(0), j = get_global_id(1);
+  double az[TCLVM_QCHUNK], aw[TCLVM_QCHUNK], av = 0;
+  for (int c = 0; c < dc; ++c) az[c] = aw[c] = 0;
+  for (long i = b * L + lid; i < n; i += B * L) {
+    const double t = G[i + j * n] * tclvm_sqexp(i, j, n, m, q, X, Z, w, variance);
+    av += t;
+    for (int c = 0; c < dc; ++c) {
+      const double diff = X[i + (d0 + c) * n] - Z[j + (d0 + c) * m];
+      az[c] += t * diff;
+      aw[c] += t * diff * diff;
+    }
+  }
+  const int nv = 2 * dc + 1;
+  for (int c = 0; c < dc; ++c) {
+    scratch[c * L + lid] = az[c];
+    scratch[(dc + c) * L + lid] = aw[c];
+  }
+  scratch[2 * dc * L + lid] = av;
+  for (int s = L / 2; s > 0; s >>= 1) {
+    barrier(CLK_LOCAL_MEM_FENCE);
+    if (lid < s)
+      for (int v = 0; v < nv; ++v) scratch[v * L + lid] += scratch[v * L + lid + s];
+  }
+  barrier(CLK_LOCAL_MEM_FENCE);
+  if (lid == 0)
+    for (int v = 0; v < nv; ++v) partial[(v * m + j) * B + b] = scratch[v * L];
+}
+
+// dZ(j, d0 + c) += w[d0 + c] sum_b partial[(c m + j) B + b]. Global (m rounded up, dc).
+__kernel void tclvm_sqexp_contract_dz(const long m, const long B, const int d0,
+                                      __global const double* partial, __constant double* w,
+                                      __global double* dZ) {
+  const long j = get_global_id(0);
+  const int c = get_global_id(1);
+  if (j >= m) return;
+  double s = 0;
+  for (long b = 0; b < B; ++b) s += partial[(c * m + j) * B + b];
+  dZ[j + (d0 + c) * m] += w[d0 + c] * s;
+}

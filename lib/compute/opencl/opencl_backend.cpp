@@ -1,0 +1,540 @@
+#include "compute/opencl/opencl_backend.h"
+
+#include <clblast.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+
+#include "compute/checks.h"
+#include "compute/devices.h"
+#include "compute/embedded_kernels.h"
+#include "compute/opencl/tuning.h"
+
+namespace tclvm::compute {
+namespace {
+
+constexpr std::size_t kLocal = 64;     // work-group size of tclvm's kernels (a power of two)
+constexpr int kQChunk = 8;             // TCLVM_QCHUNK of sqexp.cl
+constexpr std::size_t kMaxGroups = 64;  // partial sums per reduction
+
+struct ClStorage final : DeviceMatrix::Storage {
+  cl_mem mem = nullptr;
+  ~ClStorage() override {
+    if (mem) clReleaseMemObject(mem);
+  }
+};
+
+std::size_t round_up(std::size_t n, std::size_t m) { return (n + m - 1) / m * m; }
+
+// Kernel arguments: values by type, local memory by size.
+struct LocalBytes {
+  std::size_t bytes;
+};
+void set_arg(cl_kernel k, cl_uint i, const LocalBytes& l) {
+  cl::check(clSetKernelArg(k, i, l.bytes, nullptr), "clSetKernelArg (local)");
+}
+template <class T>
+void set_arg(cl_kernel k, cl_uint i, const T& v) {
+  cl::check(clSetKernelArg(k, i, sizeof(T), &v), "clSetKernelArg");
+}
+template <class... A>
+void set_args(cl_kernel k, const A&... a) {
+  cl_uint i = 0;
+  (set_arg(k, i++, a), ...);
+}
+
+void check_clblast(clblast::StatusCode s, const char* routine) {
+  if (s != clblast::StatusCode::kSuccess)
+    throw Error(std::string("compute::") + routine + ": CLBlast failed with status " +
+                std::to_string(static_cast<int>(s)));
+}
+
+clblast::Transpose to_clblast(Transpose t) {
+  return t == Transpose::No ? clblast::Transpose::kNo : clblast::Transpose::kYes;
+}
+
+std::string available_devices() {
+  const auto list = list_opencl_devices();
+  if (list.empty()) return "no OpenCL platform or device exists on this machine";
+  std::string s = "available:";
+  for (const auto& d : list)
+    s += " " + d.spec() + " (" + d.device_name + ", fp64 " + (d.fp64 ? "yes" : "no") + ")";
+  return s;
+}
+
+// A small read-only buffer holding w, for the kernels' __constant argument.
+struct WeightBuffer {
+  cl_mem mem = nullptr;
+  WeightBuffer(cl_context ctx, const Eigen::VectorXd& w) {
+    cl_int err = CL_SUCCESS;
+    mem = clCreateBuffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
+                         sizeof(double) * std::max<Index>(1, w.size()),
+                         const_cast<double*>(w.data()), &err);
+    cl::check(err, "clCreateBuffer (weights)");
+  }
+  ~WeightBuffer() { clReleaseMemObject(mem); }  // OpenCL keeps it alive for queued kernels
+};
+
+}  // namespace
+
+OpenClBackend::OpenClBackend(int platform, int device) {
+  const auto platforms = cl::platforms();
+  if (platforms.empty())
+    throw Error("OpenCL: no OpenCL platform found (no ICD in /etc/OpenCL/vendors?); use --device cpu");
+  if (platform < 0) {
+    // The first device with double precision.
+    for (std::size_t p = 0; p < platforms.size() && !device_; ++p) {
+      const auto ds = cl::devices(platforms[p]);
+      for (std::size_t d = 0; d < ds.size(); ++d)
+        if (cl::has_fp64(ds[d])) {
+          platform_index_ = static_cast<int>(p);
+          device_index_ = static_cast<int>(d);
+          device_ = ds[d];
+          break;
+        }
+    }
+    if (!device_)
+      throw Error("OpenCL: no device with cl_khr_fp64 (double precision), which tclvm requires; " +
+                  available_devices());
+  } else {
+    const std::string spec = "opencl:" + std::to_string(platform) + ":" + std::to_string(device);
+    if (platform >= static_cast<int>(platforms.size()))
+      throw Error("OpenCL device '" + spec + "' does not exist (platform " + std::to_string(platform) +
+                  " out of range); " + available_devices());
+    const auto ds = cl::devices(platforms[platform]);
+    if (device < 0 || device >= static_cast<int>(ds.size()))
+      throw Error("OpenCL device '" + spec + "' does not exist (device " + std::to_string(device) +
+                  " out of range); " + available_devices());
+    if (!cl::has_fp64(ds[device]))
+      throw Error("OpenCL device '" + spec + "' (" + cl::device_string(ds[device], CL_DEVICE_NAME) +
+                  ") lacks cl_khr_fp64 (double precision), which tclvm requires; " + available_devices());
+    platform_index_ = platform;
+    device_index_ = device;
+    device_ = ds[device];
+  }
+
+  cl_int err = CL_SUCCESS;
+  context_ = clCreateContext(nullptr, 1, &device_, nullptr, nullptr, &err);
+  cl::check(err, "clCreateContext");
+  queue_ = clCreateCommandQueue(context_, device_, 0, &err);
+  cl::check(err, "clCreateCommandQueue");
+
+  // One program from every embedded kernels/*.cl file, in file-name order; #line keeps
+  // the compiler log's locations in terms of the original files.
+  std::string source;
+  for (const auto& [file, text] : embedded_kernel_sources())
+    source += "#line 1 \"" + file + "\"\n" + text + "\n";
+  const char* src = source.c_str();
+  const std::size_t len = source.size();
+  program_ = clCreateProgramWithSource(context_, 1, &src, &len, &err);
+  cl::check(err, "clCreateProgramWithSource");
+  const std::string options = "-cl-std=CL1.2 -DTCLVM_QCHUNK=" + std::to_string(kQChunk);
+  const auto t0 = std::chrono::steady_clock::now();
+  err = clBuildProgram(program_, 1, &device_, options.c_str(), nullptr, nullptr);
+  build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (err != CL_SUCCESS) {
+    std::size_t n = 0;
+    clGetProgramBuildInfo(program_, device_, CL_PROGRAM_BUILD_LOG, 0, nullptr, &n);
+    std::string log(n, '\0');
+    clGetProgramBuildInfo(program_, device_, CL_PROGRAM_BUILD_LOG, n, log.data(), nullptr);
+    throw Error(std::string("OpenCL: building kernels/*.cl failed (") + cl::error_name(err) +
+                "); compiler log:\n" + log);
+  }
+
+  const std::string dev_name = cl::device_string(device_, CL_DEVICE_NAME);
+  const std::string tuning = apply_tuning(device_, dev_name);
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "%s: %s (%s), %u compute units, %.1f GiB, %s; %s", name().c_str(),
+                dev_name.c_str(), cl::platform_string(platforms[platform_index_], CL_PLATFORM_NAME).c_str(),
+                cl::device_value<cl_uint>(device_, CL_DEVICE_MAX_COMPUTE_UNITS),
+                cl::device_value<cl_ulong>(device_, CL_DEVICE_GLOBAL_MEM_SIZE) / 1073741824.0,
+                cl::device_string(device_, CL_DEVICE_VERSION).c_str(), tuning.c_str());
+  description_ = buf;
+}
+
+OpenClBackend::~OpenClBackend() {
+  if (queue_) clFinish(queue_);
+  for (auto& [n, k] : kernels_) clReleaseKernel(k);
+  if (scratch_) clReleaseMemObject(scratch_);
+  if (program_) clReleaseProgram(program_);
+  if (queue_) clReleaseCommandQueue(queue_);
+  if (context_) clReleaseContext(context_);
+}
+
+std::string OpenClBackend::name() const {
+  return "opencl:" + std::to_string(platform_index_) + ":" + std::to_string(device_index_);
+}
+
+cl_kernel OpenClBackend::kernel(const char* n) {
+  auto it = kernels_.find(n);
+  if (it != kernels_.end()) return it->second;
+  cl_int err = CL_SUCCESS;
+  cl_kernel k = clCreateKernel(program_, n, &err);
+  cl::check(err, (std::string("clCreateKernel ") + n).c_str());
+  kernels_[n] = k;
+  return k;
+}
+
+void OpenClBackend::launch(cl_kernel k, std::size_t dims, const std::size_t* global,
+                           const std::size_t* local) {
+  for (std::size_t d = 0; d < dims; ++d)
+    if (global[d] == 0) return;  // an empty matrix: nothing to do
+  cl::check(clEnqueueNDRangeKernel(queue_, k, static_cast<cl_uint>(dims), nullptr, global, local, 0,
+                                   nullptr, nullptr),
+            "clEnqueueNDRangeKernel");
+}
+
+cl_mem OpenClBackend::scratch(std::size_t doubles) {
+  if (doubles > scratch_size_) {
+    if (scratch_) {
+      clFinish(queue_);
+      clReleaseMemObject(scratch_);
+      scratch_ = nullptr;
+    }
+    cl_int err = CL_SUCCESS;
+    scratch_size_ = std::max<std::size_t>(doubles, 1024);
+    scratch_ = clCreateBuffer(context_, CL_MEM_READ_WRITE, scratch_size_ * sizeof(double), nullptr, &err);
+    cl::check(err, "clCreateBuffer (scratch)");
+  }
+  return scratch_;
+}
+
+cl_mem OpenClBackend::buffer(const DeviceMatrix& m, const char* op, const char* arg) const {
+  require_on(this, op, arg, m);
+  return static_cast<ClStorage*>(m.storage())->mem;
+}
+
+void OpenClBackend::finish() { cl::check(clFinish(queue_), "clFinish"); }
+
+// ---- memory --------------------------------------------------------------------------
+
+DeviceMatrix OpenClBackend::allocate(Index rows, Index cols) {
+  if (rows < 0 || cols < 0) shape_error("allocate", "negative shape " + shape_str(rows, cols));
+  auto s = std::make_shared<ClStorage>();
+  cl_int err = CL_SUCCESS;
+  const std::size_t n = static_cast<std::size_t>(std::max<Index>(1, rows * cols));
+  s->mem = clCreateBuffer(context_, CL_MEM_READ_WRITE, n * sizeof(double), nullptr, &err);
+  if (err != CL_SUCCESS)
+    throw Error("compute::allocate: cannot allocate " + shape_str(rows, cols) + " doubles on " +
+                name() + ": " + cl::error_name(err));
+  // Zeros rather than stale memory: a NaN left over cannot leak through a beta = 0 product.
+  const double zero = 0;
+  cl::check(clEnqueueFillBuffer(queue_, s->mem, &zero, sizeof zero, 0, n * sizeof(double), 0, nullptr, nullptr),
+            "clEnqueueFillBuffer");
+  return DeviceMatrix(this, rows, cols, std::move(s));
+}
+
+DeviceMatrix OpenClBackend::upload(const Eigen::Ref<const Eigen::MatrixXd>& host) {
+  DeviceMatrix m = allocate(host.rows(), host.cols());
+  write(host, m);
+  return m;
+}
+
+void OpenClBackend::write(const Eigen::Ref<const Eigen::MatrixXd>& host, DeviceMatrix& m) {
+  cl_mem b = buffer(m, "write", "m");
+  if (host.rows() != m.rows() || host.cols() != m.cols())
+    shape_error("write", "host matrix is " + shape_str(host.rows(), host.cols()) +
+                             ", device matrix m is " + shape_str(m));
+  if (m.size() == 0) return;
+  if (host.outerStride() == host.rows()) {
+    cl::check(clEnqueueWriteBuffer(queue_, b, CL_TRUE, 0, m.size() * sizeof(double), host.data(), 0,
+                                   nullptr, nullptr),
+              "clEnqueueWriteBuffer");
+  } else {  // a block of a larger matrix: make it contiguous first
+    const Eigen::MatrixXd packed = host;
+    cl::check(clEnqueueWriteBuffer(queue_, b, CL_TRUE, 0, m.size() * sizeof(double), packed.data(), 0,
+                                   nullptr, nullptr),
+              "clEnqueueWriteBuffer");
+  }
+}
+
+void OpenClBackend::download(const DeviceMatrix& m, Eigen::MatrixXd& host) {
+  cl_mem b = buffer(m, "download", "m");
+  host.resize(m.rows(), m.cols());
+  if (m.size() == 0) return;
+  cl::check(clEnqueueReadBuffer(queue_, b, CL_TRUE, 0, m.size() * sizeof(double), host.data(), 0,
+                                nullptr, nullptr),
+            "clEnqueueReadBuffer");
+}
+
+void OpenClBackend::copy(const DeviceMatrix& src, DeviceMatrix& dst) {
+  cl_mem s = buffer(src, "copy", "src"), d = buffer(dst, "copy", "dst");
+  require_same_shape("copy", "src", src, "dst", dst);
+  if (src.size() == 0 || s == d) return;
+  cl::check(clEnqueueCopyBuffer(queue_, s, d, 0, 0, src.size() * sizeof(double), 0, nullptr, nullptr),
+            "clEnqueueCopyBuffer");
+}
+
+void OpenClBackend::fill(double value, DeviceMatrix& m) {
+  cl_mem b = buffer(m, "fill", "m");
+  if (m.size() == 0) return;
+  cl::check(clEnqueueFillBuffer(queue_, b, &value, sizeof value, 0, m.size() * sizeof(double), 0, nullptr,
+                                nullptr),
+            "clEnqueueFillBuffer");
+}
+
+// ---- dense linear algebra (CLBlast) ---------------------------------------------------
+
+void OpenClBackend::gemm(Transpose ta, Transpose tb, double alpha, const DeviceMatrix& A,
+                         const DeviceMatrix& B, double beta, DeviceMatrix& C) {
+  cl_mem a = buffer(A, "gemm", "A"), b = buffer(B, "gemm", "B"), c = buffer(C, "gemm", "C");
+  check_gemm("gemm", ta, tb, A, B, C);
+  const std::size_t m = C.rows(), n = C.cols(), k = op_cols(ta, A);
+  if (m == 0 || n == 0) return;
+  if (k == 0) {  // an empty product: C = beta C
+    if (beta == 0) fill(0, C); else scale(beta, C);
+    return;
+  }
+  check_clblast(clblast::Gemm<double>(clblast::Layout::kColMajor, to_clblast(ta), to_clblast(tb), m, n, k,
+                                      alpha, a, 0, A.rows(), b, 0, B.rows(), beta, c, 0, C.rows(), &queue_,
+                                      nullptr),
+                "gemm");
+}
+
+void OpenClBackend::syrk(Transpose t, double alpha, const DeviceMatrix& A, double beta,
+                         DeviceMatrix& C) {
+  cl_mem a = buffer(A, "syrk", "A"), c = buffer(C, "syrk", "C");
+  const std::size_t n = op_rows(t, A), k = op_cols(t, A);
+  require_shape("syrk", "C", C, n, n);
+  if (n == 0) return;
+  if (k == 0) {
+    if (beta == 0) fill(0, C); else scale(beta, C);
+    return;
+  }
+  check_clblast(clblast::Syrk<double>(clblast::Layout::kColMajor, clblast::Triangle::kLower, to_clblast(t), n,
+                                      k, alpha, a, 0, A.rows(), beta, c, 0, n, &queue_, nullptr),
+                "syrk");
+  // CLBlast writes the lower triangle only; the interface promises both.
+  cl_kernel kr = kernel("tclvm_mirror_lower");
+  set_args(kr, static_cast<cl_long>(n), c);
+  const std::size_t global[2] = {round_up(n, kLocal), n}, local[2] = {kLocal, 1};
+  launch(kr, 2, global, local);
+}
+
+void OpenClBackend::gemv(Transpose t, double alpha, const DeviceMatrix& A, const DeviceMatrix& x,
+                         double beta, DeviceMatrix& y) {
+  cl_mem a = buffer(A, "gemv", "A"), xb = buffer(x, "gemv", "x"), yb = buffer(y, "gemv", "y");
+  require_vector("gemv", "x", x, op_cols(t, A));
+  require_vector("gemv", "y", y, op_rows(t, A));
+  if (y.size() == 0) return;
+  if (x.size() == 0) {
+    if (beta == 0) fill(0, y); else scale(beta, y);
+    return;
+  }
+  check_clblast(clblast::Gemv<double>(clblast::Layout::kColMajor, to_clblast(t), A.rows(), A.cols(), alpha, a,
+                                      0, A.rows(), xb, 0, 1, beta, yb, 0, 1, &queue_, nullptr),
+                "gemv");
+}
+
+void OpenClBackend::trsm_lower(Transpose t, const DeviceMatrix& L, DeviceMatrix& B) {
+  cl_mem l = buffer(L, "trsm_lower", "L"), b = buffer(B, "trsm_lower", "B");
+  if (L.rows() != L.cols()) shape_error("trsm_lower", "L is " + shape_str(L) + ", not square");
+  if (B.rows() != L.rows())
+    shape_error("trsm_lower", "B is " + shape_str(B) + ", expected " + std::to_string(L.rows()) +
+                                  " rows (L is " + shape_str(L) + ")");
+  if (B.size() == 0) return;
+  check_clblast(clblast::Trsm<double>(clblast::Layout::kColMajor, clblast::Side::kLeft, clblast::Triangle::kLower,
+                                      to_clblast(t), clblast::Diagonal::kNonUnit, B.rows(), B.cols(), 1.0, l, 0,
+                                      L.rows(), b, 0, B.rows(), &queue_, nullptr),
+                "trsm_lower");
+}
+
+// ---- element-wise and reductions ---------------------------------------------------
+
+void OpenClBackend::axpy(double alpha, const DeviceMatrix& X, DeviceMatrix& Y) {
+  cl_mem x = buffer(X, "axpy", "X"), y = buffer(Y, "axpy", "Y");
+  require_same_shape("axpy", "X", X, "Y", Y);
+  cl_kernel k = kernel("tclvm_axpy");
+  set_args(k, static_cast<cl_long>(X.size()), alpha, x, y);
+  const std::size_t g = round_up(X.size(), kLocal);
+  launch(k, 1, &g, &kLocal);
+}
+
+void OpenClBackend::scale(double alpha, DeviceMatrix& X) {
+  cl_mem x = buffer(X, "scale", "X");
+  cl_kernel k = kernel("tclvm_scale");
+  set_args(k, static_cast<cl_long>(X.size()), alpha, x);
+  const std::size_t g = round_up(X.size(), kLocal);
+  launch(k, 1, &g, &kLocal);
+}
+
+void OpenClBackend::hadamard(const DeviceMatrix& A, DeviceMatrix& B) {
+  cl_mem a = buffer(A, "hadamard", "A"), b = buffer(B, "hadamard", "B");
+  require_same_shape("hadamard", "A", A, "B", B);
+  cl_kernel k = kernel("tclvm_hadamard");
+  set_args(k, static_cast<cl_long>(A.size()), a, b);
+  const std::size_t g = round_up(A.size(), kLocal);
+  launch(k, 1, &g, &kLocal);
+}
+
+void OpenClBackend::scale_columns(const DeviceMatrix& v, DeviceMatrix& A) {
+  cl_mem vb = buffer(v, "scale_columns", "v"), a = buffer(A, "scale_columns", "A");
+  require_vector("scale_columns", "v", v, A.cols());
+  cl_kernel k = kernel("tclvm_scale_columns");
+  set_args(k, static_cast<cl_long>(A.rows()), static_cast<cl_long>(A.cols()), vb, a);
+  const std::size_t g = round_up(A.size(), kLocal);
+  launch(k, 1, &g, &kLocal);
+}
+
+void OpenClBackend::scale_rows(const DeviceMatrix& v, DeviceMatrix& A) {
+  cl_mem vb = buffer(v, "scale_rows", "v"), a = buffer(A, "scale_rows", "A");
+  require_vector("scale_rows", "v", v, A.rows());
+  cl_kernel k = kernel("tclvm_scale_rows");
+  set_args(k, static_cast<cl_long>(A.rows()), static_cast<cl_long>(A.cols()), vb, a);
+  const std::size_t g = round_up(A.size(), kLocal);
+  launch(k, 1, &g, &kLocal);
+}
+
+void OpenClBackend::column_dots(const DeviceMatrix& A, const DeviceMatrix& B, DeviceMatrix& out) {
+  cl_mem a = buffer(A, "column_dots", "A"), b = buffer(B, "column_dots", "B"),
+         o = buffer(out, "column_dots", "out");
+  require_same_shape("column_dots", "A", A, "B", B);
+  require_vector("column_dots", "out", out, A.cols());
+  cl_kernel k = kernel("tclvm_column_dots");
+  set_args(k, static_cast<cl_long>(A.rows()), a, b, o, LocalBytes{kLocal * sizeof(double)});
+  const std::size_t global[2] = {kLocal, static_cast<std::size_t>(A.cols())}, local[2] = {kLocal, 1};
+  launch(k, 2, global, local);
+}
+
+double OpenClBackend::reduce(long count, long stride, int mode, cl_mem A, cl_mem B) {
+  if (count == 0) return 0;
+  const std::size_t groups =
+      std::min(kMaxGroups, (static_cast<std::size_t>(count) + kLocal - 1) / kLocal);
+  cl_mem partial = scratch(groups);
+  cl_kernel k = kernel("tclvm_reduce");
+  set_args(k, static_cast<cl_long>(count), static_cast<cl_long>(stride), static_cast<cl_int>(mode), A, B,
+           partial, LocalBytes{kLocal * sizeof(double)});
+  const std::size_t g = groups * kLocal;
+  launch(k, 1, &g, &kLocal);
+  std::vector<double> host(groups);
+  cl::check(clEnqueueReadBuffer(queue_, partial, CL_TRUE, 0, groups * sizeof(double), host.data(), 0,
+                                nullptr, nullptr),
+            "clEnqueueReadBuffer (partial sums)");
+  double s = 0;
+  for (double v : host) s += v;
+  return s;
+}
+
+double OpenClBackend::sum(const DeviceMatrix& A) {
+  cl_mem a = buffer(A, "sum", "A");
+  return reduce(A.size(), 1, 0, a, a);
+}
+
+double OpenClBackend::dot(const DeviceMatrix& A, const DeviceMatrix& B) {
+  cl_mem a = buffer(A, "dot", "A"), b = buffer(B, "dot", "B");
+  require_same_shape("dot", "A", A, "B", B);
+  return reduce(A.size(), 1, 1, a, b);
+}
+
+double OpenClBackend::trace(const DeviceMatrix& A) {
+  cl_mem a = buffer(A, "trace", "A");
+  if (A.rows() != A.cols()) shape_error("trace", "A is " + shape_str(A) + ", not square");
+  return reduce(A.rows(), A.rows() + 1, 0, a, a);
+}
+
+bool OpenClBackend::all_finite(const DeviceMatrix& A) {
+  cl_mem a = buffer(A, "all_finite", "A");
+  return reduce(A.size(), 1, 2, a, a) == 0;
+}
+
+void OpenClBackend::add_diagonal(double alpha, DeviceMatrix& A) {
+  cl_mem a = buffer(A, "add_diagonal", "A");
+  if (A.rows() != A.cols()) shape_error("add_diagonal", "A is " + shape_str(A) + ", not square");
+  cl_kernel k = kernel("tclvm_add_diagonal");
+  set_args(k, static_cast<cl_long>(A.rows()), alpha, a);
+  const std::size_t g = round_up(A.rows(), kLocal);
+  launch(k, 1, &g, &kLocal);
+}
+
+// ---- covariance primitives ------------------------------------------------------------
+
+void OpenClBackend::sqexp_cross(const DeviceMatrix& X, const DeviceMatrix& Z,
+                                const Eigen::VectorXd& w, double variance, DeviceMatrix& K) {
+  cl_mem x = buffer(X, "sqexp_cross", "X"), z = buffer(Z, "sqexp_cross", "Z"),
+         kb = buffer(K, "sqexp_cross", "K");
+  check_sqexp("sqexp_cross", X, Z, w, variance);
+  require_shape("sqexp_cross", "K", K, X.rows(), Z.rows());
+  if (K.size() == 0) return;
+  WeightBuffer wb(context_, w);
+  cl_kernel k = kernel("tclvm_sqexp_cross");
+  set_args(k, static_cast<cl_long>(X.rows()), static_cast<cl_long>(Z.rows()), static_cast<cl_int>(X.cols()), x,
+           z, wb.mem, variance, kb);
+  const std::size_t global[2] = {round_up(X.rows(), kLocal), static_cast<std::size_t>(Z.rows())},
+                    local[2] = {kLocal, 1};
+  launch(k, 2, global, local);
+}
+
+void OpenClBackend::sqexp_contract(const DeviceMatrix& X, const DeviceMatrix& Z,
+                                   const Eigen::VectorXd& w, double variance, const DeviceMatrix& G,
+                                   DeviceMatrix* dX, DeviceMatrix* dZ, Eigen::VectorXd* dw,
+                                   double* dvariance) {
+  cl_mem x = buffer(X, "sqexp_contract", "X"), z = buffer(Z, "sqexp_contract", "Z"),
+         g = buffer(G, "sqexp_contract", "G");
+  check_sqexp("sqexp_contract", X, Z, w, variance);
+  require_shape("sqexp_contract", "G", G, X.rows(), Z.rows());
+  const long n = X.rows(), m = Z.rows();
+  const int q = static_cast<int>(X.cols());
+  cl_mem dx = dX ? buffer(*dX, "sqexp_contract", "dX") : nullptr;
+  cl_mem dz = dZ ? buffer(*dZ, "sqexp_contract", "dZ") : nullptr;
+  if (dX) require_shape("sqexp_contract", "dX", *dX, n, q);
+  if (dZ) require_shape("sqexp_contract", "dZ", *dZ, m, q);
+  if (dw && dw->size() != q)
+    shape_error("sqexp_contract", "dw has " + std::to_string(dw->size()) + " entries, expected " +
+                                      std::to_string(q));
+  if (n == 0 || m == 0) return;
+  WeightBuffer wb(context_, w);
+
+  // dX: one work-item per row, private sums over j.
+  if (dX) {
+    cl_kernel k = kernel("tclvm_sqexp_contract_dx");
+    const std::size_t global = round_up(n, kLocal);
+    for (int d0 = 0; d0 < q; d0 += kQChunk) {
+      const cl_int dc = std::min(kQChunk, q - d0);
+      set_args(k, static_cast<cl_long>(n), static_cast<cl_long>(m), static_cast<cl_int>(q),
+               static_cast<cl_int>(d0), dc, x, z, wb.mem, variance, g, dx);
+      launch(k, 1, &global, &kLocal);
+    }
+  }
+  if (!dZ && !dw && !dvariance) return;
+
+  // dZ, dw, dvariance: work-group partial sums over i, then a second pass over the groups.
+  const std::size_t B =
+      std::clamp<std::size_t>((static_cast<std::size_t>(n) + 8 * kLocal - 1) / (8 * kLocal), 1, kMaxGroups);
+  cl_kernel kp = kernel("tclvm_sqexp_contract_partial");
+  cl_kernel kz = kernel("tclvm_sqexp_contract_dz");
+  std::vector<double> host;
+  for (int d0 = 0; d0 < q; d0 += kQChunk) {
+    const int dc = std::min(kQChunk, q - d0);
+    const std::size_t nv = 2 * dc + 1, block = static_cast<std::size_t>(m) * B;
+    cl_mem partial = scratch(nv * block);
+    set_args(kp, static_cast<cl_long>(n), static_cast<cl_long>(m), static_cast<cl_int>(q), static_cast<cl_int>(d0),
+             static_cast<cl_int>(dc), x, z, wb.mem, variance, g, partial, LocalBytes{nv * kLocal * sizeof(double)});
+    const std::size_t global[2] = {B * kLocal, static_cast<std::size_t>(m)}, local[2] = {kLocal, 1};
+    launch(kp, 2, global, local);
+    if (dZ) {
+      set_args(kz, static_cast<cl_long>(m), static_cast<cl_long>(B), static_cast<cl_int>(d0), partial, wb.mem, dz);
+      const std::size_t gz[2] = {round_up(m, kLocal), static_cast<std::size_t>(dc)}, lz[2] = {kLocal, 1};
+      launch(kz, 2, gz, lz);
+    }
+    if (dw || (dvariance && d0 == 0)) {
+      // The w and variance partial sums (dc + 1 blocks of m B) are few: add them on the host.
+      host.resize((dc + 1) * block);
+      cl::check(clEnqueueReadBuffer(queue_, partial, CL_TRUE, dc * block * sizeof(double),
+                                    host.size() * sizeof(double), host.data(), 0, nullptr, nullptr),
+                "clEnqueueReadBuffer (partial sums)");
+      for (int c = 0; c < dc && dw; ++c) {
+        double s = 0;
+        for (std::size_t k = 0; k < block; ++k) s += host[c * block + k];
+        (*dw)[d0 + c] += -0.5 * s;
+      }
+      if (dvariance && d0 == 0) {
+        double s = 0;
+        for (std::size_t k = 0; k < block; ++k) s += host[dc * block + k];
+        *dvariance += s / variance;
+      }
+    }
+  }
+}
+
+}  // namespace tclvm::compute

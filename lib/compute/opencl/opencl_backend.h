@@ -1,0 +1,87 @@
+#pragma once
+// OpenClBackend: Backend on an OpenCL device with cl_khr_fp64 (PoCL's CPU device here).
+// Dense linear algebra goes to CLBlast; element-wise ops, reductions and the fused
+// squared-exponential kernels are tclvm's own (kernels/*.cl, built as ONE program per
+// context, since PoCL compiles take seconds). The launches are in opencl_backend.cpp.
+#include <map>
+#include <string>
+
+#include "compute/backend.h"
+#include "compute/opencl/cl_util.h"
+
+namespace tclvm::compute {
+
+class OpenClBackend final : public Backend {
+ public:
+  // Device `device` of platform `platform`; (-1, -1): the first device with cl_khr_fp64.
+  // Throws tclvm::Error listing the devices when there is no such (usable) device.
+  OpenClBackend(int platform = -1, int device = -1);
+  ~OpenClBackend() override;
+  OpenClBackend(const OpenClBackend&) = delete;
+  OpenClBackend& operator=(const OpenClBackend&) = delete;
+
+  std::string name() const override;
+  std::string description() const override { return description_; }
+
+  DeviceMatrix allocate(Index rows, Index cols) override;
+  DeviceMatrix upload(const Eigen::Ref<const Eigen::MatrixXd>& host) override;
+  void download(const DeviceMatrix& m, Eigen::MatrixXd& host) override;
+  using Backend::download;
+  void write(const Eigen::Ref<const Eigen::MatrixXd>& host, DeviceMatrix& m) override;
+  void copy(const DeviceMatrix& src, DeviceMatrix& dst) override;
+  void fill(double value, DeviceMatrix& m) override;
+  void finish() override;
+
+  void gemm(Transpose ta, Transpose tb, double alpha, const DeviceMatrix& A,
+            const DeviceMatrix& B, double beta, DeviceMatrix& C) override;
+  void syrk(Transpose t, double alpha, const DeviceMatrix& A, double beta,
+            DeviceMatrix& C) override;
+  void gemv(Transpose t, double alpha, const DeviceMatrix& A, const DeviceMatrix& x,
+            double beta, DeviceMatrix& y) override;
+  void trsm_lower(Transpose t, const DeviceMatrix& L, DeviceMatrix& B) override;
+
+  void axpy(double alpha, const DeviceMatrix& X, DeviceMatrix& Y) override;
+  void scale(double alpha, DeviceMatrix& X) override;
+  void hadamard(const DeviceMatrix& A, DeviceMatrix& B) override;
+  void scale_columns(const DeviceMatrix& v, DeviceMatrix& A) override;
+  void scale_rows(const DeviceMatrix& v, DeviceMatrix& A) override;
+  void column_dots(const DeviceMatrix& A, const DeviceMatrix& B, DeviceMatrix& out) override;
+  double sum(const DeviceMatrix& A) override;
+  double dot(const DeviceMatrix& A, const DeviceMatrix& B) override;
+  void add_diagonal(double alpha, DeviceMatrix& A) override;
+  double trace(const DeviceMatrix& A) override;
+  bool all_finite(const DeviceMatrix& A) override;
+
+  void sqexp_cross(const DeviceMatrix& X, const DeviceMatrix& Z, const Eigen::VectorXd& w,
+                   double variance, DeviceMatrix& K) override;
+  void sqexp_contract(const DeviceMatrix& X, const DeviceMatrix& Z, const Eigen::VectorXd& w,
+                      double variance, const DeviceMatrix& G, DeviceMatrix* dX,
+                      DeviceMatrix* dZ, Eigen::VectorXd* dw, double* dvariance) override;
+
+  cl_context context() const { return context_; }
+  cl_device_id device() const { return device_; }
+  cl_command_queue queue() const { return queue_; }
+  // The device buffer of a matrix of this backend.
+  cl_mem buffer(const DeviceMatrix& m, const char* op, const char* arg) const;
+  // Seconds the program build took (PoCL: seconds cold, fast from its kernel cache).
+  double build_seconds() const { return build_seconds_; }
+
+ private:
+  cl_kernel kernel(const char* name);
+  void launch(cl_kernel k, std::size_t dims, const std::size_t* global, const std::size_t* local);
+  double reduce(long count, long stride, int mode, cl_mem A, cl_mem B);
+  cl_mem scratch(std::size_t doubles);  // a reused device buffer of at least that size
+
+  int platform_index_ = -1, device_index_ = -1;
+  cl_context context_ = nullptr;
+  cl_device_id device_ = nullptr;
+  cl_command_queue queue_ = nullptr;
+  cl_program program_ = nullptr;
+  std::map<std::string, cl_kernel> kernels_;
+  cl_mem scratch_ = nullptr;
+  std::size_t scratch_size_ = 0;
+  std::string description_;
+  double build_seconds_ = 0;
+};
+
+}  // namespace tclvm::compute

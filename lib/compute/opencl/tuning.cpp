@@ -1,0 +1,81 @@
+#include "compute/opencl/tuning.h"
+
+#include <clblast.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "util/error.h"
+
+namespace tclvm::compute {
+
+const std::vector<TuningRow>& builtin_tuning_table() {
+  static const std::vector<TuningRow> table = {
+      // Default row: CLBlast's own parameters for devices it does not know.
+      {"*", "Xgemm", 64, {}, "built-in default"},
+  };
+  return table;
+}
+
+std::vector<TuningRow> read_tuning_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error("CLBlast tuning file '" + path + "' (from TCLVM_CLBLAST_TUNING) cannot be read");
+  std::vector<TuningRow> rows;
+  std::string line;
+  long number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (auto h = line.find('#'); h != std::string::npos) line.resize(h);
+    std::istringstream ss(line);
+    TuningRow r;
+    if (!(ss >> r.device_match)) continue;  // blank or comment
+    std::string precision;
+    if (!(ss >> r.kernel >> precision))
+      throw ParseError(path, number, "expected '<device substring> <kernel> <32|64> NAME=VALUE...', got '" + line + "'");
+    if (precision != "32" && precision != "64")
+      throw ParseError(path, number, "precision must be 32 or 64, got '" + precision + "'");
+    r.precision = std::stoi(precision);
+    std::string kv;
+    while (ss >> kv) {
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == kv.size())
+        throw ParseError(path, number, "expected NAME=VALUE, got '" + kv + "'");
+      const std::string value = kv.substr(eq + 1);
+      if (value.find_first_not_of("0123456789") != std::string::npos)
+        throw ParseError(path, number, "value of " + kv.substr(0, eq) + " must be a non-negative integer, got '" + value + "'");
+      r.parameters[kv.substr(0, eq)] = std::stoul(value);
+    }
+    r.origin = path + ":" + std::to_string(number);
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+std::string apply_tuning(cl_device_id device, const std::string& device_name) {
+  const char* env = std::getenv("TCLVM_CLBLAST_TUNING");
+  if (env && std::string(env) == "off") return "CLBlast tuning: off (CLBlast's defaults)";
+  std::vector<TuningRow> rows;
+  if (env && *env) rows = read_tuning_file(env);
+  for (const auto& r : builtin_tuning_table()) rows.push_back(r);
+  std::set<std::pair<std::string, int>> done;
+  std::string summary = "CLBlast tuning:";
+  for (const auto& r : rows) {
+    if (r.device_match != "*" && device_name.find(r.device_match) == std::string::npos) continue;
+    if (!done.insert({r.kernel, r.precision}).second) continue;  // an earlier row won
+    summary += " " + r.kernel + "/" + std::to_string(r.precision) + " from " + r.origin +
+               (r.device_match == "*" ? "" : " ('" + r.device_match + "')") + ";";
+    if (r.parameters.empty()) continue;
+    const auto precision = r.precision == 64 ? clblast::Precision::kDouble : clblast::Precision::kSingle;
+    std::unordered_map<std::string, std::size_t> p(r.parameters.begin(), r.parameters.end());
+    const auto status = clblast::OverrideParameters(device, r.kernel, precision, p);
+    if (status != clblast::StatusCode::kSuccess)
+      throw Error("CLBlast rejected the tuning row for " + r.kernel + " from " + r.origin +
+                  " (status " + std::to_string(static_cast<int>(status)) +
+                  "; every parameter of the kernel must be given)");
+  }
+  return summary;
+}
+
+}  // namespace tclvm::compute
