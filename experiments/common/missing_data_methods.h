@@ -1,0 +1,34 @@
+#pragma once
+// The methods of the missing-data experiment. Each one takes the protocol and returns,
+// for every missing set, its prediction of the removed part of the test trial (raw
+// units, missing_rows x set size). The nearest-neighbour baseline lives here; the
+// GP-LVM methods join as further functions of this shape.
+#include <Eigen/Dense>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "data/missing_data_protocol.h"
+
+namespace tclvm::experiments {
+
+struct Reconstruction {
+  std::string method;                    // "nn", "gplvm", ...
+  std::optional<int> latent_dim;         // q of a latent-variable model; none for NN
+  std::optional<int> inducing;           // inducing points; none for NN
+  double train_seconds = 0;              // model training time (0: nothing is trained)
+  std::vector<Eigen::MatrixXd> predicted;  // one per p.missing_sets, raw units
+};
+
+// For every removed frame, the training frame nearest in Euclidean distance over the
+// present columns (raw, un-normalised units) gives the removed columns. Ties go to the
+// earliest training frame.
+Reconstruction nearest_neighbour(const data::MissingDataProtocol& p);
+
+// RMS errors in degrees, one per missing set (metrics.h).
+std::vector<double> score(const data::MissingDataProtocol& p, const Reconstruction& r);
+
+// The methods the driver accepts, in --help order.
+const std::vector<std::string>& accepted_methods();
+
+}  // namespace tclvm::experiments
