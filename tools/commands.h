@@ -6,4 +6,5 @@
 
 namespace tclvm::cli {
 using Args = std::vector<std::string>;
+int run_train(const Args& args);  // cmd_train.cpp
 }  // namespace tclvm::cli

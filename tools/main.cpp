@@ -15,6 +15,7 @@ struct Command {
 
 // The subcommands, in the order `tclvm --help` lists them.
 static const std::vector<Command> kCommands = {
+    {"train", "fit a GP-LVM (FITC or exact) with L-BFGS and write a model file", &run_train},
 };
 
 static void usage(std::FILE* out) {

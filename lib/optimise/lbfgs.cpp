@@ -21,6 +21,7 @@ void LbfgsOptions::validate() const {
   for (auto [name, v] : {std::pair{"ftol_rel", ftol_rel}, {"ftol_abs", ftol_abs}, {"xtol_rel", xtol_rel}})
     if (!(v >= 0) || !std::isfinite(v)) bad(name, std::to_string(v), "finite and >= 0 (0 switches it off)");
   if (memory < 1 || memory > 1000) bad("memory", std::to_string(memory), "in [1, 1000]");
+  if (max_rejected_steps < 0) bad("max_rejected_steps", std::to_string(max_rejected_steps), ">= 0");
   if (segment_length < 0) bad("segment_length", std::to_string(segment_length), ">= 0 (0: no restarts)");
   if (checkpoint_every < 0) bad("checkpoint_every", std::to_string(checkpoint_every), ">= 0 (0: never)");
   if (checkpoint_every > 0 && segment_length > 0 && checkpoint_every % segment_length != 0)
@@ -91,6 +92,10 @@ struct RunState {
   std::chrono::steady_clock::time_point start;
   std::exception_ptr error;
   int signal = 0;
+  long rejected = 0;             // consecutive rejected trial points
+  long total_rejected = 0;
+  long segment_evaluations = 0;  // in the current NLopt run
+  std::string last_rejection;
   bool first = true;
   double initial_f = 0;
 };
@@ -122,12 +127,30 @@ double evaluate(unsigned n, const double* xp, double* gp, void* data) {
                            std::to_string(s.grad[bad]) + " at iteration " +
                            std::to_string(s.iteration + 1));
     }
+  } catch (const Error& e) {
+    // A trial point the model cannot evaluate (a hyperparameter overflowing, a matrix that
+    // is not positive definite even with jitter): reject it with +inf so the line search
+    // backtracks, unless it is where the segment starts or it keeps happening.
+    if (gp) std::fill(gp, gp + n, 0.0);
+    ++s.iteration;
+    ++s.run_evaluations;
+    if (s.segment_evaluations == 0 || ++s.rejected > s.options->max_rejected_steps) {
+      s.error = std::current_exception();
+      s.opt->force_stop();
+    } else {
+      s.last_rejection = e.what();
+      ++s.total_rejected;
+      ++s.segment_evaluations;
+    }
+    return HUGE_VAL;
   } catch (...) {
     s.error = std::current_exception();
     s.opt->force_stop();
     if (gp) std::fill(gp, gp + n, 0.0);
     return HUGE_VAL;
   }
+  s.rejected = 0;
+  ++s.segment_evaluations;
   if (gp) std::copy(s.grad.data(), s.grad.data() + n, gp);
   ++s.iteration;
   ++s.run_evaluations;
@@ -200,6 +223,7 @@ Summary minimise_lbfgs(const Function& f, Eigen::VectorXd& x, const LbfgsOptions
     const double carried_f = s.best_f;
     s.best_f = HUGE_VAL;
     const long before = s.iteration;
+    s.segment_evaluations = 0;
     try {
       result = opt.optimize(xv, fmin);
     } catch (const nlopt::forced_stop&) {
@@ -227,6 +251,7 @@ Summary minimise_lbfgs(const Function& f, Eigen::VectorXd& x, const LbfgsOptions
   x = s.best_x;
   summary.nlopt_result = result;
   summary.iterations = s.iteration;
+  summary.rejected_steps = s.total_rejected;
   summary.initial_objective = s.initial_f;
   summary.final_objective = s.best_f;
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - s.start).count();
@@ -251,6 +276,9 @@ Summary minimise_lbfgs(const Function& f, Eigen::VectorXd& x, const LbfgsOptions
   } else {
     summary.termination = nlopt_result_name(result);
     summary.message = nlopt_result_message(result);
+    if (s.rejected > 0)
+      summary.message += "; the last " + std::to_string(s.rejected) +
+                         " trial point(s) could not be evaluated: " + s.last_rejection;
     summary.converged = result == NLOPT_SUCCESS || result == NLOPT_STOPVAL_REACHED ||
                         result == NLOPT_FTOL_REACHED || result == NLOPT_XTOL_REACHED;
   }

@@ -28,6 +28,9 @@ struct LbfgsOptions {
   long checkpoint_every = 0;    // checkpoint at every segment boundary that is a multiple (0: never)
   bool checkpoint_on_signal = true;
   bool stop_on_signal = true;   // install SIGINT/SIGTERM handlers during the run
+  // A trial point where the objective throws tclvm::Error is answered with +inf so the
+  // line search backtracks; this many in a row (or one at a segment's start) stop the run.
+  long max_rejected_steps = 20;
 
   // Throws tclvm::Error naming the field, its value and the accepted range.
   void validate() const;
@@ -61,6 +64,7 @@ struct Summary {
   int signal = 0;
   long iterations = 0;        // total evaluations (earlier segments included)
   long segments = 0;
+  long rejected_steps = 0;    // trial points answered with +inf (see max_rejected_steps)
   double initial_objective = 0, final_objective = 0;
   double seconds = 0;
   std::string brief_report() const;

@@ -85,7 +85,7 @@ TEST_CASE("every NLopt result code has a name and a message", "[optimise]") {
   CHECK(nlopt_result_name(42).find("UNKNOWN") != std::string::npos);
 }
 
-TEST_CASE("a non-finite objective stops the run with a NumericalError summary", "[optimise]") {
+TEST_CASE("a persistently non-finite objective stops the run with a NumericalError summary", "[optimise]") {
   Eigen::VectorXd x = start(4);
   LbfgsOptions o;
   o.max_iterations = 100;
@@ -93,13 +93,17 @@ TEST_CASE("a non-finite objective stops the run with a NumericalError summary", 
   int n = 0;
   auto f = [&](const Eigen::VectorXd& xx, Eigen::VectorXd& g) {
     double v = rosenbrock(xx, g);
-    if (++n == 5) return std::numeric_limits<double>::quiet_NaN();
+    if (++n >= 5) return std::numeric_limits<double>::quiet_NaN();
     return v;
   };
   const Summary s = minimise_lbfgs(f, x, o);
-  CHECK(s.termination == "NUMERICAL_ERROR");
-  CHECK_THAT(s.message, Catch::Contains("iteration 5"));
-  CHECK(s.iterations == 4);
+  // Rejected points are answered with +inf for the line search; NLopt gives up (FAILURE)
+  // or 21 in a row stop the run (NUMERICAL_ERROR). Either way the summary names the cause.
+  INFO(s.brief_report());
+  CHECK((s.termination == "NUMERICAL_ERROR" || s.termination == "FAILURE"));
+  CHECK_THAT(s.message, Catch::Contains("objective is nan at iteration"));
+  CHECK(s.rejected_steps >= 1);
+  CHECK_FALSE(s.converged);
   CHECK(std::isfinite(s.final_objective));
   CHECK(x.allFinite());
 }
@@ -168,4 +172,21 @@ TEST_CASE("SIGINT during training writes a checkpoint and stops", "[optimise]") 
   CHECK(checkpoints == 1);
   CHECK(at == 7);
   CHECK(s.iterations == 7);
+}
+
+TEST_CASE("a trial point the objective cannot evaluate is rejected and the run goes on", "[optimise]") {
+  Eigen::VectorXd x = start(4);
+  LbfgsOptions o;
+  o.max_iterations = 3000;
+  o.ftol_rel = 1e-14;
+  o.stop_on_signal = false;
+  // Points far from the start throw, as a hyperparameter overflow would.
+  auto f = [&](const Eigen::VectorXd& xx, Eigen::VectorXd& g) {
+    if (xx.cwiseAbs().maxCoeff() > 3) throw NumericalError("parameter out of range");
+    return rosenbrock(xx, g);
+  };
+  const Summary s = minimise_lbfgs(f, x, o);
+  INFO(s.brief_report());
+  CHECK(s.converged);
+  CHECK((x.array() - 1).abs().maxCoeff() < 1e-3);
 }

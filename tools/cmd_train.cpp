@@ -1,0 +1,130 @@
+// tclvm train: fits the GP-LVM (FITC or exact) with L-BFGS and writes a model file.
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include "commands.h"
+#include "compute/make_backend.h"
+#include "data/cmu35.h"
+#include "data/data_source.h"
+#include "data/generated.h"
+#include "data/normalisation.h"
+#include "model/latent_variable_model.h"
+#include "optimise/train.h"
+#include "synth/gait.h"
+#include "util/error.h"
+#include "util/gradient_check.h"
+
+namespace po = boost::program_options;
+
+namespace tclvm::cli {
+
+int run_train(const Args& args) {
+  po::options_description opts("tclvm train: fit a GP-LVM to motion data and save it");
+  std::string data, approx = "fitc", out, device, resume, init = "pca";
+  long q = 3, M = 100, iterations = 1000, checkpoint_every = 0, segment = 0;
+  unsigned seed = 1;
+  double beta = 1e3;
+  bool free_inducing = false, check = false, no_hyperprior = false;
+  opts.add_options()("help,h", "this help")
+      ("data", po::value(&data), "CMU-35 folder (or one holding cmu35/); default $TCLVM_DATA, else the embedded generated gait")
+      ("latent-dim,q", po::value(&q)->default_value(3), "latent dimension q")
+      ("inducing,M", po::value(&M)->default_value(100), "inducing points M (FITC)")
+      ("free-inducing", po::bool_switch(&free_inducing), "optimise Z freely (default: tied to frames round(linspace(1,N,M)))")
+      ("iterations", po::value(&iterations)->default_value(1000), "L-BFGS iterations (objective evaluations), total")
+      ("approx", po::value(&approx)->default_value("fitc"), "fitc | full")
+      ("init", po::value(&init)->default_value("pca"), "pca | random")
+      ("beta", po::value(&beta)->default_value(1e3), "initial noise precision")
+      ("no-hyperprior", po::bool_switch(&no_hyperprior), "drop the eq. 5 prior on the hyperparameters")
+      ("out,o", po::value(&out), "model file to write (.tclvm)")
+      ("device", po::value(&device), "cpu | opencl | opencl:PLATFORM:DEVICE (default $TCLVM_DEVICE or the faster)")
+      ("seed", po::value(&seed)->default_value(1), "seed of the random initialisation")
+      ("checkpoint-every", po::value(&checkpoint_every)->default_value(0), "write --out every K iterations (0: only at the end and on SIGINT/SIGTERM)")
+      ("resume", po::value(&resume), "continue training from this model/checkpoint file")
+      ("check-gradients", po::bool_switch(&check), "finite-difference check of the objective's gradient first (slow for large N)");
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(args).options(opts).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::ostringstream s;
+    s << e.what() << "\n" << opts;
+    throw Error(s.str());
+  }
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return 0;
+  }
+  if (out.empty()) throw Error("--out is required (the model file to write)");
+  if (approx != "fitc" && approx != "full") throw Error("--approx '" + approx + "': accepted fitc, full");
+  auto backend = compute::make_backend(device);
+  std::unique_ptr<model::LatentVariableModel> m;
+  if (!resume.empty()) {
+    m = model::LatentVariableModel::load(*backend, resume);
+    std::printf("resuming %s at iteration %ld (objective %.6f)\n", resume.c_str(),
+                static_cast<long>(m->training.iterations), m->training.objective);
+  } else {
+    data::Dataset ds;
+    std::string source;
+    if (auto dir = data::resolve_cmu35_dir(vm.count("data") ? std::optional<std::string>(data) : std::nullopt)) {
+      ds = data::load_cmu35(*dir, data::cmu35_training_trials());
+      source = "CMU subject 35 training trials (" + dir->string() + ")";
+    } else {
+      ds = data::dataset_from_gait(synth::generate_gait());
+      source = "embedded generated gait";
+    }
+    const Eigen::MatrixXd Yraw = ds.concatenate().Y;
+    const auto norm = data::Normalisation::fit(Yraw);
+    model::ModelConfig c;
+    c.latent_dim = q;
+    c.inducing = M;
+    c.tie_inducing = !free_inducing;
+    c.init = init;
+    c.seed = seed;
+    c.mapping.approx = approx;
+    c.mapping.beta = beta;
+    c.mapping.hyperprior = !no_hyperprior;
+    m = std::make_unique<model::LatentVariableModel>(*backend, c, norm.apply(Yraw),
+                                                     model::Normalisation{norm.bias.transpose(), norm.scale.transpose()});
+    std::printf("data: %s, %ld frames x %ld dims, %zu trials\n", source.c_str(), static_cast<long>(Yraw.rows()),
+                static_cast<long>(Yraw.cols()), ds.trials.size());
+  }
+  const auto& c = m->config();
+  std::printf("model: %s, q = %ld, %s, kernel %s, %ld parameters, backend %s\n", c.mapping.approx.c_str(),
+              static_cast<long>(c.latent_dim),
+              c.mapping.approx == "fitc" ? (std::to_string(c.inducing) + (c.tie_inducing ? " tied" : " free") + " inducing points").c_str() : "exact",
+              c.mapping.kernel.c_str(), static_cast<long>(m->num_params()), backend->name().c_str());
+  if (check) {
+    GradientCheckOptions go;
+    go.names = m->param_names();
+    const auto r = check_gradient([&](const Eigen::VectorXd& t, Eigen::VectorXd* g) { return m->objective(t, g); },
+                                  m->params(), go);
+    std::printf("%s\n", r.report(10).c_str());
+    if (!r.ok) throw NumericalError("gradient check failed: the analytic gradient disagrees with finite differences");
+  }
+  optimise::TrainOptions o;
+  o.lbfgs.max_iterations = iterations;
+  o.lbfgs.segment_length = checkpoint_every;
+  o.lbfgs.checkpoint_every = checkpoint_every;
+  o.checkpoint_path = out;
+  bool warned = false;
+  const long report_every = std::max<long>(1, iterations / 20);
+  const optimise::Summary s = optimise::train(*m, o, [&](const optimise::Progress& p) {
+    if (!warned && m->mapping().likelihood().jitter_grew()) {
+      std::fprintf(stderr, "warning: a Cholesky failed; jitter raised to %g (recorded in the model)\n",
+                   m->mapping().likelihood().jitter());
+      warned = true;
+    }
+    if (p.iteration % report_every == 0 || p.iteration == 1)
+      std::printf("iter %6ld  objective %14.6f  |grad| %10.4g  %7.2f ms/iter  ETA %6.1f s\n", p.iteration,
+                  p.objective, p.gradient_norm, 1e3 * p.seconds_per_iteration, p.eta_seconds);
+    std::fflush(stdout);
+  });
+  m->save(out);
+  std::printf("%s\nwrote %s\n", s.brief_report().c_str(), out.c_str());
+  return s.termination == "NUMERICAL_ERROR" || s.termination == "ERROR" ? 1 : 0;
+}
+
+}  // namespace tclvm::cli
