@@ -1,0 +1,47 @@
+#pragma once
+// The GP posterior at new latent points, with gradients with respect to those points:
+//   mean(x) = k(x, U) W,   var(x) = k(x, x) - k(x, U) Q k(U, x),
+// where U are the inputs the posterior is expressed on (the inducing inputs for FITC, the
+// training latents for the full GP). Reconstruction and simulation optimise or step
+// through single latent points, so this runs on the host (CPU backend, n x M blocks).
+#include <Eigen/Dense>
+#include <memory>
+
+#include "compute/cpu/cpu_backend.h"
+#include "covariance/covariance.h"
+
+namespace tclvm::infer {
+
+using Eigen::Index;
+
+// What a trained likelihood leaves behind for prediction.
+struct PredictiveState {
+  Eigen::MatrixXd inputs;   // U: M x q
+  Eigen::MatrixXd weights;  // W: M x D
+  Eigen::MatrixXd Q;        // M x M, symmetric
+};
+
+class Predictive {
+ public:
+  Predictive(const covariance::Covariance& kernel, PredictiveState state);
+  Predictive(const Predictive& other);
+
+  Index latent_dim() const { return state_.inputs.cols(); }
+  Index output_dim() const { return state_.weights.cols(); }
+
+  // mean: n x D, variance: n (of f, without the observation noise).
+  void predict(const Eigen::MatrixXd& Xs, Eigen::MatrixXd& mean, Eigen::VectorXd& variance) const;
+  // Given dL/dmean (n x D) and dL/dvariance (n), returns dL/dXs (n x q).
+  Eigen::MatrixXd gradient(const Eigen::MatrixXd& Xs, const Eigen::MatrixXd& dmean,
+                           const Eigen::VectorXd& dvariance) const;
+
+  const PredictiveState& state() const { return state_; }
+
+ private:
+  std::unique_ptr<covariance::Covariance> kernel_;
+  PredictiveState state_;
+  mutable compute::CpuBackend cpu_;
+  compute::DeviceMatrix U_;
+};
+
+}  // namespace tclvm::infer

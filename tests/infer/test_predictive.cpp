@@ -1,0 +1,82 @@
+// Predictive mean and variance at new latent points, and their gradient.
+#include <catch2/catch.hpp>
+
+#include <random>
+
+#include "covariance/bias.h"
+#include "covariance/linear.h"
+#include "covariance/rbf.h"
+#include "covariance/sum.h"
+#include "infer/predictive.h"
+#include "util/error.h"
+#include "util/gradient_check.h"
+
+using namespace tclvm;
+using namespace tclvm::infer;
+
+namespace {
+Eigen::MatrixXd random_matrix(Index r, Index c, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0, 1);
+  Eigen::MatrixXd m(r, c);
+  for (Index i = 0; i < m.size(); ++i) m.data()[i] = n(rng);
+  return m;
+}
+PredictiveState random_state(Index M, Index q, Index D) {
+  PredictiveState s;
+  s.inputs = random_matrix(M, q, 1);
+  s.weights = random_matrix(M, D, 2);
+  const Eigen::MatrixXd A = random_matrix(M, M, 3);
+  s.Q = 0.1 * A * A.transpose();
+  return s;
+}
+}  // namespace
+
+TEST_CASE("predictive mean and variance follow their formulas", "[infer][predictive]") {
+  covariance::Rbf k(2, 0.7, 1.3);
+  const auto s = random_state(6, 2, 3);
+  Predictive p(k, s);
+  const Eigen::MatrixXd Xs = random_matrix(4, 2, 4);
+  Eigen::MatrixXd mean;
+  Eigen::VectorXd var;
+  p.predict(Xs, mean, var);
+  for (Index i = 0; i < 4; ++i) {
+    Eigen::RowVectorXd kx(6);
+    for (Index j = 0; j < 6; ++j) kx[j] = 1.3 * std::exp(-0.35 * (Xs.row(i) - s.inputs.row(j)).squaredNorm());
+    CHECK((mean.row(i) - kx * s.weights).norm() < 1e-12);
+    CHECK(var[i] == Approx(1.3 - kx * s.Q * kx.transpose()).epsilon(1e-12));
+  }
+}
+
+TEST_CASE("predictive gradient matches finite differences", "[infer][predictive][gradient]") {
+  // A kernel whose diagonal depends on x (linear), so the diagonal gradient is exercised.
+  covariance::Rbf rbf(3, 0.5, 1.0);
+  covariance::Linear lin(3, 0.3);
+  covariance::Bias bias(3, 0.2);
+  const auto k = covariance::make_sum({&rbf, &lin, &bias});
+  Predictive p(*k, random_state(7, 3, 4));
+  const Eigen::MatrixXd target = random_matrix(2, 4, 5);
+  const Eigen::VectorXd vw = random_matrix(2, 1, 6).col(0);
+  auto f = [&](const Eigen::VectorXd& x, Eigen::VectorXd* g) {
+    const Eigen::MatrixXd Xs = x.reshaped(2, 3);
+    Eigen::MatrixXd mean;
+    Eigen::VectorXd var;
+    p.predict(Xs, mean, var);
+    if (g) *g = p.gradient(Xs, mean - target, vw).reshaped();
+    return 0.5 * (mean - target).squaredNorm() + vw.dot(var);
+  };
+  const auto r = check_gradient(f, random_matrix(6, 1, 7).col(0));
+  INFO(r.report());
+  CHECK(r.ok);
+}
+
+TEST_CASE("predictive rejects inconsistent shapes", "[infer][predictive][errors]") {
+  covariance::Rbf k(2);
+  auto s = random_state(5, 2, 3);
+  s.Q = Eigen::MatrixXd::Zero(4, 4);
+  CHECK_THROWS_WITH(Predictive(k, s), Catch::Contains("Q is 4x4"));
+  Predictive p(k, random_state(5, 2, 3));
+  Eigen::MatrixXd m;
+  Eigen::VectorXd v;
+  CHECK_THROWS_WITH(p.predict(Eigen::MatrixXd::Zero(1, 3), m, v), Catch::Contains("3 columns"));
+}
