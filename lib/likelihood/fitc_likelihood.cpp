@@ -11,15 +11,19 @@ namespace tclvm::likelihood {
 using compute::Transpose;
 
 FitcLikelihood::FitcLikelihood(Backend& backend, Eigen::MatrixXd Y)
-    : Likelihood(backend, std::move(Y)) {}
+    : Likelihood(backend, std::move(Y)) {
+  // Y^T (D x N): alpha^T = Y^T - c'^T K_uf has the layout of K_uf, so its per-point norms
+  // are column dots and the G_uf update is a plain gemm.
+  Yt_ = backend_.upload(Y_.transpose());
+}
 
 void FitcLikelihood::ensure_workspace(Index M) {
   if (M == M_) return;
   Backend& b = backend_;
   const Index N = Y_.rows(), D = Y_.cols();
   Kuu_ = b.allocate(M, M);
-  Lu_d_ = b.allocate(M, M);
-  La_d_ = b.allocate(M, M);
+  KuuInv_d_ = b.allocate(M, M);
+  Sigma_d_ = b.allocate(M, M);
   A_d_ = b.allocate(M, M);
   GKuu_d_ = b.allocate(M, M);
   VgVt_d_ = b.allocate(M, M);
@@ -32,9 +36,7 @@ void FitcLikelihood::ensure_workspace(Index M) {
   FT_d_ = b.allocate(M, D);
   nvec1_ = b.allocate(N, 1);
   nvec2_ = b.allocate(N, 1);
-  alpha_ = b.allocate(N, D);
-  alpha2_ = b.allocate(N, D);
-  onesD_ = b.upload(Eigen::VectorXd::Ones(D));
+  alphaT_ = b.allocate(D, N);
   M_ = M;
 }
 
@@ -52,18 +54,22 @@ double FitcLikelihood::evaluate(const DeviceMatrix& X, const DeviceMatrix* Z, co
   ensure_workspace(M);
   Backend& b = backend_;
   const double beta = std::exp(log_beta);
-
-  // K_uu on the host, factorised with jitter if needed.
+  // Every N x M product is a gemm/syrk with an M x M matrix formed on the host from the
+  // Cholesky factors (triangular solves with N right-hand sides are several times slower
+  // than gemm on both backends). V = L_uu^-1 K_uf is never formed:
+  //   diag Q_ff = colsum(K_uf .* K_uu^-1 K_uf),  V Lambda^-1 V^T = L_uu^-1 S L_uu^-T,
+  //   S = K_uf Lambda^-1 K_fu,  V^T A^-1 V = K_fu Sigma K_uf,  Sigma = L_uu^-T A^-1 L_uu^-1.
   k.square(b, *Z, Kuu_);
   b.download(Kuu_, Kuu_h_);
   if (jitter_cholesky(Kuu_h_, jitter_, Lu_, "FITC K_uu")) jitter_grew_ = true;
-  b.write(Lu_, Lu_d_);
+  Linv_ = Eigen::MatrixXd::Identity(M, M);
+  Lu_.triangularView<Eigen::Lower>().solveInPlace(Linv_);
+  KuuInv_ = Linv_.transpose() * Linv_;
+  b.write(KuuInv_, KuuInv_d_);
 
-  // V = L_uu^-1 K_uf; diag Q_ff = column norms of V.
   k.cross(b, *Z, X, Kuf_);
-  b.copy(Kuf_, V_);
-  b.trsm_lower(Transpose::No, Lu_d_, V_);
-  b.column_dots(V_, V_, nvec1_);
+  b.gemm(Transpose::No, Transpose::No, 1.0, KuuInv_d_, Kuf_, 0.0, V_);  // V_ = K_uu^-1 K_uf
+  b.column_dots(Kuf_, V_, nvec1_);
   b.download(nvec1_, tmpN_);
   qd_ = tmpN_.col(0);
   k.diag(b, X, nvec2_);
@@ -80,25 +86,25 @@ double FitcLikelihood::evaluate(const DeviceMatrix& X, const DeviceMatrix* Z, co
     }
   inv_lambda_ = lambda_.cwiseInverse();
 
-  // A = I + V Lambda^-1 V^T (syrk of V Lambda^-1/2).
+  // S = K_uf Lambda^-1 K_fu (syrk of K_uf Lambda^-1/2), then W1 = K_uf Lambda^-1, B' = W1 Y.
   b.write(inv_lambda_.cwiseSqrt(), nvec1_);
-  b.copy(V_, W1_);
+  b.copy(Kuf_, W1_);
   b.scale_columns(nvec1_, W1_);
   b.syrk(Transpose::No, 1.0, W1_, 0.0, A_d_);
+  b.scale_columns(nvec1_, W1_);
+  b.gemm(Transpose::No, Transpose::Yes, 1.0, W1_, Yt_, 0.0, B_d_);
   b.download(A_d_, A_);
+  b.download(B_d_, B_);
+  A_ = (Linv_ * A_ * Linv_.transpose()).eval();
+  A_ = (0.5 * (A_ + A_.transpose())).eval();
   A_.diagonal().array() += 1.0;
   {
     double no_jitter = 0;
     jitter_cholesky(A_, no_jitter, La_, "FITC A = I + V Lambda^-1 V^T");
-    if (no_jitter != 0) {
-      // A's eigenvalues are >= 1: failing here means the inputs are broken, not conditioning.
+    if (no_jitter != 0)  // A's eigenvalues are >= 1: failing means broken inputs
       throw NumericalError("FITC A = I + V Lambda^-1 V^T is not positive definite");
-    }
   }
-  // B = V Lambda^-1 Y (W1 becomes V Lambda^-1); c = A^-1 B.
-  b.scale_columns(nvec1_, W1_);
-  b.gemm(Transpose::No, Transpose::No, 1.0, W1_, Yd_, 0.0, B_d_);
-  b.download(B_d_, B_);
+  B_ = (Linv_ * B_).eval();  // B = V Lambda^-1 Y
   c_ = La_.triangularView<Eigen::Lower>().solve(B_);
   const double quad_A = c_.squaredNorm();  // tr(B^T A^-1 B)
   La_.transpose().triangularView<Eigen::Upper>().solveInPlace(c_);
@@ -111,53 +117,43 @@ double FitcLikelihood::evaluate(const DeviceMatrix& X, const DeviceMatrix* Z, co
   if (!std::isfinite(value)) throw NumericalError("FITC objective is not finite");
   if (!grad) return value;
 
-  // alpha = C^-1 Y = Lambda^-1 (Y - V^T c)   (N x D)
-  b.write(c_, c_d_);
-  b.copy(Yd_, alpha_);
-  b.gemm(Transpose::Yes, Transpose::No, -1.0, V_, c_d_, 1.0, alpha_);
+  // alpha^T = (C^-1 Y)^T = (Y^T - c'^T K_uf) Lambda^-1, c' = L_uu^-T c   (D x N)
+  b.write(Linv_.transpose() * c_, c_d_);
+  b.copy(Yt_, alphaT_);
+  b.gemm(Transpose::Yes, Transpose::No, -1.0, c_d_, Kuf_, 1.0, alphaT_);
   b.write(inv_lambda_, nvec1_);
-  b.scale_rows(nvec1_, alpha_);
-  // |alpha_i|^2 per row.
-  b.copy(alpha_, alpha2_);
-  b.hadamard(alpha_, alpha2_);
-  b.gemv(Transpose::No, 1.0, alpha2_, onesD_, 0.0, nvec2_);
+  b.scale_columns(nvec1_, alphaT_);
+  b.column_dots(alphaT_, alphaT_, nvec2_);
   b.download(nvec2_, tmpN_);
   const Eigen::VectorXd aa = tmpN_.col(0);
 
-  // U = La^-1 V gives diag(V^T A^-1 V); then H = La^-T U = A^-1 V (in W1).
-  b.write(La_, La_d_);
-  b.copy(V_, W1_);
-  b.trsm_lower(Transpose::No, La_d_, W1_);
-  b.column_dots(W1_, W1_, nvec1_);
-  b.download(nvec1_, tmpN_);
-  // g = dL/dLambda = dL/d diag K_ff = 1/2 (D diag C^-1 - |alpha_i|^2)
-  g_ = 0.5 * (D * (inv_lambda_ - inv_lambda_.cwiseProduct(inv_lambda_).cwiseProduct(tmpN_.col(0))) - aa);
-  b.trsm_lower(Transpose::Yes, La_d_, W1_);
-
-  // G_uf = L_uu^-T (D H Lambda^-1 - 2 V diag g) - F^T alpha^T, F^T = L_uu^-T (V alpha).
-  b.write(D * inv_lambda_, nvec1_);
-  b.scale_columns(nvec1_, W1_);
-  b.copy(V_, W2_);
-  b.write(g_, nvec2_);
-  b.scale_columns(nvec2_, W2_);
-  b.gemm(Transpose::No, Transpose::Yes, 1.0, V_, W2_, 0.0, VgVt_d_);  // V diag(g) V^T
-  b.axpy(-2.0, W2_, W1_);
-  b.trsm_lower(Transpose::Yes, Lu_d_, W1_);
-  // V alpha = B - (A - I) c, all M x D on the host.
-  const Eigen::MatrixXd Valpha = B_ - A_ * c_ + c_;
-  const Eigen::MatrixXd FT = Lu_.transpose().triangularView<Eigen::Upper>().solve(Valpha);
-  b.write(FT, FT_d_);
-  b.gemm(Transpose::No, Transpose::Yes, -1.0, FT_d_, alpha_, 1.0, W1_);  // W1 = G_uf
-
-  // dL/dK_uu = -1/2 L_uu^-T [D (I - A^-1) - 2 V diag(g) V^T - (V alpha)(V alpha)^T] L_uu^-1
-  b.download(VgVt_d_, VgVt_);
+  // W1 = Sigma K_uf; diag(V^T A^-1 V) = colsum(K_uf .* W1).
   Eigen::MatrixXd Ainv = Eigen::MatrixXd::Identity(M, M);
   La_.triangularView<Eigen::Lower>().solveInPlace(Ainv);
   Ainv = (Ainv.transpose() * Ainv).eval();
-  Eigen::MatrixXd inner = -D * Ainv - 2.0 * VgVt_ - Valpha * Valpha.transpose();
-  inner.diagonal().array() += D;
-  Eigen::MatrixXd GKuu = Lu_.transpose().triangularView<Eigen::Upper>().solve(inner);
-  GKuu = Lu_.transpose().triangularView<Eigen::Upper>().solve(GKuu.transpose().eval()).transpose().eval();
+  const Eigen::MatrixXd Sigma = Linv_.transpose() * Ainv * Linv_;
+  b.write(Sigma, Sigma_d_);
+  b.gemm(Transpose::No, Transpose::No, 1.0, Sigma_d_, Kuf_, 0.0, W1_);
+  b.column_dots(Kuf_, W1_, nvec1_);
+  b.download(nvec1_, tmpN_);
+  // g = dL/dLambda = dL/d diag K_ff = 1/2 (D diag C^-1 - |alpha_i|^2)
+  g_ = 0.5 * (D * (inv_lambda_ - inv_lambda_.cwiseProduct(inv_lambda_).cwiseProduct(tmpN_.col(0))) - aa);
+
+  // G_uf = D Sigma K_uf Lambda^-1 - 2 K_uu^-1 K_uf diag(g) - F^T alpha^T, F^T = L_uu^-T V alpha.
+  b.write(D * inv_lambda_, nvec1_);
+  b.scale_columns(nvec1_, W1_);
+  b.write(g_, nvec2_);
+  b.scale_columns(nvec2_, V_);  // V_ = K_uu^-1 K_uf diag(g)
+  b.gemm(Transpose::No, Transpose::Yes, 1.0, Kuf_, V_, 0.0, VgVt_d_);  // K_uf diag(g) K_fu K_uu^-1
+  b.axpy(-2.0, V_, W1_);
+  const Eigen::MatrixXd Valpha = B_ - A_ * c_ + c_;  // V alpha = B - (A - I) c
+  const Eigen::MatrixXd FT = Lu_.transpose().triangularView<Eigen::Upper>().solve(Valpha);
+  b.write(FT, FT_d_);
+  b.gemm(Transpose::No, Transpose::No, -1.0, FT_d_, alphaT_, 1.0, W1_);  // W1 = G_uf
+
+  // dL/dK_uu = -1/2 [D (K_uu^-1 - Sigma) - 2 K_uu^-1 K_uf diag(g) K_fu K_uu^-1 - F^T F]
+  b.download(VgVt_d_, VgVt_);
+  Eigen::MatrixXd GKuu = D * (KuuInv_ - Sigma) - 2.0 * (KuuInv_ * VgVt_) - FT * FT.transpose();
   GKuu = (-0.25 * (GKuu + GKuu.transpose())).eval();  // eval: transpose aliasing
   b.write(GKuu, GKuu_d_);
 

@@ -24,10 +24,10 @@ class FitcLikelihood final : public Likelihood {
   void ensure_workspace(Index M);
   Index M_ = -1;
   // Device workspace (allocated once per M): M x N, M x M, N x 1, M x D.
-  DeviceMatrix Kuu_, Lu_d_, La_d_, Kuf_, V_, W1_, W2_, A_d_, B_d_, c_d_, FT_d_, GKuu_d_, VgVt_d_;
-  DeviceMatrix nvec1_, nvec2_, alpha_, alpha2_, onesD_;
+  DeviceMatrix Kuu_, KuuInv_d_, Sigma_d_, Kuf_, V_, W1_, W2_, A_d_, B_d_, c_d_, FT_d_, GKuu_d_, VgVt_d_;
+  DeviceMatrix nvec1_, nvec2_, alphaT_, Yt_;
   // Host state of the last evaluation (for gradients and prediction).
-  Eigen::MatrixXd Kuu_h_, Lu_, A_, La_, B_, c_, VgVt_, tmpN_;
+  Eigen::MatrixXd Kuu_h_, Lu_, Linv_, KuuInv_, A_, La_, B_, c_, VgVt_, tmpN_;
   Eigen::VectorXd dKff_, qd_, lambda_, inv_lambda_, g_;
 };
 

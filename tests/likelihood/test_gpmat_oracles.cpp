@@ -50,7 +50,9 @@ TEST_CASE("FITC reproduces GPmat's gpFitc oracle", "[likelihood][oracle][fitc]")
     // Our objective is -log p; the oracle is log p.
     const double v = p(p.pack(X, Xu, log_beta), &g);
     const double ll = j.at("log_likelihood").at("value").number();
-    CHECK(std::abs(-v - ll) <= 1e-12 * std::abs(ll));
+    // 1e-11: FITC multiplies by explicit M x M inverses of the Cholesky factors (gemm
+    // instead of triangular solves, for speed), which costs about 1e-12 relative here.
+    CHECK(std::abs(-v - ll) <= 1e-11 * std::abs(ll));
     CHECK(lik.jitter() == 0);
     const Eigen::MatrixXd dXu = -Eigen::Map<const Eigen::MatrixXd>(g.data() + 1000, 50, 2);
     const Eigen::MatrixXd oracle_dXu = j.at("gradients").at("dll_dX_u").at("value").matrix();

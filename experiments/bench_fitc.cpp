@@ -1,0 +1,205 @@
+// bench_fitc: the Table 1 workload (CMU-35 training set: N = 2613, D = 59, q = 3, M = 100
+// tied inducing points, FITC, RBF + bias + white): median time of one objective+gradient
+// per backend and wall time of L-BFGS training; then N in {1e4, 1e5} (the data tiled with
+// noise) at M = 100 and 500, each in a child process so its peak memory is its own.
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <random>
+#include <sstream>
+#include <ctime>
+
+#include "compute/make_backend.h"
+#include "data/cmu35.h"
+#include "data/data_source.h"
+#include "data/normalisation.h"
+#include "model/latent_variable_model.h"
+#include "optimise/train.h"
+#include "util/error.h"
+
+namespace po = boost::program_options;
+using namespace tclvm;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// A stand-in of the CMU shape when there is no data: smooth functions of a 3-D walk-like
+// latent path plus noise, normalised.
+Eigen::MatrixXd generated(long N, long D, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0, 1);
+  Eigen::MatrixXd W(4, D);
+  for (long i = 0; i < W.size(); ++i) W.data()[i] = n(rng);
+  Eigen::MatrixXd Y(N, D);
+  for (long i = 0; i < N; ++i) {
+    const double t = 0.2 * i;
+    Eigen::RowVector4d z(std::cos(t), std::sin(t), std::cos(2 * t), 0.01 * (i % 100));
+    Y.row(i) = (z * W).array().sin();
+    for (long d = 0; d < D; ++d) Y(i, d) += 0.05 * n(rng);
+  }
+  return Y;
+}
+
+Eigen::MatrixXd tile(const Eigen::MatrixXd& Y, long N, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n(0, 0.05);
+  Eigen::MatrixXd T(N, Y.cols());
+  for (long i = 0; i < N; ++i)
+    for (long d = 0; d < Y.cols(); ++d) T(i, d) = Y(i % Y.rows(), d) + n(rng);
+  return T;
+}
+
+model::ModelConfig table1_config(long M) {
+  model::ModelConfig c;
+  c.latent_dim = 3;
+  c.inducing = M;
+  c.mapping.approx = "fitc";
+  return c;
+}
+
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+// Median wall time of one objective+gradient; cpu_ms gets the process CPU time per
+// evaluation (all threads), which tells how much of the wall time a loaded machine took.
+double median_eval_ms(model::LatentVariableModel& m, int reps, double* cpu_ms = nullptr) {
+  Eigen::VectorXd t = m.params(), g;
+  m.objective(t, &g);  // warm-up (allocations, kernel compilation)
+  std::vector<double> ms;
+  const double c0 = cpu_seconds();
+  for (int r = 0; r < reps; ++r) {
+    const auto a = Clock::now();
+    m.objective(t, &g);
+    m.backend().finish();
+    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - a).count());
+  }
+  if (cpu_ms) *cpu_ms = 1e3 * (cpu_seconds() - c0) / reps;
+  std::sort(ms.begin(), ms.end());
+  return ms[ms.size() / 2];
+}
+
+double peak_rss_mib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss / 1024.0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  po::options_description opts("bench_fitc: FITC objective+gradient timings");
+  std::string data, devices = "cpu,opencl", train_device;
+  int reps = 30;
+  long iterations = 1000;
+  bool no_scaling = false;
+  opts.add_options()("help,h", "this help")
+      ("data", po::value(&data), "CMU-35 folder (default $TCLVM_DATA, else a generated stand-in)")
+      ("devices", po::value(&devices)->default_value(devices), "comma-separated backends to time")
+      ("reps", po::value(&reps)->default_value(reps), "evaluations per median")
+      ("iterations", po::value(&iterations)->default_value(iterations), "L-BFGS iterations to time (0: skip)")
+      ("train-device", po::value(&train_device), "backend for the L-BFGS run (default: the faster)")
+      ("no-scaling", po::bool_switch(&no_scaling), "skip the N = 1e4, 1e5 runs");
+  po::variables_map vm;
+  try {
+    po::store(po::parse_command_line(argc, argv, opts), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::cerr << "bench_fitc: " << e.what() << "\n" << opts;
+    return 2;
+  }
+  if (vm.count("help")) {
+    std::cout << opts;
+    return 0;
+  }
+  try {
+    Eigen::MatrixXd Y;
+    std::string source;
+    if (auto dir = data::resolve_cmu35_dir(vm.count("data") ? std::optional<std::string>(data) : std::nullopt)) {
+      const Eigen::MatrixXd raw = data::load_cmu35(*dir, data::cmu35_training_trials()).concatenate().Y;
+      Y = data::Normalisation::fit(raw).apply(raw);
+      source = "CMU-35 training set";
+    } else {
+      Y = data::Normalisation::fit(generated(2613, 59, 1)).apply(generated(2613, 59, 1));
+      source = "generated stand-in";
+    }
+    std::printf("workload: %s, N = %ld, D = %ld, q = 3, M = 100 tied, FITC, rbf+bias+white\n", source.c_str(),
+                static_cast<long>(Y.rows()), static_cast<long>(Y.cols()));
+    std::vector<std::string> list;
+    {
+      std::stringstream ss(devices);
+      std::string d;
+      while (std::getline(ss, d, ',')) list.push_back(d);
+    }
+    std::string fastest;
+    double best = 1e300;
+    for (const auto& d : list) {
+      std::unique_ptr<compute::Backend> b;
+      try {
+        b = compute::make_backend(d);
+      } catch (const std::exception& e) {
+        std::printf("  %-28s unavailable: %s\n", d.c_str(), e.what());
+        continue;
+      }
+      model::LatentVariableModel m(*b, table1_config(100), Y, {});
+      double cpu_ms = 0;
+      const double ms = median_eval_ms(m, reps, &cpu_ms);
+      std::printf("  %-28s %8.2f ms per objective+gradient (median of %d; process CPU %.2f ms each)\n",
+                  b->name().c_str(), ms, reps, cpu_ms);
+      if (ms < best) {
+        best = ms;
+        fastest = d;
+      }
+    }
+    if (iterations > 0 && !fastest.empty()) {
+      const std::string dev = train_device.empty() ? fastest : train_device;
+      auto b = compute::make_backend(dev);
+      model::LatentVariableModel m(*b, table1_config(100), Y, {});
+      optimise::TrainOptions o;
+      o.lbfgs.max_iterations = iterations;
+      o.lbfgs.stop_on_signal = false;
+      const auto a = Clock::now();
+      const double c0 = cpu_seconds();
+      const auto s = optimise::train(m, o);
+      const double sec = std::chrono::duration<double>(Clock::now() - a).count();
+      std::printf("  L-BFGS on %s: %ld iterations in %.2f s wall, %.2f s CPU (%.2f ms/iteration); %s, objective %.2f -> %.2f\n",
+                  b->name().c_str(), s.iterations, sec, cpu_seconds() - c0, 1e3 * sec / std::max<long>(s.iterations, 1),
+                  s.termination.c_str(), s.initial_objective, s.final_objective);
+    }
+    if (!no_scaling && !fastest.empty()) {
+      std::printf("scaling (%s, data tiled with N(0, 0.05^2) noise; each run in its own process):\n", fastest.c_str());
+      for (long N : {10000L, 100000L})
+        for (long M : {100L, 500L}) {
+          std::fflush(stdout);
+          const pid_t pid = fork();
+          if (pid == 0) {
+            try {
+              auto b = compute::make_backend(fastest);
+              model::LatentVariableModel m(*b, table1_config(M), tile(Y, N, 7), {});
+              const double ms = median_eval_ms(m, N >= 100000 ? 3 : 5);
+              std::printf("  N = %6ld  M = %3ld  %9.1f ms per objective+gradient  peak memory %7.1f MiB\n", N, M, ms,
+                          peak_rss_mib());
+            } catch (const std::exception& e) {
+              std::printf("  N = %6ld  M = %3ld  failed: %s\n", N, M, e.what());
+            }
+            std::fflush(stdout);
+            _exit(0);
+          }
+          int st = 0;
+          waitpid(pid, &st, 0);
+        }
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_fitc: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
