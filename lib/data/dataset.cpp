@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "mocap/pose59.h"
 #include "util/error.h"
 
 namespace tclvm::data {
@@ -12,6 +13,23 @@ int Sequences::sequence_of(long row) const {
                 std::to_string(starts.empty() ? -1 : starts.back() - 1));
   const auto it = std::upper_bound(starts.begin(), starts.end(), row);
   return static_cast<int>(it - starts.begin()) - 1;
+}
+
+mocap::Motion reconstruct_motion(const Trial& trial, const Eigen::MatrixXd& Y) {
+  if (!trial.motion)
+    throw Error("reconstruct_motion: trial " + trial.name + " kept no channels (load it with keep_channels)");
+  const Eigen::MatrixXd& original = trial.motion->channels;
+  if (original.rows() < 1 || original.cols() != mocap::kCmuChannels)
+    throw Error("reconstruct_motion: trial " + trial.name + " has a " + std::to_string(original.rows()) + " x " +
+                std::to_string(original.cols()) + " channel matrix, expected T x 62");
+  const Eigen::MatrixXd rest = mocap::pose59_to_channels(Y, mocap::pose59_start(original), original.row(0));
+  mocap::Motion m;
+  m.channels.resize(rest.rows() + 1, mocap::kCmuChannels);
+  m.channels.row(0) = original.row(0);
+  m.channels.bottomRows(rest.rows()) = rest;
+  for (long t = 0; t < m.channels.rows(); ++t) m.frame_numbers.push_back(t + 1);
+  m.frames_per_second = trial.motion->frames_per_second;
+  return m;
 }
 
 int Dataset::dim() const {

@@ -43,6 +43,13 @@ struct Sequences {
   int sequence_of(long row) const;
 };
 
+// The T x 62 channel sequence (degrees) of 59-dim rows Y (e.g. a reconstruction of
+// trial.Y) rendered from the trial's own first frame: frame 0 is the trial's, the rest
+// come from pose59_to_channels with the trial's starting root, and the six channels the
+// pose vector drops take the trial's first-frame values. tclvm::Error when the trial
+// kept no channels (load it with keep_channels) or Y has not 59 columns.
+mocap::Motion reconstruct_motion(const Trial& trial, const Eigen::MatrixXd& Y);
+
 struct Dataset {
   std::vector<Trial> trials;
   // The skeleton every trial's channels belong to (for rendering and export).

@@ -116,3 +116,19 @@ TEST_CASE("cmu35: a folder with a trial missing names that file", "[cmu35][share
   CHECK_THROWS_WITH(load_cmu35(dir, {3}), Contains("missing " + (dir / "30fps" / "35_03.amc").string()) &&
                                                Contains("expected trial 35_03 at 30 fps"));
 }
+
+TEST_CASE("cmu35: reconstruct_motion renders 59-dim rows from the trial's first frame", "[cmu35][shared-data]") {
+  TCLVM_REQUIRE_SHARED_DATA(data);
+  const mocap::Skeleton s = read_cmu35_skeleton(data / "cmu35");
+  const Trial t = load_cmu35_trial(data / "cmu35", s, 29, true);
+  const mocap::Motion m = reconstruct_motion(t, t.Y);
+  REQUIRE(m.frame_count() == t.motion->frame_count());
+  CHECK(m.channels.row(0) == t.motion->channels.row(0));
+  CHECK(m.frames_per_second == 30.0);
+  CHECK(m.frame_numbers.back() == m.frame_count());
+  // 35_29 has every angle within (-90, 90): the round trip is exact to 1e-9.
+  CHECK((m.channels - t.motion->channels).cwiseAbs().maxCoeff() < 1e-9);
+  Trial bare = t;
+  bare.motion.reset();
+  CHECK_THROWS_WITH(reconstruct_motion(bare, t.Y), Contains("kept no channels"));
+}
