@@ -1,0 +1,171 @@
+#include "infer/reconstruct.h"
+
+#include <cmath>
+
+#include "optimise/lbfgs.h"
+#include "util/error.h"
+
+namespace tclvm::infer {
+
+Observed Observed::missing_columns(Index T, Index D, const std::vector<Index>& columns, Index from) {
+  Observed o;
+  o.mask.setConstant(T, D, true);
+  for (Index c : columns) {
+    if (c < 0 || c >= D) throw Error("missing column " + std::to_string(c) + " outside [0, " + std::to_string(D) + ")");
+    for (Index t = std::max<Index>(from, 0); t < T; ++t) o.mask(t, c) = false;
+  }
+  return o;
+}
+
+double frame_negative_log_likelihood(const Predictive& mapping, double noise, const Eigen::MatrixXd& X,
+                                     const Eigen::MatrixXd& Y, const Observed& observed, Eigen::MatrixXd* dX) {
+  if (X.rows() != Y.rows() || observed.rows() != Y.rows() || observed.mask.cols() != Y.cols() ||
+      Y.cols() != mapping.output_dim())
+    throw Error("frame likelihood: X has " + std::to_string(X.rows()) + " rows, Y is " + std::to_string(Y.rows()) +
+                "x" + std::to_string(Y.cols()) + ", the mask " + std::to_string(observed.rows()) + "x" +
+                std::to_string(observed.mask.cols()) + " and the mapping has " +
+                std::to_string(mapping.output_dim()) + " outputs");
+  Eigen::MatrixXd mean;
+  Eigen::VectorXd var;
+  mapping.predict(X, mean, var);
+  const Eigen::MatrixXd present = observed.mask.cast<double>();
+  const Eigen::MatrixXd r = (Y - mean).cwiseProduct(present);
+  const Eigen::VectorXd s = (var.array() + noise).matrix();
+  const Eigen::VectorXd n = present.rowwise().sum();
+  double value = 0;
+  for (Index t = 0; t < X.rows(); ++t) {
+    if (!(s[t] > 0)) throw NumericalError("frame likelihood: predictive variance " + std::to_string(s[t]) +
+                                          " <= 0 at frame " + std::to_string(t));
+    value += 0.5 * r.row(t).squaredNorm() / s[t] + 0.5 * n[t] * std::log(2 * M_PI * s[t]);
+  }
+  if (dX) {
+    const Eigen::MatrixXd dmean = -(s.cwiseInverse().asDiagonal() * r);
+    const Eigen::VectorXd dvar = (0.5 * n.array() / s.array() -
+                                  0.5 * r.rowwise().squaredNorm().array() / s.array().square()).matrix();
+    *dX += mapping.gradient(X, dmean, dvar);
+  }
+  return value;
+}
+
+namespace {
+optimise::LbfgsOptions quiet_options(long iterations) {
+  optimise::LbfgsOptions o;
+  o.max_iterations = iterations;
+  o.ftol_rel = 1e-10;
+  o.stop_on_signal = false;
+  o.checkpoint_on_signal = false;
+  return o;
+}
+
+// -log N(X | 0, v I) (v = 0: no prior), dX += its gradient.
+double latent_prior(const Eigen::MatrixXd& X, double v, Eigen::MatrixXd* dX) {
+  if (v == 0) return 0;
+  if (!(v > 0)) throw Error("reconstruction: latent prior variance must be >= 0, got " + std::to_string(v));
+  if (dX) *dX += X / v;
+  return 0.5 * X.squaredNorm() / v + 0.5 * X.size() * std::log(2 * M_PI * v);
+}
+
+// The posterior mean fills the missing entries; present entries are kept as given.
+Eigen::MatrixXd complete_with_mean(const Predictive& mapping, const Eigen::MatrixXd& X,
+                                   const Eigen::MatrixXd& Y, const Observed& observed) {
+  Eigen::MatrixXd mean;
+  Eigen::VectorXd var;
+  mapping.predict(X, mean, var);
+  return observed.mask.select(Y, mean);
+}
+}  // namespace
+
+Reconstruction reconstruct_points(const Predictive& mapping, const Eigen::MatrixXd& Y, const Observed& observed,
+                                  const Eigen::MatrixXd& candidates, const ReconstructionOptions& options) {
+  const Index T = Y.rows(), q = mapping.latent_dim();
+  if (candidates.rows() < 1 || candidates.cols() != q)
+    throw Error("point reconstruction: candidates are " + std::to_string(candidates.rows()) + "x" +
+                std::to_string(candidates.cols()) + ", need at least one row of " + std::to_string(q));
+  Reconstruction out;
+  out.X.resize(T, q);
+  for (Index t = 0; t < T; ++t) {
+    Observed one;
+    one.mask = observed.mask.row(t);
+    const Eigen::MatrixXd y = Y.row(t);
+    // The candidate whose predictive likelihood of the present columns is highest.
+    Index best = 0;
+    double best_value = INFINITY;
+    for (Index c = 0; c < candidates.rows(); ++c) {
+      const Eigen::MatrixXd xc = candidates.row(c);
+      const double v = frame_negative_log_likelihood(mapping, options.noise_variance, xc, y, one, nullptr) +
+                       latent_prior(xc, options.latent_prior_variance, nullptr);
+      if (v < best_value) best_value = v, best = c;
+    }
+    Eigen::VectorXd x = candidates.row(best).transpose();
+    const auto f = [&](const Eigen::VectorXd& xv, Eigen::VectorXd& g) {
+      Eigen::MatrixXd dX = Eigen::MatrixXd::Zero(1, q);
+      const Eigen::MatrixXd xm = xv.transpose();
+      const double v = frame_negative_log_likelihood(mapping, options.noise_variance, xm, y, one, &dX) +
+                       latent_prior(xm, options.latent_prior_variance, &dX);
+      g = dX.row(0).transpose();
+      return v;
+    };
+    const auto summary = optimise::minimise_lbfgs(f, x, quiet_options(options.iterations));
+    out.X.row(t) = x.transpose();
+    out.objective += summary.final_objective;
+  }
+  out.Y = complete_with_mean(mapping, out.X, Y, observed);
+  return out;
+}
+
+double dynamics_negative_log_likelihood(const DynamicsPredictive& dyn, const Eigen::MatrixXd& X, Eigen::MatrixXd* dX) {
+  if (!dyn.dynamics) throw Error("dynamics likelihood: no dynamics model given");
+  const Index T = X.rows(), q = X.cols();
+  if (T < 2) return 0;
+  if (dyn.dynamics->latent_dim() != q || dyn.dynamics->output_dim() != q)
+    throw Error("dynamics likelihood: the dynamics maps " + std::to_string(dyn.dynamics->latent_dim()) + " to " +
+                std::to_string(dyn.dynamics->output_dim()) + " dimensions, the trajectory has " + std::to_string(q));
+  const Eigen::MatrixXd Xin = X.topRows(T - 1);
+  Eigen::MatrixXd target = X.bottomRows(T - 1);
+  if (dyn.difference) target -= Xin;
+  Eigen::MatrixXd mean;
+  Eigen::VectorXd var;
+  dyn.dynamics->predict(Xin, mean, var);
+  const Eigen::MatrixXd r = target - mean;
+  const Eigen::VectorXd s = (var.array() + dyn.noise_variance).matrix();
+  double value = 0;
+  for (Index t = 0; t + 1 < T; ++t) {
+    if (!(s[t] > 0)) throw NumericalError("dynamics likelihood: predictive variance <= 0 at frame " + std::to_string(t));
+    value += 0.5 * r.row(t).squaredNorm() / s[t] + 0.5 * q * std::log(2 * M_PI * s[t]);
+  }
+  if (dX) {
+    const Eigen::MatrixXd dtarget = s.cwiseInverse().asDiagonal() * r;
+    const Eigen::VectorXd dvar = (0.5 * q / s.array() - 0.5 * r.rowwise().squaredNorm().array() / s.array().square()).matrix();
+    dX->bottomRows(T - 1) += dtarget;
+    if (dyn.difference) dX->topRows(T - 1) -= dtarget;
+    dX->topRows(T - 1) += dyn.dynamics->gradient(Xin, -dtarget, dvar);
+  }
+  return value;
+}
+
+Reconstruction reconstruct_sequence(const Predictive& mapping, const DynamicsPredictive& dynamics,
+                                    const Eigen::MatrixXd& Y, const Observed& observed,
+                                    const Eigen::MatrixXd& start, const ReconstructionOptions& options) {
+  const Index T = Y.rows(), q = mapping.latent_dim();
+  if (start.rows() != T || start.cols() != q)
+    throw Error("sequence reconstruction: start is " + std::to_string(start.rows()) + "x" +
+                std::to_string(start.cols()) + ", expected " + std::to_string(T) + "x" + std::to_string(q));
+  Eigen::VectorXd x = start.reshaped();
+  const auto f = [&](const Eigen::VectorXd& xv, Eigen::VectorXd& g) {
+    const Eigen::MatrixXd X = xv.reshaped(T, q);
+    Eigen::MatrixXd dX = Eigen::MatrixXd::Zero(T, q);
+    const double v = frame_negative_log_likelihood(mapping, options.noise_variance, X, Y, observed, &dX) +
+                     dynamics_negative_log_likelihood(dynamics, X, &dX) +
+                     latent_prior(X, options.latent_prior_variance, &dX);
+    g = dX.reshaped();
+    return v;
+  };
+  const auto summary = optimise::minimise_lbfgs(f, x, quiet_options(options.iterations));
+  Reconstruction out;
+  out.X = x.reshaped(T, q);
+  out.objective = summary.final_objective;
+  out.Y = complete_with_mean(mapping, out.X, Y, observed);
+  return out;
+}
+
+}  // namespace tclvm::infer

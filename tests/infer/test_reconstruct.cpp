@@ -1,0 +1,120 @@
+// Missing-data reconstruction on a GP whose posterior is computed here by hand: the frame
+// and dynamics likelihood gradients, and both procedures recovering hidden columns.
+#include <catch2/catch.hpp>
+
+#include <random>
+
+#include "covariance/rbf.h"
+#include "infer/reconstruct.h"
+#include "util/error.h"
+#include "util/gradient_check.h"
+
+using namespace tclvm;
+using namespace tclvm::infer;
+
+namespace {
+// Latent points on a circle, poses a smooth function of them.
+Eigen::MatrixXd circle(Index n, double offset) {
+  Eigen::MatrixXd X(n, 2);
+  for (Index i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * (i + offset) / n;
+    X.row(i) << std::cos(a), std::sin(a);
+  }
+  return X;
+}
+Eigen::MatrixXd poses(const Eigen::MatrixXd& X) {
+  Eigen::MatrixXd Y(X.rows(), 6);
+  for (Index i = 0; i < X.rows(); ++i) {
+    const double a = X(i, 0), b = X(i, 1);
+    Y.row(i) << a, b, a * b, a * a - b * b, std::sin(2 * a), 0.5 * a + b;
+  }
+  return Y;
+}
+// The exact GP posterior on (X, Y): W = (K + s I)^-1 Y, Q = (K + s I)^-1.
+PredictiveState exact_state(const covariance::Covariance& k, const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y,
+                            double noise) {
+  compute::CpuBackend cpu;
+  auto Xd = cpu.upload(X);
+  auto K = cpu.allocate(X.rows(), X.rows());
+  k.cross(cpu, Xd, Xd, K);
+  Eigen::MatrixXd C = cpu.download(K);
+  C.diagonal().array() += noise;
+  const Eigen::MatrixXd Ci = C.inverse();
+  return {X, Ci * Y, Ci};
+}
+}  // namespace
+
+TEST_CASE("frame and dynamics likelihood gradients match finite differences", "[infer][reconstruct][gradient]") {
+  covariance::Rbf k(2, 2.0, 1.0);
+  const Eigen::MatrixXd Xtr = circle(20, 0);
+  Predictive mapping(k, exact_state(k, Xtr, poses(Xtr), 1e-3));
+  const Eigen::MatrixXd Xd = Xtr.topRows(19);
+  const Eigen::MatrixXd Dd = Xtr.bottomRows(19) - Xd;
+  Predictive dyn(k, exact_state(k, Xd, Dd, 1e-3));
+  const Eigen::MatrixXd Yt = poses(circle(8, 0.3));
+  const Observed obs = Observed::missing_columns(8, 6, {1, 4}, 3);
+  const DynamicsPredictive dp{&dyn, 1e-2, true};
+  auto f = [&](const Eigen::VectorXd& x, Eigen::VectorXd* g) {
+    const Eigen::MatrixXd X = x.reshaped(8, 2);
+    Eigen::MatrixXd dX = Eigen::MatrixXd::Zero(8, 2);
+    const double v = frame_negative_log_likelihood(mapping, 1e-2, X, Yt, obs, g ? &dX : nullptr) +
+                     dynamics_negative_log_likelihood(dp, X, g ? &dX : nullptr);
+    if (g) *g = dX.reshaped();
+    return v;
+  };
+  const Eigen::MatrixXd X0 = circle(8, 0.5) * 0.9;
+  const auto r = check_gradient(f, X0.reshaped());
+  INFO(r.report());
+  CHECK(r.ok);
+}
+
+TEST_CASE("point and sequence reconstruction recover hidden columns", "[infer][reconstruct]") {
+  covariance::Rbf k(2, 2.0, 1.0);
+  const Eigen::MatrixXd Xtr = circle(40, 0);
+  const Eigen::MatrixXd Ytr = poses(Xtr);
+  Predictive mapping(k, exact_state(k, Xtr, Ytr, 1e-4));
+  const Eigen::MatrixXd Xd = Xtr.topRows(39);
+  Predictive dyn(k, exact_state(k, Xd, Xtr.bottomRows(39) - Xd, 1e-4));
+  // A test sequence between the training points, columns 0 and 4 hidden from frame 5 on.
+  const Index T = 12;
+  const Eigen::MatrixXd Xtrue = circle(40, 0.5).topRows(T);
+  const Eigen::MatrixXd Ytrue = poses(Xtrue);
+  const std::vector<Index> hidden = {0, 4};
+  const Observed obs = Observed::missing_columns(T, 6, hidden, 5);
+  Eigen::MatrixXd Y = Ytrue;
+  for (Index t = 5; t < T; ++t)
+    for (Index c : hidden) Y(t, c) = 1e6;  // must never be read
+  ReconstructionOptions o;
+  o.noise_variance = 1e-4;
+  // Candidates: every 4th training point, as inducing inputs would be.
+  Eigen::MatrixXd cand(10, 2);
+  for (Index j = 0; j < 10; ++j) cand.row(j) = Xtr.row(4 * j);
+  const Reconstruction point = reconstruct_points(mapping, Y, obs, cand, o);
+  double err = 0, spread = 0;
+  for (Index t = 5; t < T; ++t)
+    for (Index c : hidden) {
+      err += std::pow(point.Y(t, c) - Ytrue(t, c), 2);
+      spread += std::pow(Ytr.col(c).mean() - Ytrue(t, c), 2);
+    }
+  CHECK(std::sqrt(err / spread) < 0.05);
+  CHECK((point.Y.topRows(5) - Ytrue.topRows(5)).norm() == 0.0);  // present entries kept
+  const Reconstruction seq = reconstruct_sequence(mapping, {&dyn, 1e-4, true}, Y, obs, point.X, o);
+  double err_seq = 0;
+  for (Index t = 5; t < T; ++t)
+    for (Index c : hidden) err_seq += std::pow(seq.Y(t, c) - Ytrue(t, c), 2);
+  CHECK(std::sqrt(err_seq / spread) < 0.05);
+  CHECK(seq.Y.allFinite());
+}
+
+TEST_CASE("reconstruction rejects bad shapes", "[infer][reconstruct][errors]") {
+  covariance::Rbf k(2);
+  const Eigen::MatrixXd Xtr = circle(10, 0);
+  Predictive mapping(k, exact_state(k, Xtr, poses(Xtr), 1e-3));
+  const Observed obs = Observed::missing_columns(3, 6, {2}, 1);
+  CHECK_THROWS_WITH(Observed::missing_columns(3, 6, {7}, 1), Catch::Contains("column 7"));
+  CHECK_THROWS_WITH(reconstruct_points(mapping, Eigen::MatrixXd::Zero(3, 6), obs, Eigen::MatrixXd::Zero(2, 3), {}),
+                    Catch::Contains("candidates are 2x3"));
+  CHECK_THROWS_WITH(frame_negative_log_likelihood(mapping, 1e-3, Eigen::MatrixXd::Zero(2, 2),
+                                                  Eigen::MatrixXd::Zero(3, 6), obs, nullptr),
+                    Catch::Contains("X has 2 rows"));
+}
