@@ -1,0 +1,147 @@
+// The missing_data driver end to end: it is run as a program (built next to this test,
+// <build>/experiments/missing_data) so that flags, output and the CSV are what a user sees.
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+
+#include "support/paths.h"
+
+using Catch::Matchers::Contains;
+namespace fs = std::filesystem;
+namespace test = tclvm::test;
+
+namespace {
+
+fs::path driver() {
+  // /proc/self/exe is <build>/tests/test_experiments.
+  const fs::path self = fs::read_symlink("/proc/self/exe");
+  return self.parent_path().parent_path() / "experiments" / "missing_data";
+}
+
+struct Run {
+  int status;
+  std::string output;
+};
+
+std::string read_all(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+Run run(const std::string& env, const std::string& args) {
+  const fs::path exe = driver();
+  INFO("build the missing_data target first: " << exe.string());
+  REQUIRE(fs::exists(exe));
+  const fs::path log = test::temp_dir("md-log") / "log.txt";
+  const std::string cmd = env + " '" + exe.string() + "' " + args + " > '" + log.string() + "' 2>&1";
+  const int rc = std::system(cmd.c_str());
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, read_all(log)};
+}
+
+std::vector<std::string> lines(const std::string& s) {
+  std::vector<std::string> out;
+  std::istringstream in(s);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+std::vector<std::string> fields(const std::string& line) {
+  std::vector<std::string> out;
+  std::istringstream in(line);
+  for (std::string f; std::getline(in, f, ',');) out.push_back(f);
+  if (!line.empty() && line.back() == ',') out.push_back("");
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("missing_data --method nn on CMU-35 prints 4.11 / 3.20", "[missing_data][shared-data]") {
+  TCLVM_REQUIRE_SHARED_DATA(data);
+  const fs::path out = test::temp_dir("md-cmu");
+  const Run r = run("", "--method nn --data '" + (data / "cmu35").string() + "' --out '" + out.string() + "'");
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.output, Contains("training: 31 trials, 2613 x 59; test: 35_29, 124 frames; parts removed from frame 63 (62 frames)"));
+  CHECK_THAT(r.output, Contains("nearest neighbour         4.11      3.20   4.11 / 3.20"));
+  // The CSV holds the unrounded values; they round to the published ones.
+  const auto csv = lines(read_all(out / "missing_data.csv"));
+  REQUIRE(csv.size() == 2);
+  CHECK(csv[0] == "method,latent_dim,inducing,leg_rms_deg,body_rms_deg,train_seconds");
+  const auto f = fields(csv[1]);
+  REQUIRE(f.size() == 6);
+  CHECK(f[0] == "nn");
+  CHECK(f[1] == "");
+  CHECK(f[2] == "");
+  CHECK(std::stod(f[3]) == Approx(4.11).margin(0.005));
+  CHECK(std::stod(f[4]) == Approx(3.20).margin(0.005));
+  // A second run appends a row under the same header.
+  REQUIRE(run("", "--method nn --data '" + (data / "cmu35").string() + "' --out '" + out.string() + "'").status == 0);
+  const auto csv2 = lines(read_all(out / "missing_data.csv"));
+  REQUIRE(csv2.size() == 3);
+  CHECK(csv2[2] == csv2[1]);
+}
+
+TEST_CASE("missing_data accepts the data folder's parent and TCLVM_DATA", "[missing_data][shared-data]") {
+  TCLVM_REQUIRE_SHARED_DATA(data);
+  const fs::path out = test::temp_dir("md-env");
+  const Run r = run("env TCLVM_DATA='" + data.string() + "'", "--method nn --out '" + out.string() + "'");
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.output, Contains("CMU subject 35") && Contains("4.11      3.20"));
+}
+
+TEST_CASE("missing_data other test trial and frame: no published column", "[missing_data][shared-data]") {
+  TCLVM_REQUIRE_SHARED_DATA(data);
+  const fs::path out = test::temp_dir("md-other");
+  const Run r = run("", "--method nn --data '" + (data / "cmu35").string() + "' --test-sequence 5 --missing-from 40 --out '" +
+                            out.string() + "'");
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.output, Contains("training: 30 trials") && Contains("test: 35_05") && Contains("removed from frame 40"));
+  CHECK_THAT(r.output, Contains("published values apply to CMU-35, test 29"));
+}
+
+TEST_CASE("missing_data runs on the embedded generated gait without --data", "[missing_data]") {
+  const fs::path out = test::temp_dir("md-gen");
+  const Run r = run("env -u TCLVM_DATA", "--method nn --out '" + out.string() + "'");
+  INFO(r.output);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.output, Contains("using the embedded generated gait"));
+  const auto csv = lines(read_all(out / "missing_data.csv"));
+  REQUIRE(csv.size() == 2);
+  const auto f = fields(csv[1]);
+  REQUIRE(f.size() == 6);
+  const double leg = std::stod(f[3]), body = std::stod(f[4]);
+  CHECK(leg > 0);
+  CHECK(leg < 90);
+  CHECK(body > 0);
+  CHECK(body < 90);
+}
+
+TEST_CASE("missing_data rejects bad flags, listing what is accepted", "[missing_data]") {
+  const fs::path out = test::temp_dir("md-bad");
+  Run r = run("", "--method gplvm --out '" + out.string() + "'");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.output, Contains("--method gplvm: accepted values are nn"));
+  r = run("", "--out '" + out.string() + "'");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.output, Contains("method") && Contains("usage: missing_data"));
+  r = run("", "--method nn --bogus");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.output, Contains("bogus"));
+  r = run("", "--method nn --data /nonexistent/cmu35 --out '" + out.string() + "'");
+  CHECK(r.status == 1);
+  CHECK_THAT(r.output, Contains("--data /nonexistent/cmu35: no such directory"));
+  r = run("", "--method nn --missing-from abc");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.output, Contains("missing-from"));
+  r = run("", "--help");
+  CHECK(r.status == 0);
+  CHECK_THAT(r.output, Contains("--test-sequence") && Contains("--missing-from") && Contains("--out") && Contains("accepted: nn"));
+}
