@@ -184,9 +184,10 @@ int main(int argc, char** argv) {
             try {
               auto b = compute::make_backend(fastest);
               model::LatentVariableModel m(*b, table1_config(M), tile(Y, N, 7), {});
-              const double ms = median_eval_ms(m, N >= 100000 ? 3 : 5);
-              std::printf("  N = %6ld  M = %3ld  %9.1f ms per objective+gradient  peak memory %7.1f MiB\n", N, M, ms,
-                          peak_rss_mib());
+              double cpu_ms = 0;
+              const double ms = median_eval_ms(m, N >= 100000 ? 3 : 5, &cpu_ms);
+              std::printf("  N = %6ld  M = %3ld  %9.1f ms per objective+gradient (CPU %9.1f ms)  peak memory %7.1f MiB\n",
+                          N, M, ms, cpu_ms, peak_rss_mib());
             } catch (const std::exception& e) {
               std::printf("  N = %6ld  M = %3ld  failed: %s\n", N, M, e.what());
             }

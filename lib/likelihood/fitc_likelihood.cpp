@@ -185,4 +185,15 @@ void FitcLikelihood::predict(const Eigen::MatrixXd& Xs, const DeviceMatrix& X, c
   variance = kss - Ku.colwise().squaredNorm().transpose() + T.colwise().squaredNorm().transpose();
 }
 
+void FitcLikelihood::posterior(Eigen::MatrixXd& W, Eigen::MatrixXd& Q) const {
+  if (M_ < 0) throw Error("FitcLikelihood::posterior: call evaluate() first");
+  const Index M = Lu_.rows();
+  Eigen::MatrixXd Ainv = Eigen::MatrixXd::Identity(M, M);
+  La_.triangularView<Eigen::Lower>().solveInPlace(Ainv);
+  Ainv = (Ainv.transpose() * Ainv).eval();
+  W = Linv_.transpose() * c_;                                 // L_uu^-T A^-1 B
+  Q = KuuInv_ - Linv_.transpose() * Ainv * Linv_;             // K_uu^-1 - Sigma
+  Q = (0.5 * (Q + Q.transpose())).eval();
+}
+
 }  // namespace tclvm::likelihood

@@ -19,6 +19,7 @@ class FitcLikelihood final : public Likelihood {
                   double log_beta, LikelihoodGradient* gradient) override;
   void predict(const Eigen::MatrixXd& Xs, const DeviceMatrix& X, const DeviceMatrix* Z,
                const Covariance& k, Eigen::MatrixXd& mean, Eigen::VectorXd& variance) override;
+  void posterior(Eigen::MatrixXd& W, Eigen::MatrixXd& Q) const override;
 
  private:
   void ensure_workspace(Index M);

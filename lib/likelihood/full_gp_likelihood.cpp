@@ -64,4 +64,13 @@ void FullGpLikelihood::predict(const Eigen::MatrixXd& Xs, const DeviceMatrix& X,
   variance = kss - Kf.colwise().squaredNorm().transpose();
 }
 
+void FullGpLikelihood::posterior(Eigen::MatrixXd& W, Eigen::MatrixXd& Q) const {
+  if (L_.size() == 0) throw Error("FullGpLikelihood::posterior: call evaluate() first");
+  const Index N = L_.rows();
+  W = alpha_;                                                 // K_Y^-1 Y
+  Eigen::MatrixXd Linv = Eigen::MatrixXd::Identity(N, N);
+  L_.triangularView<Eigen::Lower>().solveInPlace(Linv);
+  Q = Linv.transpose() * Linv;                                // K_Y^-1
+}
+
 }  // namespace tclvm::likelihood

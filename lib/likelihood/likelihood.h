@@ -45,6 +45,12 @@ class Likelihood {
   virtual void predict(const Eigen::MatrixXd& Xs, const DeviceMatrix& X, const DeviceMatrix* Z,
                        const Covariance& k, Eigen::MatrixXd& mean, Eigen::VectorXd& variance) = 0;
 
+  // The posterior in closed form, for code that predicts on its own (lib/infer):
+  //   mean(x) = k(x, U) W,   var(x) = k(x, x) - k(x, U) Q k(U, x),
+  // U being the inducing inputs Z (FITC) or the training latents X (full GP), as of the
+  // last evaluate(). W: M x D (normalised units), Q: M x M symmetric.
+  virtual void posterior(Eigen::MatrixXd& W, Eigen::MatrixXd& Q) const = 0;
+
   // Jitter added to the diagonal of the factorised matrix (Kuu for FITC, K for the full
   // GP). It starts at the value set here and only grows when a factorisation fails, so
   // evaluations stay reproducible; the model file records it.

@@ -145,6 +145,13 @@ void GpMapping::predict(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Xs, Eig
   lik_->predict(Xs, Xd_, M_ > 0 ? &Zd_ : nullptr, *kernel_, mean, variance);
 }
 
+void GpMapping::posterior(const Eigen::MatrixXd& X, Eigen::MatrixXd& U, Eigen::MatrixXd& W, Eigen::MatrixXd& Q) {
+  upload(X);
+  lik_->evaluate(Xd_, M_ > 0 ? &Zd_ : nullptr, *kernel_, log_beta_, nullptr);
+  lik_->posterior(W, Q);
+  U = M_ > 0 ? Z_ : X;
+}
+
 void GpMapping::save(Archive& a) const {
   const std::string p = name() + ".";
   a.put(p + "kind", kind());

@@ -45,6 +45,10 @@ class GpMapping final : public ObjectiveTerm {
   void predict(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Xs, Eigen::MatrixXd& mean,
                Eigen::VectorXd& variance);
 
+  // The closed-form posterior at the current parameters and training positions X:
+  // mean(x) = k(x, U) W, var(x) = k(x, x) - k(x, U) Q k(U, x); U = Z (FITC) or X (full).
+  void posterior(const Eigen::MatrixXd& X, Eigen::MatrixXd& U, Eigen::MatrixXd& W, Eigen::MatrixXd& Q);
+
   const GpMappingConfig& config() const { return config_; }
   bool tied() const { return !tied_.empty(); }
   const std::vector<Index>& tied_indices() const { return tied_; }

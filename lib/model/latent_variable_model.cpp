@@ -4,6 +4,7 @@
 #include <random>
 
 #include "model/gaussian_prior.h"
+#include "model/locally_linear_term.h"
 #include "util/error.h"
 
 namespace tclvm::model {
@@ -229,9 +230,11 @@ std::unique_ptr<LatentVariableModel> LatentVariableModel::from_archive(compute::
     if (kinds[i] == "gaussian_prior") {
       m->terms_.push_back(GaussianPrior::load(a, names[i]));
       m->config_.x_prior_variance = static_cast<GaussianPrior&>(*m->terms_.back()).variance();
+    } else if (kinds[i] == "locally_linear") {
+      m->terms_.push_back(LocallyLinearTerm::load(a));
     } else {
       throw Error(a.source() + ": term '" + names[i] + "' has kind '" + kinds[i] +
-                  "', which this build cannot rebuild (known: gp_mapping, gaussian_prior)");
+                  "', which this build cannot rebuild (known: gp_mapping, gaussian_prior, locally_linear)");
     }
   }
   m->training.iterations = a.integer("training.iterations");

@@ -112,6 +112,22 @@ TEST_CASE("prediction at the training points reproduces the data, in original un
   m.predict(Xs, mean, var);
   mf.predict(Xs, meanf, varf);
   CHECK((mean - meanf).cwiseAbs().maxCoeff() < 0.05);
+  // The closed form posterior (W, Q on inputs U) gives the same prediction as predict().
+  for (LatentVariableModel* mm : {&m, &mf}) {
+    Eigen::MatrixXd U, W, Q, mean2, meanN;
+    Eigen::VectorXd var2;
+    mm->mapping().posterior(mm->X(), U, W, Q);
+    mm->mapping().predict(mm->X(), Xs, meanN, var2);
+    Eigen::MatrixXd Ksu(Xs.rows(), U.rows());
+    const double iw = std::exp(mm->mapping().kernel().params()[0]), rv = std::exp(mm->mapping().kernel().params()[1]);
+    const double bias = std::exp(mm->mapping().kernel().params()[2]), white = std::exp(mm->mapping().kernel().params()[3]);
+    for (Index i = 0; i < Xs.rows(); ++i)
+      for (Index j = 0; j < U.rows(); ++j) Ksu(i, j) = rv * std::exp(-0.5 * iw * (Xs.row(i) - U.row(j)).squaredNorm()) + bias;
+    const Eigen::MatrixXd mean_cf = Ksu * W;
+    const Eigen::VectorXd var_cf = (rv + bias + white) - (Ksu * Q).cwiseProduct(Ksu).rowwise().sum().array();
+    CHECK((mean_cf - meanN).cwiseAbs().maxCoeff() < 1e-8);
+    CHECK((var_cf - var2).cwiseAbs().maxCoeff() < 1e-8);
+  }
 }
 
 TEST_CASE("model files round-trip exactly and reject bad files", "[model][file]") {
@@ -154,4 +170,40 @@ TEST_CASE("model files round-trip exactly and reject bad files", "[model][file]"
   CHECK_THROWS_WITH(Archive::load(write("newer.tclvm", newer)), Catch::Contains("newer"));
   CHECK_THROWS_WITH(Archive::load(write("other.tclvm", "hello world, not a model")), Catch::Contains("not a tclvm model"));
   CHECK_THROWS_WITH(Archive::load((dir / "missing.tclvm").string()), Catch::Contains("cannot open"));
+}
+
+TEST_CASE("tools/tclvm_model.py reads a model file with numpy alone", "[model][file][python]") {
+  if (std::system("python3 -c 'import numpy' > /dev/null 2>&1") != 0) {
+    WARN("python3 with numpy is not installed: skipped");
+    return;
+  }
+  const auto dir = test::temp_dir("python_reader");
+  const std::string path = (dir / "m.tclvm").string();
+  LatentVariableModel m(cpu(), config("fitc", true, 4), loop_data(12, 3, 8), {});
+  m.save(path);
+  // The reader prints X and checks the checksum; compare the sum it computes with ours.
+  const std::string script = (dir / "check.py").string();
+  {
+    std::ofstream s(script);
+    s << "import sys\nsys.path.insert(0, 'tools')\nimport tclvm_model\n"
+         "m = tclvm_model.load(sys.argv[1])\n"
+         "print(repr(float(m['latent.X'].sum())), m['latent.X'].shape[0], m['latent.X'].shape[1], m['mapping.approx'])\n";
+  }
+  const std::string out = (dir / "out.txt").string();
+  REQUIRE(std::system(("python3 " + script + " " + path + " > " + out).c_str()) == 0);
+  std::ifstream in(out);
+  double sum;
+  long rows, cols;
+  std::string approx;
+  in >> sum >> rows >> cols >> approx;
+  CHECK(sum == Approx(m.X().sum()).epsilon(1e-15));
+  CHECK(rows == 12);
+  CHECK(cols == 2);
+  CHECK(approx == "fitc");
+  // A corrupt file is refused by the reader too.
+  std::ifstream f(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  bytes[bytes.size() / 2] ^= 1;
+  std::ofstream((dir / "bad.tclvm").string(), std::ios::binary) << bytes;
+  CHECK(std::system(("python3 " + script + " " + (dir / "bad.tclvm").string() + " > /dev/null 2>&1").c_str()) != 0);
 }
