@@ -1,0 +1,44 @@
+#include "model/model_info.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "model/archive.h"
+
+namespace tclvm::model {
+
+std::string describe_model_file(const std::string& path) {
+  const Archive a = Archive::load(path);
+  std::ostringstream s;
+  s.precision(6);
+  const Eigen::MatrixXd Y = a.matrix("data.Y"), X = a.matrix("latent.X");
+  const std::string approx = a.string("mapping.approx");
+  s << path << ": tclvm model (format " << kFormatVersion << ", written by " << a.string("format.writer") << ")\n";
+  s << "  GP-LVM, " << approx << ", N = " << Y.rows() << " frames, D = " << Y.cols() << ", q = " << X.cols();
+  if (approx == "fitc") {
+    const auto tied = a.ints("mapping.tied_indices");
+    s << ", M = " << a.matrix("mapping.Z").rows() << (tied.empty() ? " free" : " tied") << " inducing points";
+  }
+  s << "\n  kernel " << a.string("mapping.kernel") << ":";
+  const Eigen::VectorXd kp = a.vector("mapping.kernel_params");
+  std::stringstream names(a.string("mapping.kernel_param_names"));
+  std::string n;
+  for (Eigen::Index i = 0; i < kp.size() && std::getline(names, n); ++i) s << " " << n << " = " << std::exp(kp[i]);
+  const double lb = a.scalar("mapping.log_beta");
+  s << "\n  noise precision beta = " << std::exp(lb) << " (variance " << std::exp(-lb) << "), jitter "
+    << a.scalar("mapping.jitter") << (a.integer("mapping.hyperprior") ? ", eq. 5 hyperprior on" : "") << "\n";
+  std::string terms = a.string("terms.names");
+  for (char& c : terms)
+    if (c == '\n') c = ',';
+  s << "  objective terms: " << terms << "\n";
+  s << "  training: " << a.integer("training.iterations") << " iterations, objective "
+    << a.scalar("training.objective") << ", " << a.string("training.termination") << "\n";
+  s << "  latent extent:";
+  for (Eigen::Index d = 0; d < X.cols(); ++d)
+    s << " [" << X.col(d).minCoeff() << ", " << X.col(d).maxCoeff() << "]";
+  s << "\n";
+  return s.str();
+}
+
+}  // namespace tclvm::model
