@@ -2,12 +2,15 @@
 // contractions, recomputing K(i, j) on the fly so that nothing n x m x q is ever stored.
 //   K(i, j) = variance * exp(-0.5 sum_d w[d] (X(i, d) - Z(j, d))^2)
 // X is n x q, Z is m x q, K and G are n x m, all column-major.
-// Work-items run along i (the contiguous index of X, K and G), so a work-group reads
-// consecutive addresses and PoCL can vectorise its work-item loop.
+//
+// Each work-item handles 8 consecutive rows i as one double8 (the contiguous index of X,
+// K and G). PoCL does not vectorise a work-item loop that contains a loop of its own (the
+// loops over d and j here), so the kernels are vectorised by hand; the last, partial group
+// of 8 rows takes the scalar path.
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable
 
 #ifndef TCLVM_QCHUNK
-#define TCLVM_QCHUNK 8  // input dimensions accumulated per launch of the contractions
+#define TCLVM_QCHUNK 4  // input dimensions accumulated per launch of the contractions
 #endif
 
 inline double tclvm_sqexp(const long i, const long j, const long n, const long m, const int q,
@@ -21,40 +24,79 @@ inline double tclvm_sqexp(const long i, const long j, const long n, const long m
   return variance * exp(-0.5 * r2);
 }
 
-// Global (n rounded up, m).
+inline double8 tclvm_sqexp8(const long i0, const long j, const long n, const long m, const int q,
+                            __global const double* X, __global const double* Z,
+                            __constant double* w, const double variance) {
+  double8 r2 = 0;
+  for (int d = 0; d < q; ++d) {
+    const double8 diff = vload8(0, X + i0 + d * n) - Z[j + d * m];
+    r2 += w[d] * diff * diff;
+  }
+  return variance * exp(-0.5 * r2);
+}
+
+inline double tclvm_hsum8(const double8 v) {
+  const double4 a = v.lo + v.hi;
+  const double2 b = a.lo + a.hi;
+  return b.x + b.y;
+}
+
+// Global (ceil(n / 8) rounded up to the work-group size, m).
 __kernel void tclvm_sqexp_cross(const long n, const long m, const int q,
                                 __global const double* X, __global const double* Z,
                                 __constant double* w, const double variance,
                                 __global double* K) {
-  const long i = get_global_id(0), j = get_global_id(1);
-  if (i >= n) return;
-  K[i + j * n] = tclvm_sqexp(i, j, n, m, q, X, Z, w, variance);
+  const long i0 = get_global_id(0) * 8, j = get_global_id(1);
+  if (i0 >= n) return;
+  if (i0 + 8 <= n) {
+    vstore8(tclvm_sqexp8(i0, j, n, m, q, X, Z, w, variance), 0, K + i0 + j * n);
+  } else {
+    for (long i = i0; i < n; ++i) K[i + j * n] = tclvm_sqexp(i, j, n, m, q, X, Z, w, variance);
+  }
 }
 
 // dX(i, d) -= w[d] sum_j G(i, j) K(i, j) (X(i, d) - Z(j, d)) for d in [d0, d0 + dc).
-// One work-item per row i (global n rounded up): the sum over j is private, no reduction.
+// One work-item per 8 rows (global ceil(n / 8) rounded up): the sum over j is private.
 __kernel void tclvm_sqexp_contract_dx(const long n, const long m, const int q, const int d0,
                                       const int dc, __global const double* X,
                                       __global const double* Z, __constant double* w,
                                       const double variance, __global const double* G,
                                       __global double* dX) {
-  const long i = get_global_id(0);
-  if (i >= n) return;
-  double acc[TCLVM_QCHUNK];
-  for (int c = 0; c < dc; ++c) acc[c] = 0;
-  for (long j = 0; j < m; ++j) {
-    const double t = G[i + j * n] * tclvm_sqexp(i, j, n, m, q, X, Z, w, variance);
-    for (int c = 0; c < dc; ++c) acc[c] += t * (X[i + (d0 + c) * n] - Z[j + (d0 + c) * m]);
+  const long i0 = get_global_id(0) * 8;
+  if (i0 >= n) return;
+  if (i0 + 8 <= n) {
+    double8 acc[TCLVM_QCHUNK], x[TCLVM_QCHUNK];
+    for (int c = 0; c < dc; ++c) {
+      acc[c] = 0;
+      x[c] = vload8(0, X + i0 + (d0 + c) * n);
+    }
+    for (long j = 0; j < m; ++j) {
+      const double8 t = vload8(0, G + i0 + j * n) * tclvm_sqexp8(i0, j, n, m, q, X, Z, w, variance);
+      for (int c = 0; c < dc; ++c) acc[c] += t * (x[c] - Z[j + (d0 + c) * m]);
+    }
+    for (int c = 0; c < dc; ++c) {
+      __global double* out = dX + i0 + (d0 + c) * n;
+      vstore8(vload8(0, out) - w[d0 + c] * acc[c], 0, out);
+    }
+  } else {
+    for (long i = i0; i < n; ++i) {
+      double acc[TCLVM_QCHUNK];
+      for (int c = 0; c < dc; ++c) acc[c] = 0;
+      for (long j = 0; j < m; ++j) {
+        const double t = G[i + j * n] * tclvm_sqexp(i, j, n, m, q, X, Z, w, variance);
+        for (int c = 0; c < dc; ++c) acc[c] += t * (X[i + (d0 + c) * n] - Z[j + (d0 + c) * m]);
+      }
+      for (int c = 0; c < dc; ++c) dX[i + (d0 + c) * n] -= w[d0 + c] * acc[c];
+    }
   }
-  for (int c = 0; c < dc; ++c) dX[i + (d0 + c) * n] -= w[d0 + c] * acc[c];
 }
 
 // Partial sums over i for the Z, w and variance gradients, for d in [d0, d0 + dc):
-//   partial[((c)          * m + j) * B + b] = sum_i t (X(i,d) - Z(j,d))        (dZ, c < dc)
-//   partial[((dc + c)     * m + j) * B + b] = sum_i t (X(i,d) - Z(j,d))^2      (dw)
-//   partial[((2 dc)       * m + j) * B + b] = sum_i t                          (dvariance)
-// with t = G(i, j) K(i, j), over the rows i = b L + lid + k B L that work-group (b, j)
-// visits. Global (L B, m), local (L, 1), L a power of two; scratch holds L (2 dc + 1).
+//   partial[((c)      * m + j) * B + b] = sum_i t (X(i,d) - Z(j,d))     (dZ, c < dc)
+//   partial[((dc + c) * m + j) * B + b] = sum_i t (X(i,d) - Z(j,d))^2   (dw)
+//   partial[((2 dc)   * m + j) * B + b] = sum_i t                       (dvariance)
+// with t = G(i, j) K(i, j). Work-group (b, j) visits the 8-row groups b L + lid + k B L.
+// Global (L B, m), local (L, 1), L a power of two; scratch holds L (2 dc + 1) doubles.
 __kernel void tclvm_sqexp_contract_partial(const long n, const long m, const int q,
                                            const int d0, const int dc,
                                            __global const double* X, __global const double* Z,
@@ -63,23 +105,41 @@ __kernel void tclvm_sqexp_contract_partial(const long n, const long m, const int
                                            __local double* scratch) {
   const int lid = get_local_id(0), L = get_local_size(0);
   const long b = get_group_id(0), B = get_num_groups(0), j = get_global_id(1);
-  double az[TCLVM_QCHUNK], aw[TCLVM_QCHUNK], av = 0;
-  for (int c = 0; c < dc; ++c) az[c] = aw[c] = 0;
-  for (long i = b * L + lid; i < n; i += B * L) {
-    const double t = G[i + j * n] * tclvm_sqexp(i, j, n, m, q, X, Z, w, variance);
-    av += t;
-    for (int c = 0; c < dc; ++c) {
-      const double diff = X[i + (d0 + c) * n] - Z[j + (d0 + c) * m];
-      az[c] += t * diff;
-      aw[c] += t * diff * diff;
+  double8 az[TCLVM_QCHUNK], aw[TCLVM_QCHUNK], av = 0;
+  double zj[TCLVM_QCHUNK];
+  for (int c = 0; c < dc; ++c) {
+    az[c] = aw[c] = 0;
+    zj[c] = Z[j + (d0 + c) * m];
+  }
+  double sz[TCLVM_QCHUNK], sw[TCLVM_QCHUNK], sv = 0;  // the scalar tail
+  for (int c = 0; c < dc; ++c) sz[c] = sw[c] = 0;
+  for (long i0 = (b * L + lid) * 8; i0 < n; i0 += B * L * 8) {
+    if (i0 + 8 <= n) {
+      const double8 t = vload8(0, G + i0 + j * n) * tclvm_sqexp8(i0, j, n, m, q, X, Z, w, variance);
+      av += t;
+      for (int c = 0; c < dc; ++c) {
+        const double8 diff = vload8(0, X + i0 + (d0 + c) * n) - zj[c];
+        az[c] += t * diff;
+        aw[c] += t * diff * diff;
+      }
+    } else {
+      for (long i = i0; i < n; ++i) {
+        const double t = G[i + j * n] * tclvm_sqexp(i, j, n, m, q, X, Z, w, variance);
+        sv += t;
+        for (int c = 0; c < dc; ++c) {
+          const double diff = X[i + (d0 + c) * n] - zj[c];
+          sz[c] += t * diff;
+          sw[c] += t * diff * diff;
+        }
+      }
     }
   }
   const int nv = 2 * dc + 1;
   for (int c = 0; c < dc; ++c) {
-    scratch[c * L + lid] = az[c];
-    scratch[(dc + c) * L + lid] = aw[c];
+    scratch[c * L + lid] = tclvm_hsum8(az[c]) + sz[c];
+    scratch[(dc + c) * L + lid] = tclvm_hsum8(aw[c]) + sw[c];
   }
-  scratch[2 * dc * L + lid] = av;
+  scratch[2 * dc * L + lid] = tclvm_hsum8(av) + sv;
   for (int s = L / 2; s > 0; s >>= 1) {
     barrier(CLK_LOCAL_MEM_FENCE);
     if (lid < s)

@@ -15,7 +15,8 @@ namespace tclvm::compute {
 namespace {
 
 constexpr std::size_t kLocal = 64;     // work-group size of tclvm's kernels (a power of two)
-constexpr int kQChunk = 8;             // TCLVM_QCHUNK of sqexp.cl
+constexpr int kQChunk = 4;             // TCLVM_QCHUNK of sqexp.cl
+constexpr std::size_t kRows = 8;       // rows per work-item of sqexp.cl (double8)
 constexpr std::size_t kMaxGroups = 64;  // partial sums per reduction
 
 struct ClStorage final : DeviceMatrix::Storage {
@@ -460,7 +461,8 @@ void OpenClBackend::sqexp_cross(const DeviceMatrix& X, const DeviceMatrix& Z,
   cl_kernel k = kernel("tclvm_sqexp_cross");
   set_args(k, static_cast<cl_long>(X.rows()), static_cast<cl_long>(Z.rows()), static_cast<cl_int>(X.cols()), x,
            z, wb.mem, variance, kb);
-  const std::size_t global[2] = {round_up(X.rows(), kLocal), static_cast<std::size_t>(Z.rows())},
+  const std::size_t items = (X.rows() + kRows - 1) / kRows;
+  const std::size_t global[2] = {round_up(items, kLocal), static_cast<std::size_t>(Z.rows())},
                     local[2] = {kLocal, 1};
   launch(k, 2, global, local);
 }
@@ -488,7 +490,7 @@ void OpenClBackend::sqexp_contract(const DeviceMatrix& X, const DeviceMatrix& Z,
   // dX: one work-item per row, private sums over j.
   if (dX) {
     cl_kernel k = kernel("tclvm_sqexp_contract_dx");
-    const std::size_t global = round_up(n, kLocal);
+    const std::size_t global = round_up((n + kRows - 1) / kRows, kLocal);
     for (int d0 = 0; d0 < q; d0 += kQChunk) {
       const cl_int dc = std::min(kQChunk, q - d0);
       set_args(k, static_cast<cl_long>(n), static_cast<cl_long>(m), static_cast<cl_int>(q),
@@ -500,7 +502,7 @@ void OpenClBackend::sqexp_contract(const DeviceMatrix& X, const DeviceMatrix& Z,
 
   // dZ, dw, dvariance: work-group partial sums over i, then a second pass over the groups.
   const std::size_t B =
-      std::clamp<std::size_t>((static_cast<std::size_t>(n) + 8 * kLocal - 1) / (8 * kLocal), 1, kMaxGroups);
+      std::clamp<std::size_t>((static_cast<std::size_t>(n) + 8 * kRows * kLocal - 1) / (8 * kRows * kLocal), 1, kMaxGroups);
   cl_kernel kp = kernel("tclvm_sqexp_contract_partial");
   cl_kernel kz = kernel("tclvm_sqexp_contract_dz");
   std::vector<double> host;

@@ -13,8 +13,27 @@ namespace tclvm::compute {
 
 const std::vector<TuningRow>& builtin_tuning_table() {
   static const std::vector<TuningRow> table = {
-      // Default row: CLBlast's own parameters for devices it does not know.
+      // PoCL's CPU device ("pthread-<cpu>"), from clblast_tuner_xgemm -precision 64
+      // -m 512 -n 512 -k 512 (its fixed set of 578 configurations) on a 2-core Xeon
+      // (skylake-avx512): 10.2 ms = 26 GFLOP/s at 512^3.
+      {"pthread",
+       "Xgemm",
+       64,
+       {{"GEMMK", 0}, {"KREG", 1}, {"KWG", 32}, {"KWI", 2}, {"MDIMA", 8}, {"MDIMC", 8}, {"MWG", 64},
+        {"NDIMB", 8}, {"NDIMC", 8}, {"NWG", 64}, {"SA", 0}, {"SB", 0}, {"STRM", 0}, {"STRN", 0},
+        {"VWM", 4}, {"VWN", 4}},
+       "built-in PoCL-CPU row"},
+      // The same device, clblast_tuner_xgemm_direct (46 configurations): 23.4 ms at 512^3.
+      // CLBlast uses the direct kernel for small products (k = q, the cross-block shape).
+      {"pthread",
+       "XgemmDirect",
+       64,
+       {{"KWID", 2}, {"MDIMAD", 8}, {"MDIMCD", 8}, {"NDIMBD", 8}, {"NDIMCD", 8}, {"PADA", 1}, {"PADB", 1},
+        {"VWMD", 2}, {"VWND", 1}, {"WGD", 32}},
+       "built-in PoCL-CPU row"},
+      // Default row, last so that device rows win: CLBlast's own parameters.
       {"*", "Xgemm", 64, {}, "built-in default"},
+      {"*", "XgemmDirect", 64, {}, "built-in default"},
   };
   return table;
 }
