@@ -1,0 +1,146 @@
+#include "covariance/transition.h"
+
+#include <cmath>
+
+#include "covariance/checks.h"
+#include "util/error.h"
+
+namespace tclvm::covariance {
+using compute::Transpose;
+
+TransitionSimilarity::TransitionSimilarity(std::vector<std::vector<double>> sets,
+                                           double inverse_width, double variance) {
+  if (sets.empty()) throw Error("transition: needs at least one transition set");
+  Index c = 0;
+  for (std::size_t s = 0; s < sets.size(); ++s) {
+    if (sets[s].empty()) throw Error("transition: transition set " + std::to_string(s) + " is empty");
+    for (double t : sets[s])
+      if (!std::isfinite(t))
+        throw Error("transition: transition set " + std::to_string(s) + " has a non-finite frame index");
+    c += static_cast<Index>(sets[s].size());
+  }
+  centres_.resize(c, 1);
+  membership_ = Eigen::MatrixXd::Zero(c, static_cast<Index>(sets.size()));
+  Index k = 0;
+  for (std::size_t s = 0; s < sets.size(); ++s)
+    for (double t : sets[s]) {
+      centres_(k, 0) = t;
+      membership_(k++, static_cast<Index>(s)) = 1;
+    }
+  inverse_width_ = require_positive("transition", "inverse_width", inverse_width);
+  variance_ = require_positive("transition", "variance", variance);
+}
+
+Eigen::VectorXd TransitionSimilarity::params() const {
+  return Eigen::Vector2d(std::log(inverse_width_), std::log(variance_));
+}
+
+void TransitionSimilarity::set_params(const Eigen::VectorXd& p) {
+  check_param_count("transition", p, 2);
+  const double iw = positive_from_log("transition", "inverse_width", p[0]);
+  const double v = positive_from_log("transition", "variance", p[1]);
+  inverse_width_ = iw;
+  variance_ = v;
+}
+
+DeviceMatrix TransitionSimilarity::features(Backend& b, const DeviceMatrix& t) const {
+  const DeviceMatrix C = b.upload(centres_), A = b.upload(membership_);
+  DeviceMatrix F = b.allocate(t.rows(), C.rows());
+  b.sqexp_cross(t, C, Eigen::VectorXd::Constant(1, inverse_width_), 1.0, F);
+  DeviceMatrix Phi = b.allocate(t.rows(), A.cols());
+  b.gemm(Transpose::No, Transpose::No, 1, F, A, 0, Phi);
+  return Phi;
+}
+
+void TransitionSimilarity::features_gradient(Backend& b, const DeviceMatrix& t,
+                                             const DeviceMatrix& dPhi, DeviceMatrix* dt,
+                                             Eigen::Ref<Eigen::VectorXd> dparams) const {
+  const DeviceMatrix C = b.upload(centres_), A = b.upload(membership_);
+  DeviceMatrix dF = b.allocate(t.rows(), C.rows());  // dL/dF = dL/dPhi A^T
+  b.gemm(Transpose::No, Transpose::Yes, 1, dPhi, A, 0, dF);
+  Eigen::VectorXd dw = Eigen::VectorXd::Zero(1);
+  b.sqexp_contract(t, C, Eigen::VectorXd::Constant(1, inverse_width_), 1.0, dF, dt, nullptr, &dw,
+                   nullptr);
+  dparams[0] += inverse_width_ * dw[0];
+}
+
+void TransitionSimilarity::cross(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z,
+                                 DeviceMatrix& K) const {
+  check_input(b, "transition.cross", "X", X, 1);
+  check_input(b, "transition.cross", "Z", Z, 1);
+  check_block("transition.cross", "K", K, X.rows(), Z.rows());
+  b.gemm(Transpose::No, Transpose::Yes, variance_, features(b, X), features(b, Z), 0, K);
+}
+
+void TransitionSimilarity::square(Backend& b, const DeviceMatrix& X, DeviceMatrix& K) const {
+  check_input(b, "transition.square", "X", X, 1);
+  check_block("transition.square", "K", K, X.rows(), X.rows());
+  b.syrk(Transpose::No, variance_, features(b, X), 0, K);
+}
+
+void TransitionSimilarity::diag(Backend& b, const DeviceMatrix& X, DeviceMatrix& d) const {
+  check_input(b, "transition.diag", "X", X, 1);
+  check_block("transition.diag", "d", d, X.rows(), 1);
+  const DeviceMatrix Phi = features(b, X);
+  DeviceMatrix sq = b.allocate(Phi.rows(), Phi.cols());
+  b.copy(Phi, sq);
+  b.hadamard(Phi, sq);
+  DeviceMatrix ones = b.allocate(Phi.cols(), 1);
+  b.fill(1, ones);
+  b.gemv(Transpose::No, variance_, sq, ones, 0, d);
+}
+
+void TransitionSimilarity::cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z,
+                                          const DeviceMatrix& G, DeviceMatrix* dX,
+                                          DeviceMatrix* dZ,
+                                          Eigen::Ref<Eigen::VectorXd> dparams) const {
+  const char* who = "transition.cross_gradient";
+  check_input(b, who, "X", X, 1);
+  check_input(b, who, "Z", Z, 1);
+  check_block(who, "G", G, X.rows(), Z.rows());
+  if (dX) check_block(who, "dX", *dX, X.rows(), 1);
+  if (dZ) check_block(who, "dZ", *dZ, Z.rows(), 1);
+  check_dparams(who, dparams, 2);
+  const DeviceMatrix PX = features(b, X), PZ = features(b, Z);
+  DeviceMatrix dPX = b.allocate(PX.rows(), PX.cols()), dPZ = b.allocate(PZ.rows(), PZ.cols());
+  b.gemm(Transpose::No, Transpose::No, variance_, G, PZ, 0, dPX);   // dL/dPhi_X
+  b.gemm(Transpose::Yes, Transpose::No, variance_, G, PX, 0, dPZ);  // dL/dPhi_Z
+  dparams[1] += b.dot(PX, dPX);  // = variance dL/dvariance
+  features_gradient(b, X, dPX, dX, dparams);
+  features_gradient(b, Z, dPZ, dZ, dparams);
+}
+
+void TransitionSimilarity::square_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& G,
+                                           DeviceMatrix* dX,
+                                           Eigen::Ref<Eigen::VectorXd> dparams) const {
+  const char* who = "transition.square_gradient";
+  check_input(b, who, "X", X, 1);
+  check_block(who, "G", G, X.rows(), X.rows());
+  if (dX) check_block(who, "dX", *dX, X.rows(), 1);
+  check_dparams(who, dparams, 2);
+  const DeviceMatrix P = features(b, X);
+  DeviceMatrix dP = b.allocate(P.rows(), P.cols());
+  b.gemm(Transpose::No, Transpose::No, variance_, G, P, 0, dP);  // (G + G^T) P variance
+  b.gemm(Transpose::Yes, Transpose::No, variance_, G, P, 1, dP);
+  dparams[1] += 0.5 * b.dot(P, dP);
+  features_gradient(b, X, dP, dX, dparams);
+}
+
+void TransitionSimilarity::diag_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& g,
+                                         DeviceMatrix* dX,
+                                         Eigen::Ref<Eigen::VectorXd> dparams) const {
+  const char* who = "transition.diag_gradient";
+  check_input(b, who, "X", X, 1);
+  check_block(who, "g", g, X.rows(), 1);
+  if (dX) check_block(who, "dX", *dX, X.rows(), 1);
+  check_dparams(who, dparams, 2);
+  const DeviceMatrix P = features(b, X);
+  DeviceMatrix dP = b.allocate(P.rows(), P.cols());  // 2 variance diag(g) Phi
+  b.copy(P, dP);
+  b.scale_rows(g, dP);
+  b.scale(2 * variance_, dP);
+  dparams[1] += 0.5 * b.dot(P, dP);
+  features_gradient(b, X, dP, dX, dparams);
+}
+
+}  // namespace tclvm::covariance

@@ -1,0 +1,57 @@
+#pragma once
+// The paper's transition similarity (eq. 6) on the frame index t:
+//   k(t_i, t_j) = variance * sum_s Phi_s(t_i) Phi_s(t_j),  Phi_s(t) = sum_{m in s} RBF(t, t^_m)
+// with RBF(t, t^) = exp(-0.5 inverse_width (t - t^)^2) and s over the transition sets (e.g.
+// left-foot and right-foot contact frames). It is a linear kernel on the per-set RBF
+// features Phi, so every block is a sqexp_cross of t against the transition frames t^,
+// a gemm with the set-membership matrix, and a gemm/syrk; the gradients reverse that chain.
+// Input dimension 1. Parameters: [log inverse_width, log variance] (the paper fixes them
+// inside back-constraints; they are optimisable anyway).
+#include "covariance/covariance.h"
+
+namespace tclvm::covariance {
+
+class TransitionSimilarity final : public Covariance {
+ public:
+  // sets[s] = frame indices where transitions of kind s are possible; at least one set,
+  // none empty.
+  TransitionSimilarity(std::vector<std::vector<double>> sets, double inverse_width = 1,
+                       double variance = 1);
+  std::unique_ptr<Covariance> clone() const override {
+    return std::make_unique<TransitionSimilarity>(*this);
+  }
+  std::string name() const override { return "transition"; }
+  Index input_dim() const override { return 1; }
+  Index num_params() const override { return 2; }
+  Eigen::VectorXd params() const override;
+  void set_params(const Eigen::VectorXd& params) override;
+  std::vector<std::string> param_names() const override {
+    return {"transition.inverse_width", "transition.variance"};
+  }
+
+  void cross(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z,
+             DeviceMatrix& K) const override;
+  void square(Backend& b, const DeviceMatrix& X, DeviceMatrix& K) const override;
+  void diag(Backend& b, const DeviceMatrix& X, DeviceMatrix& d) const override;
+  void cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z,
+                      const DeviceMatrix& G, DeviceMatrix* dX, DeviceMatrix* dZ,
+                      Eigen::Ref<Eigen::VectorXd> dparams) const override;
+  void square_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& G,
+                       DeviceMatrix* dX, Eigen::Ref<Eigen::VectorXd> dparams) const override;
+  void diag_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& g, DeviceMatrix* dX,
+                     Eigen::Ref<Eigen::VectorXd> dparams) const override;
+
+  // Phi(t) (n x sets), the features the kernel is linear in.
+  DeviceMatrix features(Backend& b, const DeviceMatrix& t) const;
+
+ private:
+  // dL/dPhi (n x sets) -> dt (n x 1) += ..., and dparams[0] += d/d log inverse_width.
+  void features_gradient(Backend& b, const DeviceMatrix& t, const DeviceMatrix& dPhi,
+                         DeviceMatrix* dt, Eigen::Ref<Eigen::VectorXd> dparams) const;
+
+  Eigen::MatrixXd centres_;     // all transition frames (c x 1)
+  Eigen::MatrixXd membership_;  // c x sets: 1 where frame m is in set s
+  double inverse_width_, variance_;
+};
+
+}  // namespace tclvm::covariance
