@@ -30,3 +30,9 @@ foreach(dir IN LISTS module_dirs)
   catch_discover_tests(test_${module} WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
     PROPERTIES ENVIRONMENT "TCLVM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endforeach()
+
+# tests/tools run the built `tclvm` binary.
+if(TARGET test_tools)
+  target_compile_definitions(test_tools PRIVATE TCLVM_BINARY="$<TARGET_FILE:tclvm>")
+  add_dependencies(test_tools tclvm)
+endif()

@@ -7,4 +7,8 @@
 namespace tclvm::cli {
 using Args = std::vector<std::string>;
 int run_train(const Args& args);  // cmd_train.cpp
+int run_info(const Args& args);      // cmd_info.cpp
+int run_export(const Args& args);    // cmd_export.cpp
+int run_generate(const Args& args);  // cmd_generate.cpp
+int run_resample(const Args& args);  // cmd_resample.cpp
 }  // namespace tclvm::cli

@@ -15,6 +15,10 @@ struct Command {
 
 // The subcommands, in the order `tclvm --help` lists them.
 static const std::vector<Command> kCommands = {
+    {"info", "summary of an ASF, AMC or BVH file (bones, DOFs, channels, frames)", &run_info},
+    {"export", "write an ASF/AMC motion as BVH (Blender and other tools)", &run_export},
+    {"generate", "write the generated gait (walks, runs) as ASF/AMC files with ground truth", &run_generate},
+    {"resample", "keep every Nth frame of an AMC file, renumbered from 1", &run_resample},
     {"train", "fit a GP-LVM (FITC or exact) with L-BFGS and write a model file", &run_train},
 };
 

@@ -1,0 +1,70 @@
+#include "motion_input.h"
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <sstream>
+
+#include "util/error.h"
+
+namespace fs = std::filesystem;
+namespace po = boost::program_options;
+
+namespace tclvm::cli {
+
+po::variables_map parse_options(const Args& args, const po::options_description& options,
+                                const po::positional_options_description* positional) {
+  po::variables_map vm;
+  try {
+    po::command_line_parser parser(args);
+    parser.options(options);
+    if (positional) parser.positional(*positional);
+    po::store(parser.run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::ostringstream s;
+    s << e.what() << "\naccepted options:\n" << options;
+    throw Error(s.str());
+  }
+  return vm;
+}
+
+std::string extension_of(const fs::path& file) {
+  std::string e = file.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+  return e;
+}
+
+fs::path skeleton_for_amc(const fs::path& amc, const std::string& asf_flag) {
+  if (!asf_flag.empty()) return asf_flag;
+  std::ifstream in(amc);
+  std::string line, named;
+  for (int n = 0; n < 20 && std::getline(in, line); ++n) {
+    if (line.rfind("#!OML:ASF", 0) == 0) {
+      named = line.substr(9);
+      named.erase(0, named.find_first_not_of(" \t"));
+      while (!named.empty() && (named.back() == '\r' || named.back() == ' ' || named.back() == '\t')) named.pop_back();
+      // Windows paths in CMU headers (F:\VICON\...\rory3.ASF): keep the file name.
+      const auto slash = named.find_last_of("/\\");
+      if (slash != std::string::npos) named = named.substr(slash + 1);
+      break;
+    }
+  }
+  if (!named.empty()) {
+    const fs::path dir = amc.parent_path().empty() ? fs::path(".") : amc.parent_path();
+    for (const fs::path& candidate : {dir / named, dir / ".." / named})
+      if (fs::is_regular_file(candidate)) return candidate.lexically_normal();
+  }
+  throw Error(amc.string() + ": an AMC file is read against its skeleton; give --asf SKELETON.asf" +
+              (named.empty() ? std::string(" (the file names none in a '#!OML:ASF' header)")
+                             : " (its header names '" + named + "', not found next to it or in its parent folder)"));
+}
+
+std::pair<double, std::string> amc_frame_rate(const fs::path& amc, double fps_flag) {
+  if (fps_flag > 0) return {fps_flag, "from --fps"};
+  const fs::path parent = fs::absolute(amc).parent_path().filename();
+  if (parent == "30fps") return {30.0, "assumed: in a 30fps/ folder; AMC files do not store it, --fps to override"};
+  return {120.0, "assumed: the CMU capture rate; AMC files do not store it, --fps to override"};
+}
+
+}  // namespace tclvm::cli
