@@ -6,6 +6,7 @@
 
 namespace tclvm::cli {
 using Args = std::vector<std::string>;
+int run_devices(const Args& args);  // cmd_devices.cpp
 int run_train(const Args& args);  // cmd_train.cpp
 int run_info(const Args& args);      // cmd_info.cpp
 int run_export(const Args& args);    // cmd_export.cpp

@@ -15,6 +15,7 @@ struct Command {
 
 // The subcommands, in the order `tclvm --help` lists them.
 static const std::vector<Command> kCommands = {
+    {"devices", "list the compute backends: CPU, OpenCL platforms and devices (fp64, units, memory)", &run_devices},
     {"info", "summary of an ASF, AMC or BVH file (bones, DOFs, channels, frames)", &run_info},
     {"export", "write an ASF/AMC motion as BVH (Blender and other tools)", &run_export},
     {"generate", "write the generated gait (walks, runs) as ASF/AMC files with ground truth", &run_generate},

@@ -3,6 +3,7 @@
 #include <cstdlib>
 
 #include "compute/cpu/cpu_backend.h"
+#include "compute/devices.h"
 #include "compute/opencl/opencl_backend.h"
 #include "util/error.h"
 
@@ -20,7 +21,37 @@ bool parse_index(const std::string& s, int& out) {
 DefaultChoice default_backend_choice() {
   if (const char* env = std::getenv("TCLVM_DEVICE"); env && *env)
     return {env, "from the environment variable TCLVM_DEVICE"};
-  return {"cpu", "the default backend"};
+  // bench_covariance on the development machine (2-core Xeon, PoCL 3.1, CLBlast 1.5.3; see
+  // README): the CPU backend is faster there for the covariance blocks, their contractions
+  // and GEMM, so it is the default; set TCLVM_DEVICE or --device to choose OpenCL.
+  return {"cpu", "faster than OpenCL (PoCL) in bench_covariance on the development machine"};
+}
+
+std::string device_report() {
+  const DefaultChoice def = default_backend_choice();
+  std::string s = "cpu  Eigen, single thread (reference)";
+  s += def.spec == "cpu" ? "  [default: " + def.reason + "]\n" : "\n";
+  const auto devices = list_opencl_devices();
+  std::string listing = format_device_list(devices);
+  // Mark the device the default resolves to: "opencl" is the first with fp64.
+  std::string target = def.spec;
+  if (target == "opencl")
+    for (const auto& d : devices)
+      if (d.fp64) {
+        target = d.spec();
+        break;
+      }
+  if (target.rfind("opencl:", 0) == 0) {
+    const auto at = listing.find("  " + target + "  ");
+    if (at != std::string::npos) {
+      const auto eol = listing.find('\n', at);
+      listing.insert(eol, "  [default: " + def.reason + "]");
+    }
+  }
+  s += listing;
+  if (def.spec != "cpu" && def.spec.rfind("opencl", 0) != 0)
+    s += "default '" + def.spec + "' (" + def.reason + ") is not a valid device spec\n";
+  return s;
 }
 
 std::unique_ptr<Backend> make_backend(const std::string& spec) {

@@ -19,4 +19,8 @@ struct DefaultChoice {
 };
 DefaultChoice default_backend_choice();
 
+// What `tclvm devices` prints: the CPU backend, every OpenCL platform and device (double
+// precision, compute units, memory), and which spec the default resolves to and why.
+std::string device_report();
+
 }  // namespace tclvm::compute

@@ -49,3 +49,13 @@ TEST_CASE("device specs: missing or malformed devices are errors listing what ex
   CHECK(format_device_list(devices).find(devices[0].device_name) != std::string::npos);
   CHECK(make_backend("cpu")->name() == "cpu");
 }
+
+TEST_CASE("the device report lists every backend and marks the default", "[compute][devices]") {
+  const std::string r = device_report();
+  CHECK(r.find("cpu  Eigen") == 0);
+  CHECK(r.find("[default: ") != std::string::npos);
+  for (const auto& d : list_opencl_devices()) {
+    CHECK(r.find(d.spec() + "  " + d.device_name) != std::string::npos);
+    CHECK(r.find(d.fp64 ? "fp64: yes" : "fp64: NO") != std::string::npos);
+  }
+}
