@@ -13,6 +13,12 @@
 #define TCLVM_QCHUNK 4  // input dimensions accumulated per launch of the contractions
 #endif
 
+// Loops over the dimensions of a chunk have a compile-time bound and a guard, so that
+// after unrolling the private accumulator arrays are indexed by constants and live in
+// registers (a runtime-bounded loop would put them in memory).
+#define TCLVM_FOR_CHUNK(c) \
+  _Pragma("unroll") for (int c = 0; c < TCLVM_QCHUNK; ++c) if (c < dc)
+
 inline double tclvm_sqexp(const long i, const long j, const long n, const long m, const int q,
                           __global const double* X, __global const double* Z,
                           __constant double* w, const double variance) {
@@ -66,27 +72,27 @@ __kernel void tclvm_sqexp_contract_dx(const long n, const long m, const int q, c
   if (i0 >= n) return;
   if (i0 + 8 <= n) {
     double8 acc[TCLVM_QCHUNK], x[TCLVM_QCHUNK];
-    for (int c = 0; c < dc; ++c) {
+    TCLVM_FOR_CHUNK(c) {
       acc[c] = 0;
       x[c] = vload8(0, X + i0 + (d0 + c) * n);
     }
     for (long j = 0; j < m; ++j) {
       const double8 t = vload8(0, G + i0 + j * n) * tclvm_sqexp8(i0, j, n, m, q, X, Z, w, variance);
-      for (int c = 0; c < dc; ++c) acc[c] += t * (x[c] - Z[j + (d0 + c) * m]);
+      TCLVM_FOR_CHUNK(c) acc[c] += t * (x[c] - Z[j + (d0 + c) * m]);
     }
-    for (int c = 0; c < dc; ++c) {
+    TCLVM_FOR_CHUNK(c) {
       __global double* out = dX + i0 + (d0 + c) * n;
       vstore8(vload8(0, out) - w[d0 + c] * acc[c], 0, out);
     }
   } else {
     for (long i = i0; i < n; ++i) {
       double acc[TCLVM_QCHUNK];
-      for (int c = 0; c < dc; ++c) acc[c] = 0;
+      TCLVM_FOR_CHUNK(c) acc[c] = 0;
       for (long j = 0; j < m; ++j) {
         const double t = G[i + j * n] * tclvm_sqexp(i, j, n, m, q, X, Z, w, variance);
-        for (int c = 0; c < dc; ++c) acc[c] += t * (X[i + (d0 + c) * n] - Z[j + (d0 + c) * m]);
+        TCLVM_FOR_CHUNK(c) acc[c] += t * (X[i + (d0 + c) * n] - Z[j + (d0 + c) * m]);
       }
-      for (int c = 0; c < dc; ++c) dX[i + (d0 + c) * n] -= w[d0 + c] * acc[c];
+      TCLVM_FOR_CHUNK(c) dX[i + (d0 + c) * n] -= w[d0 + c] * acc[c];
     }
   }
 }
@@ -107,17 +113,17 @@ __kernel void tclvm_sqexp_contract_partial(const long n, const long m, const int
   const long b = get_group_id(0), B = get_num_groups(0), j = get_global_id(1);
   double8 az[TCLVM_QCHUNK], aw[TCLVM_QCHUNK], av = 0;
   double zj[TCLVM_QCHUNK];
-  for (int c = 0; c < dc; ++c) {
+  TCLVM_FOR_CHUNK(c) {
     az[c] = aw[c] = 0;
     zj[c] = Z[j + (d0 + c) * m];
   }
   double sz[TCLVM_QCHUNK], sw[TCLVM_QCHUNK], sv = 0;  // the scalar tail
-  for (int c = 0; c < dc; ++c) sz[c] = sw[c] = 0;
+  TCLVM_FOR_CHUNK(c) sz[c] = sw[c] = 0;
   for (long i0 = (b * L + lid) * 8; i0 < n; i0 += B * L * 8) {
     if (i0 + 8 <= n) {
       const double8 t = vload8(0, G + i0 + j * n) * tclvm_sqexp8(i0, j, n, m, q, X, Z, w, variance);
       av += t;
-      for (int c = 0; c < dc; ++c) {
+      TCLVM_FOR_CHUNK(c) {
         const double8 diff = vload8(0, X + i0 + (d0 + c) * n) - zj[c];
         az[c] += t * diff;
         aw[c] += t * diff * diff;
@@ -126,7 +132,7 @@ __kernel void tclvm_sqexp_contract_partial(const long n, const long m, const int
       for (long i = i0; i < n; ++i) {
         const double t = G[i + j * n] * tclvm_sqexp(i, j, n, m, q, X, Z, w, variance);
         sv += t;
-        for (int c = 0; c < dc; ++c) {
+        TCLVM_FOR_CHUNK(c) {
           const double diff = X[i + (d0 + c) * n] - zj[c];
           sz[c] += t * diff;
           sw[c] += t * diff * diff;
@@ -135,7 +141,7 @@ __kernel void tclvm_sqexp_contract_partial(const long n, const long m, const int
     }
   }
   const int nv = 2 * dc + 1;
-  for (int c = 0; c < dc; ++c) {
+  TCLVM_FOR_CHUNK(c) {
     scratch[c * L + lid] = tclvm_hsum8(az[c]) + sz[c];
     scratch[(dc + c) * L + lid] = tclvm_hsum8(aw[c]) + sw[c];
   }
