@@ -65,6 +65,11 @@ int run_train(const Args& args) {
     m = model::LatentVariableModel::load(*backend, resume);
     std::printf("resuming %s at iteration %ld (objective %.6f)\n", resume.c_str(),
                 static_cast<long>(m->training.iterations), m->training.objective);
+    if (m->training.segment_length != checkpoint_every)
+      std::fprintf(stderr,
+                   "note: the run was made with --checkpoint-every %ld; resuming with %ld continues correctly "
+                   "but not bit for bit as the uninterrupted run would have\n",
+                   static_cast<long>(m->training.segment_length), checkpoint_every);
   } else {
     data::Dataset ds;
     std::string source;
@@ -124,6 +129,11 @@ int run_train(const Args& args) {
   });
   m->save(out);
   std::printf("%s\nwrote %s\n", s.brief_report().c_str(), out.c_str());
+  if (s.interrupted) {
+    std::printf("interrupted: continue with  tclvm train --resume %s --out %s --iterations %ld --checkpoint-every %ld\n",
+                out.c_str(), out.c_str(), iterations, checkpoint_every);
+    return 130;
+  }
   return s.termination == "NUMERICAL_ERROR" || s.termination == "ERROR" ? 1 : 0;
 }
 

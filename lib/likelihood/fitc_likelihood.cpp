@@ -56,20 +56,18 @@ double FitcLikelihood::evaluate(const DeviceMatrix& X, const DeviceMatrix* Z, co
   const double beta = std::exp(log_beta);
   // Every N x M product is a gemm/syrk with an M x M matrix formed on the host from the
   // Cholesky factors (triangular solves with N right-hand sides are several times slower
-  // than gemm on both backends). V = L_uu^-1 K_uf is never formed:
-  //   diag Q_ff = colsum(K_uf .* K_uu^-1 K_uf),  V Lambda^-1 V^T = L_uu^-1 S L_uu^-T,
-  //   S = K_uf Lambda^-1 K_fu,  V^T A^-1 V = K_fu Sigma K_uf,  Sigma = L_uu^-T A^-1 L_uu^-1.
+  // than gemm on both backends). diag Q_ff is the squared column norm of V = L_uu^-1 K_uf,
+  // which stays accurate (and >= 0) when K_uu is ill-conditioned, unlike K_fu K_uu^-1 K_uf.
   k.square(b, *Z, Kuu_);
   b.download(Kuu_, Kuu_h_);
   if (jitter_cholesky(Kuu_h_, jitter_, Lu_, "FITC K_uu")) jitter_grew_ = true;
   Linv_ = Eigen::MatrixXd::Identity(M, M);
   Lu_.triangularView<Eigen::Lower>().solveInPlace(Linv_);
-  KuuInv_ = Linv_.transpose() * Linv_;
-  b.write(KuuInv_, KuuInv_d_);
+  b.write(Linv_, KuuInv_d_);
 
   k.cross(b, *Z, X, Kuf_);
-  b.gemm(Transpose::No, Transpose::No, 1.0, KuuInv_d_, Kuf_, 0.0, V_);  // V_ = K_uu^-1 K_uf
-  b.column_dots(Kuf_, V_, nvec1_);
+  b.gemm(Transpose::No, Transpose::No, 1.0, KuuInv_d_, Kuf_, 0.0, V_);  // V = L_uu^-1 K_uf
+  b.column_dots(V_, V_, nvec1_);
   b.download(nvec1_, tmpN_);
   qd_ = tmpN_.col(0);
   k.diag(b, X, nvec2_);
@@ -86,17 +84,15 @@ double FitcLikelihood::evaluate(const DeviceMatrix& X, const DeviceMatrix* Z, co
     }
   inv_lambda_ = lambda_.cwiseInverse();
 
-  // S = K_uf Lambda^-1 K_fu (syrk of K_uf Lambda^-1/2), then W1 = K_uf Lambda^-1, B' = W1 Y.
+  // A = I + V Lambda^-1 V^T (syrk of V Lambda^-1/2); then W1 = V Lambda^-1, B = W1 Y.
   b.write(inv_lambda_.cwiseSqrt(), nvec1_);
-  b.copy(Kuf_, W1_);
+  b.copy(V_, W1_);
   b.scale_columns(nvec1_, W1_);
   b.syrk(Transpose::No, 1.0, W1_, 0.0, A_d_);
   b.scale_columns(nvec1_, W1_);
   b.gemm(Transpose::No, Transpose::Yes, 1.0, W1_, Yt_, 0.0, B_d_);
   b.download(A_d_, A_);
   b.download(B_d_, B_);
-  A_ = (Linv_ * A_ * Linv_.transpose()).eval();
-  A_ = (0.5 * (A_ + A_.transpose())).eval();
   A_.diagonal().array() += 1.0;
   {
     double no_jitter = 0;
@@ -104,7 +100,6 @@ double FitcLikelihood::evaluate(const DeviceMatrix& X, const DeviceMatrix* Z, co
     if (no_jitter != 0)  // A's eigenvalues are >= 1: failing means broken inputs
       throw NumericalError("FITC A = I + V Lambda^-1 V^T is not positive definite");
   }
-  B_ = (Linv_ * B_).eval();  // B = V Lambda^-1 Y
   c_ = La_.triangularView<Eigen::Lower>().solve(B_);
   const double quad_A = c_.squaredNorm();  // tr(B^T A^-1 B)
   La_.transpose().triangularView<Eigen::Upper>().solveInPlace(c_);
@@ -117,48 +112,60 @@ double FitcLikelihood::evaluate(const DeviceMatrix& X, const DeviceMatrix* Z, co
   if (!std::isfinite(value)) throw NumericalError("FITC objective is not finite");
   if (!grad) return value;
 
-  // alpha^T = (C^-1 Y)^T = (Y^T - c'^T K_uf) Lambda^-1, c' = L_uu^-T c   (D x N)
-  b.write(Linv_.transpose() * c_, c_d_);
+  // alpha^T = (C^-1 Y)^T = (Y^T - c^T V) Lambda^-1   (D x N), |alpha_i|^2 its column norms.
+  b.write(c_, c_d_);
   b.copy(Yt_, alphaT_);
-  b.gemm(Transpose::Yes, Transpose::No, -1.0, c_d_, Kuf_, 1.0, alphaT_);
+  b.gemm(Transpose::Yes, Transpose::No, -1.0, c_d_, V_, 1.0, alphaT_);
   b.write(inv_lambda_, nvec1_);
   b.scale_columns(nvec1_, alphaT_);
   b.column_dots(alphaT_, alphaT_, nvec2_);
   b.download(nvec2_, tmpN_);
   const Eigen::VectorXd aa = tmpN_.col(0);
 
-  // W1 = Sigma K_uf; diag(V^T A^-1 V) = colsum(K_uf .* W1).
+  // W1 = H = A^-1 V; h = diag(V^T A^-1 V).
   Eigen::MatrixXd Ainv = Eigen::MatrixXd::Identity(M, M);
   La_.triangularView<Eigen::Lower>().solveInPlace(Ainv);
   Ainv = (Ainv.transpose() * Ainv).eval();
-  const Eigen::MatrixXd Sigma = Linv_.transpose() * Ainv * Linv_;
-  b.write(Sigma, Sigma_d_);
-  b.gemm(Transpose::No, Transpose::No, 1.0, Sigma_d_, Kuf_, 0.0, W1_);
-  b.column_dots(Kuf_, W1_, nvec1_);
+  b.write(Ainv, Sigma_d_);
+  b.gemm(Transpose::No, Transpose::No, 1.0, Sigma_d_, V_, 0.0, W1_);
+  b.column_dots(V_, W1_, nvec1_);
   b.download(nvec1_, tmpN_);
-  // g = dL/dLambda = dL/d diag K_ff = 1/2 (D diag C^-1 - |alpha_i|^2)
-  g_ = 0.5 * (D * (inv_lambda_ - inv_lambda_.cwiseProduct(inv_lambda_).cwiseProduct(tmpN_.col(0))) - aa);
+  const Eigen::VectorXd h = tmpN_.col(0);
+  // g = dL/dLambda = dL/d diag K_ff = 1/2 (D diag C^-1 - |alpha_i|^2) = D/2 Lambda^-1 - w,
+  // w = D/2 h Lambda^-2 + |alpha_i|^2 / 2 >= 0, so V diag(g) V^T = D/2 (A - I) - V diag(w) V^T
+  // is one syrk (half a gemm).
+  const Eigen::VectorXd w = 0.5 * D * h.cwiseProduct(inv_lambda_).cwiseProduct(inv_lambda_) + 0.5 * aa;
+  g_ = 0.5 * D * inv_lambda_ - w;
+  b.write(w.cwiseSqrt(), nvec1_);
+  b.copy(V_, W2_);
+  b.scale_columns(nvec1_, W2_);
+  b.syrk(Transpose::No, 1.0, W2_, 0.0, VgVt_d_);  // V diag(w) V^T
 
-  // G_uf = D Sigma K_uf Lambda^-1 - 2 K_uu^-1 K_uf diag(g) - F^T alpha^T, F^T = L_uu^-T V alpha.
+  // G_uf = L_uu^-T (D H Lambda^-1 - 2 V diag g) - F^T alpha^T, F^T = L_uu^-T V alpha.
   b.write(D * inv_lambda_, nvec1_);
   b.scale_columns(nvec1_, W1_);
+  b.copy(V_, W2_);
   b.write(g_, nvec2_);
-  b.scale_columns(nvec2_, V_);  // V_ = K_uu^-1 K_uf diag(g)
-  b.gemm(Transpose::No, Transpose::Yes, 1.0, Kuf_, V_, 0.0, VgVt_d_);  // K_uf diag(g) K_fu K_uu^-1
-  b.axpy(-2.0, V_, W1_);
+  b.scale_columns(nvec2_, W2_);
+  b.axpy(-2.0, W2_, W1_);
+  b.gemm(Transpose::Yes, Transpose::No, 1.0, KuuInv_d_, W1_, 0.0, W2_);
   const Eigen::MatrixXd Valpha = B_ - A_ * c_ + c_;  // V alpha = B - (A - I) c
-  const Eigen::MatrixXd FT = Lu_.transpose().triangularView<Eigen::Upper>().solve(Valpha);
+  const Eigen::MatrixXd FT = Linv_.transpose() * Valpha;
   b.write(FT, FT_d_);
-  b.gemm(Transpose::No, Transpose::No, -1.0, FT_d_, alphaT_, 1.0, W1_);  // W1 = G_uf
+  b.gemm(Transpose::No, Transpose::No, -1.0, FT_d_, alphaT_, 1.0, W2_);  // W2 = G_uf
 
-  // dL/dK_uu = -1/2 [D (K_uu^-1 - Sigma) - 2 K_uu^-1 K_uf diag(g) K_fu K_uu^-1 - F^T F]
-  b.download(VgVt_d_, VgVt_);
-  Eigen::MatrixXd GKuu = D * (KuuInv_ - Sigma) - 2.0 * (KuuInv_ * VgVt_) - FT * FT.transpose();
+  // dL/dK_uu = -1/2 L_uu^-T [D (I - A^-1) - 2 V diag(g) V^T - (V alpha)(V alpha)^T] L_uu^-1
+  b.download(VgVt_d_, VgVt_);  // V diag(w) V^T
+  Eigen::MatrixXd AmI = A_;
+  AmI.diagonal().array() -= 1.0;
+  Eigen::MatrixXd inner = -D * Ainv - D * AmI + 2.0 * VgVt_ - Valpha * Valpha.transpose();
+  inner.diagonal().array() += D;
+  Eigen::MatrixXd GKuu = Linv_.transpose() * inner * Linv_;
   GKuu = (-0.25 * (GKuu + GKuu.transpose())).eval();  // eval: transpose aliasing
   b.write(GKuu, GKuu_d_);
 
   grad->dparams.setZero(k.num_params());
-  k.cross_gradient(b, *Z, X, W1_, grad->dZ, grad->dX, grad->dparams);
+  k.cross_gradient(b, *Z, X, W2_, grad->dZ, grad->dX, grad->dparams);
   k.square_gradient(b, *Z, GKuu_d_, grad->dZ, grad->dparams);
   k.diag_gradient(b, X, nvec2_, grad->dX, grad->dparams);  // nvec2_ holds g
   grad->dlog_beta = -g_.sum() / beta;
@@ -192,7 +199,7 @@ void FitcLikelihood::posterior(Eigen::MatrixXd& W, Eigen::MatrixXd& Q) const {
   La_.triangularView<Eigen::Lower>().solveInPlace(Ainv);
   Ainv = (Ainv.transpose() * Ainv).eval();
   W = Linv_.transpose() * c_;                                 // L_uu^-T A^-1 B
-  Q = KuuInv_ - Linv_.transpose() * Ainv * Linv_;             // K_uu^-1 - Sigma
+  Q = Linv_.transpose() * (Eigen::MatrixXd::Identity(M, M) - Ainv) * Linv_;  // K_uu^-1 - Sigma
   Q = (0.5 * (Q + Q.transpose())).eval();
 }
 

@@ -28,7 +28,7 @@ class FitcLikelihood final : public Likelihood {
   DeviceMatrix Kuu_, KuuInv_d_, Sigma_d_, Kuf_, V_, W1_, W2_, A_d_, B_d_, c_d_, FT_d_, GKuu_d_, VgVt_d_;
   DeviceMatrix nvec1_, nvec2_, alphaT_, Yt_;
   // Host state of the last evaluation (for gradients and prediction).
-  Eigen::MatrixXd Kuu_h_, Lu_, Linv_, KuuInv_, A_, La_, B_, c_, VgVt_, tmpN_;
+  Eigen::MatrixXd Kuu_h_, Lu_, Linv_, A_, La_, B_, c_, VgVt_, tmpN_;
   Eigen::VectorXd dKff_, qd_, lambda_, inv_lambda_, g_;
 };
 

@@ -21,6 +21,8 @@ void LbfgsOptions::validate() const {
   for (auto [name, v] : {std::pair{"ftol_rel", ftol_rel}, {"ftol_abs", ftol_abs}, {"xtol_rel", xtol_rel}})
     if (!(v >= 0) || !std::isfinite(v)) bad(name, std::to_string(v), "finite and >= 0 (0 switches it off)");
   if (memory < 1 || memory > 1000) bad("memory", std::to_string(memory), "in [1, 1000]");
+  if (!(objective_scale > 0) || !std::isfinite(objective_scale))
+    bad("objective_scale", std::to_string(objective_scale), "finite and > 0");
   if (max_rejected_steps < 0) bad("max_rejected_steps", std::to_string(max_rejected_steps), ">= 0");
   if (segment_length < 0) bad("segment_length", std::to_string(segment_length), ">= 0 (0: no restarts)");
   if (checkpoint_every < 0) bad("checkpoint_every", std::to_string(checkpoint_every), ">= 0 (0: never)");
@@ -72,7 +74,10 @@ std::string Summary::brief_report() const {
   std::ostringstream s;
   s.precision(10);
   s << termination << ": " << message << "; " << iterations << " iterations in " << segments
-    << " segment(s), " << seconds << " s; objective " << initial_objective << " -> "
+    << " segment(s)";
+  if (restarts > 0) s << " (" << restarts << " restart(s) after a line-search failure)";
+  if (rejected_steps > 0) s << ", " << rejected_steps << " rejected trial point(s)";
+  s << ", " << seconds << " s; objective " << initial_objective << " -> "
     << final_objective;
   return s.str();
 }
@@ -151,7 +156,8 @@ double evaluate(unsigned n, const double* xp, double* gp, void* data) {
   }
   s.rejected = 0;
   ++s.segment_evaluations;
-  if (gp) std::copy(s.grad.data(), s.grad.data() + n, gp);
+  if (gp)
+    for (unsigned i = 0; i < n; ++i) gp[i] = s.options->objective_scale * s.grad[i];
   ++s.iteration;
   ++s.run_evaluations;
   if (s.first) {
@@ -178,7 +184,7 @@ double evaluate(unsigned n, const double* xp, double* gp, void* data) {
     s.signal = SignalGuard::received();
     s.opt->force_stop();
   }
-  return value;
+  return s.options->objective_scale * value;
 }
 
 }  // namespace
@@ -242,7 +248,15 @@ Summary minimise_lbfgs(const Function& f, Eigen::VectorXd& x, const LbfgsOptions
     if (s.best_f == HUGE_VAL) s.best_f = carried_f;  // nothing evaluated successfully
     if (s.error) break;
     if (s.signal) break;
-    if (result != NLOPT_MAXEVAL_REACHED) stop = true;
+    // NLopt's line search gives up now and then far from a minimum (FAILURE, or
+    // ROUNDOFF_LIMITED); a fresh L-BFGS run from the best point usually goes on. Only a
+    // run that found nothing better stops training. (Deterministic, so resumption stays exact.)
+    const bool line_search_gave_up = result == NLOPT_FAILURE || result == NLOPT_ROUNDOFF_LIMITED;
+    if (line_search_gave_up && options.restart_on_failure && s.best_f < carried_f) {
+      ++summary.restarts;
+    } else if (result != NLOPT_MAXEVAL_REACHED) {
+      stop = true;
+    }
     if (s.iteration == before) stop = true;  // no progress possible
     if (options.checkpoint_every > 0 && callbacks.checkpoint &&
         s.iteration % options.checkpoint_every == 0 && s.iteration < options.max_iterations && !stop)
@@ -279,6 +293,8 @@ Summary minimise_lbfgs(const Function& f, Eigen::VectorXd& x, const LbfgsOptions
     if (s.rejected > 0)
       summary.message += "; the last " + std::to_string(s.rejected) +
                          " trial point(s) could not be evaluated: " + s.last_rejection;
+    else if (s.total_rejected > 0)
+      summary.message += "; last rejected trial point: " + s.last_rejection;
     summary.converged = result == NLOPT_SUCCESS || result == NLOPT_STOPVAL_REACHED ||
                         result == NLOPT_FTOL_REACHED || result == NLOPT_XTOL_REACHED;
   }

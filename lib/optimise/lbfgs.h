@@ -31,6 +31,13 @@ struct LbfgsOptions {
   // A trial point where the objective throws tclvm::Error is answered with +inf so the
   // line search backtracks; this many in a row (or one at a segment's start) stop the run.
   long max_rejected_steps = 20;
+  // When NLopt's line search gives up (FAILURE, ROUNDOFF_LIMITED) after improving on its
+  // starting point, start a fresh L-BFGS run from the best point instead of stopping.
+  bool restart_on_failure = true;
+  // NLopt sees scale * f (and its gradient); reports, checkpoints and the summary use f.
+  // L-BFGS's first step after each (re)start is a steepest-descent step whose length
+  // grows with |grad f|: an objective of order N D (1e5 here) sends it to absurd points.
+  double objective_scale = 1.0;
 
   // Throws tclvm::Error naming the field, its value and the accepted range.
   void validate() const;
@@ -64,6 +71,7 @@ struct Summary {
   int signal = 0;
   long iterations = 0;        // total evaluations (earlier segments included)
   long segments = 0;
+  long restarts = 0;          // fresh L-BFGS runs after a line-search failure
   long rejected_steps = 0;    // trial points answered with +inf (see max_rejected_steps)
   double initial_objective = 0, final_objective = 0;
   double seconds = 0;

@@ -11,6 +11,10 @@ Summary train(model::LatentVariableModel& model, const TrainOptions& options,
     throw Error("train: checkpoint_every = " + std::to_string(options.lbfgs.checkpoint_every) +
                 " needs a checkpoint path");
   Eigen::VectorXd x = model.params();
+  // Unless set, give NLopt the objective per data value (-log p / (N D)): O(1) gradients.
+  LbfgsOptions lbfgs = options.lbfgs;
+  if (lbfgs.objective_scale == 1.0 && options.scale_by_data_size)
+    lbfgs.objective_scale = 1.0 / static_cast<double>(model.Y().size());
   auto f = [&](const Eigen::VectorXd& theta, Eigen::VectorXd& grad) { return model.objective(theta, &grad); };
   Callbacks cb;
   cb.progress = progress;
@@ -23,7 +27,7 @@ Summary train(model::LatentVariableModel& model, const TrainOptions& options,
       model.training.termination = reason == CheckpointReason::Signal ? "SIGNAL" : "CHECKPOINT";
       model.save(options.checkpoint_path);
     };
-  const Summary s = minimise_lbfgs(f, x, options.lbfgs, cb, model.training.iterations);
+  const Summary s = minimise_lbfgs(f, x, lbfgs, cb, model.training.iterations);
   model.set_params(x);
   model.training.iterations = s.iterations;
   model.training.objective = s.final_objective;

@@ -13,6 +13,9 @@ namespace tclvm::optimise {
 struct TrainOptions {
   LbfgsOptions lbfgs;
   std::string checkpoint_path;  // empty: no checkpoints
+  // NLopt minimises the objective divided by N D (see LbfgsOptions::objective_scale),
+  // unless lbfgs.objective_scale was set.
+  bool scale_by_data_size = true;
 };
 
 Summary train(model::LatentVariableModel& model, const TrainOptions& options,
