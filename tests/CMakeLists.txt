@@ -36,3 +36,9 @@ if(TARGET test_tools)
   target_compile_definitions(test_tools PRIVATE TCLVM_BINARY="$<TARGET_FILE:tclvm>")
   add_dependencies(test_tools tclvm)
 endif()
+
+# tests/experiments run the built drivers and unit-test experiments/common.
+if(TARGET test_experiments)
+  target_link_libraries(test_experiments PRIVATE tclvm_experiment_common)
+  add_dependencies(test_experiments missing_data)
+endif()
