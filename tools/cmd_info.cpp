@@ -13,6 +13,7 @@
 #include "mocap/kinematics.h"
 #include "mocap/motion.h"
 #include "mocap/skeleton.h"
+#include "model/model_info.h"
 #include "motion_input.h"
 #include "util/error.h"
 
@@ -92,6 +93,11 @@ int info_bvh(const InfoRequest& r) {
 }
 
 // The file kinds `info` understands, by extension (lower case).
+int info_model(const InfoRequest& r) {
+  std::fputs(model::describe_model_file(r.file.string()).c_str(), stdout);
+  return 0;
+}
+
 struct InfoKind {
   const char* extension;
   const char* what;
@@ -101,6 +107,7 @@ const std::vector<InfoKind> kInfoKinds = {
     {".asf", "ASF skeleton", &info_asf},
     {".amc", "AMC motion (with --asf, or the skeleton its header names)", &info_amc},
     {".bvh", "BVH motion", &info_bvh},
+    {".tclvm", "tclvm model (docs/model-format.md)", &info_model},
 };
 
 std::string accepted_kinds() {
