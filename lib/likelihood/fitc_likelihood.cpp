@@ -17,6 +17,8 @@ FitcLikelihood::FitcLikelihood(Backend& backend, Eigen::MatrixXd Y)
   Yt_ = backend_.upload(Y_.transpose());
 }
 
+void FitcLikelihood::outputs_changed() { backend_.write(Y_.transpose(), Yt_); }
+
 void FitcLikelihood::ensure_workspace(Index M) {
   if (M == M_) return;
   Backend& b = backend_;
@@ -121,6 +123,7 @@ double FitcLikelihood::evaluate(const DeviceMatrix& X, const DeviceMatrix* Z, co
   b.column_dots(alphaT_, alphaT_, nvec2_);
   b.download(nvec2_, tmpN_);
   const Eigen::VectorXd aa = tmpN_.col(0);
+  if (grad->dY) *grad->dY = b.download(alphaT_).transpose();  // dL/dY = C^-1 Y
 
   // W1 = H = A^-1 V; h = diag(V^T A^-1 V).
   Eigen::MatrixXd Ainv = Eigen::MatrixXd::Identity(M, M);

@@ -21,6 +21,9 @@ class FitcLikelihood final : public Likelihood {
                const Covariance& k, Eigen::MatrixXd& mean, Eigen::VectorXd& variance) override;
   void posterior(Eigen::MatrixXd& W, Eigen::MatrixXd& Q) const override;
 
+ protected:
+  void outputs_changed() override;
+
  private:
   void ensure_workspace(Index M);
   Index M_ = -1;

@@ -34,6 +34,7 @@ double FullGpLikelihood::evaluate(const DeviceMatrix& X, const DeviceMatrix*, co
   const double value = 0.5 * D * (N * std::log(2 * M_PI) + logdet) + 0.5 * quad;
   if (!std::isfinite(value)) throw NumericalError("full GP objective is not finite");
   if (!grad) return value;
+  if (grad->dY) *grad->dY = alpha_;  // dL/dY = K^-1 Y
   // dL/dK = 1/2 (D K^-1 - alpha alpha^T)
   W_ = Eigen::MatrixXd::Identity(N, N);
   L_.triangularView<Eigen::Lower>().solveInPlace(W_);

@@ -13,4 +13,15 @@ Likelihood::Likelihood(Backend& backend, Eigen::MatrixXd Y) : backend_(backend),
   yy_ = Y_.rowwise().squaredNorm();
 }
 
+void Likelihood::set_Y(const Eigen::MatrixXd& Y) {
+  if (Y.rows() != Y_.rows() || Y.cols() != Y_.cols())
+    throw Error("likelihood: new outputs are " + std::to_string(Y.rows()) + "x" + std::to_string(Y.cols()) +
+                ", expected " + std::to_string(Y_.rows()) + "x" + std::to_string(Y_.cols()));
+  if (!Y.allFinite()) throw Error("likelihood: new outputs contain NaN or infinite values");
+  Y_ = Y;
+  backend_.write(Y_, Yd_);
+  yy_ = Y_.rowwise().squaredNorm();
+  outputs_changed();
+}
+
 }  // namespace tclvm::likelihood

@@ -24,6 +24,8 @@ struct LikelihoodGradient {
   DeviceMatrix* dZ = nullptr;   // M x q, accumulated (+=); may be null (fixed Z)
   Eigen::VectorXd dparams;      // covariance parameters: written (resized)
   double dlog_beta = 0;         // written
+  // dL/dY (N x D, host), written when non-null: the GPDM prior's outputs are latent points.
+  Eigen::MatrixXd* dY = nullptr;
 };
 
 class Likelihood {
@@ -61,9 +63,13 @@ class Likelihood {
   void clear_jitter_grew() { jitter_grew_ = false; }
 
   const Eigen::MatrixXd& Y() const { return Y_; }
+  // Replaces the outputs (same shape): the dynamics GP's outputs move with the latents.
+  void set_Y(const Eigen::MatrixXd& Y);
 
  protected:
   Likelihood(Backend& backend, Eigen::MatrixXd Y);
+  // Called after set_Y() so a likelihood can refresh what it derives from Y.
+  virtual void outputs_changed() {}
   Backend& backend_;
   Eigen::MatrixXd Y_;        // host copy (N x D)
   DeviceMatrix Yd_;          // on the backend

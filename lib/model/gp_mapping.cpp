@@ -117,6 +117,7 @@ double GpMapping::evaluate(const Eigen::MatrixXd& X, Eigen::MatrixXd* dX, Eigen:
     likelihood::LikelihoodGradient g;
     g.dX = &dXd_;
     g.dZ = M_ > 0 ? &dZd_ : nullptr;
+    g.dY = &dYh_;
     value = lik_->evaluate(Xd_, g.dZ ? &Zd_ : nullptr, *kernel_, log_beta_, &g);
     backend_.download(dXd_, dXh_);
     *dX += dXh_;

@@ -49,6 +49,11 @@ class GpMapping final : public ObjectiveTerm {
   // mean(x) = k(x, U) W, var(x) = k(x, x) - k(x, U) Q k(U, x); U = Z (FITC) or X (full).
   void posterior(const Eigen::MatrixXd& X, Eigen::MatrixXd& U, Eigen::MatrixXd& W, Eigen::MatrixXd& Q);
 
+  // Replaces the outputs (same shape) and, after an evaluate() with gradients, gives
+  // dL/dY: what the GPDM prior needs, whose outputs are latent points.
+  void set_outputs(const Eigen::MatrixXd& Y) { lik_->set_Y(Y); }
+  const Eigen::MatrixXd& output_gradient() const { return dYh_; }
+
   const GpMappingConfig& config() const { return config_; }
   bool tied() const { return !tied_.empty(); }
   const std::vector<Index>& tied_indices() const { return tied_; }
@@ -72,7 +77,7 @@ class GpMapping final : public ObjectiveTerm {
   std::vector<Index> tied_;
   double log_beta_;
   compute::DeviceMatrix Xd_, Zd_, dXd_, dZd_;
-  Eigen::MatrixXd dXh_, dZh_;
+  Eigen::MatrixXd dXh_, dZh_, dYh_;
 };
 
 // The frames round(linspace(1, N, M)) (1-based, as the published runs), returned 0-based.

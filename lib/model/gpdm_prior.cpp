@@ -1,0 +1,287 @@
+#include "model/gpdm_prior.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "util/error.h"
+
+namespace tclvm::model {
+
+std::vector<Sequence> make_sequences(const std::vector<Index>& lengths,
+                                     const std::vector<std::string>& activities) {
+  if (lengths.size() != activities.size())
+    throw Error("make_sequences: " + std::to_string(lengths.size()) + " lengths but " +
+                std::to_string(activities.size()) + " activity labels");
+  std::vector<Sequence> s;
+  Index start = 0;
+  for (std::size_t i = 0; i < lengths.size(); ++i) {
+    s.push_back({start, lengths[i], activities[i]});
+    start += lengths[i];
+  }
+  return s;
+}
+
+namespace {
+void set_named(GpMapping& gp, const std::string& name, double value) {
+  const auto names = gp.param_names();
+  const auto it = std::find(names.begin(), names.end(), "log " + name);
+  if (it == names.end()) return;  // the kernel has no such part (e.g. no white)
+  Eigen::VectorXd p = gp.params();
+  p[it - names.begin()] = std::log(value);
+  gp.set_params(p);
+}
+}  // namespace
+
+GpdmPrior::GpdmPrior(compute::Backend& backend, const DynamicsConfig& config,
+                     std::vector<Sequence> sequences, const Eigen::MatrixXd& X)
+    : backend_(backend), config_(config), sequences_(std::move(sequences)) {
+  if (!(config.start_variance > 0))
+    throw Error("dynamics: start variance must be > 0, got " + std::to_string(config.start_variance));
+  std::map<std::string, std::vector<std::pair<Index, Index>>> pairs;
+  std::vector<std::string> order;
+  for (const auto& s : sequences_) {
+    if (s.length < 1 || s.start < 0 || s.start + s.length > X.rows())
+      throw Error("dynamics: sequence rows [" + std::to_string(s.start) + ", " +
+                  std::to_string(s.start + s.length) + ") outside the " + std::to_string(X.rows()) +
+                  " latent points");
+    if (!pairs.count(s.activity)) order.push_back(s.activity);
+    auto& p = pairs[s.activity];
+    for (Index t = 0; t + 1 < s.length; ++t) p.emplace_back(s.start + t, s.start + t + 1);
+  }
+  for (const auto& name : order) {
+    Activity a;
+    a.name = name;
+    a.pairs = std::move(pairs[name]);
+    if (a.pairs.empty()) continue;  // single-frame sequences only: no dynamics to learn
+    gather(a, X, a.Xin, a.Xout);
+    const Index n = static_cast<Index>(a.pairs.size()), q = X.cols();
+    GpMappingConfig gc;
+    gc.approx = config.approx;
+    gc.kernel = config.kernel;
+    gc.hyperprior = config.hyperprior;
+    gc.beta = config.beta;
+    Eigen::MatrixXd Z;
+    std::vector<Index> tied;
+    if (config.approx == "fitc") {
+      const Index M = std::min(config.inducing, n);
+      const auto frames = default_inducing_frames(n, M);
+      if (config.tie_inducing) {
+        tied = frames;
+      } else {
+        Z.resize(M, q);
+        for (Index j = 0; j < M; ++j) Z.row(j) = a.Xin.row(frames[j]);
+      }
+    }
+    a.gp = std::make_unique<GpMapping>(backend, gc, a.Xout, q, Z, tied);
+    set_named(*a.gp, "rbf.inverse_width", config.inverse_width);
+    set_named(*a.gp, "rbf.variance", config.rbf_variance);
+    set_named(*a.gp, "white.variance", config.white_variance);
+    // Free inducing inputs always move; kernel hyperparameters when learned; beta never
+    // (the white kernel is the dynamics noise).
+    const Index np = a.gp->num_params(), nz = np - a.gp->kernel().num_params() - 1;
+    a.exposed.assign(np, false);
+    for (Index i = 0; i < np - 1; ++i) a.exposed[i] = i < nz || config.learn_hyperparameters;
+    activities_.push_back(std::move(a));
+  }
+}
+
+void GpdmPrior::gather(const Activity& a, const Eigen::MatrixXd& X, Eigen::MatrixXd& Xin,
+                       Eigen::MatrixXd& Xout) const {
+  const Index n = static_cast<Index>(a.pairs.size());
+  Xin.resize(n, X.cols());
+  Xout.resize(n, X.cols());
+  for (Index r = 0; r < n; ++r) {
+    Xin.row(r) = X.row(a.pairs[r].first);
+    Xout.row(r) = X.row(a.pairs[r].second);
+    if (config_.difference) Xout.row(r) -= Xin.row(r);
+  }
+}
+
+Index GpdmPrior::num_params() const {
+  Index n = 0;
+  for (const auto& a : activities_) n += std::count(a.exposed.begin(), a.exposed.end(), true);
+  return n;
+}
+
+Eigen::VectorXd GpdmPrior::params() const {
+  Eigen::VectorXd p(num_params());
+  Index o = 0;
+  for (const auto& a : activities_) {
+    const Eigen::VectorXd full = a.gp->params();
+    for (Index i = 0; i < full.size(); ++i)
+      if (a.exposed[i]) p[o++] = full[i];
+  }
+  return p;
+}
+
+void GpdmPrior::set_params(const Eigen::VectorXd& p) {
+  if (p.size() != num_params())
+    throw Error("dynamics: " + std::to_string(p.size()) + " parameters given, expected " +
+                std::to_string(num_params()));
+  Index o = 0;
+  for (auto& a : activities_) {
+    Eigen::VectorXd full = a.gp->params();
+    for (Index i = 0; i < full.size(); ++i)
+      if (a.exposed[i]) full[i] = p[o++];
+    a.gp->set_params(full);
+  }
+}
+
+std::vector<std::string> GpdmPrior::param_names() const {
+  std::vector<std::string> names;
+  for (const auto& a : activities_) {
+    const auto full = a.gp->param_names();
+    for (std::size_t i = 0; i < full.size(); ++i)
+      if (a.exposed[i]) names.push_back("dynamics." + a.name + "." + full[i]);
+  }
+  return names;
+}
+
+double GpdmPrior::evaluate(const Eigen::MatrixXd& X, Eigen::MatrixXd* dX,
+                           Eigen::Ref<Eigen::VectorXd> dparams) {
+  const double q = static_cast<double>(X.cols());
+  const double s0 = config_.start_variance;
+  double value = 0;
+  // Each sequence's first point: isotropic Gaussian.
+  for (const auto& s : sequences_) {
+    value += 0.5 * X.row(s.start).squaredNorm() / s0 + 0.5 * q * std::log(2 * M_PI * s0);
+    if (dX) dX->row(s.start) += X.row(s.start) / s0;
+  }
+  Index o = 0;
+  for (auto& a : activities_) {
+    gather(a, X, a.Xin, a.Xout);
+    a.gp->set_outputs(a.Xout);
+    if (!dX) {
+      Eigen::VectorXd none;
+      value += a.gp->evaluate(a.Xin, nullptr, none);
+      continue;
+    }
+    a.dXin.setZero(a.Xin.rows(), a.Xin.cols());
+    Eigen::VectorXd full(a.gp->num_params());
+    value += a.gp->evaluate(a.Xin, &a.dXin, full);
+    const Eigen::MatrixXd& dXout = a.gp->output_gradient();
+    for (std::size_t r = 0; r < a.pairs.size(); ++r) {
+      const auto [in, out] = a.pairs[r];
+      dX->row(in) += a.dXin.row(r);
+      dX->row(out) += dXout.row(r);
+      if (config_.difference) dX->row(in) -= dXout.row(r);
+    }
+    for (Index i = 0; i < full.size(); ++i)
+      if (a.exposed[i]) dparams[o++] = full[i];
+  }
+  return value;
+}
+
+std::vector<std::string> GpdmPrior::activities() const {
+  std::vector<std::string> n;
+  for (const auto& a : activities_) n.push_back(a.name);
+  return n;
+}
+
+GpdmPrior::Activity& GpdmPrior::find(const std::string& activity) {
+  for (auto& a : activities_)
+    if (a.name == activity) return a;
+  std::string known;
+  for (auto& a : activities_) known += (known.empty() ? "" : ", ") + a.name;
+  throw Error("dynamics: no activity '" + activity + "' (the model has: " + known + ")");
+}
+
+const GpdmPrior::Activity& GpdmPrior::find(const std::string& activity) const {
+  return const_cast<GpdmPrior*>(this)->find(activity);
+}
+
+GpMapping& GpdmPrior::activity_mapping(const std::string& activity) { return *find(activity).gp; }
+
+const std::vector<std::pair<Index, Index>>& GpdmPrior::activity_pairs(const std::string& activity) const {
+  return find(activity).pairs;
+}
+
+void GpdmPrior::predict_next(const std::string& activity, const Eigen::MatrixXd& X,
+                             const Eigen::MatrixXd& Xt, Eigen::MatrixXd& mean, Eigen::VectorXd& variance) {
+  Activity& a = find(activity);
+  gather(a, X, a.Xin, a.Xout);
+  a.gp->set_outputs(a.Xout);
+  a.gp->predict(a.Xin, Xt, mean, variance);
+  if (config_.difference) mean += Xt;
+}
+
+void GpdmPrior::save(Archive& ar) const {
+  const std::string p = name() + ".";
+  ar.put(p + "kind", kind());
+  ar.put(p + "approx", config_.approx);
+  ar.put(p + "inducing", std::int64_t(config_.inducing));
+  ar.put(p + "tie_inducing", std::int64_t(config_.tie_inducing));
+  ar.put(p + "difference", std::int64_t(config_.difference));
+  ar.put(p + "kernel", config_.kernel);
+  ar.put(p + "inverse_width", config_.inverse_width);
+  ar.put(p + "rbf_variance", config_.rbf_variance);
+  ar.put(p + "white_variance", config_.white_variance);
+  ar.put(p + "learn_hyperparameters", std::int64_t(config_.learn_hyperparameters));
+  ar.put(p + "hyperprior", std::int64_t(config_.hyperprior));
+  ar.put(p + "beta", config_.beta);
+  ar.put(p + "start_variance", config_.start_variance);
+  std::vector<std::int64_t> starts, lengths;
+  std::string labels;
+  for (const auto& s : sequences_) {
+    starts.push_back(s.start);
+    lengths.push_back(s.length);
+    labels += (labels.empty() ? "" : "\n") + s.activity;
+  }
+  ar.put_ints(p + "sequence_starts", starts);
+  ar.put_ints(p + "sequence_lengths", lengths);
+  ar.put(p + "sequence_activities", labels);
+  for (const auto& a : activities_) {
+    ar.put(p + a.name + ".params", Eigen::MatrixXd(a.gp->params()));
+    ar.put(p + a.name + ".jitter", a.gp->likelihood().jitter());
+  }
+}
+
+std::unique_ptr<GpdmPrior> GpdmPrior::load(compute::Backend& backend, const Archive& ar,
+                                           const Eigen::MatrixXd& X) {
+  const std::string p = "dynamics.";
+  DynamicsConfig c;
+  c.approx = ar.string(p + "approx");
+  c.inducing = ar.integer(p + "inducing");
+  c.tie_inducing = ar.integer(p + "tie_inducing") != 0;
+  c.difference = ar.integer(p + "difference") != 0;
+  c.kernel = ar.string(p + "kernel");
+  c.inverse_width = ar.scalar(p + "inverse_width");
+  c.rbf_variance = ar.scalar(p + "rbf_variance");
+  c.white_variance = ar.scalar(p + "white_variance");
+  c.learn_hyperparameters = ar.integer(p + "learn_hyperparameters") != 0;
+  c.hyperprior = ar.integer(p + "hyperprior") != 0;
+  c.beta = ar.scalar(p + "beta");
+  c.start_variance = ar.scalar(p + "start_variance");
+  const auto starts = ar.ints(p + "sequence_starts");
+  const auto lengths = ar.ints(p + "sequence_lengths");
+  std::vector<std::string> labels;
+  {
+    const std::string s = ar.string(p + "sequence_activities");
+    std::size_t at = 0;
+    while (at <= s.size()) {
+      const std::size_t nl = s.find('\n', at);
+      labels.push_back(s.substr(at, nl == std::string::npos ? std::string::npos : nl - at));
+      if (nl == std::string::npos) break;
+      at = nl + 1;
+    }
+  }
+  if (starts.size() != lengths.size() || labels.size() != starts.size())
+    throw Error(ar.source() + ": dynamics sequence records disagree (" + std::to_string(starts.size()) +
+                " starts, " + std::to_string(lengths.size()) + " lengths, " +
+                std::to_string(labels.size()) + " activities)");
+  std::vector<Sequence> seqs;
+  for (std::size_t i = 0; i < starts.size(); ++i) seqs.push_back({starts[i], lengths[i], labels[i]});
+  auto prior = std::make_unique<GpdmPrior>(backend, c, std::move(seqs), X);
+  for (auto& a : prior->activities_) {
+    const Eigen::VectorXd params = ar.vector(p + a.name + ".params");
+    if (params.size() != a.gp->num_params())
+      throw Error(ar.source() + ": " + p + a.name + ".params has " + std::to_string(params.size()) +
+                  " values, expected " + std::to_string(a.gp->num_params()));
+    a.gp->set_params(params);
+    a.gp->likelihood().set_jitter(ar.scalar(p + a.name + ".jitter"));
+  }
+  return prior;
+}
+
+}  // namespace tclvm::model
