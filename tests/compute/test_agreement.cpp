@@ -69,7 +69,8 @@ TEST_CASE("OpenCL matches CPU: gemm, syrk, gemv, trsm", "[compute][opencl]") {
   REQUIRE_OPENCL();
   Pair p;
   std::mt19937 g(2);
-  for (auto [m, n, k] : {std::tuple<Index, Index, Index>{1, 1, 1}, {67, 3, 5}, {130, 65, 1}, {33, 100, 70}}) {
+  for (auto [m, n, k] : {std::tuple<Index, Index, Index>{1, 1, 1}, {67, 3, 5}, {130, 65, 1}, {33, 100, 70},
+                        {5, 3, 500}, {1, 1, 100}, {7, 9, 1003}}) {  // the last three: k-sliced gemm
     for (Transpose ta : {Transpose::No, Transpose::Yes})
       for (Transpose tb : {Transpose::No, Transpose::Yes}) {
         const MatrixXd A = ta == Transpose::No ? rnd(g, m, k) : rnd(g, k, m);
@@ -105,6 +106,12 @@ TEST_CASE("OpenCL matches CPU: gemm, syrk, gemv, trsm", "[compute][opencl]") {
       INFO("syrk " << m << "x" << k);
       CHECK(rel(out[1], out[0]) <= kTol);
       CHECK(out[1] == out[1].transpose());  // both triangles written
+      {  // beta = 0 ignores NaN in C
+        auto Cd = p.cl.upload(MatrixXd::Constant(m, m, NAN));
+        p.cl.syrk(t, 0.7, p.cl.upload(A), 0, Cd);
+        const MatrixXd ref = t == Transpose::No ? MatrixXd(0.7 * A * A.transpose()) : MatrixXd(0.7 * A.transpose() * A);
+        CHECK(rel(p.cl.download(Cd), ref) <= kTol);
+      }
       const MatrixXd x = rnd(g, t == Transpose::No ? k : m, 1), y = rnd(g, t == Transpose::No ? m : k, 1);
       const MatrixXd Ag = rnd(g, m, k);
       i = 0;
@@ -115,6 +122,12 @@ TEST_CASE("OpenCL matches CPU: gemm, syrk, gemv, trsm", "[compute][opencl]") {
       }
       INFO("gemv " << m << "x" << k);
       CHECK(rel(out[1], out[0]) <= kTol);
+      {  // beta = 0 ignores NaN in y
+        auto yd = p.cl.upload(MatrixXd::Constant(y.rows(), 1, NAN));
+        p.cl.gemv(t, 1.2, p.cl.upload(Ag), p.cl.upload(x), 0, yd);
+        const MatrixXd ref = t == Transpose::No ? MatrixXd(1.2 * Ag * x) : MatrixXd(1.2 * Ag.transpose() * x);
+        CHECK(rel(p.cl.download(yd), ref) <= kTol);
+      }
       MatrixXd L = rnd(g, m, m).triangularView<Eigen::Lower>();
       L.diagonal().array() += m;  // well conditioned
       const MatrixXd B = rnd(g, m, n);

@@ -18,6 +18,8 @@ constexpr std::size_t kLocal = 64;     // work-group size of tclvm's kernels (a 
 constexpr int kQChunk = 4;             // TCLVM_QCHUNK of sqexp.cl
 constexpr std::size_t kRows = 8;       // rows per work-item of sqexp.cl (double8)
 constexpr std::size_t kMaxGroups = 64;  // partial sums per reduction
+constexpr std::size_t kMaxGemmSlices = 16;   // k-slices of a gemm with a long inner dimension
+constexpr std::size_t kGemmSliceFactor = 8;  // ... when k >= 8 max(m, n) per slice
 
 struct ClStorage final : DeviceMatrix::Storage {
   cl_mem mem = nullptr;
@@ -287,6 +289,46 @@ void OpenClBackend::gemm(Transpose ta, Transpose tb, double alpha, const DeviceM
     if (beta == 0) fill(0, C); else scale(beta, C);
     return;
   }
+  // A long inner dimension with a small output (FITC's K_uf K_fu: M x M from M x N, N >> M)
+  // gives CLBlast only a few work-groups. Split k into slices computed as one strided
+  // batch into a scratch stack of partial products, then add the slices with a gemv.
+  const std::size_t slices = std::min<std::size_t>(kMaxGemmSlices, k / (kGemmSliceFactor * std::max(m, n)));
+  if (slices >= 2) {
+    const std::size_t kp = k / slices, rest = k - slices * kp;
+    // Slice s of op(A) (m x kp) starts kp columns of op(A) further on; likewise for op(B).
+    const std::size_t a_stride = ta == Transpose::No ? kp * A.rows() : kp;
+    const std::size_t b_stride = tb == Transpose::No ? kp : kp * B.rows();
+    cl_int err = CL_SUCCESS;
+    cl_mem stack = clCreateBuffer(context_, CL_MEM_READ_WRITE, sizeof(double) * m * n * slices, nullptr, &err);
+    cl::check(err, "clCreateBuffer (gemm slices)");
+    struct Release {
+      cl_mem mem;
+      ~Release() { clReleaseMemObject(mem); }
+    } release{stack};
+    check_clblast(clblast::GemmStridedBatched<double>(clblast::Layout::kColMajor, to_clblast(ta), to_clblast(tb), m,
+                                                      n, kp, alpha, a, 0, A.rows(), a_stride, b, 0, B.rows(),
+                                                      b_stride, 0.0, stack, 0, m, m * n, slices, &queue_, nullptr),
+                  "gemm (sliced)");
+    // C = beta C + [slice_0 ... slice_{S-1}] 1, the stack seen as an (m n) x S matrix.
+    // CLBlast's gemv reads y even when beta = 0 (NaN * 0 = NaN): clear it first.
+    if (beta == 0) fill(0, C);
+    cl_mem ones = scratch(slices);
+    const double one = 1;
+    cl::check(clEnqueueFillBuffer(queue_, ones, &one, sizeof one, 0, slices * sizeof(double), 0, nullptr, nullptr),
+              "clEnqueueFillBuffer");
+    check_clblast(clblast::Gemv<double>(clblast::Layout::kColMajor, clblast::Transpose::kNo, m * n, slices, 1.0,
+                                        stack, 0, m * n, ones, 0, 1, beta, c, 0, 1, &queue_, nullptr),
+                  "gemm (slice sum)");
+    if (rest > 0) {  // the last k - slices kp terms
+      const std::size_t a_off = slices * a_stride, b_off = slices * b_stride;
+      check_clblast(clblast::Gemm<double>(clblast::Layout::kColMajor, to_clblast(ta), to_clblast(tb), m, n, rest,
+                                          alpha, a, a_off, A.rows(), b, b_off, B.rows(), 1.0, c, 0, C.rows(),
+                                          &queue_, nullptr),
+                    "gemm (slice rest)");
+    }
+    clFinish(queue_);  // the stack is released on return
+    return;
+  }
   check_clblast(clblast::Gemm<double>(clblast::Layout::kColMajor, to_clblast(ta), to_clblast(tb), m, n, k,
                                       alpha, a, 0, A.rows(), b, 0, B.rows(), beta, c, 0, C.rows(), &queue_,
                                       nullptr),
@@ -323,6 +365,7 @@ void OpenClBackend::gemv(Transpose t, double alpha, const DeviceMatrix& A, const
     if (beta == 0) fill(0, y); else scale(beta, y);
     return;
   }
+  if (beta == 0) fill(0, y);  // CLBlast's gemv reads y even when beta = 0 (NaN * 0 = NaN)
   check_clblast(clblast::Gemv<double>(clblast::Layout::kColMajor, to_clblast(t), A.rows(), A.cols(), alpha, a,
                                       0, A.rows(), xb, 0, 1, beta, yb, 0, 1, &queue_, nullptr),
                 "gemv");
