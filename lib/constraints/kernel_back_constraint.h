@@ -33,6 +33,8 @@ class KernelBackConstraint : public BackConstraint {
   Eigen::MatrixXd map_new(const Eigen::MatrixXd& features) const override;
 
   const Eigen::MatrixXd& similarity_matrix() const { return K_; }
+  const Eigen::MatrixXd& features() const { return F_; }
+  const covariance::Covariance& similarity() const { return *similarity_; }
 
  private:
   Eigen::MatrixXd F_;

@@ -34,6 +34,8 @@ class Periodic final : public Covariance {
   void diag_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& g, DeviceMatrix* dX,
                      Eigen::Ref<Eigen::VectorXd> dparams) const override;
 
+  Embedding embedding() const { return embedding_; }
+
   // u(phi): n x 2 (Circle) or n x 1.
   DeviceMatrix embed(Backend& b, const DeviceMatrix& phi, const char* who) const;
 

@@ -41,6 +41,15 @@ class TransitionSimilarity final : public Covariance {
   void diag_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& g, DeviceMatrix* dX,
                      Eigen::Ref<Eigen::VectorXd> dparams) const override;
 
+  // The transition sets as given (frame indices per set), e.g. to save them.
+  std::vector<std::vector<double>> sets() const {
+    std::vector<std::vector<double>> s(membership_.cols());
+    for (Index m = 0; m < centres_.rows(); ++m)
+      for (Index j = 0; j < membership_.cols(); ++j)
+        if (membership_(m, j) != 0) s[j].push_back(centres_(m, 0));
+    return s;
+  }
+
   // Phi(t) (n x sets), the features the kernel is linear in.
   DeviceMatrix features(Backend& b, const DeviceMatrix& t) const;
 

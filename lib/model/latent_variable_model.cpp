@@ -3,7 +3,9 @@
 #include <cmath>
 #include <random>
 
+#include "model/back_constraint_io.h"
 #include "model/gaussian_prior.h"
+#include "model/gpdm_prior.h"
 #include "model/locally_linear_term.h"
 #include "util/error.h"
 
@@ -63,6 +65,7 @@ LatentVariableModel::LatentVariableModel(compute::Backend& backend, const ModelC
       tied.clear();
     }
   }
+  for (int d = 0; d < q; ++d) free_dims_.push_back(d);
   auto mapping = std::make_unique<GpMapping>(backend, config.mapping, Y_, q, Z, tied);
   mapping_ = mapping.get();
   terms_.push_back(std::move(mapping));
@@ -80,18 +83,38 @@ void LatentVariableModel::set_X(const Eigen::MatrixXd& X) {
     throw Error("model: set_X with " + std::to_string(X.rows()) + "x" + std::to_string(X.cols()) +
                 ", expected " + std::to_string(X_.rows()) + "x" + std::to_string(X_.cols()));
   X_ = X;
+  back_constraints_.map(X_);  // constrained columns are the mappings' outputs
+}
+
+void LatentVariableModel::set_back_constraints(constraints::BackConstraintSet set) {
+  for (const auto& m : set.mappings()) {
+    if (m->num_points() != X_.rows())
+      throw Error("model: back-constraint " + m->name() + " maps " + std::to_string(m->num_points()) +
+                  " points, the model has " + std::to_string(X_.rows()));
+    for (int d : m->dims())
+      if (d < 0 || d >= X_.cols())
+        throw Error("model: back-constraint " + m->name() + " sets latent dimension " + std::to_string(d) +
+                    ", the latent space has " + std::to_string(X_.cols()));
+  }
+  set.fit(X_);
+  back_constraints_ = std::move(set);
+  back_constraints_.map(X_);
+  free_dims_ = back_constraints_.free_dims(static_cast<int>(X_.cols()));
 }
 
 Index LatentVariableModel::num_params() const {
-  Index n = X_.size();
+  Index n = latent_params() + back_constraints_.num_params();
   for (auto& t : terms_) n += t->num_params();
   return n;
 }
 
 Eigen::VectorXd LatentVariableModel::params() const {
   Eigen::VectorXd p(num_params());
-  p.head(X_.size()) = Eigen::Map<const Eigen::VectorXd>(X_.data(), X_.size());
-  Index o = X_.size();
+  const Index N = X_.rows();
+  for (std::size_t k = 0; k < free_dims_.size(); ++k) p.segment(k * N, N) = X_.col(free_dims_[k]);
+  Index o = latent_params();
+  p.segment(o, back_constraints_.num_params()) = back_constraints_.params();
+  o += back_constraints_.num_params();
   for (auto& t : terms_) {
     p.segment(o, t->num_params()) = t->params();
     o += t->num_params();
@@ -103,8 +126,14 @@ void LatentVariableModel::set_params(const Eigen::VectorXd& theta) {
   if (theta.size() != num_params())
     throw Error("model: parameter vector has " + std::to_string(theta.size()) + " entries, expected " +
                 std::to_string(num_params()));
-  X_ = Eigen::Map<const Eigen::MatrixXd>(theta.data(), X_.rows(), X_.cols());
-  Index o = X_.size();
+  const Index N = X_.rows();
+  for (std::size_t k = 0; k < free_dims_.size(); ++k) X_.col(free_dims_[k]) = theta.segment(k * N, N);
+  Index o = latent_params();
+  if (!back_constraints_.empty()) {
+    back_constraints_.set_params(theta.segment(o, back_constraints_.num_params()));
+    back_constraints_.map(X_);
+    o += back_constraints_.num_params();
+  }
   for (auto& t : terms_) {
     t->set_params(theta.segment(o, t->num_params()));
     o += t->num_params();
@@ -113,8 +142,9 @@ void LatentVariableModel::set_params(const Eigen::VectorXd& theta) {
 
 std::vector<std::string> LatentVariableModel::param_names() const {
   std::vector<std::string> n;
-  for (Index d = 0; d < X_.cols(); ++d)
+  for (int d : free_dims_)
     for (Index i = 0; i < X_.rows(); ++i) n.push_back("X[" + std::to_string(i) + "," + std::to_string(d) + "]");
+  for (auto& s : back_constraints_.param_names()) n.push_back("back_constraint." + s);
   for (auto& t : terms_)
     for (auto& s : t->param_names()) n.push_back(t->name() + "." + s);
   return n;
@@ -130,12 +160,17 @@ double LatentVariableModel::objective(const Eigen::VectorXd& theta, Eigen::Vecto
   }
   grad->resize(theta.size());
   dX_.setZero(X_.rows(), X_.cols());
-  Index o = X_.size();
+  Index o = latent_params() + back_constraints_.num_params();
   for (auto& t : terms_) {
     value += t->evaluate(X_, &dX_, grad->segment(o, t->num_params()));
     o += t->num_params();
   }
-  grad->head(X_.size()) = Eigen::Map<const Eigen::VectorXd>(dX_.data(), dX_.size());
+  // dL/dX reaches the free columns directly and the constrained ones through the mappings.
+  const Index N = X_.rows();
+  for (std::size_t k = 0; k < free_dims_.size(); ++k) grad->segment(k * N, N) = dX_.col(free_dims_[k]);
+  auto dA = grad->segment(latent_params(), back_constraints_.num_params());
+  dA.setZero();
+  back_constraints_.gradient(dX_, dA);
   return value;
 }
 
@@ -165,6 +200,7 @@ Archive LatentVariableModel::to_archive() const {
   a.put("data.bias", Eigen::MatrixXd(norm_.bias));
   a.put("data.scale", Eigen::MatrixXd(norm_.scale));
   a.put("latent.X", X_);
+  save_back_constraints(a, back_constraints_);
   std::string names, kinds;
   for (auto& t : terms_) {
     names += (names.empty() ? "" : "\n") + t->name();
@@ -221,6 +257,11 @@ std::unique_ptr<LatentVariableModel> LatentVariableModel::from_archive(compute::
   c.x_prior_variance = 0;  // rebuilt from the file's terms below
   Normalisation n{a.vector("data.bias"), a.vector("data.scale")};
   auto m = std::make_unique<LatentVariableModel>(backend, c, a.matrix("data.Y"), n);
+  {
+    // The saved mappings already reproduce latent.X: install them without refitting.
+    m->back_constraints_ = load_back_constraints(a);
+    m->free_dims_ = m->back_constraints_.free_dims(static_cast<int>(c.latent_dim));
+  }
   m->set_X(a.matrix("latent.X"));
   m->terms_.clear();
   auto mapping = GpMapping::load(backend, a, m->Y_, c.latent_dim);
@@ -232,9 +273,11 @@ std::unique_ptr<LatentVariableModel> LatentVariableModel::from_archive(compute::
       m->config_.x_prior_variance = static_cast<GaussianPrior&>(*m->terms_.back()).variance();
     } else if (kinds[i] == "locally_linear") {
       m->terms_.push_back(LocallyLinearTerm::load(a));
+    } else if (kinds[i] == "gpdm") {
+      m->terms_.push_back(GpdmPrior::load(backend, a, m->X_));
     } else {
       throw Error(a.source() + ": term '" + names[i] + "' has kind '" + kinds[i] +
-                  "', which this build cannot rebuild (known: gp_mapping, gaussian_prior, locally_linear)");
+                  "', which this build cannot rebuild (known: gp_mapping, gaussian_prior, locally_linear, gpdm)");
     }
   }
   m->training.iterations = a.integer("training.iterations");

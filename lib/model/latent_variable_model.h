@@ -2,13 +2,16 @@
 // The GP-LVM (eq. 2 with FITC, section 4): latent positions X, a GP mapping to the
 // normalised poses Y, and the terms of the negative log posterior that add up to the
 // objective. The packed parameter vector the optimiser moves is
-//   [ X (N x q, column-major) | term 0's parameters | term 1's | ... ],
+//   [ X's free columns (N each) | back-constraint parameters | term 0's | term 1's | ... ],
 // term 0 being the GP mapping. Further terms (dynamics, LLE) are added with add_term().
+// Without back-constraints every column of X is free; a back-constrained column is
+// X(:, d) = g(features; A) (section 5) and A is optimised instead.
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "compute/backend.h"
+#include "constraints/back_constraint.h"
 #include "model/archive.h"
 #include "model/gp_mapping.h"
 #include "model/objective_term.h"
@@ -50,6 +53,12 @@ class LatentVariableModel {
   std::vector<std::pair<std::string, double>> term_values();
 
   void add_term(std::unique_ptr<ObjectiveTerm> term);
+  // Constrains latent dimensions by mappings, fitted (least squares) to the current X so
+  // that training starts where the initialisation put it. Replaces earlier constraints.
+  void set_back_constraints(constraints::BackConstraintSet set);
+  const constraints::BackConstraintSet& back_constraints() const { return back_constraints_; }
+  // The latent dimensions that are free parameters.
+  const std::vector<int>& free_dims() const { return free_dims_; }
   const std::vector<std::unique_ptr<ObjectiveTerm>>& terms() const { return terms_; }
   GpMapping& mapping() { return *mapping_; }
 
@@ -88,6 +97,9 @@ class LatentVariableModel {
   GpMapping* mapping_ = nullptr;
   std::vector<std::unique_ptr<ObjectiveTerm>> terms_;
   Eigen::VectorXd dterm_;
+  constraints::BackConstraintSet back_constraints_;
+  std::vector<int> free_dims_;  // all of 0..q-1 without back-constraints
+  Index latent_params() const { return X_.rows() * static_cast<Index>(free_dims_.size()); }
 };
 
 }  // namespace tclvm::model

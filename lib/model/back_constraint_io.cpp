@@ -1,0 +1,108 @@
+#include "model/back_constraint_io.h"
+
+#include "constraints/kernel_back_constraint.h"
+#include "constraints/mlp_back_constraint.h"
+#include "covariance/periodic.h"
+#include "covariance/rbf.h"
+#include "covariance/transition.h"
+#include "util/error.h"
+
+namespace tclvm::model {
+
+using namespace constraints;
+
+namespace {
+void save_similarity(Archive& a, const std::string& p, const covariance::Covariance& k) {
+  a.put(p + "similarity.params", Eigen::MatrixXd(k.params()));
+  if (dynamic_cast<const covariance::Rbf*>(&k)) {
+    a.put(p + "similarity.kind", std::string("rbf"));
+  } else if (auto* per = dynamic_cast<const covariance::Periodic*>(&k)) {
+    a.put(p + "similarity.kind", std::string("periodic"));
+    a.put(p + "similarity.embedding", std::int64_t(per->embedding()));
+  } else if (auto* tr = dynamic_cast<const covariance::TransitionSimilarity*>(&k)) {
+    a.put(p + "similarity.kind", std::string("transition"));
+    const auto sets = tr->sets();
+    a.put(p + "similarity.sets", std::int64_t(sets.size()));
+    for (std::size_t s = 0; s < sets.size(); ++s)
+      a.put(p + "similarity.set" + std::to_string(s),
+            Eigen::MatrixXd(Eigen::Map<const Eigen::VectorXd>(sets[s].data(), sets[s].size())));
+  } else {
+    throw Error("model file: a back-constraint similarity '" + k.name() +
+                "' cannot be saved (saved kinds: rbf, periodic, transition)");
+  }
+}
+
+std::unique_ptr<covariance::Covariance> load_similarity(const Archive& a, const std::string& p, Index dim) {
+  const std::string kind = a.string(p + "similarity.kind");
+  std::unique_ptr<covariance::Covariance> k;
+  if (kind == "rbf") {
+    k = std::make_unique<covariance::Rbf>(dim);
+  } else if (kind == "periodic") {
+    const auto e = a.integer(p + "similarity.embedding");
+    if (e < 0 || e > 2) throw Error(a.source() + ": " + p + "similarity.embedding " + std::to_string(e) + " is not 0, 1 or 2");
+    k = std::make_unique<covariance::Periodic>(static_cast<covariance::Periodic::Embedding>(e));
+  } else if (kind == "transition") {
+    std::vector<std::vector<double>> sets;
+    for (std::int64_t s = 0; s < a.integer(p + "similarity.sets"); ++s) {
+      const Eigen::VectorXd v = a.vector(p + "similarity.set" + std::to_string(s));
+      sets.emplace_back(v.data(), v.data() + v.size());
+    }
+    k = std::make_unique<covariance::TransitionSimilarity>(sets);
+  } else {
+    throw Error(a.source() + ": " + p + "similarity.kind '" + kind + "' (known: rbf, periodic, transition)");
+  }
+  k->set_params(a.vector(p + "similarity.params"));
+  return k;
+}
+}  // namespace
+
+void save_back_constraints(Archive& a, const BackConstraintSet& set) {
+  a.put("back_constraint.count", std::int64_t(set.mappings().size()));
+  for (std::size_t i = 0; i < set.mappings().size(); ++i) {
+    const BackConstraint& m = *set.mappings()[i];
+    const std::string p = "back_constraint." + std::to_string(i) + ".";
+    a.put_ints(p + "dims", std::vector<std::int64_t>(m.dims().begin(), m.dims().end()));
+    a.put(p + "params", Eigen::MatrixXd(m.params()));
+    if (auto* mlp = dynamic_cast<const MlpBackConstraint*>(&m)) {
+      a.put(p + "kind", std::string("mlp"));
+      a.put(p + "hidden_units", std::int64_t(mlp->hidden_units()));
+      a.put(p + "features", mlp->features());
+    } else if (auto* kbr = dynamic_cast<const KernelBackConstraint*>(&m)) {
+      a.put(p + "kind", std::string("kernel"));
+      a.put(p + "features", kbr->features());
+      save_similarity(a, p, kbr->similarity());
+    } else {
+      throw Error("model file: back-constraint '" + m.name() + "' cannot be saved (saved kinds: mlp, kernel)");
+    }
+  }
+}
+
+BackConstraintSet load_back_constraints(const Archive& a) {
+  BackConstraintSet set;
+  if (!a.has("back_constraint.count")) return set;
+  for (std::int64_t i = 0; i < a.integer("back_constraint.count"); ++i) {
+    const std::string p = "back_constraint." + std::to_string(i) + ".";
+    const auto d = a.ints(p + "dims");
+    std::vector<int> dims(d.begin(), d.end());
+    const std::string kind = a.string(p + "kind");
+    Eigen::MatrixXd F = a.matrix(p + "features");
+    std::unique_ptr<BackConstraint> m;
+    if (kind == "mlp") {
+      m = std::make_unique<MlpBackConstraint>(dims, std::move(F), static_cast<int>(a.integer(p + "hidden_units")));
+    } else if (kind == "kernel") {
+      auto k = load_similarity(a, p, F.cols());
+      m = std::make_unique<KernelBackConstraint>(dims, std::move(F), std::move(k));
+    } else {
+      throw Error(a.source() + ": " + p + "kind '" + kind + "' (known: mlp, kernel)");
+    }
+    const Eigen::VectorXd params = a.vector(p + "params");
+    if (params.size() != m->num_params())
+      throw Error(a.source() + ": " + p + "params has " + std::to_string(params.size()) + " values, the " +
+                  m->name() + " mapping takes " + std::to_string(m->num_params()));
+    m->set_params(params);
+    set.add(std::move(m));
+  }
+  return set;
+}
+
+}  // namespace tclvm::model
