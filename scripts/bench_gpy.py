@@ -80,7 +80,7 @@ def main():
             m.parameters_changed()
             g = m.grad_dict
             dX = m.kern.gradients_X(g["dL_dKnm"], m.X, m.Z) + m.kern.gradients_X_diag(g["dL_dKdiag"], m.X)
-            total += -m.log_likelihood() + 0.0 * dX[0, 0]
+            total += m.objective_function() + 0.0 * dX[0, 0]
         return total
 
     fitc_s = median_time(fitc_eval, a.reps)

@@ -11,6 +11,10 @@
 #include "data/data_source.h"
 #include "data/generated.h"
 #include "data/normalisation.h"
+#include "mocap/motion.h"
+#include "mocap/pose59.h"
+#include "mocap/skeleton.h"
+#include "motion_input.h"
 #include "model/latent_variable_model.h"
 #include "optimise/train.h"
 #include "synth/gait.h"
@@ -21,15 +25,38 @@ namespace po = boost::program_options;
 
 namespace tclvm::cli {
 
+namespace {
+// AMC files given to --data, each a trial (against --asf or the skeleton its header names).
+data::Dataset load_amc_files(const std::vector<std::string>& files, const std::string& asf) {
+  data::Dataset d;
+  for (const auto& f : files) {
+    if (extension_of(f) != ".amc")
+      throw Error("--data " + f + ": expected a CMU-35 folder or .amc files (got '" + extension_of(f) + "')");
+    const mocap::Skeleton sk = mocap::read_asf(skeleton_for_amc(f, asf));
+    mocap::check_pose59_layout(sk);
+    const mocap::Motion m = mocap::read_amc(f, sk);
+    if (m.frame_count() < 2) throw Error(f + ": a trial needs at least 2 frames for the pose vector");
+    data::Trial t;
+    t.name = std::filesystem::path(f).stem().string();
+    t.activity = "unknown";
+    t.Y = mocap::channels_to_pose59(m.channels);
+    d.trials.push_back(std::move(t));
+  }
+  return d;
+}
+}  // namespace
+
 int run_train(const Args& args) {
   po::options_description opts("tclvm train: fit a GP-LVM to motion data and save it");
-  std::string data, approx = "fitc", out, device, resume, init = "pca";
+  std::vector<std::string> data;
+  std::string asf, approx = "fitc", out, device, resume, init = "pca";
   long q = 3, M = 100, iterations = 1000, checkpoint_every = 0, segment = 0;
   unsigned seed = 1;
   double beta = 1e3;
   bool free_inducing = false, check = false, no_hyperprior = false;
   opts.add_options()("help,h", "this help")
-      ("data", po::value(&data), "CMU-35 folder (or one holding cmu35/); default $TCLVM_DATA, else the embedded generated gait")
+      ("data", po::value(&data)->multitoken(), "CMU-35 folder (or one holding cmu35/; its 31 training trials), or AMC files; default $TCLVM_DATA, else the embedded generated gait")
+      ("asf", po::value(&asf), "skeleton for AMC files given to --data (default: the ASF each header names)")
       ("latent-dim,q", po::value(&q)->default_value(3), "latent dimension q")
       ("inducing,M", po::value(&M)->default_value(100), "inducing points M (FITC)")
       ("free-inducing", po::bool_switch(&free_inducing), "optimise Z freely (default: tied to frames round(linspace(1,N,M)))")
@@ -73,7 +100,11 @@ int run_train(const Args& args) {
   } else {
     data::Dataset ds;
     std::string source;
-    if (auto dir = data::resolve_cmu35_dir(vm.count("data") ? std::optional<std::string>(data) : std::nullopt)) {
+    const bool files = data.size() > 1 || (data.size() == 1 && extension_of(data[0]) == ".amc");
+    if (files) {
+      ds = load_amc_files(data, asf);
+      source = std::to_string(data.size()) + " AMC file(s)";
+    } else if (auto dir = data::resolve_cmu35_dir(data.empty() ? std::nullopt : std::optional<std::string>(data[0]))) {
       ds = data::load_cmu35(*dir, data::cmu35_training_trials());
       source = "CMU subject 35 training trials (" + dir->string() + ")";
     } else {
