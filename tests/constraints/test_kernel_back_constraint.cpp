@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include "support/random.h"
+
 #include <random>
 
 #include "constraints/kernel_back_constraint.h"
@@ -12,11 +14,7 @@ using tclvm::covariance::Rbf;
 
 namespace {
 Eigen::MatrixXd random_matrix(Eigen::Index r, Eigen::Index c, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> n(0, 1);
-  Eigen::MatrixXd m(r, c);
-  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = n(rng);
-  return m;
+  return tclvm::test::gaussian_matrix(r, c, seed);
 }
 }  // namespace
 

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include "support/random.h"
+
 #include <random>
 
 #include "constraints/back_constraint.h"
@@ -11,11 +13,7 @@ using namespace tclvm::constraints;
 
 namespace {
 Eigen::MatrixXd random_matrix(Eigen::Index r, Eigen::Index c, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> n(0, 1);
-  Eigen::MatrixXd m(r, c);
-  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = n(rng);
-  return m;
+  return tclvm::test::gaussian_matrix(r, c, seed);
 }
 }  // namespace
 

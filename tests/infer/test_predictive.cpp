@@ -1,6 +1,8 @@
 // Predictive mean and variance at new latent points, and their gradient.
 #include <catch2/catch.hpp>
 
+#include "support/random.h"
+
 #include <random>
 
 #include "covariance/bias.h"
@@ -15,12 +17,8 @@ using namespace tclvm;
 using namespace tclvm::infer;
 
 namespace {
-Eigen::MatrixXd random_matrix(Index r, Index c, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> n(0, 1);
-  Eigen::MatrixXd m(r, c);
-  for (Index i = 0; i < m.size(); ++i) m.data()[i] = n(rng);
-  return m;
+Eigen::MatrixXd random_matrix(Eigen::Index r, Eigen::Index c, unsigned seed) {
+  return tclvm::test::gaussian_matrix(r, c, seed);
 }
 PredictiveState random_state(Index M, Index q, Index D) {
   PredictiveState s;

@@ -1,6 +1,8 @@
 // dL/dY and replaced outputs: what the GPDM prior (whose outputs are latent points) needs.
 #include <catch2/catch.hpp>
 
+#include "support/random.h"
+
 #include <random>
 
 #include "likelihood/fitc_likelihood.h"
@@ -13,11 +15,7 @@ using namespace tclvm;
 
 namespace {
 Eigen::MatrixXd random_matrix(Eigen::Index r, Eigen::Index c, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> n(0, 1);
-  Eigen::MatrixXd m(r, c);
-  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = n(rng);
-  return m;
+  return tclvm::test::gaussian_matrix(r, c, seed);
 }
 template <class Lik>
 void check_output_gradient(compute::Backend& b, bool fitc) {

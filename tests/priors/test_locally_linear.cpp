@@ -3,6 +3,8 @@
 // and the prior's gradient.
 #include <catch2/catch.hpp>
 
+#include "support/random.h"
+
 #include <random>
 
 #include "priors/locally_linear.h"
@@ -13,12 +15,8 @@ using namespace tclvm;
 using namespace tclvm::priors;
 
 namespace {
-Eigen::MatrixXd random_matrix(Index r, Index c, unsigned seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<double> n(0, 1);
-  Eigen::MatrixXd m(r, c);
-  for (Index i = 0; i < m.size(); ++i) m.data()[i] = n(rng);
-  return m;
+Eigen::MatrixXd random_matrix(Eigen::Index r, Eigen::Index c, unsigned seed) {
+  return tclvm::test::gaussian_matrix(r, c, seed);
 }
 }  // namespace
 
