@@ -7,6 +7,7 @@
 
 #include "commands.h"
 #include "compute/make_backend.h"
+#include "data/activities.h"
 #include "data/cmu35.h"
 #include "data/data_source.h"
 #include "data/generated.h"
@@ -16,6 +17,7 @@
 #include "mocap/skeleton.h"
 #include "motion_input.h"
 #include "model/latent_variable_model.h"
+#include "model/model_builder.h"
 #include "optimise/train.h"
 #include "synth/gait.h"
 #include "util/error.h"
@@ -50,7 +52,9 @@ int run_train(const Args& args) {
   po::options_description opts("tclvm train: fit a GP-LVM to motion data and save it");
   std::vector<std::string> data;
   std::string asf, approx = "fitc", out, device, resume, init = "pca";
-  long q = 3, M = 100, iterations = 1000, checkpoint_every = 0, segment = 0;
+  std::string dynamics = "none", activities, back_constraint = "none";
+  long q = 3, M = 100, iterations = 1000, checkpoint_every = 0, segment = 0, dynamics_M = 100;
+  bool dynamics_diff = false, fixed_dynamics = false;
   unsigned seed = 1;
   double beta = 1e3;
   bool free_inducing = false, check = false, no_hyperprior = false;
@@ -65,6 +69,12 @@ int run_train(const Args& args) {
       ("init", po::value(&init)->default_value("pca"), "pca | random")
       ("beta", po::value(&beta)->default_value(1e3), "initial noise precision")
       ("no-hyperprior", po::bool_switch(&no_hyperprior), "drop the eq. 5 prior on the hyperparameters")
+      ("dynamics", po::value(&dynamics)->default_value("none"), "none | gp | gp-fitc: a GPDM prior (eq. 3) per activity, never across trials")
+      ("dynamics-diff", po::bool_switch(&dynamics_diff), "dynamics outputs x[t+1] - x[t] (as the published Table 1 runs), not x[t+1]")
+      ("dynamics-inducing", po::value(&dynamics_M)->default_value(100), "inducing points of each activity's FITC dynamics")
+      ("fixed-dynamics", po::bool_switch(&fixed_dynamics), "hold the dynamics hyperparameters at their initial values (0.2, 0.01, 0.95)")
+      ("activities", po::value(&activities), "activity labels by trial number, e.g. \"walk:01-16,28,30-34 run:17-26\" (default: CMU-35's walk/run labels)")
+      ("back-constraint", po::value(&back_constraint)->default_value("none"), "none | rbf:INVERSE_WIDTH | mlp:HIDDEN_UNITS: latent points as a function of the pose (section 5)")
       ("out,o", po::value(&out), "model file to write (.tclvm)")
       ("device", po::value(&device), "cpu | opencl | opencl:PLATFORM:DEVICE (default $TCLVM_DEVICE or the faster)")
       ("seed", po::value(&seed)->default_value(1), "seed of the random initialisation")
@@ -86,6 +96,11 @@ int run_train(const Args& args) {
   }
   if (out.empty()) throw Error("--out is required (the model file to write)");
   if (approx != "fitc" && approx != "full") throw Error("--approx '" + approx + "': accepted fitc, full");
+  if (dynamics != "none" && dynamics != "gp" && dynamics != "gp-fitc")
+    throw Error("--dynamics '" + dynamics + "': accepted none, gp, gp-fitc");
+  if (dynamics == "none" && (dynamics_diff || fixed_dynamics || !activities.empty()))
+    throw Error("--dynamics-diff, --fixed-dynamics and --activities need --dynamics gp or gp-fitc");
+  model::BackConstraintSpec::parse(back_constraint);  // a bad value fails before any data is read
   auto backend = compute::make_backend(device);
   std::unique_ptr<model::LatentVariableModel> m;
   if (!resume.empty()) {
@@ -111,9 +126,19 @@ int run_train(const Args& args) {
       ds = data::dataset_from_gait(synth::generate_gait());
       source = "embedded generated gait";
     }
-    const Eigen::MatrixXd Yraw = ds.concatenate().Y;
+    if (!activities.empty()) data::apply_activity_map(ds, data::parse_activity_map(activities));
+    const data::Sequences seqs = ds.concatenate();
+    const Eigen::MatrixXd& Yraw = seqs.Y;
     const auto norm = data::Normalisation::fit(Yraw);
-    model::ModelConfig c;
+    model::ModelSpec spec;
+    spec.back_constraint = model::BackConstraintSpec::parse(back_constraint);
+    spec.dynamics = dynamics;
+    spec.dynamics_config.inducing = dynamics_M;
+    spec.dynamics_config.difference = dynamics_diff;
+    spec.dynamics_config.learn_hyperparameters = !fixed_dynamics;
+    std::vector<Eigen::Index> lengths;
+    for (int i = 0; i < seqs.sequence_count(); ++i) lengths.push_back(seqs.length(i));
+    model::ModelConfig& c = spec.model;
     c.latent_dim = q;
     c.inducing = M;
     c.tie_inducing = !free_inducing;
@@ -122,8 +147,9 @@ int run_train(const Args& args) {
     c.mapping.approx = approx;
     c.mapping.beta = beta;
     c.mapping.hyperprior = !no_hyperprior;
-    m = std::make_unique<model::LatentVariableModel>(*backend, c, norm.apply(Yraw),
-                                                     model::Normalisation{norm.bias.transpose(), norm.scale.transpose()});
+    m = model::build_model(*backend, spec, norm.apply(Yraw),
+                           model::Normalisation{norm.bias.transpose(), norm.scale.transpose()},
+                           model::make_sequences(lengths, seqs.activities));
     std::printf("data: %s, %ld frames x %ld dims, %zu trials\n", source.c_str(), static_cast<long>(Yraw.rows()),
                 static_cast<long>(Yraw.cols()), ds.trials.size());
   }
@@ -132,6 +158,14 @@ int run_train(const Args& args) {
               static_cast<long>(c.latent_dim),
               c.mapping.approx == "fitc" ? (std::to_string(c.inducing) + (c.tie_inducing ? " tied" : " free") + " inducing points").c_str() : "exact",
               c.mapping.kernel.c_str(), static_cast<long>(m->num_params()), backend->name().c_str());
+  for (const auto& bc : m->back_constraints().mappings()) std::printf("back-constraint: %s\n", bc->name().c_str());
+  for (const auto& t : m->terms())
+    if (auto* d = dynamic_cast<const model::GpdmPrior*>(t.get())) {
+      std::string acts;
+      for (const auto& a : d->activities()) acts += " " + a;
+      std::printf("dynamics: GPDM (%s%s) per activity:%s\n", d->config().approx.c_str(),
+                  d->config().difference ? ", differences" : "", acts.c_str());
+    }
   if (check) {
     GradientCheckOptions go;
     go.names = m->param_names();

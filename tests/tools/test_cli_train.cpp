@@ -1,0 +1,46 @@
+// tclvm train through the binary: the Table 1 model structure (MLP back-constraint, FITC
+// GPDM per activity on differences) on the generated gait, its model file, resuming, and
+// flag errors that list what is accepted.
+#include <catch2/catch.hpp>
+
+#include "run_tclvm.h"
+#include "support/paths.h"
+
+using Catch::Matchers::Contains;
+using tclvm::test::run_tclvm;
+
+TEST_CASE("tclvm train fits a back-constrained GP-LVM with per-activity dynamics", "[cli][train]") {
+  const auto dir = tclvm::test::temp_dir("cli-train");
+  const std::string model = (dir / "m.tclvm").string();
+  const auto r = run_tclvm({"train", "--iterations", "20", "-M", "25", "--dynamics", "gp-fitc", "--dynamics-diff",
+                            "--dynamics-inducing", "20", "--back-constraint", "mlp:10", "--activities",
+                            "walk:1-8 run:9-12", "--checkpoint-every", "10", "--out", model});
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Contains("back-constraint: mlp(H=10)"));
+  CHECK_THAT(r.out, Contains("dynamics: GPDM (fitc, differences) per activity: walk run"));
+  CHECK_THAT(r.out, Contains("wrote " + model));
+  const auto info = run_tclvm({"info", model});
+  CHECK(info.status == 0);
+  CHECK_THAT(info.out, Contains("mapping,x_prior,dynamics"));
+  // Resuming continues from the saved iteration count.
+  const auto more = run_tclvm({"train", "--resume", model, "--iterations", "30", "--checkpoint-every", "10", "--out", model});
+  INFO(more.out << more.err);
+  CHECK(more.status == 0);
+  CHECK_THAT(more.out, Contains("resuming " + model + " at iteration 20"));
+}
+
+TEST_CASE("tclvm train rejects bad model flags naming the accepted values", "[cli][train]") {
+  const auto bad_dyn = run_tclvm({"train", "--dynamics", "lds", "--out", "x.tclvm"});
+  CHECK(bad_dyn.status == 1);
+  CHECK_THAT(bad_dyn.err, Contains("accepted none, gp, gp-fitc"));
+  const auto bad_bc = run_tclvm({"train", "--back-constraint", "mlp", "--out", "x.tclvm"});
+  CHECK(bad_bc.status == 1);
+  CHECK_THAT(bad_bc.err, Contains("mlp:HIDDEN_UNITS"));
+  const auto lonely = run_tclvm({"train", "--dynamics-diff", "--out", "x.tclvm"});
+  CHECK(lonely.status == 1);
+  CHECK_THAT(lonely.err, Contains("need --dynamics gp or gp-fitc"));
+  const auto bad_act = run_tclvm({"train", "--dynamics", "gp", "--activities", "walk:40", "--out", "x.tclvm"});
+  CHECK(bad_act.status == 1);
+  CHECK_THAT(bad_act.err, Contains("trial 40 (walk) is not in the data"));
+}
