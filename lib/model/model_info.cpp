@@ -32,6 +32,26 @@ std::string describe_model_file(const std::string& path) {
   for (char& c : terms)
     if (c == '\n') c = ',';
   s << "  objective terms: " << terms << "\n";
+  if (a.has("dynamics.approx")) {
+    std::string acts = a.string("dynamics.sequence_activities"), distinct;
+    std::stringstream lines(acts);
+    for (std::string l; std::getline(lines, l);)
+      if (("," + distinct + ",").find("," + l + ",") == std::string::npos) distinct += (distinct.empty() ? "" : ",") + l;
+    s << "  dynamics: GPDM " << a.string("dynamics.approx") << " (" << a.string("dynamics.kernel")
+      << (a.integer("dynamics.difference") ? ", outputs x[t+1] - x[t]" : ", outputs x[t+1]") << "), "
+      << a.ints("dynamics.sequence_starts").size() << " sequences, one dynamics per activity: " << distinct << "\n";
+  }
+  if (a.has("back_constraint.count"))
+    for (std::int64_t k = 0; k < a.integer("back_constraint.count"); ++k) {
+      const std::string p = "back_constraint." + std::to_string(k) + ".";
+      const std::string kind = a.string(p + "kind");
+      s << "  back-constraint " << k << ": " << kind;
+      if (kind == "mlp") s << " (" << a.integer(p + "hidden_units") << " hidden units)";
+      if (kind == "kernel") s << " (" << a.string(p + "similarity.kind") << ")";
+      s << " on latent dimension(s)";
+      for (auto d : a.ints(p + "dims")) s << " " << d;
+      s << "\n";
+    }
   s << "  training: " << a.integer("training.iterations") << " iterations, objective "
     << a.scalar("training.objective") << ", " << a.string("training.termination") << "\n";
   s << "  latent extent:";

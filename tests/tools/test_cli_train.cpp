@@ -23,6 +23,8 @@ TEST_CASE("tclvm train fits a back-constrained GP-LVM with per-activity dynamics
   const auto info = run_tclvm({"info", model});
   CHECK(info.status == 0);
   CHECK_THAT(info.out, Contains("mapping,x_prior,dynamics"));
+  CHECK_THAT(info.out, Contains("one dynamics per activity: walk,run"));
+  CHECK_THAT(info.out, Contains("back-constraint 0: mlp (10 hidden units) on latent dimension(s) 0 1 2"));
   // Resuming continues from the saved iteration count.
   const auto more = run_tclvm({"train", "--resume", model, "--iterations", "30", "--checkpoint-every", "10", "--out", model});
   INFO(more.out << more.err);
