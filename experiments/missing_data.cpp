@@ -1,18 +1,29 @@
 // The missing-data experiment of the paper (Table 1): remove the right leg or the upper
-// body from the test trial from a given frame on, predict them, report RMS errors in
-// degrees beside the published values, and append the row to DIR/missing_data.csv.
+// body from the test trial from a given frame on, predict them with the nearest-neighbour
+// baseline and/or the GP-LVM (the published configuration, reconstructed by the authors'
+// per-frame procedure and by a sequence-aware one), report RMS errors in degrees beside
+// the published values, append every row to DIR/missing_data.csv, and plot true and
+// predicted trajectories of a few removed angles.
+#include <algorithm>
 #include <boost/program_options.hpp>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <iostream>
+#include <map>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "common/csv.h"
+#include "common/gplvm_method.h"
 #include "common/missing_data_methods.h"
 #include "data/data_source.h"
 #include "data/generated.h"
 #include "data/missing_data_protocol.h"
+#include "mocap/pose59.h"
 #include "util/error.h"
 
 namespace po = boost::program_options;
@@ -26,8 +37,11 @@ struct Published {
 };
 
 // Table 1 of the paper (CMU-35, test 35_29, parts removed from frame 63).
-std::optional<Published> published(const std::string& method) {
+std::optional<Published> published(const std::string& method, std::optional<int> q) {
   if (method == "nn") return Published{"nearest neighbour", 4.11, 3.20};
+  if (method == "gplvm" && q == 3) return Published{"GP-LVM q=3", 3.40, 2.49};
+  if (method == "gplvm" && q == 4) return Published{"GP-LVM q=4", 3.38, 2.72};
+  if (method == "gplvm" && q == 5) return Published{"GP-LVM q=5", 4.25, 2.78};
   return std::nullopt;
 }
 
@@ -37,34 +51,161 @@ std::string join(const std::vector<std::string>& v) {
   return s;
 }
 
-experiments::Reconstruction run_method(const std::string& method, const data::MissingDataProtocol& p) {
-  if (method == "nn") return experiments::nearest_neighbour(p);
-  throw Error("--method " + method + ": accepted values are " + join(experiments::accepted_methods()));
-}
-
 std::string fixed2(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.2f", v);
   return buf;
 }
 
+std::vector<int> parse_int_list(const std::string& flag, const std::string& text, int lo, int hi) {
+  std::vector<int> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    std::size_t used = 0;
+    int v = 0;
+    try {
+      v = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || v < lo || v > hi)
+      throw Error("--" + flag + " " + text + ": expected a comma-separated list of integers in [" + std::to_string(lo) +
+                  ", " + std::to_string(hi) + "], got '" + item + "'");
+    out.push_back(v);
+  }
+  if (out.empty()) throw Error("--" + flag + ": empty list");
+  return out;
+}
+
+// One printed and saved row.
+struct Row {
+  experiments::Reconstruction r;
+  std::vector<double> rms;  // leg, body
+};
+
+const char* kHeader = "%-18s %3s %4s %-9s %5s %7s %7s   %-13s %9s\n";
+
+void print_row(const Row& row, bool paper_setting) {
+  const auto& r = row.r;
+  const auto pub = published(r.method, r.latent_dim);
+  std::printf(kHeader, r.method == "nn" ? "nearest neighbour" : "GP-LVM", r.latent_dim ? std::to_string(*r.latent_dim).c_str() : "-",
+              r.inducing ? std::to_string(*r.inducing).c_str() : "-", r.reconstruction.empty() ? "-" : r.reconstruction.c_str(),
+              r.seed ? std::to_string(*r.seed).c_str() : "-", fixed2(row.rms[0]).c_str(), fixed2(row.rms[1]).c_str(),
+              (paper_setting && pub) ? (fixed2(pub->leg) + " / " + fixed2(pub->body)).c_str() : "",
+              fixed2(r.train_seconds).c_str());
+  std::fflush(stdout);
+}
+
+void append_row(const std::filesystem::path& csv, const Row& row) {
+  const auto& r = row.r;
+  experiments::append_csv_row(
+      csv, {"method", "latent_dim", "inducing", "leg_rms_deg", "body_rms_deg", "train_seconds", "reconstruction", "seed"},
+      {r.method, r.latent_dim ? std::to_string(*r.latent_dim) : "", r.inducing ? std::to_string(*r.inducing) : "",
+       experiments::csv_number(row.rms[0]), experiments::csv_number(row.rms[1]), experiments::csv_number(r.train_seconds),
+       r.reconstruction, r.seed ? std::to_string(*r.seed) : ""});
+}
+
+// Long-format trajectories for the plot script: one line per (set, column, test frame),
+// true value and each method's prediction (raw units, radians for the angles; empty
+// where the frame is complete).
+void write_trajectories(const std::filesystem::path& file, const data::MissingDataProtocol& p,
+                        const std::vector<const experiments::Reconstruction*>& methods,
+                        const std::vector<std::string>& labels) {
+  std::filesystem::create_directories(file.parent_path().empty() ? "." : file.parent_path());
+  std::ofstream out(file);
+  if (!out) throw Error(file.string() + ": cannot write");
+  const auto names = mocap::pose59_column_names();
+  out << "set,column,name,frame";
+  out << ",true";
+  for (const auto& l : labels) out << "," << l;
+  out << "\n";
+  out.precision(10);
+  for (std::size_t s = 0; s < p.missing_sets.size(); ++s) {
+    const auto& set = p.missing_sets[s];
+    for (std::size_t j = 0; j < set.columns.size(); ++j) {
+      const int c = set.columns[j];
+      const std::string name = c < static_cast<int>(names.size()) ? names[c] : "col" + std::to_string(c + 1);
+      for (long t = 0; t < p.test.Y.rows(); ++t) {
+        out << set.name << "," << c + 1 << "," << name << "," << t + 1 << "," << p.test.Y(t, c);
+        for (const auto* m : methods) {
+          out << ",";
+          if (t >= p.missing_from) out << m->predicted[s](t - p.missing_from, j);
+        }
+        out << "\n";
+      }
+    }
+  }
+  if (!out) throw Error(file.string() + ": write failed");
+}
+
+// experiments/NAME in the source tree: $TCLVM_SOURCE_DIR, the working directory, or
+// above the executable (<source>/<build>/experiments/missing_data).
+std::filesystem::path experiments_script(const std::string& name) {
+  std::vector<std::filesystem::path> roots;
+  if (const char* s = std::getenv("TCLVM_SOURCE_DIR")) roots.emplace_back(s);
+  roots.emplace_back(std::filesystem::current_path());
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) roots.push_back(exe.parent_path().parent_path().parent_path());
+  for (const auto& r : roots)
+    if (std::filesystem::exists(r / "experiments" / name)) return r / "experiments" / name;
+  return {};
+}
+
+// Runs the plot script with the first python3 that has matplotlib; otherwise says how.
+void plot(const std::filesystem::path& csv, const std::filesystem::path& png, const std::string& title) {
+  const std::filesystem::path script = experiments_script("plot_missing_data.py");
+  if (script.empty()) {
+    std::cout << "plot: experiments/plot_missing_data.py not found (set TCLVM_SOURCE_DIR to the source tree)\n";
+    return;
+  }
+  const std::string args = " '" + script.string() + "' '" + csv.string() + "' '" + png.string() + "' '" + title + "'";
+  for (const char* py : {"python3", "/usr/bin/python3"}) {
+    const std::string probe = std::string(py) + " -c 'import numpy, matplotlib' > /dev/null 2>&1";
+    if (std::system(probe.c_str()) != 0) continue;
+    const std::string cmd = std::string(py) + args;
+    if (std::system(cmd.c_str()) == 0) {
+      std::cout << "plot: " << png.string() << "\n";
+      return;
+    }
+  }
+  std::cout << "plot: no python3 with numpy and matplotlib found; run: python3" << args << "\n";
+}
+
 int run(int argc, char** argv) {
-  std::string method, out_dir;
+  const auto wall0 = std::chrono::steady_clock::now();
+  std::string method, out_dir, latent_dims = "3,4,5", reconstruction = "both", device;
   std::optional<std::string> data_dir;
-  int test_sequence = 29;
-  long missing_from = 63;
+  int test_sequence = 29, inducing = 0, seeds = 1;
+  unsigned seed = 1;
+  long missing_from = 63, iterations = 1000, recon_iterations = 200;
+  bool no_plots = false;
   po::options_description opts(
       "missing_data: the missing-data experiment (Table 1 of the paper)\n"
-      "usage: missing_data --method nn [--data DIR] [--test-sequence NN] [--missing-from FRAME] [--out DIR]\n"
+      "usage: missing_data --method nn|gplvm|all [--latent-dims 3,4,5] [--inducing M] [--iterations K]\n"
+      "                    [--reconstruction point|sequence|both] [--seed S] [--seeds N] [--device D]\n"
+      "                    [--data DIR] [--test-sequence NN] [--missing-from FRAME] [--out DIR]\n"
       "options");
   opts.add_options()("help,h", "print this help")
       ("method", po::value<std::string>(&method)->required(), ("reconstruction method; accepted: " + join(experiments::accepted_methods())).c_str())
+      ("latent-dims", po::value<std::string>(&latent_dims)->default_value("3,4,5"), "GP-LVM latent dimensions q (comma-separated)")
+      ("inducing", po::value<int>(&inducing)->default_value(0), "inducing points M in the mapping and the dynamics "
+                                                               "(0: the protocol's, 200 for q = 4, else 100)")
+      ("iterations", po::value<long>(&iterations)->default_value(1000), "L-BFGS evaluations of training")
+      ("reconstruction", po::value<std::string>(&reconstruction)->default_value("both"),
+       "GP-LVM reconstruction: point (the authors' per-frame procedure) | sequence (joint, under the dynamics) | both")
+      ("reconstruction-iterations", po::value<long>(&recon_iterations)->default_value(200),
+       "L-BFGS evaluations per frame (point) or per trajectory (sequence)")
+      ("seed", po::value<unsigned>(&seed)->default_value(1), "seed of the MLP back-constraint's random hidden layer")
+      ("seeds", po::value<int>(&seeds)->default_value(1), "train each q with seeds S, S+1, ..., S+N-1 and report mean and spread")
+      ("device", po::value<std::string>(&device)->default_value(""), "cpu | opencl | opencl:P:D (default $TCLVM_DEVICE or the faster)")
       ("data", po::value<std::string>(), "CMU subject-35 folder (35.asf and 30fps/35_NN.amc, or a folder holding cmu35/); "
                                          "default $TCLVM_DATA, else the embedded generated gait")
       ("test-sequence", po::value<int>(&test_sequence)->default_value(29), "CMU test trial 35_NN (the others of the protocol's 31 train)")
       ("missing-from", po::value<long>(&missing_from)->default_value(63),
        "1-based frame of the test trial's 59-dim sequence from which the parts are removed")
-      ("out", po::value<std::string>(&out_dir)->default_value("./out"), "folder for missing_data.csv (rows are appended)");
+      ("no-plots", po::bool_switch(&no_plots), "write the trajectory CSVs but do not run the plot script")
+      ("out", po::value<std::string>(&out_dir)->default_value("./out"), "folder for missing_data.csv (rows are appended), trajectories and plots");
   po::variables_map vm;
   try {
     po::store(po::command_line_parser(argc, argv).options(opts).run(), vm);
@@ -83,6 +224,23 @@ int run(int argc, char** argv) {
     std::cerr << "missing_data: --method " << method << ": accepted values are " << join(accepted) << "\n";
     return 2;
   }
+  if (reconstruction != "point" && reconstruction != "sequence" && reconstruction != "both") {
+    std::cerr << "missing_data: --reconstruction " << reconstruction << ": accepted values are point, sequence, both\n";
+    return 2;
+  }
+  if (iterations < 1 || recon_iterations < 1 || seeds < 1 || inducing < 0) {
+    std::cerr << "missing_data: --iterations, --reconstruction-iterations and --seeds must be >= 1, --inducing >= 0\n";
+    return 2;
+  }
+  std::vector<int> qs;
+  try {
+    qs = parse_int_list("latent-dims", latent_dims, 1, 59);
+  } catch (const Error& e) {
+    std::cerr << "missing_data: " << e.what() << "\n";
+    return 2;
+  }
+  const bool run_nn = method == "nn" || method == "all";
+  const bool run_gplvm = method == "gplvm" || method == "all";
 
   const std::optional<std::filesystem::path> cmu = data::resolve_cmu35_dir(data_dir);
   data::MissingDataProtocol p;
@@ -105,25 +263,96 @@ int run(int argc, char** argv) {
             << "; test: " << p.test.name << ", " << p.test.frame_count() << " frames; parts removed from frame "
             << p.missing_from + 1 << " (" << p.missing_rows() << " frames)\n";
   for (const auto& s : p.missing_sets) std::cout << "missing set " << s.name << ": " << s.description << "\n";
+  std::cout << std::flush;
 
-  const auto start = std::chrono::steady_clock::now();
-  const experiments::Reconstruction r = run_method(method, p);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const std::vector<double> rms = experiments::score(p, r);
+  const std::filesystem::path out = out_dir;
+  const std::filesystem::path csv = out / "missing_data.csv";
+  std::vector<Row> rows;
+  const auto record = [&](experiments::Reconstruction r) {
+    Row row{std::move(r), {}};
+    row.rms = experiments::score(p, row.r);
+    append_row(csv, row);
+    rows.push_back(std::move(row));
+  };
 
-  const auto pub = published(method);
-  std::printf("\n%-20s %9s %9s   %s\n", "method", "leg", "body", paper_setting ? "published leg / body" : "");
-  std::printf("%-20s %9s %9s   %s\n", pub ? pub->label : method.c_str(), fixed2(rms[0]).c_str(), fixed2(rms[1]).c_str(),
-              (paper_setting && pub) ? (fixed2(pub->leg) + " / " + fixed2(pub->body)).c_str() : "");
-  std::printf("(RMS error in degrees over the removed frames and columns; reconstruction took %.3f s)\n", seconds);
+  std::optional<experiments::Reconstruction> nn;
+  if (run_nn) {
+    nn = experiments::nearest_neighbour(p);
+    record(*nn);
+  }
+  // Per q, the first seed's reconstructions (for the trajectory plots).
+  std::map<int, std::vector<experiments::Reconstruction>> first_seed;
+  if (run_gplvm) {
+    for (int q : qs) {
+      for (int k = 0; k < seeds; ++k) {
+        experiments::GplvmOptions o;
+        o.latent_dim = q;
+        o.inducing = inducing > 0 ? inducing : experiments::published_inducing(q);
+        o.iterations = iterations;
+        o.seed = seed + static_cast<unsigned>(k);
+        o.device = device;
+        o.point = reconstruction != "sequence";
+        o.sequence = reconstruction != "point";
+        o.reconstruction_iterations = recon_iterations;
+        o.log = &std::cout;
+        std::cout << "GP-LVM q=" << q << " M=" << o.inducing << " seed " << o.seed << ": training " << iterations
+                  << " iterations on " << train_frames << " frames\n"
+                  << std::flush;
+        auto rs = experiments::gplvm(p, o);
+        for (const auto& r : rs) {
+          record(r);
+          std::printf("  %-8s reconstruction: leg %s, body %s (%.1f s)\n", r.reconstruction.c_str(),
+                      fixed2(rows.back().rms[0]).c_str(), fixed2(rows.back().rms[1]).c_str(), r.reconstruct_seconds);
+        }
+        if (k == 0) first_seed[q] = std::move(rs);
+      }
+    }
+  }
+
+  std::printf("\n");
+  std::printf(kHeader, "method", "q", "M", "recon", "seed", "leg", "body", paper_setting ? "published" : "", "train s");
+  for (const auto& row : rows) print_row(row, paper_setting);
+  if (seeds > 1) {
+    std::printf("\nover %d seeds (mean +- standard deviation, min .. max):\n", seeds);
+    std::map<std::pair<int, std::string>, std::vector<std::pair<double, double>>> groups;
+    for (const auto& row : rows)
+      if (row.r.method == "gplvm") groups[{*row.r.latent_dim, row.r.reconstruction}].push_back({row.rms[0], row.rms[1]});
+    for (const auto& [key, v] : groups) {
+      double stats[2][4];  // mean, sd, min, max
+      for (int c = 0; c < 2; ++c) {
+        double s = 0, ss = 0, lo = INFINITY, hi = -INFINITY;
+        for (const auto& e : v) {
+          const double x = c == 0 ? e.first : e.second;
+          s += x, ss += x * x, lo = std::min(lo, x), hi = std::max(hi, x);
+        }
+        const double n = static_cast<double>(v.size()), mean = s / n;
+        stats[c][0] = mean;
+        stats[c][1] = n > 1 ? std::sqrt(std::max(0.0, (ss - n * mean * mean) / (n - 1))) : 0;
+        stats[c][2] = lo, stats[c][3] = hi;
+      }
+      std::printf("GP-LVM q=%d %-8s leg %.2f +- %.2f (%.2f .. %.2f)   body %.2f +- %.2f (%.2f .. %.2f)\n", key.first,
+                  key.second.c_str(), stats[0][0], stats[0][1], stats[0][2], stats[0][3], stats[1][0], stats[1][1],
+                  stats[1][2], stats[1][3]);
+    }
+  }
+  std::printf("(RMS error in degrees over the removed frames and columns)\n");
   if (!paper_setting) std::printf("(published values apply to CMU-35, test 29, parts removed from frame 63)\n");
-
-  const std::filesystem::path csv = std::filesystem::path(out_dir) / "missing_data.csv";
-  experiments::append_csv_row(csv, {"method", "latent_dim", "inducing", "leg_rms_deg", "body_rms_deg", "train_seconds"},
-                              {r.method, r.latent_dim ? std::to_string(*r.latent_dim) : "",
-                               r.inducing ? std::to_string(*r.inducing) : "", experiments::csv_number(rms[0]),
-                               experiments::csv_number(rms[1]), experiments::csv_number(r.train_seconds)});
   std::cout << "wrote " << csv.string() << "\n";
+
+  for (const auto& [q, rs] : first_seed) {
+    std::vector<const experiments::Reconstruction*> ms;
+    std::vector<std::string> labels;
+    if (nn) ms.push_back(&*nn), labels.push_back("nn");
+    for (const auto& r : rs) ms.push_back(&r), labels.push_back("gplvm_" + r.reconstruction);
+    const auto traj = out / ("trajectories_q" + std::to_string(q) + ".csv");
+    write_trajectories(traj, p, ms, labels);
+    std::cout << "wrote " << traj.string() << "\n";
+    if (!no_plots)
+      plot(traj, out / ("trajectories_q" + std::to_string(q) + ".png"),
+           p.source + ", test " + p.test.name + ", GP-LVM q=" + std::to_string(q));
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  std::printf("total time %.1f s\n", wall);
   return 0;
 }
 

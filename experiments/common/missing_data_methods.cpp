@@ -46,7 +46,7 @@ std::vector<double> score(const data::MissingDataProtocol& p, const Reconstructi
 }
 
 const std::vector<std::string>& accepted_methods() {
-  static const std::vector<std::string> m = {"nn"};
+  static const std::vector<std::string> m = {"nn", "gplvm", "all"};
   return m;
 }
 

@@ -16,7 +16,10 @@ struct Reconstruction {
   std::string method;                    // "nn", "gplvm", ...
   std::optional<int> latent_dim;         // q of a latent-variable model; none for NN
   std::optional<int> inducing;           // inducing points; none for NN
+  std::string reconstruction;            // "point" | "sequence" for a GP-LVM; "" for NN
+  std::optional<unsigned> seed;          // the model's random initialisation; none for NN
   double train_seconds = 0;              // model training time (0: nothing is trained)
+  double reconstruct_seconds = 0;        // reconstruction time over all missing sets
   std::vector<Eigen::MatrixXd> predicted;  // one per p.missing_sets, raw units
 };
 

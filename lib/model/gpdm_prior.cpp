@@ -206,6 +206,14 @@ void GpdmPrior::predict_next(const std::string& activity, const Eigen::MatrixXd&
   if (config_.difference) mean += Xt;
 }
 
+void GpdmPrior::posterior(const std::string& activity, const Eigen::MatrixXd& X, Eigen::MatrixXd& U,
+                          Eigen::MatrixXd& W, Eigen::MatrixXd& Q) {
+  Activity& a = find(activity);
+  gather(a, X, a.Xin, a.Xout);
+  a.gp->set_outputs(a.Xout);
+  a.gp->posterior(a.Xin, U, W, Q);
+}
+
 void GpdmPrior::save(Archive& ar) const {
   const std::string p = name() + ".";
   ar.put(p + "kind", kind());

@@ -71,6 +71,11 @@ class GpdmPrior final : public ObjectiveTerm {
   // the difference model adds x[t] back), and the predictive variance per point.
   void predict_next(const std::string& activity, const Eigen::MatrixXd& X,
                     const Eigen::MatrixXd& Xt, Eigen::MatrixXd& mean, Eigen::VectorXd& variance);
+  // The closed-form posterior of one activity's dynamics GP (GpMapping::posterior) at the
+  // current parameters and latent positions X: inputs x[t], outputs x[t+1] (or x[t+1] - x[t]
+  // when config().difference), for reconstruction under the learned dynamics.
+  void posterior(const std::string& activity, const Eigen::MatrixXd& X, Eigen::MatrixXd& U,
+                 Eigen::MatrixXd& W, Eigen::MatrixXd& Q);
 
  private:
   struct Activity {

@@ -68,13 +68,13 @@ TEST_CASE("missing_data --method nn on CMU-35 prints 4.11 / 3.20", "[missing_dat
   INFO(r.output);
   REQUIRE(r.status == 0);
   CHECK_THAT(r.output, Contains("training: 31 trials, 2613 x 59; test: 35_29, 124 frames; parts removed from frame 63 (62 frames)"));
-  CHECK_THAT(r.output, Contains("nearest neighbour         4.11      3.20   4.11 / 3.20"));
+  CHECK_THAT(r.output, Contains("nearest neighbour    -    - -             -    4.11    3.20   4.11 / 3.20"));
   // The CSV holds the unrounded values; they round to the published ones.
   const auto csv = lines(read_all(out / "missing_data.csv"));
   REQUIRE(csv.size() == 2);
-  CHECK(csv[0] == "method,latent_dim,inducing,leg_rms_deg,body_rms_deg,train_seconds");
+  CHECK(csv[0] == "method,latent_dim,inducing,leg_rms_deg,body_rms_deg,train_seconds,reconstruction,seed");
   const auto f = fields(csv[1]);
-  REQUIRE(f.size() == 6);
+  REQUIRE(f.size() == 8);
   CHECK(f[0] == "nn");
   CHECK(f[1] == "");
   CHECK(f[2] == "");
@@ -93,7 +93,7 @@ TEST_CASE("missing_data accepts the data folder's parent and TCLVM_DATA", "[miss
   const Run r = run("env TCLVM_DATA='" + data.string() + "'", "--method nn --out '" + out.string() + "'");
   INFO(r.output);
   REQUIRE(r.status == 0);
-  CHECK_THAT(r.output, Contains("CMU subject 35") && Contains("4.11      3.20"));
+  CHECK_THAT(r.output, Contains("CMU subject 35") && Contains("4.11    3.20"));
 }
 
 TEST_CASE("missing_data other test trial and frame: no published column", "[missing_data][shared-data]") {
@@ -116,7 +116,7 @@ TEST_CASE("missing_data runs on the embedded generated gait without --data", "[m
   const auto csv = lines(read_all(out / "missing_data.csv"));
   REQUIRE(csv.size() == 2);
   const auto f = fields(csv[1]);
-  REQUIRE(f.size() == 6);
+  REQUIRE(f.size() == 8);
   const double leg = std::stod(f[3]), body = std::stod(f[4]);
   CHECK(leg > 0);
   CHECK(leg < 90);
@@ -126,9 +126,15 @@ TEST_CASE("missing_data runs on the embedded generated gait without --data", "[m
 
 TEST_CASE("missing_data rejects bad flags, listing what is accepted", "[missing_data]") {
   const fs::path out = test::temp_dir("md-bad");
-  Run r = run("", "--method gplvm --out '" + out.string() + "'");
+  Run r = run("", "--method svm --out '" + out.string() + "'");
   CHECK(r.status == 2);
-  CHECK_THAT(r.output, Contains("--method gplvm: accepted values are nn"));
+  CHECK_THAT(r.output, Contains("--method svm: accepted values are nn, gplvm, all"));
+  r = run("", "--method gplvm --reconstruction joint --out '" + out.string() + "'");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.output, Contains("--reconstruction joint: accepted values are point, sequence, both"));
+  r = run("", "--method gplvm --latent-dims 3,x --out '" + out.string() + "'");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.output, Contains("--latent-dims 3,x") && Contains("'x'"));
   r = run("", "--out '" + out.string() + "'");
   CHECK(r.status == 2);
   CHECK_THAT(r.output, Contains("method") && Contains("usage: missing_data"));
@@ -143,5 +149,5 @@ TEST_CASE("missing_data rejects bad flags, listing what is accepted", "[missing_
   CHECK_THAT(r.output, Contains("missing-from"));
   r = run("", "--help");
   CHECK(r.status == 0);
-  CHECK_THAT(r.output, Contains("--test-sequence") && Contains("--missing-from") && Contains("--out") && Contains("accepted: nn"));
+  CHECK_THAT(r.output, Contains("--test-sequence") && Contains("--missing-from") && Contains("--out") && Contains("accepted: nn,") && Contains("gplvm, all") && Contains("--latent-dims") && Contains("--seeds"));
 }

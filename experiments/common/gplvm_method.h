@@ -1,0 +1,38 @@
+#pragma once
+// The GP-LVM rows of the missing-data experiment: train the published Table 1
+// configuration (model_builder.h, published_table1) on the protocol's normalised training
+// set, then reconstruct each missing set of the test trial with the authors' per-frame
+// procedure and/or the sequence-aware one (lib/infer/reconstruct.h).
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "common/missing_data_methods.h"
+#include "data/missing_data_protocol.h"
+
+namespace tclvm::experiments {
+
+struct GplvmOptions {
+  int latent_dim = 3;              // q
+  int inducing = 100;              // M, in the mapping and in the dynamics
+  long iterations = 1000;          // L-BFGS evaluations of training
+  unsigned seed = 1;               // the MLP back-constraint's random hidden layer
+  std::string device;              // compute::make_backend spec ("" = default)
+  bool point = true;               // the authors' procedure
+  bool sequence = true;            // the sequence-aware variant
+  long reconstruction_iterations = 200;
+  long progress_every = 50;        // a progress line every this many evaluations (0: none)
+  std::ostream* log = nullptr;     // where progress goes (none: quiet)
+};
+
+// One Reconstruction per procedure asked for ("point" first, then "sequence"), method
+// "gplvm", with latent_dim, inducing, seed and train_seconds set. The training set must
+// carry activity labels (the dynamics are per activity) and the test trial's activity
+// must be one of them.
+std::vector<Reconstruction> gplvm(const data::MissingDataProtocol& p, const GplvmOptions& options);
+
+// The protocol's default M for a latent dimension: 200 for q = 4, else 100.
+int published_inducing(int q);
+
+}  // namespace tclvm::experiments

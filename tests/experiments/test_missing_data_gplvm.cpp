@@ -1,0 +1,160 @@
+// The GP-LVM rows of the missing-data experiment on the embedded generated gait (fast:
+// few iterations, few inducing points): the driver end to end, and the reconstruction
+// wiring of experiments::gplvm in-process.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+
+#include "common/gplvm_method.h"
+#include "common/metrics.h"
+#include "common/missing_data_methods.h"
+#include "data/generated.h"
+#include "support/paths.h"
+
+using Catch::Matchers::Contains;
+namespace fs = std::filesystem;
+namespace test = tclvm::test;
+using namespace tclvm;
+
+namespace {
+
+fs::path driver() {
+  const fs::path self = fs::read_symlink("/proc/self/exe");
+  return self.parent_path().parent_path() / "experiments" / "missing_data";
+}
+
+std::string read_all(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::string> lines(const std::string& s) {
+  std::vector<std::string> out;
+  std::istringstream in(s);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+std::vector<std::string> fields(const std::string& line) {
+  std::vector<std::string> out;
+  std::istringstream in(line);
+  for (std::string f; std::getline(in, f, ',');) out.push_back(f);
+  if (!line.empty() && line.back() == ',') out.push_back("");
+  return out;
+}
+
+// The trivial baseline: every removed value predicted by its training mean.
+std::vector<double> training_mean_rms(const data::MissingDataProtocol& p) {
+  std::vector<double> rms;
+  for (const auto& set : p.missing_sets) {
+    Eigen::MatrixXd pred(p.missing_rows(), set.columns.size());
+    for (std::size_t j = 0; j < set.columns.size(); ++j) pred.col(j).setConstant(p.normalisation.bias(set.columns[j]));
+    rms.push_back(experiments::missing_rms_degrees(p, set, pred));
+  }
+  return rms;
+}
+
+experiments::GplvmOptions fast_options() {
+  experiments::GplvmOptions o;
+  o.latent_dim = 3;
+  o.inducing = 20;
+  o.iterations = 300;
+  o.device = "cpu";
+  o.reconstruction_iterations = 50;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("missing_data --method all on the generated gait: finite GP-LVM rows that beat the training mean",
+          "[missing_data][gplvm]") {
+  const fs::path out = test::temp_dir("md-gplvm");
+  const fs::path exe = driver();
+  REQUIRE(fs::exists(exe));
+  const fs::path log = out / "log.txt";
+  const std::string cmd = "env -u TCLVM_DATA '" + exe.string() +
+                          "' --method all --latent-dims 3 --inducing 20 --iterations 60 --reconstruction-iterations 50"
+                          " --device cpu --no-plots --out '" + out.string() + "' > '" + log.string() + "' 2>&1";
+  const int rc = std::system(cmd.c_str());
+  const std::string output = read_all(log);
+  INFO(output);
+  REQUIRE(WIFEXITED(rc));
+  REQUIRE(WEXITSTATUS(rc) == 0);
+  CHECK_THAT(output, Contains("iteration    50/60") && Contains("s/it") && Contains("ETA"));
+  CHECK_THAT(output, Contains("GP-LVM               3   20 point         1"));
+  CHECK_THAT(output, Contains("GP-LVM               3   20 sequence      1"));
+  CHECK_THAT(output, Contains("total time"));
+  const auto csv = lines(read_all(out / "missing_data.csv"));
+  REQUIRE(csv.size() == 4);  // header, nn, gplvm point, gplvm sequence
+  CHECK(csv[0] == "method,latent_dim,inducing,leg_rms_deg,body_rms_deg,train_seconds,reconstruction,seed");
+  const auto baseline = training_mean_rms(data::generated_missing_data());
+  for (int i = 2; i <= 3; ++i) {
+    const auto f = fields(csv[i]);
+    REQUIRE(f.size() == 8);
+    CHECK(f[0] == "gplvm");
+    CHECK(f[1] == "3");
+    CHECK(f[2] == "20");
+    CHECK(f[6] == (i == 2 ? "point" : "sequence"));
+    CHECK(f[7] == "1");
+    const double leg = std::stod(f[3]), body = std::stod(f[4]), seconds = std::stod(f[5]);
+    CHECK(std::isfinite(leg));
+    CHECK(std::isfinite(body));
+    CHECK(seconds > 0);
+    CHECK(leg < baseline[0]);
+    CHECK(body < baseline[1]);
+  }
+  // The trajectories for the plot: 124 frames of each removed column, true + 3 methods.
+  const auto traj = lines(read_all(out / "trajectories_q3.csv"));
+  CHECK(traj[0] == "set,column,name,frame,true,nn,gplvm_point,gplvm_sequence");
+  CHECK(traj.size() == 1 + 124 * (7 + 30));
+  CHECK_THAT(output, Contains("trajectories_q3.csv"));
+}
+
+TEST_CASE("gplvm reconstruction wiring: a test trial seen in training is reconstructed closely", "[missing_data][gplvm]") {
+  const data::MissingDataProtocol held_out = data::generated_missing_data();
+  // The same task with the test trial also among the training trials.
+  data::Dataset training = held_out.training;
+  training.trials.push_back(held_out.test);
+  const data::MissingDataProtocol seen =
+      data::make_missing_data("generated gait, test trial in training", training, held_out.test, held_out.missing_from + 1);
+  const auto o = fast_options();
+  const auto rs = experiments::gplvm(seen, o);
+  REQUIRE(rs.size() == 2);
+  CHECK(rs[0].reconstruction == "point");
+  CHECK(rs[1].reconstruction == "sequence");
+  // The same model trained without the test trial does worse on it: the reconstruction
+  // reads the trained model, the right frames and columns, and converts units back.
+  const auto unseen = experiments::gplvm(held_out, o);
+  const auto baseline = training_mean_rms(seen);
+  for (std::size_t k = 0; k < rs.size(); ++k) {
+    const auto rms = experiments::score(seen, rs[k]);
+    const auto rms_unseen = experiments::score(held_out, unseen[k]);
+    INFO(rs[k].reconstruction << ": leg " << rms[0] << " body " << rms[1] << "; unseen " << rms_unseen[0] << " / "
+                              << rms_unseen[1] << "; training mean " << baseline[0] << " / " << baseline[1]);
+    CHECK(rms[0] < 0.5 * baseline[0]);
+    CHECK(rms[1] < 0.5 * baseline[1]);
+    CHECK(rms[0] + rms[1] < rms_unseen[0] + rms_unseen[1]);
+  }
+}
+
+TEST_CASE("gplvm: bad requests are errors naming what is wrong", "[missing_data][gplvm]") {
+  const data::MissingDataProtocol p = data::generated_missing_data();
+  auto o = fast_options();
+  o.point = o.sequence = false;
+  CHECK_THROWS_WITH(experiments::gplvm(p, o), Contains("no reconstruction procedure"));
+  o = fast_options();
+  o.device = "gpu";
+  CHECK_THROWS_WITH(experiments::gplvm(p, o), Contains("gpu"));
+  data::MissingDataProtocol runs_only = p;
+  runs_only.test.activity = "swim";
+  o = fast_options();
+  o.point = false;
+  CHECK_THROWS_WITH(experiments::gplvm(runs_only, o), Contains("swim"));
+}
