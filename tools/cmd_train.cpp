@@ -126,7 +126,14 @@ int run_train(const Args& args) {
       ds = data::dataset_from_gait(synth::generate_gait());
       source = "embedded generated gait";
     }
-    if (!activities.empty()) data::apply_activity_map(ds, data::parse_activity_map(activities));
+    if (!activities.empty()) {
+      const auto absent = data::apply_activity_map(ds, data::parse_activity_map(activities));
+      if (!absent.empty()) {
+        std::string list;
+        for (int n : absent) list += " " + std::to_string(n);
+        std::printf("note: --activities labels trials not in the data (ignored):%s\n", list.c_str());
+      }
+    }
     const data::Sequences seqs = ds.concatenate();
     const Eigen::MatrixXd& Yraw = seqs.Y;
     const auto norm = data::Normalisation::fit(Yraw);

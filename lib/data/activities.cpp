@@ -54,20 +54,26 @@ std::map<int, std::string> parse_activity_map(const std::string& spec) {
   return map;
 }
 
-void apply_activity_map(Dataset& dataset, const std::map<int, std::string>& map) {
+std::vector<int> apply_activity_map(Dataset& dataset, const std::map<int, std::string>& map) {
   std::set<int> present;
+  int relabelled = 0;
   for (auto& t : dataset.trials) {
     const int n = trial_number(t.name);
     present.insert(n);
-    if (auto it = map.find(n); it != map.end()) t.activity = it->second;
-  }
-  for (const auto& [n, activity] : map)
-    if (!present.count(n)) {
-      std::string names;
-      for (const auto& t : dataset.trials) names += (names.empty() ? "" : " ") + t.name;
-      throw Error("--activities: trial " + std::to_string(n) + " (" + activity + ") is not in the data (trials: " +
-                  names + ")");
+    if (auto it = map.find(n); it != map.end()) {
+      t.activity = it->second;
+      ++relabelled;
     }
+  }
+  if (relabelled == 0) {
+    std::string names;
+    for (const auto& t : dataset.trials) names += (names.empty() ? "" : " ") + t.name;
+    throw Error("--activities names none of the data's trials (trials: " + names + ")");
+  }
+  std::vector<int> absent;
+  for (const auto& [n, activity] : map)
+    if (!present.count(n)) absent.push_back(n);
+  return absent;
 }
 
 }  // namespace tclvm::data

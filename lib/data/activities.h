@@ -4,6 +4,7 @@
 // Each trial named "<subject>_NN" or "gen_NN" is matched by its number NN.
 #include <map>
 #include <string>
+#include <vector>
 
 #include "data/dataset.h"
 
@@ -13,8 +14,10 @@ namespace tclvm::data {
 // trial given two activities.
 std::map<int, std::string> parse_activity_map(const std::string& spec);
 
-// Relabels the trials the map names; throws listing the data's trials when the map names
-// a trial that is not in the data set. Trials it does not name keep their labels.
-void apply_activity_map(Dataset& dataset, const std::map<int, std::string>& map);
+// Relabels the trials the map names; trials it does not name keep their labels. A map
+// may label more trials than the data holds (all of a subject's trials, say) and returns
+// the numbers it named that are absent; it throws, listing the data's trials, when it
+// names none of them (a typo, not a superset).
+std::vector<int> apply_activity_map(Dataset& dataset, const std::map<int, std::string>& map);
 
 }  // namespace tclvm::data

@@ -18,8 +18,10 @@ TEST_CASE("activity maps parse trial ranges and relabel trials", "[data][activit
     t.activity = "unknown";
     d.trials.push_back(t);
   }
-  CHECK_THROWS_WITH(apply_activity_map(d, m), Catch::Contains("trial 2 (walk) is not in the data"));
-  apply_activity_map(d, parse_activity_map("walk:1,7 run:4"));
+  // A map may name more trials than the data has (subject 35's trial 18 is no training trial).
+  CHECK(apply_activity_map(d, m) == std::vector<int>{2, 3, 5});
+  CHECK_THROWS_WITH(apply_activity_map(d, parse_activity_map("walk:20-22")), Catch::Contains("names none of the data's trials"));
+  CHECK(apply_activity_map(d, parse_activity_map("walk:1,7 run:4")).empty());
   CHECK(d.trials[0].activity == "walk");
   CHECK(d.trials[1].activity == "run");
   CHECK(d.trials[3].activity == "unknown");

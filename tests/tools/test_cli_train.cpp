@@ -44,5 +44,5 @@ TEST_CASE("tclvm train rejects bad model flags naming the accepted values", "[cl
   CHECK_THAT(lonely.err, Contains("need --dynamics gp or gp-fitc"));
   const auto bad_act = run_tclvm({"train", "--dynamics", "gp", "--activities", "walk:40", "--out", "x.tclvm"});
   CHECK(bad_act.status == 1);
-  CHECK_THAT(bad_act.err, Contains("trial 40 (walk) is not in the data"));
+  CHECK_THAT(bad_act.err, Contains("names none of the data's trials"));
 }
