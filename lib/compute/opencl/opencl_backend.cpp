@@ -229,7 +229,15 @@ DeviceMatrix OpenClBackend::allocate(Index rows, Index cols) {
 }
 
 DeviceMatrix OpenClBackend::upload(const Eigen::Ref<const Eigen::MatrixXd>& host) {
-  DeviceMatrix m = allocate(host.rows(), host.cols());
+  // Not allocate(): its zero fill would be a wasted pass over memory the write replaces.
+  auto s = std::make_shared<ClStorage>();
+  cl_int err = CL_SUCCESS;
+  const std::size_t n = static_cast<std::size_t>(std::max<Index>(1, host.size()));
+  s->mem = clCreateBuffer(context_, CL_MEM_READ_WRITE, n * sizeof(double), nullptr, &err);
+  if (err != CL_SUCCESS)
+    throw Error("compute::upload: cannot allocate " + shape_str(host.rows(), host.cols()) + " doubles on " +
+                name() + ": " + cl::error_name(err));
+  DeviceMatrix m(this, host.rows(), host.cols(), std::move(s));
   write(host, m);
   return m;
 }
