@@ -1,10 +1,9 @@
 #include "common/gplvm_method.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <optional>
 #include <ostream>
 
@@ -30,10 +29,34 @@ model::GpdmPrior* dynamics_of(model::LatentVariableModel& m) {
   return nullptr;
 }
 
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 }  // namespace
 
-std::vector<Reconstruction> gplvm(const data::MissingDataProtocol& p, const GplvmOptions& o) {
+struct TrainedGplvm::State {
+  GplvmOptions options;
+  data::Normalisation normalisation;
+  std::unique_ptr<compute::Backend> backend;
+  std::unique_ptr<model::LatentVariableModel> model;
+  double train_seconds = 0;
+  long evaluations = 0;
+  // The mapping's posterior and the candidates of the per-frame procedure (its inducing inputs).
+  std::optional<infer::Predictive> mapping;
+  Eigen::MatrixXd candidates;
+  infer::ReconstructionOptions reconstruction;
+};
+
+TrainedGplvm::TrainedGplvm(TrainedGplvm&&) noexcept = default;
+TrainedGplvm::~TrainedGplvm() = default;
+double TrainedGplvm::train_seconds() const { return s_->train_seconds; }
+long TrainedGplvm::evaluations() const { return s_->evaluations; }
+
+TrainedGplvm::TrainedGplvm(const data::MissingDataProtocol& p, const GplvmOptions& o) : s_(std::make_unique<State>()) {
   if (!o.point && !o.sequence) throw Error("gplvm: no reconstruction procedure asked for (point and/or sequence)");
+  s_->options = o;
+  s_->normalisation = p.normalisation;
   const data::Sequences train = p.training.concatenate();
   const Eigen::MatrixXd Y = p.normalisation.apply(train.Y);
   std::vector<model::Index> lengths;
@@ -43,8 +66,9 @@ std::vector<Reconstruction> gplvm(const data::MissingDataProtocol& p, const Gplv
   model::ModelSpec spec = model::ModelSpec::published_table1(o.latent_dim, o.inducing);
   spec.model.seed = o.seed;
   model::Normalisation norm{p.normalisation.bias.transpose(), p.normalisation.scale.transpose()};
-  auto backend = compute::make_backend(o.device);
-  auto m = model::build_model(*backend, spec, Y, norm, sequences);
+  s_->backend = compute::make_backend(o.device);
+  s_->model = model::build_model(*s_->backend, spec, Y, norm, sequences);
+  model::LatentVariableModel& m = *s_->model;
 
   optimise::TrainOptions to;
   to.lbfgs.max_iterations = o.iterations;
@@ -58,34 +82,40 @@ std::vector<Reconstruction> gplvm(const data::MissingDataProtocol& p, const Gplv
                   pr.eta_seconds);
     *o.log << buf << std::flush;
   };
-  const optimise::Summary summary = optimise::train(*m, to, progress);
-  const double train_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const optimise::Summary summary = optimise::train(m, to, progress);
+  s_->train_seconds = seconds_since(t0);
+  s_->evaluations = summary.iterations;
   if (o.log)
-    *o.log << "  trained in " << train_seconds << " s: " << summary.termination << ", objective "
+    *o.log << "  trained in " << s_->train_seconds << " s: " << summary.termination << ", objective "
            << summary.final_objective << "\n";
 
-  // The mapping's posterior; the predictive variance from Q is of f (its white part
-  // included through k(x, x)), the observation noise is 1/beta.
+  // The mapping's posterior. Its variance from Q is that of f (the white kernel included
+  // through k(x, x)); the observation noise is 1/beta.
   infer::PredictiveState ms;
-  m->mapping().posterior(m->X(), ms.inputs, ms.weights, ms.Q);
-  const Eigen::MatrixXd candidates = ms.inputs;
-  const infer::Predictive mapping(m->mapping().kernel(), ms);
-  infer::ReconstructionOptions ro;
-  ro.iterations = o.reconstruction_iterations;
-  ro.noise_variance = std::exp(-m->mapping().log_beta());
-  ro.latent_prior_variance = m->config().x_prior_variance;
+  m.mapping().posterior(m.X(), ms.inputs, ms.weights, ms.Q);
+  s_->candidates = ms.inputs;
+  s_->mapping.emplace(m.mapping().kernel(), ms);
+  s_->reconstruction.iterations = o.reconstruction_iterations;
+  s_->reconstruction.noise_variance = std::exp(-m.mapping().log_beta());
+  s_->reconstruction.latent_prior_variance = m.config().x_prior_variance;
+}
 
+std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataProtocol& p) const {
+  const GplvmOptions& o = s_->options;
+  if (p.normalisation.bias != s_->normalisation.bias || p.normalisation.scale != s_->normalisation.scale)
+    throw Error("gplvm: the protocol's normalisation differs from the one the model was trained with");
+  model::LatentVariableModel& m = *s_->model;
   std::optional<infer::Predictive> dyn_pred;
   infer::DynamicsPredictive dyn;
   if (o.sequence) {
-    model::GpdmPrior* g = dynamics_of(*m);
+    model::GpdmPrior* g = dynamics_of(m);
     if (!g) throw Error("gplvm: the sequence reconstruction needs the model's dynamics term");
     const auto acts = g->activities();
     if (std::find(acts.begin(), acts.end(), p.test.activity) == acts.end())
       throw Error("gplvm: the test trial " + p.test.name + " is a '" + p.test.activity +
                   "', an activity without training sequences");
     infer::PredictiveState ds;
-    g->posterior(p.test.activity, m->X(), ds.inputs, ds.weights, ds.Q);
+    g->posterior(p.test.activity, m.X(), ds.inputs, ds.weights, ds.Q);
     model::GpMapping& dg = g->activity_mapping(p.test.activity);
     dyn_pred.emplace(dg.kernel(), ds);
     dyn.dynamics = &*dyn_pred;
@@ -101,7 +131,7 @@ std::vector<Reconstruction> gplvm(const data::MissingDataProtocol& p, const Gplv
     r->latent_dim = o.latent_dim;
     r->inducing = o.inducing;
     r->seed = o.seed;
-    r->train_seconds = train_seconds;
+    r->train_seconds = s_->train_seconds;
   }
   point.reconstruction = "point";
   seq.reconstruction = "sequence";
@@ -110,32 +140,34 @@ std::vector<Reconstruction> gplvm(const data::MissingDataProtocol& p, const Gplv
     const infer::Observed obs = infer::Observed::missing_columns(T, D, cols, p.missing_from);
     // The removed entries are never read; zero them so that nothing could leak.
     const Eigen::MatrixXd Yin = obs.mask.select(Yt, Eigen::MatrixXd::Zero(T, D));
-    const auto s0 = std::chrono::steady_clock::now();
-    const infer::Reconstruction rp = infer::reconstruct_points(mapping, Yin, obs, candidates, ro);
-    const double point_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+    const auto t0 = std::chrono::steady_clock::now();
+    const infer::Reconstruction rp = infer::reconstruct_points(*s_->mapping, Yin, obs, s_->candidates, s_->reconstruction);
+    const double point_seconds = seconds_since(t0);
+    // The removed part, back to raw units with the training normalisation: y / scale + bias.
     const auto take = [&](const Eigen::MatrixXd& Yhat) {
       Eigen::MatrixXd pred(p.missing_rows(), cols.size());
       for (long r = 0; r < p.missing_rows(); ++r)
-        for (std::size_t j = 0; j < cols.size(); ++j) pred(r, j) = Yhat(p.missing_from + r, cols[j]);
-      // Back to raw units with the training normalisation: y / scale + bias.
-      for (std::size_t j = 0; j < cols.size(); ++j)
-        pred.col(j) = (pred.col(j).array() / p.normalisation.scale(cols[j]) + p.normalisation.bias(cols[j])).matrix();
+        for (std::size_t j = 0; j < cols.size(); ++j)
+          pred(r, j) = Yhat(p.missing_from + r, cols[j]) / p.normalisation.scale(cols[j]) + p.normalisation.bias(cols[j]);
       return pred;
     };
     point.predicted.push_back(take(rp.Y));
     point.reconstruct_seconds += point_seconds;
     if (o.sequence) {
-      const auto s1 = std::chrono::steady_clock::now();
-      const infer::Reconstruction rs = infer::reconstruct_sequence(mapping, dyn, Yin, obs, rp.X, ro);
+      const auto t1 = std::chrono::steady_clock::now();
+      const infer::Reconstruction rs = infer::reconstruct_sequence(*s_->mapping, dyn, Yin, obs, rp.X, s_->reconstruction);
       seq.predicted.push_back(take(rs.Y));
-      seq.reconstruct_seconds += point_seconds +
-                                 std::chrono::duration<double>(std::chrono::steady_clock::now() - s1).count();
+      seq.reconstruct_seconds += point_seconds + seconds_since(t1);  // it starts from the point solution
     }
   }
   std::vector<Reconstruction> out;
   if (o.point) out.push_back(std::move(point));
   if (o.sequence) out.push_back(std::move(seq));
   return out;
+}
+
+std::vector<Reconstruction> gplvm(const data::MissingDataProtocol& p, const GplvmOptions& o) {
+  return TrainedGplvm(p, o).reconstruct(p);
 }
 
 }  // namespace tclvm::experiments

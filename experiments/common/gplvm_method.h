@@ -5,6 +5,7 @@
 // procedure and/or the sequence-aware one (lib/infer/reconstruct.h).
 #include <functional>
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,24 @@ struct GplvmOptions {
   long reconstruction_iterations = 200;
   long progress_every = 50;        // a progress line every this many evaluations (0: none)
   std::ostream* log = nullptr;     // where progress goes (none: quiet)
+};
+
+// A GP-LVM trained on a protocol's training set (with its normalisation), ready to
+// reconstruct the test trial of any protocol that shares that training set.
+class TrainedGplvm {
+ public:
+  TrainedGplvm(const data::MissingDataProtocol& p, const GplvmOptions& options);
+  ~TrainedGplvm();
+  TrainedGplvm(TrainedGplvm&&) noexcept;
+  // One Reconstruction per procedure asked for (see gplvm()). p.normalisation must be the
+  // one the model was trained with (tclvm::Error otherwise).
+  std::vector<Reconstruction> reconstruct(const data::MissingDataProtocol& p) const;
+  double train_seconds() const;
+  long evaluations() const;  // L-BFGS evaluations of training
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
 };
 
 // One Reconstruction per procedure asked for ("point" first, then "sequence"), method

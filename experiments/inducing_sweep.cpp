@@ -1,0 +1,242 @@
+// The inducing-point sweep: the published Table 1 model at q = 3 (by default) trained with
+// M inducing points for each M of a list, scored on the missing-data task (leg and body
+// RMS error, both reconstructions), with training time and time per evaluation, in
+// DIR/inducing_sweep.csv and one plot. The paper notes that M has no automatic choice
+// and needs a validation set: --select-m holds out training walks, runs the same task on
+// them (their second halves removed) with models trained on the rest, and picks the M of
+// the lowest validation error, before any test error is looked at.
+#include <algorithm>
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+#include "common/csv.h"
+#include "common/gplvm_method.h"
+#include "common/missing_data_methods.h"
+#include "common/validation.h"
+#include "data/data_source.h"
+#include "data/generated.h"
+#include "data/missing_data_protocol.h"
+#include "util/error.h"
+
+namespace po = boost::program_options;
+using namespace tclvm;
+
+namespace {
+
+std::vector<int> parse_int_list(const std::string& flag, const std::string& text, int lo, int hi) {
+  std::vector<int> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    std::size_t used = 0;
+    int v = 0;
+    try {
+      v = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || v < lo || v > hi)
+      throw Error("--" + flag + " " + text + ": expected a comma-separated list of integers in [" + std::to_string(lo) +
+                  ", " + std::to_string(hi) + "], got '" + item + "'");
+    out.push_back(v);
+  }
+  if (out.empty()) throw Error("--" + flag + ": empty list");
+  return out;
+}
+
+std::filesystem::path experiments_script(const std::string& name) {
+  std::vector<std::filesystem::path> roots;
+  if (const char* s = std::getenv("TCLVM_SOURCE_DIR")) roots.emplace_back(s);
+  roots.emplace_back(std::filesystem::current_path());
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) roots.push_back(exe.parent_path().parent_path().parent_path());
+  for (const auto& r : roots)
+    if (std::filesystem::exists(r / "experiments" / name)) return r / "experiments" / name;
+  return {};
+}
+
+void plot(const std::filesystem::path& csv, const std::filesystem::path& png) {
+  const auto script = experiments_script("plot_inducing_sweep.py");
+  if (script.empty()) {
+    std::cout << "plot: experiments/plot_inducing_sweep.py not found (set TCLVM_SOURCE_DIR to the source tree)\n";
+    return;
+  }
+  const std::string args = " '" + script.string() + "' '" + csv.string() + "' '" + png.string() + "'";
+  for (const char* py : {"python3", "/usr/bin/python3"}) {
+    if (std::system((std::string(py) + " -c 'import numpy, matplotlib' > /dev/null 2>&1").c_str()) != 0) continue;
+    if (std::system((std::string(py) + args).c_str()) == 0) {
+      std::cout << "plot: " << png.string() << "\n";
+      return;
+    }
+  }
+  std::cout << "plot: no python3 with numpy and matplotlib found; run: python3" << args << "\n";
+}
+
+struct Score {
+  double leg = 0, body = 0;
+  double mean() const { return 0.5 * (leg + body); }
+};
+
+int run(int argc, char** argv) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  std::string list = "25,50,100,200,400,800", out_dir, device, select_by = "point";
+  std::optional<std::string> data_dir;
+  int q = 3, validation = 3;
+  unsigned seed = 1;
+  long iterations = 1000, recon_iterations = 200;
+  bool select_m = false, no_plots = false;
+  po::options_description opts(
+      "inducing_sweep: the missing-data task against the number of inducing points M\n"
+      "usage: inducing_sweep [--inducing-list 25,50,100,200,400,800] [--latent-dim 3] [--iterations K]\n"
+      "                      [--select-m [--validation-trials 3] [--select-by point|sequence]] [--data DIR] [--out DIR]\n"
+      "options");
+  opts.add_options()("help,h", "print this help")
+      ("inducing-list", po::value<std::string>(&list)->default_value(list), "the M values (comma-separated)")
+      ("latent-dim", po::value<int>(&q)->default_value(3), "latent dimension q")
+      ("iterations", po::value<long>(&iterations)->default_value(1000), "L-BFGS evaluations of training per M")
+      ("reconstruction-iterations", po::value<long>(&recon_iterations)->default_value(200),
+       "L-BFGS evaluations per frame (point) or per trajectory (sequence)")
+      ("seed", po::value<unsigned>(&seed)->default_value(1), "seed of the MLP back-constraint's random hidden layer")
+      ("device", po::value<std::string>(&device)->default_value(""), "cpu | opencl | opencl:P:D (default $TCLVM_DEVICE or the faster)")
+      ("select-m", po::bool_switch(&select_m), "pick M by the error on held-out training walks (trained without them)")
+      ("validation-trials", po::value<int>(&validation)->default_value(3), "how many of the training set's last walks --select-m holds out")
+      ("select-by", po::value<std::string>(&select_by)->default_value("point"), "the reconstruction whose validation error picks M: point | sequence")
+      ("data", po::value<std::string>(), "CMU subject-35 folder; default $TCLVM_DATA, else the embedded generated gait")
+      ("no-plots", po::bool_switch(&no_plots), "do not run the plot script")
+      ("out", po::value<std::string>(&out_dir)->default_value("./out"), "folder for inducing_sweep.csv (rows are appended) and the plot");
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(argc, argv).options(opts).run(), vm);
+    if (vm.count("help")) {
+      std::cout << opts << "\n";
+      return 0;
+    }
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::cerr << "inducing_sweep: " << e.what() << "\n\n" << opts << "\n";
+    return 2;
+  }
+  if (vm.count("data")) data_dir = vm["data"].as<std::string>();
+  std::vector<int> Ms;
+  try {
+    Ms = parse_int_list("inducing-list", list, 1, 100000);
+  } catch (const Error& e) {
+    std::cerr << "inducing_sweep: " << e.what() << "\n";
+    return 2;
+  }
+  if (select_by != "point" && select_by != "sequence") {
+    std::cerr << "inducing_sweep: --select-by " << select_by << ": accepted values are point, sequence\n";
+    return 2;
+  }
+  if (q < 1 || iterations < 1 || recon_iterations < 1 || validation < 1) {
+    std::cerr << "inducing_sweep: --latent-dim, --iterations, --reconstruction-iterations and --validation-trials must be >= 1\n";
+    return 2;
+  }
+
+  const auto cmu = data::resolve_cmu35_dir(data_dir);
+  const data::MissingDataProtocol p = cmu ? data::cmu35_missing_data(*cmu) : data::generated_missing_data();
+  if (!cmu) std::cout << "no --data and no TCLVM_DATA: using the embedded generated gait (pass --data DIR for the CMU files)\n";
+  std::cout << "data: " << p.source << "; training " << p.training.frame_count() << " frames, test " << p.test.name << "\n";
+  for (int M : Ms)
+    if (M > p.training.frame_count())
+      throw Error("--inducing-list: M = " + std::to_string(M) + " exceeds the " + std::to_string(p.training.frame_count()) +
+                  " training frames");
+
+  const std::filesystem::path out = out_dir, csv = out / "inducing_sweep.csv";
+  const std::vector<std::string> header = {"split", "latent_dim", "inducing", "reconstruction", "leg_rms_deg", "body_rms_deg",
+                                           "train_seconds", "seconds_per_evaluation", "seed", "iterations"};
+  const auto options_for = [&](int M) {
+    experiments::GplvmOptions o;
+    o.latent_dim = q;
+    o.inducing = M;
+    o.iterations = iterations;
+    o.seed = seed;
+    o.device = device;
+    o.reconstruction_iterations = recon_iterations;
+    o.progress_every = 100;
+    o.log = &std::cout;
+    return o;
+  };
+  const auto row = [&](const std::string& split, int M, const std::string& recon, Score s, double train_s, long evals) {
+    experiments::append_csv_row(csv, header,
+                                {split, std::to_string(q), std::to_string(M), recon, experiments::csv_number(s.leg),
+                                 experiments::csv_number(s.body), experiments::csv_number(train_s),
+                                 experiments::csv_number(train_s / std::max<long>(evals, 1)), std::to_string(seed),
+                                 std::to_string(iterations)});
+  };
+
+  std::optional<int> selected;
+  if (select_m) {
+    const auto tasks = experiments::validation_tasks(p, validation);
+    std::cout << "validation: " << tasks.size() << " held-out walks (";
+    for (std::size_t i = 0; i < tasks.size(); ++i) std::cout << (i ? ", " : "") << tasks[i].test.name;
+    std::cout << "), second half of each removed; models trained on the other " << tasks[0].training.trials.size()
+              << " trials\n";
+    double best = INFINITY;
+    for (int M : Ms) {
+      std::cout << "validation M=" << M << "\n" << std::flush;
+      const experiments::TrainedGplvm model(tasks[0], options_for(M));
+      Score point, seq;
+      for (const auto& t : tasks) {
+        const auto rs = model.reconstruct(t);
+        for (const auto& r : rs) {
+          const auto e = experiments::score(t, r);
+          Score& s = r.reconstruction == "point" ? point : seq;
+          s.leg += e[0] / tasks.size(), s.body += e[1] / tasks.size();
+        }
+      }
+      row("validation", M, "point", point, model.train_seconds(), model.evaluations());
+      row("validation", M, "sequence", seq, model.train_seconds(), model.evaluations());
+      std::printf("validation M=%-4d point leg %.2f body %.2f | sequence leg %.2f body %.2f | train %.1f s\n", M, point.leg,
+                  point.body, seq.leg, seq.body, model.train_seconds());
+      const double v = (select_by == "point" ? point : seq).mean();
+      if (v < best) best = v, selected = M;
+    }
+    std::printf("selected M = %d (lowest mean of leg and body validation error, %s reconstruction)\n", *selected,
+                select_by.c_str());
+  }
+
+  struct Line {
+    int M;
+    std::string recon;
+    Score s;
+    double train, per_eval;
+  };
+  std::vector<Line> lines;
+  for (int M : Ms) {
+    std::cout << "test M=" << M << "\n" << std::flush;
+    const experiments::TrainedGplvm model(p, options_for(M));
+    for (const auto& r : model.reconstruct(p)) {
+      const auto e = experiments::score(p, r);
+      const Score s{e[0], e[1]};
+      row("test", M, r.reconstruction, s, model.train_seconds(), model.evaluations());
+      lines.push_back({M, r.reconstruction, s, model.train_seconds(), model.train_seconds() / std::max<long>(model.evaluations(), 1)});
+    }
+  }
+  std::printf("\n%-5s %-8s %7s %7s %9s %9s\n", "M", "recon", "leg", "body", "train s", "s/eval");
+  for (const auto& l : lines)
+    std::printf("%-5d %-8s %7.2f %7.2f %9.1f %9.4f%s\n", l.M, l.recon.c_str(), l.s.leg, l.s.body, l.train, l.per_eval,
+                selected && *selected == l.M ? "   <- selected by validation" : "");
+  std::printf("(test %s; RMS degrees; q = %d, %ld iterations)\n", p.test.name.c_str(), q, iterations);
+  std::cout << "wrote " << csv.string() << "\n";
+  if (!no_plots) plot(csv, out / "inducing_sweep.png");
+  std::printf("total time %.1f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "inducing_sweep: error: " << e.what() << "\n";
+    return 1;
+  }
+}
