@@ -12,4 +12,5 @@ int run_info(const Args& args);      // cmd_info.cpp
 int run_export(const Args& args);    // cmd_export.cpp
 int run_generate(const Args& args);  // cmd_generate.cpp
 int run_resample(const Args& args);  // cmd_resample.cpp
+int run_simulate(const Args& args);  // cmd_simulate.cpp
 }  // namespace tclvm::cli

@@ -21,6 +21,7 @@ static const std::vector<Command> kCommands = {
     {"generate", "write the generated gait (walks, runs) as ASF/AMC files with ground truth", &run_generate},
     {"resample", "keep every Nth frame of an AMC file, renumbered from 1", &run_resample},
     {"train", "fit a GP-LVM (FITC or exact) with L-BFGS and write a model file", &run_train},
+    {"simulate", "motion (BVH) from a model's mixture of activity dynamics, e.g. a run turning into a walk", &run_simulate},
 };
 
 static void usage(std::FILE* out) {

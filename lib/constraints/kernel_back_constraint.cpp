@@ -18,6 +18,19 @@ Eigen::MatrixXd similarity_block(const covariance::Covariance& k, const Eigen::M
 }
 }  // namespace
 
+void KernelBackConstraint::check_term(const Eigen::MatrixXd& F, const covariance::Covariance* k, Index t) const {
+  const std::string which = "kernel back-constraint term " + std::to_string(t);
+  if (!k) throw Error(which + ": no similarity given");
+  if (F.rows() == 0) throw Error(which + ": empty feature matrix");
+  if (t > 0 && F.rows() != F_.rows())
+    throw Error(which + ": features have " + std::to_string(F.rows()) + " rows, term 0 has " +
+                std::to_string(F_.rows()));
+  if (F.cols() != k->input_dim())
+    throw Error(which + ": features have " + std::to_string(F.cols()) + " columns but the similarity " +
+                k->name() + " takes " + std::to_string(k->input_dim()));
+  if (!F.allFinite()) throw Error(which + ": features contain NaN or Inf");
+}
+
 KernelBackConstraint::KernelBackConstraint(std::vector<int> dims, Eigen::MatrixXd features,
                                            std::unique_ptr<covariance::Covariance> similarity)
     : BackConstraint(std::move(dims)), F_(std::move(features)), similarity_(std::move(similarity)) {
@@ -34,14 +47,49 @@ KernelBackConstraint::KernelBackConstraint(std::vector<int> dims, Eigen::MatrixX
   b_ = Eigen::VectorXd::Zero(static_cast<Index>(dims_.size()));
 }
 
+KernelBackConstraint::KernelBackConstraint(std::vector<int> dims, std::vector<SimilarityTerm> terms)
+    : BackConstraint(std::move(dims)) {
+  if (dims_.empty()) throw Error("kernel back-constraint: no latent dimensions given");
+  if (terms.empty()) throw Error("kernel back-constraint: no similarity terms given");
+  F_ = std::move(terms[0].features);
+  similarity_ = std::move(terms[0].similarity);
+  check_term(F_, similarity_.get(), 0);
+  K_ = similarity_block(*similarity_, F_, F_);
+  for (std::size_t t = 1; t < terms.size(); ++t) {
+    check_term(terms[t].features, terms[t].similarity.get(), static_cast<Index>(t));
+    K_ += similarity_block(*terms[t].similarity, terms[t].features, terms[t].features);
+    extra_.push_back(std::move(terms[t]));
+  }
+  A_ = Eigen::MatrixXd::Zero(F_.rows(), static_cast<Index>(dims_.size()));
+  b_ = Eigen::VectorXd::Zero(static_cast<Index>(dims_.size()));
+}
+
 KernelBackConstraint::KernelBackConstraint(const KernelBackConstraint& o)
-    : BackConstraint(o.dims_), F_(o.F_), similarity_(o.similarity_->clone()), K_(o.K_), A_(o.A_), b_(o.b_) {}
+    : BackConstraint(o.dims_), F_(o.F_), similarity_(o.similarity_->clone()), K_(o.K_), A_(o.A_), b_(o.b_) {
+  for (const auto& t : o.extra_) extra_.push_back({t.features, t.similarity->clone()});
+}
+
+const Eigen::MatrixXd& KernelBackConstraint::term_features(Index t) const {
+  if (t < 0 || t >= num_terms())
+    throw Error(name() + ": term " + std::to_string(t) + " of " + std::to_string(num_terms()));
+  return t == 0 ? F_ : extra_[t - 1].features;
+}
+
+const covariance::Covariance& KernelBackConstraint::term_similarity(Index t) const {
+  if (t < 0 || t >= num_terms())
+    throw Error(name() + ": term " + std::to_string(t) + " of " + std::to_string(num_terms()));
+  return t == 0 ? *similarity_ : *extra_[t - 1].similarity;
+}
 
 std::unique_ptr<BackConstraint> KernelBackConstraint::clone() const {
   return std::make_unique<KernelBackConstraint>(*this);
 }
 
-std::string KernelBackConstraint::name() const { return "kernel(" + similarity_->name() + ")"; }
+std::string KernelBackConstraint::name() const {
+  std::string s = "kernel(" + similarity_->name();
+  for (const auto& t : extra_) s += "+" + t.similarity->name();
+  return s + ")";
+}
 
 Eigen::VectorXd KernelBackConstraint::params() const {
   Eigen::VectorXd p(num_params());
@@ -97,10 +145,18 @@ void KernelBackConstraint::fit(const Eigen::MatrixXd& X0) {
 }
 
 Eigen::MatrixXd KernelBackConstraint::map_new(const Eigen::MatrixXd& features) const {
-  if (features.cols() != F_.cols())
+  Index cols = F_.cols();
+  for (const auto& t : extra_) cols += t.features.cols();
+  if (features.cols() != cols)
     throw Error(name() + ": new features have " + std::to_string(features.cols()) +
-                " columns, expected " + std::to_string(F_.cols()));
-  return (similarity_block(*similarity_, features, F_) * A_).rowwise() + b_.transpose();
+                " columns, expected " + std::to_string(cols) + " (the terms' features side by side)");
+  Eigen::MatrixXd Ks = similarity_block(*similarity_, features.leftCols(F_.cols()), F_);
+  Index at = F_.cols();
+  for (const auto& t : extra_) {
+    Ks += similarity_block(*t.similarity, features.middleCols(at, t.features.cols()), t.features);
+    at += t.features.cols();
+  }
+  return (Ks * A_).rowwise() + b_.transpose();
 }
 
 }  // namespace tclvm::constraints

@@ -10,12 +10,23 @@
 
 namespace tclvm::constraints {
 
+// One similarity on its own per-point features. Several of them add up ("OR" of
+// similarities on different features, section 6.1): e.g. the periodic similarity on the
+// phase plus the transition similarity (eq. 6) on the frame index, which a covariance on
+// one feature matrix cannot express.
+struct SimilarityTerm {
+  Eigen::MatrixXd features;                          // N x p_t
+  std::unique_ptr<covariance::Covariance> similarity;  // on p_t-dimensional inputs
+};
+
 class KernelBackConstraint : public BackConstraint {
  public:
   // features: N x p; similarity: a covariance on p-dimensional inputs (its square block,
   // white noise excluded, is the N x N similarity matrix, computed once on the host).
   KernelBackConstraint(std::vector<int> dims, Eigen::MatrixXd features,
                        std::unique_ptr<covariance::Covariance> similarity);
+  // The sum of the terms' similarity matrices (at least one term, all with N rows).
+  KernelBackConstraint(std::vector<int> dims, std::vector<SimilarityTerm> terms);
   KernelBackConstraint(const KernelBackConstraint& other);
 
   std::unique_ptr<BackConstraint> clone() const override;
@@ -30,15 +41,23 @@ class KernelBackConstraint : public BackConstraint {
   // Ridge regression of X0(:, dims) on the similarity matrix (ridge 1e-6 of its mean
   // diagonal, because a smooth similarity matrix is numerically singular).
   void fit(const Eigen::MatrixXd& X0) override;
+  // features: the terms' feature columns side by side, in term order.
   Eigen::MatrixXd map_new(const Eigen::MatrixXd& features) const override;
 
   const Eigen::MatrixXd& similarity_matrix() const { return K_; }
+  // The first term's features and similarity (the only ones of a one-term mapping).
   const Eigen::MatrixXd& features() const { return F_; }
   const covariance::Covariance& similarity() const { return *similarity_; }
+  // Term t (0: the first) of the sum.
+  Index num_terms() const { return 1 + static_cast<Index>(extra_.size()); }
+  const Eigen::MatrixXd& term_features(Index t) const;
+  const covariance::Covariance& term_similarity(Index t) const;
 
  private:
+  void check_term(const Eigen::MatrixXd& F, const covariance::Covariance* k, Index t) const;
   Eigen::MatrixXd F_;
   std::unique_ptr<covariance::Covariance> similarity_;
+  std::vector<SimilarityTerm> extra_;  // terms 1.. of the sum
   Eigen::MatrixXd K_;  // N x N, fixed
   Eigen::MatrixXd A_;  // N x k
   Eigen::VectorXd b_;  // k

@@ -71,6 +71,13 @@ void save_back_constraints(Archive& a, const BackConstraintSet& set) {
       a.put(p + "kind", std::string("kernel"));
       a.put(p + "features", kbr->features());
       save_similarity(a, p, kbr->similarity());
+      // A sum of similarities on different features: terms 1.. under "termT.".
+      if (kbr->num_terms() > 1) a.put(p + "terms", std::int64_t(kbr->num_terms()));
+      for (Index t = 1; t < kbr->num_terms(); ++t) {
+        const std::string pt = p + "term" + std::to_string(t) + ".";
+        a.put(pt + "features", kbr->term_features(t));
+        save_similarity(a, pt, kbr->term_similarity(t));
+      }
     } else {
       throw Error("model file: back-constraint '" + m.name() + "' cannot be saved (saved kinds: mlp, kernel)");
     }
@@ -91,7 +98,17 @@ BackConstraintSet load_back_constraints(const Archive& a) {
       m = std::make_unique<MlpBackConstraint>(dims, std::move(F), static_cast<int>(a.integer(p + "hidden_units")));
     } else if (kind == "kernel") {
       auto k = load_similarity(a, p, F.cols());
-      m = std::make_unique<KernelBackConstraint>(dims, std::move(F), std::move(k));
+      std::vector<SimilarityTerm> terms;
+      terms.push_back({std::move(F), std::move(k)});
+      const std::int64_t count = a.has(p + "terms") ? a.integer(p + "terms") : 1;
+      if (count < 1 || count > 64) throw Error(a.source() + ": " + p + "terms " + std::to_string(count) + " is not in [1, 64]");
+      for (std::int64_t t = 1; t < count; ++t) {
+        const std::string pt = p + "term" + std::to_string(t) + ".";
+        Eigen::MatrixXd Ft = a.matrix(pt + "features");
+        auto kt = load_similarity(a, pt, Ft.cols());
+        terms.push_back({std::move(Ft), std::move(kt)});
+      }
+      m = std::make_unique<KernelBackConstraint>(dims, std::move(terms));
     } else {
       throw Error(a.source() + ": " + p + "kind '" + kind + "' (known: mlp, kernel)");
     }

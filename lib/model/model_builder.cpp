@@ -1,10 +1,15 @@
 #include "model/model_builder.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 
 #include "constraints/kernel_back_constraint.h"
 #include "constraints/mlp_back_constraint.h"
+#include "covariance/periodic.h"
 #include "covariance/rbf.h"
+#include "covariance/transition.h"
+#include "model/locally_linear_term.h"
 #include "util/error.h"
 
 namespace tclvm::model {
@@ -61,15 +66,196 @@ ModelSpec ModelSpec::published_table1(Index q, Index M) {
   return s;
 }
 
+void check_feature_kind(const std::string& features, const std::string& where) {
+  if (features != "pose" && features != "cos-phase" && features != "sin-phase")
+    throw Error(where + ": features '" + features + "' (accepted: pose, cos-phase, sin-phase)");
+}
+
+const std::vector<std::string>& ModelSpec::paper_figure_kinds() {
+  static const std::vector<std::string> k = {"ll", "ll-topology", "ll-topology-transitions", "bc-rbf",
+                                             "bc-topology", "bc-topology-transitions", "hybrid"};
+  return k;
+}
+
+ModelSpec ModelSpec::paper_figure(const std::string& kind) {
+  const auto& kinds = paper_figure_kinds();
+  if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end()) {
+    std::string list;
+    for (const auto& k : kinds) list += (list.empty() ? "" : ", ") + k;
+    throw Error("model kind '" + kind + "' (accepted: " + list + ")");
+  }
+  ModelSpec s;
+  s.model.latent_dim = 3;
+  s.model.init = "pca";
+  s.model.mapping.approx = "full";
+  s.model.mapping.kernel = "sum(rbf,bias,white)";
+  s.model.mapping.beta = 1e2;
+  s.dynamics = "gp";
+  // Each activity's own dynamics GP on x[t] -> x[t+1] - x[t] (section 6.4), the latent
+  // space at unit scale: smooth, mostly deterministic dynamics to start from.
+  s.dynamics_config.difference = false;
+  s.dynamics_config.kernel = "sum(rbf,white)";
+  s.dynamics_config.inverse_width = 0.25;
+  s.dynamics_config.rbf_variance = 1.0;
+  s.dynamics_config.white_variance = 1e-2;
+  s.dynamics_config.learn_hyperparameters = false;
+  const bool transitions = kind.find("transitions") != std::string::npos;
+  // A strong prior (sigma^2 small against the mapping's N D terms), else the mapping alone
+  // decides the layout after a few hundred iterations.
+  s.locally_linear.sigma2 = 1e-2;
+  if (kind.rfind("ll", 0) == 0) {
+    const bool topology = kind != "ll";
+    s.locally_linear.dims = {{0, "pose", transitions},
+                             {1, topology ? "cos-phase" : "pose", transitions},
+                             {2, topology ? "sin-phase" : "pose", transitions}};
+  } else if (kind == "bc-rbf") {
+    s.dim_back_constraints = {{{0, 1, 2}, "pose", 0.02, false}};
+  } else if (kind.rfind("bc-topology", 0) == 0) {
+    s.dim_back_constraints = {{{0}, "pose", 0.02, transitions},
+                              {{1}, "cos-phase", 4.0, transitions},
+                              {{2}, "sin-phase", 4.0, transitions}};
+  } else {  // hybrid: LLE for the style, back-constraints for the content (section 6.3)
+    s.locally_linear.dims = {{0, "pose", false}};
+    s.dim_back_constraints = {{{1}, "cos-phase", 4.0, true}, {{2}, "sin-phase", 4.0, true}};
+  }
+  return s;
+}
+
+namespace {
+bool uses_phase(const std::string& features) { return features != "pose"; }
+
+void require_gait(const GaitKnowledge& gait, Index N, const std::string& who, bool transitions) {
+  if (gait.empty()) throw Error("model: " + who + " needs the gait knowledge (phase and transition sets)");
+  if (gait.phase.size() != N)
+    throw Error("model: the gait phase has " + std::to_string(gait.phase.size()) + " entries, the data " +
+                std::to_string(N) + " rows");
+  if (transitions) {
+    if (gait.transitions.empty()) throw Error("model: " + who + " needs transition sets, none given");
+    for (std::size_t s = 0; s < gait.transitions.size(); ++s) {
+      if (gait.transitions[s].empty()) throw Error("model: transition set " + std::to_string(s) + " is empty");
+      for (Index r : gait.transitions[s])
+        if (r < 0 || r >= N)
+          throw Error("model: transition set " + std::to_string(s) + " names row " + std::to_string(r) +
+                      " of " + std::to_string(N));
+    }
+  }
+}
+
+Eigen::MatrixXd phase_feature(const GaitKnowledge& gait, const std::string& features) {
+  return features == "cos-phase" ? Eigen::MatrixXd(gait.phase.array().cos().matrix())
+                                 : Eigen::MatrixXd(gait.phase.array().sin().matrix());
+}
+
+void check_dim(int d, Index q, const std::string& who) {
+  if (d < 0 || d >= q)
+    throw Error("model: " + who + " names latent dimension " + std::to_string(d) + " of q = " + std::to_string(q));
+}
+
+// Per-dimension back-constraints (section 6.1) with their features.
+constraints::BackConstraintSet dim_back_constraints(const ModelSpec& spec, const Eigen::MatrixXd& Y,
+                                                    const GaitKnowledge& gait) {
+  constraints::BackConstraintSet set;
+  const Index N = Y.rows();
+  for (std::size_t i = 0; i < spec.dim_back_constraints.size(); ++i) {
+    const auto& b = spec.dim_back_constraints[i];
+    const std::string who = "back-constraint " + std::to_string(i);
+    check_feature_kind(b.features, "model: " + who);
+    if (b.dims.empty()) throw Error("model: " + who + " has no latent dimensions");
+    for (int d : b.dims) check_dim(d, spec.model.latent_dim, who);
+    if (!(b.inverse_width > 0)) throw Error("model: " + who + ": inverse width must be > 0");
+    if (uses_phase(b.features) || b.transitions) require_gait(gait, N, who, b.transitions);
+    std::vector<constraints::SimilarityTerm> terms;
+    if (b.features == "pose") {
+      terms.push_back({Y, std::make_unique<covariance::Rbf>(Y.cols(), b.inverse_width)});
+    } else {
+      // The periodic similarity takes the phase itself and embeds it (cos or sin).
+      const auto embedding = b.features == "cos-phase" ? covariance::Periodic::Embedding::Cos
+                                                       : covariance::Periodic::Embedding::Sin;
+      terms.push_back({Eigen::MatrixXd(gait.phase), std::make_unique<covariance::Periodic>(embedding, b.inverse_width)});
+    }
+    if (b.transitions) {
+      if (!(b.transition_inverse_width > 0) || !(b.transition_variance > 0))
+        throw Error("model: " + who + ": transition inverse width and variance must be > 0");
+      std::vector<std::vector<double>> sets;
+      for (const auto& s : gait.transitions) sets.emplace_back(s.begin(), s.end());
+      Eigen::MatrixXd t(N, 1);
+      for (Index r = 0; r < N; ++r) t(r, 0) = static_cast<double>(r);
+      terms.push_back({t, std::make_unique<covariance::TransitionSimilarity>(sets, b.transition_inverse_width,
+                                                                            b.transition_variance)});
+    }
+    set.add(std::make_unique<constraints::KernelBackConstraint>(b.dims, std::move(terms)));
+  }
+  return set;
+}
+
+// The locally linear prior with per-dimension features and transitions (sections 5.1, 6.2).
+std::unique_ptr<LocallyLinearTerm> locally_linear_term(const ModelSpec& spec, const Eigen::MatrixXd& Y,
+                                                       const GaitKnowledge& gait) {
+  const auto& ll = spec.locally_linear;
+  std::vector<int> dims;
+  std::vector<priors::SparseMatrix> weights;
+  for (std::size_t i = 0; i < ll.dims.size(); ++i) {
+    const auto& d = ll.dims[i];
+    const std::string who = "locally linear prior on dimension " + std::to_string(d.dim);
+    check_feature_kind(d.features, "model: " + who);
+    check_dim(d.dim, spec.model.latent_dim, who);
+    if (std::find(dims.begin(), dims.end(), d.dim) != dims.end()) throw Error("model: " + who + " given twice");
+    if (uses_phase(d.features) || d.transitions) require_gait(gait, Y.rows(), who, d.transitions);
+    priors::LocallyLinearOptions o;
+    o.neighbours = ll.neighbours;
+    o.regularisation = ll.regularisation;
+    o.zeta = ll.zeta;
+    if (d.transitions)
+      for (const auto& s : gait.transitions) o.transition_sets.emplace_back(s.begin(), s.end());
+    const Eigen::MatrixXd F = d.features == "pose" ? Y : phase_feature(gait, d.features);
+    dims.push_back(d.dim);
+    weights.push_back(priors::locally_linear_weights(F, o));
+  }
+  return std::make_unique<LocallyLinearTerm>(priors::LocallyLinearPrior(dims, std::move(weights), ll.sigma2));
+}
+
+// Latent dimensions carrying a phase feature start on the circle (ModelSpec::phase_initialisation).
+void initialise_phase_dims(LatentVariableModel& m, const ModelSpec& spec, const GaitKnowledge& gait) {
+  Eigen::MatrixXd X = m.X();
+  bool changed = false;
+  const auto put = [&](int d, const std::string& features) {
+    if (!uses_phase(features)) return;
+    require_gait(gait, X.rows(), "a " + features + " latent dimension", false);
+    const Eigen::VectorXd c = X.col(d).array() - X.col(d).mean();
+    const double sd = std::max(1e-3, std::sqrt(c.squaredNorm() / std::max<Index>(1, c.size() - 1)));
+    X.col(d) = sd * phase_feature(gait, features);
+    changed = true;
+  };
+  for (const auto& b : spec.dim_back_constraints)
+    for (int d : b.dims) put(d, b.features);
+  for (const auto& d : spec.locally_linear.dims) put(d.dim, d.features);
+  if (changed) m.set_X(X);
+}
+}  // namespace
+
 std::unique_ptr<LatentVariableModel> build_model(compute::Backend& backend, const ModelSpec& spec,
                                                  const Eigen::MatrixXd& Y, Normalisation normalisation,
                                                  const std::vector<Sequence>& sequences) {
+  return build_model(backend, spec, Y, std::move(normalisation), sequences, GaitKnowledge{});
+}
+
+std::unique_ptr<LatentVariableModel> build_model(compute::Backend& backend, const ModelSpec& spec,
+                                                 const Eigen::MatrixXd& Y, Normalisation normalisation,
+                                                 const std::vector<Sequence>& sequences,
+                                                 const GaitKnowledge& gait) {
   auto m = std::make_unique<LatentVariableModel>(backend, spec.model, Y, std::move(normalisation));
   const Index q = spec.model.latent_dim;
   std::vector<int> all(q);
   for (Index d = 0; d < q; ++d) all[d] = static_cast<int>(d);
+  if (spec.phase_initialisation) initialise_phase_dims(*m, spec, gait);
+  if (!spec.locally_linear.dims.empty()) m->add_term(locally_linear_term(spec, Y, gait));
   constraints::BackConstraintSet bc;
-  if (spec.back_constraint.kind == "mlp") {
+  if (!spec.dim_back_constraints.empty()) {
+    if (spec.back_constraint.kind != "none")
+      throw Error("model: back-constraint '" + spec.back_constraint.str() +
+                  "' on every dimension and per-dimension back-constraints given together");
+    bc = dim_back_constraints(spec, Y, gait);
+  } else if (spec.back_constraint.kind == "mlp") {
     bc.add(std::make_unique<constraints::MlpBackConstraint>(all, Y, spec.back_constraint.hidden_units, spec.model.seed));
   } else if (spec.back_constraint.kind == "rbf") {
     bc.add(std::make_unique<constraints::KernelBackConstraint>(

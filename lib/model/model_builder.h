@@ -22,14 +22,76 @@ struct BackConstraintSpec {
   std::string str() const;
 };
 
+// Prior knowledge of the gait (section 6): the phase of every row of Y and the transition
+// sets (rows where the right foot, and where the left foot, strikes the ground).
+struct GaitKnowledge {
+  Eigen::VectorXd phase;                          // N, radians
+  std::vector<std::vector<Index>> transitions;    // rows of Y per set
+  bool empty() const { return phase.size() == 0; }
+};
+
+// Features a per-dimension prior or back-constraint is defined on:
+//   "pose"      the normalised poses Y (Euclidean distance, the usual LLE / RBF mapping)
+//   "cos-phase" cos(phase) (eq. 8; the periodic mapping g^cos of section 6.1)
+//   "sin-phase" sin(phase) (eq. 9; g^sin)
+// Throws naming the text and the accepted values.
+void check_feature_kind(const std::string& features, const std::string& where);
+
+// The locally linear prior on one latent dimension (sections 5.1, 6.2).
+struct LocallyLinearDimSpec {
+  int dim = 0;
+  std::string features = "pose";
+  bool transitions = false;  // eq. 7: same-set transition points become neighbours
+};
+
+struct LocallyLinearSpec {
+  std::vector<LocallyLinearDimSpec> dims;  // empty: no LLE prior
+  int neighbours = 8;
+  double regularisation = 1e-3;
+  double sigma2 = 1;                       // global scaling of the prior
+  double zeta = 0;                         // eq. 7
+};
+
+// A kernel-regression back-constraint on some latent dimensions (section 6.1): an RBF on
+// the poses or the periodic similarity on cos / sin of the phase, optionally plus the
+// transition similarity (eq. 6) on the frame index (their matrices add: "OR").
+struct DimBackConstraintSpec {
+  std::vector<int> dims;
+  std::string features = "pose";
+  double inverse_width = 0.02;              // of the RBF on the chosen features
+  bool transitions = false;
+  double transition_inverse_width = 0.5;    // (frames^-2) RBF around each transition frame
+  double transition_variance = 1;
+};
+
 struct ModelSpec {
   ModelConfig model;                     // latent dimension, inducing points, mapping, init
   BackConstraintSpec back_constraint;    // on every latent dimension
   std::string dynamics = "none";         // "none" | "gp" (exact) | "gp-fitc"
   DynamicsConfig dynamics_config;        // its approx is set from `dynamics`
+  // Topologically constrained models (sections 5-6); need GaitKnowledge when a phase
+  // feature or transitions are used. Used instead of `back_constraint` when non-empty.
+  std::vector<DimBackConstraintSpec> dim_back_constraints;
+  LocallyLinearSpec locally_linear;
+  // Start the latent dimensions that carry a phase feature at (s cos phase) or (s sin
+  // phase), s the standard deviation of that PCA column: the closed-form LLE solution
+  // for 1-D periodic features is not unique, and the circle is where both priors want it.
+  bool phase_initialisation = true;
   // The published Table 1 configuration (missing-data-protocol.md) at latent dimension q
   // with M inducing points in both GPs.
   static ModelSpec published_table1(Index q, Index M);
+  // The models of the paper's Figs. 2-3 in a 3-D latent space, exact GPs, one dynamics GP
+  // per activity; topology on dims 1-2 (the last two), style on dim 0:
+  //   ll                        (a) LL-GPDM: Euclidean LLE prior on every dim
+  //   ll-topology               (b) LLE with cos / sin phase features on dims 1, 2
+  //   ll-topology-transitions   (c) (b) with transitions (eq. 7) on every dim
+  //   bc-rbf                    (d) back-constrained GPDM, RBF mapping on the poses
+  //   bc-topology               (e) periodic mappings on dims 1, 2, RBF on dim 0
+  //   bc-topology-transitions   (f) (e) plus the transition similarity on every dim
+  //   hybrid                    Fig. 3: LLE (poses) on dim 0, periodic + transition mappings on 1, 2
+  // Throws listing the kinds.
+  static ModelSpec paper_figure(const std::string& kind);
+  static const std::vector<std::string>& paper_figure_kinds();
 };
 
 // Y: normalised N x D; sequences: consecutive blocks of Y with activity labels (needed
@@ -37,5 +99,10 @@ struct ModelSpec {
 std::unique_ptr<LatentVariableModel> build_model(compute::Backend& backend, const ModelSpec& spec,
                                                  const Eigen::MatrixXd& Y, Normalisation normalisation,
                                                  const std::vector<Sequence>& sequences);
+// The same with the gait knowledge the topology and transition constraints need.
+std::unique_ptr<LatentVariableModel> build_model(compute::Backend& backend, const ModelSpec& spec,
+                                                 const Eigen::MatrixXd& Y, Normalisation normalisation,
+                                                 const std::vector<Sequence>& sequences,
+                                                 const GaitKnowledge& gait);
 
 }  // namespace tclvm::model

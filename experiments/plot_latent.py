@@ -1,0 +1,151 @@
+#!/usr/bin/env python3
+"""Plots of the latent spaces the `figures` driver writes (the paper's Figs. 2 and 3).
+
+    python3 experiments/plot_latent.py fig2 DIR     -> DIR/fig2.png (2x3, dims 0-1), DIR/fig2_topology.png (dims 1-2)
+    python3 experiments/plot_latent.py fig3 DIR     -> DIR/fig3a.png, fig3b.png, fig3c.png
+
+Training trajectories one line per trial (walks blue shades, runs orange shades, or all
+blue in Fig. 3), right-foot contacts in red, left-foot contacts in green; Fig. 3 adds the
+log predictive variance of the mapping over the topology plane and the simulated
+trajectories of Fig. 4 (green) and Fig. 5 (red). Needs numpy and matplotlib only.
+"""
+import argparse
+import csv
+import os
+import sys
+
+import numpy as np
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+PANELS = [("a", "ll", "(a) LL-GPDM"), ("b", "ll-topology", "(b) LL-GPDM, topology"),
+          ("c", "ll-topology-transitions", "(c) LL-GPDM, topology + transitions"),
+          ("d", "bc-rbf", "(d) BC-GPDM, RBF mapping"), ("e", "bc-topology", "(e) BC-GPDM, topology"),
+          ("f", "bc-topology-transitions", "(f) BC-GPDM, topology + transitions")]
+
+
+def read_csv(path):
+    if not os.path.exists(path):
+        sys.exit(f"plot_latent: {path} is missing (run the figures driver first)")
+    with open(path) as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        sys.exit(f"plot_latent: {path} has no rows")
+    return rows
+
+
+def latent(rows):
+    return np.array([[float(r["x0"]), float(r["x1"]), float(r["x2"])] for r in rows])
+
+
+def draw_training(ax, rows, dims, single_colour=None, ax3d=False):
+    X = latent(rows)
+    trials = []
+    for r in rows:
+        if r["trial"] not in trials:
+            trials.append(r["trial"])
+    walk_c = plt.cm.Blues(np.linspace(0.5, 0.9, max(1, len(trials))))
+    run_c = plt.cm.Oranges(np.linspace(0.5, 0.9, max(1, len(trials))))
+    for k, t in enumerate(trials):
+        idx = [i for i, r in enumerate(rows) if r["trial"] == t]
+        act = rows[idx[0]]["activity"]
+        c = single_colour or (walk_c[k] if act == "walk" else run_c[k])
+        pts = X[idx][:, dims]
+        label = None if single_colour else act
+        ax.plot(*pts.T, "-", color=c, lw=1.0, label=label)
+        if not ax3d:
+            ax.plot(*pts.T, ".", color=c, ms=2.5)
+    rc = [i for i, r in enumerate(rows) if r["right_contact"] == "1"]
+    lc = [i for i, r in enumerate(rows) if r["left_contact"] == "1"]
+    ax.scatter(*X[rc][:, dims].T, c="red", s=22, zorder=5, label="right contact")
+    ax.scatter(*X[lc][:, dims].T, c="green", s=22, zorder=5, label="left contact")
+
+
+def fig2(d):
+    for dims, name, tag in [((0, 1), "fig2.png", "dims 1-2"), ((1, 2), "fig2_topology.png", "dims 2-3 (topology)")]:
+        fig, axes = plt.subplots(2, 3, figsize=(12, 7.5))
+        for ax, (p, kind, title) in zip(axes.flat, PANELS):
+            rows = read_csv(os.path.join(d, f"fig2{p}_{kind}.csv"))
+            draw_training(ax, rows, list(dims))
+            ax.set_title(title, fontsize=10)
+            ax.set_xlabel(f"x{dims[0] + 1}")
+            ax.set_ylabel(f"x{dims[1] + 1}")
+        handles, labels = axes.flat[0].get_legend_handles_labels()
+        uniq = dict(zip(labels, handles))
+        fig.legend(uniq.values(), uniq.keys(), loc="lower center", ncol=4, fontsize=9)
+        fig.suptitle(f"Fig. 2: latent spaces of 2 walks + 2 runs, {tag}")
+        fig.tight_layout(rect=(0, 0.05, 1, 0.96))
+        out = os.path.join(d, name)
+        fig.savefig(out, dpi=80)
+        plt.close(fig)
+        print(f"wrote {out}")
+
+
+def fig3(d):
+    rows = read_csv(os.path.join(d, "fig3_latent.csv"))
+    var = read_csv(os.path.join(d, "fig3_variance.csv"))
+    sims = [(read_csv(os.path.join(d, "fig4_latent.csv")), "green", "Fig. 4 run -> walk"),
+            (read_csv(os.path.join(d, "fig5_latent.csv")), "red", "Fig. 5 run styles")]
+    X = latent(rows)
+    # (a) log variance over the topology plane (dims 2-3)
+    g1 = np.array([float(r["x1"]) for r in var])
+    g2 = np.array([float(r["x2"]) for r in var])
+    lv = np.array([float(r["log_variance"]) for r in var])
+    n = int(round(np.sqrt(len(lv))))
+    fig, ax = plt.subplots(figsize=(6, 5.2))
+    im = ax.imshow(lv.reshape(n, n).T, origin="lower", cmap="jet_r",
+                   extent=(g1.min(), g1.max(), g2.min(), g2.max()), aspect="auto")
+    ax.plot(X[:, 1], X[:, 2], ".", color="white", ms=2)
+    fig.colorbar(im, ax=ax, label="log predictive variance")
+    ax.set_xlabel("x2")
+    ax.set_ylabel("x3")
+    ax.set_title("Fig. 3(a): log variance of the mapping (x1 at its mean)", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "fig3a.png"), dpi=80)
+    plt.close(fig)
+    # (b) first two components
+    fig, ax = plt.subplots(figsize=(6, 5.2))
+    draw_training(ax, rows, [0, 1], single_colour="tab:blue")
+    for s, c, label in sims:
+        S = latent(s)
+        ax.plot(S[:, 0], S[:, 1], "-", color=c, lw=1.2, label=label)
+        ax.plot(S[0, 0], S[0, 1], "o", color=c, ms=6)
+    ax.legend(fontsize=8)
+    ax.set_xlabel("x1")
+    ax.set_ylabel("x2")
+    ax.set_title("Fig. 3(b): first two components", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "fig3b.png"), dpi=80)
+    plt.close(fig)
+    # (c) 3-D view
+    fig = plt.figure(figsize=(6.5, 5.5))
+    ax = fig.add_subplot(projection="3d")
+    draw_training(ax, rows, [0, 1, 2], single_colour="tab:blue", ax3d=True)
+    for s, c, label in sims:
+        S = latent(s)
+        ax.plot(S[:, 0], S[:, 1], S[:, 2], "-", color=c, lw=1.2, label=label)
+    ax.set_xlabel("x1")
+    ax.set_ylabel("x2")
+    ax.set_zlabel("x3")
+    ax.legend(fontsize=8)
+    ax.set_title("Fig. 3(c): 3-D view", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(os.path.join(d, "fig3c.png"), dpi=80)
+    plt.close(fig)
+    for p in ("fig3a.png", "fig3b.png", "fig3c.png"):
+        print(f"wrote {os.path.join(d, p)}")
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("figure", choices=["fig2", "fig3"])
+    p.add_argument("dir")
+    a = p.parse_args()
+    fig2(a.dir) if a.figure == "fig2" else fig3(a.dir)
+
+
+if __name__ == "__main__":
+    main()

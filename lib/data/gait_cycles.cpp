@@ -1,0 +1,60 @@
+#include "data/gait_cycles.h"
+
+#include <algorithm>
+
+#include "data/gait_analysis.h"
+#include "util/error.h"
+
+namespace tclvm::data {
+
+GaitCycleSet gait_cycles(const Dataset& dataset, int cycles) {
+  if (dataset.trials.empty()) throw Error("gait cycles: the data set has no trials");
+  GaitCycleSet out;
+  std::vector<Eigen::MatrixXd> blocks;
+  long total = 0;
+  for (std::size_t i = 0; i < dataset.trials.size(); ++i) {
+    const Trial& t = dataset.trials[i];
+    TrialGait g;
+    if (!t.phase.empty()) {
+      g.phase = t.phase;
+      g.right_contacts = t.right_contacts;
+      g.left_contacts = t.left_contacts;
+    } else {
+      if (!dataset.skeleton) throw Error("gait cycles: trial " + t.name + " needs the data set's skeleton");
+      g = trial_gait(t, *dataset.skeleton);
+    }
+    long first = 0, last = t.frame_count() - 1;
+    if (cycles > 0) {
+      auto& rc = g.right_contacts;
+      if (rc.size() < 2)
+        throw Error("gait cycles: trial " + t.name + " has " + std::to_string(rc.size()) +
+                    " right heel strikes, a complete cycle needs 2");
+      first = rc[0];
+      last = rc[std::min<std::size_t>(rc.size() - 1, static_cast<std::size_t>(cycles))];
+    }
+    const long n = last - first + 1;
+    blocks.push_back(t.Y.middleRows(first, n));
+    out.names.push_back(t.name);
+    out.activities.push_back(t.activity);
+    out.lengths.push_back(n);
+    for (long r = first; r <= last; ++r) out.trial_of_row.push_back(static_cast<long>(i));
+    const auto add = [&](const std::vector<long>& contacts, std::vector<long>& to) {
+      for (long c : contacts)
+        if (c >= first && c <= last) to.push_back(total + c - first);
+    };
+    add(g.right_contacts, out.right_contacts);
+    add(g.left_contacts, out.left_contacts);
+    out.phase.conservativeResize(total + n);
+    for (long r = 0; r < n; ++r) out.phase[total + r] = g.phase.at(first + r);
+    total += n;
+  }
+  out.Y.resize(total, blocks.front().cols());
+  long at = 0;
+  for (const auto& b : blocks) {
+    out.Y.middleRows(at, b.rows()) = b;
+    at += b.rows();
+  }
+  return out;
+}
+
+}  // namespace tclvm::data

@@ -1,0 +1,44 @@
+#pragma once
+// Simulation from a trained model (section 6.4, Figs. 4-5): the model's per-activity GPDM
+// dynamics as a mixture whose weights follow a transition schedule (hold `from`, ramp to
+// `to`), started from a latent point, and the mapping's posterior mean pose at every
+// simulated point (original units).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "infer/predictive.h"
+#include "infer/simulate.h"
+#include "model/gpdm_prior.h"
+#include "model/latent_variable_model.h"
+
+namespace tclvm::infer {
+
+struct ModelSimulationOptions {
+  std::string from;              // activity held first
+  std::string to;                // activity ramped to (may equal `from`)
+  Index steps = 200;
+  Index transition_start = 60;
+  Index transition_length = 60;
+  bool sample = false;
+  unsigned seed = 1;
+  // Start point; default: the latent point of the first frame of the first training
+  // sequence of `from`.
+  std::optional<Eigen::RowVectorXd> x0;
+};
+
+struct ModelSimulation {
+  std::vector<std::string> activities;  // the model's, in weight-column order
+  Eigen::MatrixXd weights;              // steps x activities
+  Eigen::MatrixXd X;                    // (steps + 1) x q
+  Eigen::MatrixXd poses;                // (steps + 1) x D, original units
+  Eigen::VectorXd variance;             // the mapping's predictive variance per point
+};
+
+// The model's dynamics term; tclvm::Error when it has none.
+model::GpdmPrior& model_dynamics(model::LatentVariableModel& model);
+
+// Throws for a model without dynamics, and for an unknown activity listing the model's.
+ModelSimulation simulate_model(model::LatentVariableModel& model, const ModelSimulationOptions& options);
+
+}  // namespace tclvm::infer

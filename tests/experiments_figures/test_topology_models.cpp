@@ -1,0 +1,240 @@
+// The topologically constrained models of the paper's Figs. 2-3 on tiny generated gait:
+// each kind builds with the structure it names, its objective gradient is exact, the
+// summed-feature kernel back-constraint (periodic + transition) is exact and survives the
+// model file, and a run -> walk simulation from the hybrid model ends among the walks.
+#include <catch2/catch.hpp>
+
+#include "compute/make_backend.h"
+#include "constraints/kernel_back_constraint.h"
+#include "covariance/periodic.h"
+#include "covariance/transition.h"
+#include "data/gait_cycles.h"
+#include "data/generated.h"
+#include "data/normalisation.h"
+#include "infer/model_simulation.h"
+#include "model/locally_linear_term.h"
+#include "model/model_builder.h"
+#include "optimise/train.h"
+#include "support/paths.h"
+#include "synth/gait.h"
+#include "util/error.h"
+#include "util/gradient_check.h"
+
+using namespace tclvm;
+using Eigen::Index;
+
+namespace {
+struct Tiny {
+  data::GaitCycleSet set;
+  data::Normalisation norm;
+  std::vector<model::Sequence> sequences;
+  model::GaitKnowledge gait;
+};
+
+Tiny tiny_gait(int walks, int runs) {
+  synth::GaitOptions g;
+  g.walk_trials = walks;
+  g.run_trials = runs;
+  Tiny t;
+  t.set = data::gait_cycles(data::dataset_from_gait(synth::generate_gait(g)), 1);
+  t.norm = data::Normalisation::fit(t.set.Y);
+  t.sequences = model::make_sequences(std::vector<Index>(t.set.lengths.begin(), t.set.lengths.end()), t.set.activities);
+  t.gait.phase = t.set.phase;
+  t.gait.transitions = {std::vector<Index>(t.set.right_contacts.begin(), t.set.right_contacts.end()),
+                        std::vector<Index>(t.set.left_contacts.begin(), t.set.left_contacts.end())};
+  return t;
+}
+
+std::unique_ptr<model::LatentVariableModel> build(compute::Backend& b, const std::string& kind, const Tiny& t) {
+  return model::build_model(b, model::ModelSpec::paper_figure(kind), t.norm.apply(t.set.Y),
+                            model::Normalisation{t.norm.bias.transpose(), t.norm.scale.transpose()}, t.sequences,
+                            t.gait);
+}
+
+const model::LocallyLinearTerm* lle_term(const model::LatentVariableModel& m) {
+  for (const auto& term : m.terms())
+    if (auto* l = dynamic_cast<const model::LocallyLinearTerm*>(term.get())) return l;
+  return nullptr;
+}
+}  // namespace
+
+TEST_CASE("every Fig. 2-3 model kind builds with its priors, back-constraints and dynamics", "[figures][builder]") {
+  auto cpu = compute::make_backend("cpu");
+  const Tiny t = tiny_gait(2, 2);
+  REQUIRE(t.set.right_contacts.size() >= 4);
+  REQUIRE(!t.set.left_contacts.empty());
+  for (const auto& kind : model::ModelSpec::paper_figure_kinds()) {
+    INFO(kind);
+    auto m = build(*cpu, kind, t);
+    const bool ll = kind.rfind("ll", 0) == 0 || kind == "hybrid";
+    CHECK((lle_term(*m) != nullptr) == ll);
+    const auto& bc = m->back_constraints().mappings();
+    if (kind == "bc-rbf") {
+      REQUIRE(bc.size() == 1);
+      CHECK(bc[0]->dims() == std::vector<int>{0, 1, 2});
+    } else if (kind.rfind("bc-topology", 0) == 0) {
+      REQUIRE(bc.size() == 3);
+      const auto& cosmap = dynamic_cast<const constraints::KernelBackConstraint&>(*bc[1]);
+      CHECK(cosmap.name().find("periodic") != std::string::npos);
+      CHECK(cosmap.num_terms() == (kind == "bc-topology" ? 1 : 2));
+    } else if (kind == "hybrid") {
+      REQUIRE(bc.size() == 2);
+      CHECK(m->free_dims() == std::vector<int>{0});
+      CHECK(lle_term(*m)->prior().dims() == std::vector<int>{0});
+    } else {
+      CHECK(bc.empty());
+      CHECK(lle_term(*m)->prior().dims() == std::vector<int>{0, 1, 2});
+    }
+    // Phase dimensions start on the circle: x1 ~ cos(phase), x2 ~ sin(phase).
+    if (kind != "ll" && kind != "bc-rbf") {
+      const Eigen::VectorXd c = t.set.phase.array().cos();
+      const Eigen::VectorXd x1 = m->X().col(1).array() - m->X().col(1).mean();
+      const Eigen::VectorXd cc = c.array() - c.mean();
+      CHECK(x1.dot(cc) / (x1.norm() * cc.norm()) > 0.95);
+    }
+    auto& dyn = infer::model_dynamics(*m);
+    CHECK(dyn.activities() == std::vector<std::string>{"walk", "run"});
+    Eigen::VectorXd g;
+    CHECK(std::isfinite(m->objective(m->params(), &g)));
+    CHECK(g.allFinite());
+  }
+  CHECK_THROWS_WITH(model::ModelSpec::paper_figure("ll-magic"), Catch::Contains("accepted: ll, ll-topology"));
+  // Topology without the gait knowledge is an error naming what is missing.
+  CHECK_THROWS_WITH(model::build_model(*cpu, model::ModelSpec::paper_figure("bc-topology"), t.norm.apply(t.set.Y), {},
+                                       t.sequences),
+                    Catch::Contains("needs the gait knowledge"));
+  model::ModelSpec bad = model::ModelSpec::paper_figure("ll-topology");
+  bad.locally_linear.dims[1].features = "tan-phase";
+  CHECK_THROWS_WITH(model::build_model(*cpu, bad, t.norm.apply(t.set.Y), {}, t.sequences, t.gait),
+                    Catch::Contains("accepted: pose, cos-phase, sin-phase"));
+}
+
+TEST_CASE("the topology-with-transitions models have exact objective gradients", "[figures][gradient]") {
+  auto cpu = compute::make_backend("cpu");
+  const Tiny t = tiny_gait(1, 1);
+  for (const char* kind : {"ll-topology-transitions", "bc-topology-transitions", "hybrid"}) {
+    INFO(kind);
+    auto m = build(*cpu, kind, t);
+    GradientCheckOptions o;
+    o.names = m->param_names();
+    o.relative_tolerance = 1e-4;
+    o.absolute_tolerance = 1e-6;
+    const auto r = check_gradient([&](const Eigen::VectorXd& th, Eigen::VectorXd* g) { return m->objective(th, g); },
+                                  m->params(), o);
+    INFO(r.report(10));
+    CHECK(r.ok);
+  }
+}
+
+TEST_CASE("a kernel back-constraint sums similarities on different features, exactly", "[figures][kbr][gradient]") {
+  const Index N = 20;
+  Eigen::MatrixXd phase(N, 1), frame(N, 1);
+  for (Index i = 0; i < N; ++i) phase(i, 0) = 0.7 * i, frame(i, 0) = double(i);
+  const std::vector<std::vector<double>> sets = {{2, 12}, {7, 17}};
+  std::vector<constraints::SimilarityTerm> terms;
+  terms.push_back({phase, std::make_unique<covariance::Periodic>(covariance::Periodic::Embedding::Cos, 2.0)});
+  terms.push_back({frame, std::make_unique<covariance::TransitionSimilarity>(sets, 0.5, 1.0)});
+  constraints::KernelBackConstraint kbr({0, 2}, std::move(terms));
+  CHECK(kbr.num_terms() == 2);
+  // K is the sum of the two similarity matrices, computed independently here.
+  const auto rbf = [](double a, double b, double w) { return std::exp(-0.5 * w * (a - b) * (a - b)); };
+  const auto phi = [&](double t, const std::vector<double>& s) {
+    double v = 0;
+    for (double c : s) v += rbf(t, c, 0.5);
+    return v;
+  };
+  for (auto [i, j] : {std::pair<Index, Index>{2, 12}, {3, 9}, {7, 7}}) {
+    double trans = 0;
+    for (const auto& s : sets) trans += phi(double(i), s) * phi(double(j), s);
+    const double expect = rbf(std::cos(0.7 * i), std::cos(0.7 * j), 2.0) + trans;
+    CHECK(std::abs(kbr.similarity_matrix()(i, j) - expect) < 1e-12);
+  }
+  const Eigen::MatrixXd W = Eigen::MatrixXd::Random(N, 3);
+  Eigen::VectorXd p0 = Eigen::VectorXd::Random(kbr.num_params());
+  auto f = [&](const Eigen::VectorXd& p, Eigen::VectorXd* g) {
+    constraints::KernelBackConstraint m = kbr;
+    m.set_params(p);
+    Eigen::MatrixXd X = Eigen::MatrixXd::Zero(N, 3);
+    m.map(X);
+    if (g) {
+      g->setZero(p.size());
+      m.gradient(W + X, *g);
+    }
+    return (W.array() * X.array()).sum() + 0.5 * X.squaredNorm();
+  };
+  const auto r = check_gradient(f, p0);
+  INFO(r.report(5));
+  CHECK(r.ok);
+  // map_new on the training features (side by side) reproduces map().
+  constraints::KernelBackConstraint fitted = kbr;
+  fitted.set_params(p0);
+  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(N, 3);
+  fitted.map(X);
+  Eigen::MatrixXd both(N, 2);
+  both << phase, frame;
+  const Eigen::MatrixXd Xn = fitted.map_new(both);
+  CHECK((Xn.col(0) - X.col(0)).cwiseAbs().maxCoeff() < 1e-10);
+  CHECK((Xn.col(1) - X.col(2)).cwiseAbs().maxCoeff() < 1e-10);
+  CHECK_THROWS_WITH(fitted.map_new(phase), Catch::Contains("expected 2"));
+  // Terms must agree on the number of points.
+  std::vector<constraints::SimilarityTerm> bad;
+  bad.push_back({phase, std::make_unique<covariance::Periodic>()});
+  bad.push_back({Eigen::MatrixXd(frame.topRows(5)), std::make_unique<covariance::TransitionSimilarity>(sets)});
+  CHECK_THROWS_WITH(constraints::KernelBackConstraint({0}, std::move(bad)), Catch::Contains("term 1: features have 5 rows"));
+}
+
+TEST_CASE("a model with summed back-constraints saves and loads to the same latent points and objective", "[figures][io]") {
+  auto cpu = compute::make_backend("cpu");
+  const Tiny t = tiny_gait(1, 1);
+  auto m = build(*cpu, "bc-topology-transitions", t);
+  Eigen::VectorXd theta = m->params();
+  theta += 0.01 * Eigen::VectorXd::Random(theta.size());
+  const double value = m->objective(theta, nullptr);
+  const auto path = (test::temp_dir("figures-io") / "m.tclvm").string();
+  m->save(path);
+  auto back = model::LatentVariableModel::load(*cpu, path);
+  REQUIRE(back->back_constraints().mappings().size() == 3);
+  CHECK(dynamic_cast<const constraints::KernelBackConstraint&>(*back->back_constraints().mappings()[2]).num_terms() == 2);
+  CHECK((back->X() - m->X()).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK(std::abs(back->objective(back->params(), nullptr) - value) < 1e-8 * std::abs(value));
+}
+
+TEST_CASE("simulating the hybrid model from a run towards walking ends among the walks", "[figures][simulate]") {
+  auto cpu = compute::make_backend("cpu");
+  const Tiny t = tiny_gait(3, 3);
+  auto m = build(*cpu, "hybrid", t);
+  optimise::TrainOptions o;
+  o.lbfgs.max_iterations = 150;
+  o.lbfgs.stop_on_signal = false;
+  optimise::train(*m, o);
+  const Eigen::MatrixXd& X = m->X();
+  std::vector<Index> walk, run;
+  for (Index r = 0; r < X.rows(); ++r) (t.set.activities[t.set.trial_of_row[r]] == "walk" ? walk : run).push_back(r);
+  const auto nearest_is_walk = [&](const Eigen::RowVectorXd& x) {
+    double dw = 1e300, dr = 1e300;
+    for (Index r : walk) dw = std::min(dw, (X.row(r) - x).squaredNorm());
+    for (Index r : run) dr = std::min(dr, (X.row(r) - x).squaredNorm());
+    return dw < dr;
+  };
+  infer::ModelSimulationOptions so;
+  so.from = "run";
+  so.to = "walk";
+  so.steps = 150;
+  so.transition_start = 20;
+  so.transition_length = 40;
+  const auto sim = infer::simulate_model(*m, so);
+  REQUIRE(sim.X.rows() == 151);
+  REQUIRE(sim.poses.cols() == 59);
+  CHECK(sim.X.row(0) == X.row(t.sequences[std::find(t.set.activities.begin(), t.set.activities.end(), "run") -
+                                          t.set.activities.begin()].start));
+  int walk_tail = 0, run_head = 0;
+  for (Index k = 131; k <= 150; ++k) walk_tail += nearest_is_walk(sim.X.row(k));
+  for (Index k = 0; k < 20; ++k) run_head += !nearest_is_walk(sim.X.row(k));
+  INFO("last 20 steps nearest to walk frames: " << walk_tail << ", first 20 nearest to run frames: " << run_head);
+  CHECK(walk_tail >= 16);
+  CHECK(run_head >= 10);
+  // The simulation stays where the mapping is confident: its poses are not extrapolated.
+  CHECK(sim.variance.tail(20).maxCoeff() < 2 * sim.variance.head(20).maxCoeff());
+  so.to = "jump";
+  CHECK_THROWS_WITH(infer::simulate_model(*m, so), Catch::Contains("its activities: walk, run"));
+}
