@@ -187,7 +187,7 @@ int run(int argc, char** argv) {
         const auto rs = model.reconstruct(t);
         for (const auto& r : rs) {
           const auto e = experiments::score(t, r);
-          Score& s = r.reconstruction == "point" ? point : seq;
+          Score& s = r.reconstruction.rfind("point", 0) == 0 ? point : seq;
           s.leg += e[0] / tasks.size(), s.body += e[1] / tasks.size();
         }
       }

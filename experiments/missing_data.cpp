@@ -176,7 +176,7 @@ int run(int argc, char** argv) {
   const auto wall0 = std::chrono::steady_clock::now();
   std::string method, out_dir, latent_dims = "3,4,5", reconstruction = "both", device;
   std::optional<std::string> data_dir;
-  int test_sequence = 29, inducing = 0, seeds = 1;
+  int test_sequence = 29, inducing = 0, seeds = 1, point_starts = 1;
   unsigned seed = 1;
   long missing_from = 63, iterations = 1000, recon_iterations = 200;
   bool no_plots = false;
@@ -196,6 +196,8 @@ int run(int argc, char** argv) {
        "GP-LVM reconstruction: point (the authors' per-frame procedure) | sequence (joint, under the dynamics) | both")
       ("reconstruction-iterations", po::value<long>(&recon_iterations)->default_value(200),
        "L-BFGS evaluations per frame (point) or per trajectory (sequence)")
+      ("point-starts", po::value<int>(&point_starts)->default_value(1),
+       "per-frame optimisation from the K best inducing points, best optimum kept (1: the authors' procedure)")
       ("seed", po::value<unsigned>(&seed)->default_value(1), "seed of the MLP back-constraint's random hidden layer")
       ("seeds", po::value<int>(&seeds)->default_value(1), "train each q with seeds S, S+1, ..., S+N-1 and report mean and spread")
       ("device", po::value<std::string>(&device)->default_value(""), "cpu | opencl | opencl:P:D (default $TCLVM_DEVICE or the faster)")
@@ -228,8 +230,8 @@ int run(int argc, char** argv) {
     std::cerr << "missing_data: --reconstruction " << reconstruction << ": accepted values are point, sequence, both\n";
     return 2;
   }
-  if (iterations < 1 || recon_iterations < 1 || seeds < 1 || inducing < 0) {
-    std::cerr << "missing_data: --iterations, --reconstruction-iterations and --seeds must be >= 1, --inducing >= 0\n";
+  if (iterations < 1 || recon_iterations < 1 || seeds < 1 || inducing < 0 || point_starts < 1) {
+    std::cerr << "missing_data: --iterations, --reconstruction-iterations and --seeds and --point-starts must be >= 1, --inducing >= 0\n";
     return 2;
   }
   std::vector<int> qs;
@@ -294,6 +296,7 @@ int run(int argc, char** argv) {
         o.point = reconstruction != "sequence";
         o.sequence = reconstruction != "point";
         o.reconstruction_iterations = recon_iterations;
+        o.point_starts = point_starts;
         o.log = &std::cout;
         std::cout << "GP-LVM q=" << q << " M=" << o.inducing << " seed " << o.seed << ": training " << iterations
                   << " iterations on " << train_frames << " frames\n"

@@ -48,7 +48,11 @@ def main(argv):
         frame = np.array([int(r["frame"]) for r in rs])
         for m in methods:
             v = np.array([float(r[m]) if r[m] != "" else np.nan for r in rs])
-            ax.plot(frame, np.degrees(v), **STYLE.get(m, dict(lw=1, label=m)))
+            base = m.split("-k")[0]
+            style = dict(STYLE.get(base, dict(lw=1, label=m)))
+            if base != m:
+                style["label"] += f" ({m.split('-')[-1]} starts)"
+            ax.plot(frame, np.degrees(v), **style)
         first_missing = frame[~np.isnan(np.array([float(r[methods[-1]]) if r[methods[-1]] != "" else np.nan for r in rs]))]
         if first_missing.size:
             ax.axvspan(first_missing.min() - 0.5, frame.max() + 0.5, color="0.92", zorder=0)

@@ -33,6 +33,42 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// The per-frame procedure from the `starts` best candidates of each frame (by the
+// likelihood of its present columns, as reconstruct_points ranks them), each optimised;
+// the best optimum is kept. starts = 1 is reconstruct_points itself.
+infer::Reconstruction multistart_points(const infer::Predictive& mapping, const Eigen::MatrixXd& Y,
+                                        const infer::Observed& observed, const Eigen::MatrixXd& candidates,
+                                        const infer::ReconstructionOptions& ro, int starts) {
+  if (starts <= 1) return infer::reconstruct_points(mapping, Y, observed, candidates, ro);
+  const Index T = Y.rows(), C = candidates.rows(), q = candidates.cols();
+  infer::Reconstruction out;
+  out.X.resize(T, q);
+  for (Index t = 0; t < T; ++t) {
+    infer::Observed one;
+    one.mask = observed.mask.row(t);
+    const Eigen::MatrixXd y = Y.row(t);
+    std::vector<std::pair<double, Index>> ranked;
+    for (Index c = 0; c < C; ++c) {
+      const Eigen::MatrixXd xc = candidates.row(c);
+      const double prior = ro.latent_prior_variance > 0 ? 0.5 * xc.squaredNorm() / ro.latent_prior_variance : 0;
+      ranked.push_back({infer::frame_negative_log_likelihood(mapping, ro.noise_variance, xc, y, one, nullptr) + prior, c});
+    }
+    std::sort(ranked.begin(), ranked.end());
+    double best = INFINITY;
+    for (Index k = 0; k < std::min<Index>(starts, C); ++k) {
+      const Eigen::MatrixXd start = candidates.row(ranked[k].second);
+      const infer::Reconstruction r = infer::reconstruct_points(mapping, y, one, start, ro);
+      if (r.objective < best) best = r.objective, out.X.row(t) = r.X.row(0);
+    }
+    out.objective += best;
+  }
+  Eigen::MatrixXd mean;
+  Eigen::VectorXd var;
+  mapping.predict(out.X, mean, var);
+  out.Y = observed.mask.select(Y, mean);
+  return out;
+}
+
 }  // namespace
 
 struct TrainedGplvm::State {
@@ -133,15 +169,17 @@ std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataPro
     r->seed = o.seed;
     r->train_seconds = s_->train_seconds;
   }
-  point.reconstruction = "point";
-  seq.reconstruction = "sequence";
+  const std::string suffix = o.point_starts > 1 ? "-k" + std::to_string(o.point_starts) : "";
+  point.reconstruction = "point" + suffix;
+  seq.reconstruction = "sequence" + suffix;
   for (const auto& set : p.missing_sets) {
     std::vector<Index> cols(set.columns.begin(), set.columns.end());
     const infer::Observed obs = infer::Observed::missing_columns(T, D, cols, p.missing_from);
     // The removed entries are never read; zero them so that nothing could leak.
     const Eigen::MatrixXd Yin = obs.mask.select(Yt, Eigen::MatrixXd::Zero(T, D));
     const auto t0 = std::chrono::steady_clock::now();
-    const infer::Reconstruction rp = infer::reconstruct_points(*s_->mapping, Yin, obs, s_->candidates, s_->reconstruction);
+    const infer::Reconstruction rp =
+        multistart_points(*s_->mapping, Yin, obs, s_->candidates, s_->reconstruction, o.point_starts);
     const double point_seconds = seconds_since(t0);
     // The removed part, back to raw units with the training normalisation: y / scale + bias.
     const auto take = [&](const Eigen::MatrixXd& Yhat) {

@@ -23,6 +23,10 @@ struct GplvmOptions {
   bool point = true;               // the authors' procedure
   bool sequence = true;            // the sequence-aware variant
   long reconstruction_iterations = 200;
+  // Starts of the per-frame optimisation: 1 = the authors' procedure (the best inducing
+  // point only); K > 1 = the K best inducing points, each optimised, the best optimum kept
+  // (beyond the paper; the rows are labelled point-kK and sequence-kK).
+  int point_starts = 1;
   long progress_every = 50;        // a progress line every this many evaluations (0: none)
   std::ostream* log = nullptr;     // where progress goes (none: quiet)
 };

@@ -48,9 +48,27 @@ double frame_negative_log_likelihood(const Predictive& mapping, double noise, co
 }
 
 namespace {
-optimise::LbfgsOptions quiet_options(long iterations) {
+// L-BFGS's first step after each (re)start is steepest descent of length scale * |grad|.
+// A trained latent space can be small (latent spread 0.03, kernel length scale 0.02)
+// while the gradient of a frame's likelihood is 1e4: an unscaled first step lands far
+// outside the data, the line search gives up and the point never leaves its start. The
+// objective is scaled so that the first step is a tenth of the latent spread.
+double objective_scale(const Eigen::VectorXd& grad, double spread) {
+  const double g = grad.norm();
+  if (!(g > 0) || !(spread > 0) || !std::isfinite(g)) return 1.0;
+  return std::min(1.0, 0.1 * spread / g);
+}
+
+// Root-mean-square distance of the rows of P from their mean.
+double spread_of(const Eigen::MatrixXd& P) {
+  if (P.rows() < 2) return 0;
+  return std::sqrt((P.rowwise() - P.colwise().mean()).rowwise().squaredNorm().mean());
+}
+
+optimise::LbfgsOptions quiet_options(long iterations, double scale = 1.0) {
   optimise::LbfgsOptions o;
   o.max_iterations = iterations;
+  o.objective_scale = scale;
   o.ftol_rel = 1e-10;
   o.stop_on_signal = false;
   o.checkpoint_on_signal = false;
@@ -83,6 +101,7 @@ Reconstruction reconstruct_points(const Predictive& mapping, const Eigen::Matrix
                 std::to_string(candidates.cols()) + ", need at least one row of " + std::to_string(q));
   Reconstruction out;
   out.X.resize(T, q);
+  const double spread = spread_of(candidates);
   for (Index t = 0; t < T; ++t) {
     Observed one;
     one.mask = observed.mask.row(t);
@@ -105,7 +124,9 @@ Reconstruction reconstruct_points(const Predictive& mapping, const Eigen::Matrix
       g = dX.row(0).transpose();
       return v;
     };
-    const auto summary = optimise::minimise_lbfgs(f, x, quiet_options(options.iterations));
+    Eigen::VectorXd g0;
+    f(x, g0);
+    const auto summary = optimise::minimise_lbfgs(f, x, quiet_options(options.iterations, objective_scale(g0, spread)));
     out.X.row(t) = x.transpose();
     out.objective += summary.final_objective;
   }
@@ -160,7 +181,11 @@ Reconstruction reconstruct_sequence(const Predictive& mapping, const DynamicsPre
     g = dX.reshaped();
     return v;
   };
-  const auto summary = optimise::minimise_lbfgs(f, x, quiet_options(options.iterations));
+  Eigen::VectorXd g0;
+  f(x, g0);
+  // The spread of the start trajectory, or of the mapping's inputs for a single frame.
+  const double spread = T > 1 ? spread_of(start) : spread_of(mapping.state().inputs);
+  const auto summary = optimise::minimise_lbfgs(f, x, quiet_options(options.iterations, objective_scale(g0, spread)));
   Reconstruction out;
   out.X = x.reshaped(T, q);
   out.objective = summary.final_objective;
