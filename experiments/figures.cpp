@@ -198,16 +198,18 @@ int figure3(compute::Backend& backend, const Options& o) {
   write_latent(out / "fig3_latent.csv", m, set);
   m.save((out / "fig3_hybrid.tclvm").string());
 
-  // (a) log predictive variance over the topology plane (dims 1, 2), dim 0 at its mean.
+  // (a) log predictive variance over the first two dimensions (style and the cos
+  // coordinate of the cylinder) at x3 = 0, the cylinder's axial plane: the training
+  // surface crosses it in two bands where poses are reconstructed with high certainty.
   const Eigen::MatrixXd& X = m.X();
   const int G = 70;
   Eigen::MatrixXd grid(G * G, 3);
-  const double lo1 = X.col(1).minCoeff(), hi1 = X.col(1).maxCoeff(), lo2 = X.col(2).minCoeff(), hi2 = X.col(2).maxCoeff();
-  const double m1 = 0.25 * (hi1 - lo1), m2 = 0.25 * (hi2 - lo2);
+  const double lo0 = X.col(0).minCoeff(), hi0 = X.col(0).maxCoeff(), lo1 = X.col(1).minCoeff(), hi1 = X.col(1).maxCoeff();
+  const double m0 = 0.25 * (hi0 - lo0), m1 = 0.25 * (hi1 - lo1), x2 = 0.5 * (X.col(2).minCoeff() + X.col(2).maxCoeff());
   for (int i = 0; i < G; ++i)
     for (int j = 0; j < G; ++j)
-      grid.row(i * G + j) << X.col(0).mean(), lo1 - m1 + (hi1 - lo1 + 2 * m1) * i / (G - 1),
-          lo2 - m2 + (hi2 - lo2 + 2 * m2) * j / (G - 1);
+      grid.row(i * G + j) << lo0 - m0 + (hi0 - lo0 + 2 * m0) * i / (G - 1), lo1 - m1 + (hi1 - lo1 + 2 * m1) * j / (G - 1),
+          x2;
   Eigen::MatrixXd mean;
   Eigen::VectorXd var;
   m.predict(grid, mean, var);
@@ -225,11 +227,14 @@ int figure3(compute::Backend& backend, const Options& o) {
   if (walk_rows.empty() || run_rows.empty()) throw Error("Figs. 4-5 need walks and runs in the training set");
   Index near = run_rows[0], far = run_rows[0];
   double dnear = 1e300, dfar = -1;
+  // Fig. 5 starts at the first frame of the run trial farthest from the walks (a start
+  // inside a training cycle, whose successors the run dynamics has seen).
   for (Index r : run_rows) {
     double dmin = 1e300;
     for (Index w : walk_rows) dmin = std::min(dmin, (X.row(r) - X.row(w)).squaredNorm());
     if (dmin < dnear) dnear = dmin, near = r;
-    if (dmin > dfar) dfar = dmin, far = r;
+    const bool first_frame = r == 0 || set.trial_of_row[r - 1] != set.trial_of_row[r];
+    if (first_frame && dmin > dfar) dfar = dmin, far = r;
   }
   const std::optional<mocap::Skeleton> skel = d.skeleton;
   const auto simulate = [&](const std::string& name, const std::string& to, Index x0row, bool sample) {
@@ -240,6 +245,7 @@ int figure3(compute::Backend& backend, const Options& o) {
     so.transition_start = o.transition_start;
     so.transition_length = o.transition_length;
     so.sample = sample;
+    so.noise = "process";
     so.seed = o.seed;
     so.x0 = Eigen::RowVectorXd(X.row(x0row));
     const infer::ModelSimulation s = infer::simulate_model(m, so);

@@ -39,7 +39,7 @@ int run_simulate(const Args& args) {
   po::options_description opts(
       "tclvm simulate --model M.tclvm --from ACTIVITY [--to ACTIVITY] --bvh OUT.bvh: motion from the model's "
       "mixture of activity dynamics");
-  std::string model_path, from, to, bvh, csv, x0_text, backend_name;
+  std::string model_path, from, to, bvh, csv, x0_text, backend_name, noise;
   long steps = 200, start = 60, length = 60;
   unsigned seed = 1;
   double fps = 30;
@@ -52,6 +52,9 @@ int run_simulate(const Args& args) {
       ("transition-length", po::value(&length)->default_value(60), "steps the linear ramp from --from to --to takes")
       ("sample", "draw each step from the mixture's predictive instead of following its mean")
       ("seed", po::value(&seed)->default_value(1), "random seed for --sample")
+      ("noise", po::value(&noise)->default_value("predictive"),
+       "what --sample draws: predictive (the mixture's predictive variance) or process (the dynamics noise only, "
+       "which keeps sampled motion near the learned cycles)")
       ("x0", po::value(&x0_text), "start point, comma-separated latent coordinates (default: the first training "
                                  "frame of --from)")
       ("fps", po::value(&fps)->default_value(30), "frame rate written to the BVH")
@@ -70,6 +73,7 @@ int run_simulate(const Args& args) {
   if (start < 0) throw Error("--transition-start " + std::to_string(start) + ": must be >= 0");
   if (length < 0) throw Error("--transition-length " + std::to_string(length) + ": must be >= 0");
   if (!(fps > 0)) throw Error("--fps " + std::to_string(fps) + ": must be > 0");
+  if (noise != "predictive" && noise != "process") throw Error("--noise '" + noise + "' (accepted: predictive, process)");
   if (backend_name != "cpu" && backend_name != "opencl")
     throw Error("--backend '" + backend_name + "' (accepted: cpu, opencl)");
   auto backend = compute::make_backend(backend_name);
@@ -82,6 +86,7 @@ int run_simulate(const Args& args) {
   o.transition_length = length;
   o.sample = vm.count("sample") > 0;
   o.seed = seed;
+  o.noise = noise;
   if (!x0_text.empty()) o.x0 = parse_point(x0_text);
   const infer::ModelSimulation sim = infer::simulate_model(*model, o);
   if (sim.poses.cols() != mocap::kPose59Dim)

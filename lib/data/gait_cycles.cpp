@@ -25,10 +25,13 @@ GaitCycleSet gait_cycles(const Dataset& dataset, int cycles) {
     }
     long first = 0, last = t.frame_count() - 1;
     if (cycles > 0) {
-      auto& rc = g.right_contacts;
+      // Cycles from the right heel strike, or from the left one when a short trial (a CMU
+      // run holds about one cycle) has fewer than two right strikes.
+      const auto& rc = g.right_contacts.size() >= 2 ? g.right_contacts : g.left_contacts;
       if (rc.size() < 2)
-        throw Error("gait cycles: trial " + t.name + " has " + std::to_string(rc.size()) +
-                    " right heel strikes, a complete cycle needs 2");
+        throw Error("gait cycles: trial " + t.name + " has " + std::to_string(g.right_contacts.size()) +
+                    " right and " + std::to_string(g.left_contacts.size()) +
+                    " left heel strikes, a complete cycle needs 2 of one foot");
       first = rc[0];
       last = rc[std::min<std::size_t>(rc.size() - 1, static_cast<std::size_t>(cycles))];
     }

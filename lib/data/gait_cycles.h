@@ -1,7 +1,8 @@
 #pragma once
 // The training sets of the paper's Figs. 2-3: about one gait cycle (or a few) of each
 // trial, from its first right heel strike to the right heel strike `cycles` cycles later
-// (inclusive, so the cycle closes), with the phase and the foot contacts (the two
+// (inclusive, so the cycle closes; the left foot's strikes when there are fewer than two
+// right ones), with the phase and the foot contacts (the two
 // transition sets) of every kept row.
 #include <Eigen/Dense>
 #include <string>

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "util/error.h"
 
@@ -58,10 +59,37 @@ ModelSimulation simulate_model(model::LatentVariableModel& model, const ModelSim
     auto& gp = dyn.activity_mapping(sim.activities[a]);
     acts.push_back({&predictives[a], std::exp(-gp.log_beta()), dyn.config().difference});
   }
-  SimulationOptions so;
-  so.sample = o.sample;
-  so.seed = o.seed;
-  sim.X = simulate_latent(acts, x0, sim.weights, so);
+  if (o.noise != "predictive" && o.noise != "process")
+    throw Error("simulation: noise '" + o.noise + "' (accepted: predictive, process)");
+  if (o.sample && o.noise == "process") {
+    // The mixture's mean step plus the activities' process noise, weighted like the means.
+    std::vector<double> noise(A);
+    for (Index a = 0; a < A; ++a) {
+      const auto& k = dyn.activity_mapping(sim.activities[a]).kernel();
+      const auto names = k.param_names();
+      const Eigen::VectorXd p = k.params();
+      noise[a] = acts[a].noise_variance;
+      for (std::size_t i = 0; i < names.size(); ++i)
+        if (names[i].find("white.variance") != std::string::npos) noise[a] += std::exp(p[static_cast<Index>(i)]);
+    }
+    std::mt19937 rng(o.seed);
+    std::normal_distribution<double> normal(0, 1);
+    sim.X.resize(o.steps + 1, x0.size());
+    sim.X.row(0) = x0;
+    for (Index t = 0; t < o.steps; ++t) {
+      SimulationOptions one;  // one mean step of the mixture at this step's weights
+      const Eigen::MatrixXd step = simulate_latent(acts, sim.X.row(t), sim.weights.row(t), one);
+      double v = 0;
+      for (Index a = 0; a < A; ++a) v += sim.weights(t, a) * noise[a];
+      sim.X.row(t + 1) = step.row(1);
+      for (Index d = 0; d < x0.size(); ++d) sim.X(t + 1, d) += std::sqrt(v) * normal(rng);
+    }
+  } else {
+    SimulationOptions so;
+    so.sample = o.sample;
+    so.seed = o.seed;
+    sim.X = simulate_latent(acts, x0, sim.weights, so);
+  }
   model.predict(sim.X, sim.poses, sim.variance);
   return sim;
 }

@@ -22,6 +22,11 @@ struct ModelSimulationOptions {
   Index transition_length = 60;
   bool sample = false;
   unsigned seed = 1;
+  // What a sampled step draws: "predictive" (the mixture's predictive variance, which
+  // grows away from the training data, so a walk off the data keeps going) or "process"
+  // (only each dynamics GP's own noise, white + 1/beta: sampled motion stays near the
+  // learned cycles while its style and speed vary).
+  std::string noise = "predictive";
   // Start point; default: the latent point of the first frame of the first training
   // sequence of `from`.
   std::optional<Eigen::RowVectorXd> x0;
@@ -38,7 +43,8 @@ struct ModelSimulation {
 // The model's dynamics term; tclvm::Error when it has none.
 model::GpdmPrior& model_dynamics(model::LatentVariableModel& model);
 
-// Throws for a model without dynamics, and for an unknown activity listing the model's.
+// Throws for a model without dynamics, for an unknown activity listing the model's, and for
+// an unknown noise kind.
 ModelSimulation simulate_model(model::LatentVariableModel& model, const ModelSimulationOptions& options);
 
 }  // namespace tclvm::infer

@@ -91,8 +91,10 @@ ModelSpec ModelSpec::paper_figure(const std::string& kind) {
   s.model.mapping.kernel = "sum(rbf,bias,white)";
   s.model.mapping.beta = 1e2;
   s.dynamics = "gp";
-  // Each activity's own dynamics GP on x[t] -> x[t+1] - x[t] (section 6.4), the latent
-  // space at unit scale: smooth, mostly deterministic dynamics to start from.
+  // Each activity's own dynamics GP x[t] -> x[t+1] (section 6.4) with fixed, smooth
+  // hyperparameters (length scale 2 in a unit-scale latent space, noise 1e-2): learned ones
+  // shrink the length scale and the noise until mean simulation falls off the data between
+  // activities (measured on Fig. 4: a run then never reaches the walks).
   s.dynamics_config.difference = false;
   s.dynamics_config.kernel = "sum(rbf,white)";
   s.dynamics_config.inverse_width = 0.25;
