@@ -47,7 +47,13 @@ std::string describe_model_file(const std::string& path) {
       const std::string kind = a.string(p + "kind");
       s << "  back-constraint " << k << ": " << kind;
       if (kind == "mlp") s << " (" << a.integer(p + "hidden_units") << " hidden units)";
-      if (kind == "kernel") s << " (" << a.string(p + "similarity.kind") << ")";
+      if (kind == "kernel") {
+        // A sum of similarities on different features (e.g. periodic + transition).
+        s << " (" << a.string(p + "similarity.kind");
+        const std::int64_t terms = a.has(p + "terms") ? a.integer(p + "terms") : 1;
+        for (std::int64_t t = 1; t < terms; ++t) s << " + " << a.string(p + "term" + std::to_string(t) + ".similarity.kind");
+        s << ")";
+      }
       s << " on latent dimension(s)";
       for (auto d : a.ints(p + "dims")) s << " " << d;
       s << "\n";

@@ -55,6 +55,10 @@ TEST_CASE("tclvm simulate writes a BVH and latent CSV of a run turning into a wa
   const auto dir = tclvm::test::temp_dir("cli-simulate");
   const std::string model = tiny_model(dir, true);
   const std::string bvh = (dir / "sim.bvh").string(), csv = (dir / "sim.csv").string();
+  // tclvm info names both similarities of the summed periodic + transition mappings.
+  const auto info = run_tclvm({"info", model});
+  CHECK_THAT(info.out, Contains("back-constraint 0: kernel (periodic + transition) on latent dimension(s) 1"));
+  CHECK_THAT(info.out, Contains("objective terms: mapping,x_prior,lle,dynamics"));
   const auto r = run_tclvm({"simulate", "--model", model, "--from", "run", "--to", "walk", "--steps", "50",
                             "--transition-start", "10", "--transition-length", "20", "--bvh", bvh, "--csv", csv});
   INFO(r.out << r.err);
