@@ -22,61 +22,13 @@
 #include "data/data_source.h"
 #include "data/generated.h"
 #include "data/missing_data_protocol.h"
+#include "common/driver.h"
 #include "util/error.h"
 
 namespace po = boost::program_options;
 using namespace tclvm;
 
 namespace {
-
-std::vector<int> parse_int_list(const std::string& flag, const std::string& text, int lo, int hi) {
-  std::vector<int> out;
-  std::stringstream ss(text);
-  for (std::string item; std::getline(ss, item, ',');) {
-    std::size_t used = 0;
-    int v = 0;
-    try {
-      v = std::stoi(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || v < lo || v > hi)
-      throw Error("--" + flag + " " + text + ": expected a comma-separated list of integers in [" + std::to_string(lo) +
-                  ", " + std::to_string(hi) + "], got '" + item + "'");
-    out.push_back(v);
-  }
-  if (out.empty()) throw Error("--" + flag + ": empty list");
-  return out;
-}
-
-std::filesystem::path experiments_script(const std::string& name) {
-  std::vector<std::filesystem::path> roots;
-  if (const char* s = std::getenv("TCLVM_SOURCE_DIR")) roots.emplace_back(s);
-  roots.emplace_back(std::filesystem::current_path());
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) roots.push_back(exe.parent_path().parent_path().parent_path());
-  for (const auto& r : roots)
-    if (std::filesystem::exists(r / "experiments" / name)) return r / "experiments" / name;
-  return {};
-}
-
-void plot(const std::filesystem::path& csv, const std::filesystem::path& png) {
-  const auto script = experiments_script("plot_inducing_sweep.py");
-  if (script.empty()) {
-    std::cout << "plot: experiments/plot_inducing_sweep.py not found (set TCLVM_SOURCE_DIR to the source tree)\n";
-    return;
-  }
-  const std::string args = " '" + script.string() + "' '" + csv.string() + "' '" + png.string() + "'";
-  for (const char* py : {"python3", "/usr/bin/python3"}) {
-    if (std::system((std::string(py) + " -c 'import numpy, matplotlib' > /dev/null 2>&1").c_str()) != 0) continue;
-    if (std::system((std::string(py) + args).c_str()) == 0) {
-      std::cout << "plot: " << png.string() << "\n";
-      return;
-    }
-  }
-  std::cout << "plot: no python3 with numpy and matplotlib found; run: python3" << args << "\n";
-}
 
 struct Score {
   double leg = 0, body = 0;
@@ -125,7 +77,7 @@ int run(int argc, char** argv) {
   if (vm.count("data")) data_dir = vm["data"].as<std::string>();
   std::vector<int> Ms;
   try {
-    Ms = parse_int_list("inducing-list", list, 1, 100000);
+    Ms = experiments::parse_int_list("inducing-list", list, 1, 100000);
   } catch (const Error& e) {
     std::cerr << "inducing_sweep: " << e.what() << "\n";
     return 2;
@@ -225,7 +177,9 @@ int run(int argc, char** argv) {
                 selected && *selected == l.M ? "   <- selected by validation" : "");
   std::printf("(test %s; RMS degrees; q = %d, %ld iterations)\n", p.test.name.c_str(), q, iterations);
   std::cout << "wrote " << csv.string() << "\n";
-  if (!no_plots) plot(csv, out / "inducing_sweep.png");
+  if (!no_plots)
+    experiments::run_plot_script("plot_inducing_sweep.py", {csv.string(), (out / "inducing_sweep.png").string()},
+                                 out / "inducing_sweep.png");
   std::printf("total time %.1f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count());
   return 0;
 }

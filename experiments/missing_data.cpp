@@ -24,6 +24,7 @@
 #include "data/generated.h"
 #include "data/missing_data_protocol.h"
 #include "mocap/pose59.h"
+#include "common/driver.h"
 #include "util/error.h"
 
 namespace po = boost::program_options;
@@ -55,26 +56,6 @@ std::string fixed2(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.2f", v);
   return buf;
-}
-
-std::vector<int> parse_int_list(const std::string& flag, const std::string& text, int lo, int hi) {
-  std::vector<int> out;
-  std::stringstream ss(text);
-  for (std::string item; std::getline(ss, item, ',');) {
-    std::size_t used = 0;
-    int v = 0;
-    try {
-      v = std::stoi(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || v < lo || v > hi)
-      throw Error("--" + flag + " " + text + ": expected a comma-separated list of integers in [" + std::to_string(lo) +
-                  ", " + std::to_string(hi) + "], got '" + item + "'");
-    out.push_back(v);
-  }
-  if (out.empty()) throw Error("--" + flag + ": empty list");
-  return out;
 }
 
 // One printed and saved row.
@@ -136,40 +117,6 @@ void write_trajectories(const std::filesystem::path& file, const data::MissingDa
     }
   }
   if (!out) throw Error(file.string() + ": write failed");
-}
-
-// experiments/NAME in the source tree: $TCLVM_SOURCE_DIR, the working directory, or
-// above the executable (<source>/<build>/experiments/missing_data).
-std::filesystem::path experiments_script(const std::string& name) {
-  std::vector<std::filesystem::path> roots;
-  if (const char* s = std::getenv("TCLVM_SOURCE_DIR")) roots.emplace_back(s);
-  roots.emplace_back(std::filesystem::current_path());
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) roots.push_back(exe.parent_path().parent_path().parent_path());
-  for (const auto& r : roots)
-    if (std::filesystem::exists(r / "experiments" / name)) return r / "experiments" / name;
-  return {};
-}
-
-// Runs the plot script with the first python3 that has matplotlib; otherwise says how.
-void plot(const std::filesystem::path& csv, const std::filesystem::path& png, const std::string& title) {
-  const std::filesystem::path script = experiments_script("plot_missing_data.py");
-  if (script.empty()) {
-    std::cout << "plot: experiments/plot_missing_data.py not found (set TCLVM_SOURCE_DIR to the source tree)\n";
-    return;
-  }
-  const std::string args = " '" + script.string() + "' '" + csv.string() + "' '" + png.string() + "' '" + title + "'";
-  for (const char* py : {"python3", "/usr/bin/python3"}) {
-    const std::string probe = std::string(py) + " -c 'import numpy, matplotlib' > /dev/null 2>&1";
-    if (std::system(probe.c_str()) != 0) continue;
-    const std::string cmd = std::string(py) + args;
-    if (std::system(cmd.c_str()) == 0) {
-      std::cout << "plot: " << png.string() << "\n";
-      return;
-    }
-  }
-  std::cout << "plot: no python3 with numpy and matplotlib found; run: python3" << args << "\n";
 }
 
 int run(int argc, char** argv) {
@@ -236,7 +183,7 @@ int run(int argc, char** argv) {
   }
   std::vector<int> qs;
   try {
-    qs = parse_int_list("latent-dims", latent_dims, 1, 59);
+    qs = experiments::parse_int_list("latent-dims", latent_dims, 1, 59);
   } catch (const Error& e) {
     std::cerr << "missing_data: " << e.what() << "\n";
     return 2;
@@ -350,9 +297,13 @@ int run(int argc, char** argv) {
     const auto traj = out / ("trajectories_q" + std::to_string(q) + ".csv");
     write_trajectories(traj, p, ms, labels);
     std::cout << "wrote " << traj.string() << "\n";
-    if (!no_plots)
-      plot(traj, out / ("trajectories_q" + std::to_string(q) + ".png"),
-           p.source + ", test " + p.test.name + ", GP-LVM q=" + std::to_string(q));
+    if (!no_plots) {
+      const auto png = out / ("trajectories_q" + std::to_string(q) + ".png");
+      experiments::run_plot_script("plot_missing_data.py",
+                                   {traj.string(), png.string(),
+                                    p.source + ", test " + p.test.name + ", GP-LVM q=" + std::to_string(q)},
+                                   png);
+    }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   std::printf("total time %.1f s\n", wall);

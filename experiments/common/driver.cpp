@@ -1,0 +1,62 @@
+#include "common/driver.h"
+
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+
+#include "util/error.h"
+
+namespace tclvm::experiments {
+
+std::vector<int> parse_int_list(const std::string& flag, const std::string& text, int lo, int hi) {
+  std::vector<int> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    std::size_t used = 0;
+    int v = 0;
+    try {
+      v = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || v < lo || v > hi)
+      throw Error("--" + flag + " " + text + ": expected a comma-separated list of integers in [" + std::to_string(lo) +
+                  ", " + std::to_string(hi) + "], got '" + item + "'");
+    out.push_back(v);
+  }
+  if (out.empty()) throw Error("--" + flag + ": empty list");
+  return out;
+}
+
+std::filesystem::path experiments_script(const std::string& name) {
+  std::vector<std::filesystem::path> roots;
+  if (const char* s = std::getenv("TCLVM_SOURCE_DIR")) roots.emplace_back(s);
+  roots.emplace_back(std::filesystem::current_path());
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) roots.push_back(exe.parent_path().parent_path().parent_path());
+  for (const auto& r : roots)
+    if (std::filesystem::exists(r / "experiments" / name)) return r / "experiments" / name;
+  return {};
+}
+
+void run_plot_script(const std::string& name, const std::vector<std::string>& args, const std::filesystem::path& png) {
+  const std::filesystem::path script = experiments_script(name);
+  if (script.empty()) {
+    std::cout << "plot: experiments/" << name << " not found (set TCLVM_SOURCE_DIR to the source tree)\n";
+    return;
+  }
+  std::string line = " '" + script.string() + "'";
+  for (const auto& a : args) line += " '" + a + "'";
+  for (const char* py : {"python3", "/usr/bin/python3"}) {
+    const std::string probe = std::string(py) + " -c 'import numpy, matplotlib' > /dev/null 2>&1";
+    if (std::system(probe.c_str()) != 0) continue;
+    if (std::system((std::string(py) + line).c_str()) == 0) {
+      std::cout << "plot: " << png.string() << "\n";
+      return;
+    }
+  }
+  std::cout << "plot: no python3 with numpy and matplotlib found; run: python3" << line << "\n";
+}
+
+}  // namespace tclvm::experiments

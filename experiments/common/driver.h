@@ -1,0 +1,22 @@
+#pragma once
+// What every experiment driver needs besides its method: list flags and its plot script.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace tclvm::experiments {
+
+// "3,4,5" -> {3, 4, 5}; throws naming --flag, the text and the accepted range.
+std::vector<int> parse_int_list(const std::string& flag, const std::string& text, int lo, int hi);
+
+// experiments/NAME in the source tree: $TCLVM_SOURCE_DIR, the working directory, or
+// above the executable (<source>/<build>/experiments/<driver>); empty when not found.
+std::filesystem::path experiments_script(const std::string& name);
+
+// Runs experiments/<script> with `args` (each quoted) under the first python3 that has
+// numpy and matplotlib (PATH's, then Debian's /usr/bin/python3), printing the PNG it
+// made, or how to make it when there is none.
+void run_plot_script(const std::string& script, const std::vector<std::string>& args,
+                     const std::filesystem::path& png);
+
+}  // namespace tclvm::experiments
