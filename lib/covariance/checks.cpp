@@ -60,4 +60,31 @@ void check_param_count(const std::string& who, const Eigen::VectorXd& p, Index n
                 std::to_string(n));
 }
 
+void check_cross_gradient_args(Backend& b, const std::string& who, const DeviceMatrix& X, const DeviceMatrix& Z,
+                               const DeviceMatrix& G, const DeviceMatrix* dX, const DeviceMatrix* dZ,
+                               Eigen::Ref<Eigen::VectorXd> dparams, Index dim, Index n) {
+  check_input(b, who, "X", X, dim);
+  check_input(b, who, "Z", Z, dim);
+  check_block(who, "G", G, X.rows(), Z.rows());
+  if (dX) check_block(who, "dX", *dX, X.rows(), dim);
+  if (dZ) check_block(who, "dZ", *dZ, Z.rows(), dim);
+  check_dparams(who, dparams, n);
+}
+
+void check_square_gradient_args(Backend& b, const std::string& who, const DeviceMatrix& X, const DeviceMatrix& G,
+                                const DeviceMatrix* dX, Eigen::Ref<Eigen::VectorXd> dparams, Index dim, Index n) {
+  check_input(b, who, "X", X, dim);
+  check_block(who, "G", G, X.rows(), X.rows());
+  if (dX) check_block(who, "dX", *dX, X.rows(), dim);
+  check_dparams(who, dparams, n);
+}
+
+void check_diag_gradient_args(Backend& b, const std::string& who, const DeviceMatrix& X, const DeviceMatrix& g,
+                              const DeviceMatrix* dX, Eigen::Ref<Eigen::VectorXd> dparams, Index dim, Index n) {
+  check_input(b, who, "X", X, dim);
+  check_block(who, "g", g, X.rows(), 1);
+  if (dX) check_block(who, "dX", *dX, X.rows(), dim);
+  check_dparams(who, dparams, n);
+}
+
 }  // namespace tclvm::covariance

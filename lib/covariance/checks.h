@@ -15,6 +15,15 @@ void check_block(const std::string& who, const char* arg, const DeviceMatrix& M,
                  Index cols);
 // dparams has the covariance's num_params() entries.
 void check_dparams(const std::string& who, Eigen::Ref<Eigen::VectorXd> dparams, Index n);
+// The arguments of the gradient contractions: inputs (dim columns, finite), G the block's
+// shape, dX/dZ (when given) the inputs' shapes, dparams n entries.
+void check_cross_gradient_args(Backend& b, const std::string& who, const DeviceMatrix& X, const DeviceMatrix& Z,
+                               const DeviceMatrix& G, const DeviceMatrix* dX, const DeviceMatrix* dZ,
+                               Eigen::Ref<Eigen::VectorXd> dparams, Index dim, Index n);
+void check_square_gradient_args(Backend& b, const std::string& who, const DeviceMatrix& X, const DeviceMatrix& G,
+                                const DeviceMatrix* dX, Eigen::Ref<Eigen::VectorXd> dparams, Index dim, Index n);
+void check_diag_gradient_args(Backend& b, const std::string& who, const DeviceMatrix& X, const DeviceMatrix& g,
+                              const DeviceMatrix* dX, Eigen::Ref<Eigen::VectorXd> dparams, Index dim, Index n);
 // A natural-unit hyperparameter given by a user: positive and finite.
 double require_positive(const std::string& who, const std::string& param, double value);
 // exp(log_value), which must be positive and finite (no underflow to 0 or overflow).

@@ -49,12 +49,7 @@ void Linear::cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatri
                             const DeviceMatrix& G, DeviceMatrix* dX, DeviceMatrix* dZ,
                             Eigen::Ref<Eigen::VectorXd> dparams) const {
   const char* who = "linear.cross_gradient";
-  check_input(b, who, "X", X, dim_);
-  check_input(b, who, "Z", Z, dim_);
-  check_block(who, "G", G, X.rows(), Z.rows());
-  if (dX) check_block(who, "dX", *dX, X.rows(), dim_);
-  if (dZ) check_block(who, "dZ", *dZ, Z.rows(), dim_);
-  check_dparams(who, dparams, 1);
+  check_cross_gradient_args(b, who, X, Z, G, dX, dZ, dparams, dim_, 1);
   // G Z (n x q) serves both dX = variance G Z and dL/dvariance = sum(X .* G Z).
   DeviceMatrix GZ = b.allocate(X.rows(), dim_);
   b.gemm(Transpose::No, Transpose::No, 1, G, Z, 0, GZ);
@@ -66,10 +61,7 @@ void Linear::cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatri
 void Linear::square_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& G,
                              DeviceMatrix* dX, Eigen::Ref<Eigen::VectorXd> dparams) const {
   const char* who = "linear.square_gradient";
-  check_input(b, who, "X", X, dim_);
-  check_block(who, "G", G, X.rows(), X.rows());
-  if (dX) check_block(who, "dX", *dX, X.rows(), dim_);
-  check_dparams(who, dparams, 1);
+  check_square_gradient_args(b, who, X, G, dX, dparams, dim_, 1);
   DeviceMatrix GX = b.allocate(X.rows(), dim_);
   b.gemm(Transpose::No, Transpose::No, 1, G, X, 0, GX);
   dparams[0] += variance_ * b.dot(X, GX);
@@ -82,10 +74,7 @@ void Linear::square_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatr
 void Linear::diag_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& g,
                            DeviceMatrix* dX, Eigen::Ref<Eigen::VectorXd> dparams) const {
   const char* who = "linear.diag_gradient";
-  check_input(b, who, "X", X, dim_);
-  check_block(who, "g", g, X.rows(), 1);
-  if (dX) check_block(who, "dX", *dX, X.rows(), dim_);
-  check_dparams(who, dparams, 1);
+  check_diag_gradient_args(b, who, X, g, dX, dparams, dim_, 1);
   // gX = diag(g) X: dX += 2 variance gX, dL/dvariance = sum(X .* gX).
   DeviceMatrix gX = b.allocate(X.rows(), dim_);
   b.copy(X, gX);

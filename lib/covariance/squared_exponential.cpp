@@ -32,12 +32,7 @@ void SquaredExponential::cross_gradient(Backend& b, const DeviceMatrix& X, const
                                         DeviceMatrix* dZ,
                                         Eigen::Ref<Eigen::VectorXd> dparams) const {
   const std::string who = name() + ".cross_gradient";
-  check_input(b, who, "X", X, dim_);
-  check_input(b, who, "Z", Z, dim_);
-  check_block(who, "G", G, X.rows(), Z.rows());
-  if (dX) check_block(who, "dX", *dX, X.rows(), dim_);
-  if (dZ) check_block(who, "dZ", *dZ, Z.rows(), dim_);
-  check_dparams(who, dparams, num_params());
+  check_cross_gradient_args(b, who, X, Z, G, dX, dZ, dparams, dim_, num_params());
   Eigen::VectorXd dw = Eigen::VectorXd::Zero(dim_);
   double dvar = 0;
   b.sqexp_contract(X, Z, weights(), variance_, G, dX, dZ, &dw, &dvar);
@@ -48,10 +43,7 @@ void SquaredExponential::square_gradient(Backend& b, const DeviceMatrix& X, cons
                                          DeviceMatrix* dX,
                                          Eigen::Ref<Eigen::VectorXd> dparams) const {
   const std::string who = name() + ".square_gradient";
-  check_input(b, who, "X", X, dim_);
-  check_block(who, "G", G, X.rows(), X.rows());
-  if (dX) check_block(who, "dX", *dX, X.rows(), dim_);
-  check_dparams(who, dparams, num_params());
+  check_square_gradient_args(b, who, X, G, dX, dparams, dim_, num_params());
   Eigen::VectorXd dw = Eigen::VectorXd::Zero(dim_);
   double dvar = 0;
   // X is both arguments: its gradient is the sum of the first- and second-argument terms.
@@ -63,10 +55,7 @@ void SquaredExponential::diag_gradient(Backend& b, const DeviceMatrix& X, const 
                                        DeviceMatrix* dX,
                                        Eigen::Ref<Eigen::VectorXd> dparams) const {
   const std::string who = name() + ".diag_gradient";
-  check_input(b, who, "X", X, dim_);
-  check_block(who, "g", g, X.rows(), 1);
-  if (dX) check_block(who, "dX", *dX, X.rows(), dim_);
-  check_dparams(who, dparams, num_params());
+  check_diag_gradient_args(b, who, X, g, dX, dparams, dim_, num_params());
   // k(x, x) = variance: no dependence on X or on w.
   map_gradient(Eigen::VectorXd::Zero(dim_), b.sum(g), dparams);
 }

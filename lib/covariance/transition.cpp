@@ -95,12 +95,7 @@ void TransitionSimilarity::cross_gradient(Backend& b, const DeviceMatrix& X, con
                                           DeviceMatrix* dZ,
                                           Eigen::Ref<Eigen::VectorXd> dparams) const {
   const char* who = "transition.cross_gradient";
-  check_input(b, who, "X", X, 1);
-  check_input(b, who, "Z", Z, 1);
-  check_block(who, "G", G, X.rows(), Z.rows());
-  if (dX) check_block(who, "dX", *dX, X.rows(), 1);
-  if (dZ) check_block(who, "dZ", *dZ, Z.rows(), 1);
-  check_dparams(who, dparams, 2);
+  check_cross_gradient_args(b, who, X, Z, G, dX, dZ, dparams, 1, 2);
   const DeviceMatrix PX = features(b, X), PZ = features(b, Z);
   DeviceMatrix dPX = b.allocate(PX.rows(), PX.cols()), dPZ = b.allocate(PZ.rows(), PZ.cols());
   b.gemm(Transpose::No, Transpose::No, variance_, G, PZ, 0, dPX);   // dL/dPhi_X
@@ -114,10 +109,7 @@ void TransitionSimilarity::square_gradient(Backend& b, const DeviceMatrix& X, co
                                            DeviceMatrix* dX,
                                            Eigen::Ref<Eigen::VectorXd> dparams) const {
   const char* who = "transition.square_gradient";
-  check_input(b, who, "X", X, 1);
-  check_block(who, "G", G, X.rows(), X.rows());
-  if (dX) check_block(who, "dX", *dX, X.rows(), 1);
-  check_dparams(who, dparams, 2);
+  check_square_gradient_args(b, who, X, G, dX, dparams, 1, 2);
   const DeviceMatrix P = features(b, X);
   DeviceMatrix dP = b.allocate(P.rows(), P.cols());
   b.gemm(Transpose::No, Transpose::No, variance_, G, P, 0, dP);  // (G + G^T) P variance
@@ -130,10 +122,7 @@ void TransitionSimilarity::diag_gradient(Backend& b, const DeviceMatrix& X, cons
                                          DeviceMatrix* dX,
                                          Eigen::Ref<Eigen::VectorXd> dparams) const {
   const char* who = "transition.diag_gradient";
-  check_input(b, who, "X", X, 1);
-  check_block(who, "g", g, X.rows(), 1);
-  if (dX) check_block(who, "dX", *dX, X.rows(), 1);
-  check_dparams(who, dparams, 2);
+  check_diag_gradient_args(b, who, X, g, dX, dparams, 1, 2);
   const DeviceMatrix P = features(b, X);
   DeviceMatrix dP = b.allocate(P.rows(), P.cols());  // 2 variance diag(g) Phi
   b.copy(P, dP);

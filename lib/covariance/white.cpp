@@ -43,32 +43,21 @@ void White::cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix
                            const DeviceMatrix& G, DeviceMatrix* dX, DeviceMatrix* dZ,
                            Eigen::Ref<Eigen::VectorXd> dparams) const {
   const char* who = "white.cross_gradient";
-  check_input(b, who, "X", X, dim_);
-  check_input(b, who, "Z", Z, dim_);
-  check_block(who, "G", G, X.rows(), Z.rows());
-  if (dX) check_block(who, "dX", *dX, X.rows(), dim_);
-  if (dZ) check_block(who, "dZ", *dZ, Z.rows(), dim_);
-  check_dparams(who, dparams, 1);
+  check_cross_gradient_args(b, who, X, Z, G, dX, dZ, dparams, dim_, 1);
   // The cross block is identically zero: nothing depends on anything.
 }
 
 void White::square_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& G,
                             DeviceMatrix* dX, Eigen::Ref<Eigen::VectorXd> dparams) const {
   const char* who = "white.square_gradient";
-  check_input(b, who, "X", X, dim_);
-  check_block(who, "G", G, X.rows(), X.rows());
-  if (dX) check_block(who, "dX", *dX, X.rows(), dim_);
-  check_dparams(who, dparams, 1);
+  check_square_gradient_args(b, who, X, G, dX, dparams, dim_, 1);
   dparams[0] += variance_ * b.trace(G);
 }
 
 void White::diag_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& g,
                           DeviceMatrix* dX, Eigen::Ref<Eigen::VectorXd> dparams) const {
   const char* who = "white.diag_gradient";
-  check_input(b, who, "X", X, dim_);
-  check_block(who, "g", g, X.rows(), 1);
-  if (dX) check_block(who, "dX", *dX, X.rows(), dim_);
-  check_dparams(who, dparams, 1);
+  check_diag_gradient_args(b, who, X, g, dX, dparams, dim_, 1);
   dparams[0] += variance_ * b.sum(g);
 }
 
