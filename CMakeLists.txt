@@ -9,7 +9,10 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-option(TCLVM_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
+# Portable by default: a result must not depend on the CPU that built it (with -march=native
+# the q = 3 Table 1 leg error moved by about 0.2 degrees). -DTCLVM_NATIVE=ON is the opt-in
+# for speed on one's own machine.
+option(TCLVM_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
 if(TCLVM_NATIVE)
   add_compile_options(-march=native)
 endif()
