@@ -27,8 +27,11 @@ foreach(dir IN LISTS module_dirs)
   else()
     target_link_libraries(test_${module} PRIVATE tclvm_test_support tclvm_all)
   endif()
+  # A test that cannot run here (no CMU data, no OpenCL device, no numpy) prints the marker
+  # of tests/support/skip.h; CTest then reports it as skipped instead of passed.
   catch_discover_tests(test_${module} WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
-    PROPERTIES ENVIRONMENT "TCLVM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    PROPERTIES ENVIRONMENT "TCLVM_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+               SKIP_REGULAR_EXPRESSION "TCLVM_TEST_SKIPPED")
 endforeach()
 
 # tests/tools run the built `tclvm` binary.

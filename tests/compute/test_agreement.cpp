@@ -36,11 +36,7 @@ struct Pair {
   Backend& cl = *opencl_backend();
 };
 
-#define REQUIRE_OPENCL()                                                            \
-  if (!opencl_backend()) {                                                          \
-    WARN("no OpenCL device: " << tclvm::test::opencl_unavailable_reason());         \
-    return;                                                                         \
-  }
+#define REQUIRE_OPENCL() TCLVM_REQUIRE_OPENCL_BACKEND(cl_or_skip)
 }  // namespace
 
 TEST_CASE("OpenCL matches CPU: memory operations", "[compute][opencl]") {

@@ -72,11 +72,7 @@ TEST_CASE("FITC with Z = X equals the exact GP", "[likelihood][fitc]") {
 }
 
 TEST_CASE("OpenCL and CPU likelihoods agree to 1e-9", "[likelihood][opencl]") {
-  compute::Backend* cl = opencl_backend();
-  if (!cl) {
-    WARN("no OpenCL device: " << opencl_unavailable_reason());
-    return;
-  }
+  TCLVM_REQUIRE_OPENCL_BACKEND(cl);
   Eigen::MatrixXd X, Y;
   make_data(300, 3, 7, 5, X, Y);
   const Eigen::MatrixXd Z = X.topRows(37);

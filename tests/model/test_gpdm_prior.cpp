@@ -135,11 +135,7 @@ TEST_CASE("One activity's hyperparameters get no gradient from the other's data"
 }
 
 TEST_CASE("GPDM prior agrees on the OpenCL and CPU backends", "[priors][gpdm][opencl]") {
-  compute::Backend* cl = test::opencl_backend();
-  if (!cl) {
-    WARN("no OpenCL device: " << test::opencl_unavailable_reason());
-    return;
-  }
+  TCLVM_REQUIRE_OPENCL_BACKEND(cl);
   const std::vector<Index> lengths = {20, 15, 11};
   const Eigen::MatrixXd X = trajectories(lengths, 3, 5);
   const auto seqs = make_sequences(lengths, {"walk", "run", "walk"});

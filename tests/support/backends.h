@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "compute/make_backend.h"
+#include "support/skip.h"
 
 namespace tclvm::test {
 
@@ -50,3 +51,9 @@ inline std::vector<compute::Backend*> test_backends() {
 }
 
 }  // namespace tclvm::test
+
+// Use at the top of a test that runs only on OpenCL: skips it (CTest counts it as skipped)
+// when there is no device; with TCLVM_REQUIRE_OPENCL=1 opencl_backend() throws instead.
+#define TCLVM_REQUIRE_OPENCL_BACKEND(var)                                             \
+  [[maybe_unused]] ::tclvm::compute::Backend* var = ::tclvm::test::opencl_backend();                  \
+  if (!var) TCLVM_SKIP("no OpenCL device: " << ::tclvm::test::opencl_unavailable_reason())
