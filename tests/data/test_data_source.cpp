@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "data/data_source.h"
+#include "support/env.h"
 #include "support/paths.h"
 #include "util/error.h"
 
@@ -51,13 +52,26 @@ TEST_CASE("data source: a folder without the files lists what was looked for", "
 TEST_CASE("data source: --data first, then TCLVM_DATA, else the embedded default", "[data_source]") {
   const fs::path a = fake_cmu35(test::temp_dir("source-a"));
   const fs::path b = fake_cmu35(test::temp_dir("source-b"));
-  ::unsetenv("TCLVM_DATA");
+  test::ScopedEnv env("TCLVM_DATA");  // restored at the end: later tests read it
+  env.unset();
   CHECK_FALSE(resolve_cmu35_dir(std::nullopt).has_value());
   CHECK(resolve_cmu35_dir(a.string()) == a);
-  ::setenv("TCLVM_DATA", b.c_str(), 1);
+  env.set(b.string());
   CHECK(resolve_cmu35_dir(std::nullopt) == b);
   CHECK(resolve_cmu35_dir(a.string()) == a);
-  ::setenv("TCLVM_DATA", "/nonexistent/env", 1);
+  env.set("/nonexistent/env");
   CHECK_THROWS_WITH(resolve_cmu35_dir(std::nullopt), Contains("TCLVM_DATA /nonexistent/env"));
-  ::unsetenv("TCLVM_DATA");
+}
+
+TEST_CASE("data source: the test above leaves TCLVM_DATA as it found it", "[data_source]") {
+  // Later data tests in the same process read TCLVM_DATA: changing it must not leak.
+  test::ScopedEnv outer("TCLVM_DATA");
+  outer.set("/some/data");
+  {
+    test::ScopedEnv inner("TCLVM_DATA");
+    inner.unset();
+    CHECK(std::getenv("TCLVM_DATA") == nullptr);
+  }
+  REQUIRE(std::getenv("TCLVM_DATA") != nullptr);
+  CHECK(std::string(std::getenv("TCLVM_DATA")) == "/some/data");
 }

@@ -9,6 +9,7 @@
 #include "compute/make_backend.h"
 #include "model/latent_variable_model.h"
 #include "support/paths.h"
+#include "support/python.h"
 #include "util/error.h"
 #include "util/gradient_check.h"
 
@@ -173,10 +174,9 @@ TEST_CASE("model files round-trip exactly and reject bad files", "[model][file]"
 }
 
 TEST_CASE("tools/tclvm_model.py reads a model file with numpy alone", "[model][file][python]") {
-  if (std::system("python3 -c 'import numpy' > /dev/null 2>&1") != 0) {
-    WARN("python3 with numpy is not installed: skipped");
-    return;
-  }
+  // python3 on PATH may lack numpy (a pyenv one does here): find one that has it.
+  const auto py = test::python_with("numpy");
+  if (!py) TCLVM_SKIP("no python3 with numpy");
   const auto dir = test::temp_dir("python_reader");
   const std::string path = (dir / "m.tclvm").string();
   LatentVariableModel m(cpu(), config("fitc", true, 4), loop_data(12, 3, 8), {});
@@ -190,7 +190,7 @@ TEST_CASE("tools/tclvm_model.py reads a model file with numpy alone", "[model][f
          "print(repr(float(m['latent.X'].sum())), m['latent.X'].shape[0], m['latent.X'].shape[1], m['mapping.approx'])\n";
   }
   const std::string out = (dir / "out.txt").string();
-  REQUIRE(std::system(("python3 " + script + " " + path + " > " + out).c_str()) == 0);
+  REQUIRE(std::system((*py + " " + script + " " + path + " > " + out).c_str()) == 0);
   std::ifstream in(out);
   double sum;
   long rows, cols;
@@ -205,5 +205,5 @@ TEST_CASE("tools/tclvm_model.py reads a model file with numpy alone", "[model][f
   std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   bytes[bytes.size() / 2] ^= 1;
   std::ofstream((dir / "bad.tclvm").string(), std::ios::binary) << bytes;
-  CHECK(std::system(("python3 " + script + " " + (dir / "bad.tclvm").string() + " > /dev/null 2>&1").c_str()) != 0);
+  CHECK(std::system((*py + " " + script + " " + (dir / "bad.tclvm").string() + " > /dev/null 2>&1").c_str()) != 0);
 }
