@@ -61,3 +61,71 @@ TEST_CASE("a simulated run turns into a walk", "[infer][simulate]") {
   CHECK(S1 == S2);
   CHECK((S1 - X).norm() > 0);
 }
+
+namespace {
+// The first sampled step from x0 under n different seeds: n x q draws of x[1].
+Eigen::MatrixXd first_steps(const std::vector<DynamicsPredictive>& acts, const Eigen::RowVectorXd& x0,
+                            const Eigen::RowVectorXd& weights, int n) {
+  Eigen::MatrixXd draws(n, x0.size());
+  SimulationOptions o;
+  o.sample = true;
+  for (int s = 0; s < n; ++s) {
+    o.seed = static_cast<unsigned>(s + 1);
+    draws.row(s) = simulate_latent(acts, x0, weights, o).row(1);
+  }
+  return draws;
+}
+
+// The spread of sampled steps is the predictive variance: var_a(x0) of the dynamics GP plus
+// its noise, mixed with the weights (simulate.h). Returns the pooled sample variance of the
+// draws about `mean` over all coordinates, which are independent with that variance.
+double pooled_variance(const Eigen::MatrixXd& draws, const Eigen::RowVectorXd& mean) {
+  return (draws.rowwise() - mean).squaredNorm() / static_cast<double>(draws.size());
+}
+}  // namespace
+
+TEST_CASE("sampled steps spread with the predictive variance plus the dynamics noise", "[infer][simulate][sample]") {
+  covariance::Rbf k(2, 1.0, 1.0);
+  Predictive run(k, cycle_dynamics(k, 1.5, 0.5, 40)), walk(k, cycle_dynamics(k, 1.0, 0.2, 40));
+  const int n = 4000;  // 8000 coordinates: the sample variance is within 1.6 % (1 sd) of the truth
+  const double tol = 0.08;
+  auto predicted = [](const Predictive& p, const Eigen::RowVectorXd& x) {
+    Eigen::MatrixXd m;
+    Eigen::VectorXd v;
+    p.predict(x, m, v);
+    return std::pair<Eigen::RowVectorXd, double>(m.row(0) + x, v[0]);  // difference model
+  };
+  SECTION("on the training cycle the dynamics noise dominates: leaving it out shrinks the spread") {
+    const Eigen::RowVector2d x0(1.5, 0);
+    const auto [mean, var] = predicted(run, x0);
+    REQUIRE(var < 1e-3);  // the GP itself is sure here
+    const std::vector<DynamicsPredictive> acts = {{&run, 0.01, true}};
+    const Eigen::MatrixXd d = first_steps(acts, x0, Eigen::RowVectorXd::Ones(1), n);
+    CHECK(pooled_variance(d, mean) == Approx(var + 0.01).epsilon(tol));
+    // Unbiased: the draws centre on the mean step (4 standard errors).
+    CHECK((d.colwise().mean() - mean).cwiseAbs().maxCoeff() < 4 * std::sqrt((var + 0.01) / n));
+  }
+  SECTION("far from the data the GP's own variance dominates: leaving it out shrinks the spread") {
+    const Eigen::RowVector2d x0(4, -3);
+    const auto [mean, var] = predicted(run, x0);
+    REQUIRE(var > 0.9);  // back to the prior variance of the RBF, 1
+    const std::vector<DynamicsPredictive> acts = {{&run, 1e-6, true}};
+    const Eigen::MatrixXd d = first_steps(acts, x0, Eigen::RowVectorXd::Ones(1), n);
+    CHECK(pooled_variance(d, mean) == Approx(var + 1e-6).epsilon(tol));
+  }
+  SECTION("a mixture mixes the activities' variances with the weights") {
+    // Between the two cycles; each activity with its own noise.
+    const Eigen::RowVector2d x0(1.2, 0.3);
+    const auto [mr, vr] = predicted(run, x0);
+    const auto [mw, vw] = predicted(walk, x0);
+    const std::vector<DynamicsPredictive> acts = {{&run, 0.06, true}, {&walk, 0.001, true}};
+    const Eigen::RowVector2d w(0.3, 0.7);
+    const Eigen::MatrixXd d = first_steps(acts, x0, w, n);
+    const Eigen::RowVectorXd mean = 0.3 * mr + 0.7 * mw;
+    const double var = 0.3 * (vr + 0.06) + 0.7 * (vw + 0.001);
+    CHECK(pooled_variance(d, mean) == Approx(var).epsilon(tol));
+    // Not the variance of either activity alone, nor their unweighted sum.
+    CHECK(std::abs(var - (vr + 0.06)) > 3 * tol * var);
+    CHECK(std::abs(var - (vw + 0.001)) > 3 * tol * var);
+  }
+}
