@@ -168,3 +168,83 @@ TEST_CASE("GPDM prior save/load round trip and bad input", "[priors][gpdm]") {
                     Catch::Contains("outside"));
   CHECK_THROWS_WITH(p.activity_mapping("jump"), Catch::Contains("walk, run"));
 }
+
+namespace {
+// k(A, B) of the dynamics kernel sum(rbf, white) between distinct points: the white part
+// is zero off the training inputs (GPmat's whiteKernCompute with two arguments).
+Eigen::MatrixXd rbf_cross(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double inverse_width,
+                          double variance) {
+  Eigen::MatrixXd K(A.rows(), B.rows());
+  for (Index i = 0; i < A.rows(); ++i)
+    for (Index j = 0; j < B.rows(); ++j)
+      K(i, j) = variance * std::exp(-0.5 * inverse_width * (A.row(i) - B.row(j)).squaredNorm());
+  return K;
+}
+}  // namespace
+
+TEST_CASE("GPDM predict_next is the exact GP's posterior over one activity's pairs", "[priors][gpdm][predict]") {
+  auto& cpu = test::cpu_backend();
+  const std::vector<Index> lengths = {12, 9, 10};
+  const Eigen::MatrixXd X = trajectories(lengths, 2, 6);
+  // Points near the trajectories, but none of them a training input.
+  const Eigen::MatrixXd Xt = X.topRows(5).array() + 0.05;
+  for (bool difference : {true, false}) {
+    INFO("difference " << difference);
+    auto c = small_config("full", true, 0);
+    c.difference = difference;
+    GpdmPrior p(cpu, c, make_sequences(lengths, {"walk", "run", "walk"}), X);
+    for (const std::string activity : {"walk", "run"}) {
+      INFO(activity);
+      // By hand: inputs x[t] and outputs x[t+1] (minus x[t]) over the activity's pairs.
+      const auto& pairs = p.activity_pairs(activity);
+      Eigen::MatrixXd Xin(pairs.size(), 2), Xout(pairs.size(), 2);
+      for (std::size_t i = 0; i < pairs.size(); ++i) {
+        Xin.row(i) = X.row(pairs[i].first);
+        Xout.row(i) = X.row(pairs[i].second);
+        if (difference) Xout.row(i) -= X.row(pairs[i].first);
+      }
+      Eigen::MatrixXd K = rbf_cross(Xin, Xin, c.inverse_width, c.rbf_variance);
+      K.diagonal().array() += c.white_variance + 1 / c.beta;
+      const Eigen::MatrixXd Ks = rbf_cross(Xt, Xin, c.inverse_width, c.rbf_variance);
+      const Eigen::LLT<Eigen::MatrixXd> llt(K);
+      Eigen::MatrixXd mean_by_hand = Ks * llt.solve(Xout);
+      if (difference) mean_by_hand += Xt;
+      const Eigen::VectorXd var_by_hand =
+          (c.rbf_variance + c.white_variance) - (Ks * llt.solve(Ks.transpose())).diagonal().array();
+
+      Eigen::MatrixXd mean;
+      Eigen::VectorXd var;
+      p.predict_next(activity, X, Xt, mean, var);
+      REQUIRE(mean.rows() == Xt.rows());
+      REQUIRE(mean.cols() == 2);
+      CHECK((mean - mean_by_hand).cwiseAbs().maxCoeff() < 1e-10);
+      CHECK((var - var_by_hand).cwiseAbs().maxCoeff() < 1e-10);
+    }
+  }
+}
+
+TEST_CASE("GPDM predict_next and posterior agree for FITC dynamics", "[priors][gpdm][predict]") {
+  // Simulation and reconstruction use posterior(); predict_next must give the same answer.
+  auto& cpu = test::cpu_backend();
+  const std::vector<Index> lengths = {14, 11};
+  const Eigen::MatrixXd X = trajectories(lengths, 3, 7);
+  GpdmPrior p(cpu, small_config("fitc", true, 6), make_sequences(lengths, {"walk", "walk"}), X);
+  const Eigen::MatrixXd Xt = X.middleRows(3, 4).array() - 0.03;
+  Eigen::MatrixXd U, W, Q, mean;
+  Eigen::VectorXd var;
+  p.posterior("walk", X, U, W, Q);
+  p.predict_next("walk", X, Xt, mean, var);
+  const auto& k = p.activity_mapping("walk").kernel();
+  auto Ud = cpu.upload(U);
+  auto Xd = cpu.upload(Xt);
+  auto Kd = cpu.allocate(Xt.rows(), U.rows());
+  k.cross(cpu, Xd, Ud, Kd);
+  auto dd = cpu.allocate(Xt.rows(), 1);
+  k.diag(cpu, Xd, dd);
+  const Eigen::MatrixXd Ks = cpu.download(Kd);
+  const Eigen::MatrixXd expected_mean = Ks * W + Xt;  // difference outputs
+  const Eigen::VectorXd expected_var = cpu.download(dd).col(0) - (Ks * Q * Ks.transpose()).diagonal();
+  CHECK((mean - expected_mean).cwiseAbs().maxCoeff() < 1e-9);
+  CHECK((var - expected_var).cwiseAbs().maxCoeff() < 1e-9);
+  CHECK_THROWS_WITH(p.predict_next("swim", X, Xt, mean, var), Catch::Contains("swim"));
+}
