@@ -40,6 +40,14 @@ if(TARGET test_tools)
   add_dependencies(test_tools tclvm)
 endif()
 
+# tests/explorer run `tclvm explore` and `tclvm view` through the binary, as tests/tools do.
+if(TARGET test_explorer)
+  target_sources(test_explorer PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/tools/run_tclvm.cpp")
+  target_include_directories(test_explorer PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/tools")
+  target_compile_definitions(test_explorer PRIVATE TCLVM_BINARY="$<TARGET_FILE:tclvm>")
+  add_dependencies(test_explorer tclvm)
+endif()
+
 # tests/experiments run the built drivers and unit-test experiments/common.
 if(TARGET test_experiments)
   target_link_libraries(test_experiments PRIVATE tclvm_experiment_common)

@@ -13,4 +13,6 @@ int run_export(const Args& args);    // cmd_export.cpp
 int run_generate(const Args& args);  // cmd_generate.cpp
 int run_resample(const Args& args);  // cmd_resample.cpp
 int run_simulate(const Args& args);  // cmd_simulate.cpp
+int run_explore(const Args& args);   // cmd_explore.cpp
+int run_view(const Args& args);      // cmd_view.cpp
 }  // namespace tclvm::cli

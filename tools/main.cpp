@@ -22,6 +22,8 @@ static const std::vector<Command> kCommands = {
     {"resample", "keep every Nth frame of an AMC file, renumbered from 1", &run_resample},
     {"train", "fit a GP-LVM (FITC or exact) with L-BFGS and write a model file", &run_train},
     {"simulate", "motion (BVH) from a model's mixture of activity dynamics, e.g. a run turning into a walk", &run_simulate},
+    {"explore", "a browser page (one HTML file) to move through a model's latent space and watch the pose", &run_explore},
+    {"view", "a browser page playing one or two BVH/AMC motions as skeletons side by side", &run_view},
 };
 
 static void usage(std::FILE* out) {

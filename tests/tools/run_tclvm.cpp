@@ -24,12 +24,14 @@ std::string slurp(const std::filesystem::path& p) {
 }
 }  // namespace
 
-Run run_tclvm(const std::vector<std::string>& args) {
+Run run_tclvm(const std::vector<std::string>& args) { return run_program(TCLVM_BINARY, args); }
+
+Run run_program(const std::string& program, const std::vector<std::string>& args) {
   static const auto dir = temp_dir("tclvm-cli");
   static int counter = 0;
   const auto out = dir / ("out" + std::to_string(counter) + ".txt");
   const auto err = dir / ("err" + std::to_string(counter++) + ".txt");
-  std::string cmd = quote(TCLVM_BINARY);
+  std::string cmd = quote(program);
   for (const auto& a : args) cmd += " " + quote(a);
   cmd += " >" + quote(out.string()) + " 2>" + quote(err.string());
   const int raw = std::system(cmd.c_str());

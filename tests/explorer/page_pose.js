@@ -1,0 +1,34 @@
+// Runs the scripts of a page written by `tclvm explore` under Node, without a browser, and
+// prints what the page computes at the given latent points as JSON:
+//   node page_pose.js explorer.html "x0,x1,...;x0,x1,..."
+//   -> {"points": [{"x": [...], "mean": [59], "variance": v, "joints": [[x, y, z], ...]}, ...]}
+// The scripts and the data are read from the page itself, so this checks the page a user
+// opens, not copies of its files.
+'use strict';
+const fs = require('fs');
+const vm = require('vm');
+
+function fail(message) {
+  process.stderr.write('page_pose.js: ' + message + '\n');
+  process.exit(2);
+}
+
+if (process.argv.length !== 4) fail('usage: node page_pose.js PAGE.html "x0,x1;x0,x1"');
+const html = fs.readFileSync(process.argv[2], 'utf8');
+const data = html.match(/<script id="tclvm-data" type="application\/json">([\s\S]*?)<\/script>/);
+if (!data) fail(process.argv[2] + ': no inline data block (id tclvm-data)');
+const context = vm.createContext({ Math, Float64Array, Set, JSON, Error });
+let scripts = 0;
+for (const m of html.matchAll(/<script>([\s\S]*?)<\/script>/g)) {
+  vm.runInContext(m[1], context, { filename: process.argv[2] + ' script ' + ++scripts });
+}
+if (scripts === 0) fail(process.argv[2] + ': no inline scripts');
+context.pageData = JSON.parse(data[1]);
+context.points = process.argv[3].split(';').map((p) => p.split(',').map(Number));
+const out = vm.runInContext(`
+  (function () {
+    const model = new tclvm.modelPose.ModelPose(pageData);
+    return points.map((x) => { const p = model.at(x); return { x: x, mean: p.mean, variance: p.variance, joints: p.joints }; });
+  })()`, context);
+// JSON.stringify writes each double in the shortest form that reads back to it exactly.
+process.stdout.write(JSON.stringify({ points: out }) + '\n');

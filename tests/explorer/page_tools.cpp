@@ -1,0 +1,97 @@
+#include "page_tools.h"
+
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <unistd.h>
+
+#include "support/paths.h"
+#include "support/skip.h"
+
+namespace tclvm::test {
+
+
+std::string find_program(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::stringstream ss(path ? path : "");
+  std::string dir;
+  while (std::getline(ss, dir, ':')) {
+    const auto p = std::filesystem::path(dir.empty() ? "." : dir) / name;
+    if (::access(p.c_str(), X_OK) == 0 && !std::filesystem::is_directory(p)) return p.string();
+  }
+  return "";
+}
+
+void skip_test(const std::string& why) {
+  // The marker of tests/support/skip.h, which CTest turns into Skipped; a skipped check
+  // may sit deep in a helper, so the process ends here rather than returning.
+  std::printf("%s: %s\n", TCLVM_SKIP_MARKER, why.c_str());
+  std::fflush(stdout);
+  std::_Exit(0);
+}
+
+std::string node_or_skip() {
+  for (const char* n : {"node", "nodejs"})
+    if (auto p = find_program(n); !p.empty()) return p;
+  skip_test("Node is not installed (Debian package nodejs; scripts/deps.sh installs it)");
+}
+
+std::string chromium_or_skip() {
+  for (const char* n : {"chromium", "chromium-browser"})
+    if (auto p = find_program(n); !p.empty()) return p;
+  skip_test("Chromium is not installed (Debian package chromium; scripts/deps.sh installs it)");
+}
+
+std::string script_path(const std::string& name) {
+  return (std::filesystem::path(TCLVM_SOURCE_DIR) / "tests" / "explorer" / name).string();
+}
+
+const TinyModels& tiny_models() {
+  static const TinyModels models = [] {
+    TinyModels m;
+    m.dir = temp_dir("explorer-models");
+    const auto gen = m.dir / "gen";
+    const auto g = run_tclvm({"generate", "--out", gen.string(), "--walks", "1", "--runs", "1"});
+    INFO(g.out << g.err);
+    REQUIRE(g.status == 0);
+    m.asf = gen / "gen.asf";
+    m.amc = gen / "30fps" / "gen_01.amc";
+    const std::string b = (gen / "30fps" / "gen_02.amc").string();
+    m.fitc = m.dir / "fitc.tclvm";
+    m.full = m.dir / "full.tclvm";
+    for (const auto& [file, flags] :
+         {std::pair{m.fitc, std::vector<std::string>{"--dynamics", "gp-fitc", "-M", "20", "-q", "3", "--activities", "walk:01 run:02"}},
+          std::pair{m.full, std::vector<std::string>{"--approx", "full", "-q", "2"}}}) {
+      std::vector<std::string> args{"train", "--data", m.amc.string(), b, "--iterations", "30", "--device", "cpu",
+                                    "-o", file.string()};
+      args.insert(args.end(), flags.begin(), flags.end());
+      const auto t = run_tclvm(args);
+      INFO(t.out << t.err);
+      REQUIRE(t.status == 0);
+    }
+    return m;
+  }();
+  return models;
+}
+
+void chromium_screenshot(const std::string& chromium, const std::filesystem::path& page,
+                         const std::filesystem::path& png, const std::filesystem::path& netlog, int width,
+                         int height) {
+  static int counter = 0;
+  const auto profile = temp_dir("explorer-chromium") / ("profile" + std::to_string(counter++));
+  const Run r = run_program(
+      "timeout", {"120", chromium, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars", "--no-first-run",
+                  "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                  "--user-data-dir=" + profile.string(),
+                  // The network, disabled: no name resolves and every request goes to a refused proxy.
+                  "--host-resolver-rules=MAP * ~NOTFOUND", "--proxy-server=127.0.0.1:9",
+                  "--log-net-log=" + netlog.string(), "--window-size=" + std::to_string(width) + "," + std::to_string(height),
+                  "--virtual-time-budget=3000", "--screenshot=" + png.string(),
+                  "file://" + std::filesystem::absolute(page).string()});
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  REQUIRE(std::filesystem::exists(png));
+}
+
+}  // namespace tclvm::test

@@ -1,0 +1,234 @@
+// tclvm explore and tclvm view through the binary, and the explorer page's own arithmetic:
+// its JavaScript, run under Node from the written page, must predict the same pose as the
+// C++ model (posterior mean, variance, the inverse 59-dim representation and forward
+// kinematics) to 1e-9, for a FITC model and an exact GP.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <sstream>
+
+#include "compute/make_backend.h"
+#include "mocap/bvh.h"
+#include "mocap/kinematics.h"
+#include "mocap/pose59.h"
+#include "model/latent_variable_model.h"
+#include "page_tools.h"
+#include "support/json.h"
+#include "support/paths.h"
+#include "synth/gait.h"
+
+using Catch::Matchers::Contains;
+using namespace tclvm;
+using namespace tclvm::test;
+
+namespace {
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The inline data block of a written page.
+Json page_data(const std::filesystem::path& page) {
+  const std::string html = slurp(page);
+  const std::string open = "<script id=\"tclvm-data\" type=\"application/json\">";
+  const auto a = html.find(open);
+  REQUIRE(a != std::string::npos);
+  const auto b = html.find("</script>", a);
+  return Json::parse(html.substr(a + open.size(), b - a - open.size()), page.string());
+}
+
+// Three latent points: a training point, the midpoint of two distant ones, and one off the data.
+Eigen::MatrixXd three_points(const Eigen::MatrixXd& X) {
+  Eigen::MatrixXd P(3, X.cols());
+  P.row(0) = X.row(5);
+  P.row(1) = 0.5 * (X.row(10) + X.row(X.rows() - 10));
+  P.row(2) = X.colwise().maxCoeff() + 0.3 * Eigen::RowVectorXd::Ones(X.cols());
+  return P;
+}
+
+void check_page_matches_cpp(const std::filesystem::path& model_file, const std::string& asf) {
+  const std::string node = node_or_skip();
+  const auto dir = temp_dir("explore-agree");
+  std::vector<std::string> args{"explore", "--model", model_file.string(), "--out", dir.string()};
+  if (!asf.empty()) args.insert(args.end(), {"--asf", asf});
+  const auto r = run_tclvm(args);
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  const auto page = dir / "explorer.html";
+  CHECK_THAT(r.out, Contains("wrote " + page.string()));
+
+  auto cpu = compute::make_backend("cpu");
+  auto m = model::LatentVariableModel::load(*cpu, model_file.string());
+  const Eigen::MatrixXd P = three_points(m->X());
+  std::string arg;
+  for (Eigen::Index i = 0; i < P.rows(); ++i)
+    for (Eigen::Index d = 0; d < P.cols(); ++d) {
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "%.17g", P(i, d));
+      arg += std::string(d ? "," : (i ? ";" : "")) + buf;
+    }
+  const auto js = run_program(node, {script_path("page_pose.js"), page.string(), arg});
+  INFO(js.err);
+  REQUIRE(js.status == 0);
+  const Json out = Json::parse(js.out, "page_pose.js output");
+
+  Eigen::MatrixXd mean;
+  Eigen::VectorXd variance;
+  m->predict(P, mean, variance);
+  const mocap::Skeleton sk = asf.empty() ? synth::cmu_topology_skeleton() : mocap::read_asf(asf);
+  const mocap::ForwardKinematics fk(sk);
+  REQUIRE(out.at("points").size() == 3);
+  for (Eigen::Index i = 0; i < 3; ++i) {
+    const Json& p = out.at("points")[static_cast<std::size_t>(i)];
+    const Eigen::VectorXd js_mean = p.at("mean").vector();
+    REQUIRE(js_mean.size() == mocap::kPose59Dim);
+    const Eigen::RowVectorXd cpp_mean = mean.row(i);
+    CHECK((js_mean.transpose() - cpp_mean).cwiseAbs().maxCoeff() <= 1e-9);
+    CHECK(std::abs(p.at("variance").number() - variance[i]) <= 1e-9);
+    // One frame: the root at the origin with heading 0, as the page shows a single pose.
+    const Eigen::MatrixXd channels = mocap::pose59_to_channels(cpp_mean, {});
+    const Eigen::RowVectorXd joints = fk.joint_positions(channels).row(0);
+    const Eigen::MatrixXd js_joints = p.at("joints").matrix();
+    REQUIRE(js_joints.rows() == static_cast<Eigen::Index>(sk.bones.size()) + 1);
+    REQUIRE(js_joints.cols() == 3);
+    double worst = 0, extent = 0;
+    for (Eigen::Index j = 0; j < js_joints.rows(); ++j)
+      for (int c = 0; c < 3; ++c) {
+        worst = std::max(worst, std::abs(js_joints(j, c) - joints(3 * j + c)));
+        extent = std::max(extent, std::abs(joints(3 * j + c) - joints(c)));
+      }
+    INFO("point " << i << ": largest joint difference " << worst << ", skeleton extent " << extent);
+    CHECK(worst <= 1e-9);
+    CHECK(extent > 5);  // a real skeleton (ASF units), not a degenerate pose
+  }
+}
+}  // namespace
+
+TEST_CASE("the explorer page predicts the C++ pose of a FITC model to 1e-9", "[explore][node]") {
+  check_page_matches_cpp(tiny_models().fitc, "");
+}
+
+TEST_CASE("the explorer page predicts the C++ pose of an exact GP (U = X) to 1e-9", "[explore][node]") {
+  check_page_matches_cpp(tiny_models().full, tiny_models().asf.string());
+}
+
+TEST_CASE("tclvm explore carries the sequences, a simulated trajectory and a true motion inline", "[explore]") {
+  const auto& tm = tiny_models();
+  const auto dir = temp_dir("explore-overlay");
+  const std::string csv = (dir / "sim.csv").string(), bvh = (dir / "sim.bvh").string();
+  const auto s = run_tclvm({"simulate", "--model", tm.fitc.string(), "--from", "run", "--to", "walk", "--steps", "40",
+                            "--bvh", bvh, "--csv", csv});
+  INFO(s.out << s.err);
+  REQUIRE(s.status == 0);
+  const auto r = run_tclvm({"explore", "--model", tm.fitc.string(), "--out", (dir / "page").string(), "--trajectory",
+                            csv, "--motion", bvh, "--motion", tm.amc.string()});
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Contains("168 training points, q = 3, 20 fitc inputs, 1 trajectory"));
+  const auto page = dir / "page" / "explorer.html";
+  const Json d = page_data(page);
+  REQUIRE(d.at("sequences").size() == 2);
+  CHECK(d.at("sequences")[0].at("activity").string() == "walk");
+  CHECK(d.at("sequences")[1].at("activity").string() == "run");
+  CHECK(d.at("X").matrix().rows() == 168);
+  CHECK(d.at("posterior").at("U").matrix().rows() == 20);
+  // The trajectory is the CSV's x0..x2 columns, to the digits the CSV holds.
+  const Eigen::MatrixXd T = d.at("trajectories")[0].at("X").matrix();
+  REQUIRE(T.rows() == 41);
+  REQUIRE(T.cols() == 3);
+  std::ifstream f(csv);
+  std::string header, line;
+  std::getline(f, header);
+  std::getline(f, line);
+  std::stringstream first(line);
+  std::string cell;
+  std::getline(first, cell, ',');  // step
+  for (int k = 0; k < 3; ++k) {
+    std::getline(first, cell, ',');
+    CHECK(T(0, k) == std::stod(cell));
+  }
+  // True motions: the BVH through BVH kinematics, the AMC through Acclaim kinematics.
+  REQUIRE(d.at("motions").size() == 2);
+  const mocap::Bvh b = mocap::read_bvh(bvh);
+  const Eigen::MatrixXd pos = d.at("motions")[0].at("positions").matrix();
+  CHECK(pos.rows() == 41);
+  CHECK((pos - mocap::bvh_positions(b)).cwiseAbs().maxCoeff() <= 1e-12);
+  CHECK(d.at("motions")[1].at("joints").size() == 31);
+  // Self-contained: no URL anywhere in the page, and a policy that forbids requests.
+  const std::string html = slurp(page);
+  CHECK(html.find("http://") == std::string::npos);
+  CHECK(html.find("https://") == std::string::npos);
+  CHECK_THAT(html, Contains("default-src 'none'"));
+}
+
+TEST_CASE("tclvm view writes one page with one or two motions", "[view]") {
+  const auto& tm = tiny_models();
+  const auto dir = temp_dir("view");
+  const std::string bvh = (dir / "gen_01.bvh").string();
+  REQUIRE(run_tclvm({"export", "--amc", tm.amc.string(), "--bvh", bvh}).status == 0);
+  const auto one = run_tclvm({"view", bvh, "--out", (dir / "one.html").string()});
+  INFO(one.out << one.err);
+  REQUIRE(one.status == 0);
+  CHECK_THAT(one.out, Contains("(1 motion,"));
+  const auto two = run_tclvm({"view", bvh, tm.amc.string(), "--out", (dir / "two.html").string()});
+  INFO(two.out << two.err);
+  REQUIRE(two.status == 0);
+  CHECK_THAT(two.out, Contains("2 motions side by side"));
+  const Json d = page_data(dir / "two.html");
+  REQUIRE(d.at("motions").size() == 2);
+  // The BVH export reproduces the Acclaim pose: the same joints move the same way.
+  const Eigen::MatrixXd from_bvh = d.at("motions")[0].at("positions").matrix();
+  const Eigen::MatrixXd from_amc = d.at("motions")[1].at("positions").matrix();
+  CHECK(from_bvh.rows() == from_amc.rows());
+  CHECK(d.at("motions")[1].at("fps").number() == 30);
+}
+
+TEST_CASE("tclvm explore and view reject bad input with messages that name it", "[explore][view]") {
+  const auto& tm = tiny_models();
+  const auto dir = temp_dir("explore-bad");
+  const std::string out = (dir / "p").string();
+  auto r = run_tclvm({"explore", "--out", out});
+  CHECK(r.status == 1);
+  CHECK_THAT(r.err, Contains("--model is required"));
+  r = run_tclvm({"explore", "--model", tm.fitc.string()});
+  CHECK_THAT(r.err, Contains("--out is required"));
+  r = run_tclvm({"explore", "--model", (dir / "missing.tclvm").string(), "--out", out});
+  CHECK(r.status == 1);
+  CHECK_THAT(r.err, Contains("missing.tclvm"));
+  const auto write = [&](const std::string& name, const std::string& text) {
+    const auto p = (dir / name).string();
+    std::ofstream(p) << text;
+    return p;
+  };
+  r = run_tclvm({"explore", "--model", tm.fitc.string(), "--out", out, "--trajectory", write("a.csv", "step,x0,x1\n0,1,2\n")});
+  CHECK(r.status == 1);
+  CHECK_THAT(r.err, Contains("a.csv:1: no column 'x2' (the model's latent space has 3 dimensions x0..x2)"));
+  r = run_tclvm({"explore", "--model", tm.fitc.string(), "--out", out, "--trajectory",
+                 write("b.csv", "x0,x1,x2\n0,1,2\n0,nan,2\n")});
+  CHECK_THAT(r.err, Contains("b.csv:3: x1 'nan' is not a finite number"));
+  r = run_tclvm({"explore", "--model", tm.fitc.string(), "--out", out, "--trajectory", write("c.csv", "x0,x1,x2\n1,2\n")});
+  CHECK_THAT(r.err, Contains("c.csv:2: 2 values, the header has 3"));
+  r = run_tclvm({"explore", "--model", tm.fitc.string(), "--out", out, "--trajectory", write("d.csv", "x0,x1,x2\n")});
+  CHECK_THAT(r.err, Contains("d.csv: no trajectory rows"));
+  r = run_tclvm({"explore", "--model", tm.fitc.string(), "--out", out, "--motion", write("m.txt", "x")});
+  CHECK_THAT(r.err, Contains("m.txt: expected a .bvh or .amc motion"));
+  r = run_tclvm({"explore", "--model", tm.fitc.string(), "--out", out, "--frobnicate"});
+  CHECK(r.status != 0);
+  CHECK_THAT(r.err, Contains("frobnicate"));
+  CHECK(!std::filesystem::exists(dir / "p" / "explorer.html"));
+
+  r = run_tclvm({"view", "--out", out});
+  CHECK_THAT(r.err, Contains("a motion file is required"));
+  r = run_tclvm({"view", tm.amc.string(), tm.amc.string(), tm.amc.string(), "--out", out});
+  CHECK_THAT(r.err, Contains("at most two motions side by side, got 3"));
+  r = run_tclvm({"view", tm.amc.string()});
+  CHECK_THAT(r.err, Contains("--out is required"));
+  r = run_tclvm({"view", write("bad.bvh", "HIERARCHY\nROOT x {\n"), "--out", out});
+  CHECK(r.status == 1);
+  CHECK_THAT(r.err, Contains("bad.bvh"));
+  const auto h = run_tclvm({"explore", "--help"});
+  CHECK(h.status == 0);
+  CHECK_THAT(h.out, Contains("--trajectory"));
+}

@@ -1,0 +1,205 @@
+// tclvm explore --model M.tclvm --out DIR: a self-contained HTML page (DIR/explorer.html)
+// for moving through a trained model's latent space. The page holds the training latent
+// points (coloured by activity and sequence), the mapping's posterior in closed form
+// (inputs U, weights W, Q: mean(x) = k(x, U) W, var(x) = k(x, x) - k(x, U) Q k(U, x);
+// U = Z for FITC, X for the exact GP), the kernel's hyperparameters, the normalisation and
+// the skeleton, so that its JavaScript predicts the pose under the mouse, undoes the 59-dim
+// representation and runs forward kinematics itself. Trajectory CSVs (tclvm simulate
+// --csv, or any CSV with columns x0..x{q-1}) and true motions can be overlaid and played.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "animation_input.h"
+#include "commands.h"
+#include "compute/make_backend.h"
+#include "covariance/sum.h"
+#include "mocap/pose59.h"
+#include "model/gpdm_prior.h"
+#include "model/latent_variable_model.h"
+#include "motion_input.h"
+#include "synth/gait.h"
+#include "util/error.h"
+#include "web_page.h"
+
+namespace po = boost::program_options;
+
+namespace tclvm::cli {
+
+namespace {
+
+// The kernel as the page's gp.js evaluates it: a list of summed parts, each with its
+// hyperparameters in natural units (the model stores their logs).
+void append_kernel_parts(const covariance::Covariance& k, std::vector<std::string>& parts) {
+  if (const auto* sum = dynamic_cast<const covariance::Sum*>(&k)) {
+    for (std::size_t i = 0; i < sum->size(); ++i) append_kernel_parts(sum->part(i), parts);
+    return;
+  }
+  const std::string kind = k.name();
+  if (kind != "rbf" && kind != "bias" && kind != "white" && kind != "linear")
+    throw Error("kernel part '" + kind + "': the explorer page evaluates rbf, bias, white, linear and sums of them");
+  const auto names = k.param_names();
+  const Eigen::VectorXd logs = k.params();
+  JsonObject params;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    params.add(names[i].substr(names[i].find('.') + 1),
+               json_number(std::exp(logs[static_cast<Eigen::Index>(i)]), "kernel parameter " + names[i]));
+  parts.push_back(JsonObject().add("kind", json_string(kind)).add("params", params.str()).str());
+}
+
+// The training sequences and their activities: the dynamics term's, or one unlabelled block.
+std::string sequences_json(const model::LatentVariableModel& m) {
+  std::vector<model::Sequence> seqs;
+  for (const auto& t : m.terms())
+    if (const auto* d = dynamic_cast<const model::GpdmPrior*>(t.get())) seqs = d->sequences();
+  if (seqs.empty()) seqs.push_back({0, m.X().rows(), "unlabelled"});
+  std::string out = "[";
+  for (std::size_t i = 0; i < seqs.size(); ++i)
+    out += (i ? "," : "") + JsonObject()
+                                .add("activity", json_string(seqs[i].activity))
+                                .add("start", std::to_string(seqs[i].start))
+                                .add("length", std::to_string(seqs[i].length))
+                                .str();
+  return out + "]";
+}
+
+// A latent trajectory from a CSV whose header names columns x0..x{q-1} (tclvm simulate
+// --csv writes step,x0,..,weights,variance). tclvm::Error naming file and line.
+Eigen::MatrixXd read_trajectory(const std::string& file, Eigen::Index q) {
+  std::ifstream in(file);
+  if (!in) throw Error("--trajectory " + file + ": cannot open");
+  std::string line;
+  if (!std::getline(in, line)) throw Error(file + ":1: expected a header line with columns x0..x" + std::to_string(q - 1));
+  std::vector<std::string> header;
+  {
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) header.push_back(cell);
+  }
+  std::vector<std::size_t> col(q);
+  for (Eigen::Index d = 0; d < q; ++d) {
+    const std::string want = "x" + std::to_string(d);
+    const auto it = std::find(header.begin(), header.end(), want);
+    if (it == header.end())
+      throw Error(file + ":1: no column '" + want + "' (the model's latent space has " + std::to_string(q) +
+                  " dimensions x0..x" + std::to_string(q - 1) + ")");
+    col[d] = static_cast<std::size_t>(it - header.begin());
+  }
+  std::vector<Eigen::RowVectorXd> rows;
+  for (long n = 2; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (cells.size() != header.size())
+      throw Error(file + ":" + std::to_string(n) + ": " + std::to_string(cells.size()) + " values, the header has " +
+                  std::to_string(header.size()));
+    Eigen::RowVectorXd x(q);
+    for (Eigen::Index d = 0; d < q; ++d) {
+      const std::string& c = cells[col[d]];
+      char* end = nullptr;
+      x[d] = std::strtod(c.c_str(), &end);
+      if (c.empty() || *end != '\0' || !std::isfinite(x[d]))
+        throw Error(file + ":" + std::to_string(n) + ": x" + std::to_string(d) + " '" + c + "' is not a finite number");
+    }
+    rows.push_back(x);
+  }
+  if (rows.empty()) throw Error(file + ": no trajectory rows after the header");
+  Eigen::MatrixXd X(static_cast<Eigen::Index>(rows.size()), q);
+  for (std::size_t r = 0; r < rows.size(); ++r) X.row(static_cast<Eigen::Index>(r)) = rows[r];
+  return X;
+}
+
+}  // namespace
+
+int run_explore(const Args& args) {
+  po::options_description opts("tclvm explore --model M.tclvm --out DIR: the latent space in a browser page");
+  std::string model_path, out, asf, motion_asf;
+  std::vector<std::string> trajectories, motions;
+  opts.add_options()("help,h", "this help")
+      ("model", po::value(&model_path), "model file (.tclvm) trained on 59-dim poses, required")
+      ("out", po::value(&out), "folder to write explorer.html into (created when missing), required")
+      ("asf", po::value(&asf), "skeleton of the training subject (default: the CMU subject-35 topology with "
+                               "generic proportions)")
+      ("trajectory", po::value(&trajectories), "latent trajectory CSV to overlay and play (tclvm simulate --csv, "
+                                               "or columns x0..x{q-1}); repeatable")
+      ("motion", po::value(&motions), "true motion (.bvh, .amc) played beside the trajectories; repeatable")
+      ("motion-asf", po::value(&motion_asf), "skeleton of the --motion AMC files (default: the ASF each names)");
+  const auto vm = parse_options(args, opts);
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return 0;
+  }
+  if (model_path.empty()) throw Error("--model is required (a model file written by tclvm train)");
+  if (out.empty()) throw Error("--out is required (the folder to write explorer.html into)");
+  auto backend = compute::make_backend("cpu");
+  auto m = model::LatentVariableModel::load(*backend, model_path);
+  const Eigen::Index q = m->X().cols();
+  if (q < 2) throw Error(model_path + ": the latent space has 1 dimension; the explorer shows a plane (q >= 2)");
+  if (m->Y().cols() != mocap::kPose59Dim)
+    throw Error(model_path + ": the model's data has " + std::to_string(m->Y().cols()) +
+                " columns; the explorer draws the 59-dim pose vector");
+  const mocap::Skeleton skeleton = asf.empty() ? synth::cmu_topology_skeleton() : mocap::read_asf(asf);
+  mocap::check_pose59_layout(skeleton);
+
+  // The one posterior formula (GpMapping::posterior), exported for the page.
+  Eigen::MatrixXd U, W, Q;
+  m->mapping().posterior(m->X(), U, W, Q);
+  std::vector<std::string> parts;
+  append_kernel_parts(m->mapping().kernel(), parts);
+  std::string kernel = "[";
+  for (std::size_t i = 0; i < parts.size(); ++i) kernel += (i ? "," : "") + parts[i];
+  kernel += "]";
+  const std::string what = model_path;
+  const std::string posterior = JsonObject()
+                                    .add("approx", json_string(m->mapping().config().approx))
+                                    .add("kernel", kernel)
+                                    .add("U", json_matrix(U, what + " inputs U"))
+                                    .add("W", json_matrix(W, what + " weights W"))
+                                    .add("Q", json_matrix(Q, what + " Q"))
+                                    .add("bias", json_vector(m->normalisation().bias, what + " data.bias"))
+                                    .add("scale", json_vector(m->normalisation().scale, what + " data.scale"))
+                                    .str();
+  const auto& angles = mocap::pose59_angle_channels();
+  const auto& dropped = mocap::pose59_dropped_channels();
+  const std::string pose59 = JsonObject()
+                                 .add("angle_channels", json_ints({angles.begin(), angles.end()}))
+                                 .add("dropped_channels", json_ints({dropped.begin(), dropped.end()}))
+                                 .add("channels", std::to_string(mocap::kCmuChannels))
+                                 .str();
+  std::string traj = "[";
+  for (std::size_t i = 0; i < trajectories.size(); ++i)
+    traj += (i ? "," : "") + JsonObject()
+                                 .add("name", json_string(std::filesystem::path(trajectories[i]).filename().string()))
+                                 .add("X", json_matrix(read_trajectory(trajectories[i], q), trajectories[i]))
+                                 .str();
+  std::string mot = "[";
+  for (std::size_t i = 0; i < motions.size(); ++i) mot += (i ? "," : "") + animation_from_file(motions[i], motion_asf, 0);
+  const std::string data = JsonObject()
+                               .add("page", json_string("explore"))
+                               .add("model", json_string(std::filesystem::path(model_path).filename().string()))
+                               .add("X", json_matrix(m->X(), what + " latent.X"))
+                               .add("sequences", sequences_json(*m))
+                               .add("posterior", posterior)
+                               .add("pose59", pose59)
+                               .add("skeleton", skeleton_json(skeleton))
+                               .add("trajectories", traj + "]")
+                               .add("motions", mot + "]")
+                               .str();
+  const std::string page =
+      web_page("page.html", "tclvm explore: " + std::filesystem::path(model_path).filename().string(),
+               {"linalg.js", "gp.js", "pose59.js", "kinematics.js", "model_pose.js", "skeleton_view.js", "player.js",
+                "explore.js"}, data);
+  std::filesystem::create_directories(out);
+  const auto file = std::filesystem::path(out) / "explorer.html";
+  write_text_atomically(file, page);
+  std::printf("wrote %s (%ld training points, q = %ld, %ld %s inputs, %zu trajector%s, %.0f kB): open it in a browser\n",
+              file.string().c_str(), static_cast<long>(m->X().rows()), static_cast<long>(q), static_cast<long>(U.rows()),
+              m->mapping().config().approx.c_str(), trajectories.size(), trajectories.size() == 1 ? "y" : "ies",
+              page.size() / 1024.0);
+  return 0;
+}
+
+}  // namespace tclvm::cli

@@ -1,0 +1,55 @@
+// tclvm view MOTION.bvh|.amc [MOTION2] --out page.html: one self-contained HTML page that
+// plays the motion(s) as animated skeletons side by side (a simulation, a reconstruction,
+// a CMU trial), opened from the file with no server and no network.
+#include <cstdio>
+#include <iostream>
+
+#include "animation_input.h"
+#include "commands.h"
+#include "motion_input.h"
+#include "util/error.h"
+#include "web_page.h"
+
+namespace po = boost::program_options;
+
+namespace tclvm::cli {
+
+int run_view(const Args& args) {
+  po::options_description opts(
+      "tclvm view MOTION.bvh|.amc [MOTION2.bvh|.amc] --out page.html: animated skeletons in a browser page");
+  std::vector<std::string> motions;
+  std::string out, asf;
+  double fps = 0;
+  opts.add_options()("help,h", "this help")
+      ("motion", po::value(&motions), "motion file (.bvh or .amc), one or two (also positional)")
+      ("out", po::value(&out), "HTML page to write, required")
+      ("asf", po::value(&asf), "skeleton of the AMC motions (default: the ASF each AMC's header names)")
+      ("fps", po::value(&fps)->default_value(0), "frame rate (default: the BVH's Frame Time; AMC: 30 in a 30fps/ "
+                                                 "folder, else 120)");
+  po::positional_options_description pos;
+  pos.add("motion", -1);
+  const auto vm = parse_options(args, opts, &pos);
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return 0;
+  }
+  if (motions.empty()) throw Error("a motion file is required (tclvm view MOTION.bvh --out page.html)");
+  if (motions.size() > 2) throw Error("at most two motions side by side, got " + std::to_string(motions.size()));
+  if (out.empty()) throw Error("--out is required (the HTML page to write)");
+  if (fps < 0) throw Error("--fps " + std::to_string(fps) + ": must be > 0 (or 0 for the file's rate)");
+  std::string list = "[";
+  std::string title;
+  for (std::size_t i = 0; i < motions.size(); ++i) {
+    list += (i ? "," : "") + animation_from_file(motions[i], asf, fps);
+    title += (i ? " | " : "") + std::filesystem::path(motions[i]).filename().string();
+  }
+  const std::string data = JsonObject().add("page", json_string("view")).add("motions", list + "]").str();
+  const std::string page = web_page("page.html", "tclvm view: " + title,
+                                    {"skeleton_view.js", "player.js", "view.js"}, data);
+  write_text_atomically(out, page);
+  std::printf("wrote %s (%zu motion%s, %.0f kB): open it in a browser\n", out.c_str(), motions.size(),
+              motions.size() > 1 ? "s side by side" : "", page.size() / 1024.0);
+  return 0;
+}
+
+}  // namespace tclvm::cli

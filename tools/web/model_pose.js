@@ -1,0 +1,30 @@
+// From latent points to skeletons, with nothing but what `tclvm explore` exported: the
+// posterior mean pose (gp.js), the 59-dim vector undone (pose59.js) and forward
+// kinematics (kinematics.js). No drawing here, so Node runs it in the tests.
+var tclvm = typeof tclvm !== 'undefined' ? tclvm : {};
+tclvm.modelPose = (function () {
+  'use strict';
+
+  function ModelPose(data) {
+    this.data = data;
+    this.fk = new tclvm.kinematics.ForwardKinematics(data.skeleton);
+    this.parents = tclvm.kinematics.parents(data.skeleton);
+  }
+
+  // The pose at one latent point, its root at the origin with heading 0 (a single frame
+  // has no velocity to integrate): {mean (59), variance, channels (62), joints}.
+  ModelPose.prototype.at = function (x) {
+    const p = tclvm.gp.predict(this.data.posterior, x);
+    const channels = tclvm.pose59.toChannels([p.mean], this.data.pose59)[0];
+    return { mean: p.mean, variance: p.variance, channels: channels, joints: this.fk.joints(channels) };
+  };
+
+  // The motion along latent points (rows): the root moves by the predicted velocities, as
+  // `tclvm simulate` integrates them (data/simulated_motion.h). Returns joints per frame.
+  ModelPose.prototype.along = function (points) {
+    const means = points.map((x) => tclvm.gp.predict(this.data.posterior, x).mean);
+    return tclvm.pose59.toChannels(means, this.data.pose59).map((c) => this.fk.joints(c));
+  };
+
+  return { ModelPose };
+})();

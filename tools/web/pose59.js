@@ -1,0 +1,48 @@
+// The inverse of the 59-dim pose vector (lib/mocap/pose59.h: pose59_to_channels): rows of
+// 59 values -> rows of the 62 CMU-35 channels in degrees. Root translation is integrated
+// from the per-frame deltas, the heading RY from its integrated sin/cos (unwrapped to the
+// branch nearest the previous frame), RX and RZ by atan2, bone angles from their asin
+// values; the six dropped channels stay 0. `layout` is what `tclvm explore` exported
+// (angle_channels, channels); the root's channels are TX TY TZ RX RY RZ = 0..5 in that
+// layout (tclvm explore checks the skeleton has it).
+var tclvm = typeof tclvm !== 'undefined' ? tclvm : {};
+tclvm.pose59 = (function () {
+  'use strict';
+  const DEG = Math.PI / 180;
+  const TX = 0, TY = 1, TZ = 2, RX = 3, RY = 4, RZ = 5;
+
+  // start: {tx, tz, ry_degrees} of the frame before the first row (default all 0).
+  function toChannels(poses, layout, start) {
+    const s = start || { tx: 0, tz: 0, ry_degrees: 0 };
+    let tx = s.tx, tz = s.tz, ry = s.ry_degrees;
+    let sinRy = Math.sin(ry * DEG), cosRy = Math.cos(ry * DEG);
+    const angles = layout.angle_channels;
+    const out = [];
+    for (const p of poses) {
+      if (p.length !== 59) throw new Error('pose vector has ' + p.length + ' values, expected 59');
+      const c = new Array(layout.channels).fill(0);
+      for (let j = 0; j < angles.length; ++j) c[angles[j]] = p[j] / DEG;
+      tx -= p[50];
+      tz -= p[51];
+      c[TX] = tx;
+      c[TZ] = tz;
+      c[TY] = p[52];
+      c[RX] = Math.atan2(p[53], p[56]) / DEG;
+      c[RZ] = Math.atan2(p[54], p[57]) / DEG;
+      sinRy -= p[55];
+      cosRy -= p[58];
+      const wrapped = Math.atan2(sinRy, cosRy) / DEG;
+      ry = wrapped + 360 * roundHalfAway((ry - wrapped) / 360);
+      c[RY] = ry;
+      out.push(c);
+    }
+    return out;
+  }
+
+  // std::round (halves away from zero), which Math.round is not for negative halves.
+  function roundHalfAway(v) {
+    return v < 0 ? -Math.round(-v) : Math.round(v);
+  }
+
+  return { toChannels };
+})();
