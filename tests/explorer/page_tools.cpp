@@ -75,23 +75,40 @@ const TinyModels& tiny_models() {
   return models;
 }
 
+namespace {
+// Headless Chromium with the network disabled: no name resolves and every request goes to a
+// refused proxy; its own profile, so that tests running at once do not share one.
+Run run_chromium(const std::string& chromium, const std::filesystem::path& page, std::vector<std::string> flags) {
+  static int counter = 0;
+  const auto profile = temp_dir("explorer-chromium") / ("profile" + std::to_string(counter++));
+  std::vector<std::string> args{"120", chromium, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
+                                "--no-first-run", "--disable-background-networking", "--disable-component-update",
+                                "--disable-sync", "--user-data-dir=" + profile.string(),
+                                "--host-resolver-rules=MAP * ~NOTFOUND", "--proxy-server=127.0.0.1:9",
+                                "--virtual-time-budget=3000"};
+  args.insert(args.end(), flags.begin(), flags.end());
+  args.push_back("file://" + std::filesystem::absolute(page).string());
+  return run_program("timeout", args);
+}
+}  // namespace
+
 void chromium_screenshot(const std::string& chromium, const std::filesystem::path& page,
                          const std::filesystem::path& png, const std::filesystem::path& netlog, int width,
                          int height) {
-  static int counter = 0;
-  const auto profile = temp_dir("explorer-chromium") / ("profile" + std::to_string(counter++));
-  const Run r = run_program(
-      "timeout", {"120", chromium, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars", "--no-first-run",
-                  "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                  "--user-data-dir=" + profile.string(),
-                  // The network, disabled: no name resolves and every request goes to a refused proxy.
-                  "--host-resolver-rules=MAP * ~NOTFOUND", "--proxy-server=127.0.0.1:9",
-                  "--log-net-log=" + netlog.string(), "--window-size=" + std::to_string(width) + "," + std::to_string(height),
-                  "--virtual-time-budget=3000", "--screenshot=" + png.string(),
-                  "file://" + std::filesystem::absolute(page).string()});
+  const Run r = run_chromium(chromium, page,
+                             {"--log-net-log=" + netlog.string(),
+                              "--window-size=" + std::to_string(width) + "," + std::to_string(height),
+                              "--screenshot=" + png.string()});
   INFO(r.out << r.err);
   REQUIRE(r.status == 0);
   REQUIRE(std::filesystem::exists(png));
+}
+
+std::string chromium_dom(const std::string& chromium, const std::filesystem::path& page) {
+  const Run r = run_chromium(chromium, page, {"--window-size=1400,900", "--dump-dom"});
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  return r.out;
 }
 
 }  // namespace tclvm::test

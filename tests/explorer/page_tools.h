@@ -37,4 +37,7 @@ void chromium_screenshot(const std::string& chromium, const std::filesystem::pat
                          const std::filesystem::path& png, const std::filesystem::path& netlog, int width,
                          int height);
 
+// The page's DOM after it ran (Chromium --dump-dom), loaded the same way.
+std::string chromium_dom(const std::string& chromium, const std::filesystem::path& page);
+
 }  // namespace tclvm::test

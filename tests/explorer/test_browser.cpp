@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <fstream>
+#include <sstream>
 
 #include "page_tools.h"
 #include "support/json.h"
@@ -59,6 +60,41 @@ TEST_CASE("headless Chromium draws both skeletons of tclvm view offline and the 
   CHECK(s.left > 300);  // two skeletons
   CHECK(s.right > 300);
   CHECK(s.requests.empty());
+}
+
+TEST_CASE("dragging on the explorer's latent plot draws a path that plays, and sliders move the hidden dimension",
+          "[explore][chromium]") {
+  const std::string chromium = chromium_or_skip();
+  const auto& tm = tiny_models();
+  const auto dir = temp_dir("browser-drag");
+  const auto r = run_tclvm({"explore", "--model", tm.fitc.string(), "--out", dir.string()});
+  REQUIRE(r.status == 0);
+  std::stringstream page, probe;
+  page << std::ifstream(dir / "explorer.html").rdbuf();
+  probe << std::ifstream(script_path("drag_probe.js")).rdbuf();
+  std::string html = page.str();
+  const auto end = html.rfind("</body>");
+  REQUIRE(end != std::string::npos);
+  html.insert(end, "<script>" + probe.str() + "</script>\n");
+  const auto probed = dir / "probed.html";
+  std::ofstream(probed) << html;
+  std::string dom = chromium_dom(chromium, probed);
+  INFO(dom.substr(0, 2000));
+  CHECK(dom.find("data-error=\"") == std::string::npos);  // the attribute, not the probe's own text
+  const auto at = dom.find("data-result=\"");
+  REQUIRE(at != std::string::npos);
+  std::string json = dom.substr(at + 13, dom.find('"', at + 13) - at - 13);
+  for (std::size_t p; (p = json.find("&quot;")) != std::string::npos;) json.replace(p, 6, "\"");
+  const Json result = Json::parse(json, "probe result");
+  CHECK(result.at("animation").string() == "drawn path");
+  CHECK(result.at("frames").number() >= 2);
+  CHECK(result.at("playing").boolean());
+  CHECK(result.at("status").string().find("log variance") != std::string::npos);
+  // The one hidden dimension (q = 3, x2) follows its slider to the top of its range (the
+  // slider moves in 200 steps, so the top may be up to one step below max).
+  const double lo = result.at("min").number(), hi = result.at("max").number();
+  CHECK(result.at("rest")[2].number() == result.at("value").number());
+  CHECK(result.at("value").number() >= hi - (hi - lo) / 199);
 }
 
 TEST_CASE("the browser checks fail on a page that requests URLs and draws no skeleton", "[chromium]") {
