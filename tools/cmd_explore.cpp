@@ -5,7 +5,8 @@
 // U = Z for FITC, X for the exact GP), the kernel's hyperparameters, the normalisation and
 // the skeleton, so that its JavaScript predicts the pose under the mouse, undoes the 59-dim
 // representation and runs forward kinematics itself. Trajectory CSVs (tclvm simulate
-// --csv, or any CSV with columns x0..x{q-1}) and true motions can be overlaid and played.
+// --csv, or any CSV with columns x0..x{q-1}), the latent paths of CMU-35 motions found by
+// reconstruction, and true motions can be overlaid and played side by side.
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -15,6 +16,11 @@
 #include "commands.h"
 #include "compute/make_backend.h"
 #include "covariance/sum.h"
+#include "data/normalisation.h"
+#include "infer/predictive.h"
+#include "infer/reconstruct.h"
+#include "mocap/motion.h"
+#include "model/gaussian_prior.h"
 #include "mocap/pose59.h"
 #include "model/gpdm_prior.h"
 #include "model/latent_variable_model.h"
@@ -112,12 +118,44 @@ Eigen::MatrixXd read_trajectory(const std::string& file, Eigen::Index q) {
   return X;
 }
 
+// The latent path of a CMU-35 motion under the model: each frame's latent point found by the
+// authors' per-frame procedure (lib/infer/reconstruct) with every column present, from the
+// posterior the page also carries. Its first frame is dropped, as the 59-dim vector does.
+struct MotionPath {
+  Eigen::MatrixXd X;          // (T - 1) x q
+  mocap::Pose59Start start;   // the root of the dropped first frame, where the page starts the path
+  double fps = 30;            // the motion's, so the path plays in step with it
+};
+
+MotionPath reconstruct_motion(model::LatentVariableModel& m, const infer::PredictiveState& posterior,
+                              const std::string& file, const std::string& asf_flag) {
+  if (extension_of(file) != ".amc")
+    throw Error("--reconstruct " + file + ": expected an .amc motion with the CMU subject-35 layout");
+  const mocap::Skeleton s = mocap::read_asf(skeleton_for_amc(file, asf_flag));
+  mocap::check_pose59_layout(s);
+  const mocap::Motion motion = mocap::read_amc(file, s);
+  const data::Normalisation norm{m.normalisation().bias.transpose(), m.normalisation().scale.transpose(), {}};
+  const Eigen::MatrixXd Y = norm.apply(mocap::channels_to_pose59(motion.channels));
+  infer::Observed all;
+  all.mask.setConstant(Y.rows(), Y.cols(), true);
+  infer::ReconstructionOptions o;
+  o.noise_variance = std::exp(-m.mapping().log_beta());
+  o.latent_prior_variance = 0;
+  for (const auto& t : m.terms())
+    if (const auto* g = dynamic_cast<const model::GaussianPrior*>(t.get())) o.latent_prior_variance = g->variance();
+  std::printf("reconstructing the latent path of %s (%ld frames)...\n", file.c_str(), static_cast<long>(Y.rows()));
+  std::fflush(stdout);
+  const infer::Predictive mapping(m.mapping().kernel(), posterior);
+  return {infer::reconstruct_points(mapping, Y, all, posterior.inputs, o).X, mocap::pose59_start(motion.channels),
+          amc_frame_rate(file, 0).first};
+}
+
 }  // namespace
 
 int run_explore(const Args& args) {
   po::options_description opts("tclvm explore --model M.tclvm --out DIR: the latent space in a browser page");
   std::string model_path, out, asf, motion_asf;
-  std::vector<std::string> trajectories, motions;
+  std::vector<std::string> trajectories, motions, reconstructions;
   opts.add_options()("help,h", "this help")
       ("model", po::value(&model_path), "model file (.tclvm) trained on 59-dim poses, required")
       ("out", po::value(&out), "folder to write explorer.html into (created when missing), required")
@@ -126,7 +164,10 @@ int run_explore(const Args& args) {
       ("trajectory", po::value(&trajectories), "latent trajectory CSV to overlay and play (tclvm simulate --csv, "
                                                "or columns x0..x{q-1}); repeatable")
       ("motion", po::value(&motions), "true motion (.bvh, .amc) played beside the trajectories; repeatable")
-      ("motion-asf", po::value(&motion_asf), "skeleton of the --motion AMC files (default: the ASF each names)");
+      ("reconstruct", po::value(&reconstructions), "CMU-35 motion (.amc) whose latent path (each frame's latent point, "
+                                                   "lib/infer/reconstruct) is overlaid and played beside it; repeatable")
+      ("motion-asf", po::value(&motion_asf), "skeleton of the --motion and --reconstruct AMC files (default: the "
+                                             "ASF each names)");
   const auto vm = parse_options(args, opts);
   if (vm.count("help")) {
     std::cout << opts << "\n";
@@ -145,8 +186,9 @@ int run_explore(const Args& args) {
   mocap::check_pose59_layout(skeleton);
 
   // The one posterior formula (GpMapping::posterior), exported for the page.
-  Eigen::MatrixXd U, W, Q;
-  m->mapping().posterior(m->X(), U, W, Q);
+  infer::PredictiveState post;
+  m->mapping().posterior(m->X(), post.inputs, post.weights, post.Q);
+  const Eigen::MatrixXd &U = post.inputs, &W = post.weights, &Q = post.Q;
   std::vector<std::string> parts;
   append_kernel_parts(m->mapping().kernel(), parts);
   std::string kernel = "[";
@@ -169,14 +211,33 @@ int run_explore(const Args& args) {
                                  .add("dropped_channels", json_ints({dropped.begin(), dropped.end()}))
                                  .add("channels", std::to_string(mocap::kCmuChannels))
                                  .str();
+  std::vector<std::string> paths;
+  for (const auto& t : trajectories)
+    paths.push_back(JsonObject()
+                        .add("name", json_string(std::filesystem::path(t).filename().string()))
+                        .add("X", json_matrix(read_trajectory(t, q), t))
+                        .str());
+  for (const auto& r : reconstructions) {
+    const MotionPath p = reconstruct_motion(*m, post, r, motion_asf);
+    const std::string start = JsonObject()
+                                  .add("tx", json_number(p.start.tx, r))
+                                  .add("tz", json_number(p.start.tz, r))
+                                  .add("ry_degrees", json_number(p.start.ry_degrees, r))
+                                  .str();
+    paths.push_back(JsonObject()
+                        .add("name", json_string("reconstruction of " + std::filesystem::path(r).filename().string()))
+                        .add("X", json_matrix(p.X, r))
+                        .add("start", start)
+                        .add("first_frame", "1")
+                        .add("fps", json_number(p.fps, r))
+                        .str());
+  }
   std::string traj = "[";
-  for (std::size_t i = 0; i < trajectories.size(); ++i)
-    traj += (i ? "," : "") + JsonObject()
-                                 .add("name", json_string(std::filesystem::path(trajectories[i]).filename().string()))
-                                 .add("X", json_matrix(read_trajectory(trajectories[i], q), trajectories[i]))
-                                 .str();
+  for (std::size_t i = 0; i < paths.size(); ++i) traj += (i ? "," : "") + paths[i];
+  std::vector<std::string> shown = motions;
+  shown.insert(shown.end(), reconstructions.begin(), reconstructions.end());
   std::string mot = "[";
-  for (std::size_t i = 0; i < motions.size(); ++i) mot += (i ? "," : "") + animation_from_file(motions[i], motion_asf, 0);
+  for (std::size_t i = 0; i < shown.size(); ++i) mot += (i ? "," : "") + animation_from_file(shown[i], motion_asf, 0);
   const std::string data = JsonObject()
                                .add("page", json_string("explore"))
                                .add("model", json_string(std::filesystem::path(model_path).filename().string()))
@@ -197,7 +258,7 @@ int run_explore(const Args& args) {
   write_text_atomically(file, page);
   std::printf("wrote %s (%ld training points, q = %ld, %ld %s inputs, %zu trajector%s, %.0f kB): open it in a browser\n",
               file.string().c_str(), static_cast<long>(m->X().rows()), static_cast<long>(q), static_cast<long>(U.rows()),
-              m->mapping().config().approx.c_str(), trajectories.size(), trajectories.size() == 1 ? "y" : "ies",
+              m->mapping().config().approx.c_str(), paths.size(), paths.size() == 1 ? "y" : "ies",
               page.size() / 1024.0);
   return 0;
 }

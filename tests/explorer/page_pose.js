@@ -2,6 +2,8 @@
 // prints what the page computes at the given latent points as JSON:
 //   node page_pose.js explorer.html "x0,x1,...;x0,x1,..."
 //   -> {"points": [{"x": [...], "mean": [59], "variance": v, "joints": [[x, y, z], ...]}, ...]}
+//   node page_pose.js explorer.html --trajectory K
+//   -> {"frames": [joints of frame 0, ...]}: the page's motion along its K-th trajectory
 // The scripts and the data are read from the page itself, so this checks the page a user
 // opens, not copies of its files.
 'use strict';
@@ -13,7 +15,8 @@ function fail(message) {
   process.exit(2);
 }
 
-if (process.argv.length !== 4) fail('usage: node page_pose.js PAGE.html "x0,x1;x0,x1"');
+const along = process.argv[3] === '--trajectory';
+if (process.argv.length !== (along ? 5 : 4)) fail('usage: node page_pose.js PAGE.html "x0,x1;x0,x1" | --trajectory K');
 const html = fs.readFileSync(process.argv[2], 'utf8');
 const data = html.match(/<script id="tclvm-data" type="application\/json">([\s\S]*?)<\/script>/);
 if (!data) fail(process.argv[2] + ': no inline data block (id tclvm-data)');
@@ -24,11 +27,22 @@ for (const m of html.matchAll(/<script>([\s\S]*?)<\/script>/g)) {
 }
 if (scripts === 0) fail(process.argv[2] + ': no inline scripts');
 context.pageData = JSON.parse(data[1]);
-context.points = process.argv[3].split(';').map((p) => p.split(',').map(Number));
-const out = vm.runInContext(`
-  (function () {
-    const model = new tclvm.modelPose.ModelPose(pageData);
-    return points.map((x) => { const p = model.at(x); return { x: x, mean: p.mean, variance: p.variance, joints: p.joints }; });
-  })()`, context);
+let out;
+if (along) {
+  context.k = Number(process.argv[4]);
+  out = vm.runInContext(`
+    (function () {
+      const t = pageData.trajectories[k];
+      if (!t) throw new Error('the page has no trajectory ' + k);
+      return { frames: new tclvm.modelPose.ModelPose(pageData).along(t.X, t.start) };
+    })()`, context);
+} else {
+  context.points = process.argv[3].split(';').map((p) => p.split(',').map(Number));
+  out = vm.runInContext(`
+    (function () {
+      const model = new tclvm.modelPose.ModelPose(pageData);
+      return { points: points.map((x) => { const p = model.at(x); return { x: x, mean: p.mean, variance: p.variance, joints: p.joints }; }) };
+    })()`, context);
+}
 // JSON.stringify writes each double in the shortest form that reads back to it exactly.
-process.stdout.write(JSON.stringify({ points: out }) + '\n');
+process.stdout.write(JSON.stringify(out) + '\n');

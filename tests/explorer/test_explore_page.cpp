@@ -10,6 +10,7 @@
 #include "compute/make_backend.h"
 #include "mocap/bvh.h"
 #include "mocap/kinematics.h"
+#include "mocap/motion.h"
 #include "mocap/pose59.h"
 #include "model/latent_variable_model.h"
 #include "page_tools.h"
@@ -112,6 +113,55 @@ TEST_CASE("the explorer page predicts the C++ pose of a FITC model to 1e-9", "[e
 
 TEST_CASE("the explorer page predicts the C++ pose of an exact GP (U = X) to 1e-9", "[explore][node]") {
   check_page_matches_cpp(tiny_models().full, tiny_models().asf.string());
+}
+
+TEST_CASE("a motion's reconstructed latent path plays in the page as the C++ motion from the same start, to 1e-9",
+          "[explore][node]") {
+  const std::string node = node_or_skip();
+  const auto& tm = tiny_models();
+  const auto dir = temp_dir("explore-reconstruct");
+  const auto r = run_tclvm({"explore", "--model", tm.fitc.string(), "--out", dir.string(), "--reconstruct", tm.amc.string()});
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Contains("reconstructing the latent path of " + tm.amc.string() + " (124 frames)"));
+  const auto page = dir / "explorer.html";
+  const Json d = page_data(page);
+  const Json& t = d.at("trajectories")[0];
+  CHECK(t.at("name").string() == "reconstruction of gen_01.amc");
+  const Eigen::MatrixXd X = t.at("X").matrix();
+  REQUIRE(X.rows() == 124);  // 125 frames, the first dropped by the 59-dim vector
+  CHECK(d.at("motions")[0].at("positions").matrix().rows() == 125);  // the true motion beside it
+  const mocap::Skeleton sk = mocap::read_asf(tm.asf);
+  const mocap::Motion truth = mocap::read_amc(tm.amc, sk);
+  const mocap::Pose59Start start = mocap::pose59_start(truth.channels);
+  CHECK(t.at("start").at("ry_degrees").number() == start.ry_degrees);
+
+  const auto js = run_program(node, {script_path("page_pose.js"), page.string(), "--trajectory", "0"});
+  INFO(js.err);
+  REQUIRE(js.status == 0);
+  const Json frames = Json::parse(js.out, "page_pose.js output").at("frames");
+  REQUIRE(frames.size() == 124);
+  auto cpu = compute::make_backend("cpu");
+  auto m = model::LatentVariableModel::load(*cpu, tm.fitc.string());
+  Eigen::MatrixXd mean;
+  Eigen::VectorXd variance;
+  m->predict(X, mean, variance);
+  const Eigen::MatrixXd joints =
+      mocap::ForwardKinematics(synth::cmu_topology_skeleton()).joint_positions(mocap::pose59_to_channels(mean, start));
+  double worst = 0;
+  for (Eigen::Index f = 0; f < 124; ++f) {
+    const Eigen::MatrixXd j = frames[static_cast<std::size_t>(f)].matrix();
+    for (Eigen::Index k = 0; k < j.rows(); ++k)
+      for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(j(k, c) - joints(f, 3 * k + c)));
+  }
+  CHECK(worst <= 1e-9);
+  // The reconstructed path follows the motion: its root ends near the true root (the model
+  // was trained on this trial), which a path of wrong points would not.
+  const Eigen::Vector3d end_true = truth.channels.row(124).head<3>().transpose();
+  const Eigen::Vector3d end_path(joints(123, 0), joints(123, 1), joints(123, 2));
+  const double travelled = (truth.channels.row(124).head<3>() - truth.channels.row(0).head<3>()).norm();
+  INFO("root end: true " << end_true.transpose() << ", path " << end_path.transpose() << ", travelled " << travelled);
+  CHECK((end_true - end_path).norm() < 0.2 * travelled);
 }
 
 TEST_CASE("tclvm explore carries the sequences, a simulated trajectory and a true motion inline", "[explore]") {

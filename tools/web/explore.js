@@ -7,7 +7,7 @@ tclvm.explore = (function () {
   'use strict';
   const PALETTE = ['#2ca02c', '#9467bd', '#ff7f0e', '#17becf', '#8c564b', '#e377c2', '#bcbd22', '#7f7f7f'];
   const PATH_COLOURS = ['#000000', '#b8860b', '#008b8b', '#8b008b'];
-  const FPS = 30;  // the frame rate a drawn path or trajectory is played at (tclvm simulate's default)
+  const FPS = 30;  // the frame rate of a drawn path, a CSV trajectory, a training sequence (tclvm simulate's default)
 
   function el(tag, attrs, parent) {
     const e = document.createElement(tag);
@@ -118,15 +118,24 @@ tclvm.explore = (function () {
     }
   };
 
-  // The animations on offer: each training sequence, each trajectory, the drawn path.
+  // The animations on offer: the drawn path, each trajectory, each training sequence.
+  // A path plays at `fps` from `start` (the root's {tx, tz, ry_degrees}; default the
+  // origin) after `firstFrame` frames: a reconstruction starts where its motion's root
+  // starts, one frame in (the 59-dim vector drops the first frame), at the motion's rate,
+  // so that it plays in step with the true motion beside it.
+  function animation(name, X, colour, extra) {
+    return Object.assign({ name: name, X: X, colour: colour, fps: FPS, start: undefined, firstFrame: 0 }, extra || {});
+  }
+
   Explorer.prototype.fillAnimations = function () {
     const d = this.data;
     this.animations = [];
-    d.trajectories.forEach((t, i) => this.animations.push({ name: 'trajectory ' + t.name, X: t.X, colour: PATH_COLOURS[(i + 1) % 4] }));
-    if (this.drawn) this.animations.unshift({ name: 'drawn path', X: this.drawn, colour: PATH_COLOURS[0] });
-    d.sequences.forEach((s, i) => this.animations.push({
-      name: 'training sequence ' + (i + 1) + ' (' + s.activity + ')', X: d.X.slice(s.start, s.start + s.length), colour: null
-    }));
+    if (this.drawn) this.animations.push(animation('drawn path', this.drawn, PATH_COLOURS[0]));
+    d.trajectories.forEach((t, i) => this.animations.push(animation(
+      t.start ? t.name : 'trajectory ' + t.name, t.X, PATH_COLOURS[(i + 1) % 4],
+      t.start ? { start: t.start, firstFrame: t.first_frame, fps: t.fps } : {})));
+    d.sequences.forEach((s, i) => this.animations.push(animation(
+      'training sequence ' + (i + 1) + ' (' + s.activity + ')', d.X.slice(s.start, s.start + s.length), null)));
     this.animSelect.innerHTML = '';
     this.animations.forEach((a, i) => el('option', { value: i, textContent: a.name }, this.animSelect));
   };
@@ -134,8 +143,8 @@ tclvm.explore = (function () {
   Explorer.prototype.setAnimation = function (i) {
     this.anim = this.animations[i];
     this.animSelect.value = i;
-    this.anim.frames = this.model.along(this.anim.X);
-    let duration = this.anim.frames.length / FPS;
+    this.anim.frames = this.model.along(this.anim.X, this.anim.start);
+    let duration = (this.anim.frames.length + this.anim.firstFrame) / this.anim.fps;
     for (const m of this.motionViews) duration = Math.max(duration, m.frames.length / m.motion.fps);
     this.player.setDuration(duration);
     this.player.seek(0);
@@ -143,12 +152,12 @@ tclvm.explore = (function () {
 
   Explorer.prototype.showTime = function (t) {
     if (!this.anim) return;
-    const f = Math.min(this.anim.frames.length - 1, Math.floor(t * FPS));
+    const f = Math.max(0, Math.min(this.anim.frames.length - 1, Math.floor(t * this.anim.fps) - this.anim.firstFrame));
     this.frame = f;
     if (!this.hover) this.poseView.draw(this.anim.frames[f], this.anim.name + ', frame ' + (f + 1) + ' / ' + this.anim.frames.length);
     for (const m of this.motionViews) {
       const g = Math.min(m.frames.length - 1, Math.floor(t * m.motion.fps));
-      m.view.draw(m.frames[g], 'true motion ' + m.motion.name + ', frame ' + (g + 1) + ' / ' + m.frames.length);
+      m.view.draw(m.frames[g], m.motion.name + ', frame ' + (g + 1) + ' / ' + m.frames.length);
     }
     this.redraw(false);
   };

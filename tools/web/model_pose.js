@@ -20,10 +20,11 @@ tclvm.modelPose = (function () {
   };
 
   // The motion along latent points (rows): the root moves by the predicted velocities, as
-  // `tclvm simulate` integrates them (data/simulated_motion.h). Returns joints per frame.
-  ModelPose.prototype.along = function (points) {
+  // `tclvm simulate` integrates them (data/simulated_motion.h), from `start` ({tx, tz,
+  // ry_degrees}; default the origin, heading 0). Returns joints per frame.
+  ModelPose.prototype.along = function (points, start) {
     const means = points.map((x) => tclvm.gp.predict(this.data.posterior, x).mean);
-    return tclvm.pose59.toChannels(means, this.data.pose59).map((c) => this.fk.joints(c));
+    return tclvm.pose59.toChannels(means, this.data.pose59, start).map((c) => this.fk.joints(c));
   };
 
   return { ModelPose };
