@@ -260,6 +260,11 @@ int run_explore(const Args& args) {
               file.string().c_str(), static_cast<long>(m->X().rows()), static_cast<long>(q), static_cast<long>(U.rows()),
               m->mapping().config().approx.c_str(), paths.size(), paths.size() == 1 ? "y" : "ies",
               page.size() / 1024.0);
+  if (page.size() > (50u << 20))
+    std::printf("note: the page is large because the posterior is expressed on %ld inputs (Q is %ld x %ld); browsers "
+                "open it slowly and the variance background costs M^2 per grid point. A FITC model (tclvm train -M) "
+                "keeps it small.\n",
+                static_cast<long>(U.rows()), static_cast<long>(U.rows()), static_cast<long>(U.rows()));
   return 0;
 }
 
