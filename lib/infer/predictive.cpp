@@ -19,31 +19,57 @@ Predictive::Predictive(const covariance::Covariance& kernel, PredictiveState sta
 
 Predictive::Predictive(const Predictive& o) : Predictive(*o.kernel_, o.state_) {}
 
-void Predictive::predict(const Eigen::MatrixXd& Xs, Eigen::MatrixXd& mean, Eigen::VectorXd& variance) const {
+void Predictive::check_points(const Eigen::MatrixXd& Xs) const {
   if (Xs.cols() != latent_dim())
     throw Error("Predictive: points have " + std::to_string(Xs.cols()) + " columns, the latent space has " +
                 std::to_string(latent_dim()));
-  const auto X = cpu_.upload(Xs);
-  auto K = cpu_.allocate(Xs.rows(), state_.inputs.rows());
-  auto d = cpu_.allocate(Xs.rows(), 1);
+}
+
+Eigen::MatrixXd Predictive::cross(const compute::DeviceMatrix& X, Index n) const {
+  auto K = cpu_.allocate(n, state_.inputs.rows());
   kernel_->cross(cpu_, X, U_, K);
+  return cpu_.download(K);
+}
+
+void Predictive::predict(const Eigen::MatrixXd& Xs, Eigen::MatrixXd& mean, Eigen::VectorXd& variance) const {
+  check_points(Xs);
+  const auto X = cpu_.upload(Xs);
+  auto d = cpu_.allocate(Xs.rows(), 1);
   kernel_->diag(cpu_, X, d);
-  const Eigen::MatrixXd Kxu = cpu_.download(K);
+  const Eigen::MatrixXd Kxu = cross(X, Xs.rows());
   mean = Kxu * state_.weights;
   variance = cpu_.download(d).col(0) - ((Kxu * state_.Q).cwiseProduct(Kxu)).rowwise().sum();
 }
 
+void Predictive::predict_joint(const Eigen::MatrixXd& Xs, Eigen::MatrixXd& mean, Eigen::MatrixXd& covariance) const {
+  check_points(Xs);
+  const auto X = cpu_.upload(Xs);
+  auto K = cpu_.allocate(Xs.rows(), Xs.rows());
+  kernel_->square(cpu_, X, K);  // the white kernel on its diagonal, as in diag()
+  const Eigen::MatrixXd Kxu = cross(X, Xs.rows());
+  mean = Kxu * state_.weights;
+  covariance = cpu_.download(K) - Kxu * state_.Q * Kxu.transpose();
+  covariance = (0.5 * (covariance + covariance.transpose())).eval();  // exactly symmetric (eval: no aliasing)
+}
+
+namespace {
+void check_dmean(const Eigen::MatrixXd& dmean, Index n, Index D, const char* who) {
+  if (dmean.rows() != n || dmean.cols() != D)
+    throw Error(std::string(who) + ": dmean is " + std::to_string(dmean.rows()) + "x" + std::to_string(dmean.cols()) +
+                " for " + std::to_string(n) + " points of " + std::to_string(D) + " outputs");
+}
+}  // namespace
+
 Eigen::MatrixXd Predictive::gradient(const Eigen::MatrixXd& Xs, const Eigen::MatrixXd& dmean,
                                      const Eigen::VectorXd& dvariance) const {
   const Index n = Xs.rows();
-  if (dmean.rows() != n || dmean.cols() != output_dim() || dvariance.size() != n)
-    throw Error("Predictive::gradient: dmean is " + std::to_string(dmean.rows()) + "x" +
-                std::to_string(dmean.cols()) + " and dvariance has " + std::to_string(dvariance.size()) +
-                " entries for " + std::to_string(n) + " points of " + std::to_string(output_dim()) + " outputs");
+  check_points(Xs);
+  check_dmean(dmean, n, output_dim(), "Predictive::gradient");
+  if (dvariance.size() != n)
+    throw Error("Predictive::gradient: dvariance has " + std::to_string(dvariance.size()) + " entries for " +
+                std::to_string(n) + " points");
   const auto X = cpu_.upload(Xs);
-  auto K = cpu_.allocate(n, state_.inputs.rows());
-  kernel_->cross(cpu_, X, U_, K);
-  const Eigen::MatrixXd Kxu = cpu_.download(K);
+  const Eigen::MatrixXd Kxu = cross(X, n);
   // dL/dK(x, U): through the mean, and through -k Q k^T in the variance.
   const Eigen::MatrixXd G = dmean * state_.weights.transpose() -
                             2.0 * dvariance.asDiagonal() * (Kxu * state_.Q);
@@ -53,6 +79,28 @@ Eigen::MatrixXd Predictive::gradient(const Eigen::MatrixXd& Xs, const Eigen::Mat
   Eigen::VectorXd scratch = Eigen::VectorXd::Zero(kernel_->num_params());
   kernel_->cross_gradient(cpu_, X, U_, Gd, &dX, nullptr, scratch);
   kernel_->diag_gradient(cpu_, X, gd, &dX, scratch);
+  return cpu_.download(dX);
+}
+
+Eigen::MatrixXd Predictive::joint_gradient(const Eigen::MatrixXd& Xs, const Eigen::MatrixXd& dmean,
+                                           const Eigen::MatrixXd& dcovariance) const {
+  const Index n = Xs.rows();
+  check_points(Xs);
+  check_dmean(dmean, n, output_dim(), "Predictive::joint_gradient");
+  if (dcovariance.rows() != n || dcovariance.cols() != n)
+    throw Error("Predictive::joint_gradient: dcovariance is " + std::to_string(dcovariance.rows()) + "x" +
+                std::to_string(dcovariance.cols()) + " for " + std::to_string(n) + " points");
+  const auto X = cpu_.upload(Xs);
+  const Eigen::MatrixXd Kxu = cross(X, n);
+  const Eigen::MatrixXd S = 0.5 * (dcovariance + dcovariance.transpose());
+  // dL/dK(X, U): through the mean, and through -K(X, U) Q K(U, X) (S and Q symmetric).
+  const Eigen::MatrixXd G = dmean * state_.weights.transpose() - 2.0 * S * Kxu * state_.Q;
+  auto Gd = cpu_.upload(G);
+  auto Sd = cpu_.upload(S);
+  auto dX = cpu_.upload(Eigen::MatrixXd::Zero(n, latent_dim()));
+  Eigen::VectorXd scratch = Eigen::VectorXd::Zero(kernel_->num_params());
+  kernel_->cross_gradient(cpu_, X, U_, Gd, &dX, nullptr, scratch);
+  kernel_->square_gradient(cpu_, X, Sd, &dX, scratch);
   return cpu_.download(dX);
 }
 

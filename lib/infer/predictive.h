@@ -2,8 +2,10 @@
 // The GP posterior at new latent points, with gradients with respect to those points:
 //   mean(x) = k(x, U) W,   var(x) = k(x, x) - k(x, U) Q k(U, x),
 // where U are the inputs the posterior is expressed on (the inducing inputs for FITC, the
-// training latents for the full GP). Reconstruction and simulation optimise or step
-// through single latent points, so this runs on the host (CPU backend, n x M blocks).
+// training latents for the full GP), and the joint covariance of n points
+//   cov(X) = K(X, X) - K(X, U) Q K(U, X)   (n x n; its diagonal is var),
+// which the authors' sequence reconstruction uses. Reconstruction and simulation work on
+// short sequences of latent points, so this runs on the host (CPU backend, n x M blocks).
 #include <Eigen/Dense>
 #include <memory>
 
@@ -35,6 +37,12 @@ class Predictive {
   Eigen::MatrixXd gradient(const Eigen::MatrixXd& Xs, const Eigen::MatrixXd& dmean,
                            const Eigen::VectorXd& dvariance) const;
 
+  // mean: n x D, covariance: n x n (of f, without the observation noise).
+  void predict_joint(const Eigen::MatrixXd& Xs, Eigen::MatrixXd& mean, Eigen::MatrixXd& covariance) const;
+  // Given dL/dmean (n x D) and dL/dcovariance (n x n, symmetric), returns dL/dXs (n x q).
+  Eigen::MatrixXd joint_gradient(const Eigen::MatrixXd& Xs, const Eigen::MatrixXd& dmean,
+                                 const Eigen::MatrixXd& dcovariance) const;
+
   const PredictiveState& state() const { return state_; }
 
  private:
@@ -42,6 +50,8 @@ class Predictive {
   PredictiveState state_;
   mutable compute::CpuBackend cpu_;
   compute::DeviceMatrix U_;
+  Eigen::MatrixXd cross(const compute::DeviceMatrix& X, Index n) const;  // K(X, U), n x M
+  void check_points(const Eigen::MatrixXd& Xs) const;
 };
 
 }  // namespace tclvm::infer

@@ -1,7 +1,9 @@
 #include "infer/reconstruct.h"
 
+#include <algorithm>
 #include <cmath>
 
+#include "infer/sequence_likelihood.h"
 #include "optimise/lbfgs.h"
 #include "util/error.h"
 
@@ -91,31 +93,81 @@ Eigen::MatrixXd complete_with_mean(const Predictive& mapping, const Eigen::Matri
   mapping.predict(X, mean, var);
   return observed.mask.select(Y, mean);
 }
+
+// Joint L-BFGS over the T x q trajectory from `start` for an objective f(x, g) of the
+// flattened (column-major) trajectory.
+template <class F>
+Reconstruction optimise_trajectory(const Predictive& mapping, const F& f, const Eigen::MatrixXd& Y,
+                                   const Observed& observed, const Eigen::MatrixXd& start, long iterations) {
+  const Index T = Y.rows(), q = mapping.latent_dim();
+  if (start.rows() != T || start.cols() != q)
+    throw Error("sequence reconstruction: start is " + std::to_string(start.rows()) + "x" +
+                std::to_string(start.cols()) + ", expected " + std::to_string(T) + "x" + std::to_string(q));
+  Eigen::VectorXd x = start.reshaped();
+  Eigen::VectorXd g0;
+  Reconstruction out;
+  out.start = start;
+  out.initial_objective = f(x, g0);
+  // The spread of the start trajectory, or of the mapping's inputs for a single frame.
+  const double spread = T > 1 ? spread_of(start) : spread_of(mapping.state().inputs);
+  const auto summary = optimise::minimise_lbfgs(f, x, quiet_options(iterations, objective_scale(g0, spread)));
+  out.X = x.reshaped(T, q);
+  out.objective = summary.final_objective;
+  out.Y = complete_with_mean(mapping, out.X, Y, observed);
+  return out;
+}
 }  // namespace
+
+Eigen::VectorXd candidate_scores(const Predictive& mapping, double noise, const Eigen::RowVectorXd& y,
+                                 const Eigen::Matrix<bool, 1, Eigen::Dynamic>& present,
+                                 const Eigen::MatrixXd& candidates, double latent_prior_variance) {
+  if (candidates.rows() < 1 || candidates.cols() != mapping.latent_dim())
+    throw Error("reconstruction: candidates are " + std::to_string(candidates.rows()) + "x" +
+                std::to_string(candidates.cols()) + ", need at least one row of " +
+                std::to_string(mapping.latent_dim()));
+  const Index C = candidates.rows();
+  Eigen::VectorXd scores(C);
+  // frame_negative_log_likelihood's density for y at every candidate, in one prediction.
+  Eigen::MatrixXd mean;
+  Eigen::VectorXd var;
+  mapping.predict(candidates, mean, var);
+  const double n = present.cast<double>().sum();
+  for (Index c = 0; c < C; ++c) {
+    const double s = var[c] + noise;
+    if (!(s > 0)) throw NumericalError("reconstruction: predictive variance " + std::to_string(s) +
+                                       " <= 0 at candidate " + std::to_string(c));
+    const double r2 = (y - mean.row(c)).cwiseProduct(present.cast<double>()).squaredNorm();
+    scores[c] = 0.5 * r2 / s + 0.5 * n * std::log(2 * M_PI * s);
+  }
+  if (latent_prior_variance > 0)
+    for (Index c = 0; c < C; ++c) scores[c] += latent_prior(candidates.row(c), latent_prior_variance, nullptr);
+  return scores;
+}
+
+Eigen::MatrixXd best_candidates(const Predictive& mapping, double noise, const Eigen::MatrixXd& Y,
+                                const Observed& observed, const Eigen::MatrixXd& candidates,
+                                double latent_prior_variance) {
+  Eigen::MatrixXd X(Y.rows(), mapping.latent_dim());
+  for (Index t = 0; t < Y.rows(); ++t) {
+    Index best = 0;
+    candidate_scores(mapping, noise, Y.row(t), observed.mask.row(t), candidates, latent_prior_variance).minCoeff(&best);
+    X.row(t) = candidates.row(best);
+  }
+  return X;
+}
 
 Reconstruction reconstruct_points(const Predictive& mapping, const Eigen::MatrixXd& Y, const Observed& observed,
                                   const Eigen::MatrixXd& candidates, const ReconstructionOptions& options) {
   const Index T = Y.rows(), q = mapping.latent_dim();
-  if (candidates.rows() < 1 || candidates.cols() != q)
-    throw Error("point reconstruction: candidates are " + std::to_string(candidates.rows()) + "x" +
-                std::to_string(candidates.cols()) + ", need at least one row of " + std::to_string(q));
   Reconstruction out;
-  out.X.resize(T, q);
+  out.start = best_candidates(mapping, options.noise_variance, Y, observed, candidates, options.latent_prior_variance);
+  out.X = out.start;
   const double spread = spread_of(candidates);
   for (Index t = 0; t < T; ++t) {
     Observed one;
     one.mask = observed.mask.row(t);
     const Eigen::MatrixXd y = Y.row(t);
-    // The candidate whose predictive likelihood of the present columns is highest.
-    Index best = 0;
-    double best_value = INFINITY;
-    for (Index c = 0; c < candidates.rows(); ++c) {
-      const Eigen::MatrixXd xc = candidates.row(c);
-      const double v = frame_negative_log_likelihood(mapping, options.noise_variance, xc, y, one, nullptr) +
-                       latent_prior(xc, options.latent_prior_variance, nullptr);
-      if (v < best_value) best_value = v, best = c;
-    }
-    Eigen::VectorXd x = candidates.row(best).transpose();
+    Eigen::VectorXd x = out.start.row(t).transpose();
     const auto f = [&](const Eigen::VectorXd& xv, Eigen::VectorXd& g) {
       Eigen::MatrixXd dX = Eigen::MatrixXd::Zero(1, q);
       const Eigen::MatrixXd xm = xv.transpose();
@@ -125,7 +177,7 @@ Reconstruction reconstruct_points(const Predictive& mapping, const Eigen::Matrix
       return v;
     };
     Eigen::VectorXd g0;
-    f(x, g0);
+    out.initial_objective += f(x, g0);
     const auto summary = optimise::minimise_lbfgs(f, x, quiet_options(options.iterations, objective_scale(g0, spread)));
     out.X.row(t) = x.transpose();
     out.objective += summary.final_objective;
@@ -168,10 +220,6 @@ Reconstruction reconstruct_sequence(const Predictive& mapping, const DynamicsPre
                                     const Eigen::MatrixXd& Y, const Observed& observed,
                                     const Eigen::MatrixXd& start, const ReconstructionOptions& options) {
   const Index T = Y.rows(), q = mapping.latent_dim();
-  if (start.rows() != T || start.cols() != q)
-    throw Error("sequence reconstruction: start is " + std::to_string(start.rows()) + "x" +
-                std::to_string(start.cols()) + ", expected " + std::to_string(T) + "x" + std::to_string(q));
-  Eigen::VectorXd x = start.reshaped();
   const auto f = [&](const Eigen::VectorXd& xv, Eigen::VectorXd& g) {
     const Eigen::MatrixXd X = xv.reshaped(T, q);
     Eigen::MatrixXd dX = Eigen::MatrixXd::Zero(T, q);
@@ -181,16 +229,47 @@ Reconstruction reconstruct_sequence(const Predictive& mapping, const DynamicsPre
     g = dX.reshaped();
     return v;
   };
-  Eigen::VectorXd g0;
-  f(x, g0);
-  // The spread of the start trajectory, or of the mapping's inputs for a single frame.
-  const double spread = T > 1 ? spread_of(start) : spread_of(mapping.state().inputs);
-  const auto summary = optimise::minimise_lbfgs(f, x, quiet_options(options.iterations, objective_scale(g0, spread)));
-  Reconstruction out;
-  out.X = x.reshaped(T, q);
-  out.objective = summary.final_objective;
-  out.Y = complete_with_mean(mapping, out.X, Y, observed);
-  return out;
+  return optimise_trajectory(mapping, f, Y, observed, start, options.iterations);
+}
+
+Reconstruction reconstruct_authors(const Predictive& mapping, const DynamicsPredictive& dynamics,
+                                   const Eigen::MatrixXd& Y, const Observed& observed,
+                                   const Eigen::MatrixXd& candidates, const ReconstructionOptions& options) {
+  const Index T = Y.rows(), q = mapping.latent_dim();
+  // fgplvmPointLogLikelihood ranks the inducing points; no prior beside the dynamics.
+  const Eigen::MatrixXd start = best_candidates(mapping, options.noise_variance, Y, observed, candidates, 0);
+  const auto f = [&](const Eigen::VectorXd& xv, Eigen::VectorXd& g) {
+    const Eigen::MatrixXd X = xv.reshaped(T, q);
+    Eigen::MatrixXd dX = Eigen::MatrixXd::Zero(T, q);
+    const double v = sequence_negative_log_likelihood(mapping, options.noise_variance, X, Y, observed, &dX) +
+                     dynamics_sequence_negative_log_likelihood(dynamics, X, &dX);
+    g = dX.reshaped();
+    return v;
+  };
+  return optimise_trajectory(mapping, f, Y, observed, start, options.iterations);
+}
+
+DynamicsChoice choose_dynamics(const Predictive& mapping, const std::vector<DynamicsPredictive>& dynamics,
+                               const Eigen::MatrixXd& Y, const Observed& observed,
+                               const Eigen::MatrixXd& candidates, const ReconstructionOptions& options) {
+  if (dynamics.empty()) throw Error("choose dynamics: no candidate dynamics given");
+  if (observed.rows() != Y.rows()) throw Error("choose dynamics: the mask and Y differ in rows");
+  std::vector<Index> rows;
+  for (Index t = 0; t < Y.rows(); ++t)
+    if (observed.complete(t)) rows.push_back(t);
+  if (rows.size() < 2)
+    throw Error("choose dynamics: the test sequence has " + std::to_string(rows.size()) +
+                " complete frame(s); at least two are needed to tell the activities apart");
+  DynamicsChoice choice;
+  choice.frames = static_cast<Index>(rows.size());
+  const Eigen::MatrixXd Yc = Y(rows, Eigen::all);
+  Observed all;
+  all.mask.setConstant(Yc.rows(), Yc.cols(), true);
+  for (const auto& d : dynamics)
+    choice.objective.push_back(reconstruct_authors(mapping, d, Yc, all, candidates, options).objective);
+  choice.chosen = static_cast<std::size_t>(
+      std::min_element(choice.objective.begin(), choice.objective.end()) - choice.objective.begin());
+  return choice;
 }
 
 }  // namespace tclvm::infer

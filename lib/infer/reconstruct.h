@@ -3,13 +3,19 @@
 // sequence are missing; find latent points that explain the present columns and predict
 // the missing ones by the posterior mean.
 //
-// Two procedures:
-//  - point (the authors'): each incomplete frame on its own. Its latent point starts at the
-//    candidate (the inducing inputs) whose predictive likelihood of the present columns is
-//    highest and is optimised for that likelihood;
-//  - sequence (beyond the paper): the latent trajectory of the whole test sequence,
-//    complete frames included, is optimised jointly under the learned dynamics, so that
-//    neighbouring frames inform each other; it starts from the point solution.
+// Three procedures, each starting every frame at the candidate (the inducing inputs) whose
+// predictive likelihood of its present columns is highest:
+//  - authors (GPmat's fgplvmOptimiseSequence, the published Table 1 procedure): the latent
+//    points of the whole test sequence are optimised jointly for the sequence likelihood
+//    of sequence_likelihood.h -- the present values under the *joint* T x T posterior
+//    covariance of the test points, plus the dynamics' likelihood of the latent sequence
+//    with the joint covariance of its steps; no Gaussian latent prior;
+//  - per-frame (GPmat's fgplvmOptimisePoint fallback): each frame on its own, for its
+//    present columns' likelihood with the per-frame variance;
+//  - sequence (a variant): the whole trajectory jointly, from the per-frame solution, for
+//    the per-frame likelihoods plus the dynamics' per-step likelihoods -- the authors'
+//    objective with every off-diagonal posterior covariance dropped (frames and steps
+//    independent given X), and with the latent prior.
 #include <Eigen/Dense>
 #include <optional>
 #include <vector>
@@ -45,10 +51,22 @@ struct ReconstructionOptions {
 struct Reconstruction {
   Eigen::MatrixXd X;      // T x q latent trajectory
   Eigen::MatrixXd Y;      // T x D: present entries as given, missing ones predicted
+  Eigen::MatrixXd start;  // T x q where the optimisation started
+  double initial_objective = 0;  // the procedure's objective at `start`
   double objective = 0;   // final value of the procedure's objective
 };
 
-// The authors' procedure. Complete frames get the best candidate, optimised on all columns.
+// -log p(present columns of frame y | x = candidate c) (+ the latent prior when v > 0) for
+// every candidate: how each procedure ranks its starts.
+Eigen::VectorXd candidate_scores(const Predictive& mapping, double noise_variance, const Eigen::RowVectorXd& y,
+                                 const Eigen::Matrix<bool, 1, Eigen::Dynamic>& present,
+                                 const Eigen::MatrixXd& candidates, double latent_prior_variance);
+// Each frame's best-scoring candidate (T x q).
+Eigen::MatrixXd best_candidates(const Predictive& mapping, double noise_variance, const Eigen::MatrixXd& Y,
+                                const Observed& observed, const Eigen::MatrixXd& candidates,
+                                double latent_prior_variance);
+
+// The per-frame procedure. Complete frames get the best candidate, optimised on all columns.
 Reconstruction reconstruct_points(const Predictive& mapping, const Eigen::MatrixXd& Y,
                                   const Observed& observed, const Eigen::MatrixXd& candidates,
                                   const ReconstructionOptions& options);
@@ -65,9 +83,28 @@ struct DynamicsPredictive {
 double dynamics_negative_log_likelihood(const DynamicsPredictive& dyn, const Eigen::MatrixXd& X,
                                         Eigen::MatrixXd* dX);
 
-// Joint optimisation of the whole trajectory from `start` (the point solution).
+// The sequence variant: joint optimisation of the whole trajectory from `start` (the
+// per-frame solution).
 Reconstruction reconstruct_sequence(const Predictive& mapping, const DynamicsPredictive& dynamics,
                                     const Eigen::MatrixXd& Y, const Observed& observed,
                                     const Eigen::MatrixXd& start, const ReconstructionOptions& options);
+
+// The authors' procedure (options.latent_prior_variance is not used: their objective has
+// no latent prior; options.iterations are the L-BFGS evaluations of the joint optimisation).
+Reconstruction reconstruct_authors(const Predictive& mapping, const DynamicsPredictive& dynamics,
+                                   const Eigen::MatrixXd& Y, const Observed& observed,
+                                   const Eigen::MatrixXd& candidates, const ReconstructionOptions& options);
+
+// Which activity's dynamics a test sequence follows: the authors' procedure on its
+// complete frames alone under each candidate dynamics; the lowest final objective (the
+// best joint explanation of those frames) wins. Needs at least two complete frames.
+struct DynamicsChoice {
+  std::size_t chosen = 0;
+  std::vector<double> objective;  // per candidate, on the complete frames
+  Index frames = 0;               // complete frames used
+};
+DynamicsChoice choose_dynamics(const Predictive& mapping, const std::vector<DynamicsPredictive>& dynamics,
+                               const Eigen::MatrixXd& Y, const Observed& observed,
+                               const Eigen::MatrixXd& candidates, const ReconstructionOptions& options);
 
 }  // namespace tclvm::infer

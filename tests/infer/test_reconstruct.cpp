@@ -6,43 +6,16 @@
 
 #include "covariance/rbf.h"
 #include "infer/reconstruct.h"
+#include "infer/reconstruct_fixture.h"
 #include "util/error.h"
 #include "util/gradient_check.h"
 
 using namespace tclvm;
 using namespace tclvm::infer;
 
-namespace {
-// Latent points on a circle, poses a smooth function of them.
-Eigen::MatrixXd circle(Index n, double offset) {
-  Eigen::MatrixXd X(n, 2);
-  for (Index i = 0; i < n; ++i) {
-    const double a = 2 * M_PI * (i + offset) / n;
-    X.row(i) << std::cos(a), std::sin(a);
-  }
-  return X;
-}
-Eigen::MatrixXd poses(const Eigen::MatrixXd& X) {
-  Eigen::MatrixXd Y(X.rows(), 6);
-  for (Index i = 0; i < X.rows(); ++i) {
-    const double a = X(i, 0), b = X(i, 1);
-    Y.row(i) << a, b, a * b, a * a - b * b, std::sin(2 * a), 0.5 * a + b;
-  }
-  return Y;
-}
-// The exact GP posterior on (X, Y): W = (K + s I)^-1 Y, Q = (K + s I)^-1.
-PredictiveState exact_state(const covariance::Covariance& k, const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y,
-                            double noise) {
-  compute::CpuBackend cpu;
-  auto Xd = cpu.upload(X);
-  auto K = cpu.allocate(X.rows(), X.rows());
-  k.cross(cpu, Xd, Xd, K);
-  Eigen::MatrixXd C = cpu.download(K);
-  C.diagonal().array() += noise;
-  const Eigen::MatrixXd Ci = C.inverse();
-  return {X, Ci * Y, Ci};
-}
-}  // namespace
+using test::circle;
+using test::exact_state;
+using test::poses;
 
 TEST_CASE("frame and dynamics likelihood gradients match finite differences", "[infer][reconstruct][gradient]") {
   covariance::Rbf k(2, 2.0, 1.0);
