@@ -37,7 +37,7 @@ struct Score {
 
 int run(int argc, char** argv) {
   const auto wall0 = std::chrono::steady_clock::now();
-  std::string list = "25,50,100,200,400,800", out_dir, device, select_by = "point";
+  std::string list = "25,50,100,200,400,800", out_dir, device, select_by = "per-frame";
   std::optional<std::string> data_dir;
   int q = 3, validation = 3;
   unsigned seed = 1;
@@ -46,19 +46,19 @@ int run(int argc, char** argv) {
   po::options_description opts(
       "inducing_sweep: the missing-data task against the number of inducing points M\n"
       "usage: inducing_sweep [--inducing-list 25,50,100,200,400,800] [--latent-dim 3] [--iterations K]\n"
-      "                      [--select-m [--validation-trials 3] [--select-by point|sequence]] [--data DIR] [--out DIR]\n"
+      "                      [--select-m [--validation-trials 3] [--select-by per-frame|sequence]] [--data DIR] [--out DIR]\n"
       "options");
   opts.add_options()("help,h", "print this help")
       ("inducing-list", po::value<std::string>(&list)->default_value(list), "the M values (comma-separated)")
       ("latent-dim", po::value<int>(&q)->default_value(3), "latent dimension q")
       ("iterations", po::value<long>(&iterations)->default_value(1000), "L-BFGS evaluations of training per M")
       ("reconstruction-iterations", po::value<long>(&recon_iterations)->default_value(200),
-       "L-BFGS evaluations per frame (point) or per trajectory (sequence)")
+       "L-BFGS evaluations per frame (per-frame) or per trajectory (sequence)")
       ("seed", po::value<unsigned>(&seed)->default_value(1), "seed of the MLP back-constraint's random hidden layer")
       ("device", po::value<std::string>(&device)->default_value(""), "cpu | opencl | opencl:P:D (default $TCLVM_DEVICE or the faster)")
       ("select-m", po::bool_switch(&select_m), "pick M by the error on held-out training walks (trained without them)")
       ("validation-trials", po::value<int>(&validation)->default_value(3), "how many of the training set's last walks --select-m holds out")
-      ("select-by", po::value<std::string>(&select_by)->default_value("point"), "the reconstruction whose validation error picks M: point | sequence")
+      ("select-by", po::value<std::string>(&select_by)->default_value("per-frame"), "the reconstruction whose validation error picks M: per-frame | sequence")
       ("data", po::value<std::string>(), "CMU subject-35 folder; default $TCLVM_DATA, else the embedded generated gait")
       ("no-plots", po::bool_switch(&no_plots), "do not run the plot script")
       ("out", po::value<std::string>(&out_dir)->default_value("./out"), "folder for inducing_sweep.csv (rows are appended) and the plot");
@@ -82,8 +82,8 @@ int run(int argc, char** argv) {
     std::cerr << "inducing_sweep: " << e.what() << "\n";
     return 2;
   }
-  if (select_by != "point" && select_by != "sequence") {
-    std::cerr << "inducing_sweep: --select-by " << select_by << ": accepted values are point, sequence\n";
+  if (select_by != "per-frame" && select_by != "sequence") {
+    std::cerr << "inducing_sweep: --select-by " << select_by << ": accepted values are per-frame, sequence\n";
     return 2;
   }
   if (q < 1 || iterations < 1 || recon_iterations < 1 || validation < 1) {
@@ -111,6 +111,7 @@ int run(int argc, char** argv) {
     o.seed = seed;
     o.device = device;
     o.reconstruction_iterations = recon_iterations;
+    o.authors = false;  // the sweep compares the per-frame and sequence reconstructions (as README reports)
     o.progress_every = 100;
     o.log = &std::cout;
     return o;
@@ -139,15 +140,15 @@ int run(int argc, char** argv) {
         const auto rs = model.reconstruct(t);
         for (const auto& r : rs) {
           const auto e = experiments::score(t, r);
-          Score& s = r.reconstruction.rfind("point", 0) == 0 ? point : seq;
+          Score& s = r.reconstruction.rfind("per-frame", 0) == 0 ? point : seq;
           s.leg += e[0] / tasks.size(), s.body += e[1] / tasks.size();
         }
       }
-      row("validation", M, "point", point, model.train_seconds(), model.evaluations());
+      row("validation", M, "per-frame", point, model.train_seconds(), model.evaluations());
       row("validation", M, "sequence", seq, model.train_seconds(), model.evaluations());
-      std::printf("validation M=%-4d point leg %.2f body %.2f | sequence leg %.2f body %.2f | train %.1f s\n", M, point.leg,
+      std::printf("validation M=%-4d per-frame leg %.2f body %.2f | sequence leg %.2f body %.2f | train %.1f s\n", M, point.leg,
                   point.body, seq.leg, seq.body, model.train_seconds());
-      const double v = (select_by == "point" ? point : seq).mean();
+      const double v = (select_by == "per-frame" ? point : seq).mean();
       if (v < best) best = v, selected = M;
     }
     std::printf("selected M = %d (lowest mean of leg and body validation error, %s reconstruction)\n", *selected,
@@ -171,9 +172,9 @@ int run(int argc, char** argv) {
       lines.push_back({M, r.reconstruction, s, model.train_seconds(), model.train_seconds() / std::max<long>(model.evaluations(), 1)});
     }
   }
-  std::printf("\n%-5s %-8s %7s %7s %9s %9s\n", "M", "recon", "leg", "body", "train s", "s/eval");
+  std::printf("\n%-5s %-9s %7s %7s %9s %9s\n", "M", "recon", "leg", "body", "train s", "s/eval");
   for (const auto& l : lines)
-    std::printf("%-5d %-8s %7.2f %7.2f %9.1f %9.4f%s\n", l.M, l.recon.c_str(), l.s.leg, l.s.body, l.train, l.per_eval,
+    std::printf("%-5d %-9s %7.2f %7.2f %9.1f %9.4f%s\n", l.M, l.recon.c_str(), l.s.leg, l.s.body, l.train, l.per_eval,
                 selected && *selected == l.M ? "   <- selected by validation" : "");
   std::printf("(test %s; RMS degrees; q = %d, %ld iterations)\n", p.test.name.c_str(), q, iterations);
   std::cout << "wrote " << csv.string() << "\n";

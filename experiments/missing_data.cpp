@@ -1,9 +1,9 @@
 // The missing-data experiment of the paper (Table 1): remove the right leg or the upper
 // body from the test trial from a given frame on, predict them with the nearest-neighbour
 // baseline and/or the GP-LVM (the published configuration, reconstructed by the authors'
-// per-frame procedure and by a sequence-aware one), report RMS errors in degrees beside
-// the published values, append every row to DIR/missing_data.csv, and plot true and
-// predicted trajectories of a few removed angles.
+// sequence procedure, the per-frame one and the sequence variant), report RMS errors in
+// degrees beside the published values, write every row to DIR/missing_data.csv (naming
+// data, test trial and gap), and plot true and predicted trajectories of removed angles.
 #include <algorithm>
 #include <boost/program_options.hpp>
 #include <chrono>
@@ -14,6 +14,7 @@
 #include <iostream>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -64,26 +65,30 @@ struct Row {
   std::vector<double> rms;  // leg, body
 };
 
-const char* kHeader = "%-18s %3s %4s %-9s %5s %7s %7s   %-13s %9s\n";
+const char* kHeader = "%-18s %3s %4s %-10s %-5s %5s %7s %7s   %-13s %9s\n";
 
 void print_row(const Row& row, bool paper_setting) {
   const auto& r = row.r;
   const auto pub = published(r.method, r.latent_dim);
   std::printf(kHeader, r.method == "nn" ? "nearest neighbour" : "GP-LVM", r.latent_dim ? std::to_string(*r.latent_dim).c_str() : "-",
               r.inducing ? std::to_string(*r.inducing).c_str() : "-", r.reconstruction.empty() ? "-" : r.reconstruction.c_str(),
-              r.seed ? std::to_string(*r.seed).c_str() : "-", fixed2(row.rms[0]).c_str(), fixed2(row.rms[1]).c_str(),
+              r.dynamics.empty() ? "-" : r.dynamics.c_str(), r.seed ? std::to_string(*r.seed).c_str() : "-", fixed2(row.rms[0]).c_str(), fixed2(row.rms[1]).c_str(),
               (paper_setting && pub) ? (fixed2(pub->leg) + " / " + fixed2(pub->body)).c_str() : "",
               fixed2(r.train_seconds).c_str());
   std::fflush(stdout);
 }
 
-void append_row(const std::filesystem::path& csv, const Row& row) {
+// Every row names its data, test trial and gap (1-based first removed frame), so rows of
+// different runs cannot be mistaken for each other even when appended.
+void append_row(const std::filesystem::path& csv, const data::MissingDataProtocol& p, const Row& row) {
   const auto& r = row.r;
   experiments::append_csv_row(
-      csv, {"method", "latent_dim", "inducing", "leg_rms_deg", "body_rms_deg", "train_seconds", "reconstruction", "seed"},
-      {r.method, r.latent_dim ? std::to_string(*r.latent_dim) : "", r.inducing ? std::to_string(*r.inducing) : "",
-       experiments::csv_number(row.rms[0]), experiments::csv_number(row.rms[1]), experiments::csv_number(r.train_seconds),
-       r.reconstruction, r.seed ? std::to_string(*r.seed) : ""});
+      csv, {"data", "test_sequence", "missing_from", "method", "latent_dim", "inducing", "reconstruction", "dynamics",
+            "seed", "leg_rms_deg", "body_rms_deg", "train_seconds"},
+      {p.source, p.test.name, std::to_string(p.missing_from + 1), r.method,
+       r.latent_dim ? std::to_string(*r.latent_dim) : "", r.inducing ? std::to_string(*r.inducing) : "",
+       r.reconstruction, r.dynamics, r.seed ? std::to_string(*r.seed) : "", experiments::csv_number(row.rms[0]),
+       experiments::csv_number(row.rms[1]), experiments::csv_number(r.train_seconds)});
 }
 
 // Long-format trajectories for the plot script: one line per (set, column, test frame),
@@ -121,17 +126,18 @@ void write_trajectories(const std::filesystem::path& file, const data::MissingDa
 
 int run(int argc, char** argv) {
   const auto wall0 = std::chrono::steady_clock::now();
-  std::string method, out_dir, latent_dims = "3,4,5", reconstruction = "both", device;
+  std::string method, out_dir, latent_dims = "3,4,5", reconstruction = "all", device;
   std::optional<std::string> data_dir;
   int test_sequence = 29, inducing = 0, seeds = 1, point_starts = 1;
   unsigned seed = 1;
   long missing_from = 63, iterations = 1000, recon_iterations = 200;
-  bool no_plots = false;
+  bool no_plots = false, append = false;
   po::options_description opts(
       "missing_data: the missing-data experiment (Table 1 of the paper)\n"
       "usage: missing_data --method nn|gplvm|all [--latent-dims 3,4,5] [--inducing M] [--iterations K]\n"
-      "                    [--reconstruction point|sequence|both] [--seed S] [--seeds N] [--device D]\n"
-      "                    [--data DIR] [--test-sequence NN] [--missing-from FRAME] [--out DIR]\n"
+      "                    [--reconstruction authors,per-frame,sequence|all] [--seed S] [--seeds N]\n"
+      "                    [--device D] [--data DIR] [--test-sequence NN] [--missing-from FRAME]\n"
+      "                    [--out DIR] [--append]\n"
       "options");
   opts.add_options()("help,h", "print this help")
       ("method", po::value<std::string>(&method)->required(), ("reconstruction method; accepted: " + join(experiments::accepted_methods())).c_str())
@@ -139,12 +145,14 @@ int run(int argc, char** argv) {
       ("inducing", po::value<int>(&inducing)->default_value(0), "inducing points M in the mapping and the dynamics "
                                                                "(0: the protocol's, 200 for q = 4, else 100)")
       ("iterations", po::value<long>(&iterations)->default_value(1000), "L-BFGS evaluations of training")
-      ("reconstruction", po::value<std::string>(&reconstruction)->default_value("both"),
-       "GP-LVM reconstruction: point (the authors' per-frame procedure) | sequence (joint, under the dynamics) | both")
+      ("reconstruction", po::value<std::string>(&reconstruction)->default_value("all"),
+       "GP-LVM reconstructions, comma-separated: authors (the published procedure: the whole test sequence jointly, "
+       "joint posterior covariance + dynamics) | per-frame (each frame alone) | sequence (per-frame likelihoods + "
+       "per-step dynamics, from the per-frame solution) | all")
       ("reconstruction-iterations", po::value<long>(&recon_iterations)->default_value(200),
-       "L-BFGS evaluations per frame (point) or per trajectory (sequence)")
+       "L-BFGS evaluations per frame (per-frame) or per trajectory (authors, sequence)")
       ("point-starts", po::value<int>(&point_starts)->default_value(1),
-       "per-frame optimisation from the K best inducing points, best optimum kept (1: the authors' procedure)")
+       "per-frame optimisation from the K best inducing points, best optimum kept (1: the best one only)")
       ("seed", po::value<unsigned>(&seed)->default_value(1), "seed of the MLP back-constraint's random hidden layer")
       ("seeds", po::value<int>(&seeds)->default_value(1), "train each q with seeds S, S+1, ..., S+N-1 and report mean and spread")
       ("device", po::value<std::string>(&device)->default_value(""), "cpu | opencl | opencl:P:D (default $TCLVM_DEVICE or the faster)")
@@ -154,7 +162,8 @@ int run(int argc, char** argv) {
       ("missing-from", po::value<long>(&missing_from)->default_value(63),
        "1-based frame of the test trial's 59-dim sequence from which the parts are removed")
       ("no-plots", po::bool_switch(&no_plots), "write the trajectory CSVs but do not run the plot script")
-      ("out", po::value<std::string>(&out_dir)->default_value("./out"), "folder for missing_data.csv (rows are appended), trajectories and plots");
+      ("out", po::value<std::string>(&out_dir)->default_value("./out"), "folder for missing_data.csv, trajectories and plots")
+      ("append", po::bool_switch(&append), "append the rows to an existing missing_data.csv (default: the run writes it anew)");
   po::variables_map vm;
   try {
     po::store(po::command_line_parser(argc, argv).options(opts).run(), vm);
@@ -173,9 +182,22 @@ int run(int argc, char** argv) {
     std::cerr << "missing_data: --method " << method << ": accepted values are " << join(accepted) << "\n";
     return 2;
   }
-  if (reconstruction != "point" && reconstruction != "sequence" && reconstruction != "both") {
-    std::cerr << "missing_data: --reconstruction " << reconstruction << ": accepted values are point, sequence, both\n";
-    return 2;
+  std::set<std::string> procedures;
+  {
+    std::stringstream list(reconstruction);
+    for (std::string r; std::getline(list, r, ',');) {
+      if (r == "all") procedures.insert({"authors", "per-frame", "sequence"});
+      else if (r == "authors" || r == "per-frame" || r == "sequence") procedures.insert(r);
+      else {
+        std::cerr << "missing_data: --reconstruction " << reconstruction << ": '" << r
+                  << "' is not one of authors, per-frame, sequence, all\n";
+        return 2;
+      }
+    }
+    if (procedures.empty()) {
+      std::cerr << "missing_data: --reconstruction is empty; accepted: authors, per-frame, sequence, all\n";
+      return 2;
+    }
   }
   if (iterations < 1 || recon_iterations < 1 || seeds < 1 || inducing < 0 || point_starts < 1) {
     std::cerr << "missing_data: --iterations, --reconstruction-iterations and --seeds and --point-starts must be >= 1, --inducing >= 0\n";
@@ -216,11 +238,12 @@ int run(int argc, char** argv) {
 
   const std::filesystem::path out = out_dir;
   const std::filesystem::path csv = out / "missing_data.csv";
+  if (experiments::begin_csv(csv, append)) std::cout << "replacing " << csv.string() << " (--append keeps its rows)\n";
   std::vector<Row> rows;
   const auto record = [&](experiments::Reconstruction r) {
     Row row{std::move(r), {}};
     row.rms = experiments::score(p, row.r);
-    append_row(csv, row);
+    append_row(csv, p, row);
     rows.push_back(std::move(row));
   };
 
@@ -240,8 +263,9 @@ int run(int argc, char** argv) {
         o.iterations = iterations;
         o.seed = seed + static_cast<unsigned>(k);
         o.device = device;
-        o.point = reconstruction != "sequence";
-        o.sequence = reconstruction != "point";
+        o.authors = procedures.count("authors") > 0;
+        o.per_frame = procedures.count("per-frame") > 0;
+        o.sequence = procedures.count("sequence") > 0;
         o.reconstruction_iterations = recon_iterations;
         o.point_starts = point_starts;
         o.log = &std::cout;
@@ -251,7 +275,7 @@ int run(int argc, char** argv) {
         auto rs = experiments::gplvm(p, o);
         for (const auto& r : rs) {
           record(r);
-          std::printf("  %-8s reconstruction: leg %s, body %s (%.1f s)\n", r.reconstruction.c_str(),
+          std::printf("  %-9s reconstruction: leg %s, body %s (%.1f s)\n", r.reconstruction.c_str(),
                       fixed2(rows.back().rms[0]).c_str(), fixed2(rows.back().rms[1]).c_str(), r.reconstruct_seconds);
         }
         if (k == 0) first_seed[q] = std::move(rs);
@@ -260,7 +284,8 @@ int run(int argc, char** argv) {
   }
 
   std::printf("\n");
-  std::printf(kHeader, "method", "q", "M", "recon", "seed", "leg", "body", paper_setting ? "published" : "", "train s");
+  std::printf(kHeader, "method", "q", "M", "recon", "dyn", "seed", "leg", "body", paper_setting ? "published" : "",
+              "train s");
   for (const auto& row : rows) print_row(row, paper_setting);
   if (seeds > 1) {
     std::printf("\nover %d seeds (mean +- standard deviation, min .. max):\n", seeds);
@@ -280,7 +305,7 @@ int run(int argc, char** argv) {
         stats[c][1] = n > 1 ? std::sqrt(std::max(0.0, (ss - n * mean * mean) / (n - 1))) : 0;
         stats[c][2] = lo, stats[c][3] = hi;
       }
-      std::printf("GP-LVM q=%d %-8s leg %.2f +- %.2f (%.2f .. %.2f)   body %.2f +- %.2f (%.2f .. %.2f)\n", key.first,
+      std::printf("GP-LVM q=%d %-9s leg %.2f +- %.2f (%.2f .. %.2f)   body %.2f +- %.2f (%.2f .. %.2f)\n", key.first,
                   key.second.c_str(), stats[0][0], stats[0][1], stats[0][2], stats[0][3], stats[1][0], stats[1][1],
                   stats[1][2], stats[1][3]);
     }

@@ -23,7 +23,7 @@ def main(argv):
             rows[(r["split"], int(r["inducing"]), r["reconstruction"])] = r
     fig, (ax, at) = plt.subplots(1, 2, figsize=(11, 4))
     for split, ls in (("test", "-"), ("validation", ":")):
-        for recon, marker in (("point", "o"), ("sequence", "s")):
+        for recon, marker in (("per-frame", "o"), ("sequence", "s")):
             Ms = sorted(M for (s, M, rc) in rows if s == split and rc == recon)
             if not Ms:
                 continue
@@ -37,8 +37,8 @@ def main(argv):
     ax.set_title("missing-data error")
     Ms = sorted({M for (s, M, rc) in rows if s == "test"})
     if Ms:
-        tr = [float(rows[(("test", M, "point") if ("test", M, "point") in rows else ("test", M, "sequence"))]["train_seconds"]) for M in Ms]
-        pe = [float(rows[(("test", M, "point") if ("test", M, "point") in rows else ("test", M, "sequence"))]["seconds_per_evaluation"]) for M in Ms]
+        tr = [float(rows[(("test", M, "per-frame") if ("test", M, "per-frame") in rows else ("test", M, "sequence"))]["train_seconds"]) for M in Ms]
+        pe = [float(rows[(("test", M, "per-frame") if ("test", M, "per-frame") in rows else ("test", M, "sequence"))]["seconds_per_evaluation"]) for M in Ms]
         at.plot(Ms, tr, marker="o", color="k", label="training (s)")
         at.set_xscale("log")
         at.set_yscale("log")

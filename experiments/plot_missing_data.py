@@ -17,8 +17,9 @@ import numpy as np
 WANTED = {"leg": ["rfemur.rx", "rtibia.rx"], "body": ["rhumerus.rz", "thorax.rx"]}
 STYLE = {"true": dict(color="k", lw=2.0, label="true"),
          "nn": dict(color="tab:orange", lw=1.2, ls="--", label="nearest neighbour"),
-         "gplvm_point": dict(color="tab:blue", lw=1.2, label="GP-LVM (authors' procedure)"),
-         "gplvm_sequence": dict(color="tab:green", lw=1.2, label="GP-LVM (sequence-aware)")}
+         "gplvm_authors": dict(color="tab:red", lw=1.4, label="GP-LVM (authors' procedure)"),
+         "gplvm_per-frame": dict(color="tab:blue", lw=1.0, label="GP-LVM (per-frame)"),
+         "gplvm_sequence": dict(color="tab:green", lw=1.0, label="GP-LVM (sequence variant)")}
 
 
 def main(argv):

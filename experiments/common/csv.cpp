@@ -31,6 +31,13 @@ std::string line_of(const std::vector<std::string>& fields) {
 }
 }  // namespace
 
+bool begin_csv(const fs::path& file, bool append) {
+  std::error_code ec;
+  if (append || !fs::exists(file, ec)) return false;
+  if (!fs::remove(file, ec) || ec) throw Error("cannot replace " + file.string() + ": " + ec.message());
+  return true;
+}
+
 std::string csv_number(double v) { return mocap::text::format_double(v); }
 
 void append_csv_row(const fs::path& file, const std::vector<std::string>& header, const std::vector<std::string>& row) {

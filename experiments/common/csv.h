@@ -1,6 +1,7 @@
 #pragma once
-// Result files of the experiment drivers: one CSV per experiment, rows appended run
-// after run, the header written when the file is new.
+// Result files of the experiment drivers: one CSV per experiment. A run starts its file
+// anew (begin_csv) unless told to append; rows are then appended one by one, the header
+// written when the file is new, so an interrupted run keeps the rows it finished.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -13,6 +14,11 @@ namespace tclvm::experiments {
 // quotes or newlines are quoted.
 void append_csv_row(const std::filesystem::path& file, const std::vector<std::string>& header,
                     const std::vector<std::string>& row);
+
+// The start of a run's result file: without `append` an existing file is removed (its
+// rows would otherwise mix with this run's); with it, the rows go after the old ones
+// (append_csv_row still refuses a different header). Returns whether a file was removed.
+bool begin_csv(const std::filesystem::path& file, bool append);
 
 // A double as the shortest text that reads back to it ("" for none).
 std::string csv_number(double v);

@@ -11,6 +11,7 @@
 #include "infer/predictive.h"
 #include "infer/reconstruct.h"
 #include "model/gpdm_prior.h"
+#include "model/model_info.h"
 #include "model/model_builder.h"
 #include "optimise/train.h"
 #include "util/error.h"
@@ -47,12 +48,10 @@ infer::Reconstruction multistart_points(const infer::Predictive& mapping, const 
     infer::Observed one;
     one.mask = observed.mask.row(t);
     const Eigen::MatrixXd y = Y.row(t);
+    const Eigen::VectorXd scores = infer::candidate_scores(mapping, ro.noise_variance, y.row(0), one.mask.row(0),
+                                                           candidates, ro.latent_prior_variance);
     std::vector<std::pair<double, Index>> ranked;
-    for (Index c = 0; c < C; ++c) {
-      const Eigen::MatrixXd xc = candidates.row(c);
-      const double prior = ro.latent_prior_variance > 0 ? 0.5 * xc.squaredNorm() / ro.latent_prior_variance : 0;
-      ranked.push_back({infer::frame_negative_log_likelihood(mapping, ro.noise_variance, xc, y, one, nullptr) + prior, c});
-    }
+    for (Index c = 0; c < C; ++c) ranked.push_back({scores[c], c});
     std::sort(ranked.begin(), ranked.end());
     double best = INFINITY;
     for (Index k = 0; k < std::min<Index>(starts, C); ++k) {
@@ -90,7 +89,8 @@ double TrainedGplvm::train_seconds() const { return s_->train_seconds; }
 long TrainedGplvm::evaluations() const { return s_->evaluations; }
 
 TrainedGplvm::TrainedGplvm(const data::MissingDataProtocol& p, const GplvmOptions& o) : s_(std::make_unique<State>()) {
-  if (!o.point && !o.sequence) throw Error("gplvm: no reconstruction procedure asked for (point and/or sequence)");
+  if (!o.authors && !o.per_frame && !o.sequence)
+    throw Error("gplvm: no reconstruction procedure asked for (authors, per-frame and/or sequence)");
   s_->options = o;
   s_->normalisation = p.normalisation;
   const data::Sequences train = p.training.concatenate();
@@ -123,7 +123,8 @@ TrainedGplvm::TrainedGplvm(const data::MissingDataProtocol& p, const GplvmOption
   s_->evaluations = summary.iterations;
   if (o.log)
     *o.log << "  trained in " << s_->train_seconds << " s: " << summary.termination << ", objective "
-           << summary.final_objective << "\n";
+           << summary.final_objective << "\n"
+           << model::describe_model(m.to_archive(), "  trained model");
 
   // The mapping's posterior. Its variance from Q is that of f (the white kernel included
   // through k(x, x)); the observation noise is 1/beta.
@@ -141,28 +142,41 @@ std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataPro
   if (p.normalisation.bias != s_->normalisation.bias || p.normalisation.scale != s_->normalisation.scale)
     throw Error("gplvm: the protocol's normalisation differs from the one the model was trained with");
   model::LatentVariableModel& m = *s_->model;
-  std::optional<infer::Predictive> dyn_pred;
-  infer::DynamicsPredictive dyn;
-  if (o.sequence) {
-    model::GpdmPrior* g = dynamics_of(m);
-    if (!g) throw Error("gplvm: the sequence reconstruction needs the model's dynamics term");
-    const auto acts = g->activities();
-    if (std::find(acts.begin(), acts.end(), p.test.activity) == acts.end())
-      throw Error("gplvm: the test trial " + p.test.name + " is a '" + p.test.activity +
-                  "', an activity without training sequences");
-    infer::PredictiveState ds;
-    g->posterior(p.test.activity, m.X(), ds.inputs, ds.weights, ds.Q);
-    model::GpMapping& dg = g->activity_mapping(p.test.activity);
-    dyn_pred.emplace(dg.kernel(), ds);
-    dyn.dynamics = &*dyn_pred;
-    dyn.noise_variance = std::exp(-dg.log_beta());
-    dyn.difference = g->config().difference;
-  }
-
   const Eigen::MatrixXd Yt = p.normalisation.apply(p.test.Y);
   const Index T = Yt.rows(), D = Yt.cols();
-  Reconstruction point, seq;
-  for (Reconstruction* r : {&point, &seq}) {
+  // Every activity's dynamics; the one that explains the complete frames best is used.
+  std::vector<std::string> acts;
+  std::vector<infer::Predictive> dyn_preds;
+  std::vector<infer::DynamicsPredictive> dyns;
+  std::size_t chosen = 0;
+  if (o.authors || o.sequence) {
+    model::GpdmPrior* g = dynamics_of(m);
+    if (!g) throw Error("gplvm: the authors' and the sequence reconstruction need the model's dynamics term");
+    acts = g->activities();
+    dyn_preds.reserve(acts.size());
+    for (const auto& a : acts) {
+      infer::PredictiveState ds;
+      g->posterior(a, m.X(), ds.inputs, ds.weights, ds.Q);
+      model::GpMapping& dg = g->activity_mapping(a);
+      dyn_preds.emplace_back(dg.kernel(), ds);
+      dyns.push_back({&dyn_preds.back(), std::exp(-dg.log_beta()), g->config().difference});
+    }
+    infer::Observed prefix;  // the frames before the gap are the complete ones
+    prefix.mask.setConstant(T, D, true);
+    prefix.mask.bottomRows(T - p.missing_from).setConstant(false);
+    const infer::DynamicsChoice choice =
+        infer::choose_dynamics(*s_->mapping, dyns, Yt, prefix, s_->candidates, s_->reconstruction);
+    chosen = choice.chosen;
+    if (o.log) {
+      *o.log << "  dynamics for " << p.test.name << ": " << acts[chosen] << " (authors' objective on its "
+             << choice.frames << " complete frames:";
+      for (std::size_t k = 0; k < acts.size(); ++k) *o.log << " " << acts[k] << " " << choice.objective[k];
+      *o.log << "; labelled " << (p.test.activity.empty() ? "-" : p.test.activity) << ")\n" << std::flush;
+    }
+  }
+
+  Reconstruction authors, point, seq;
+  for (Reconstruction* r : {&authors, &point, &seq}) {
     r->method = "gplvm";
     r->latent_dim = o.latent_dim;
     r->inducing = o.inducing;
@@ -170,17 +184,15 @@ std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataPro
     r->train_seconds = s_->train_seconds;
   }
   const std::string suffix = o.point_starts > 1 ? "-k" + std::to_string(o.point_starts) : "";
-  point.reconstruction = "point" + suffix;
+  authors.reconstruction = "authors";
+  point.reconstruction = "per-frame" + suffix;
   seq.reconstruction = "sequence" + suffix;
+  if (!dyns.empty()) authors.dynamics = seq.dynamics = acts[chosen];
   for (const auto& set : p.missing_sets) {
     std::vector<Index> cols(set.columns.begin(), set.columns.end());
     const infer::Observed obs = infer::Observed::missing_columns(T, D, cols, p.missing_from);
     // The removed entries are never read; zero them so that nothing could leak.
     const Eigen::MatrixXd Yin = obs.mask.select(Yt, Eigen::MatrixXd::Zero(T, D));
-    const auto t0 = std::chrono::steady_clock::now();
-    const infer::Reconstruction rp =
-        multistart_points(*s_->mapping, Yin, obs, s_->candidates, s_->reconstruction, o.point_starts);
-    const double point_seconds = seconds_since(t0);
     // The removed part, back to raw units with the training normalisation: y / scale + bias.
     const auto take = [&](const Eigen::MatrixXd& Yhat) {
       Eigen::MatrixXd pred(p.missing_rows(), cols.size());
@@ -189,21 +201,35 @@ std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataPro
           pred(r, j) = Yhat(p.missing_from + r, cols[j]) / p.normalisation.scale(cols[j]) + p.normalisation.bias(cols[j]);
       return pred;
     };
-    point.predicted.push_back(take(rp.Y));
-    point.reconstruct_seconds += point_seconds;
-    if (o.sequence) {
-      const auto t1 = std::chrono::steady_clock::now();
-      const infer::Reconstruction rs = infer::reconstruct_sequence(*s_->mapping, dyn, Yin, obs, rp.X, s_->reconstruction);
-      seq.predicted.push_back(take(rs.Y));
-      seq.reconstruct_seconds += point_seconds + seconds_since(t1);  // it starts from the point solution
+    if (o.authors) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const infer::Reconstruction ra =
+          infer::reconstruct_authors(*s_->mapping, dyns[chosen], Yin, obs, s_->candidates, s_->reconstruction);
+      authors.predicted.push_back(take(ra.Y));
+      authors.reconstruct_seconds += seconds_since(t0);
+    }
+    if (o.per_frame || o.sequence) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const infer::Reconstruction rp =
+          multistart_points(*s_->mapping, Yin, obs, s_->candidates, s_->reconstruction, o.point_starts);
+      const double point_seconds = seconds_since(t0);
+      point.predicted.push_back(take(rp.Y));
+      point.reconstruct_seconds += point_seconds;
+      if (o.sequence) {
+        const auto t1 = std::chrono::steady_clock::now();
+        const infer::Reconstruction rs =
+            infer::reconstruct_sequence(*s_->mapping, dyns[chosen], Yin, obs, rp.X, s_->reconstruction);
+        seq.predicted.push_back(take(rs.Y));
+        seq.reconstruct_seconds += point_seconds + seconds_since(t1);  // it starts from the per-frame solution
+      }
     }
   }
   std::vector<Reconstruction> out;
-  if (o.point) out.push_back(std::move(point));
+  if (o.authors) out.push_back(std::move(authors));
+  if (o.per_frame) out.push_back(std::move(point));
   if (o.sequence) out.push_back(std::move(seq));
   return out;
 }
-
 std::vector<Reconstruction> gplvm(const data::MissingDataProtocol& p, const GplvmOptions& o) {
   return TrainedGplvm(p, o).reconstruct(p);
 }

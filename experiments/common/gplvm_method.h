@@ -1,8 +1,9 @@
 #pragma once
 // The GP-LVM rows of the missing-data experiment: train the published Table 1
 // configuration (model_builder.h, published_table1) on the protocol's normalised training
-// set, then reconstruct each missing set of the test trial with the authors' per-frame
-// procedure and/or the sequence-aware one (lib/infer/reconstruct.h).
+// set, then reconstruct each missing set of the test trial with the authors' procedure,
+// the per-frame one and/or the sequence variant (lib/infer/reconstruct.h), under the
+// dynamics of the activity that explains the test trial's complete frames best.
 #include <functional>
 #include <iosfwd>
 #include <memory>
@@ -20,12 +21,13 @@ struct GplvmOptions {
   long iterations = 1000;          // L-BFGS evaluations of training
   unsigned seed = 1;               // the MLP back-constraint's random hidden layer
   std::string device;              // compute::make_backend spec ("" = default)
-  bool point = true;               // the authors' procedure
-  bool sequence = true;            // the sequence-aware variant
+  bool authors = true;             // the published procedure (joint posterior covariance)
+  bool per_frame = true;           // each frame on its own
+  bool sequence = true;            // the variant: per-frame likelihoods + per-step dynamics
   long reconstruction_iterations = 200;
-  // Starts of the per-frame optimisation: 1 = the authors' procedure (the best inducing
-  // point only); K > 1 = the K best inducing points, each optimised, the best optimum kept
-  // (beyond the paper; the rows are labelled point-kK and sequence-kK).
+  // Starts of the per-frame optimisation: 1 = the best inducing point only; K > 1 = the K
+  // best inducing points, each optimised, the best optimum kept (beyond the paper; the rows
+  // are labelled per-frame-kK and sequence-kK).
   int point_starts = 1;
   long progress_every = 50;        // a progress line every this many evaluations (0: none)
   std::ostream* log = nullptr;     // where progress goes (none: quiet)
@@ -49,10 +51,10 @@ class TrainedGplvm {
   std::unique_ptr<State> s_;
 };
 
-// One Reconstruction per procedure asked for ("point" first, then "sequence"), method
+// One Reconstruction per procedure asked for ("authors", "per-frame", "sequence"), method
 // "gplvm", with latent_dim, inducing, seed and train_seconds set. The training set must
-// carry activity labels (the dynamics are per activity) and the test trial's activity
-// must be one of them.
+// carry activity labels (the dynamics are per activity); the test trial's own label is
+// not used (choose_dynamics decides, and the choice is logged and kept in the rows).
 std::vector<Reconstruction> gplvm(const data::MissingDataProtocol& p, const GplvmOptions& options);
 
 // The protocol's default M for a latent dimension: 200 for q = 4, else 100.

@@ -16,7 +16,8 @@ struct Reconstruction {
   std::string method;                    // "nn", "gplvm", ...
   std::optional<int> latent_dim;         // q of a latent-variable model; none for NN
   std::optional<int> inducing;           // inducing points; none for NN
-  std::string reconstruction;            // "point" | "sequence" for a GP-LVM; "" for NN
+  std::string reconstruction;            // "authors" | "per-frame" | "sequence" for a GP-LVM; "" for NN
+  std::string dynamics;                  // the activity whose dynamics it used ("" for none)
   std::optional<unsigned> seed;          // the model's random initialisation; none for NN
   double train_seconds = 0;              // model training time (0: nothing is trained)
   double reconstruct_seconds = 0;        // reconstruction time over all missing sets

@@ -1,30 +1,74 @@
 #include "model/model_info.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
 #include "model/archive.h"
+#include "model/kernel_spec.h"
 
 namespace tclvm::model {
 
-std::string describe_model_file(const std::string& path) {
-  const Archive a = Archive::load(path);
+namespace {
+// " name = value" for each kernel hyperparameter (natural units), and the RBF's length
+// scale 1/sqrt(inverse width) beside its inverse width.
+void describe_kernel(std::ostream& s, const std::vector<std::string>& names, const Eigen::VectorXd& log_params) {
+  for (std::size_t i = 0; i < names.size() && static_cast<Eigen::Index>(i) < log_params.size(); ++i) {
+    const double v = std::exp(log_params[i]);
+    s << " " << names[i] << " = " << v;
+    if (names[i].size() >= 13 && names[i].compare(names[i].size() - 13, 13, "inverse_width") == 0)
+      s << " (length scale " << 1 / std::sqrt(v) << ")";
+  }
+}
+
+// Root-mean-square distance of the latent points from their mean.
+double latent_spread(const Eigen::MatrixXd& X) {
+  if (X.rows() < 2) return 0;
+  return std::sqrt((X.rowwise() - X.colwise().mean()).rowwise().squaredNorm().mean());
+}
+
+// Each activity's dynamics GP: its parameters are [free Z | kernel log-parameters | log beta].
+void describe_dynamics(std::ostream& s, const Archive& a, Eigen::Index q) {
+  std::stringstream lines(a.string("dynamics.sequence_activities"));
+  std::vector<std::string> acts;
+  for (std::string l; std::getline(lines, l);)
+    if (std::find(acts.begin(), acts.end(), l) == acts.end()) acts.push_back(l);
+  const auto kernel = make_kernel(a.string("dynamics.kernel"), q);
+  const auto names = kernel->param_names();
+  const Eigen::Index k = kernel->num_params();
+  for (const auto& act : acts) {
+    if (!a.has("dynamics." + act + ".params")) continue;  // single-frame sequences: no dynamics GP
+    const Eigen::VectorXd p = a.vector("dynamics." + act + ".params");
+    if (p.size() < k + 1) continue;
+    s << "  dynamics " << act << ":";
+    describe_kernel(s, names, p.segment(p.size() - 1 - k, k));
+    s << "\n";
+  }
+  s << "  dynamics hyperparameters " << (a.integer("dynamics.learn_hyperparameters") ? "learned" : "fixed")
+    << (a.integer("dynamics.hyperprior") ? ", eq. 5 hyperprior on" : ", no hyperprior") << ", noise = white variance"
+    << " (+ fixed 1/beta " << 1 / a.scalar("dynamics.beta") << ")\n";
+}
+}  // namespace
+
+std::string describe_model_file(const std::string& path) { return describe_model(Archive::load(path), path); }
+
+std::string describe_model(const Archive& a, const std::string& label) {
   std::ostringstream s;
   s.precision(6);
   const Eigen::MatrixXd Y = a.matrix("data.Y"), X = a.matrix("latent.X");
   const std::string approx = a.string("mapping.approx");
-  s << path << ": tclvm model (format " << kFormatVersion << ", written by " << a.string("format.writer") << ")\n";
+  s << label << ": tclvm model (format " << kFormatVersion << ", written by " << a.string("format.writer") << ")\n";
   s << "  GP-LVM, " << approx << ", N = " << Y.rows() << " frames, D = " << Y.cols() << ", q = " << X.cols();
   if (approx == "fitc") {
     const auto tied = a.ints("mapping.tied_indices");
     s << ", M = " << a.matrix("mapping.Z").rows() << (tied.empty() ? " free" : " tied") << " inducing points";
   }
   s << "\n  kernel " << a.string("mapping.kernel") << ":";
-  const Eigen::VectorXd kp = a.vector("mapping.kernel_params");
+  std::vector<std::string> kernel_names;
   std::stringstream names(a.string("mapping.kernel_param_names"));
-  std::string n;
-  for (Eigen::Index i = 0; i < kp.size() && std::getline(names, n); ++i) s << " " << n << " = " << std::exp(kp[i]);
+  for (std::string n; std::getline(names, n);) kernel_names.push_back(n);
+  describe_kernel(s, kernel_names, a.vector("mapping.kernel_params"));
   const double lb = a.scalar("mapping.log_beta");
   s << "\n  noise precision beta = " << std::exp(lb) << " (variance " << std::exp(-lb) << "), jitter "
     << a.scalar("mapping.jitter") << (a.integer("mapping.hyperprior") ? ", eq. 5 hyperprior on" : "") << "\n";
@@ -32,6 +76,7 @@ std::string describe_model_file(const std::string& path) {
   for (char& c : terms)
     if (c == '\n') c = ',';
   s << "  objective terms: " << terms << "\n";
+  if (a.has("x_prior.variance")) s << "  latent prior: N(0, " << a.scalar("x_prior.variance") << " I) on every point\n";
   if (a.has("dynamics.approx")) {
     std::string acts = a.string("dynamics.sequence_activities"), distinct;
     std::stringstream lines(acts);
@@ -40,6 +85,7 @@ std::string describe_model_file(const std::string& path) {
     s << "  dynamics: GPDM " << a.string("dynamics.approx") << " (" << a.string("dynamics.kernel")
       << (a.integer("dynamics.difference") ? ", outputs x[t+1] - x[t]" : ", outputs x[t+1]") << "), "
       << a.ints("dynamics.sequence_starts").size() << " sequences, one dynamics per activity: " << distinct << "\n";
+    describe_dynamics(s, a, X.cols());
   }
   if (a.has("back_constraint.count"))
     for (std::int64_t k = 0; k < a.integer("back_constraint.count"); ++k) {
@@ -63,7 +109,7 @@ std::string describe_model_file(const std::string& path) {
   s << "  latent extent:";
   for (Eigen::Index d = 0; d < X.cols(); ++d)
     s << " [" << X.col(d).minCoeff() << ", " << X.col(d).maxCoeff() << "]";
-  s << "\n";
+  s << ", spread (RMS distance from the mean) " << latent_spread(X) << "\n";
   return s.str();
 }
 

@@ -3,6 +3,8 @@
 // wiring of experiments::gplvm in-process.
 #include <catch2/catch.hpp>
 
+#include "support/csv_fields.h"
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -42,13 +44,7 @@ std::vector<std::string> lines(const std::string& s) {
   return out;
 }
 
-std::vector<std::string> fields(const std::string& line) {
-  std::vector<std::string> out;
-  std::istringstream in(line);
-  for (std::string f; std::getline(in, f, ',');) out.push_back(f);
-  if (!line.empty() && line.back() == ',') out.push_back("");
-  return out;
-}
+std::vector<std::string> fields(const std::string& line) { return test::csv_fields(line); }
 
 // The trivial baseline: every removed value predicted by its training mean.
 std::vector<double> training_mean_rms(const data::MissingDataProtocol& p) {
@@ -88,22 +84,29 @@ TEST_CASE("missing_data --method all on the generated gait: finite GP-LVM rows t
   REQUIRE(WIFEXITED(rc));
   REQUIRE(WEXITSTATUS(rc) == 0);
   CHECK_THAT(output, Contains("iteration    50/60") && Contains("s/it") && Contains("ETA"));
-  CHECK_THAT(output, Contains("GP-LVM               3   20 point         1"));
-  CHECK_THAT(output, Contains("GP-LVM               3   20 sequence      1"));
+  CHECK_THAT(output, Contains("GP-LVM               3   20 authors    walk      1"));
+  CHECK_THAT(output, Contains("GP-LVM               3   20 per-frame  -         1"));
+  CHECK_THAT(output, Contains("GP-LVM               3   20 sequence   walk      1"));
+  CHECK_THAT(output, Contains("dynamics for gen_08: walk") && Contains("labelled walk"));
+  CHECK_THAT(output, Contains("spread (RMS distance from the mean)") && Contains("dynamics walk: rbf.inverse_width"));
   CHECK_THAT(output, Contains("total time"));
   const auto csv = lines(read_all(out / "missing_data.csv"));
-  REQUIRE(csv.size() == 4);  // header, nn, gplvm point, gplvm sequence
-  CHECK(csv[0] == "method,latent_dim,inducing,leg_rms_deg,body_rms_deg,train_seconds,reconstruction,seed");
+  REQUIRE(csv.size() == 5);  // header, nn, gplvm authors, per-frame, sequence
+  CHECK(csv[0] == "data,test_sequence,missing_from,method,latent_dim,inducing,reconstruction,dynamics,seed,leg_rms_deg,body_rms_deg,train_seconds");
   const auto baseline = training_mean_rms(data::generated_missing_data());
-  for (int i = 2; i <= 3; ++i) {
+  const char* procedure[] = {"authors", "per-frame", "sequence"};
+  for (int i = 2; i <= 4; ++i) {
     const auto f = fields(csv[i]);
-    REQUIRE(f.size() == 8);
-    CHECK(f[0] == "gplvm");
-    CHECK(f[1] == "3");
-    CHECK(f[2] == "20");
-    CHECK(f[6] == (i == 2 ? "point" : "sequence"));
-    CHECK(f[7] == "1");
-    const double leg = std::stod(f[3]), body = std::stod(f[4]), seconds = std::stod(f[5]);
+    REQUIRE(f.size() == 12);
+    CHECK_THAT(f[0], Contains("embedded generated gait"));
+    CHECK(f[1] == "gen_08");
+    CHECK(f[3] == "gplvm");
+    CHECK(f[4] == "3");
+    CHECK(f[5] == "20");
+    CHECK(f[6] == procedure[i - 2]);
+    CHECK(f[7] == (i == 3 ? "" : "walk"));
+    CHECK(f[8] == "1");
+    const double leg = std::stod(f[9]), body = std::stod(f[10]), seconds = std::stod(f[11]);
     CHECK(std::isfinite(leg));
     CHECK(std::isfinite(body));
     CHECK(seconds > 0);
@@ -112,7 +115,7 @@ TEST_CASE("missing_data --method all on the generated gait: finite GP-LVM rows t
   }
   // The trajectories for the plot: 124 frames of each removed column, true + 3 methods.
   const auto traj = lines(read_all(out / "trajectories_q3.csv"));
-  CHECK(traj[0] == "set,column,name,frame,true,nn,gplvm_point,gplvm_sequence");
+  CHECK(traj[0] == "set,column,name,frame,true,nn,gplvm_authors,gplvm_per-frame,gplvm_sequence");
   CHECK(traj.size() == 1 + 124 * (7 + 30));
   CHECK_THAT(output, Contains("trajectories_q3.csv"));
 }
@@ -126,9 +129,10 @@ TEST_CASE("gplvm reconstruction wiring: a test trial seen in training is reconst
       data::make_missing_data("generated gait, test trial in training", training, held_out.test, held_out.missing_from + 1);
   const auto o = fast_options();
   const auto rs = experiments::gplvm(seen, o);
-  REQUIRE(rs.size() == 2);
-  CHECK(rs[0].reconstruction == "point");
-  CHECK(rs[1].reconstruction == "sequence");
+  REQUIRE(rs.size() == 3);
+  CHECK(rs[0].reconstruction == "authors");
+  CHECK(rs[1].reconstruction == "per-frame");
+  CHECK(rs[2].reconstruction == "sequence");
   // The same model trained without the test trial does worse on it: the reconstruction
   // reads the trained model, the right frames and columns, and converts units back.
   const auto unseen = experiments::gplvm(held_out, o);
@@ -147,14 +151,16 @@ TEST_CASE("gplvm reconstruction wiring: a test trial seen in training is reconst
 TEST_CASE("gplvm: bad requests are errors naming what is wrong", "[missing_data][gplvm]") {
   const data::MissingDataProtocol p = data::generated_missing_data();
   auto o = fast_options();
-  o.point = o.sequence = false;
+  o.authors = o.per_frame = o.sequence = false;
   CHECK_THROWS_WITH(experiments::gplvm(p, o), Contains("no reconstruction procedure"));
   o = fast_options();
   o.device = "gpu";
   CHECK_THROWS_WITH(experiments::gplvm(p, o), Contains("gpu"));
-  data::MissingDataProtocol runs_only = p;
-  runs_only.test.activity = "swim";
+  // A gap from the second frame on leaves one complete frame: no basis to choose the dynamics.
+  const data::MissingDataProtocol early =
+      data::make_missing_data("generated gait, early gap", p.training, p.test, 2);
   o = fast_options();
-  o.point = false;
-  CHECK_THROWS_WITH(experiments::gplvm(runs_only, o), Contains("swim"));
+  o.iterations = 20;
+  o.per_frame = false;
+  CHECK_THROWS_WITH(experiments::gplvm(early, o), Contains("1 complete frame"));
 }

@@ -2,6 +2,8 @@
 // <build>/experiments/missing_data) so that flags, output and the CSV are what a user sees.
 #include <catch2/catch.hpp>
 
+#include "support/csv_fields.h"
+
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -51,13 +53,7 @@ std::vector<std::string> lines(const std::string& s) {
   return out;
 }
 
-std::vector<std::string> fields(const std::string& line) {
-  std::vector<std::string> out;
-  std::istringstream in(line);
-  for (std::string f; std::getline(in, f, ',');) out.push_back(f);
-  if (!line.empty() && line.back() == ',') out.push_back("");
-  return out;
-}
+std::vector<std::string> fields(const std::string& line) { return test::csv_fields(line); }
 
 }  // namespace
 
@@ -68,20 +64,28 @@ TEST_CASE("missing_data --method nn on CMU-35 prints 4.11 / 3.20", "[missing_dat
   INFO(r.output);
   REQUIRE(r.status == 0);
   CHECK_THAT(r.output, Contains("training: 31 trials, 2613 x 59; test: 35_29, 124 frames; parts removed from frame 63 (62 frames)"));
-  CHECK_THAT(r.output, Contains("nearest neighbour    -    - -             -    4.11    3.20   4.11 / 3.20"));
+  CHECK_THAT(r.output, Contains("nearest neighbour    -    - -          -         -    4.11    3.20   4.11 / 3.20"));
   // The CSV holds the unrounded values; they round to the published ones.
   const auto csv = lines(read_all(out / "missing_data.csv"));
   REQUIRE(csv.size() == 2);
-  CHECK(csv[0] == "method,latent_dim,inducing,leg_rms_deg,body_rms_deg,train_seconds,reconstruction,seed");
+  CHECK(csv[0] == "data,test_sequence,missing_from,method,latent_dim,inducing,reconstruction,dynamics,seed,leg_rms_deg,body_rms_deg,train_seconds");
   const auto f = fields(csv[1]);
-  REQUIRE(f.size() == 8);
-  CHECK(f[0] == "nn");
-  CHECK(f[1] == "");
-  CHECK(f[2] == "");
-  CHECK(std::stod(f[3]) == Approx(4.11).margin(0.005));
-  CHECK(std::stod(f[4]) == Approx(3.20).margin(0.005));
-  // A second run appends a row under the same header.
-  REQUIRE(run("", "--method nn --data '" + (data / "cmu35").string() + "' --out '" + out.string() + "'").status == 0);
+  REQUIRE(f.size() == 12);
+  CHECK(f[0] == "CMU subject 35 (" + (data / "cmu35").string() + ")");
+  CHECK(f[1] == "35_29");
+  CHECK(f[2] == "63");
+  CHECK(f[3] == "nn");
+  CHECK(f[4] == "");
+  CHECK(f[5] == "");
+  CHECK(std::stod(f[9]) == Approx(4.11).margin(0.005));
+  CHECK(std::stod(f[10]) == Approx(3.20).margin(0.005));
+  // A second run writes the file anew; with --append it adds its row under the same header.
+  const std::string again = "--method nn --data '" + (data / "cmu35").string() + "' --out '" + out.string() + "'";
+  const Run r2 = run("", again);
+  REQUIRE(r2.status == 0);
+  CHECK_THAT(r2.output, Contains("replacing"));
+  CHECK(lines(read_all(out / "missing_data.csv")) == csv);
+  REQUIRE(run("", again + " --append").status == 0);
   const auto csv2 = lines(read_all(out / "missing_data.csv"));
   REQUIRE(csv2.size() == 3);
   CHECK(csv2[2] == csv2[1]);
@@ -116,8 +120,10 @@ TEST_CASE("missing_data runs on the embedded generated gait without --data", "[m
   const auto csv = lines(read_all(out / "missing_data.csv"));
   REQUIRE(csv.size() == 2);
   const auto f = fields(csv[1]);
-  REQUIRE(f.size() == 8);
-  const double leg = std::stod(f[3]), body = std::stod(f[4]);
+  REQUIRE(f.size() == 12);
+  CHECK_THAT(f[0], Contains("embedded generated gait"));
+  CHECK(f[1] == "gen_08");
+  const double leg = std::stod(f[9]), body = std::stod(f[10]);
   CHECK(leg > 0);
   CHECK(leg < 90);
   CHECK(body > 0);
@@ -131,7 +137,7 @@ TEST_CASE("missing_data rejects bad flags, listing what is accepted", "[missing_
   CHECK_THAT(r.output, Contains("--method svm: accepted values are nn, gplvm, all"));
   r = run("", "--method gplvm --reconstruction joint --out '" + out.string() + "'");
   CHECK(r.status == 2);
-  CHECK_THAT(r.output, Contains("--reconstruction joint: accepted values are point, sequence, both"));
+  CHECK_THAT(r.output, Contains("--reconstruction joint: 'joint' is not one of authors, per-frame, sequence, all"));
   r = run("", "--method gplvm --latent-dims 3,x --out '" + out.string() + "'");
   CHECK(r.status == 2);
   CHECK_THAT(r.output, Contains("--latent-dims 3,x") && Contains("'x'"));
