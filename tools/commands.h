@@ -15,4 +15,5 @@ int run_resample(const Args& args);  // cmd_resample.cpp
 int run_simulate(const Args& args);  // cmd_simulate.cpp
 int run_explore(const Args& args);   // cmd_explore.cpp
 int run_view(const Args& args);      // cmd_view.cpp
+int run_reconstruct(const Args& args);  // cmd_reconstruct.cpp
 }  // namespace tclvm::cli

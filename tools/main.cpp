@@ -24,6 +24,7 @@ static const std::vector<Command> kCommands = {
     {"simulate", "motion (BVH) from a model's mixture of activity dynamics, e.g. a run turning into a walk", &run_simulate},
     {"explore", "a browser page (one HTML file) to move through a model's latent space and watch the pose", &run_explore},
     {"view", "a browser page playing one or two BVH/AMC motions as skeletons side by side", &run_view},
+    {"reconstruct", "fill in removed joints of an ASF/AMC trial with a trained model (the authors' procedure)", &run_reconstruct},
 };
 
 static void usage(std::FILE* out) {

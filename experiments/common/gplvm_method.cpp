@@ -8,6 +8,7 @@
 #include <ostream>
 
 #include "compute/make_backend.h"
+#include "infer/model_posterior.h"
 #include "infer/predictive.h"
 #include "infer/reconstruct.h"
 #include "model/gpdm_prior.h"
@@ -23,12 +24,6 @@ using Eigen::Index;
 int published_inducing(int q) { return q == 4 ? 200 : 100; }
 
 namespace {
-
-model::GpdmPrior* dynamics_of(model::LatentVariableModel& m) {
-  for (const auto& t : m.terms())
-    if (auto* g = dynamic_cast<model::GpdmPrior*>(t.get())) return g;
-  return nullptr;
-}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -77,10 +72,9 @@ struct TrainedGplvm::State {
   std::unique_ptr<model::LatentVariableModel> model;
   double train_seconds = 0;
   long evaluations = 0;
-  // The mapping's posterior and the candidates of the per-frame procedure (its inducing inputs).
-  std::optional<infer::Predictive> mapping;
-  Eigen::MatrixXd candidates;
-  infer::ReconstructionOptions reconstruction;
+  // The mapping's and the dynamics' posteriors; the candidates of the starts are the
+  // mapping's inducing inputs.
+  infer::ModelPosterior posterior;
 };
 
 TrainedGplvm::TrainedGplvm(TrainedGplvm&&) noexcept = default;
@@ -126,48 +120,30 @@ TrainedGplvm::TrainedGplvm(const data::MissingDataProtocol& p, const GplvmOption
            << summary.final_objective << "\n"
            << model::describe_model(m.to_archive(), "  trained model");
 
-  // The mapping's posterior. Its variance from Q is that of f (the white kernel included
-  // through k(x, x)); the observation noise is 1/beta.
-  infer::PredictiveState ms;
-  m.mapping().posterior(m.X(), ms.inputs, ms.weights, ms.Q);
-  s_->candidates = ms.inputs;
-  s_->mapping.emplace(m.mapping().kernel(), ms);
-  s_->reconstruction.iterations = o.reconstruction_iterations;
-  s_->reconstruction.noise_variance = std::exp(-m.mapping().log_beta());
-  s_->reconstruction.latent_prior_variance = m.config().x_prior_variance;
+  s_->posterior = infer::model_posterior(m);
+  s_->posterior.options.iterations = o.reconstruction_iterations;
 }
 
 std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataProtocol& p) const {
   const GplvmOptions& o = s_->options;
   if (p.normalisation.bias != s_->normalisation.bias || p.normalisation.scale != s_->normalisation.scale)
     throw Error("gplvm: the protocol's normalisation differs from the one the model was trained with");
-  model::LatentVariableModel& m = *s_->model;
   const Eigen::MatrixXd Yt = p.normalisation.apply(p.test.Y);
   const Index T = Yt.rows(), D = Yt.cols();
+  const infer::ModelPosterior& post = s_->posterior;
+  const infer::Predictive& mapping = *post.mapping;
   // Every activity's dynamics; the one that explains the complete frames best is used.
-  std::vector<std::string> acts;
-  std::vector<infer::Predictive> dyn_preds;
-  std::vector<infer::DynamicsPredictive> dyns;
   std::size_t chosen = 0;
   if (o.authors || o.sequence) {
-    model::GpdmPrior* g = dynamics_of(m);
-    if (!g) throw Error("gplvm: the authors' and the sequence reconstruction need the model's dynamics term");
-    acts = g->activities();
-    dyn_preds.reserve(acts.size());
-    for (const auto& a : acts) {
-      infer::PredictiveState ds;
-      g->posterior(a, m.X(), ds.inputs, ds.weights, ds.Q);
-      model::GpMapping& dg = g->activity_mapping(a);
-      dyn_preds.emplace_back(dg.kernel(), ds);
-      dyns.push_back({&dyn_preds.back(), std::exp(-dg.log_beta()), g->config().difference});
-    }
+    if (!post.dynamics) throw Error("gplvm: the authors' and the sequence reconstruction need the model's dynamics term");
     infer::Observed prefix;  // the frames before the gap are the complete ones
     prefix.mask.setConstant(T, D, true);
     prefix.mask.bottomRows(T - p.missing_from).setConstant(false);
     const infer::DynamicsChoice choice =
-        infer::choose_dynamics(*s_->mapping, dyns, Yt, prefix, s_->candidates, s_->reconstruction);
+        infer::choose_dynamics(mapping, post.dynamics->dynamics, Yt, prefix, post.candidates, post.options);
     chosen = choice.chosen;
     if (o.log) {
+      const auto& acts = post.dynamics->activities;
       *o.log << "  dynamics for " << p.test.name << ": " << acts[chosen] << " (authors' objective on its "
              << choice.frames << " complete frames:";
       for (std::size_t k = 0; k < acts.size(); ++k) *o.log << " " << acts[k] << " " << choice.objective[k];
@@ -187,7 +163,7 @@ std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataPro
   authors.reconstruction = "authors";
   point.reconstruction = "per-frame" + suffix;
   seq.reconstruction = "sequence" + suffix;
-  if (!dyns.empty()) authors.dynamics = seq.dynamics = acts[chosen];
+  if (o.authors || o.sequence) authors.dynamics = seq.dynamics = post.dynamics->activities[chosen];
   for (const auto& set : p.missing_sets) {
     std::vector<Index> cols(set.columns.begin(), set.columns.end());
     const infer::Observed obs = infer::Observed::missing_columns(T, D, cols, p.missing_from);
@@ -204,21 +180,21 @@ std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataPro
     if (o.authors) {
       const auto t0 = std::chrono::steady_clock::now();
       const infer::Reconstruction ra =
-          infer::reconstruct_authors(*s_->mapping, dyns[chosen], Yin, obs, s_->candidates, s_->reconstruction);
+          infer::reconstruct_authors(mapping, post.dynamics->dynamics[chosen], Yin, obs, post.candidates, post.options);
       authors.predicted.push_back(take(ra.Y));
       authors.reconstruct_seconds += seconds_since(t0);
     }
     if (o.per_frame || o.sequence) {
       const auto t0 = std::chrono::steady_clock::now();
       const infer::Reconstruction rp =
-          multistart_points(*s_->mapping, Yin, obs, s_->candidates, s_->reconstruction, o.point_starts);
+          multistart_points(mapping, Yin, obs, post.candidates, post.options, o.point_starts);
       const double point_seconds = seconds_since(t0);
       point.predicted.push_back(take(rp.Y));
       point.reconstruct_seconds += point_seconds;
       if (o.sequence) {
         const auto t1 = std::chrono::steady_clock::now();
         const infer::Reconstruction rs =
-            infer::reconstruct_sequence(*s_->mapping, dyns[chosen], Yin, obs, rp.X, s_->reconstruction);
+            infer::reconstruct_sequence(mapping, post.dynamics->dynamics[chosen], Yin, obs, rp.X, post.options);
         seq.predicted.push_back(take(rs.Y));
         seq.reconstruct_seconds += point_seconds + seconds_since(t1);  // it starts from the per-frame solution
       }

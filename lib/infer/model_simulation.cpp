@@ -4,13 +4,13 @@
 #include <cmath>
 #include <random>
 
+#include "infer/model_posterior.h"
 #include "util/error.h"
 
 namespace tclvm::infer {
 
 model::GpdmPrior& model_dynamics(model::LatentVariableModel& model) {
-  for (const auto& t : model.terms())
-    if (auto* g = dynamic_cast<model::GpdmPrior*>(t.get())) return *g;
+  if (model::GpdmPrior* g = dynamics_term(model)) return *g;
   throw Error("simulation: the model has no dynamics (train it with GPDM dynamics, e.g. --dynamics gp)");
 }
 
@@ -47,18 +47,8 @@ ModelSimulation simulate_model(model::LatentVariableModel& model, const ModelSim
   }
 
   // Each activity's dynamics posterior at the trained latent positions.
-  std::vector<Predictive> predictives;
-  predictives.reserve(A);
-  std::vector<DynamicsPredictive> acts;
-  for (const auto& a : sim.activities) {
-    PredictiveState st;
-    dyn.posterior(a, X, st.inputs, st.weights, st.Q);
-    predictives.emplace_back(dyn.activity_mapping(a).kernel(), std::move(st));
-  }
-  for (Index a = 0; a < A; ++a) {
-    auto& gp = dyn.activity_mapping(sim.activities[a]);
-    acts.push_back({&predictives[a], std::exp(-gp.log_beta()), dyn.config().difference});
-  }
+  const auto posteriors = dynamics_posteriors(dyn, X);
+  const std::vector<DynamicsPredictive>& acts = posteriors->dynamics;
   if (o.noise != "predictive" && o.noise != "process")
     throw Error("simulation: noise '" + o.noise + "' (accepted: predictive, process)");
   if (o.sample && o.noise == "process") {

@@ -1,0 +1,41 @@
+#include "infer/model_posterior.h"
+
+#include <cmath>
+
+namespace tclvm::infer {
+
+std::unique_ptr<DynamicsPosteriors> dynamics_posteriors(model::GpdmPrior& dyn, const Eigen::MatrixXd& X) {
+  auto out = std::make_unique<DynamicsPosteriors>();
+  out->activities = dyn.activities();
+  out->predictives.reserve(out->activities.size());  // no reallocation: dynamics point into it
+  for (const auto& a : out->activities) {
+    PredictiveState st;
+    dyn.posterior(a, X, st.inputs, st.weights, st.Q);
+    model::GpMapping& gp = dyn.activity_mapping(a);
+    out->predictives.emplace_back(gp.kernel(), std::move(st));
+    out->dynamics.push_back({&out->predictives.back(), std::exp(-gp.log_beta()), dyn.config().difference});
+  }
+  return out;
+}
+
+model::GpdmPrior* dynamics_term(model::LatentVariableModel& m) {
+  for (const auto& t : m.terms())
+    if (auto* g = dynamic_cast<model::GpdmPrior*>(t.get())) return g;
+  return nullptr;
+}
+
+ModelPosterior model_posterior(model::LatentVariableModel& m) {
+  ModelPosterior p;
+  // The variance from Q is that of f (the white kernel included through k(x, x)); the
+  // observation noise is 1/beta.
+  PredictiveState ms;
+  m.mapping().posterior(m.X(), ms.inputs, ms.weights, ms.Q);
+  p.candidates = ms.inputs;
+  p.mapping = std::make_unique<Predictive>(m.mapping().kernel(), std::move(ms));
+  p.options.noise_variance = std::exp(-m.mapping().log_beta());
+  p.options.latent_prior_variance = m.config().x_prior_variance;
+  if (model::GpdmPrior* g = dynamics_term(m)) p.dynamics = dynamics_posteriors(*g, m.X());
+  return p;
+}
+
+}  // namespace tclvm::infer

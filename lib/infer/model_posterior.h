@@ -1,0 +1,39 @@
+#pragma once
+// What reconstruction and simulation read from a trained model: the mapping's posterior
+// (its inputs are the per-frame procedure's candidates), the noise of the mapping, the
+// latent prior, and each activity's dynamics posterior -- built in one place at the
+// trained parameters and latent positions.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "infer/reconstruct.h"
+#include "model/gpdm_prior.h"
+#include "model/latent_variable_model.h"
+
+namespace tclvm::infer {
+
+// Each activity's dynamics posterior (in dyn.activities() order) at latent positions X.
+// `dynamics[k].dynamics` points into `predictives`: keep both together.
+struct DynamicsPosteriors {
+  std::vector<std::string> activities;
+  std::vector<Predictive> predictives;
+  std::vector<DynamicsPredictive> dynamics;
+  DynamicsPosteriors() = default;
+  DynamicsPosteriors(const DynamicsPosteriors&) = delete;  // the pointers would dangle
+  DynamicsPosteriors& operator=(const DynamicsPosteriors&) = delete;
+};
+std::unique_ptr<DynamicsPosteriors> dynamics_posteriors(model::GpdmPrior& dynamics, const Eigen::MatrixXd& X);
+
+// The model's GPDM term, or null when it has none.
+model::GpdmPrior* dynamics_term(model::LatentVariableModel& model);
+
+struct ModelPosterior {
+  std::unique_ptr<Predictive> mapping;
+  Eigen::MatrixXd candidates;              // the mapping's posterior inputs (inducing points)
+  ReconstructionOptions options;           // noise 1/beta and the model's latent prior
+  std::unique_ptr<DynamicsPosteriors> dynamics;  // null without a dynamics term
+};
+ModelPosterior model_posterior(model::LatentVariableModel& model);
+
+}  // namespace tclvm::infer

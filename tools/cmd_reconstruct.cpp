@@ -1,0 +1,156 @@
+// tclvm reconstruct --model M --asf S --amc TRIAL.amc --missing leg|body|CHANNELS --from FRAME
+//                   --out OUT.amc [--bvh OUT.bvh]: a user's own trial with some joints removed
+// from a frame on, filled in by a trained model with the authors' procedure (section 7,
+// lib/infer/reconstruct.h) and written back as motion. Present channels are copied
+// unchanged; only the removed channels of the removed frames are replaced.
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <set>
+#include <sstream>
+
+#include "commands.h"
+#include "compute/make_backend.h"
+#include "data/missing_data_protocol.h"
+#include "infer/model_posterior.h"
+#include "infer/reconstruct.h"
+#include "mocap/bvh.h"
+#include "mocap/motion.h"
+#include "mocap/pose59.h"
+#include "model/latent_variable_model.h"
+#include "motion_input.h"
+#include "util/error.h"
+
+namespace po = boost::program_options;
+
+namespace tclvm::cli {
+
+namespace {
+// The 0-based pose-vector columns --missing names: a protocol set (leg, body), or a
+// comma-separated list of bone DOFs ("rfemur.rx") and whole bones ("rtibia"). Root
+// columns are not accepted: the pose vector holds the root as frame-to-frame deltas.
+std::vector<int> missing_columns(const std::string& text) {
+  for (const auto& set : data::protocol_missing_sets())
+    if (set.name == text) return set.columns;
+  const auto names = mocap::pose59_column_names();
+  std::set<int> cols;
+  std::stringstream list(text);
+  for (std::string item; std::getline(list, item, ',');) {
+    bool found = false;
+    for (int c = 0; c < mocap::kPose59Angles; ++c)
+      if (names[c] == item || names[c].rfind(item + ".", 0) == 0) cols.insert(c), found = true;
+    if (!found) {
+      std::string bones;
+      for (int c = 0; c < mocap::kPose59Angles; ++c) {
+        const std::string bone = names[c].substr(0, names[c].find('.'));
+        if (bones.find(" " + bone + " ") == std::string::npos && bones.rfind(bone + " ", 0) != 0) bones += bone + " ";
+      }
+      throw Error("--missing '" + text + "': '" + item + "' is not a channel the model reconstructs (accepted: leg, "
+                  "body, or comma-separated bones or bone DOFs such as rfemur or rfemur.rx; bones: " + bones + ")");
+    }
+  }
+  if (cols.empty()) throw Error("--missing is empty (accepted: leg, body, or bones / DOFs such as rfemur.rx)");
+  return {cols.begin(), cols.end()};
+}
+}  // namespace
+
+int run_reconstruct(const Args& args) {
+  po::options_description opts(
+      "tclvm reconstruct --model M.tclvm --asf S.asf --amc TRIAL.amc --missing leg|body|CHANNELS --from FRAME "
+      "--out OUT.amc [--bvh OUT.bvh]: fill in removed joints of a trial with a trained model (the authors' procedure)");
+  std::string model_path, asf, amc, missing, out, bvh, backend_name;
+  long from = 0, iterations = 1000;
+  opts.add_options()("help,h", "this help")
+      ("model", po::value(&model_path), "model file (.tclvm) trained on the 59-dim pose vector with GPDM dynamics, required")
+      ("asf", po::value(&asf), "skeleton of the trial (CMU subject-35 layout), required")
+      ("amc", po::value(&amc), "the trial, required")
+      ("missing", po::value(&missing), "what is removed: leg (the right leg), body (the upper body), or comma-separated "
+                                       "bones / bone DOFs (rfemur,rtibia.rx), required")
+      ("from", po::value(&from), "first AMC frame (as numbered in the file) whose --missing channels are removed; the "
+                                 "frames before it are complete, required")
+      ("iterations", po::value(&iterations)->default_value(1000), "L-BFGS evaluations of the joint optimisation")
+      ("backend", po::value(&backend_name)->default_value("cpu"), "compute backend to load the model on: cpu, opencl")
+      ("out", po::value(&out), "AMC file to write, required")
+      ("bvh", po::value(&bvh), "also write the result as BVH");
+  const auto vm = parse_options(args, opts);
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return 0;
+  }
+  for (const auto& [flag, value] : std::vector<std::pair<std::string, std::string>>{
+           {"model", model_path}, {"asf", asf}, {"amc", amc}, {"missing", missing}, {"out", out}})
+    if (value.empty()) throw Error("--" + flag + " is required");
+  if (!vm.count("from")) throw Error("--from is required (the first frame whose --missing channels are removed)");
+  if (iterations < 1) throw Error("--iterations " + std::to_string(iterations) + ": must be >= 1");
+  const std::vector<int> cols = missing_columns(missing);
+
+  const mocap::Skeleton skeleton = mocap::read_asf(asf);
+  try {
+    mocap::check_pose59_layout(skeleton);
+  } catch (const Error& e) {
+    throw Error("--asf " + asf + ": the skeleton does not match the model's 59-dim pose vector (CMU subject-35 "
+                "layout): " + e.what());
+  }
+  const mocap::Motion motion = mocap::read_amc(amc, skeleton);
+  const long T = motion.frame_count();
+  const auto it = std::find(motion.frame_numbers.begin(), motion.frame_numbers.end(), from);
+  if (it == motion.frame_numbers.end() || it == motion.frame_numbers.begin())
+    throw Error("--from " + std::to_string(from) + ": outside the trial " + amc + " (frames " +
+                std::to_string(motion.frame_numbers.front()) + ".." + std::to_string(motion.frame_numbers.back()) +
+                "; the first frame has no predecessor in the pose vector, so removal starts at frame " +
+                (T > 1 ? std::to_string(motion.frame_numbers[1]) : std::string("2")) + " at the earliest)");
+  const long first = it - motion.frame_numbers.begin();  // 0-based frame index; pose row first - 1
+
+  auto backend = compute::make_backend(backend_name);
+  auto model = model::LatentVariableModel::load(*backend, model_path);
+  if (model->Y().cols() != mocap::kPose59Dim)
+    throw Error(model_path + ": the model was trained on " + std::to_string(model->Y().cols()) +
+                "-dim data, not the 59-dim pose vector of an ASF/AMC trial");
+  infer::ModelPosterior post = infer::model_posterior(*model);
+  if (!post.dynamics)
+    throw Error(model_path + ": the model has no dynamics; the authors' procedure needs them (train with --dynamics)");
+  post.options.iterations = iterations;
+
+  // The trial as the model sees it: pose rows, normalised as the training data.
+  const Eigen::MatrixXd pose = mocap::channels_to_pose59(motion.channels);
+  const auto& norm = model->normalisation();
+  const Eigen::MatrixXd Y = (pose.rowwise() - norm.bias.transpose()).array().rowwise() * norm.scale.transpose().array();
+  const Eigen::Index R = Y.rows(), D = Y.cols(), gap = first - 1;
+  const infer::Observed obs = infer::Observed::missing_columns(R, D, {cols.begin(), cols.end()}, gap);
+  const Eigen::MatrixXd Yin = obs.mask.select(Y, Eigen::MatrixXd::Zero(R, D));
+  infer::Observed prefix;
+  prefix.mask.setConstant(R, D, true);
+  prefix.mask.bottomRows(R - gap).setConstant(false);
+  const infer::DynamicsChoice choice =
+      infer::choose_dynamics(*post.mapping, post.dynamics->dynamics, Yin, prefix, post.candidates, post.options);
+  const auto& acts = post.dynamics->activities;
+  std::printf("%s: %ld frames; %zu channel(s) removed from frame %ld on (%ld frames)\n", amc.c_str(), T, cols.size(),
+              from, T - first);
+  std::printf("dynamics: %s (authors' objective on the %ld complete frames:", acts[choice.chosen].c_str(),
+              static_cast<long>(choice.frames));
+  for (std::size_t k = 0; k < acts.size(); ++k) std::printf(" %s %.6g", acts[k].c_str(), choice.objective[k]);
+  std::printf(")\n");
+  const infer::Reconstruction r = infer::reconstruct_authors(*post.mapping, post.dynamics->dynamics[choice.chosen],
+                                                             Yin, obs, post.candidates, post.options);
+  std::printf("authors' objective %.6g -> %.6g\n", r.initial_objective, r.objective);
+
+  // Back to channels; only the removed channels of the removed frames change.
+  const Eigen::MatrixXd raw = (r.Y.array().rowwise() / norm.scale.transpose().array()).matrix().rowwise() +
+                              norm.bias.transpose();
+  const Eigen::MatrixXd channels =
+      mocap::pose59_to_channels(raw, mocap::pose59_start(motion.channels), Eigen::RowVectorXd(motion.channels.row(0)));
+  mocap::Motion result = motion;
+  for (int c : cols) {
+    const int ch = mocap::pose59_angle_channels()[c];
+    for (long t = first; t < T; ++t) result.channels(t, ch) = channels(t - 1, ch);
+  }
+  mocap::write_amc(out, result, skeleton);
+  std::printf("wrote %s\n", out.c_str());
+  if (!bvh.empty()) {
+    mocap::write_bvh(bvh, mocap::motion_to_bvh(skeleton, result));
+    std::printf("wrote %s\n", bvh.c_str());
+  }
+  return 0;
+}
+
+}  // namespace tclvm::cli
