@@ -126,9 +126,10 @@ int run_reconstruct(const Args& args) {
   const auto& acts = post.dynamics->activities;
   std::printf("%s: %ld frames; %zu channel(s) removed from frame %ld on (%ld frames)\n", amc.c_str(), T, cols.size(),
               from, T - first);
-  std::printf("dynamics: %s (authors' objective on the %ld complete frames:", acts[choice.chosen].c_str(),
+  std::printf("dynamics: %s (-log evidence of the %ld complete frames:", acts[choice.chosen].c_str(),
               static_cast<long>(choice.frames));
-  for (std::size_t k = 0; k < acts.size(); ++k) std::printf(" %s %.6g", acts[k].c_str(), choice.objective[k]);
+  for (std::size_t k = 0; k < acts.size(); ++k)
+    std::printf(" %s %.6g (optimum %.6g)", acts[k].c_str(), choice.evidence[k], choice.objective[k]);
   std::printf(")\n");
   const infer::Reconstruction r = infer::reconstruct_authors(*post.mapping, post.dynamics->dynamics[choice.chosen],
                                                              Yin, obs, post.candidates, post.options);

@@ -144,9 +144,10 @@ std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataPro
     chosen = choice.chosen;
     if (o.log) {
       const auto& acts = post.dynamics->activities;
-      *o.log << "  dynamics for " << p.test.name << ": " << acts[chosen] << " (authors' objective on its "
-             << choice.frames << " complete frames:";
-      for (std::size_t k = 0; k < acts.size(); ++k) *o.log << " " << acts[k] << " " << choice.objective[k];
+      *o.log << "  dynamics for " << p.test.name << ": " << acts[chosen] << " (-log evidence of its " << choice.frames
+             << " complete frames:";
+      for (std::size_t k = 0; k < acts.size(); ++k)
+        *o.log << " " << acts[k] << " " << choice.evidence[k] << " (optimum " << choice.objective[k] << ")";
       *o.log << "; labelled " << (p.test.activity.empty() ? "-" : p.test.activity) << ")\n" << std::flush;
     }
   }

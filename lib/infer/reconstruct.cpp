@@ -239,14 +239,48 @@ Reconstruction reconstruct_authors(const Predictive& mapping, const DynamicsPred
   // fgplvmPointLogLikelihood ranks the inducing points; no prior beside the dynamics.
   const Eigen::MatrixXd start = best_candidates(mapping, options.noise_variance, Y, observed, candidates, 0);
   const auto f = [&](const Eigen::VectorXd& xv, Eigen::VectorXd& g) {
-    const Eigen::MatrixXd X = xv.reshaped(T, q);
     Eigen::MatrixXd dX = Eigen::MatrixXd::Zero(T, q);
-    const double v = sequence_negative_log_likelihood(mapping, options.noise_variance, X, Y, observed, &dX) +
-                     dynamics_sequence_negative_log_likelihood(dynamics, X, &dX);
+    const double v = authors_objective(mapping, dynamics, options.noise_variance, xv.reshaped(T, q), Y, observed, &dX);
     g = dX.reshaped();
     return v;
   };
   return optimise_trajectory(mapping, f, Y, observed, start, options.iterations);
+}
+
+double authors_objective(const Predictive& mapping, const DynamicsPredictive& dynamics, double noise_variance,
+                         const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y, const Observed& observed,
+                         Eigen::MatrixXd* dX) {
+  return sequence_negative_log_likelihood(mapping, noise_variance, X, Y, observed, dX) +
+         dynamics_sequence_negative_log_likelihood(dynamics, X, dX);
+}
+
+double laplace_negative_log_evidence(const Predictive& mapping, const DynamicsPredictive& dynamics,
+                                     double noise_variance, const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y,
+                                     const Observed& observed) {
+  const Index T = X.rows(), q = X.cols(), n = T * q;
+  const auto gradient = [&](const Eigen::VectorXd& x) {
+    Eigen::MatrixXd dX = Eigen::MatrixXd::Zero(T, q);
+    authors_objective(mapping, dynamics, noise_variance, x.reshaped(T, q), Y, observed, &dX);
+    return Eigen::VectorXd(dX.reshaped());
+  };
+  // The Hessian by central differences of the analytic gradient, on the scale of the
+  // trajectory (a trained latent space can be 0.03 across).
+  const Eigen::VectorXd x0 = X.reshaped();
+  const double h = 1e-5 * std::max(spread_of(X), 1e-3);
+  Eigen::MatrixXd H(n, n);
+  for (Index i = 0; i < n; ++i) {
+    Eigen::VectorXd xp = x0, xm = x0;
+    xp[i] += h, xm[i] -= h;
+    H.col(i) = (gradient(xp) - gradient(xm)) / (2 * h);
+  }
+  H = (0.5 * (H + H.transpose())).eval();
+  // log|H| over its eigenvalues; an optimiser that stopped a little short of the optimum
+  // can leave small negative ones: their magnitude is the curvature that counts.
+  const Eigen::VectorXd lambda = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(H, Eigen::EigenvaluesOnly).eigenvalues();
+  double logdet = 0;
+  for (Index i = 0; i < n; ++i) logdet += std::log(std::max(std::abs(lambda[i]), 1e-300));
+  const double f = authors_objective(mapping, dynamics, noise_variance, X, Y, observed, nullptr);
+  return f + 0.5 * logdet - 0.5 * n * std::log(2 * M_PI);
 }
 
 DynamicsChoice choose_dynamics(const Predictive& mapping, const std::vector<DynamicsPredictive>& dynamics,
@@ -265,10 +299,13 @@ DynamicsChoice choose_dynamics(const Predictive& mapping, const std::vector<Dyna
   const Eigen::MatrixXd Yc = Y(rows, Eigen::all);
   Observed all;
   all.mask.setConstant(Yc.rows(), Yc.cols(), true);
-  for (const auto& d : dynamics)
-    choice.objective.push_back(reconstruct_authors(mapping, d, Yc, all, candidates, options).objective);
+  for (const auto& d : dynamics) {
+    const Reconstruction r = reconstruct_authors(mapping, d, Yc, all, candidates, options);
+    choice.objective.push_back(r.objective);
+    choice.evidence.push_back(laplace_negative_log_evidence(mapping, d, options.noise_variance, r.X, Yc, all));
+  }
   choice.chosen = static_cast<std::size_t>(
-      std::min_element(choice.objective.begin(), choice.objective.end()) - choice.objective.begin());
+      std::min_element(choice.evidence.begin(), choice.evidence.end()) - choice.evidence.begin());
   return choice;
 }
 

@@ -95,12 +95,27 @@ Reconstruction reconstruct_authors(const Predictive& mapping, const DynamicsPred
                                    const Eigen::MatrixXd& Y, const Observed& observed,
                                    const Eigen::MatrixXd& candidates, const ReconstructionOptions& options);
 
+// The authors' objective: -log p(Y_present | X) - log p(X | dynamics), joint covariances.
+double authors_objective(const Predictive& mapping, const DynamicsPredictive& dynamics, double noise_variance,
+                         const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y, const Observed& observed,
+                         Eigen::MatrixXd* dX);
+
+// -log p(Y_present | dynamics) by Laplace's approximation around the optimum X of the
+// authors' objective f: f(X) + log|H|/2 - (Tq/2) log 2 pi, H the Hessian of f at X.
+double laplace_negative_log_evidence(const Predictive& mapping, const DynamicsPredictive& dynamics,
+                                     double noise_variance, const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y,
+                                     const Observed& observed);
+
 // Which activity's dynamics a test sequence follows: the authors' procedure on its
-// complete frames alone under each candidate dynamics; the lowest final objective (the
-// best joint explanation of those frames) wins. Needs at least two complete frames.
+// complete frames alone under each candidate dynamics, and the evidence of those frames
+// under each (Laplace). The highest evidence wins -- not the lowest optimum: a dynamics
+// with tiny noise lets the optimised trajectory follow it exactly and scores a high
+// density for any sequence; the evidence charges that through the curvature |H|.
+// Needs at least two complete frames.
 struct DynamicsChoice {
   std::size_t chosen = 0;
-  std::vector<double> objective;  // per candidate, on the complete frames
+  std::vector<double> objective;  // per candidate: the optimum of the authors' objective
+  std::vector<double> evidence;   // per candidate: -log evidence (Laplace), what decides
   Index frames = 0;               // complete frames used
 };
 DynamicsChoice choose_dynamics(const Predictive& mapping, const std::vector<DynamicsPredictive>& dynamics,

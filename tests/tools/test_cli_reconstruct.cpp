@@ -1,0 +1,141 @@
+// tclvm reconstruct through the binary: a small published-configuration model trained
+// in-process on the generated gait (gen_08 held out), the generated trials written as
+// ASF/AMC, the right leg of gen_08 removed from frame 40 and filled in, a run trial with
+// named bones; errors for unknown channels, frames outside the trial, a
+// skeleton of another layout and a model without dynamics.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <sstream>
+
+#include "compute/make_backend.h"
+#include "data/generated.h"
+#include "mocap/bvh.h"
+#include "mocap/motion.h"
+#include "mocap/pose59.h"
+#include "mocap/skeleton.h"
+#include "model/model_builder.h"
+#include "optimise/train.h"
+#include "run_tclvm.h"
+#include "support/paths.h"
+
+using Catch::Matchers::Contains;
+using tclvm::test::run_tclvm;
+using namespace tclvm;
+using Eigen::Index;
+
+namespace {
+std::string train_model(const std::filesystem::path& dir, bool dynamics) {
+  const data::MissingDataProtocol p = data::generated_missing_data();
+  const data::Sequences train = p.training.concatenate();
+  std::vector<Index> lengths;
+  for (int i = 0; i < train.sequence_count(); ++i) lengths.push_back(train.length(i));
+  model::ModelSpec spec = model::ModelSpec::published_table1(3, 20);
+  if (!dynamics) spec.dynamics = "none";
+  auto cpu = compute::make_backend("cpu");
+  auto m = model::build_model(*cpu, spec, p.normalisation.apply(train.Y),
+                              model::Normalisation{p.normalisation.bias.transpose(), p.normalisation.scale.transpose()},
+                              model::make_sequences(lengths, train.activities));
+  optimise::TrainOptions o;
+  o.lbfgs.max_iterations = 200;
+  o.lbfgs.stop_on_signal = false;
+  optimise::train(*m, o);
+  const auto path = (dir / (dynamics ? "table1.tclvm" : "static.tclvm")).string();
+  m->save(path);
+  return path;
+}
+}  // namespace
+
+TEST_CASE("tclvm reconstruct fills in a removed leg and keeps every present channel", "[cli][reconstruct]") {
+  const auto dir = tclvm::test::temp_dir("cli-reconstruct");
+  const std::string model = train_model(dir, true);
+  REQUIRE(run_tclvm({"generate", "--out", (dir / "gen").string()}).status == 0);
+  const std::string asf = (dir / "gen" / "gen.asf").string(), amc = (dir / "gen" / "30fps" / "gen_08.amc").string();
+  const std::string out = (dir / "out.amc").string(), bvh = (dir / "out.bvh").string();
+  const auto r = run_tclvm({"reconstruct", "--model", model, "--asf", asf, "--amc", amc, "--missing", "leg", "--from",
+                            "40", "--iterations", "100", "--out", out, "--bvh", bvh});
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Contains("7 channel(s) removed from frame 40 on"));
+  CHECK_THAT(r.out, Contains("dynamics: walk"));
+  CHECK_THAT(r.out, Contains("wrote " + out) && Contains("wrote " + bvh));
+  const mocap::Skeleton s = mocap::read_asf(asf);
+  const mocap::Motion in = mocap::read_amc(amc, s), res = mocap::read_amc(out, s);
+  REQUIRE(res.channels.rows() == in.channels.rows());
+  REQUIRE(res.channels.cols() == in.channels.cols());
+  // The right leg's channels (pose columns 7-13) change from frame 40 on; nothing else does.
+  std::vector<int> leg;
+  for (int c = 7; c <= 13; ++c) leg.push_back(mocap::pose59_angle_channels()[c]);
+  const Index first = 39;
+  double changed = 0, err = 0;
+  for (Index t = 0; t < in.channels.rows(); ++t)
+    for (Index ch = 0; ch < in.channels.cols(); ++ch) {
+      const bool removed = t >= first && std::find(leg.begin(), leg.end(), ch) != leg.end();
+      const double d = res.channels(t, ch) - in.channels(t, ch);
+      if (!removed) {
+        CHECK(d == 0.0);
+      } else {
+        changed += std::abs(d) > 1e-9;
+        err += d * d;
+      }
+    }
+  const double n = static_cast<double>(leg.size() * (in.channels.rows() - first));
+  INFO("RMS error of the filled-in leg " << std::sqrt(err / n) << " degrees");
+  CHECK(changed == n);                 // filled in by the model, not copied from the input
+  CHECK(std::sqrt(err / n) < 20.0);    // and near the truth
+  CHECK(mocap::read_bvh(bvh).frames.rows() == in.channels.rows());
+  // A run trial, bones and single DOFs named: the dynamics are chosen from its complete
+  // frames with both activities' evidence printed (which one wins on this 200-iteration
+  // model is not asserted: choose_dynamics' own test checks the choice).
+  const auto run = run_tclvm({"reconstruct", "--model", model, "--asf", asf, "--amc",
+                              (dir / "gen" / "30fps" / "gen_10.amc").string(), "--missing", "rfemur,rtibia.rx",
+                              "--from", "20", "--iterations", "30", "--out", (dir / "run.amc").string()});
+  INFO(run.out << run.err);
+  REQUIRE(run.status == 0);
+  CHECK_THAT(run.out, Contains("4 channel(s) removed") && Contains("-log evidence of the 18 complete frames: walk") &&
+                          Contains(" run "));
+}
+
+TEST_CASE("tclvm reconstruct: bad input is a clear error", "[cli][reconstruct][errors]") {
+  const auto dir = tclvm::test::temp_dir("cli-reconstruct-bad");
+  const std::string model = train_model(dir, true), static_model = train_model(dir, false);
+  REQUIRE(run_tclvm({"generate", "--out", (dir / "gen").string()}).status == 0);
+  const std::string asf = (dir / "gen" / "gen.asf").string(), amc = (dir / "gen" / "30fps" / "gen_08.amc").string();
+  const std::string out = (dir / "out.amc").string();
+  const auto run = [&](const std::string& m, const std::string& skel, const std::string& missing, const std::string& from) {
+    return run_tclvm({"reconstruct", "--model", m, "--asf", skel, "--amc", amc, "--missing", missing, "--from", from,
+                      "--iterations", "5", "--out", out});
+  };
+  auto r = run(model, asf, "rfemur,rfoo", "40");
+  CHECK(r.status != 0);
+  CHECK_THAT(r.err, Contains("'rfoo' is not a channel") && Contains("rtibia"));
+  r = run(model, asf, "root.ty", "40");
+  CHECK(r.status != 0);
+  CHECK_THAT(r.err, Contains("'root.ty' is not a channel"));
+  r = run(model, asf, "leg", "100000");
+  CHECK(r.status != 0);
+  CHECK_THAT(r.err, Contains("--from 100000: outside the trial"));
+  r = run(model, asf, "leg", "1");
+  CHECK(r.status != 0);
+  CHECK_THAT(r.err, Contains("--from 1: outside the trial") && Contains("at the earliest"));
+  r = run(model, asf, "leg", "3");  // one complete pose row cannot tell walk from run
+  CHECK(r.status != 0);
+  CHECK_THAT(r.err, Contains("1 complete frame"));
+  // A valid skeleton of another layout: the left femur renamed.
+  std::ifstream f(asf);
+  std::stringstream text;
+  text << f.rdbuf();
+  std::string a = text.str();
+  for (auto at = a.find("lfemur"); at != std::string::npos; at = a.find("lfemur", at)) a.replace(at, 6, "lthigh");
+  const std::string other = (dir / "other.asf").string();
+  std::ofstream(other) << a;
+  r = run(model, other, "leg", "40");
+  CHECK(r.status != 0);
+  CHECK_THAT(r.err, Contains("does not match the model's 59-dim pose vector"));
+  r = run(static_model, asf, "leg", "40");
+  CHECK(r.status != 0);
+  CHECK_THAT(r.err, Contains("has no dynamics"));
+  r = run_tclvm({"reconstruct", "--model", model, "--asf", asf, "--amc", amc, "--missing", "leg", "--out", out});
+  CHECK(r.status != 0);
+  CHECK_THAT(r.err, Contains("--from is required"));
+}
