@@ -6,7 +6,12 @@ usage: plot_inducing_sweep.py inducing_sweep.csv OUT.png
 Needs numpy and matplotlib (Debian: /usr/bin/python3). Uses the last row of each
 (split, M, reconstruction)."""
 import csv
+import os
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
+import numpy_python  # noqa: E402  re-runs this script under a python3 that has numpy and matplotlib
+numpy_python.require("numpy", "matplotlib")
 
 import matplotlib
 

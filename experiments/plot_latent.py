@@ -14,6 +14,10 @@ import csv
 import os
 import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
+import numpy_python  # noqa: E402  re-runs this script under a python3 that has numpy and matplotlib
+numpy_python.require("numpy", "matplotlib")
+
 import numpy as np
 
 import matplotlib

@@ -5,7 +5,12 @@ trajectories_qN.csv (long format: set,column,name,frame,true,<method>...).
 usage: plot_missing_data.py TRAJECTORIES.csv OUT.png [TITLE]
 Needs numpy and matplotlib (Debian: /usr/bin/python3)."""
 import csv
+import os
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
+import numpy_python  # noqa: E402  re-runs this script under a python3 that has numpy and matplotlib
+numpy_python.require("numpy", "matplotlib")
 
 import matplotlib
 

@@ -10,6 +10,9 @@ a glance. Needs numpy and matplotlib only (Debian: python3-numpy python3-matplot
 import argparse
 import sys
 
+import numpy_python  # re-runs this script under a python3 that has numpy and matplotlib
+numpy_python.require("numpy", "matplotlib")
+
 import numpy as np
 
 

@@ -12,11 +12,16 @@ vectors and scalars as 1-element arrays kept 2-D as stored; see `squeeze`), stri
 The format is specified in docs/model-format.md. Errors (truncated, corrupt, newer
 version) raise ValueError with the reason.
 
-Command line: python3 tclvm_model.py model.tclvm   (lists the records)
+Command line: python3 tools/tclvm_model.py model.tclvm   (lists the records)
 """
+import argparse
 import struct
 import sys
 import zlib
+
+if __name__ == "__main__":  # as a library, numpy must import in the caller's interpreter
+    import numpy_python
+    numpy_python.require("numpy")
 
 import numpy as np
 
@@ -78,10 +83,15 @@ def squeeze(value):
 
 
 def main(argv):
-    if len(argv) != 2:
-        print("usage: tclvm_model.py MODEL.tclvm", file=sys.stderr)
-        return 2
-    m = load(argv[1])
+    p = argparse.ArgumentParser(prog="tclvm_model.py", description="Lists the records of a tclvm model file.",
+                                epilog="As a library: import tclvm_model; tclvm_model.load(PATH) -> dict of records.")
+    p.add_argument("model", help="a .tclvm file (tclvm train --out)")
+    args = p.parse_args(argv[1:])
+    try:
+        m = load(args.model)
+    except (OSError, ValueError, struct.error) as e:
+        print(f"tclvm_model.py: {e}", file=sys.stderr)
+        return 1
     for k in sorted(m):
         v = m[k]
         if isinstance(v, str):

@@ -46,17 +46,14 @@ void run_plot_script(const std::string& name, const std::vector<std::string>& ar
     std::cout << "plot: experiments/" << name << " not found (set TCLVM_SOURCE_DIR to the source tree)\n";
     return;
   }
-  std::string line = " '" + script.string() + "'";
+  std::string line = "python3 '" + script.string() + "'";
   for (const auto& a : args) line += " '" + a + "'";
-  for (const char* py : {"python3", "/usr/bin/python3"}) {
-    const std::string probe = std::string(py) + " -c 'import numpy, matplotlib' > /dev/null 2>&1";
-    if (std::system(probe.c_str()) != 0) continue;
-    if (std::system((std::string(py) + line).c_str()) == 0) {
-      std::cout << "plot: " << png.string() << "\n";
-      return;
-    }
-  }
-  std::cout << "plot: no python3 with numpy and matplotlib found; run: python3" << line << "\n";
+  // The script finds an interpreter with numpy and matplotlib itself (tools/numpy_python.py)
+  // and says so when there is none.
+  if (std::system(line.c_str()) == 0)
+    std::cout << "plot: " << png.string() << "\n";
+  else
+    std::cout << "plot: not made; once numpy and matplotlib are installed, run: " << line << "\n";
 }
 
 }  // namespace tclvm::experiments

@@ -13,9 +13,9 @@ std::vector<int> parse_int_list(const std::string& flag, const std::string& text
 // above the executable (<source>/<build>/experiments/<driver>); empty when not found.
 std::filesystem::path experiments_script(const std::string& name);
 
-// Runs experiments/<script> with `args` (each quoted) under the first python3 that has
-// numpy and matplotlib (PATH's, then Debian's /usr/bin/python3), printing the PNG it
-// made, or how to make it when there is none.
+// Runs `python3 experiments/<script>` with `args` (each quoted; the script re-runs itself
+// under an interpreter with numpy and matplotlib, tools/numpy_python.py), printing the PNG
+// it made, or the command to make it when it could not.
 void run_plot_script(const std::string& script, const std::vector<std::string>& args,
                      const std::filesystem::path& png);
 

@@ -12,7 +12,7 @@
 using namespace tclvm;
 
 TEST_CASE("animate_bvh.py draws a filmstrip and a GIF of a BVH motion", "[tools][python]") {
-  const auto py = test::python_with("numpy, matplotlib");
+  const auto py = test::python_with("numpy matplotlib");
   if (!py) TCLVM_SKIP("no python3 with numpy and matplotlib");
   const auto dir = test::temp_dir("animate");
   const auto gait = synth::generate_gait();

@@ -1,19 +1,28 @@
 #pragma once
 // A Python interpreter with numpy (and, when asked, matplotlib) for tests of the Python
-// tools: python3 on PATH first, then Debian's /usr/bin/python3 (a pyenv or venv python3
-// on PATH may lack the packages that Debian's python3-numpy installs).
-#include <cstdlib>
+// tools, found the way the scripts themselves find one (tools/numpy_python.py: python3 on
+// PATH may be a pyenv or venv interpreter without the packages Debian's python3-numpy
+// installs for /usr/bin/python3).
+#include <cstdio>
+#include <filesystem>
 #include <optional>
 #include <string>
 
 namespace tclvm::test {
 
+// `modules` space-separated, e.g. "numpy matplotlib"; nullopt when no interpreter has them.
 inline std::optional<std::string> python_with(const std::string& modules) {
-  for (const char* py : {"python3", "/usr/bin/python3"}) {
-    const std::string cmd = std::string(py) + " -c 'import " + modules + "' > /dev/null 2>&1";
-    if (std::system(cmd.c_str()) == 0) return std::string(py);
-  }
-  return std::nullopt;
+  const auto finder = std::filesystem::path(TCLVM_SOURCE_DIR) / "tools" / "numpy_python.py";
+  const std::string cmd = "python3 '" + finder.string() + "' " + modules + " 2>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return std::nullopt;
+  std::string out;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  if (pclose(p) != 0) return std::nullopt;
+  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+  if (out.empty()) return std::nullopt;
+  return out;
 }
 
 }  // namespace tclvm::test
