@@ -77,7 +77,7 @@ int main(int argc, char** argv) {
   std::string backends, ns, ms;
   int q = 3, repeats = 3;
   opts.add_options()("help,h", "this help")
-      ("backends", po::value(&backends)->default_value("cpu,opencl"), "comma-separated device specs (cpu, opencl, opencl:P:D)")
+      ("device", po::value(&backends)->default_value("cpu,opencl"), "comma-separated device specs to time: cpu | opencl | opencl:PLATFORM:DEVICE")
       ("n", po::value(&ns)->default_value("2613,20000,100000"), "values of N (rows of X)")
       ("m", po::value(&ms)->default_value("100,500"), "values of M (rows of Z)")
       ("q", po::value(&q)->default_value(3), "input dimension")

@@ -103,10 +103,10 @@ int main(int argc, char** argv) {
   bool no_scaling = false;
   opts.add_options()("help,h", "this help")
       ("data", po::value(&data), "CMU-35 folder (default $TCLVM_DATA, else a generated stand-in)")
-      ("devices", po::value(&devices)->default_value(devices), "comma-separated backends to time")
+      ("device", po::value(&devices)->default_value(devices), "comma-separated device specs to time: cpu | opencl | opencl:PLATFORM:DEVICE")
       ("reps", po::value(&reps)->default_value(reps), "evaluations per median")
       ("iterations", po::value(&iterations)->default_value(iterations), "L-BFGS iterations to time (0: skip)")
-      ("train-device", po::value(&train_device), "backend for the L-BFGS run (default: the faster)")
+      ("train-device", po::value(&train_device), "device spec for the L-BFGS run (default: the faster of --device)")
       ("no-scaling", po::bool_switch(&no_scaling), "skip the N = 1e4, 1e5 runs");
   po::variables_map vm;
   try {

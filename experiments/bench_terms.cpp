@@ -43,7 +43,7 @@ int main(int argc, char** argv) try {
   long iterations = 1000, q = 3, M = 100;
   po::options_description opts("bench_terms: time per term of the Table 1 model");
   opts.add_options()("help,h", "this help")("data", po::value(&data), "CMU-35 folder (default: $TCLVM_DATA, else the generated gait)")(
-      "backends", po::value(&backends)->default_value(backends), "comma-separated device specs")(
+      "device", po::value(&backends)->default_value(backends), "comma-separated device specs to time: cpu | opencl | opencl:PLATFORM:DEVICE")(
       "repeats", po::value(&repeats)->default_value(repeats), "evaluations per median")(
       "iterations", po::value(&iterations)->default_value(iterations), "training iterations to time (0: none)")(
       "latent-dim,q", po::value(&q)->default_value(q), "q")("inducing,M", po::value(&M)->default_value(M), "M in both GPs");

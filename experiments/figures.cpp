@@ -43,7 +43,7 @@ namespace {
 
 struct Options {
   int figure = 0;
-  std::string data, out, backend = "cpu";
+  std::string data, out, device;
   long iterations = 300;
   int cycles = 2;
   long steps = 200;
@@ -281,7 +281,7 @@ int main(int argc, char** argv) {
       ("transition-start", po::value(&o.transition_start)->default_value(30), "Fig. 4: step the run -> walk ramp starts")
       ("transition-length", po::value(&o.transition_length)->default_value(60), "Fig. 4: steps of the ramp")
       ("seed", po::value(&o.seed)->default_value(5), "Fig. 5: sampling seed")
-      ("backend", po::value(&o.backend)->default_value("cpu"), "cpu or opencl");
+      ("device", po::value(&o.device), "cpu | opencl | opencl:PLATFORM:DEVICE (default $TCLVM_DEVICE, else cpu)");
   try {
     po::variables_map vm;
     po::store(po::command_line_parser(argc, argv).options(opts).run(), vm);
@@ -294,9 +294,8 @@ int main(int argc, char** argv) {
     if (o.out.empty()) throw Error("--out is required (the folder to write to)");
     if (o.iterations < 1) throw Error("--iterations must be >= 1");
     if (o.steps < 1) throw Error("--steps must be >= 1");
-    if (o.backend != "cpu" && o.backend != "opencl") throw Error("--backend '" + o.backend + "' (accepted: cpu, opencl)");
     std::filesystem::create_directories(o.out);
-    auto backend = compute::make_backend(o.backend);
+    auto backend = compute::make_backend(o.device);
     return o.figure == 2 ? figure2(*backend, o) : figure3(*backend, o);
   } catch (const po::error& e) {
     std::fprintf(stderr, "figures: error: %s (accepted options: see figures --help)\n", e.what());

@@ -155,7 +155,7 @@ int run(int argc, char** argv) {
        "per-frame optimisation from the K best inducing points, best optimum kept (1: the best one only)")
       ("seed", po::value<unsigned>(&seed)->default_value(1), "seed of the MLP back-constraint's random hidden layer")
       ("seeds", po::value<int>(&seeds)->default_value(1), "train each q with seeds S, S+1, ..., S+N-1 and report mean and spread")
-      ("device", po::value<std::string>(&device)->default_value(""), "cpu | opencl | opencl:P:D (default $TCLVM_DEVICE or the faster)")
+      ("device", po::value<std::string>(&device)->default_value(""), "cpu | opencl | opencl:PLATFORM:DEVICE (default $TCLVM_DEVICE, else cpu)")
       ("data", po::value<std::string>(), "CMU subject-35 folder (35.asf and 30fps/35_NN.amc, or a folder holding cmu35/); "
                                          "default $TCLVM_DATA, else the embedded generated gait")
       ("test-sequence", po::value<int>(&test_sequence)->default_value(29), "CMU test trial 35_NN (the others of the protocol's 31 train)")

@@ -39,7 +39,7 @@ int run_simulate(const Args& args) {
   po::options_description opts(
       "tclvm simulate --model M.tclvm --from ACTIVITY [--to ACTIVITY] --bvh OUT.bvh: motion from the model's "
       "mixture of activity dynamics");
-  std::string model_path, from, to, bvh, csv, x0_text, backend_name, noise;
+  std::string model_path, from, to, bvh, csv, x0_text, device, noise;
   long steps = 200, start = 60, length = 60;
   unsigned seed = 1;
   double fps = 30;
@@ -58,7 +58,7 @@ int run_simulate(const Args& args) {
       ("x0", po::value(&x0_text), "start point, comma-separated latent coordinates (default: the first training "
                                  "frame of --from)")
       ("fps", po::value(&fps)->default_value(30), "frame rate written to the BVH")
-      ("backend", po::value(&backend_name)->default_value("cpu"), "compute backend to load the model on: cpu, opencl")
+      ("device", po::value(&device), "cpu | opencl | opencl:PLATFORM:DEVICE (default $TCLVM_DEVICE, else cpu)")
       ("bvh", po::value(&bvh), "BVH file to write, required")
       ("csv", po::value(&csv), "also write the latent trajectory: step, x0..x{q-1}, weights, pose variance");
   const auto vm = parse_options(args, opts);
@@ -74,9 +74,7 @@ int run_simulate(const Args& args) {
   if (length < 0) throw Error("--transition-length " + std::to_string(length) + ": must be >= 0");
   if (!(fps > 0)) throw Error("--fps " + std::to_string(fps) + ": must be > 0");
   if (noise != "predictive" && noise != "process") throw Error("--noise '" + noise + "' (accepted: predictive, process)");
-  if (backend_name != "cpu" && backend_name != "opencl")
-    throw Error("--backend '" + backend_name + "' (accepted: cpu, opencl)");
-  auto backend = compute::make_backend(backend_name);
+  auto backend = compute::make_backend(device);
   auto model = model::LatentVariableModel::load(*backend, model_path);
   infer::ModelSimulationOptions o;
   o.from = from;

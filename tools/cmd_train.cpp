@@ -76,7 +76,7 @@ int run_train(const Args& args) {
       ("activities", po::value(&activities), "activity labels by trial number, e.g. \"walk:01-16,28,30-34 run:17-26\" (default: CMU-35's walk/run labels)")
       ("back-constraint", po::value(&back_constraint)->default_value("none"), "none | rbf:INVERSE_WIDTH | mlp:HIDDEN_UNITS: latent points as a function of the pose (section 5)")
       ("out,o", po::value(&out), "model file to write (.tclvm)")
-      ("device", po::value(&device), "cpu | opencl | opencl:PLATFORM:DEVICE (default $TCLVM_DEVICE or the faster)")
+      ("device", po::value(&device), "cpu | opencl | opencl:PLATFORM:DEVICE (default $TCLVM_DEVICE, else cpu)")
       ("seed", po::value(&seed)->default_value(1), "seed of the random initialisation")
       ("checkpoint-every", po::value(&checkpoint_every)->default_value(0), "write --out every K iterations (0: only at the end and on SIGINT/SIGTERM)")
       ("resume", po::value(&resume), "continue training from this model/checkpoint file")

@@ -103,8 +103,8 @@ TEST_CASE("tclvm simulate rejects models without dynamics, unknown activities an
   CHECK_THAT(r.err, Contains("the model has no dynamics"));
   r = run_tclvm({"simulate", "--model", model, "--from", "run", "--bvh", bvh, "--steps", "0"});
   CHECK_THAT(r.err, Contains("--steps 0: must be >= 1"));
-  r = run_tclvm({"simulate", "--model", model, "--from", "run", "--bvh", bvh, "--backend", "gpu"});
-  CHECK_THAT(r.err, Contains("accepted: cpu, opencl"));
+  r = run_tclvm({"simulate", "--model", model, "--from", "run", "--bvh", bvh, "--device", "gpu"});
+  CHECK_THAT(r.err, Contains("device 'gpu'") && Contains("cpu, opencl, opencl:PLATFORM:DEVICE"));
   r = run_tclvm({"simulate", "--model", model, "--from", "run", "--bvh", bvh, "--x0", "1,2"});
   CHECK_THAT(r.err, Contains("start point has 2 coordinates, the latent space 3"));
   r = run_tclvm({"simulate", "--model", model, "--bvh", bvh});
