@@ -34,6 +34,10 @@ tclvm_module(model DEPS tclvm_likelihood tclvm_priors tclvm_constraints)
 tclvm_module(optimise DEPS tclvm_model NLopt::nlopt_cxx)
 tclvm_module(infer DEPS tclvm_model tclvm_optimise)
 
+# Model files record the version that wrote them.
+set_source_files_properties(model/latent_variable_model.cpp PROPERTIES COMPILE_DEFINITIONS
+  "TCLVM_VERSION=\"${PROJECT_VERSION}\"")
+
 # Everything, for the command and the experiment drivers.
 get_property(modules GLOBAL PROPERTY TCLVM_MODULES)
 add_library(tclvm_all INTERFACE)

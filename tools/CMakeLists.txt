@@ -8,3 +8,11 @@ tclvm_embed_files(OUT "${generated_web}" GLOB "${CMAKE_CURRENT_SOURCE_DIR}/web/*
 add_executable(tclvm ${tool_srcs} "${generated_web}")
 target_include_directories(tclvm PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(tclvm PRIVATE tclvm_all Boost::program_options)
+# `tclvm --version`: the project version and how this binary was compiled.
+if(TCLVM_NATIVE)
+  set(tclvm_build_kind "native build: -march=native, results may differ from a portable build")
+else()
+  set(tclvm_build_kind "portable build")
+endif()
+set_source_files_properties(main.cpp PROPERTIES COMPILE_DEFINITIONS
+  "TCLVM_VERSION=\"${PROJECT_VERSION}\";TCLVM_BUILD_KIND=\"${CMAKE_BUILD_TYPE}, ${tclvm_build_kind}\"")

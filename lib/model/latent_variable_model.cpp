@@ -189,7 +189,7 @@ void LatentVariableModel::predict(const Eigen::MatrixXd& Xs, Eigen::MatrixXd& me
 
 Archive LatentVariableModel::to_archive() const {
   Archive a;
-  a.put("format.writer", std::string("tclvm ") + "0.1.0");
+  a.put("format.writer", std::string("tclvm ") + TCLVM_VERSION);  // from CMake's project()
   a.put("model.kind", std::string("gplvm"));
   a.put("model.latent_dim", std::int64_t(config_.latent_dim));
   a.put("model.inducing", std::int64_t(config_.inducing));

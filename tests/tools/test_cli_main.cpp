@@ -1,0 +1,57 @@
+// The tclvm entry point and the flags every computing program shares: --version, a
+// mistyped command's suggestion, and one --device flag (same name, same specs) everywhere.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <string>
+
+#include "run_tclvm.h"
+#include "support/paths.h"
+
+using tclvm::test::run_tclvm;
+using Catch::Contains;
+
+TEST_CASE("tclvm --version names the version and the kind of build", "[cli]") {
+  const auto v = run_tclvm({"--version"});
+  CHECK(v.status == 0);
+  CHECK_THAT(v.out, Contains("tclvm 0.") && Contains("build"));
+  CHECK_THAT(run_tclvm({"--help"}).out, Contains("--version"));
+}
+
+TEST_CASE("a mistyped command suggests the nearest one", "[cli]") {
+  const auto typo = run_tclvm({"trian"});
+  CHECK(typo.status == 2);
+  CHECK_THAT(typo.err, Contains("unknown command 'trian'; did you mean 'train'?"));
+  CHECK_THAT(run_tclvm({"simualte"}).err, Contains("did you mean 'simulate'?"));
+  CHECK_THAT(run_tclvm({"dev"}).err, Contains("did you mean 'devices'?"));
+  CHECK_THAT(run_tclvm({"exprot"}).err, Contains("did you mean 'export'?"));
+  const auto far = run_tclvm({"frobnicate"});
+  CHECK(far.status == 2);
+  CHECK_THAT(far.err, Contains("unknown command 'frobnicate'") && !Contains("did you mean"));
+  CHECK_THAT(far.err, Contains("commands:"));
+}
+
+TEST_CASE("every computing command takes --device and refuses a spec that is not one", "[cli]") {
+  for (const char* cmd : {"train", "simulate"}) {
+    INFO(cmd);
+    CHECK_THAT(run_tclvm({cmd, "--help"}).out, Contains("--device") && !Contains("--backend"));
+  }
+  const auto out = (tclvm::test::temp_dir("cli_device") / "m.tclvm").string();
+  const auto bad = run_tclvm({"train", "--device", "gpu", "--iterations", "1", "--out", out});
+  CHECK(bad.status == 1);
+  CHECK_THAT(bad.err, Contains("device 'gpu'") && Contains("cpu, opencl, opencl:PLATFORM:DEVICE"));
+}
+
+TEST_CASE("every experiment driver takes --device, none --backend(s) or --devices", "[cli]") {
+  for (const char* driver : {"missing_data", "inducing_sweep", "figures", "bench_fitc", "bench_terms", "bench_covariance"}) {
+    INFO(driver);
+    const std::string cmd = std::string(TCLVM_DRIVERS_DIR) + "/" + driver + " --help 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    REQUIRE(p);
+    std::string help;
+    char buf[512];
+    while (std::fgets(buf, sizeof buf, p)) help += buf;
+    CHECK(pclose(p) == 0);
+    CHECK_THAT(help, Contains("--device ") && !Contains("--backend") && !Contains("--devices"));
+  }
+}
