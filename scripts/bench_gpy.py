@@ -1,22 +1,32 @@
-"""Time GPy on the Table 1 workload shape (N x D data, q = 3, M = 100 inducing inputs
-tied to frames round(linspace(1, N, M)), RBF + bias + white, beta = 1e3) and compare with
-tclvm's bench_fitc.
+"""GPy on the Table 1 workload (N x D data, q = 3, M = 100 inducing inputs at frames
+round(linspace(1, N, M)), RBF + bias + white, noise variance 1e-3), timed the way an
+optimiser sees it, with its gradients checked; run by scripts/bench_gpy.sh.
 
-GPy's FITC inference handles one output column only (it raises NotImplementedError for
-more), so the FITC number here is the sum of D single-column FITC objective+gradient
-evaluations sharing X, Z and the kernel: exactly the multi-output FITC objective, since
-the columns are independent given the parameters. GPy's multi-output sparse GP-LVM
-(SparseGPLVM, VarDTC inference) is timed too, for reference.
+Two models, both GPy.models.SparseGPLVM (X, Z, kernel and noise are parameters):
+  fitc    inference_method = FITC, all D columns in one model (tclvm's model).
+  vardtc  GPy's default variational DTC (a different approximation), for reference.
 
-Input: a .npy (N x D, already normalised) or nothing (a generated stand-in of 2613 x 59).
+Each evaluation is the optimiser's own call, model._objective_grads(x), at a parameter
+vector x not seen before (x0 plus a 1e-7 perturbation), so none of GPy's kernel caches
+hit; time.process_time per call is reported beside wall time (the machine may be shared).
+
+Gradient check: central differences of model._objective in the optimiser's coordinates
+for one latent coordinate, one inducing coordinate, each kernel hyperparameter and the
+noise, at D = all columns and D = 1; printed as analytic / finite difference.
+
+Input: a .npy (N x D, already normalised) or nothing (a generated stand-in of 2613 x 59:
+the time per evaluation depends on the shape only).
 """
 import argparse
 import statistics
 import sys
 import time
+import warnings
 
 import numpy as np
-import GPy
+
+warnings.filterwarnings("ignore")  # GPy's and paramz's deprecation chatter
+import GPy  # noqa: E402
 
 
 def stand_in(N=2613, D=59, seed=1):
@@ -35,70 +45,102 @@ def pca(Y, q):
     return X / X.std(0, ddof=1)
 
 
-def kernel(q):
-    return GPy.kern.RBF(q, variance=1.0, lengthscale=1.0) + GPy.kern.Bias(q, 1.0) + GPy.kern.White(q, np.exp(-2))
+def build(kind, Y, X, Z):
+    q = X.shape[1]
+    k = GPy.kern.RBF(q, variance=1.0, lengthscale=1.0) + GPy.kern.Bias(q, 1.0) + GPy.kern.White(q, np.exp(-2))
+    m = GPy.models.SparseGPLVM(Y, q, X=X.copy(), kernel=k, num_inducing=Z.shape[0])
+    m.Z[:] = Z
+    m.likelihood.variance = 1e-3
+    if kind == "fitc":
+        m.inference_method = GPy.inference.latent_function_inference.FITC()
+    m.parameters_changed()
+    return m
 
 
-def median_time(f, reps):
-    f()
-    ts = []
-    for _ in range(reps):
-        a = time.perf_counter()
-        f()
-        ts.append(time.perf_counter() - a)
-    return statistics.median(ts)
+def timed(m, reps, rng):
+    """Median wall and mean process CPU seconds of the optimiser's objective+gradient call."""
+    x0 = m.optimizer_array.copy()
+    calls = [x0 + 1e-7 * rng.standard_normal(x0.shape) for _ in range(reps + 1)]
+    m._objective_grads(calls[0])  # warm-up (imports, first allocations)
+    wall, cpu = [], []
+    for x in calls[1:]:
+        w, c = time.perf_counter(), time.process_time()
+        m._objective_grads(x)
+        wall.append(time.perf_counter() - w)
+        cpu.append(time.process_time() - c)
+    m.optimizer_array = x0
+    return statistics.median(wall), statistics.fmean(cpu)
+
+
+def gradient_ratios(m, h=1e-5):
+    """(name, analytic / central difference) for a latent and an inducing coordinate, each
+    kernel hyperparameter and the noise, in the optimiser's (transformed) coordinates."""
+    x0 = m.optimizer_array.copy()
+    names = m.parameter_names_flat(include_fixed=False)
+    _, g = m._objective_grads(x0)
+    g = g.copy()
+    picks = [0, next(i for i, n in enumerate(names) if "inducing" in n)]
+    picks += [i for i, n in enumerate(names) if "latent" not in n and "inducing" not in n]
+    out = []
+    for i in picks:
+        e = np.zeros_like(x0)
+        e[i] = h
+        fd = (m._objective(x0 + e) - m._objective(x0 - e)) / (2 * h)
+        out.append((names[i], g[i] / fd if fd != 0 else float("nan")))
+    m.optimizer_array = x0
+    return out
+
+
+def label_of(name):
+    """'sparse_gp.latent space' -> X, 'sparse_gp.inducing inputs' -> Z, else kernel part.name."""
+    if "latent" in name:
+        return "X"
+    if "inducing" in name:
+        return "Z"
+    return ".".join(name.split(".")[-2:])
+
+
+def objective_is_column_sum(kind, Y, X, Z, m):
+    """Whether the D-column objective equals the sum of D one-column models' (it must:
+    the columns are independent given the parameters)."""
+    total = sum(build(kind, Y[:, [d]], X, Z).objective_function() for d in range(Y.shape[1]))
+    return abs(m.objective_function() - total) <= 1e-8 * abs(total)
 
 
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--data", help="N x D .npy, normalised")
-    p.add_argument("--reps", type=int, default=5)
-    p.add_argument("--tclvm-ms", type=float, help="tclvm's ms per evaluation, for the ratio")
+    p.add_argument("--reps", type=int, default=20)
+    p.add_argument("--tclvm-ms", type=float, help="tclvm's process CPU ms per evaluation, for the ratio")
     a = p.parse_args()
     Y = np.load(a.data) if a.data else stand_in()
     N, D = Y.shape
     q, M = 3, 100
     X = pca(Y, q)
-    idx = np.round(np.linspace(1, N, M)).astype(int) - 1
-    Z = X[idx].copy()
+    Z = X[np.round(np.linspace(1, N, M)).astype(int) - 1].copy()
+    rng = np.random.default_rng(0)
     print(f"GPy {GPy.__version__}, numpy {np.__version__}; N = {N}, D = {D}, q = {q}, M = {M}")
-
-    # FITC: one SparseGP per output column (GPy's FITC takes one column).
-    lik = GPy.likelihoods.Gaussian(variance=1e-3)
-    k = kernel(q)
-    models = [GPy.core.SparseGP(X, Y[:, [d]], Z, k.copy(), lik.copy(),
-                                inference_method=GPy.inference.latent_function_inference.FITC())
-              for d in range(D)]
-
-    def fitc_eval():
-        # What one GP-LVM step needs from each column: the FITC inference with the
-        # gradients for Z and the hyperparameters (parameters_changed), then the latent
-        # gradient dL/dX from the same dL/dK_fu and dL/d diag K_ff (a SparseGP's X is data,
-        # so GPy does not compute it unasked).
-        total = 0.0
-        for m in models:
-            m.parameters_changed()
-            g = m.grad_dict
-            dX = m.kern.gradients_X(g["dL_dKnm"], m.X, m.Z) + m.kern.gradients_X_diag(g["dL_dKdiag"], m.X)
-            total += m.objective_function() + 0.0 * dX[0, 0]
-        return total
-
-    fitc_s = median_time(fitc_eval, a.reps)
-    print(f"GPy FITC (sum of {D} single-column models): {1e3 * fitc_s:9.1f} ms per objective+gradient")
-    print(f"  objective at the start: {fitc_eval():.4f}")
-
-    m = GPy.models.SparseGPLVM(Y, q, X=X.copy(), kernel=kernel(q), num_inducing=M)
-    m.Z[:] = Z
-    m.likelihood.variance = 1e-3
-
-    def vardtc_eval():
-        m.parameters_changed()  # inference and every gradient, X included (X is a parameter here)
-        return m.objective_function()
-
-    vardtc_s = median_time(vardtc_eval, a.reps)
-    print(f"GPy SparseGPLVM (VarDTC, all {D} columns at once): {1e3 * vardtc_s:9.1f} ms per objective+gradient")
-    if a.tclvm_ms:
-        print(f"ratio GPy FITC / tclvm: {1e3 * fitc_s / a.tclvm_ms:.1f}x;  GPy VarDTC / tclvm: {1e3 * vardtc_s / a.tclvm_ms:.1f}x")
+    for kind, label in (("fitc", "FITC"), ("vardtc", "VarDTC")):
+        try:
+            m = build(kind, Y, X, Z)
+            m._objective_grads(m.optimizer_array.copy())
+        except Exception as e:  # GPy 1.13's FITC refuses D > 1 with a shape error
+            msg = str(e).split("\n")[0][:120]
+            print(f"  {label:6s} D = {D}: GPy fails: {type(e).__name__}: {msg}")
+            continue
+        wall, cpu = timed(m, a.reps, rng)
+        ratio = f";  GPy / tclvm {1e3 * cpu / a.tclvm_ms:.2f}x (process CPU)" if a.tclvm_ms else ""
+        print(f"  {label:6s} D = {D}: {1e3 * wall:8.1f} ms wall (median of {a.reps}), {1e3 * cpu:8.1f} ms process CPU"
+              f" per objective+gradient{ratio}")
+        same = objective_is_column_sum(kind, Y, X, Z, m)
+        print(f"    objective {m.objective_function():.4f} "
+              f"{'equals' if same else 'DIFFERS from'} the sum of {D} one-column models'")
+        for d, mm in ((D, m), (1, build(kind, Y[:, :1], X, Z))):
+            r = gradient_ratios(mm)
+            worst = max(abs(v - 1) for _, v in r)
+            cells = ", ".join(f"{label_of(n)} {v:.3f}" for n, v in r)
+            verdict = "correct" if worst < 1e-3 else "WRONG"
+            print(f"    gradient / finite difference, D = {d:2d}: {verdict} (worst {worst:.1e}): {cells}")
 
 
 if __name__ == "__main__":
