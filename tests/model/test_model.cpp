@@ -185,7 +185,9 @@ TEST_CASE("tools/tclvm_model.py reads a model file with numpy alone", "[model][f
   const std::string script = (dir / "check.py").string();
   {
     std::ofstream s(script);
-    s << "import sys\nsys.path.insert(0, 'tools')\nimport tclvm_model\n"
+    // The reader's folder by absolute path: the test may run from any directory.
+    const std::string tools = (std::filesystem::path(TCLVM_SOURCE_DIR) / "tools").string();
+    s << "import sys\nsys.path.insert(0, '" << tools << "')\nimport tclvm_model\n"
          "m = tclvm_model.load(sys.argv[1])\n"
          "print(repr(float(m['latent.X'].sum())), m['latent.X'].shape[0], m['latent.X'].shape[1], m['mapping.approx'])\n";
   }
