@@ -16,6 +16,7 @@ option(TCLVM_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
 if(TCLVM_NATIVE)
   add_compile_options(-march=native)
 endif()
+include(cmake/Coverage.cmake)
 # GCC 12 reports false -Wmaybe-uninitialized inside its own AVX-512 intrinsics under Eigen.
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-maybe-uninitialized)
 
@@ -31,6 +32,7 @@ include(cmake/EmbedKernels.cmake)
 
 enable_testing()
 add_subdirectory(lib)
+tclvm_instrument_for_coverage(lib)
 add_subdirectory(tools)
 add_subdirectory(experiments)
 add_subdirectory(tests)
