@@ -238,3 +238,41 @@ TEST_CASE("simulating the hybrid model from a run towards walking ends among the
   so.to = "jump";
   CHECK_THROWS_WITH(infer::simulate_model(*m, so), Catch::Contains("its activities: walk, run"));
 }
+
+TEST_CASE("simulation with process noise: sampled steps spread with the dynamics GP's own noise", "[figures][simulate][sample]") {
+  // noise "process" draws each step from the mixture's mean step plus white + 1/beta of the
+  // dynamics GP (not its predictive variance). With one activity held throughout, the mean
+  // step at x[t] is a one-step unsampled simulation from x[t].
+  auto cpu = compute::make_backend("cpu");
+  const Tiny t = tiny_gait(2, 1);
+  auto m = build(*cpu, "hybrid", t);
+  auto& gp = infer::model_dynamics(*m).activity_mapping("walk");
+  double noise = std::exp(-gp.log_beta());
+  const auto names = gp.kernel().param_names();
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i].find("white.variance") != std::string::npos) noise += std::exp(gp.kernel().params()[Index(i)]);
+  REQUIRE(noise > 0.01);
+  infer::ModelSimulationOptions so;
+  so.from = so.to = "walk";
+  so.steps = 400;
+  so.sample = true;
+  so.noise = "process";
+  so.seed = 3;
+  const auto sim = infer::simulate_model(*m, so);
+  REQUIRE(sim.X.rows() == 401);
+  infer::ModelSimulationOptions one = so;
+  one.steps = 1;
+  one.sample = false;
+  double sum_sq = 0;
+  for (Index k = 0; k < so.steps; ++k) {
+    one.x0 = Eigen::RowVectorXd(sim.X.row(k));
+    const Eigen::RowVectorXd mean = infer::simulate_model(*m, one).X.row(1);
+    sum_sq += (sim.X.row(k + 1) - mean).squaredNorm();
+  }
+  const double spread = sum_sq / double(so.steps * sim.X.cols());
+  INFO("process noise " << noise << ", spread of the sampled steps " << spread);
+  CHECK(spread == Approx(noise).epsilon(0.15));
+  // A bad noise kind names the accepted ones.
+  so.noise = "thermal";
+  CHECK_THROWS_WITH(infer::simulate_model(*m, so), Catch::Contains("predictive, process"));
+}
