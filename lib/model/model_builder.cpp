@@ -72,7 +72,7 @@ void check_feature_kind(const std::string& features, const std::string& where) {
 }
 
 const std::vector<std::string>& ModelSpec::paper_figure_kinds() {
-  static const std::vector<std::string> k = {"ll", "ll-topology", "ll-topology-transitions", "bc-rbf",
+  static const std::vector<std::string> k = {"gpdm", "ll", "ll-topology", "ll-topology-transitions", "bc-rbf",
                                              "bc-topology", "bc-topology-transitions", "hybrid"};
   return k;
 }
@@ -102,14 +102,19 @@ ModelSpec ModelSpec::paper_figure(const std::string& kind) {
   s.dynamics_config.white_variance = 1e-2;
   s.dynamics_config.learn_hyperparameters = false;
   const bool transitions = kind.find("transitions") != std::string::npos;
-  // A strong prior (sigma^2 small against the mapping's N D terms), else the mapping alone
-  // decides the layout after a few hundred iterations.
-  s.locally_linear.sigma2 = 1e-2;
+  // A strong prior: the locally linear residuals scale with the latent coordinates, and the
+  // fixed dynamics reward a small latent space, so at sigma^2 = 1e-2 the phase dimensions
+  // shrank to a tenth of the style dimension and then fitted the poses' frame-to-frame
+  // noise (roughness 1.1-1.2 on CMU Fig. 2, against 0.28-0.62 at 1e-6; figures --figure 2
+  // prints it).
+  s.locally_linear.sigma2 = 1e-6;
   if (kind.rfind("ll", 0) == 0) {
     const bool topology = kind != "ll";
     s.locally_linear.dims = {{0, "pose", transitions},
                              {1, topology ? "cos-phase" : "pose", transitions},
                              {2, topology ? "sin-phase" : "pose", transitions}};
+  } else if (kind == "gpdm") {
+    // Fig. 1(a): the plain GPDM, nothing but the mapping and the dynamics.
   } else if (kind == "bc-rbf") {
     s.dim_back_constraints = {{{0, 1, 2}, "pose", 0.02, false}};
   } else if (kind.rfind("bc-topology", 0) == 0) {

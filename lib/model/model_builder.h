@@ -82,6 +82,7 @@ struct ModelSpec {
   static ModelSpec published_table1(Index q, Index M);
   // The models of the paper's Figs. 2-3 in a 3-D latent space, exact GPs, one dynamics GP
   // per activity; topology on dims 1-2 (the last two), style on dim 0:
+  //   gpdm                      Fig. 1(a): plain GPDM (Fig. 1(b) is bc-rbf)
   //   ll                        (a) LL-GPDM: Euclidean LLE prior on every dim
   //   ll-topology               (b) LLE with cos / sin phase features on dims 1, 2
   //   ll-topology-transitions   (c) (b) with transitions (eq. 7) on every dim

@@ -47,17 +47,40 @@ SparseMatrix locally_linear_weights(const Eigen::MatrixXd& F, const LocallyLinea
     std::partial_sort(order.begin(), order.begin() + K, order.end(), [&](Index a, Index b) {
       return dist[a] < dist[b] || (dist[a] == dist[b] && a < b);
     });
-    Eigen::MatrixXd Dif(K, F.cols());
-    for (Index k = 0; k < K; ++k) Dif.row(k) = F.row(i) - F.row(order[k]);
-    Eigen::MatrixXd C = Dif * Dif.transpose();  // eq. 4's C_kj
+    // A transition point is reconstructed from its set partners alone, with eq. 7's local
+    // covariance 1 - exp(-zeta (t_j - t_k)^2) between them instead of the features': a
+    // zero block at zeta = 0, so (regularised) they weigh alike whatever their poses and a
+    // walk's contact is pulled towards the runs' contacts as much as towards the walks'.
+    // (With the features' covariance the most similar poses, the walks', took the weight
+    // and the constraint hardly moved anything; mixing in non-partners, whose eq. 7
+    // covariance is 1, makes the local system indefinite.)
+    Index k_used = K;
+    if (set_of[i] >= 0) {
+      k_used = 0;
+      while (k_used < K && set_of[order[k_used]] == set_of[i]) ++k_used;
+    }
+    const bool transition = k_used > 0 && set_of[i] >= 0;
+    if (!transition) k_used = K;  // no partner among the neighbours: the features decide
+    Eigen::MatrixXd C(k_used, k_used);
+    if (transition) {
+      for (Index j = 0; j < k_used; ++j)
+        for (Index k = 0; k < k_used; ++k) {
+          const double dt = t(order[j]) - t(order[k]);
+          C(j, k) = 1.0 - std::exp(-o.zeta * dt * dt);
+        }
+    } else {
+      Eigen::MatrixXd Dif(K, F.cols());
+      for (Index k = 0; k < K; ++k) Dif.row(k) = F.row(i) - F.row(order[k]);
+      C = Dif * Dif.transpose();  // eq. 4's C_kj
+    }
     const double tr = C.trace();
     C.diagonal().array() += o.regularisation * (tr > 0 ? tr : 1.0);
-    Eigen::VectorXd w = C.ldlt().solve(Eigen::VectorXd::Ones(K));
+    Eigen::VectorXd w = C.ldlt().solve(Eigen::VectorXd::Ones(k_used));
     const double total = w.sum();
     if (!std::isfinite(total) || std::abs(total) < 1e-300)
       throw Error("locally linear weights: the local system of point " + std::to_string(i) + " is singular");
     w /= total;  // rescaled so that sum_j w_ij = 1
-    for (Index k = 0; k < K; ++k) triplets.emplace_back(i, order[k], w[k]);
+    for (Index k = 0; k < k_used; ++k) triplets.emplace_back(i, order[k], w[k]);
   }
   SparseMatrix W(N, N);
   W.setFromTriplets(triplets.begin(), triplets.end());

@@ -81,12 +81,14 @@ TEST_CASE("every Fig. 2-3 model kind builds with its priors, back-constraints an
       REQUIRE(bc.size() == 2);
       CHECK(m->free_dims() == std::vector<int>{0});
       CHECK(lle_term(*m)->prior().dims() == std::vector<int>{0});
+    } else if (kind == "gpdm") {
+      CHECK(bc.empty());
     } else {
       CHECK(bc.empty());
       CHECK(lle_term(*m)->prior().dims() == std::vector<int>{0, 1, 2});
     }
     // Phase dimensions start on the circle: x1 ~ cos(phase), x2 ~ sin(phase).
-    if (kind != "ll" && kind != "bc-rbf") {
+    if (kind != "gpdm" && kind != "ll" && kind != "bc-rbf") {
       const Eigen::VectorXd c = t.set.phase.array().cos();
       const Eigen::VectorXd x1 = m->X().col(1).array() - m->X().col(1).mean();
       const Eigen::VectorXd cc = c.array() - c.mean();
@@ -98,7 +100,7 @@ TEST_CASE("every Fig. 2-3 model kind builds with its priors, back-constraints an
     CHECK(std::isfinite(m->objective(m->params(), &g)));
     CHECK(g.allFinite());
   }
-  CHECK_THROWS_WITH(model::ModelSpec::paper_figure("ll-magic"), Catch::Contains("accepted: ll, ll-topology"));
+  CHECK_THROWS_WITH(model::ModelSpec::paper_figure("ll-magic"), Catch::Contains("accepted: gpdm, ll, ll-topology"));
   // Topology without the gait knowledge is an error naming what is missing.
   CHECK_THROWS_WITH(model::build_model(*cpu, model::ModelSpec::paper_figure("bc-topology"), t.norm.apply(t.set.Y), {},
                                        t.sequences),

@@ -69,6 +69,33 @@ TEST_CASE("transition sets make transition points each other's neighbours", "[pr
   CHECK(W(3, 13) == 0.0);  // points outside the set keep their neighbourhoods
 }
 
+TEST_CASE("a transition point is reconstructed from its set partners alone, alike (eq. 7)", "[priors][lle][transitions]") {
+  // Three sequences; points 2, 12 and 22 are in one set. Point 12's poses are nearer to
+  // point 2's than to 22's, yet both partners weigh alike: eq. 7's covariance between set
+  // partners is 1 - exp(0) = 0 whatever the features.
+  Eigen::MatrixXd F(30, 2);
+  for (int i = 0; i < 10; ++i) {
+    F.row(i) = Eigen::RowVector2d(i, 0);
+    F.row(i + 10) = Eigen::RowVector2d(i, 1);
+    F.row(i + 20) = Eigen::RowVector2d(i, 50);
+  }
+  LocallyLinearOptions o;
+  o.neighbours = 4;
+  o.transition_sets = {{2, 12, 22}};
+  const Eigen::MatrixXd W = Eigen::MatrixXd(locally_linear_weights(F, o));
+  for (int i : {2, 12, 22}) {
+    INFO("point " << i);
+    CHECK((W.row(i).array() != 0).count() == 2);
+    CHECK(W.row(i).sum() == Approx(1));
+  }
+  CHECK(W(12, 2) == Approx(0.5));
+  CHECK(W(12, 22) == Approx(0.5));
+  CHECK((W.row(3).array() != 0).count() == 4);  // not in a set: K neighbours by the features
+  // A set of one has no partner: the features decide.
+  o.transition_sets = {{5}};
+  CHECK((Eigen::MatrixXd(locally_linear_weights(F, o)).row(5).array() != 0).count() == 4);
+}
+
 TEST_CASE("locally linear prior gradient matches finite differences", "[priors][lle][gradient]") {
   const Eigen::MatrixXd Y = random_matrix(25, 5, 2);
   const Eigen::MatrixXd phase = random_matrix(25, 1, 3);
