@@ -30,7 +30,7 @@ ModelSimulation simulate_model(model::LatentVariableModel& model, const ModelSim
   };
   const Index from = index_of(o.from, "from"), to = index_of(o.to, "to");
   const Index A = static_cast<Index>(sim.activities.size());
-  sim.weights = transition_schedule(o.steps, A, from, to, o.transition_start, o.transition_length);
+  sim.weights = transition_schedule(o.steps, A, from, to, o.transition_start, o.transition_length, o.to_weight);
 
   const Eigen::MatrixXd& X = model.X();
   Eigen::RowVectorXd x0;

@@ -20,6 +20,7 @@ struct ModelSimulationOptions {
   Index steps = 200;
   Index transition_start = 60;
   Index transition_length = 60;
+  double to_weight = 1;          // weight of `to` after the ramp (< 1: a blend with `from`)
   bool sample = false;
   unsigned seed = 1;
   // What a sampled step draws: "predictive" (the mixture's predictive variance, which

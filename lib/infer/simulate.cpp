@@ -7,7 +7,11 @@
 
 namespace tclvm::infer {
 
-Eigen::MatrixXd transition_schedule(Index steps, Index activities, Index from, Index to, Index start, Index length) {
+Eigen::MatrixXd transition_schedule(Index steps, Index activities, Index from, Index to, Index start, Index length,
+                                    double to_weight) {
+  if (!(to_weight >= 0 && to_weight <= 1))
+    throw Error("transition schedule: the weight of the activity transitioned to is " + std::to_string(to_weight) +
+                ", need [0, 1]");
   if (steps < 1 || activities < 1 || from < 0 || from >= activities || to < 0 || to >= activities || start < 0 ||
       length < 0)
     throw Error("transition schedule: steps " + std::to_string(steps) + ", activities " + std::to_string(activities) +
@@ -16,8 +20,8 @@ Eigen::MatrixXd transition_schedule(Index steps, Index activities, Index from, I
                 std::to_string(activities) + ")");
   Eigen::MatrixXd w = Eigen::MatrixXd::Zero(steps, activities);
   for (Index t = 0; t < steps; ++t) {
-    const double a = length == 0 ? (t >= start ? 1.0 : 0.0)
-                                 : std::clamp(double(t - start) / double(length), 0.0, 1.0);
+    const double a = to_weight * (length == 0 ? (t >= start ? 1.0 : 0.0)
+                                              : std::clamp(double(t - start) / double(length), 0.0, 1.0));
     w(t, from) += 1 - a;
     w(t, to) += a;
   }

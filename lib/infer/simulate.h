@@ -10,9 +10,10 @@
 namespace tclvm::infer {
 
 // Weights (steps x activities, rows summing to 1) that hold activity `from` until step
-// `start`, ramp linearly to activity `to` over `length` steps, and hold it after.
+// `start`, ramp linearly over `length` steps until `to` has weight `to_weight` (1: a full
+// transition; less: a blend of the two, e.g. a slower run), and hold that after.
 Eigen::MatrixXd transition_schedule(Index steps, Index activities, Index from, Index to, Index start,
-                                    Index length);
+                                    Index length, double to_weight = 1.0);
 
 struct SimulationOptions {
   bool sample = false;  // draw from the mixture's predictive (true) or follow its mean

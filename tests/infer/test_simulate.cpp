@@ -36,6 +36,12 @@ TEST_CASE("transition schedule ramps from one activity to another", "[infer][sim
   CHECK(w(9, 1) == 1.0);
   CHECK((w.rowwise().sum().array() - 1).abs().maxCoeff() < 1e-15);
   CHECK_THROWS_WITH(transition_schedule(10, 2, 0, 2, 3, 4), Catch::Contains("activities in [0, 2)"));
+  // A partial transition holds a blend of the two after the ramp.
+  const Eigen::MatrixXd blend = transition_schedule(10, 2, 0, 1, 3, 4, 0.25);
+  CHECK(blend(9, 1) == Approx(0.25));
+  CHECK(blend(9, 0) == Approx(0.75));
+  CHECK(blend(5, 1) == Approx(0.125));
+  CHECK_THROWS_WITH(transition_schedule(10, 2, 0, 1, 3, 4, 1.5), Catch::Contains("need [0, 1]"));
 }
 
 TEST_CASE("a simulated run turns into a walk", "[infer][simulate]") {
