@@ -1,4 +1,5 @@
-# Each experiments/<name>.cpp is one driver executable <name>; experiments/common/ is shared.
+# Each experiments/<name>.cpp (plus experiments/<name>/*.cpp) is one driver executable <name>;
+# experiments/common/ is shared.
 file(GLOB common_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp")
 if(common_srcs)
   add_library(tclvm_experiment_common STATIC ${common_srcs})
@@ -8,7 +9,9 @@ endif()
 file(GLOB drivers CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 foreach(src IN LISTS drivers)
   get_filename_component(name "${src}" NAME_WE)
-  add_executable(${name} "${src}")
+  # A driver that outgrows one file keeps the rest in experiments/<name>/.
+  file(GLOB own_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp")
+  add_executable(${name} "${src}" ${own_srcs})
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_link_libraries(${name} PRIVATE tclvm_all Boost::program_options)
   if(common_srcs)

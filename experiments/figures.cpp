@@ -1,134 +1,47 @@
-// The paper's Figs. 2-5: topologically constrained latent spaces and simulation.
+// The paper's Figs. 1-5: latent spaces of walks and runs, and simulation.
 //
+//   figures --figure 1 --out DIR   the plain GPDM and the back-constrained GPDM (RBF mapping)
+//                                  on 9 walks + 10 runs, against the Fig. 3 hybrid model on the
+//                                  same data: DIR/fig1<a|b|ref>_<kind>.csv and their measures
+//                                  (why Fig. 1's models are not useful) and the run -> walk
+//                                  simulation of each, judged by its gait
 //   figures --figure 2 --out DIR   the six models of Fig. 2 (LL-GPDM, with topology, with
 //                                  topology and transitions; back-constrained GPDM with an RBF
 //                                  mapping, with periodic topology, with transitions) on 2 walks
-//                                  + 2 runs: DIR/fig2_<kind>.csv (latent points, contacts) and
-//                                  .tclvm model files; plot with experiments/plot_latent.py
+//                                  + 2 runs: DIR/fig2<panel>_<kind>.csv and .tclvm, smoothness
+//                                  and transition measures per model
 //   figures --figure 3 --out DIR   the hybrid model (LLE for the style, periodic back-
 //                                  constraints with transitions for the content) on more trials,
 //                                  its log predictive variance over the topology plane, and
-//                                  the simulations of Figs. 4 (run -> walk) and 5 (run styles):
-//                                  CSVs, fig4.bvh, fig5.bvh and the model file
+//                                  the simulations of Figs. 4 (run -> walk) and 5 (run styles)
+//                                  with their gait per 30-frame window against the paper's
+//                                  claims: CSVs, fig4.bvh, fig5.bvh and the model file
 //
 // Data: --data DIR (CMU subject 35: trials 01, 02 walks and 17, 18 runs for Fig. 2; walks
-// 01-09 and runs 17-26 for Fig. 3) or TCLVM_DATA, else the embedded generated gait.
-// Every trial is cut to --cycles gait cycles from its first right heel strike.
+// 01-09 and runs 17-26 for Figs. 1 and 3) or TCLVM_DATA, else the embedded generated gait.
+// Every trial is cut to --cycles gait cycles from its first right heel strike (default: 4
+// for Fig. 2, as the paper; 1 for Figs. 1 and 3, "approximately one gait cycle" each).
 #include <boost/program_options.hpp>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 
+#include "common/driver.h"
 #include "compute/make_backend.h"
-#include "data/cmu35.h"
-#include "data/data_source.h"
-#include "data/gait_cycles.h"
-#include "data/generated.h"
-#include "data/normalisation.h"
 #include "data/simulated_motion.h"
-#include "infer/model_simulation.h"
+#include "figures/figure_common.h"
 #include "mocap/bvh.h"
-#include "model/model_builder.h"
-#include "optimise/train.h"
-#include "synth/gait.h"
 #include "util/error.h"
 
 namespace po = boost::program_options;
 using namespace tclvm;
+using namespace tclvm::figures;
 using Eigen::Index;
 
 namespace {
 
-struct Options {
-  int figure = 0;
-  std::string data, out, device;
-  long iterations = 300;
-  int cycles = 2;
-  long steps = 200;
-  long transition_start = 30, transition_length = 60;
-  unsigned seed = 5;
-};
-
-data::Dataset load_data(const Options& o, bool large, std::string& source) {
-  const auto dir = data::resolve_cmu35_dir(o.data.empty() ? std::nullopt : std::optional<std::string>(o.data));
-  if (dir) {
-    std::vector<int> trials = large ? std::vector<int>{1, 2, 3, 4, 5, 6, 7, 8, 9, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26}
-                                    : std::vector<int>{1, 2, 17, 18};
-    source = "CMU subject 35 (" + dir->string() + "), " + std::to_string(trials.size()) + " trials";
-    data::Dataset d = data::load_cmu35(*dir, trials, true);
-    d.skeleton = data::read_cmu35_skeleton(*dir);
-    return d;
-  }
-  synth::GaitOptions g;
-  if (large) {
-    g.walk_trials = 6;
-    g.run_trials = 6;
-  }
-  data::Dataset all = data::dataset_from_gait(synth::generate_gait(g));
-  data::Dataset d;
-  d.skeleton = all.skeleton;
-  int walks = 0, runs = 0;
-  const int want = large ? 6 : 2;
-  for (const auto& t : all.trials) {
-    int& n = t.activity == "walk" ? walks : runs;
-    if (n < want) {
-      d.trials.push_back(t);
-      ++n;
-    }
-  }
-  source = "embedded generated gait, " + std::to_string(walks) + " walks + " + std::to_string(runs) + " runs";
-  return d;
-}
-
-model::GaitKnowledge knowledge(const data::GaitCycleSet& set) {
-  model::GaitKnowledge k;
-  k.phase = set.phase;
-  k.transitions = {std::vector<Index>(set.right_contacts.begin(), set.right_contacts.end()),
-                   std::vector<Index>(set.left_contacts.begin(), set.left_contacts.end())};
-  return k;
-}
-
-struct Trained {
-  std::unique_ptr<model::LatentVariableModel> model;
-  double seconds = 0;
-  optimise::Summary summary;
-};
-
-Trained train(compute::Backend& backend, const std::string& kind, const data::GaitCycleSet& set, const Options& o) {
-  const auto norm = data::Normalisation::fit(set.Y);
-  std::vector<Index> lengths(set.lengths.begin(), set.lengths.end());
-  const auto seqs = model::make_sequences(lengths, set.activities);
-  const model::ModelSpec spec = model::ModelSpec::paper_figure(kind);
-  Trained t;
-  t.model = model::build_model(backend, spec, norm.apply(set.Y),
-                               model::Normalisation{norm.bias.transpose(), norm.scale.transpose()}, seqs,
-                               knowledge(set));
-  optimise::TrainOptions to;
-  to.lbfgs.max_iterations = o.iterations;
-  const auto t0 = std::chrono::steady_clock::now();
-  t.summary = optimise::train(*t.model, to);
-  t.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("  %-24s objective %12.3f  %ld iterations  %.1f s  (%s)\n", kind.c_str(), t.summary.final_objective,
-              t.summary.iterations, t.seconds, t.summary.termination.c_str());
-  std::fflush(stdout);
-  return t;
-}
-
-void write_latent(const std::filesystem::path& path, const model::LatentVariableModel& m, const data::GaitCycleSet& set) {
-  std::ofstream f(path);
-  if (!f) throw Error(path.string() + ": cannot open for writing");
-  f << "row,trial,activity,x0,x1,x2,phase,right_contact,left_contact\n";
-  f.precision(8);
-  const auto has = [](const std::vector<long>& v, long r) { return std::find(v.begin(), v.end(), r) != v.end(); };
-  for (Index r = 0; r < m.X().rows(); ++r) {
-    const long tr = set.trial_of_row[r];
-    f << r << "," << set.names[tr] << "," << set.activities[tr];
-    for (Index d = 0; d < 3; ++d) f << "," << (d < m.X().cols() ? m.X()(r, d) : 0.0);
-    f << "," << set.phase[r] << "," << has(set.right_contacts, r) << "," << has(set.left_contacts, r) << "\n";
-  }
-}
+int cycles_of(const Options& o) { return o.cycles >= 0 ? o.cycles : o.figure == 2 ? 4 : 1; }
 
 // Activity of the training point nearest to each simulated point.
 std::vector<std::string> nearest_activity(const Eigen::MatrixXd& Xtrain, const data::GaitCycleSet& set,
@@ -142,58 +55,118 @@ std::vector<std::string> nearest_activity(const Eigen::MatrixXd& Xtrain, const d
   return a;
 }
 
-void write_simulation(const std::filesystem::path& path, const infer::ModelSimulation& s,
-                      const std::vector<std::string>& nearest) {
-  std::ofstream f(path);
-  if (!f) throw Error(path.string() + ": cannot open for writing");
-  f << "step,x0,x1,x2";
-  for (const auto& a : s.activities) f << ",w_" << a;
-  f << ",variance,nearest\n";
-  f.precision(8);
-  for (Index t = 0; t < s.X.rows(); ++t) {
-    f << t;
-    for (Index d = 0; d < 3; ++d) f << "," << s.X(t, d);
-    const Index w = std::clamp<Index>(t - 1, 0, s.weights.rows() - 1);
-    for (Index a = 0; a < s.weights.cols(); ++a) f << "," << s.weights(w, a);
-    f << "," << s.variance[t] << "," << nearest[t] << "\n";
+// Section 7's start points: a run frame "not far from walking poses" (Fig. 4) and the first
+// frame of the run trial farthest from the walks (Fig. 5: a start inside a training cycle,
+// whose successors the run dynamics has seen).
+struct Starts {
+  Index near = 0, far = 0;
+};
+Starts start_points(const Eigen::MatrixXd& X, const data::GaitCycleSet& set) {
+  std::vector<Index> walk_rows, run_rows;
+  for (Index r = 0; r < X.rows(); ++r) (set.activities[set.trial_of_row[r]] == "walk" ? walk_rows : run_rows).push_back(r);
+  if (walk_rows.empty() || run_rows.empty()) throw Error("Figs. 4-5 need walks and runs in the training set");
+  Starts s{run_rows[0], run_rows[0]};
+  double dnear = 1e300, dfar = -1;
+  for (Index r : run_rows) {
+    double dmin = 1e300;
+    for (Index w : walk_rows) dmin = std::min(dmin, (X.row(r) - X.row(w)).squaredNorm());
+    if (dmin < dnear) dnear = dmin, s.near = r;
+    const bool first_frame = r == 0 || set.trial_of_row[r - 1] != set.trial_of_row[r];
+    if (first_frame && dmin > dfar) dfar = dmin, s.far = r;
   }
+  return s;
+}
+
+// Simulates run -> `to` from training row x0row, writes NAME_latent.csv and NAME.bvh, prints
+// its gait and the criteria of the figure; returns whether they hold.
+bool simulate(model::LatentVariableModel& m, const data::GaitCycleSet& set, const data::Dataset& d,
+              const std::vector<data::GaitProfile>& profiles, const Options& o, const std::string& name,
+              const std::string& to, Index x0row, bool sample) {
+  infer::ModelSimulationOptions so;
+  so.from = "run";
+  so.to = to;
+  so.steps = o.steps;
+  so.transition_start = o.transition_start;
+  so.transition_length = o.transition_length;
+  so.sample = sample;
+  so.noise = "process";
+  so.seed = o.seed;
+  so.x0 = Eigen::RowVectorXd(m.X().row(x0row));
+  const infer::ModelSimulation s = infer::simulate_model(m, so);
+  const std::filesystem::path out(o.out);
+  write_simulation(out / (name + "_latent.csv"), s, nearest_activity(m.X(), set, s.X));
+  mocap::write_bvh(out / (name + ".bvh"), data::bvh_from_poses(s.poses, {}, 30.0, d.skeleton));
+  std::printf("  %s: run -> %s from training row %ld (%s), %ld steps%s\n", name.c_str(), to.c_str(),
+              static_cast<long>(x0row), set.names[set.trial_of_row[x0row]].c_str(), o.steps,
+              sample ? " sampled" : " mean");
+  const data::SimulatedGait g = simulated_gait(m, s, d, profiles);
+  return print_gait(name, g, to == "walk" ? data::run_to_walk_criteria(g, profiles) : data::running_styles_criteria(g));
+}
+
+void print_profiles(const std::vector<data::GaitProfile>& profiles) {
+  for (const auto& p : profiles)
+    std::printf("  training %-4s %3ld windows: %.1f km/h, %.2f strides/s, stride %.2f m, knee range %.0f deg, flight %.2f\n",
+                p.activity.c_str(), p.windows, p.mean.speed_kmh, p.mean.stride_hz, p.mean.stride_m,
+                p.mean.knee_range_deg, p.mean.flight_fraction);
+}
+
+int figure1(compute::Backend& backend, const Options& o) {
+  std::string source;
+  const data::Dataset d = load_data(o, true, source);
+  const data::GaitCycleSet set = data::gait_cycles(d, cycles_of(o));
+  std::printf("Fig. 1: %s, %ld frames (%d cycle(s) per trial), %ld iterations\n", source.c_str(),
+              static_cast<long>(set.Y.rows()), cycles_of(o), o.iterations);
+  const auto profiles = data::dataset_gait_profiles(d);
+  print_profiles(profiles);
+  // (a) and (b) as the paper; "ref": the Fig. 3 hybrid model on the same data, for contrast.
+  const std::vector<std::pair<std::string, std::string>> panels = {{"a", "gpdm"}, {"b", "bc-rbf"}, {"ref", "hybrid"}};
+  for (const auto& [panel, kind] : panels) {
+    Trained t = train(backend, kind, set, o);
+    write_latent(std::filesystem::path(o.out) / ("fig1" + panel + "_" + kind + ".csv"), *t.model, set);
+    print_latent_measures(kind, t.model->X(), set);
+    simulate(*t.model, set, d, profiles, o, "fig1" + panel + "_sim", "walk", start_points(t.model->X(), set).near, false);
+  }
+  std::printf("wrote %s/fig1{a,b,ref}_*.csv, fig1*_sim_latent.csv and .bvh\n", o.out.c_str());
+  experiments::run_plot_script("plot_latent.py", {"fig1", o.out}, std::filesystem::path(o.out) / "fig1.png");
+  return 0;
 }
 
 int figure2(compute::Backend& backend, const Options& o) {
   std::string source;
   const data::Dataset d = load_data(o, false, source);
-  const data::GaitCycleSet set = data::gait_cycles(d, o.cycles);
+  const data::GaitCycleSet set = data::gait_cycles(d, cycles_of(o));
   std::printf("Fig. 2: %s, %ld frames (%d cycle(s) per trial), %zu right and %zu left contacts, %ld iterations\n",
-              source.c_str(), static_cast<long>(set.Y.rows()), o.cycles, set.right_contacts.size(),
+              source.c_str(), static_cast<long>(set.Y.rows()), cycles_of(o), set.right_contacts.size(),
               set.left_contacts.size(), o.iterations);
   const std::vector<std::pair<std::string, std::string>> panels = {
       {"a", "ll"}, {"b", "ll-topology"}, {"c", "ll-topology-transitions"},
       {"d", "bc-rbf"}, {"e", "bc-topology"}, {"f", "bc-topology-transitions"}};
+  std::vector<std::pair<std::string, Eigen::MatrixXd>> latents;
   for (const auto& [panel, kind] : panels) {
     Trained t = train(backend, kind, set, o);
     write_latent(std::filesystem::path(o.out) / ("fig2" + panel + "_" + kind + ".csv"), *t.model, set);
     t.model->save((std::filesystem::path(o.out) / ("fig2" + panel + "_" + kind + ".tclvm")).string());
+    latents.emplace_back(kind, t.model->X());
   }
+  std::printf("measures (roughness: median |d2x| / median |dx| per trial, a clean cycle 0.2-0.3; gaps over the "
+              "latent spread):\n");
+  for (const auto& [kind, X] : latents) print_latent_measures(kind, X, set);
   std::printf("wrote %s/fig2{a..f}_*.csv and .tclvm\n", o.out.c_str());
+  experiments::run_plot_script("plot_latent.py", {"fig2", o.out}, std::filesystem::path(o.out) / "fig2.png");
   return 0;
 }
 
 int figure3(compute::Backend& backend, const Options& o) {
   std::string source;
   const data::Dataset d = load_data(o, true, source);
-  const data::GaitCycleSet set = data::gait_cycles(d, o.cycles);
+  const data::GaitCycleSet set = data::gait_cycles(d, cycles_of(o));
   std::printf("Fig. 3: %s, %ld frames (%d cycle(s) per trial), %ld iterations\n", source.c_str(),
-              static_cast<long>(set.Y.rows()), o.cycles, o.iterations);
+              static_cast<long>(set.Y.rows()), cycles_of(o), o.iterations);
+  const auto profiles = data::dataset_gait_profiles(d);
+  print_profiles(profiles);
   Trained t = train(backend, "hybrid", set, o);
   model::LatentVariableModel& m = *t.model;
-  {
-    auto& dyn = infer::model_dynamics(m);
-    const auto names = dyn.param_names();
-    const Eigen::VectorXd p = dyn.params();
-    std::printf("  dynamics (log) parameters:");
-    for (std::size_t i = 0; i < names.size(); ++i) std::printf(" %s=%.3g", names[i].c_str(), p[i]);
-    std::printf("\n");
-  }
+  print_latent_measures("hybrid", m.X(), set);
   const std::filesystem::path out(o.out);
   write_latent(out / "fig3_latent.csv", m, set);
   m.save((out / "fig3_hybrid.tclvm").string());
@@ -220,48 +193,12 @@ int figure3(compute::Backend& backend, const Options& o) {
     for (Index r = 0; r < grid.rows(); ++r)
       f << grid(r, 0) << "," << grid(r, 1) << "," << grid(r, 2) << "," << std::log(std::max(var[r], 1e-300)) << "\n";
   }
-
-  // Figs. 4-5: start points among the run frames, nearest to and farthest from the walks.
-  std::vector<Index> walk_rows, run_rows;
-  for (Index r = 0; r < X.rows(); ++r) (set.activities[set.trial_of_row[r]] == "walk" ? walk_rows : run_rows).push_back(r);
-  if (walk_rows.empty() || run_rows.empty()) throw Error("Figs. 4-5 need walks and runs in the training set");
-  Index near = run_rows[0], far = run_rows[0];
-  double dnear = 1e300, dfar = -1;
-  // Fig. 5 starts at the first frame of the run trial farthest from the walks (a start
-  // inside a training cycle, whose successors the run dynamics has seen).
-  for (Index r : run_rows) {
-    double dmin = 1e300;
-    for (Index w : walk_rows) dmin = std::min(dmin, (X.row(r) - X.row(w)).squaredNorm());
-    if (dmin < dnear) dnear = dmin, near = r;
-    const bool first_frame = r == 0 || set.trial_of_row[r - 1] != set.trial_of_row[r];
-    if (first_frame && dmin > dfar) dfar = dmin, far = r;
-  }
-  const std::optional<mocap::Skeleton> skel = d.skeleton;
-  const auto simulate = [&](const std::string& name, const std::string& to, Index x0row, bool sample) {
-    infer::ModelSimulationOptions so;
-    so.from = "run";
-    so.to = to;
-    so.steps = o.steps;
-    so.transition_start = o.transition_start;
-    so.transition_length = o.transition_length;
-    so.sample = sample;
-    so.noise = "process";
-    so.seed = o.seed;
-    so.x0 = Eigen::RowVectorXd(X.row(x0row));
-    const infer::ModelSimulation s = infer::simulate_model(m, so);
-    const auto nearest = nearest_activity(X, set, s.X);
-    write_simulation(out / (name + "_latent.csv"), s, nearest);
-    mocap::write_bvh(out / (name + ".bvh"), data::bvh_from_poses(s.poses, {}, 30.0, skel));
-    const Index tail = std::min<Index>(40, s.X.rows());
-    long walk_tail = 0;
-    for (Index k = s.X.rows() - tail; k < s.X.rows(); ++k) walk_tail += nearest[k] == "walk";
-    std::printf("  %s: run -> %s from training row %ld (%s), %ld steps%s: last %ld points nearest to walk frames: %ld\n",
-                name.c_str(), to.c_str(), static_cast<long>(x0row), set.names[set.trial_of_row[x0row]].c_str(),
-                o.steps, sample ? " sampled" : " mean", static_cast<long>(tail), walk_tail);
-  };
-  simulate("fig4", "walk", near, false);
-  simulate("fig5", "run", far, true);
+  const Starts s = start_points(X, set);
+  const bool fig4 = simulate(m, set, d, profiles, o, "fig4", "walk", s.near, false);
+  const bool fig5 = simulate(m, set, d, profiles, o, "fig5", "run", s.far, true);
+  std::printf("Fig. 4 criteria %s, Fig. 5 criteria %s\n", fig4 ? "hold" : "FAIL", fig5 ? "hold" : "FAIL");
   std::printf("wrote %s/fig3_{latent,variance}.csv, fig4/fig5 _latent.csv and .bvh, fig3_hybrid.tclvm\n", o.out.c_str());
+  experiments::run_plot_script("plot_latent.py", {"fig3", o.out}, out / "fig3b.png");
   return 0;
 }
 
@@ -269,17 +206,19 @@ int figure3(compute::Backend& backend, const Options& o) {
 
 int main(int argc, char** argv) {
   Options o;
-  po::options_description opts("figures --figure 2|3 --out DIR: the paper's Figs. 2-5 (latent spaces, simulation)");
+  po::options_description opts("figures --figure 1|2|3 --out DIR: the paper's Figs. 1-5 (latent spaces, simulation)");
   opts.add_options()("help,h", "this help")
-      ("figure", po::value(&o.figure), "2 (six models on 2 walks + 2 runs) or 3 (hybrid model and the "
-                                       "simulations of Figs. 4-5), required")
+      ("figure", po::value(&o.figure), "1 (GPDM and back-constrained GPDM on 9 walks + 10 runs), 2 (six models on "
+                                       "2 walks + 2 runs) or 3 (hybrid model and the simulations of Figs. 4-5), required")
       ("out", po::value(&o.out), "folder for the CSVs, models and BVHs (created), required")
       ("data", po::value(&o.data), "CMU subject-35 folder (else $TCLVM_DATA, else the generated gait)")
       ("iterations", po::value(&o.iterations)->default_value(300), "L-BFGS iterations per model")
-      ("cycles", po::value(&o.cycles)->default_value(2), "gait cycles kept per trial (0: whole trials)")
+      ("cycles", po::value(&o.cycles)->default_value(-1),
+       "gait cycles kept per trial (0: whole trials; default: 4 for Fig. 2, 1 for Figs. 1 and 3)")
       ("steps", po::value(&o.steps)->default_value(200), "Figs. 4-5: simulated steps")
       ("transition-start", po::value(&o.transition_start)->default_value(30), "Fig. 4: step the run -> walk ramp starts")
-      ("transition-length", po::value(&o.transition_length)->default_value(60), "Fig. 4: steps of the ramp")
+      ("transition-length", po::value(&o.transition_length)->default_value(20),
+       "Fig. 4: steps of the ramp (about a run stride: a longer blend of the two cycles freezes the legs)")
       ("seed", po::value(&o.seed)->default_value(5), "Fig. 5: sampling seed")
       ("device", po::value(&o.device), "cpu | opencl | opencl:PLATFORM:DEVICE (default $TCLVM_DEVICE, else cpu)");
   try {
@@ -290,13 +229,14 @@ int main(int argc, char** argv) {
       std::cout << opts << "\n";
       return 0;
     }
-    if (o.figure != 2 && o.figure != 3) throw Error("--figure " + std::to_string(o.figure) + " (accepted: 2, 3)");
+    if (o.figure < 1 || o.figure > 3) throw Error("--figure " + std::to_string(o.figure) + " (accepted: 1, 2, 3)");
     if (o.out.empty()) throw Error("--out is required (the folder to write to)");
     if (o.iterations < 1) throw Error("--iterations must be >= 1");
     if (o.steps < 1) throw Error("--steps must be >= 1");
+    if (o.cycles < -1) throw Error("--cycles must be >= 0");
     std::filesystem::create_directories(o.out);
     auto backend = compute::make_backend(o.device);
-    return o.figure == 2 ? figure2(*backend, o) : figure3(*backend, o);
+    return o.figure == 1 ? figure1(*backend, o) : o.figure == 2 ? figure2(*backend, o) : figure3(*backend, o);
   } catch (const po::error& e) {
     std::fprintf(stderr, "figures: error: %s (accepted options: see figures --help)\n", e.what());
     return 2;

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Plots of the latent spaces the `figures` driver writes (the paper's Figs. 2 and 3).
 
+    python3 experiments/plot_latent.py fig1 DIR     -> DIR/fig1.png (GPDM, BC-GPDM, hybrid; dims 1-2 and 3-D)
     python3 experiments/plot_latent.py fig2 DIR     -> DIR/fig2.png (2x3, dims 0-1), DIR/fig2_topology.png (dims 1-2)
     python3 experiments/plot_latent.py fig3 DIR     -> DIR/fig3a.png, fig3b.png, fig3c.png
 
@@ -88,6 +89,40 @@ def fig2(d):
         print(f"wrote {out}")
 
 
+FIG1 = [("a", "gpdm", "(a) GPDM"), ("b", "bc-rbf", "(b) back-constrained GPDM"),
+        ("ref", "hybrid", "Fig. 3's hybrid model, same data")]
+
+
+def fig1(d):
+    """Top: dims 1-2 of each model with its run -> walk simulation; bottom: 3-D views."""
+    fig = plt.figure(figsize=(13, 8))
+    for k, (p, kind, title) in enumerate(FIG1):
+        rows = read_csv(os.path.join(d, f"fig1{p}_{kind}.csv"))
+        sim = latent(read_csv(os.path.join(d, f"fig1{p}_sim_latent.csv")))
+        ax = fig.add_subplot(2, 3, k + 1)
+        draw_training(ax, rows, [0, 1])
+        ax.plot(sim[:, 0], sim[:, 1], "-", color="green", lw=1.2, label="run -> walk simulation")
+        ax.plot(sim[0, 0], sim[0, 1], "o", color="green", ms=6)
+        ax.set_title(title, fontsize=10)
+        ax.set_xlabel("x1")
+        ax.set_ylabel("x2")
+        ax3 = fig.add_subplot(2, 3, k + 4, projection="3d")
+        draw_training(ax3, rows, [0, 1, 2], ax3d=True)
+        ax3.plot(sim[:, 0], sim[:, 1], sim[:, 2], "-", color="green", lw=1.2)
+        ax3.set_xlabel("x1")
+        ax3.set_ylabel("x2")
+        ax3.set_zlabel("x3")
+    handles, labels = fig.axes[0].get_legend_handles_labels()
+    uniq = dict(zip(labels, handles))
+    fig.legend(uniq.values(), uniq.keys(), loc="lower center", ncol=5, fontsize=9)
+    fig.suptitle("Fig. 1: 9 walks + 10 runs (one cycle each); walks blue, runs orange")
+    fig.tight_layout(rect=(0, 0.05, 1, 0.96))
+    out = os.path.join(d, "fig1.png")
+    fig.savefig(out, dpi=80)
+    plt.close(fig)
+    print(f"wrote {out}")
+
+
 def fig3(d):
     rows = read_csv(os.path.join(d, "fig3_latent.csv"))
     var = read_csv(os.path.join(d, "fig3_variance.csv"))
@@ -148,10 +183,10 @@ def fig3(d):
 
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    p.add_argument("figure", choices=["fig2", "fig3"])
+    p.add_argument("figure", choices=["fig1", "fig2", "fig3"])
     p.add_argument("dir")
     a = p.parse_args()
-    fig2(a.dir) if a.figure == "fig2" else fig3(a.dir)
+    {"fig1": fig1, "fig2": fig2, "fig3": fig3}[a.figure](a.dir)
 
 
 if __name__ == "__main__":

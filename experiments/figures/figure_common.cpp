@@ -1,0 +1,160 @@
+#include "figure_common.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+
+#include "data/cmu35.h"
+#include "data/data_source.h"
+#include "data/generated.h"
+#include "data/latent_measures.h"
+#include "data/normalisation.h"
+#include "model/model_builder.h"
+#include "synth/gait.h"
+#include "util/error.h"
+
+namespace tclvm::figures {
+
+using Eigen::Index;
+
+data::Dataset load_data(const Options& o, bool large, std::string& source) {
+  const auto dir = data::resolve_cmu35_dir(o.data.empty() ? std::nullopt : std::optional<std::string>(o.data));
+  if (dir) {
+    std::vector<int> trials = large ? std::vector<int>{1, 2, 3, 4, 5, 6, 7, 8, 9, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26}
+                                    : std::vector<int>{1, 2, 17, 18};
+    source = "CMU subject 35 (" + dir->string() + "), " + std::to_string(trials.size()) + " trials";
+    data::Dataset d = data::load_cmu35(*dir, trials, true);
+    d.skeleton = data::read_cmu35_skeleton(*dir);
+    return d;
+  }
+  synth::GaitOptions g;
+  if (large) {
+    g.walk_trials = 6;
+    g.run_trials = 6;
+  }
+  data::Dataset all = data::dataset_from_gait(synth::generate_gait(g));
+  data::Dataset d;
+  d.skeleton = all.skeleton;
+  int walks = 0, runs = 0;
+  const int want = large ? 6 : 2;
+  for (const auto& t : all.trials) {
+    int& n = t.activity == "walk" ? walks : runs;
+    if (n < want) {
+      d.trials.push_back(t);
+      ++n;
+    }
+  }
+  source = "embedded generated gait, " + std::to_string(walks) + " walks + " + std::to_string(runs) + " runs";
+  return d;
+}
+
+namespace {
+model::GaitKnowledge knowledge(const data::GaitCycleSet& set) {
+  model::GaitKnowledge k;
+  k.phase = set.phase;
+  k.transitions = {std::vector<Index>(set.right_contacts.begin(), set.right_contacts.end()),
+                   std::vector<Index>(set.left_contacts.begin(), set.left_contacts.end())};
+  return k;
+}
+}  // namespace
+
+Trained train(compute::Backend& backend, const std::string& kind, const data::GaitCycleSet& set, const Options& o) {
+  const auto norm = data::Normalisation::fit(set.Y);
+  std::vector<Index> lengths(set.lengths.begin(), set.lengths.end());
+  const auto seqs = model::make_sequences(lengths, set.activities);
+  Trained t;
+  t.model = model::build_model(backend, model::ModelSpec::paper_figure(kind), norm.apply(set.Y),
+                               model::Normalisation{norm.bias.transpose(), norm.scale.transpose()}, seqs,
+                               knowledge(set));
+  optimise::TrainOptions to;
+  to.lbfgs.max_iterations = o.iterations;
+  const auto t0 = std::chrono::steady_clock::now();
+  t.summary = optimise::train(*t.model, to);
+  t.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("  %-24s objective %12.3f  %ld iterations  %.1f s  (%s)\n", kind.c_str(), t.summary.final_objective,
+              t.summary.iterations, t.seconds, t.summary.termination.c_str());
+  std::fflush(stdout);
+  return t;
+}
+
+void write_latent(const std::filesystem::path& path, const model::LatentVariableModel& m,
+                  const data::GaitCycleSet& set) {
+  std::ofstream f(path);
+  if (!f) throw Error(path.string() + ": cannot open for writing");
+  f << "row,trial,activity,x0,x1,x2,phase,right_contact,left_contact\n";
+  f.precision(8);
+  const auto has = [](const std::vector<long>& v, long r) { return std::find(v.begin(), v.end(), r) != v.end(); };
+  for (Index r = 0; r < m.X().rows(); ++r) {
+    const long tr = set.trial_of_row[r];
+    f << r << "," << set.names[tr] << "," << set.activities[tr];
+    for (Index d = 0; d < 3; ++d) f << "," << (d < m.X().cols() ? m.X()(r, d) : 0.0);
+    f << "," << set.phase[r] << "," << has(set.right_contacts, r) << "," << has(set.left_contacts, r) << "\n";
+  }
+}
+
+std::vector<std::string> row_activities(const data::GaitCycleSet& set) {
+  std::vector<std::string> a(set.Y.rows());
+  for (Index r = 0; r < set.Y.rows(); ++r) a[r] = set.activities[set.trial_of_row[r]];
+  return a;
+}
+
+void print_latent_measures(const std::string& kind, const Eigen::MatrixXd& X, const data::GaitCycleSet& set) {
+  const auto labels = row_activities(set);
+  const auto rough = data::trajectory_roughness(X, set.lengths);
+  double lo = 1e300, hi = -1e300;
+  for (double r : rough)
+    if (!std::isnan(r)) lo = std::min(lo, r), hi = std::max(hi, r);
+  std::printf("  %-24s roughness %.2f (trials %.2f-%.2f)  walk-run gap %.3f  same-foot contact gap right %.3f"
+              " left %.3f  phase misalignment %.2f rad\n",
+              kind.c_str(), data::median(rough), lo, hi, data::activity_gap(X, labels, "walk", "run"),
+              data::contact_gap(X, labels, set.right_contacts, "walk", "run"),
+              data::contact_gap(X, labels, set.left_contacts, "walk", "run"),
+              data::phase_misalignment(X, labels, set.phase, "walk", "run"));
+  std::fflush(stdout);
+}
+
+data::SimulatedGait simulated_gait(model::LatentVariableModel& m, const infer::ModelSimulation& s,
+                                   const data::Dataset& d, const std::vector<data::GaitProfile>& profiles) {
+  data::SimulatedGait g;
+  g.windows = data::gait_windows(s.poses, *d.skeleton);
+  for (const auto& w : g.windows) g.labels.push_back(data::classify_gait(w, profiles));
+  g.frames = s.poses.rows();
+  Eigen::MatrixXd mean;
+  Eigen::VectorXd train_var;
+  m.predict(m.X(), mean, train_var);
+  g.variance_ratio = s.variance.mean() / train_var.mean();
+  return g;
+}
+
+bool print_gait(const std::string& name, const data::SimulatedGait& g, const std::vector<data::Criterion>& criteria) {
+  std::printf("  %s gait per %ld-frame window (class: speed km/h, strides/s, stride m, knee range deg, flight):\n   ",
+              name.c_str(), g.windows.empty() ? 0L : g.windows[0].frames);
+  for (std::size_t i = 0; i < g.windows.size(); ++i) {
+    const auto& w = g.windows[i];
+    std::printf(" %s %.1f %.2f %.2f %.0f %.2f%s", g.labels[i].c_str(), w.speed_kmh, w.stride_hz, w.stride_m,
+                w.knee_range_deg, w.flight_fraction, i + 1 < g.windows.size() ? " |" : "\n");
+  }
+  for (const auto& c : criteria) std::printf("    [%s] %s: %s\n", c.ok ? "ok" : "FAIL", c.name.c_str(), c.detail.c_str());
+  std::fflush(stdout);
+  return data::all_ok(criteria);
+}
+
+void write_simulation(const std::filesystem::path& path, const infer::ModelSimulation& s,
+                      const std::vector<std::string>& nearest) {
+  std::ofstream f(path);
+  if (!f) throw Error(path.string() + ": cannot open for writing");
+  f << "step,x0,x1,x2";
+  for (const auto& a : s.activities) f << ",w_" << a;
+  f << ",variance,nearest\n";
+  f.precision(8);
+  for (Index t = 0; t < s.X.rows(); ++t) {
+    f << t;
+    for (Index d = 0; d < 3; ++d) f << "," << s.X(t, d);
+    const Index w = std::clamp<Index>(t - 1, 0, s.weights.rows() - 1);
+    for (Index a = 0; a < s.weights.cols(); ++a) f << "," << s.weights(w, a);
+    f << "," << s.variance[t] << "," << nearest[t] << "\n";
+  }
+}
+
+}  // namespace tclvm::figures

@@ -1,0 +1,64 @@
+#pragma once
+// What the figures driver's Figs. 1-5 share: their training data, a trained model, the
+// CSVs the plot script reads, and the printed measures of a latent space and of a
+// simulation's gait.
+#include <Eigen/Dense>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "compute/backend.h"
+#include "data/dataset.h"
+#include "data/gait_criteria.h"
+#include "data/gait_cycles.h"
+#include "infer/model_simulation.h"
+#include "model/latent_variable_model.h"
+#include "optimise/train.h"
+
+namespace tclvm::figures {
+
+struct Options {
+  int figure = 0;
+  std::string data, out, device;  // device: make_backend's spec ("" = $TCLVM_DEVICE, else cpu)
+  long iterations = 300;
+  int cycles = -1;  // -1: the figure's own (Fig. 2: 4 per trial, Figs. 1 and 3: 1)
+  long steps = 200;
+  long transition_start = 30, transition_length = 20;
+  unsigned seed = 5;
+};
+
+// large: Figs. 1 and 3 (CMU walks 01-09, runs 17-26; 6 + 6 generated trials), else Fig. 2
+// (CMU 01, 02, 17, 18; 2 + 2 generated). `source` says which.
+data::Dataset load_data(const Options& o, bool large, std::string& source);
+
+struct Trained {
+  std::unique_ptr<model::LatentVariableModel> model;
+  double seconds = 0;
+  optimise::Summary summary;
+};
+
+// Trains ModelSpec::paper_figure(kind) on the cut cycles, printing one progress line.
+Trained train(compute::Backend& backend, const std::string& kind, const data::GaitCycleSet& set, const Options& o);
+
+void write_latent(const std::filesystem::path& path, const model::LatentVariableModel& m,
+                  const data::GaitCycleSet& set);
+
+// Activity per row of the cut cycles.
+std::vector<std::string> row_activities(const data::GaitCycleSet& set);
+
+// Prints, for one model: per-trial roughness (median over trials, and its range), the
+// walk-run gap, the same-foot contact gaps and the phase misalignment.
+void print_latent_measures(const std::string& kind, const Eigen::MatrixXd& X, const data::GaitCycleSet& set);
+
+// Gait windows of a simulation, their classes and the variance ratio to the training points.
+data::SimulatedGait simulated_gait(model::LatentVariableModel& m, const infer::ModelSimulation& s,
+                                   const data::Dataset& d, const std::vector<data::GaitProfile>& profiles);
+
+// One line per window (class and measures) and one per criterion; returns whether all hold.
+bool print_gait(const std::string& name, const data::SimulatedGait& g, const std::vector<data::Criterion>& criteria);
+
+void write_simulation(const std::filesystem::path& path, const infer::ModelSimulation& s,
+                      const std::vector<std::string>& nearest);
+
+}  // namespace tclvm::figures
