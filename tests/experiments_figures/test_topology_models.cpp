@@ -8,6 +8,7 @@
 #include "constraints/kernel_back_constraint.h"
 #include "covariance/periodic.h"
 #include "covariance/transition.h"
+#include "data/gait_criteria.h"
 #include "data/gait_cycles.h"
 #include "data/generated.h"
 #include "data/normalisation.h"
@@ -25,6 +26,7 @@ using Eigen::Index;
 
 namespace {
 struct Tiny {
+  data::Dataset data;  // whole trials, for the gait profiles
   data::GaitCycleSet set;
   data::Normalisation norm;
   std::vector<model::Sequence> sequences;
@@ -36,7 +38,8 @@ Tiny tiny_gait(int walks, int runs) {
   g.walk_trials = walks;
   g.run_trials = runs;
   Tiny t;
-  t.set = data::gait_cycles(data::dataset_from_gait(synth::generate_gait(g)), 1);
+  t.data = data::dataset_from_gait(synth::generate_gait(g));
+  t.set = data::gait_cycles(t.data, 1);
   t.norm = data::Normalisation::fit(t.set.Y);
   t.sequences = model::make_sequences(std::vector<Index>(t.set.lengths.begin(), t.set.lengths.end()), t.set.activities);
   t.gait.phase = t.set.phase;
@@ -237,6 +240,26 @@ TEST_CASE("simulating the hybrid model from a run towards walking ends among the
   CHECK(run_head >= 10);
   // The simulation stays where the mapping is confident: its poses are not extrapolated.
   CHECK(sim.variance.tail(20).maxCoeff() < 2 * sim.variance.head(20).maxCoeff());
+  // Judged by its gait (forward kinematics of the simulated poses, 30-frame windows): the
+  // last windows move like the training walks, not only lie near them. The full Figs. 4-5
+  // criteria do not all hold on the generated gait yet (see the README); those that do are
+  // kept from regressing here.
+  const auto profiles = data::dataset_gait_profiles(t.data);
+  data::SimulatedGait g;
+  g.windows = data::gait_windows(sim.poses, *t.data.skeleton);
+  for (const auto& w : g.windows) g.labels.push_back(data::classify_gait(w, profiles));
+  g.frames = sim.poses.rows();
+  Eigen::MatrixXd mean;
+  Eigen::VectorXd train_var;
+  m->predict(X, mean, train_var);
+  g.variance_ratio = sim.variance.mean() / train_var.mean();
+  REQUIRE(g.windows.size() == 5);
+  const auto criteria = data::run_to_walk_criteria(g, profiles);
+  for (const auto& c : criteria) {
+    INFO(c.name << ": " << c.detail);
+    if (c.name == "ends walking" || c.name == "on the data") CHECK(c.ok);
+    else if (!c.ok) WARN("generated gait, not yet met: " << c.name << ": " << c.detail);
+  }
   so.to = "jump";
   CHECK_THROWS_WITH(infer::simulate_model(*m, so), Catch::Contains("its activities: walk, run"));
 }
