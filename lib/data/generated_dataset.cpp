@@ -1,5 +1,7 @@
 #include "data/generated.h"
 
+#include <optional>
+
 #include "mocap/pose59.h"
 #include "util/error.h"
 
@@ -12,13 +14,14 @@ std::vector<long> shift_contacts(const std::vector<long>& frames, long rows) {
     if (f >= 1 && f - 1 < rows) out.push_back(f - 1);
   return out;
 }
-}  // namespace
 
-Dataset dataset_from_gait(const synth::GeneratedGait& gait) {
-  mocap::check_pose59_layout(gait.skeleton);
+// The trials of `subject` (every trial when it is empty) on `skeleton`.
+Dataset trials_of(const synth::GeneratedGait& gait, std::optional<int> subject, const mocap::Skeleton& skeleton) {
+  mocap::check_pose59_layout(skeleton);
   Dataset d;
-  d.skeleton = gait.skeleton;
+  d.skeleton = skeleton;
   for (const auto& g : gait.trials) {
+    if (subject && g.subject != *subject) continue;
     if (g.activity != "walk" && g.activity != "run")
       throw Error("generated trial " + g.name + ": activity '" + g.activity + "', expected walk or run");
     Trial t;
@@ -37,6 +40,17 @@ Dataset dataset_from_gait(const synth::GeneratedGait& gait) {
     d.trials.push_back(std::move(t));
   }
   return d;
+}
+
+}  // namespace
+
+Dataset dataset_from_gait(const synth::GeneratedGait& gait) { return trials_of(gait, std::nullopt, gait.skeleton); }
+
+Dataset dataset_from_gait(const synth::GeneratedGait& gait, int subject) {
+  if (subject < 0 || subject >= static_cast<int>(gait.subjects.size()))
+    throw Error("generated gait: no subject " + std::to_string(subject) + " (0-based; there are " +
+                std::to_string(gait.subjects.size()) + ")");
+  return trials_of(gait, subject, gait.subjects[subject].skeleton);
 }
 
 int generated_test_index(const Dataset& d) {

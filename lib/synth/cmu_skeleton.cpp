@@ -1,11 +1,14 @@
 // The CMU subject-35 topology (the CMU database's standard 30-bone Vicon skeleton:
-// names, dofs, limits, :bonedata order and hierarchy) with generic adult proportions of
-// our own: a 1.75 m adult, legs and spine straight in the rest pose, arms out sideways
-// (T-pose). Lengths are in ASF units with the CMU convention `:units length 0.45`
+// names, dofs, limits, :bonedata order and hierarchy) with proportions of our own: by
+// default a 1.75 m adult (other subjects scale its segments, subject.h), legs and spine
+// straight in the rest pose, arms out sideways (T-pose). Lengths are in ASF units with the CMU convention `:units length 0.45`
 // (1 unit = 1/0.45 inch = 0.056444 m), so numbers are on the same scale as CMU files.
 #include <cmath>
+#include <string>
 
 #include "synth/gait.h"
+#include "synth/subject.h"
+#include "util/error.h"
 
 namespace tclvm::synth {
 
@@ -63,9 +66,28 @@ std::vector<BoneSpec> specs() {
   };
 }
 
+// The scale of bone `name` for `body`: stature, then the segment group's factor.
+double segment_scale(const std::string& name, const BodyProportions& body) {
+  const double s = body.stature_metres / kReferenceStatureMetres;
+  const std::string n = name.substr(1);  // without the side letter
+  if (n == "femur") return s * body.leg * 2 * body.thigh_share;
+  if (n == "tibia") return s * body.leg * 2 * (1 - body.thigh_share);
+  if (n == "foot" || n == "toes") return s * body.foot;
+  if (n == "clavicle") return s * body.shoulders;
+  if (n == "humerus" || n == "radius" || n == "wrist" || n == "hand" || n == "fingers" || n == "thumb")
+    return s * body.arms;
+  return s * body.trunk;  // lowerback ... head
+}
+
 }  // namespace
 
-Skeleton cmu_topology_skeleton() {
+Skeleton cmu_topology_skeleton(const BodyProportions& body) {
+  if (!(body.stature_metres >= 1.0 && body.stature_metres <= 2.5))
+    throw Error("cmu_topology_skeleton: stature_metres must be in [1, 2.5], got " + std::to_string(body.stature_metres));
+  for (double f : {body.leg, body.foot, body.trunk, body.arms, body.hip_width, body.shoulders})
+    if (!(f >= 0.7 && f <= 1.3)) throw Error("cmu_topology_skeleton: segment factors must be in [0.7, 1.3], got " + std::to_string(f));
+  if (!(body.thigh_share >= 0.4 && body.thigh_share <= 0.6))
+    throw Error("cmu_topology_skeleton: thigh_share must be in [0.4, 0.6], got " + std::to_string(body.thigh_share));
   Skeleton s;
   s.name = "tclvm-generated";
   s.length_unit = 0.45;
@@ -74,7 +96,10 @@ Skeleton cmu_topology_skeleton() {
   s.root_order = {"TX", "TY", "TZ", "RX", "RY", "RZ"};
   s.root_axis = "XYZ";
   auto all = specs();
+  for (auto& b : all) b.length_m *= segment_scale(b.name, body);
   // The hip-joint offset (pelvis centre -> hip centre) in metres is its direction.
+  const double stature = body.stature_metres / kReferenceStatureMetres;
+  all[0].direction = all[0].direction.cwiseProduct(Eigen::Vector3d(body.hip_width, 1, 1)) * stature;
   all[0].length_m = all[0].direction.norm();
   // Mirror the left side into the right-side entries that only carry their limits.
   auto mirror = [&](int left, int right) {

@@ -1,15 +1,18 @@
 // The generated gait: see gait.h for the model. Everything is computed in the walker's
-// heading frame (X left, Y up, Z forward, ASF units) and turned to the trial's heading at
-// the end; local joint rotations do not depend on the heading.
+// course frame (X left, Y up, Z forward at the start, ASF units; a turning course bends
+// to the left or right from there) and turned to the trial's heading at the end; local
+// joint rotations do not depend on the heading.
 #include "synth/gait.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
-#include <random>
+#include <numeric>
 #include <tuple>
 
+#include "synth/gait_relations.h"
+#include "synth/random.h"
 #include "util/error.h"
 
 namespace tclvm::synth {
@@ -31,22 +34,6 @@ double ease(double u) {
   return u * u * u * (10 - 15 * u + 6 * u * u);
 }
 
-// Portable, seed-determined random numbers (the engine is fully specified by the
-// standard; the distributions are written out so results do not depend on the library).
-class Random {
- public:
-  explicit Random(std::uint64_t seed) : engine_(seed) {}
-  double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
-  double uniform(double a, double b) { return a + (b - a) * uniform(); }
-  double normal() {
-    const double u1 = 1.0 - uniform(), u2 = uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2 * kPi * u2);
-  }
-
- private:
-  std::mt19937_64 engine_;
-};
-
 struct Params {
   bool run = false;
   double cadence = 1;       // cycles per second
@@ -62,11 +49,34 @@ struct Params {
   double elbow0 = 0, elbow1 = 0;                      // elbow flexion (degrees)
   double strike_pitch = 0, toe_off_pitch = 0;         // foot pitch (radians; + = toe down)
   double heel_rocker_end = 0.15, heel_off = 0.6;      // fractions of stance
+  double curvature = 0;     // of the course, per unit (+ turns left)
   double heading = 0;       // radians about +Y
   double start_phase = 0;   // cycles
   Eigen::Vector2d start{0, 0};  // (x, z) of the pelvis at phase 0 (units)
   long frames = 0;
 };
+
+// A station of the course: where the walker is and which way it faces after travelling
+// s units along it. A point (x, y, s + dz) of the straight walk maps rigidly to
+// origin + turn * (x, y, dz): the course is the straight walk bent onto a circle.
+struct Station {
+  Eigen::Vector3d origin;
+  Eigen::Matrix3d turn;
+  double yaw = 0;
+  Eigen::Vector3d place(const Eigen::Vector3d& straight, double s) const {
+    return origin + turn * (straight - Eigen::Vector3d(0, 0, s));
+  }
+};
+
+Station station(const Params& p, double s) {
+  Station st;
+  st.yaw = p.curvature * s;
+  st.turn = axis_rotation('Y', st.yaw);
+  // Forward at s is (sin k s, 0, cos k s); its integral is the circle of radius 1/k.
+  st.origin = p.curvature == 0 ? Eigen::Vector3d(0, 0, s)
+                               : Eigen::Vector3d((1 - std::cos(st.yaw)) / p.curvature, 0, std::sin(st.yaw) / p.curvature);
+  return st;
+}
 
 struct Geometry {
   double L1 = 0, L2 = 0;
@@ -76,13 +86,17 @@ struct Geometry {
   Eigen::Vector3d hip[2];  // pelvis centre -> hip centre (rest), [left, right]
 };
 
+// The heel's distance behind the ankle (ASF units): the reference foot's, scaled with
+// the foot bone.
+double heel_back(const mocap::Bone& foot) { return kHeelBackMetres / kFootMetres * foot.length; }
+
 Geometry geometry(const mocap::Skeleton& s) {
   auto bone = [&](const char* name) -> const mocap::Bone& { return s.bones[s.find_bone(name)]; };
   Geometry g;
   g.L1 = bone("lfemur").length;
   g.L2 = bone("ltibia").length;
   g.ball = bone("lfoot").direction * bone("lfoot").length;
-  g.heel = Eigen::Vector3d(0, g.ball.y(), -kHeelBackMetres * kUnitsPerMetre);
+  g.heel = Eigen::Vector3d(0, g.ball.y(), -heel_back(bone("lfoot")));
   g.toes = bone("ltoes").length;
   g.hip[0] = bone("lhipjoint").direction * bone("lhipjoint").length;
   g.hip[1] = bone("rhipjoint").direction * bone("rhipjoint").length;
@@ -90,7 +104,8 @@ Geometry geometry(const mocap::Skeleton& s) {
 }
 
 struct FootState {
-  Eigen::Vector3d ankle;
+  Eigen::Vector3d ankle;  // course frame
+  double yaw = 0;    // the foot's heading on the course (fixed through stance)
   double pitch = 0;  // rotation about X (+ = toe down)
   double toes = 0;   // toes rx
   bool stance = false;
@@ -112,6 +127,8 @@ FootState foot_state(const Params& p, const Geometry& g, int side, double P) {
   auto heel_strike = [&](double stride) {
     return Eigen::Vector3d(x, 0, p.stride * (stride + offset + 0.45 * p.duty) + g.heel.z());
   };
+  // Each stance is a straight one placed rigidly at the station where its heel lands.
+  auto landing = [&](double stride) { return station(p, heel_strike(stride).z()); };
   auto ankle_at_heel = [&](const Eigen::Vector3d& heel, double pitch) {
     return Eigen::Vector3d(heel - axis_rotation('X', pitch) * g.heel);
   };
@@ -125,25 +142,29 @@ FootState foot_state(const Params& p, const Geometry& g, int side, double P) {
     f.stance = true;
     const double u = q / p.duty;
     const Eigen::Vector3d heel = heel_strike(m);
+    const Station st = landing(m);
+    f.yaw = st.yaw;
     if (u < p.heel_rocker_end) {  // heel rocker: the heel stays put, the foot comes down
       f.pitch = p.strike_pitch * (1 - ease(u / p.heel_rocker_end));
-      f.ankle = ankle_at_heel(heel, f.pitch);
+      f.ankle = st.place(ankle_at_heel(heel, f.pitch), heel.z());
     } else if (u < p.heel_off) {  // foot flat
       f.pitch = 0;
-      f.ankle = ankle_at_heel(heel, 0);
+      f.ankle = st.place(ankle_at_heel(heel, 0), heel.z());
     } else {  // forefoot rocker: the heel rises about the ball, the toes stay flat
       f.pitch = p.toe_off_pitch * ease((u - p.heel_off) / (1 - p.heel_off));
-      f.ankle = ankle_at_ball(heel, f.pitch);
+      f.ankle = st.place(ankle_at_ball(heel, f.pitch), heel.z());
       f.toes = -f.pitch;
     }
     return f;
   }
   // Swing: from toe-off to the next heel strike along a lifted arc.
   const double u = (q - p.duty) / (1 - p.duty);
-  const Eigen::Vector3d a0 = ankle_at_ball(heel_strike(m), p.toe_off_pitch);
-  const Eigen::Vector3d a1 = ankle_at_heel(heel_strike(m + 1), p.strike_pitch);
+  const Station s0 = landing(m), s1 = landing(m + 1);
+  const Eigen::Vector3d a0 = s0.place(ankle_at_ball(heel_strike(m), p.toe_off_pitch), heel_strike(m).z());
+  const Eigen::Vector3d a1 = s1.place(ankle_at_heel(heel_strike(m + 1), p.strike_pitch), heel_strike(m + 1).z());
   const double w = 1 - std::pow(1 - u, 1.6);  // lift peaks early in swing (u ~ 0.35)
   f.ankle = a0 + (a1 - a0) * ease(u) + Eigen::Vector3d(0, p.lift * std::sin(kPi * w), 0);
+  f.yaw = s0.yaw + (s1.yaw - s0.yaw) * ease(u);
   f.toes = -p.toe_off_pitch * (1 - ease(u / 0.5));
   f.swing_u = u;
   f.toe_off_P = std::floor(Q) + offset + p.duty;
@@ -152,8 +173,9 @@ FootState foot_state(const Params& p, const Geometry& g, int side, double P) {
 }
 
 struct RootState {
-  Eigen::Vector3d position;  // heading frame
-  Eigen::Matrix3d rotation;
+  Eigen::Vector3d position;  // course frame
+  Eigen::Matrix3d rotation;  // course frame: the course's turn times the pelvis's own rotation
+  Eigen::Matrix3d turn;      // the course's turn at the pelvis
 };
 
 RootState root_state(const Params& p, double P, double y0) {
@@ -163,11 +185,13 @@ RootState root_state(const Params& p, double P, double y0) {
   // Walks: highest just after mid-stance, lowest in double support; runs: lowest at
   // mid-stance, highest in flight.
   const double bob = p.run ? -p.bob * std::cos(4 * kPi * (ph - mid)) : p.bob * std::cos(4 * kPi * (ph - mid - 0.03));
-  r.position = Eigen::Vector3d(-p.sway * std::cos(2 * kPi * (ph - mid)), y0 + bob, p.stride * P);
+  const Station st = station(p, p.stride * P);
+  r.position = st.place(Eigen::Vector3d(-p.sway * std::cos(2 * kPi * (ph - mid)), y0 + bob, p.stride * P), p.stride * P);
   const double yaw = p.yaw * std::cos(2 * kPi * ph);  // right hip forward at right heel strike
   const double roll = -p.roll * std::cos(2 * kPi * (ph - mid));  // swing-side hip drops
   const double tilt = p.tilt0 + p.tilt * std::cos(4 * kPi * (ph - mid));
-  r.rotation = axis_rotation('Y', yaw) * axis_rotation('X', tilt) * axis_rotation('Z', roll);
+  r.turn = st.turn;
+  r.rotation = st.turn * axis_rotation('Y', yaw) * axis_rotation('X', tilt) * axis_rotation('Z', roll);
   return r;
 }
 
@@ -178,12 +202,14 @@ struct LegPose {
   double foot_rx = 0, foot_rz = 0;  // foot dofs (radians)
 };
 
-// Two-link inverse kinematics in the leg's plane: abduction a about +Z, then flexion f
-// and knee k about the leg's X, so that the ankle lands exactly on its target.
+// Two-link inverse kinematics in the leg's plane, turned to the foot's heading: abduction
+// a about +Z, then flexion f and knee k about the leg's X, so that the ankle lands exactly
+// on its target and the foot points along the course where it stands.
 LegPose leg_ik(const Params& p, const Geometry& g, int side, double P, double y0, const FootState& f) {
   const RootState r = root_state(p, P, y0);
   const Eigen::Vector3d hip = r.position + r.rotation * g.hip[side];
-  const Eigen::Vector3d v = f.ankle - hip;
+  const Eigen::Matrix3d facing = axis_rotation('Y', f.yaw);
+  const Eigen::Vector3d v = facing.transpose() * (f.ankle - hip);
   const double a = std::atan2(v.x(), -v.y());
   const double wy = -std::hypot(v.x(), v.y());
   // A swing target beyond the stance reach is pulled in smoothly (C1): the swing foot
@@ -195,17 +221,11 @@ LegPose leg_ik(const Params& p, const Geometry& g, int side, double P, double y0
   const double gamma = std::atan2(g.L2 * std::sin(k), g.L1 + g.L2 * std::cos(k));
   const double fl = std::atan2(-v.z(), -wy) - gamma;
   LegPose leg;
-  leg.thigh = axis_rotation('Z', a) * axis_rotation('X', fl);
+  leg.thigh = facing * axis_rotation('Z', a) * axis_rotation('X', fl);
   leg.shank = leg.thigh * axis_rotation('X', k);
   leg.knee = k;
   leg.pitch = f.pitch;
   return leg;
-}
-
-// The shank's pitch in the sagittal plane (+ = ankle behind the knee).
-double shank_pitch(const Eigen::Matrix3d& shank) {
-  const Eigen::Vector3d down = shank * Eigen::Vector3d(0, -1, 0);
-  return std::atan2(-down.z(), -down.y());
 }
 
 // Foot dofs (rx, rz: M = Rz(rz) Rx(rx)) that put the foot's sagittal points at the
@@ -287,54 +307,62 @@ double pelvis_height(const Params& p, const Geometry& g) {
   return y0;
 }
 
-Params draw_params(bool run, Random& rng, long frames) {
+// One trial's parameters: the subject's style at this speed (gait_relations.h), with a
+// little trial-to-trial variation (a person never walks twice quite alike).
+Params draw_params(bool run, double speed, double curvature_per_metre, const Subject& subject, const Geometry& g,
+                   Random& rng, long frames) {
+  const GaitStyle& s = subject.style;
+  const double H = subject.body.stature_metres;
+  const double leg = (g.L1 + g.L2) * kMetresPerUnit;
+  const double leg_scale = leg / (kThighMetres + kShankMetres);
+  const double m = kUnitsPerMetre;
+  auto vary = [&](double x, double relative) { return x * (1 + relative * rng.normal()); };
   Params p;
   p.run = run;
-  const double m = kUnitsPerMetre;
+  const StrideTiming timing = run ? run_timing(speed, leg, s.run_cadence_gain) : walk_timing(speed, H, s.walk_ratio_gain);
+  p.cadence = vary(timing.cadence_hz, 0.015);
+  p.stride = speed / p.cadence * m;
+  p.duty = timing.duty_factor + 0.005 * rng.normal();
+  p.yaw = s.pelvis_gain * vary(pelvic_rotation(run, speed), 0.05) * kDeg;
+  p.roll = s.pelvis_gain * vary(pelvic_obliquity(run, speed), 0.05) * kDeg;
+  p.lean = (s.lean + vary(trunk_lean(run, speed), 0.1)) * kDeg;
+  p.arm_swing = s.arm_swing_gain * vary(arm_swing_amplitude(run, speed), 0.05) * kDeg;
+  p.abduction = s.abduction * kDeg;
   if (!run) {
-    p.cadence = rng.uniform(0.85, 1.0);
-    p.stride = rng.uniform(1.1, 1.35) * m;
-    p.duty = rng.uniform(0.58, 0.63);
-    p.bob = rng.uniform(0.015, 0.025) * m;
-    p.lift = rng.uniform(0.04, 0.07) * m;
-    p.sway = rng.uniform(0.015, 0.03) * m;
-    p.yaw = rng.uniform(3, 6) * kDeg;
-    p.roll = rng.uniform(2, 4) * kDeg;
-    p.tilt0 = rng.uniform(3, 7) * kDeg;
-    p.tilt = rng.uniform(0.5, 1.5) * kDeg;
-    p.lean = rng.uniform(2, 5) * kDeg;
-    p.arm_swing = rng.uniform(12, 22) * kDeg;
-    p.arm_bias = rng.uniform(0, 6) * kDeg;
-    p.elbow0 = rng.uniform(15, 25);
-    p.elbow1 = rng.uniform(5, 12);
-    p.strike_pitch = -rng.uniform(10, 18) * kDeg;
-    p.toe_off_pitch = rng.uniform(35, 45) * kDeg;
+    p.bob = s.bob_gain * vary(walk_vertical_excursion(speed, H), 0.05) / 2 * m;
+    p.sway = vary(walk_lateral_excursion(speed, H), 0.05) / 2 * m;
+    p.lift = s.lift_gain * (0.025 + 0.025 * speed) * leg_scale * m;
+    p.tilt0 = s.pelvic_tilt * kDeg;
+    p.tilt = s.pelvis_gain * (0.4 + 0.5 * speed) * kDeg;
+    p.arm_bias = s.arm_bias * kDeg;
+    p.elbow0 = s.elbow_walk + 5 * (speed - 1.3);
+    p.elbow1 = 4 + 5 * speed;
+    // The foot strikes steeper and pushes off further the faster the walk.
+    p.strike_pitch = -(s.strike_pitch + 5 * (speed - 1.3)) * kDeg;
+    p.toe_off_pitch = (s.toe_off_pitch + 6 * (speed - 1.3)) * kDeg;
     p.heel_rocker_end = 0.17;
-    p.heel_off = rng.uniform(0.55, 0.65);
+    p.heel_off = 0.6 - 0.05 * (speed - 1.3);
+    p.step_width = s.step_width * m;
   } else {
-    p.cadence = rng.uniform(1.35, 1.5);
-    p.stride = rng.uniform(1.8, 2.1) * m;
-    p.duty = rng.uniform(0.32, 0.37);
     // Mid-flight curvature of the bob equals gravity: bob * (4 pi f)^2 = g.
     p.bob = 9.81 / std::pow(4 * kPi * p.cadence, 2) * m;
-    p.lift = rng.uniform(0.14, 0.20) * m;
-    p.sway = rng.uniform(0.01, 0.02) * m;
-    p.yaw = rng.uniform(5, 9) * kDeg;
-    p.roll = rng.uniform(3, 6) * kDeg;
-    p.tilt0 = rng.uniform(6, 10) * kDeg;
-    p.tilt = rng.uniform(1, 2) * kDeg;
-    p.lean = rng.uniform(6, 10) * kDeg;
-    p.arm_swing = rng.uniform(25, 35) * kDeg;
-    p.arm_bias = rng.uniform(5, 12) * kDeg;
-    p.elbow0 = rng.uniform(80, 95);
-    p.elbow1 = rng.uniform(5, 15);
-    p.strike_pitch = -rng.uniform(4, 10) * kDeg;
-    p.toe_off_pitch = rng.uniform(30, 40) * kDeg;
+    p.sway = 0.015 * H / kReferenceStatureMetres * m;
+    p.lift = s.lift_gain * (0.08 + 0.03 * speed) * leg_scale * m;
+    // Runners tilt the pelvis further forward than walkers (Schache et al. 2002, Hum Mov
+    // Sci 21:273-293), which keeps the hip's extension at push-off within its range.
+    p.tilt0 = (s.pelvic_tilt + 7) * kDeg;
+    p.tilt = s.pelvis_gain * (0.8 + 0.3 * speed) * kDeg;
+    p.arm_bias = (s.arm_bias + 5) * kDeg;
+    p.elbow0 = s.elbow_run;
+    p.elbow1 = 10;
+    // Runners land flatter than walkers and push off less far.
+    p.strike_pitch = -0.5 * s.strike_pitch * kDeg;
+    p.toe_off_pitch = (s.toe_off_pitch - 7 + 3 * (speed - 3)) * kDeg;
     p.heel_rocker_end = 0.15;
-    p.heel_off = rng.uniform(0.35, 0.45);
+    p.heel_off = 0.4;
+    p.step_width = 0.7 * s.step_width * m;  // runners narrow their base
   }
-  p.step_width = rng.uniform(0.08, 0.14) * m;
-  p.abduction = rng.uniform(6, 12) * kDeg;
+  p.curvature = curvature_per_metre * kMetresPerUnit;
   p.heading = rng.uniform(-75, 75) * kDeg;
   p.start_phase = rng.uniform();
   p.start = Eigen::Vector2d(rng.uniform(-10, 10), rng.uniform(-20, 0));
@@ -357,7 +385,7 @@ Eigen::Matrix3d root_of(const Eigen::Matrix3d& R, double n) {
 }
 
 GaitTrial make_trial(const mocap::Skeleton& skeleton, const mocap::ForwardKinematics& fk, const Geometry& g,
-                     const Params& p, const GaitOptions& options, Random& rng, const std::string& name) {
+                     const Params& p, const GaitOptions& options, Random& rng, const std::string& name, int subject) {
   auto bone = [&](const char* n) { return skeleton.find_bone(n); };
   const double y0 = pelvis_height(p, g);
   const long T = p.frames;
@@ -365,6 +393,9 @@ GaitTrial make_trial(const mocap::Skeleton& skeleton, const mocap::ForwardKinema
   GaitTrial trial;
   trial.name = name;
   trial.activity = p.run ? "run" : "walk";
+  trial.subject = subject;
+  trial.speed_mps = p.stride * kMetresPerUnit * p.cadence;
+  trial.turn_curvature = p.curvature / kMetresPerUnit;
   trial.stride_metres = p.stride * kMetresPerUnit;
   trial.cadence_hz = p.cadence;
   trial.duty_factor = p.duty;
@@ -397,14 +428,15 @@ GaitTrial make_trial(const mocap::Skeleton& skeleton, const mocap::ForwardKinema
       x[fk.channel_offset(bone(foot[side])) + 1] = leg.foot_rz / kDeg;
       x[fk.channel_offset(bone(toes[side]))] = f.toes / kDeg;
     }
-    // Trunk: the thorax counter-rotates the pelvis's yaw and leans; spread over 3 bones.
+    // Trunk: the thorax follows the course, counter-rotates the pelvis's yaw and leans;
+    // spread over 3 bones.
     const double ph = frac(P);
     const double yaw = p.yaw * std::cos(2 * kPi * ph);
-    const Eigen::Matrix3d thorax = axis_rotation('Y', -0.6 * yaw) * axis_rotation('X', p.lean);
+    const Eigen::Matrix3d thorax = r.turn * axis_rotation('Y', -0.6 * yaw) * axis_rotation('X', p.lean);
     const Eigen::Matrix3d spine = root_of(r.rotation.transpose() * thorax, 3);
     for (const char* b : {"lowerback", "upperback", "thorax"}) set_rotation(fk, x, bone(b), spine);
     // Neck and head keep the gaze level and forward.
-    const Eigen::Matrix3d neck = root_of(thorax.transpose() * axis_rotation('X', -0.3 * p.lean), 3);
+    const Eigen::Matrix3d neck = root_of(thorax.transpose() * r.turn * axis_rotation('X', -0.3 * p.lean), 3);
     for (const char* b : {"lowerneck", "upperneck", "head"}) set_rotation(fk, x, bone(b), neck);
     // Arms swing in counter-phase with the legs: the right arm is back at right heel strike.
     for (int side = 0; side < 2; ++side) {
@@ -477,7 +509,7 @@ FootPoints foot_points(const mocap::Skeleton& skeleton, const mocap::Pose& pose,
     throw Error("foot_points: skeleton '" + skeleton.name + "' lacks " + s + "tibia, " + s + "foot or " + s + "toes");
   const mocap::Bone& f = skeleton.bones[foot];
   const Eigen::Vector3d ball = f.direction * f.length;
-  const Eigen::Vector3d heel(0, ball.y(), -kHeelBackMetres / kMetresPerUnit);
+  const Eigen::Vector3d heel(0, ball.y(), -heel_back(f));
   FootPoints p;
   p.ankle = pose.bone_end[tibia];
   p.ball = pose.bone_end[foot];
@@ -486,7 +518,30 @@ FootPoints foot_points(const mocap::Skeleton& skeleton, const mocap::Pose& pose,
   return p;
 }
 
+namespace {
+
+// Speeds of n trials, one in each of n equal strata of [lo, hi] in a seeded order (so a
+// set covers the range and neighbouring trials are not neighbouring speeds).
+std::vector<double> stratified_speeds(int n, double lo, double hi, Random& rng) {
+  std::vector<int> order(static_cast<size_t>(std::max(n, 0)));
+  std::iota(order.begin(), order.end(), 0);
+  for (int i = n - 1; i > 0; --i) std::swap(order[i], order[static_cast<int>(rng.uniform() * (i + 1))]);
+  std::vector<double> v;
+  for (int i = 0; i < n; ++i) v.push_back(lo + (hi - lo) * (order[i] + rng.uniform()) / n);
+  return v;
+}
+
+}  // namespace
+
+SpeedRange speed_range(bool run, double leg_metres) {
+  const double froude = std::sqrt(leg_metres / (kThighMetres + kShankMetres));
+  return run ? SpeedRange{kRunSpeedMin * froude, kRunSpeedMax * froude}
+             : SpeedRange{kWalkSpeedMin * froude, kWalkSpeedMax * froude};
+}
+
 GeneratedGait generate_gait(const GaitOptions& options) {
+  if (options.subjects < 1 || options.subjects > 20)
+    throw Error("generate_gait: subjects must be in 1..20, got " + std::to_string(options.subjects));
   if (options.walk_trials < 0 || options.walk_trials > 99 || options.run_trials < 0 || options.run_trials > 99 ||
       options.walk_trials + options.run_trials < 1)
     throw Error("generate_gait: walk_trials and run_trials must be in 0..99 with at least one trial, got " +
@@ -496,24 +551,46 @@ GeneratedGait generate_gait(const GaitOptions& options) {
   if (!(options.noise_degrees >= 0 && options.noise_degrees <= 5))
     throw Error("generate_gait: noise_degrees must be in [0, 5], got " + std::to_string(options.noise_degrees));
   GeneratedGait out;
-  out.skeleton = cmu_topology_skeleton();
-  const mocap::ForwardKinematics fk(out.skeleton);
-  const Geometry g = geometry(out.skeleton);
   const double seconds_scale = options.frames_per_second / 30.0;
-  const int total = options.walk_trials + options.run_trials;
-  for (int n = 0; n < total; ++n) {
-    const bool run = n >= options.walk_trials;
-    Random rng((std::uint64_t(options.seed) << 20) ^ (0x9E3779B97F4A7C15ULL * std::uint64_t(n + 1)));
-    // Lengths at 30 fps: walks 80-115 frames and the last walk 125 (like CMU 35_29, the
-    // protocol's test sequence); runs 38-48 frames (like CMU's jogs).
-    long frames = run ? 38 + long(rng.uniform() * 11) : 80 + long(rng.uniform() * 36);
-    if (!run && n == options.walk_trials - 1) frames = 125;
-    frames = std::lround(double(frames) * seconds_scale);
-    const Params p = draw_params(run, rng, frames);
-    char name[16];
-    std::snprintf(name, sizeof name, "gen_%02d", n + 1);
-    out.trials.push_back(make_trial(out.skeleton, fk, g, p, options, rng, name));
+  const int per_subject = options.walk_trials + options.run_trials;
+  for (int k = 0; k < options.subjects; ++k) {
+    GeneratedSubject subject{draw_subject(options.seed, k), {}};
+    subject.skeleton = cmu_topology_skeleton(subject.subject.body);
+    if (options.subjects > 1) subject.skeleton.name += "-" + subject.subject.name;
+    const mocap::ForwardKinematics fk(subject.skeleton);
+    const Geometry g = geometry(subject.skeleton);
+    // Walks spread over slow to fast, the last at the subject's comfortable speed (the
+    // protocol's test trial, like CMU 35_29, is an ordinary walk); runs from jog to run.
+    Random speeds_rng(options.seed, 500000 + static_cast<std::uint64_t>(k));
+    const double leg = (g.L1 + g.L2) * kMetresPerUnit;
+    const SpeedRange walk = speed_range(false, leg), jog = speed_range(true, leg);
+    std::vector<double> walk_speeds = stratified_speeds(options.walk_trials - 1, walk.min, walk.max, speeds_rng);
+    if (options.walk_trials > 0) walk_speeds.push_back(subject.subject.style.preferred_walk_speed);
+    const std::vector<double> run_speeds = stratified_speeds(options.run_trials, jog.min, jog.max, speeds_rng);
+    for (int n = 0; n < per_subject; ++n) {
+      const bool run = n >= options.walk_trials;
+      Random rng(options.seed, 100 * static_cast<std::uint64_t>(k) + static_cast<std::uint64_t>(n));
+      // Lengths at 30 fps: walks 80-115 frames and the last walk 125 (like CMU 35_29, the
+      // protocol's test sequence); runs 38-48 frames (like CMU's jogs).
+      long frames = run ? 38 + long(rng.uniform() * 11) : 80 + long(rng.uniform() * 36);
+      if (!run && n == options.walk_trials - 1) frames = 125;
+      frames = std::lround(double(frames) * seconds_scale);
+      // About half the trials turn, gently: walks on radii of 7-25 m, runs 12-50 m.
+      double curvature = 0;
+      const bool turns = rng.uniform() < 0.5;
+      const double radius = run ? rng.uniform(12, 50) : rng.uniform(7, 25);
+      const double sign = rng.sign();
+      if (options.turning && turns) curvature = sign / radius;
+      const double speed = run ? run_speeds[n - options.walk_trials] : walk_speeds[n];
+      const Params p = draw_params(run, speed, curvature, subject.subject, g, rng, frames);
+      char name[32];
+      if (options.subjects == 1) std::snprintf(name, sizeof name, "gen_%02d", n + 1);
+      else std::snprintf(name, sizeof name, "gen_s%d_%02d", k + 1, n + 1);
+      out.trials.push_back(make_trial(subject.skeleton, fk, g, p, options, rng, name, k));
+    }
+    out.subjects.push_back(std::move(subject));
   }
+  out.skeleton = out.subjects.front().skeleton;
   return out;
 }
 

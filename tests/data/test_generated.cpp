@@ -40,6 +40,24 @@ TEST_CASE("generated: every trial becomes 59-dim rows with phase and contacts on
   CHECK(generated_test_index(d) == 1);  // the last walk
 }
 
+TEST_CASE("generated: several subjects share one data set, or one subject at a time with its own skeleton", "[generated]") {
+  synth::GaitOptions o;
+  o.subjects = 2;
+  o.walk_trials = 1;
+  o.run_trials = 1;
+  const synth::GeneratedGait gait = synth::generate_gait(o);
+  const Dataset all = dataset_from_gait(gait);
+  REQUIRE(all.trials.size() == 4);
+  CHECK(all.skeleton->name == gait.subjects[0].skeleton.name);
+  const Dataset second = dataset_from_gait(gait, 1);
+  REQUIRE(second.trials.size() == 2);
+  CHECK(second.trials[0].name == "gen_s2_01");
+  CHECK(second.trials[1].Y == all.trials[3].Y);
+  CHECK(second.skeleton->name == gait.subjects[1].skeleton.name);
+  CHECK(second.skeleton->bones[1].length != all.skeleton->bones[1].length);  // lfemur
+  CHECK_THROWS_WITH(dataset_from_gait(gait, 2), Contains("no subject 2 (0-based; there are 2)"));
+}
+
 TEST_CASE("generated: the protocol holds out the last walk", "[generated]") {
   const MissingDataProtocol p = generated_missing_data();
   const synth::GaitOptions defaults;

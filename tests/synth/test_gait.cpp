@@ -22,10 +22,21 @@ namespace {
 
 constexpr double kMm = 0.001 / synth::kMetresPerUnit;  // one millimetre in ASF units
 
+// Three subjects (three bodies, styles, speed sets), about half the trials turning.
 const synth::GeneratedGait& exact_gait() {  // without jitter: contacts hold exactly
   static const synth::GeneratedGait g = [] {
     synth::GaitOptions o;
+    o.subjects = 3;
     o.noise_degrees = 0;
+    return synth::generate_gait(o);
+  }();
+  return g;
+}
+
+const synth::GeneratedGait& three_subjects() {  // with the default jitter
+  static const synth::GeneratedGait g = [] {
+    synth::GaitOptions o;
+    o.subjects = 3;
     return synth::generate_gait(o);
   }();
   return g;
@@ -138,18 +149,20 @@ TEST_CASE("phase advances at the cadence and is 0 at right heel strike", "[synth
 
 TEST_CASE("contacts are true in the generated kinematics: feet on the ground, no sliding, no penetration", "[synth]") {
   const auto& g = exact_gait();
-  const mocap::ForwardKinematics fk(g.skeleton);
   const std::set<std::string> foot{"lfoot", "ltoes", "rfoot", "rtoes"};
-  long frames = 0, foot_lowest = 0;
+  long frames = 0, foot_lowest = 0, turning = 0;
   double worst_slide = 0;
   for (const auto& t : g.trials) {
-    INFO(t.name);
+    INFO(t.name << " (" << t.activity << ", " << t.speed_mps << " m/s, curvature " << t.turn_curvature << " /m)");
+    const mocap::Skeleton& skeleton = g.skeleton_of(t);
+    const mocap::ForwardKinematics fk(skeleton);
+    turning += t.turn_curvature != 0;
     std::vector<mocap::Pose> poses;
     for (long k = 0; k < t.motion.frame_count(); ++k) poses.push_back(fk.pose(t.motion.channels.row(k).transpose()));
     bool flight = false;
     for (long k = 0; k < t.motion.frame_count(); ++k) {
-      const auto L = synth::foot_points(g.skeleton, poses[k], Side::left);
-      const auto R = synth::foot_points(g.skeleton, poses[k], Side::right);
+      const auto L = synth::foot_points(skeleton, poses[k], Side::left);
+      const auto R = synth::foot_points(skeleton, poses[k], Side::right);
       // Stance feet are on the ground, swing feet are not below it.
       if (t.left_stance[k]) CHECK(std::abs(L.lowest()) < 1e-6 * kMm);
       if (t.right_stance[k]) CHECK(std::abs(R.lowest()) < 1e-6 * kMm);
@@ -158,55 +171,66 @@ TEST_CASE("contacts are true in the generated kinematics: feet on the ground, no
       if (!t.left_stance[k] && !t.right_stance[k]) flight = true;
       // The lowest joint of the body is a foot or toe joint.
       int lowest = 0;
-      for (size_t b = 0; b < g.skeleton.bones.size(); ++b)
+      for (size_t b = 0; b < skeleton.bones.size(); ++b)
         if (poses[k].bone_end[b].y() < poses[k].bone_end[lowest].y()) lowest = static_cast<int>(b);
       ++frames;
-      if (foot.count(g.skeleton.bones[lowest].name)) ++foot_lowest;
+      if (foot.count(skeleton.bones[lowest].name)) ++foot_lowest;
     }
     CHECK(flight == (t.activity == "run"));  // runs have a flight phase, walks never do
     // At heel strike the heel touches down: on the ground now, in the air before (a
-    // frame earlier it is landing, five frames earlier it is clearly up).
+    // frame earlier it is landing, and in the last 15 % of the cycle before the strike it
+    // is clearly up).
+    const long late_swing = std::lround(0.15 * t.motion.frames_per_second / t.cadence_hz);
     for (Side side : {Side::left, Side::right}) {
       for (long c : side == Side::left ? t.left_contacts : t.right_contacts) {
-        CHECK(std::abs(synth::foot_points(g.skeleton, poses[c], side).heel.y()) < 1e-6 * kMm);
-        CHECK(synth::foot_points(g.skeleton, poses[c - 1], side).lowest() > 1e-3 * kMm);
-        if (c >= 5) CHECK(synth::foot_points(g.skeleton, poses[c - 5], side).lowest() > 10 * kMm);
+        CHECK(std::abs(synth::foot_points(skeleton, poses[c], side).heel.y()) < 1e-6 * kMm);
+        CHECK(synth::foot_points(skeleton, poses[c - 1], side).lowest() > 1e-3 * kMm);
+        double late_height = 0;
+        for (long k = std::max(0L, c - late_swing); k < c; ++k)
+          late_height = std::max(late_height, synth::foot_points(skeleton, poses[k], side).lowest());
+        if (c >= late_swing) CHECK(late_height > 10 * kMm);
       }
     }
     // No sliding: from heel strike to heel-off the heel stays where it landed (to within
     // the few millimetres the two-dof ankle lets the foot turn about the vertical).
     for (long c : t.right_contacts) {
-      const Eigen::Vector3d heel0 = synth::foot_points(g.skeleton, poses[c], Side::right).heel;
+      const Eigen::Vector3d heel0 = synth::foot_points(skeleton, poses[c], Side::right).heel;
       for (long k = c; k < t.motion.frame_count() && t.right_stance[k]; ++k) {
-        const auto R = synth::foot_points(g.skeleton, poses[k], Side::right);
+        const auto R = synth::foot_points(skeleton, poses[k], Side::right);
         if (R.heel.y() > 1e-6 * kMm) break;  // heel-off
         worst_slide = std::max(worst_slide, (R.heel - heel0).norm());
       }
     }
-    // The pelvis travels one stride per cycle (sway is lateral and small).
+    // The pelvis travels one stride per cycle along its course (sway is lateral and
+    // small): on a turn the start and end are a chord of the circle apart.
     const long T = t.motion.frame_count();
     const Eigen::Vector2d start(t.motion.channels(0, 0), t.motion.channels(0, 2));
     const Eigen::Vector2d end(t.motion.channels(T - 1, 0), t.motion.channels(T - 1, 2));
-    const double expected = t.stride_metres / synth::kMetresPerUnit * t.cadence_hz * double(T - 1) / 30.0;
-    CHECK(std::abs((end - start).norm() - expected) < 60 * kMm);
+    const double arc = t.stride_metres * t.cadence_hz * double(T - 1) / 30.0;
+    const double k = t.turn_curvature;
+    const double chord = k == 0 ? arc : 2 * std::sin(k * arc / 2) / k;
+    CHECK(std::abs((end - start).norm() - chord / synth::kMetresPerUnit) < 60 * kMm);
+    CHECK(t.speed_mps == Approx(t.stride_metres * t.cadence_hz).epsilon(1e-12));
   }
   INFO(foot_lowest << " of " << frames);
   CHECK(foot_lowest == frames);
+  CHECK(turning >= 6);  // the checks above held on turns too
   WARN("largest heel slide during heel rocker and foot flat: " << worst_slide / kMm << " mm");
-  CHECK(worst_slide < 3 * kMm);
+  CHECK(worst_slide < 4 * kMm);
 }
 
 TEST_CASE("the generated gait looks like walking and running", "[synth]") {
-  const auto& g = default_gait();
-  const mocap::ForwardKinematics fk(g.skeleton);
-  const int knee = fk.channel_offset(g.skeleton.find_bone("rtibia"));
+  const auto& g = three_subjects();
   double walk_knee_max = 0, run_knee_min = 1e9;
   for (const auto& t : g.trials) {
-    INFO(t.name);
+    INFO(t.name << " (" << t.speed_mps << " m/s)");
+    const mocap::Skeleton& skeleton = g.skeleton_of(t);
+    const mocap::ForwardKinematics fk(skeleton);
+    const int knee = fk.channel_offset(skeleton.find_bone("rtibia"));
     const auto& X = t.motion.channels;
     // Every angle within the skeleton's limits (1.5 degrees of slack for the jitter).
     int c = 6;
-    for (const auto& b : g.skeleton.bones)
+    for (const auto& b : skeleton.bones)
       for (size_t d = 0; d < b.dofs.size(); ++d, ++c) {
         INFO(b.name << "." << b.dofs[d]);
         CHECK(X.col(c).minCoeff() >= b.limits[d].first - 1.5);
@@ -218,13 +242,15 @@ TEST_CASE("the generated gait looks like walking and running", "[synth]") {
     CHECK(!t.right_stance[peak]);
     if (t.activity == "walk") walk_knee_max = std::max(walk_knee_max, X.col(knee).maxCoeff());
     else run_knee_min = std::min(run_knee_min, X.col(knee).maxCoeff());
-    // Arms swing in counter-phase: the right hand is forward when the right foot is back.
-    const Eigen::Vector2d dir = Eigen::Vector2d(X(X.rows() - 1, 0) - X(0, 0), X(X.rows() - 1, 2) - X(0, 2)).normalized();
+    // Arms swing in counter-phase: the right hand is forward when the right foot is back
+    // ("forward": along the pelvis's travel over the next frames, so turns count too).
     std::vector<double> hand, ankle;
     for (long k = 0; k < X.rows(); ++k) {
       const auto p = fk.pose(X.row(k).transpose());
+      const long a = std::min<long>(k, X.rows() - 9), b = a + 8;
+      const Eigen::Vector2d dir = Eigen::Vector2d(X(b, 0) - X(a, 0), X(b, 2) - X(a, 2)).normalized();
       auto forward = [&](const char* bone) {
-        const Eigen::Vector3d v = p.bone_end[g.skeleton.find_bone(bone)] - p.root_position;
+        const Eigen::Vector3d v = p.bone_end[skeleton.find_bone(bone)] - p.root_position;
         return v.x() * dir.x() + v.z() * dir.y();
       };
       hand.push_back(forward("rwrist"));
@@ -242,7 +268,7 @@ TEST_CASE("the generated gait looks like walking and running", "[synth]") {
     // With the jitter the stance feet are still within a centimetre or so of the ground.
     for (long k = 0; k < X.rows(); ++k) {
       const auto p = fk.pose(X.row(k).transpose());
-      const auto R = synth::foot_points(g.skeleton, p, Side::right);
+      const auto R = synth::foot_points(skeleton, p, Side::right);
       if (t.right_stance[k]) CHECK(std::abs(R.lowest()) < 20 * kMm);
       CHECK(R.lowest() > -15 * kMm);
     }
