@@ -1,5 +1,6 @@
 // tclvm generate --out DIR: the embedded generated gait as ASF/AMC files in the CMU layout
-// (a skeleton file and 30fps/<trial>.amc), with its ground truth (phase, heel strikes).
+// (a skeleton file per subject and 30fps/<trial>.amc), with its ground truth (phase, heel
+// strikes) and each trial's gait parameters and each subject's body.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -27,7 +28,10 @@ void write_text(const fs::path& file, const std::string& text) {
 
 std::string frames_list(const std::vector<long>& frames) {  // 1-based, space separated
   std::string s;
-  for (long f : frames) s += (s.empty() ? "" : " ") + std::to_string(f + 1);
+  for (long f : frames) {
+    if (!s.empty()) s += ' ';
+    s += std::to_string(f + 1);
+  }
   return s;
 }
 
@@ -43,9 +47,13 @@ int run_generate(const Args& args) {
        "gen: gen.asf + 30fps/gen_NN.amc; cmu35: a stand-in with CMU subject 35's layout and trial numbers "
        "(35.asf + 30fps/35_NN.amc, walks 01-16 and 28-34, runs 17-26, 35_29 a 125-frame walk), so every "
        "command that takes a CMU-35 folder runs on it")
-      ("seed", po::value(&o.seed)->default_value(o.seed), "random seed (speeds, strides, styles)")
-      ("walks", po::value(&o.walk_trials)->default_value(o.walk_trials), "number of walks (gen layout)")
-      ("runs", po::value(&o.run_trials)->default_value(o.run_trials), "number of runs (gen layout)")
+      ("seed", po::value(&o.seed)->default_value(o.seed), "random seed (subjects, speeds, turns, styles)")
+      ("subjects", po::value(&o.subjects)->default_value(o.subjects),
+       "generated subjects (1..20), each with its own body proportions, style and skeleton; with more than one "
+       "(gen layout) subject K's skeleton is gen_sK.asf and its trials 30fps/gen_sK_NN.amc")
+      ("straight", po::bool_switch(), "no turning trials (by default about half the trials turn)")
+      ("walks", po::value(&o.walk_trials)->default_value(o.walk_trials), "walks per subject (gen layout)")
+      ("runs", po::value(&o.run_trials)->default_value(o.run_trials), "runs per subject (gen layout)")
       ("noise", po::value(&o.noise_degrees)->default_value(o.noise_degrees), "jitter on every angle, degrees (0..5)")
       ("fps", po::value(&o.frames_per_second)->default_value(o.frames_per_second), "frame rate (10..240)");
   const auto vm = parse_options(args, opts);
@@ -55,12 +63,14 @@ int run_generate(const Args& args) {
   }
   if (out.empty()) throw Error("--out is required (the folder to write)");
   if (layout != "gen" && layout != "cmu35") throw Error("--layout '" + layout + "': accepted gen, cmu35");
+  o.turning = !vm["straight"].as<bool>();
   // CMU-35 trial numbers: walks 01-16, 28-34 (the last generated walk, 125 frames, is
   // 29, the protocol's test trial), runs 17-26.
   std::vector<int> numbers;
   if (layout == "cmu35") {
     if (vm["walks"].defaulted() == false || vm["runs"].defaulted() == false)
       throw Error("--walks/--runs apply to --layout gen; --layout cmu35 has CMU's 23 walks and 10 runs");
+    if (o.subjects != 1) throw Error("--subjects applies to --layout gen; --layout cmu35 is one subject");
     o.walk_trials = 23;
     o.run_trials = 10;
     numbers = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 28, 30, 31, 32, 33, 34, 29};
@@ -69,20 +79,36 @@ int run_generate(const Args& args) {
   synth::GeneratedGait g = synth::generate_gait(o);
   const fs::path dir(out);
   fs::create_directories(dir / "30fps");
-  const std::string asf_name = layout == "cmu35" ? "35.asf" : "gen.asf";
-  g.skeleton.source = dir / asf_name;
-  write_text(dir / asf_name, mocap::format_asf(g.skeleton));
-  std::string csv = "trial,activity,frames,fps,stride_m,cadence_hz,duty_factor,right_heel_strikes,left_heel_strikes\n";
   fs::create_directories(dir / "ground_truth");
+  const bool several = g.subjects.size() > 1;
+  auto asf_name = [&](size_t k) {
+    return layout == "cmu35" ? std::string("35.asf") : several ? "gen_" + g.subjects[k].subject.name + ".asf" : "gen.asf";
+  };
+  std::string subjects_csv = "subject,asf,stature_m,leg_m,preferred_walk_speed_mps,arm_swing_gain,lean_deg,step_width_m\n";
+  for (size_t k = 0; k < g.subjects.size(); ++k) {
+    auto& s = g.subjects[k];
+    s.skeleton.source = dir / asf_name(k);
+    write_text(dir / asf_name(k), mocap::format_asf(s.skeleton));
+    const auto length = [&](const char* bone) { return s.skeleton.bones[s.skeleton.find_bone(bone)].length * synth::kMetresPerUnit; };
+    char row[256];
+    std::snprintf(row, sizeof row, "%s,%s,%.4f,%.4f,%.4f,%.4f,%.3f,%.4f\n", s.subject.name.c_str(), asf_name(k).c_str(),
+                  s.subject.body.stature_metres, length("lfemur") + length("ltibia"), s.subject.style.preferred_walk_speed,
+                  s.subject.style.arm_swing_gain, s.subject.style.lean, s.subject.style.step_width);
+    subjects_csv += row;
+  }
+  std::string csv =
+      "trial,subject,activity,frames,fps,speed_mps,stride_m,cadence_hz,duty_factor,turn_curvature_per_m,"
+      "right_heel_strikes,left_heel_strikes\n";
   for (size_t n = 0; n < g.trials.size(); ++n) {
     const auto& t = g.trials[n];
     char name[32];
     if (layout == "cmu35") std::snprintf(name, sizeof name, "35_%02d", numbers[n]);
     else std::snprintf(name, sizeof name, "%s", t.name.c_str());
-    mocap::write_amc(dir / "30fps" / (std::string(name) + ".amc"), t.motion, g.skeleton);
+    mocap::write_amc(dir / "30fps" / (std::string(name) + ".amc"), t.motion, g.skeleton_of(t));
     char row[256];
-    std::snprintf(row, sizeof row, "%s,%s,%ld,%g,%.4f,%.4f,%.4f,", name, t.activity.c_str(), t.motion.frame_count(),
-                  t.motion.frames_per_second, t.stride_metres, t.cadence_hz, t.duty_factor);
+    std::snprintf(row, sizeof row, "%s,%s,%s,%ld,%g,%.4f,%.4f,%.4f,%.4f,%.4f,", name, g.subjects[t.subject].subject.name.c_str(),
+                  t.activity.c_str(), t.motion.frame_count(), t.motion.frames_per_second, t.speed_mps, t.stride_metres,
+                  t.cadence_hz, t.duty_factor, t.turn_curvature);
     csv += row + frames_list(t.right_contacts) + "," + frames_list(t.left_contacts) + "\n";
     std::string truth = "frame,phase_rad,right_stance,left_stance\n";
     for (long k = 0; k < t.motion.frame_count(); ++k) {
@@ -92,16 +118,20 @@ int run_generate(const Args& args) {
     write_text(dir / "ground_truth" / (std::string(name) + ".csv"), truth);
   }
   write_text(dir / "trials.csv", csv);
+  write_text(dir / "subjects.csv", subjects_csv);
   write_text(dir / "README.txt",
              "Generated by `tclvm generate` (seed " + std::to_string(o.seed) + "): NOT motion capture.\n"
-             "A synthetic gait on a skeleton with the CMU subject-35 topology and generic proportions.\n"
-             + asf_name + ": the skeleton; 30fps/*.amc: the trials at " + std::to_string(int(o.frames_per_second)) + " fps;\n"
-             "trials.csv: activity, gait parameters and 1-based heel-strike frames per trial;\n"
+             "A synthetic gait on skeletons with the CMU subject-35 topology and generated proportions.\n"
+             + (several ? std::string("gen_sK.asf: subject K's skeleton") : asf_name(0) + ": the skeleton") +
+             "; 30fps/*.amc: the trials at " + std::to_string(int(o.frames_per_second)) + " fps;\n"
+             "trials.csv: subject, activity, gait parameters (speed, stride, cadence, stance fraction, turn) and 1-based\n"
+             "heel-strike frames per trial; subjects.csv: each subject's body and style;\n"
              "ground_truth/*.csv: per frame the gait phase (radians, 0 at right heel strike) and which feet are on the ground.\n");
-  std::printf("wrote %s: %s and %zu trials in 30fps/ (", dir.string().c_str(), asf_name.c_str(), g.trials.size());
+  std::printf("wrote %s: %zu subject%s (%s%s) and %zu trials in 30fps/ (", dir.string().c_str(), g.subjects.size(),
+              several ? "s" : "", asf_name(0).c_str(), several ? ", ..." : "", g.trials.size());
   int walks = 0;
   for (const auto& t : g.trials) walks += t.activity == "walk";
-  std::printf("%d walks, %zu runs), trials.csv, ground_truth/\n", walks, g.trials.size() - walks);
+  std::printf("%d walks, %zu runs), trials.csv, subjects.csv, ground_truth/\n", walks, g.trials.size() - walks);
   return 0;
 }
 

@@ -68,7 +68,8 @@ TEST_CASE("tclvm info dispatches on the extension and lists the accepted kinds",
   CHECK_THAT(parse.err, Contains(bad.string() + ":4: expected an OFFSET coordinate (a number), got 'q'"));
 }
 
-TEST_CASE("tclvm generate writes the generated gait with its ground truth; cmu35 layout", "[cli]") {
+// (No ";" in test names: CTest splits the discovered name there and runs nothing.)
+TEST_CASE("tclvm generate writes the generated gait with its ground truth, cmu35 layout", "[cli]") {
   const auto dir = tclvm::test::temp_dir("cli-generate");
   REQUIRE(run_tclvm({"generate", "--out", dir.string(), "--layout", "cmu35", "--noise", "0"}).status == 0);
   CHECK(fs::is_regular_file(dir / "35.asf"));
@@ -92,9 +93,46 @@ TEST_CASE("tclvm generate writes the generated gait with its ground truth; cmu35
   std::string header, first;
   std::getline(csv, header);
   std::getline(csv, first);
-  CHECK(header == "trial,activity,frames,fps,stride_m,cadence_hz,duty_factor,right_heel_strikes,left_heel_strikes");
-  CHECK(first.rfind("35_01,walk,", 0) == 0);
+  CHECK(header ==
+        "trial,subject,activity,frames,fps,speed_mps,stride_m,cadence_hz,duty_factor,turn_curvature_per_m,"
+        "right_heel_strikes,left_heel_strikes");
+  CHECK(first.rfind("35_01,s1,walk,", 0) == 0);
   CHECK(fs::is_regular_file(dir / "ground_truth" / "35_29.csv"));
+  CHECK(fs::is_regular_file(dir / "subjects.csv"));
+  const auto several = run_tclvm({"generate", "--out", (dir / "x").string(), "--layout", "cmu35", "--subjects", "2"});
+  CHECK(several.status == 1);
+  CHECK_THAT(several.err, Contains("--subjects applies to --layout gen"));
+}
+
+TEST_CASE("tclvm generate --subjects writes one skeleton per subject and the subjects' bodies", "[cli]") {
+  const auto dir = tclvm::test::temp_dir("cli-generate-subjects");
+  const auto r = run_tclvm({"generate", "--out", dir.string(), "--subjects", "3", "--walks", "2", "--runs", "1"});
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Contains("3 subjects") && Contains("9 trials") && Contains("6 walks, 3 runs"));
+  tclvm::synth::GaitOptions o;
+  o.subjects = 3;
+  o.walk_trials = 2;
+  o.run_trials = 1;
+  const auto g = tclvm::synth::generate_gait(o);
+  for (int k = 1; k <= 3; ++k) {
+    INFO("subject " << k);
+    const auto asf = dir / ("gen_s" + std::to_string(k) + ".asf");
+    REQUIRE(fs::is_regular_file(asf));
+    const auto s = tclvm::mocap::read_asf(asf);
+    CHECK(s.bones[s.find_bone("lfemur")].length == Approx(g.subjects[k - 1].skeleton.bones[s.find_bone("lfemur")].length));
+    const auto m = tclvm::mocap::read_amc(dir / "30fps" / ("gen_s" + std::to_string(k) + "_02.amc"), s);
+    CHECK(m.channels == g.trials[3 * (k - 1) + 1].motion.channels);
+  }
+  std::ifstream csv(dir / "subjects.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  CHECK(header == "subject,asf,stature_m,leg_m,preferred_walk_speed_mps,arm_swing_gain,lean_deg,step_width_m");
+  int rows = 0;
+  while (std::getline(csv, line)) rows += line.rfind("s" + std::to_string(rows + 1) + ",gen_s", 0) == 0;
+  CHECK(rows == 3);
+  const auto bad = run_tclvm({"generate", "--out", (dir / "y").string(), "--subjects", "0"});
+  CHECK(bad.status == 1);
+  CHECK_THAT(bad.err, Contains("subjects must be in 1..20, got 0"));
 }
 
 TEST_CASE("tclvm export writes a BVH whose joints match the AMC forward kinematics", "[cli]") {
