@@ -22,7 +22,8 @@ Subject draw_subject(std::uint64_t seed, int index) {
   // Streams from 1000000 on are the subjects'; the trials and their speeds use lower ones (gait.cpp).
   Random rng(seed, 1000000 + static_cast<std::uint64_t>(index));
   Subject s;
-  s.name = "s" + std::to_string(index + 1);
+  s.name = "s";
+  s.name += std::to_string(index + 1);
   if (index > 0) {
     BodyProportions& b = s.body;
     b.stature_metres = rng.uniform(1.58, 1.90);
