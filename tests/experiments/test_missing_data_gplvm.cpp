@@ -127,7 +127,10 @@ TEST_CASE("gplvm reconstruction wiring: a test trial seen in training is reconst
   training.trials.push_back(held_out.test);
   const data::MissingDataProtocol seen =
       data::make_missing_data("generated gait, test trial in training", training, held_out.test, held_out.missing_from + 1);
-  const auto o = fast_options();
+  // More inducing points than the other tests' fast model: with the generated set's
+  // spread of speeds, 20 are too few to reproduce a seen trial better than an unseen one.
+  auto o = fast_options();
+  o.inducing = 60;
   const auto rs = experiments::gplvm(seen, o);
   REQUIRE(rs.size() == 3);
   CHECK(rs[0].reconstruction == "authors");
