@@ -31,7 +31,10 @@ foreach(dir IN LISTS module_dirs)
   # of tests/support/skip.h; CTest then reports it as skipped instead of passed.
   catch_discover_tests(test_${module} WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
     PROPERTIES ENVIRONMENT "TCLVM_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-               SKIP_REGULAR_EXPRESSION "TCLVM_TEST_SKIPPED")
+               SKIP_REGULAR_EXPRESSION "TCLVM_TEST_SKIPPED"
+               # A name CTest cannot pass back to Catch (it splits at ';') matches no test
+               # case, and Catch then exits 0: that must fail, not pass unseen.
+               FAIL_REGULAR_EXPRESSION "No test cases matched")
 endforeach()
 
 # tests/tools run the built `tclvm` binary.

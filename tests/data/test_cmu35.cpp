@@ -80,7 +80,7 @@ TEST_CASE("cmu35: the protocol's training and test sets", "[cmu35][shared-data]"
   CHECK(s.length(0) == p.training.trials[0].Y.rows());
 }
 
-TEST_CASE("cmu35: other test trials and frames; bad values name the flag", "[cmu35][shared-data]") {
+TEST_CASE("cmu35: other test trials and frames, bad values name the flag", "[cmu35][shared-data]") {
   TCLVM_REQUIRE_SHARED_DATA(data);
   const fs::path dir = data / "cmu35";
   MissingDataOptions o;

@@ -48,7 +48,7 @@ TEST_CASE("joint posterior: its diagonal is the per-point variance, its gradient
   CHECK(r.ok);
 }
 
-TEST_CASE("sequence likelihoods: gradients match finite differences; one frame is the frame likelihood",
+TEST_CASE("sequence likelihoods: gradients match finite differences, one frame is the frame likelihood",
           "[infer][reconstruct][gradient]") {
   covariance::Rbf k(2, 2.0, 1.0);
   const Eigen::MatrixXd Xtr = circle(20, 0);

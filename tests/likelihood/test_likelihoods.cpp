@@ -98,7 +98,7 @@ TEST_CASE("OpenCL and CPU likelihoods agree to 1e-9", "[likelihood][opencl]") {
   }
 }
 
-TEST_CASE("a singular K_uu gets jitter, recorded; broken input is a NumericalError", "[likelihood][jitter]") {
+TEST_CASE("a singular K_uu gets jitter, recorded, broken input is a NumericalError", "[likelihood][jitter]") {
   compute::Backend& b = cpu_backend();
   Eigen::MatrixXd X, Y;
   make_data(20, 2, 2, 9, X, Y);

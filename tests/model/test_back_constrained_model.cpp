@@ -86,7 +86,7 @@ TEST_CASE("back-constrained model with dynamics: gradient of the whole objective
   CHECK(r.ok);
 }
 
-TEST_CASE("constrained latent columns follow their mappings; free ones stay parameters", "[model][back-constraint]") {
+TEST_CASE("constrained latent columns follow their mappings, free ones stay parameters", "[model][back-constraint]") {
   Eigen::VectorXd phase;
   const Eigen::MatrixXd Y = data(20, 3, phase);
   ModelConfig c;

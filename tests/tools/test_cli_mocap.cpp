@@ -159,7 +159,7 @@ TEST_CASE("tclvm export writes a BVH whose joints match the AMC forward kinemati
                            Contains("(30 fps)"));
 }
 
-TEST_CASE("tclvm on CMU 35: info reports 358 frames, 30 bones (28 with DOFs), 62 channels; resample makes 30fps/", "[cli][cmu]") {
+TEST_CASE("tclvm on CMU 35: info reports 358 frames, 30 bones (28 with DOFs), 62 channels, resample makes 30fps/", "[cli][cmu]") {
   TCLVM_REQUIRE_SHARED_DATA(data);
   const auto cmu = data / "cmu35";
   const auto info = run_tclvm({"info", "--asf", (cmu / "35.asf").string(), (cmu / "35_01.amc").string()});
