@@ -56,5 +56,5 @@ endif()
 # tests/experiments run the built drivers and unit-test experiments/common.
 if(TARGET test_experiments)
   target_link_libraries(test_experiments PRIVATE tclvm_experiment_common)
-  add_dependencies(test_experiments missing_data)
+  add_dependencies(test_experiments missing_data crossval)
 endif()

@@ -1,0 +1,52 @@
+#!/usr/bin/env python3
+"""Plot crossval.csv: per held-out trial, each GP-LVM reconstruction's RMS error against
+nearest neighbour's (leg and upper body); below the diagonal the model wins.
+
+usage: plot_crossval.py CROSSVAL.csv OUT.png
+Needs numpy and matplotlib (Debian: /usr/bin/python3)."""
+import csv
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+COLOURS = {"authors": "tab:red", "per-frame": "tab:blue", "sequence": "tab:green"}
+
+
+def main(argv):
+    if len(argv) < 3:
+        sys.exit(__doc__)
+    with open(argv[1]) as f:
+        rows = list(csv.DictReader(f))
+    nn = {r["test_sequence"]: r for r in rows if r["method"] == "nn"}
+    methods = sorted({r["reconstruction"] for r in rows if r["method"] != "nn"})
+    if not nn or not methods:
+        sys.exit(f"{argv[1]}: no nearest-neighbour and GP-LVM rows")
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.8))
+    for ax, col, title in zip(axes, ("leg_rms_deg", "body_rms_deg"), ("right leg", "upper body")):
+        hi = 0
+        for m in methods:
+            for act, marker in (("walk", "o"), ("run", "^")):
+                pts = [(float(nn[r["test_sequence"]][col]), float(r[col])) for r in rows
+                       if r["reconstruction"] == m and r["activity"] == act and r["test_sequence"] in nn]
+                if not pts:
+                    continue
+                x, y = zip(*pts)
+                hi = max(hi, max(x), max(y))
+                ax.scatter(x, y, marker=marker, color=COLOURS.get(m, "k"), alpha=0.75, label=f"{m} ({act}s)")
+        ax.plot([0, hi * 1.05], [0, hi * 1.05], color="0.5", lw=1)
+        ax.set_xlabel("nearest neighbour RMS error (deg)")
+        ax.set_ylabel("GP-LVM RMS error (deg)")
+        ax.set_title(f"{title} removed from the last third", fontsize=10)
+        ax.set_xlim(0, hi * 1.05)
+        ax.set_ylim(0, hi * 1.05)
+    axes[0].legend(fontsize=7)
+    fig.suptitle(f"every trial held out ({len(nn)} trials): below the line the model beats nearest neighbour", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(argv[2], dpi=110)
+
+
+if __name__ == "__main__":
+    main(sys.argv)

@@ -1,0 +1,81 @@
+// The every-trial-held-out driver end to end on the embedded generated gait (two trials,
+// a walk and a run, few iterations): per-trial rows for nearest neighbour and the three
+// GP-LVM reconstructions, the summary split by activity, resumption that redoes nothing,
+// and a refusal to mix results made with other settings.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <sys/wait.h>
+
+#include "support/csv_fields.h"
+#include "support/paths.h"
+
+using Catch::Matchers::Contains;
+namespace fs = std::filesystem;
+using namespace tclvm;
+
+namespace {
+struct Output {
+  int status;
+  std::string text;
+};
+Output crossval(const std::string& args, const fs::path& out) {
+  const fs::path exe = fs::read_symlink("/proc/self/exe").parent_path().parent_path() / "experiments" / "crossval";
+  const fs::path log = out.string() + ".log";
+  const std::string cmd = "env -u TCLVM_DATA '" + exe.string() + "' " + args + " --out '" + out.string() + "' > '" +
+                          log.string() + "' 2>&1";
+  const int rc = std::system(cmd.c_str());
+  std::ifstream in(log);
+  std::stringstream s;
+  s << in.rdbuf();
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, s.str()};
+}
+}  // namespace
+
+TEST_CASE("crossval holds out each chosen trial, summarises walks and runs apart and resumes", "[crossval]") {
+  const fs::path out = test::temp_dir("crossval") / "cv";
+  const std::string args = "--trials 8,10 --iterations 15 --inducing 15 --reconstruction-iterations 15 --jobs 2 --no-plots";
+  const Output r = crossval(args, out);
+  INFO(r.text);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.text, Contains("holding out 2") && Contains("0 trial(s) already done, 2 to run"));
+  CHECK_THAT(r.text, Contains("[2/2]") && Contains("ETA"));
+  CHECK_THAT(r.text, Contains("walks  GP-LVM authors") && Contains("runs   GP-LVM authors") && Contains("wins"));
+  std::ifstream f(out / "crossval.csv");
+  std::string line;
+  std::getline(f, line);
+  CHECK(line == "data,test_sequence,activity,missing_from,method,latent_dim,inducing,iterations,reconstruction,"
+                "dynamics,leg_rms_deg,body_rms_deg,train_seconds");
+  int rows = 0;
+  std::map<std::string, int> per_trial;
+  while (std::getline(f, line)) {
+    const auto v = test::csv_fields(line);
+    REQUIRE(v.size() == 13);
+    ++rows, ++per_trial[v[1]];
+    CHECK(v[0] == "embedded generated gait");
+    CHECK(v[2] == (v[1] == "gen_08" ? "walk" : "run"));
+    // The last third removed: gen_08 has 124 pose rows, gen_10 39.
+    CHECK(v[3] == (v[1] == "gen_08" ? "84" : "27"));
+    CHECK(std::stod(v[10]) > 0);
+    CHECK(std::stod(v[11]) > 0);
+    if (v[4] == "gplvm" && v[8] != "per-frame") CHECK((v[9] == "walk" || v[9] == "run"));
+  }
+  CHECK(rows == 8);  // nn + authors + per-frame + sequence, two trials
+  CHECK(per_trial["gen_08"] == 4);
+  CHECK(per_trial["gen_10"] == 4);
+  // Resumed: nothing to redo, same rows.
+  const Output again = crossval(args, out);
+  INFO(again.text);
+  CHECK(again.status == 0);
+  CHECK_THAT(again.text, Contains("2 trial(s) already done, 0 to run"));
+  // Other settings in the same folder: refused.
+  const Output other = crossval("--trials 8 --iterations 16 --inducing 15 --no-plots", out);
+  CHECK(other.status != 0);
+  CHECK_THAT(other.text, Contains("gen_08.csv was made from other data or settings"));
+  const Output bad = crossval("--trials 99 --no-plots", out);
+  CHECK(bad.status != 0);
+  CHECK_THAT(bad.text, Contains("no trial 99"));
+}
