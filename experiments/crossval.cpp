@@ -140,7 +140,7 @@ void summarise(const std::vector<std::vector<std::string>>& rows, const std::str
 
 int run(int argc, char** argv) {
   const auto wall0 = std::chrono::steady_clock::now();
-  std::string out_dir, trials_text = "all", device = "cpu";
+  std::string out_dir, trials_text = "all", device;
   int jobs = 1;
   bool no_plots = false;
   Settings s;
@@ -158,7 +158,8 @@ int run(int argc, char** argv) {
       ("iterations", po::value<long>(&s.gplvm.iterations)->default_value(1000), "L-BFGS evaluations of training")
       ("reconstruction-iterations", po::value<long>(&s.gplvm.reconstruction_iterations)->default_value(200),
        "L-BFGS evaluations of each reconstruction")
-      ("device", po::value<std::string>(&device)->default_value("cpu"), "compute backend of every worker")
+      ("device", po::value<std::string>(&device)->default_value(""),
+       "cpu | opencl | opencl:PLATFORM:DEVICE for every worker (default $TCLVM_DEVICE, else cpu)")
       ("jobs", po::value<int>(&jobs)->default_value(1), "trials trained at the same time (worker processes)")
       ("no-plots", po::bool_switch(&no_plots), "do not run the plot script")
       ("out", po::value<std::string>(&out_dir)->default_value("./out/crossval"), "folder for crossval.csv, trials/ and the plot");

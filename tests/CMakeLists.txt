@@ -42,7 +42,7 @@ if(TARGET test_tools)
   target_compile_definitions(test_tools PRIVATE TCLVM_BINARY="$<TARGET_FILE:tclvm>"
     TCLVM_DRIVERS_DIR="$<TARGET_FILE_DIR:missing_data>")
   # test_cli_main checks every driver's flags too.
-  add_dependencies(test_tools tclvm missing_data inducing_sweep figures bench_fitc bench_terms bench_covariance)
+  add_dependencies(test_tools tclvm missing_data crossval inducing_sweep figures bench_fitc bench_terms bench_covariance)
 endif()
 
 # tests/explorer run `tclvm explore` and `tclvm view` through the binary, as tests/tools do.

@@ -58,7 +58,7 @@ int run_reconstruct(const Args& args) {
   po::options_description opts(
       "tclvm reconstruct --model M.tclvm --asf S.asf --amc TRIAL.amc --missing leg|body|CHANNELS --from FRAME "
       "--out OUT.amc [--bvh OUT.bvh]: fill in removed joints of a trial with a trained model (the authors' procedure)");
-  std::string model_path, asf, amc, missing, out, bvh, backend_name;
+  std::string model_path, asf, amc, missing, out, bvh, device;
   long from = 0, iterations = 1000;
   opts.add_options()("help,h", "this help")
       ("model", po::value(&model_path), "model file (.tclvm) trained on the 59-dim pose vector with GPDM dynamics, required")
@@ -69,7 +69,7 @@ int run_reconstruct(const Args& args) {
       ("from", po::value(&from), "first AMC frame (as numbered in the file) whose --missing channels are removed; the "
                                  "frames before it are complete, required")
       ("iterations", po::value(&iterations)->default_value(1000), "L-BFGS evaluations of the joint optimisation")
-      ("backend", po::value(&backend_name)->default_value("cpu"), "compute backend to load the model on: cpu, opencl")
+      ("device", po::value(&device), "cpu | opencl | opencl:PLATFORM:DEVICE (default $TCLVM_DEVICE, else cpu)")
       ("out", po::value(&out), "AMC file to write, required")
       ("bvh", po::value(&bvh), "also write the result as BVH");
   const auto vm = parse_options(args, opts);
@@ -101,7 +101,7 @@ int run_reconstruct(const Args& args) {
                 (T > 1 ? std::to_string(motion.frame_numbers[1]) : std::string("2")) + " at the earliest)");
   const long first = it - motion.frame_numbers.begin();  // 0-based frame index; pose row first - 1
 
-  auto backend = compute::make_backend(backend_name);
+  auto backend = compute::make_backend(device);
   auto model = model::LatentVariableModel::load(*backend, model_path);
   if (model->Y().cols() != mocap::kPose59Dim)
     throw Error(model_path + ": the model was trained on " + std::to_string(model->Y().cols()) +

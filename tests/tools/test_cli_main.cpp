@@ -32,7 +32,7 @@ TEST_CASE("a mistyped command suggests the nearest one", "[cli]") {
 }
 
 TEST_CASE("every computing command takes --device and refuses a spec that is not one", "[cli]") {
-  for (const char* cmd : {"train", "simulate"}) {
+  for (const char* cmd : {"train", "simulate", "reconstruct"}) {
     INFO(cmd);
     CHECK_THAT(run_tclvm({cmd, "--help"}).out, Contains("--device") && !Contains("--backend"));
   }
@@ -43,7 +43,7 @@ TEST_CASE("every computing command takes --device and refuses a spec that is not
 }
 
 TEST_CASE("every experiment driver takes --device, none --backend(s) or --devices", "[cli]") {
-  for (const char* driver : {"missing_data", "inducing_sweep", "figures", "bench_fitc", "bench_terms", "bench_covariance"}) {
+  for (const char* driver : {"missing_data", "crossval", "inducing_sweep", "figures", "bench_fitc", "bench_terms", "bench_covariance"}) {
     INFO(driver);
     const std::string cmd = std::string(TCLVM_DRIVERS_DIR) + "/" + driver + " --help 2>&1";
     FILE* p = popen(cmd.c_str(), "r");
