@@ -5,7 +5,12 @@ nearest neighbour's (leg and upper body); below the diagonal the model wins.
 usage: plot_crossval.py CROSSVAL.csv OUT.png
 Needs numpy and matplotlib (Debian: /usr/bin/python3)."""
 import csv
+import os
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
+import numpy_python  # noqa: E402  re-runs this script under a python3 that has numpy and matplotlib
+numpy_python.require("numpy", "matplotlib")
 
 import matplotlib
 
