@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "util/error.h"
+#include "util/safe_file.h"
 
 namespace tclvm::model {
 
@@ -28,7 +29,7 @@ std::uint32_t crc32(const unsigned char* data, std::size_t n, std::uint32_t crc)
 
 void Archive::put(const std::string& name, const Eigen::MatrixXd& m) {
   Record r{Type::Float64, m.rows(), m.cols(), {}, {}, {}};
-  r.f.assign(m.data(), m.data() + m.size());
+  if (m.size() > 0) r.f.assign(m.data(), m.data() + m.size());
   records_[name] = std::move(r);
 }
 void Archive::put(const std::string& name, double v) { put(name, Eigen::MatrixXd::Constant(1, 1, v)); }
@@ -132,10 +133,10 @@ void Archive::save(const std::string& path) const {
     append<std::int64_t>(payload, r.cols);
     switch (r.type) {
       case Type::Float64:
-        payload.append(reinterpret_cast<const char*>(r.f.data()), r.f.size() * sizeof(double));
+        if (!r.f.empty()) payload.append(reinterpret_cast<const char*>(r.f.data()), r.f.size() * sizeof(double));
         break;
       case Type::Int64:
-        payload.append(reinterpret_cast<const char*>(r.i.data()), r.i.size() * sizeof(std::int64_t));
+        if (!r.i.empty()) payload.append(reinterpret_cast<const char*>(r.i.data()), r.i.size() * sizeof(std::int64_t));
         break;
       case Type::String: payload += r.s; break;
     }
@@ -145,24 +146,28 @@ void Archive::save(const std::string& path) const {
   append<std::uint32_t>(header, crc32(reinterpret_cast<const unsigned char*>(payload.data()), payload.size()));
   append<std::uint64_t>(header, records_.size());
   append<std::uint64_t>(header, payload.size());
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw Error(tmp + ": cannot open for writing");
-    f.write(header.data(), header.size());
-    f.write(payload.data(), payload.size());
-    f.flush();
-    if (!f) throw Error(tmp + ": write failed (disk full?)");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw Error(path + ": cannot rename " + tmp + " into place: " + ec.message());
+  header += payload;
+  write_file_atomically(path, header, "model file");
 }
 
 Archive Archive::load(const std::string& path) {
+  {
+    // A directory opens as a stream and fails inside libstdc++ without the file's name;
+    // a FIFO or device would block or never end.
+    std::error_code ec;
+    const auto st = std::filesystem::status(path, ec);
+    if (std::filesystem::is_directory(st)) throw Error(path + ": is a directory, expected a model file");
+    if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
+      throw Error(path + ": not a regular file, expected a model file");
+  }
   std::ifstream f(path, std::ios::binary);
   if (!f) throw Error(path + ": cannot open model file");
-  std::string buf((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const std::string buf((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  if (f.bad()) throw Error(path + ": error while reading the model file");
+  return parse(buf, path);
+}
+
+Archive Archive::parse(const std::string& buf, const std::string& path) {
   if (buf.size() < 8 || std::memcmp(buf.data(), kMagic, 8) != 0)
     throw Error(path + ": not a tclvm model file (the first 8 bytes are not 'TCLVMMDL')");
   if (buf.size() < kHeaderBytes)
@@ -212,13 +217,13 @@ Archive Archive::load(const std::string& path) {
       case Type::Float64:
         r.need(n * 8, "float64 data");
         rec.f.resize(n);
-        std::memcpy(rec.f.data(), buf.data() + r.pos, n * 8);
+        if (n > 0) std::memcpy(rec.f.data(), buf.data() + r.pos, n * 8);  // data() may be null when empty
         r.pos += n * 8;
         break;
       case Type::Int64:
         r.need(n * 8, "int64 data");
         rec.i.resize(n);
-        std::memcpy(rec.i.data(), buf.data() + r.pos, n * 8);
+        if (n > 0) std::memcpy(rec.i.data(), buf.data() + r.pos, n * 8);
         r.pos += n * 8;
         break;
       case Type::String:

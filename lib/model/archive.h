@@ -44,10 +44,15 @@ class Archive {
   // Names of the form prefix + "...".
   std::vector<std::string> names_with_prefix(const std::string& prefix) const;
 
-  // Atomic: writes path + ".tmp" then renames, so a crash never leaves half a model.
+  // Atomic (util/safe_file.h): a unique temporary in the same folder, fsync, rename, so a
+  // crash or a second writer never leaves half a model; never replaces a non-regular file.
   void save(const std::string& path) const;
-  // Throws tclvm::Error on a missing, truncated, corrupt (checksum) or newer-version file.
+  // Throws tclvm::Error on a missing, truncated, corrupt (checksum) or newer-version file,
+  // and on a directory or other non-regular file. Records are not checked against each
+  // other here: model_validation.h does that.
   static Archive load(const std::string& path);
+  // The same from the file's bytes in memory (`source` names them in messages).
+  static Archive parse(const std::string& bytes, const std::string& source);
 
   const std::string& source() const { return source_; }
 

@@ -7,6 +7,7 @@
 #include "model/gaussian_prior.h"
 #include "model/gpdm_prior.h"
 #include "model/locally_linear_term.h"
+#include "model/model_validation.h"
 #include "util/error.h"
 
 namespace tclvm::model {
@@ -240,6 +241,19 @@ static std::vector<std::string> split_lines(const std::string& s) {
 std::unique_ptr<LatentVariableModel> LatentVariableModel::from_archive(compute::Backend& backend, const Archive& a) {
   if (a.string("model.kind") != "gplvm")
     throw Error(a.source() + ": model.kind '" + a.string("model.kind") + "' (this build reads: gplvm)");
+  validate_model_archive(a);
+  try {
+    return rebuild(backend, a);
+  } catch (const Error& e) {
+    // What the constructors find beyond the validation ("set_X with 2612x3 ...") still
+    // names the file it came from.
+    const std::string what = e.what();
+    if (what.rfind(a.source() + ":", 0) == 0) throw;
+    throw Error(a.source() + ": inconsistent model file: " + what);
+  }
+}
+
+std::unique_ptr<LatentVariableModel> LatentVariableModel::rebuild(compute::Backend& backend, const Archive& a) {
   ModelConfig c;
   c.latent_dim = a.integer("model.latent_dim");
   c.inducing = a.integer("model.inducing");

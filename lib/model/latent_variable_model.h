@@ -84,7 +84,8 @@ class LatentVariableModel {
 
   void save(const std::string& path) const;
   Archive to_archive() const;
-  // Rebuilds the model on a backend. Throws naming the record when a term kind is unknown.
+  // Rebuilds the model on a backend after validate_model_archive. Throws naming the file
+  // and the record when a record is inconsistent or a term kind is unknown.
   static std::unique_ptr<LatentVariableModel> load(compute::Backend& backend, const std::string& path);
   static std::unique_ptr<LatentVariableModel> from_archive(compute::Backend& backend, const Archive& a);
 
@@ -100,6 +101,7 @@ class LatentVariableModel {
   constraints::BackConstraintSet back_constraints_;
   std::vector<int> free_dims_;  // all of 0..q-1 without back-constraints
   Index latent_params() const { return X_.rows() * static_cast<Index>(free_dims_.size()); }
+  static std::unique_ptr<LatentVariableModel> rebuild(compute::Backend& backend, const Archive& a);
 };
 
 }  // namespace tclvm::model

@@ -7,6 +7,7 @@
 
 #include "model/archive.h"
 #include "model/kernel_spec.h"
+#include "model/model_validation.h"
 
 namespace tclvm::model {
 
@@ -54,6 +55,7 @@ void describe_dynamics(std::ostream& s, const Archive& a, Eigen::Index q) {
 std::string describe_model_file(const std::string& path) { return describe_model(Archive::load(path), path); }
 
 std::string describe_model(const Archive& a, const std::string& label) {
+  validate_model_archive(a);
   std::ostringstream s;
   s.precision(6);
   const Eigen::MatrixXd Y = a.matrix("data.Y"), X = a.matrix("latent.X");

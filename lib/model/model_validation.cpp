@@ -1,0 +1,188 @@
+#include "model/model_validation.h"
+
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "util/error.h"
+
+namespace tclvm::model {
+
+namespace {
+
+using Index = Eigen::Index;
+
+class Checker {
+ public:
+  explicit Checker(const Archive& a) : a_(a) {}
+
+  [[noreturn]] void bad(const std::string& record, const std::string& what) const {
+    throw Error(a_.source() + ": record '" + record + "': " + what);
+  }
+
+  Eigen::MatrixXd finite_matrix(const std::string& name) const {
+    Eigen::MatrixXd m = a_.matrix(name);
+    for (Index j = 0; j < m.cols(); ++j)
+      for (Index i = 0; i < m.rows(); ++i)
+        if (!std::isfinite(m(i, j)))
+          bad(name, "entry (" + std::to_string(i) + ", " + std::to_string(j) + ") is " + std::to_string(m(i, j)) +
+                        ", expected a finite number");
+    return m;
+  }
+  void shape(const std::string& name, const Eigen::MatrixXd& m, Index rows, Index cols, const std::string& why) const {
+    if (m.rows() != rows || m.cols() != cols)
+      bad(name, "is " + std::to_string(m.rows()) + "x" + std::to_string(m.cols()) + ", expected " +
+                    std::to_string(rows) + "x" + std::to_string(cols) + " (" + why + ")");
+  }
+  std::int64_t integer_in(const std::string& name, std::int64_t lo, std::int64_t hi) const {
+    const std::int64_t v = a_.integer(name);
+    if (v < lo || v > hi)
+      bad(name, "is " + std::to_string(v) + ", expected an integer in [" + std::to_string(lo) + ", " +
+                    std::to_string(hi) + "]");
+    return v;
+  }
+  double positive(const std::string& name) const {
+    const double v = a_.scalar(name);
+    if (!(v > 0) || !std::isfinite(v)) bad(name, "is " + std::to_string(v) + ", expected a finite number > 0");
+    return v;
+  }
+  double finite(const std::string& name) const {
+    const double v = a_.scalar(name);
+    if (!std::isfinite(v)) bad(name, "is " + std::to_string(v) + ", expected a finite number");
+    return v;
+  }
+  // Latent dimensions named by a prior or a back-constraint: each in [0, q), none twice
+  // within `taken` (shared by all back-constraints: a dimension has one mapping).
+  void dims(const std::string& name, Index q, std::set<std::int64_t>& taken) const {
+    const auto d = a_.ints(name);
+    if (d.empty()) bad(name, "names no latent dimension");
+    for (auto k : d) {
+      if (k < 0 || k >= q)
+        bad(name, "names latent dimension " + std::to_string(k) + ", the latent space (model.latent_dim) has q = " +
+                      std::to_string(q));
+      if (!taken.insert(k).second) bad(name, "names latent dimension " + std::to_string(k) + " a second time");
+    }
+  }
+
+  void run() {
+    const Eigen::MatrixXd Y = finite_matrix("data.Y");
+    const Index N = Y.rows(), D = Y.cols();
+    if (N < 2 || D < 1) bad("data.Y", "is " + std::to_string(N) + "x" + std::to_string(D) + ", expected at least 2 frames and 1 dimension");
+    const Index q = integer_in("model.latent_dim", 1, D);
+    const Eigen::MatrixXd bias = finite_matrix("data.bias"), scale = finite_matrix("data.scale");
+    shape("data.bias", bias, D, 1, "one per column of data.Y");
+    shape("data.scale", scale, D, 1, "one per column of data.Y");
+    for (Index j = 0; j < D; ++j)
+      if (!(scale(j, 0) > 0))
+        bad("data.scale", "entry " + std::to_string(j) + " is " + std::to_string(scale(j, 0)) +
+                              ", expected > 0 (un-normalising divides by it)");
+    shape("latent.X", finite_matrix("latent.X"), N, q, "N = rows of data.Y, q = model.latent_dim");
+    mapping(N, q);
+    back_constraints(N, q);
+    if (a_.has("dynamics.approx")) dynamics(N);
+    if (a_.has("lle.dims")) locally_linear(N, q);
+    integer_in("training.iterations", 0, std::numeric_limits<long>::max());
+    integer_in("training.segment_length", 0, std::numeric_limits<long>::max());
+    if (std::isnan(a_.scalar("training.objective"))) bad("training.objective", "is NaN");
+  }
+
+ private:
+  void mapping(Index N, Index q) {
+    const std::string approx = a_.string("mapping.approx");
+    if (approx != "fitc" && approx != "full") bad("mapping.approx", "is '" + approx + "', expected fitc or full");
+    finite_matrix("mapping.kernel_params");
+    finite("mapping.log_beta");
+    positive("mapping.initial_beta");
+    const double jitter = finite("mapping.jitter");
+    if (jitter < 0) bad("mapping.jitter", "is " + std::to_string(jitter) + ", expected >= 0");
+    const Eigen::MatrixXd Z = finite_matrix("mapping.Z");
+    const auto tied = a_.ints("mapping.tied_indices");
+    if (approx == "full") {
+      if (!tied.empty()) bad("mapping.tied_indices", "has " + std::to_string(tied.size()) + " entries, an exact GP (mapping.approx full) has no inducing points");
+      if (Z.rows() != 0) bad("mapping.Z", "has " + std::to_string(Z.rows()) + " rows, an exact GP (mapping.approx full) has no inducing points");
+      return;
+    }
+    const Index M = tied.empty() ? Z.rows() : static_cast<Index>(tied.size());
+    if (M < 1 || M > N)
+      bad(tied.empty() ? "mapping.Z" : "mapping.tied_indices",
+          "gives M = " + std::to_string(M) + " inducing points, expected M in [1, N = " + std::to_string(N) + "]");
+    shape("mapping.Z", Z, M, q, "M inducing points x q = model.latent_dim");
+    for (std::size_t k = 0; k < tied.size(); ++k)
+      if (tied[k] < 0 || tied[k] >= N)
+        bad("mapping.tied_indices", "entry " + std::to_string(k) + " is frame " + std::to_string(tied[k]) +
+                                        ", expected a frame in [0, N = " + std::to_string(N) + ")");
+  }
+
+  void back_constraints(Index N, Index q) {
+    if (!a_.has("back_constraint.count")) return;
+    const auto count = integer_in("back_constraint.count", 0, q);
+    std::set<std::int64_t> taken;
+    for (std::int64_t i = 0; i < count; ++i) {
+      const std::string p = "back_constraint." + std::to_string(i) + ".";
+      dims(p + "dims", q, taken);
+      finite_matrix(p + "params");
+      const std::string kind = a_.string(p + "kind");
+      const Eigen::MatrixXd F = finite_matrix(p + "features");
+      if (F.rows() != N || F.cols() < 1)
+        bad(p + "features", "is " + std::to_string(F.rows()) + "x" + std::to_string(F.cols()) + ", expected N = " +
+                                std::to_string(N) + " rows (one per frame of data.Y) and at least one column");
+      if (kind == "mlp") integer_in(p + "hidden_units", 1, 10000);
+      if (kind != "kernel") continue;
+      const std::int64_t terms = a_.has(p + "terms") ? integer_in(p + "terms", 1, 64) : 1;
+      for (std::int64_t t = 1; t < terms; ++t) {
+        const std::string pt = p + "term" + std::to_string(t) + ".";
+        const Eigen::MatrixXd Ft = finite_matrix(pt + "features");
+        if (Ft.rows() != N) bad(pt + "features", "has " + std::to_string(Ft.rows()) + " rows, expected N = " + std::to_string(N));
+        similarity(pt);
+      }
+      similarity(p);
+    }
+  }
+
+  void similarity(const std::string& p) {
+    finite_matrix(p + "similarity.params");
+    if (a_.has(p + "similarity.sets")) {
+      const auto sets = integer_in(p + "similarity.sets", 0, 1 << 20);
+      for (std::int64_t s = 0; s < sets; ++s) finite_matrix(p + "similarity.set" + std::to_string(s));
+    }
+  }
+
+  void dynamics(Index N) {
+    const std::string p = "dynamics.";
+    const std::string approx = a_.string(p + "approx");
+    if (approx != "fitc" && approx != "full") bad(p + "approx", "is '" + approx + "', expected fitc or full");
+    if (approx == "fitc") integer_in(p + "inducing", 1, N);  // per activity, at most its pairs
+    positive(p + "start_variance");
+    positive(p + "beta");
+    const auto starts = a_.ints(p + "sequence_starts"), lengths = a_.ints(p + "sequence_lengths");
+    if (starts.empty()) bad(p + "sequence_starts", "is empty: dynamics need at least one sequence");
+    if (lengths.size() != starts.size())
+      bad(p + "sequence_lengths", "has " + std::to_string(lengths.size()) + " entries, dynamics.sequence_starts " +
+                                      std::to_string(starts.size()));
+    for (std::size_t i = 0; i < starts.size(); ++i)
+      if (starts[i] < 0 || lengths[i] < 1 || starts[i] > N || lengths[i] > N - starts[i])
+        bad(p + "sequence_starts", "sequence " + std::to_string(i) + " covers rows [" + std::to_string(starts[i]) +
+                                       ", " + std::to_string(starts[i]) + " + " + std::to_string(lengths[i]) +
+                                       "), outside the N = " + std::to_string(N) + " frames of data.Y");
+  }
+
+  void locally_linear(Index N, Index q) {
+    std::set<std::int64_t> taken;
+    dims("lle.dims", q, taken);
+    positive("lle.sigma2");
+    for (std::size_t k = 0; k < taken.size(); ++k) {
+      const std::string w = "lle.W" + std::to_string(k) + ".";
+      const auto n = a_.integer(w + "size");
+      if (n != N) bad(w + "size", "is " + std::to_string(n) + ", expected N = " + std::to_string(N) + " (frames of data.Y)");
+      finite_matrix(w + "values");
+    }
+  }
+
+  const Archive& a_;
+};
+
+}  // namespace
+
+void validate_model_archive(const Archive& a) { Checker(a).run(); }
+
+}  // namespace tclvm::model
