@@ -1,5 +1,6 @@
 // Acclaim motion (AMC) reader and writer. Bones are mapped by name (a frame may list
 // them in any order); every frame must give every bone with DOFs exactly once.
+#include <iostream>
 #include <sstream>
 #include <unordered_map>
 
@@ -24,7 +25,8 @@ struct Slot {
 class AmcParser {
  public:
   AmcParser(const std::string& content, const std::string& file, const Skeleton& skeleton)
-      : file_(file), lines_(text::split_lines(content)), skeleton_(skeleton) {
+      : file_(file), lines_(text::split_lines(content)), skeleton_(skeleton),
+        ends_with_line_ending_(!content.empty() && (content.back() == '\n' || content.back() == '\r')) {
     channels_ = skeleton.channel_count();
     Slot root;
     root.offset = 0;
@@ -32,11 +34,14 @@ class AmcParser {
     root.index = 0;
     slots_["root"] = root;
     slot_names_.push_back("root");
+    // Offsets summed as we go (Skeleton::channel_offset per bone is quadratic in bones).
+    int offset = root.count;
     for (std::size_t b = 0; b < skeleton.bones.size(); ++b) {
       const Bone& bone = skeleton.bones[b];
       if (bone.dofs.empty()) continue;
       Slot s;
-      s.offset = skeleton.channel_offset(static_cast<int>(b));
+      s.offset = offset;
+      offset += static_cast<int>(bone.dofs.size());
       s.count = static_cast<int>(bone.dofs.size());
       s.index = static_cast<int>(slot_names_.size());
       s.dofs = &bone.dofs;
@@ -73,6 +78,12 @@ class AmcParser {
       for (int c = 0; c < channels_; ++c) m.channels(r, c) = values_[static_cast<std::size_t>(r) * channels_ + c];
     m.frame_numbers = std::move(frame_numbers_);
     m.source = file_;
+    // A cut inside the last number ("-24.3226" -> "-2") still parses: the missing line
+    // ending is the only trace of it.
+    if (!ends_with_line_ending_)
+      m.warnings.push_back(file_ + ":" + std::to_string(line_) +
+                           ": the file does not end with a line ending, so it may be truncated (the last "
+                           "frame's last value may be cut short)");
     return m;
   }
 
@@ -98,6 +109,12 @@ class AmcParser {
   void start_frame(long number) {
     if (!fully_specified_) fail("missing :FULLY-SPECIFIED header: expected it before the first frame");
     if (!degrees_ && skeleton_.angles_in_degrees) fail("missing :DEGREES header: expected it before the first frame");
+    // The channels keep the file's numbers in the skeleton's angle unit: a :DEGREES motion
+    // on an 'angle rad' skeleton would be read as radians, 57 times too large.
+    if (degrees_ && !skeleton_.angles_in_degrees)
+      fail(":DEGREES motion on a skeleton whose :units say 'angle rad'" +
+           (skeleton_.source.empty() ? std::string() : " (" + skeleton_.source.string() + ")") +
+           ": the angles would be misread; use a skeleton in degrees or an AMC file in radians (no :DEGREES)");
     if (!frame_numbers_.empty()) {
       finish_frame();
       const long prev = frame_numbers_.back();
@@ -141,8 +158,7 @@ class AmcParser {
       fail("expected an integer frame number, got " + quote(t[0]));
     if (it == slots_.end()) {
       if (text::to_long(t[0])) fail("expected a frame number alone on its line, got " + quote(t[0]) + " followed by more values");
-      const int b = skeleton_.find_bone(name);
-      if (b >= 0) fail("bone " + quote(t[0]) + " has no degrees of freedom in the skeleton, so it cannot have values in a frame");
+      if (bone_without_dofs(name)) fail("bone " + quote(t[0]) + " has no degrees of freedom in the skeleton, so it cannot have values in a frame");
       fail("unknown bone " + quote(t[0]) + " in frame " + std::to_string(frame_numbers_.back()) + ": expected root or a bone of " +
            (skeleton_.source.empty() ? std::string("the skeleton") : skeleton_.source.string()));
     }
@@ -173,9 +189,16 @@ class AmcParser {
     }
   }
 
+  bool bone_without_dofs(const std::string& name) const {
+    for (const auto& b : skeleton_.bones)
+      if (b.name == name) return true;  // only on the way to an error: linear is fine
+    return false;
+  }
+
   std::string file_;
   std::vector<text::Line> lines_;
   const Skeleton& skeleton_;
+  bool ends_with_line_ending_;
   int channels_ = 0;
   std::unordered_map<std::string, Slot> slots_;
   std::vector<std::string> slot_names_;
@@ -196,6 +219,7 @@ Motion parse_amc(const std::string& content, const std::string& file_name, const
 Motion read_amc(const std::filesystem::path& file, const Skeleton& skeleton) {
   Motion m = parse_amc(text::read_file(file, "AMC motion"), file.string(), skeleton);
   m.source = file;
+  for (const auto& w : m.warnings) std::cerr << "warning: " << w << "\n";
   return m;
 }
 

@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <unordered_map>
 #include <sstream>
 
 #include "mocap/skeleton.h"
@@ -43,9 +44,10 @@ class AsfParser {
   Skeleton parse() {
     skeleton_.source = file_;
     bool any = false;
+    Tokens t;
     for (const auto& line : lines_) {
       line_ = line.number;
-      const Tokens t = text::tokens(line.content);
+      text::tokens(line.content, t);
       if (t.empty() || t[0].front() == '#') continue;
       any = true;
       if (t[0].front() == ':') {
@@ -306,8 +308,15 @@ class AsfParser {
     if (!has_name_) fail("the bone that begins at line " + std::to_string(bone_line_) + " has no 'name'");
     if (!has_id_) fail("bone " + quote(bone_.name) + " has no 'id'");
     if (bone_.name == "root") fail("a bone in :bonedata is named 'root', which names the root");
-    if (skeleton_.find_bone(bone_.name) >= 0)
-      fail("bone " + quote(bone_.name) + " is defined twice in :bonedata");
+    const auto [known, added] = bone_index_.try_emplace(bone_.name, static_cast<int>(skeleton_.bones.size()));
+    if (!added)
+      fail("bone " + quote(bone_.name) + " is defined twice in :bonedata (first at line " +
+           std::to_string(bone_lines_[known->second]) + ")");
+    if (!(bone_.length >= 0))
+      fail("bone " + quote(bone_.name) + " has length " + text::format_double(bone_.length) + ": expected >= 0");
+    if (bone_.length > 0 && bone_.direction.squaredNorm() == 0)
+      fail("bone " + quote(bone_.name) + " has direction 0 0 0 and length " + text::format_double(bone_.length) +
+           ": a bone of non-zero length needs a non-zero direction");
     if (has_limits_ && bone_.limits.size() != bone_.dofs.size())
       fail("bone " + quote(bone_.name) + " has " + std::to_string(bone_.dofs.size()) + " dof but " +
            std::to_string(bone_.limits.size()) + " limits: expected one '(LOW HIGH)' per dof");
@@ -339,6 +348,12 @@ class AsfParser {
     hierarchy_lines_.push_back({line_, std::move(entry)});
   }
 
+  // Hash look-up: a linear Skeleton::find_bone per entry made 10^5 bones take minutes.
+  int find_bone(const std::string& name) const {
+    const auto it = bone_index_.find(name);
+    return it == bone_index_.end() ? -1 : it->second;
+  }
+
   void build_hierarchy() {
     if (!hierarchy_ended_) fail(":hierarchy has no 'begin' ... 'end' block");
     const int n = static_cast<int>(skeleton_.bones.size());
@@ -346,12 +361,12 @@ class AsfParser {
     for (const auto& [line, entry] : hierarchy_lines_) {
       int parent = -1;
       if (entry[0] != "root") {
-        parent = skeleton_.find_bone(entry[0]);
+        parent = find_bone(entry[0]);
         if (parent < 0) fail_at(line, "unknown bone " + quote(entry[0]) + " in :hierarchy: expected 'root' or a bone of :bonedata");
       }
       for (std::size_t i = 1; i < entry.size(); ++i) {
         if (entry[i] == "root") fail_at(line, "'root' cannot be the child of " + quote(entry[0]) + " in :hierarchy");
-        const int child = skeleton_.find_bone(entry[i]);
+        const int child = find_bone(entry[i]);
         if (child < 0) fail_at(line, "unknown bone " + quote(entry[i]) + " in :hierarchy: expected a bone of :bonedata");
         if (child == parent) fail_at(line, "bone " + quote(entry[i]) + " is its own parent in :hierarchy");
         if (attached_at[child] != 0)
@@ -395,6 +410,7 @@ class AsfParser {
   long bone_line_ = 0;
   Bone bone_;
   std::vector<long> bone_lines_;
+  std::unordered_map<std::string, int> bone_index_;  // name -> index into skeleton_.bones
   bool hierarchy_begun_ = false, hierarchy_ended_ = false;
   std::vector<std::pair<long, std::vector<std::string>>> hierarchy_lines_;
 };

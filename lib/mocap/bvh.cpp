@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <unordered_map>
 
 #include "mocap/kinematics.h"
 #include "mocap/text.h"
@@ -66,16 +67,48 @@ class HierarchyParser {
     return o;
   }
 
+  // Iterative, with the open joints on an explicit stack: a recursion per joint let a
+  // 12,809-deep file overflow the call stack.
   void parse_joint(Bvh& bvh, int parent) {
+    std::vector<int> open;  // joints whose '}' is still to come
+    open.push_back(begin_joint(bvh, parent));
+    while (!open.empty()) {
+      const int index = open.back();
+      const Token t = next("JOINT, End Site or '}'");
+      if (t.text == "}") {
+        open.pop_back();
+      } else if (t.text == "JOINT") {
+        open.push_back(begin_joint(bvh, index));
+      } else if (t.text == "End") {
+        expect_word("Site");
+        expect_word("{");
+        BvhJoint end;
+        end.name = bvh.joints[index].name + "/End Site";
+        end.parent = index;
+        end.end_site = true;
+        end.offset = offset();
+        end.first_channel = channels_;
+        expect_word("}");
+        bvh.joints.push_back(end);
+      } else {
+        throw ParseError(file_, t.line, "expected JOINT, End Site or '}', got " + text::quote(t.text));
+      }
+    }
+  }
+
+  // Reads "NAME { OFFSET x y z CHANNELS n ..." and appends the joint; returns its index.
+  int begin_joint(Bvh& bvh, int parent) {
     const Token name = next("a joint name");
     if (name.text == "{") throw ParseError(file_, name.line, "expected a joint name, got '{'");
     const int index = static_cast<int>(bvh.joints.size());
+    // A hash set: comparing with every earlier joint took 58 s for 10^5 joints.
+    const auto [at, inserted] = joint_lines_.emplace(std::string(name.text), name.line);
+    if (!inserted)
+      throw ParseError(file_, name.line, "duplicate joint name " + text::quote(name.text) + " (first at line " +
+                                             std::to_string(at->second) + ")");
     bvh.joints.push_back({});
     bvh.joints[index].name = std::string(name.text);
     bvh.joints[index].parent = parent;
-    for (int j = 0; j < index; ++j)
-      if (!bvh.joints[j].end_site && bvh.joints[j].name == bvh.joints[index].name)
-        throw ParseError(file_, name.line, "duplicate joint name " + text::quote(name.text));
     expect_word("{");
     bvh.joints[index].offset = offset();
     expect_word("CHANNELS");
@@ -101,26 +134,7 @@ class HierarchyParser {
                                          "Yrotation Zrotation), got " + text::quote(ch.text));
     }
     channels_ += static_cast<int>(*n);
-    for (;;) {
-      const Token t = next("JOINT, End Site or '}'");
-      if (t.text == "}") return;
-      if (t.text == "JOINT") {
-        parse_joint(bvh, index);
-      } else if (t.text == "End") {
-        expect_word("Site");
-        expect_word("{");
-        BvhJoint end;
-        end.name = bvh.joints[index].name + "/End Site";
-        end.parent = index;
-        end.end_site = true;
-        end.offset = offset();
-        end.first_channel = channels_;
-        expect_word("}");
-        bvh.joints.push_back(end);
-      } else {
-        throw ParseError(file_, t.line, "expected JOINT, End Site or '}', got " + text::quote(t.text));
-      }
-    }
+    return index;
   }
 
   const std::vector<text::Line>& lines_;
@@ -129,6 +143,7 @@ class HierarchyParser {
   std::vector<Token> current_;
   size_t pos_ = 0;
   int channels_ = 0;
+  std::unordered_map<std::string, long> joint_lines_;  // joint name -> line it is named on
 };
 
 bool blank(std::string_view s) { return text::tokens(s).empty(); }
@@ -197,6 +212,12 @@ Bvh parse_bvh(const std::string& content, const std::string& file) {
     const auto t = text::tokens(l.content);
     const auto n = t.size() == 2 && t[0] == "Frames:" ? text::to_long(t[1]) : std::nullopt;
     if (!n || *n < 0) throw ParseError(file, l.number, "expected 'Frames: N' (N >= 0), got " + text::quote(l.content));
+    // Each frame is a line: a count beyond the lines left is refused before any allocation
+    // (Frames: 1000000000 was a bare std::bad_alloc).
+    const long lines_left = static_cast<long>(lines.size() - i);
+    if (*n > lines_left)
+      throw ParseError(file, l.number, "'Frames: " + std::to_string(*n) + "' but the file has only " +
+                                           std::to_string(lines_left) + " lines after it");
     frames = *n;
   }
   {

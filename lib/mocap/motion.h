@@ -16,6 +16,9 @@ struct Motion {
   std::vector<long> frame_numbers;   // as written in the file (1-based, increasing)
   double frames_per_second = 120.0;  // CMU: 120 as captured; the 30fps/ folder holds every 4th
   std::filesystem::path source;
+  // What was read but looks wrong ("file:line: ..."), e.g. no final line ending (a cut
+  // file); read_amc also prints each to stderr.
+  std::vector<std::string> warnings;
 
   long frame_count() const { return channels.rows(); }
 };
@@ -23,7 +26,8 @@ struct Motion {
 // Parses an AMC file against its skeleton (bones mapped by name, any line order).
 // ParseError naming file, line and what was expected on: truncated frame, unknown bone,
 // wrong number of values, non-numeric token, missing root, empty file, duplicate or
-// non-increasing frame numbers, missing :FULLY-SPECIFIED / :DEGREES header.
+// non-increasing frame numbers, missing :FULLY-SPECIFIED / :DEGREES header, :DEGREES on a
+// skeleton in radians.
 Motion read_amc(const std::filesystem::path& file, const Skeleton& skeleton);
 Motion parse_amc(const std::string& text, const std::string& file_name, const Skeleton& skeleton);
 

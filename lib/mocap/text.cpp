@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "util/error.h"
+#include "util/safe_file.h"
 
 namespace tclvm::mocap::text {
 
@@ -35,6 +36,12 @@ static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c ==
 
 std::vector<std::string_view> tokens(std::string_view line) {
   std::vector<std::string_view> out;
+  tokens(line, out);
+  return out;
+}
+
+void tokens(std::string_view line, std::vector<std::string_view>& out) {
+  out.clear();
   std::size_t i = 0;
   while (i < line.size()) {
     while (i < line.size() && is_space(line[i])) ++i;
@@ -43,7 +50,6 @@ std::vector<std::string_view> tokens(std::string_view line) {
     if (j > i) out.push_back(line.substr(i, j - i));
     i = j;
   }
-  return out;
 }
 
 std::optional<double> to_double(std::string_view token, bool allow_infinite) {
@@ -75,6 +81,12 @@ std::string format_double(double v) {
 }
 
 std::string read_file(const std::filesystem::path& file, const char* what) {
+  {
+    // An ifstream opens a directory and reads nothing: say what it is, not "empty file".
+    std::error_code ec;
+    if (std::filesystem::is_directory(file, ec))
+      throw Error(std::string("cannot read ") + what + " '" + file.string() + "': it is a directory, expected a file");
+  }
   std::ifstream in(file, std::ios::binary);
   if (!in) {
     std::error_code ec;
@@ -89,14 +101,17 @@ std::string read_file(const std::filesystem::path& file, const char* what) {
 }
 
 void write_file(const std::filesystem::path& file, const std::string& content, const char* what) {
-  std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  if (!out) throw Error(std::string("cannot write ") + what + " '" + file.string() + "'");
-  out << content;
-  out.close();
-  if (!out) throw Error(std::string("error while writing ") + what + " '" + file.string() + "'");
+  write_file_atomically(file.string(), content, what);
 }
 
 std::string quote(std::string_view s) {
+  // A message quotes what was found, not a whole 10 MiB token: the start and its size.
+  constexpr std::size_t kShown = 64;
+  std::string suffix = "'";
+  if (s.size() > kShown) {
+    suffix = "...' (" + std::to_string(s.size()) + " bytes)";
+    s = s.substr(0, kShown);
+  }
   std::string out = "'";
   for (unsigned char c : s) {
     if (c >= 0x20 && c < 0x7f) {
@@ -107,7 +122,7 @@ std::string quote(std::string_view s) {
       out += buf;
     }
   }
-  return out + "'";
+  return out + suffix;
 }
 
 }  // namespace tclvm::mocap::text

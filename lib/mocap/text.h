@@ -20,6 +20,8 @@ std::vector<Line> split_lines(std::string_view text);
 
 // Whitespace-separated tokens (spaces, tabs, stray CRs).
 std::vector<std::string_view> tokens(std::string_view line);
+// The same into `out` (cleared first), so that a reader of 10^6 lines reuses one vector.
+void tokens(std::string_view line, std::vector<std::string_view>& out);
 
 // The whole token as a finite double (or +-inf when allow_infinite), else nullopt.
 // Accepts what strtod accepts for plain decimals, incl. "1e-015" and a leading '+'.
@@ -31,13 +33,14 @@ std::optional<long> to_long(std::string_view token);
 std::string format_double(double v);
 
 // The whole file; tclvm::Error naming the path (and `what`, e.g. "ASF skeleton") when it
-// cannot be read.
+// cannot be read or is a directory.
 std::string read_file(const std::filesystem::path& file, const char* what);
 
-// Writes text to file; tclvm::Error naming the path on failure.
+// Writes text to file atomically (util/safe_file.h); tclvm::Error naming the path on failure.
 void write_file(const std::filesystem::path& file, const std::string& text, const char* what);
 
-// "'abc'" with non-printable characters escaped, for error messages.
+// "'abc'" with non-printable characters escaped, for error messages; a token longer than
+// 64 bytes is cut there and its size given ("'abc...' (10485760 bytes)").
 std::string quote(std::string_view s);
 
 }  // namespace tclvm::mocap::text

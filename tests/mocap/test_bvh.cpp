@@ -121,7 +121,7 @@ TEST_CASE("malformed BVH input is reported with file, line and what was expected
        "bad.bvh:14: expected a number for channel 3 of frame 1, got 'z'"},
       {head + "MOTION\nFrames: 1\nFrame Time: 0.1\n1 2 3\n4 5 6\n",
        "bad.bvh:15: expected end of file after 1 frames, got '4 5 6'"},
-      {"HIERARCHY\nROOT r\n{\n OFFSET 0 0 0\n CHANNELS 0\n JOINT r\n", "bad.bvh:6: duplicate joint name 'r'"},
+      {"HIERARCHY\nROOT r\n{\n OFFSET 0 0 0\n CHANNELS 0\n JOINT r\n", "bad.bvh:6: duplicate joint name 'r' (first at line 2)"},
   };
   for (const auto& c : cases) {
     INFO(c.text);
