@@ -19,12 +19,16 @@ Normalisation Normalisation::fit(const Eigen::MatrixXd& Y) {
   if (Y.rows() < 2)
     throw Error("Normalisation::fit: need at least 2 rows for a standard deviation, got a " + std::to_string(Y.rows()) +
                 " x " + std::to_string(Y.cols()) + " matrix");
-  if (!Y.allFinite()) throw Error("Normalisation::fit: the matrix has non-finite values");
   Normalisation n;
-  n.bias = Y.colwise().mean();
+  n.bias.resize(Y.cols());
   n.scale.resize(Y.cols());
   for (Eigen::Index j = 0; j < Y.cols(); ++j) {
     const auto col = Y.col(j);
+    const auto where = [&] { return "Normalisation::fit: column " + std::to_string(j) + " (0-based) of " + std::to_string(Y.cols()); };
+    for (Eigen::Index i = 0; i < Y.rows(); ++i)
+      if (!std::isfinite(col(i)))
+        throw Error(where() + " has the non-finite value " + std::to_string(col(i)) + " in row " + std::to_string(i));
+    n.bias(j) = col.mean();
     // Exactly constant: the mean may differ from the value in its last bit, so test the
     // values themselves rather than the computed deviation.
     if (col.maxCoeff() == col.minCoeff()) {
@@ -34,6 +38,15 @@ Normalisation Normalisation::fit(const Eigen::MatrixXd& Y) {
     }
     const double var = (col.array() - n.bias(j)).square().sum() / static_cast<double>(Y.rows() - 1);
     n.scale(j) = 1.0 / std::sqrt(var);
+    // Finite but absurd values (1e200) overflow the mean or the variance: the scale would
+    // be 0 or inf and un-normalising would give NaN far from here.
+    if (!std::isfinite(n.bias(j)) || !std::isfinite(var) || !std::isfinite(n.scale(j)) || !(n.scale(j) > 0)) {
+      Eigen::Index worst = 0;
+      col.cwiseAbs().maxCoeff(&worst);
+      throw Error(where() + ": its mean or standard deviation is not a finite, non-zero number (mean " +
+                  std::to_string(n.bias(j)) + ", variance " + std::to_string(var) + "); the largest value is " +
+                  std::to_string(col(worst)) + " in row " + std::to_string(worst));
+    }
   }
   return n;
 }

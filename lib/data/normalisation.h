@@ -15,7 +15,9 @@ struct Normalisation {
   Eigen::RowVectorXd scale;
   std::vector<int> constant_columns;
 
-  // Statistics of Y's columns; tclvm::Error for fewer than 2 rows (no N-1 std).
+  // Statistics of Y's columns; tclvm::Error for fewer than 2 rows (no N-1 std), and naming
+  // the column (and row) for a non-finite value or a mean / standard deviation that is not
+  // finite (values so large, e.g. 1e200, that their square overflows).
   static Normalisation fit(const Eigen::MatrixXd& Y);
 
   int dim() const { return static_cast<int>(bias.size()); }

@@ -250,6 +250,11 @@ std::unique_ptr<LatentVariableModel> build_model(compute::Backend& backend, cons
                                                  const Eigen::MatrixXd& Y, Normalisation normalisation,
                                                  const std::vector<Sequence>& sequences,
                                                  const GaitKnowledge& gait) {
+  // Identical frames (every column constant) leave nothing to model: PCA, the kernel and
+  // the likelihood all degenerate, and training ended "successfully" in a useless model.
+  if (Y.rows() > 0 && Y.cols() > 0 && (Y.colwise().maxCoeff() - Y.colwise().minCoeff()).maxCoeff() == 0)
+    throw Error("model: all " + std::to_string(Y.rows()) + " frames of the data are identical (every one of the " +
+                std::to_string(Y.cols()) + " columns is constant): there is no motion to model");
   auto m = std::make_unique<LatentVariableModel>(backend, spec.model, Y, std::move(normalisation));
   const Index q = spec.model.latent_dim;
   std::vector<int> all(q);

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <memory>
 #include <nlopt.hpp>
 #include <optional>
@@ -103,6 +104,7 @@ struct RunState {
   std::string last_rejection;
   bool first = true;
   double initial_f = 0;
+  double segment_start_f = HUGE_VAL;  // value at the point the current NLopt run started from
 };
 
 double evaluate(unsigned n, const double* xp, double* gp, void* data) {
@@ -155,6 +157,7 @@ double evaluate(unsigned n, const double* xp, double* gp, void* data) {
     return HUGE_VAL;
   }
   s.rejected = 0;
+  if (s.segment_evaluations == 0) s.segment_start_f = value;  // NLopt evaluates its start first
   ++s.segment_evaluations;
   if (gp)
     for (unsigned i = 0; i < n; ++i) gp[i] = s.options->objective_scale * s.grad[i];
@@ -193,6 +196,9 @@ Summary minimise_lbfgs(const Function& f, Eigen::VectorXd& x, const LbfgsOptions
                        const Callbacks& callbacks, long start_iteration) {
   options.validate();
   if (x.size() == 0) throw Error("minimise_lbfgs: empty parameter vector");
+  if (options.max_iterations > std::numeric_limits<int>::max())
+    throw Error("minimise_lbfgs: max_iterations " + std::to_string(options.max_iterations) +
+                " exceeds NLopt's limit of " + std::to_string(std::numeric_limits<int>::max()) + " evaluations");
   if (start_iteration < 0) throw Error("minimise_lbfgs: start_iteration < 0");
   std::optional<SignalGuard> guard;
   if (options.stop_on_signal) guard.emplace();
@@ -209,6 +215,11 @@ Summary minimise_lbfgs(const Function& f, Eigen::VectorXd& x, const LbfgsOptions
   summary.iterations = start_iteration;
   int result = 0;
   bool stop = false;
+  // Where the current NLopt run began: with segments, a signal keeps this state rather
+  // than the best point so far, because only it resumes exactly (NLopt's L-BFGS memory
+  // cannot be saved, and a fresh one from a mid-segment point takes other steps).
+  Eigen::VectorXd run_start_x = x;
+  long run_start_iteration = start_iteration;
   while (!stop && s.iteration < options.max_iterations) {
     long budget = options.max_iterations - s.iteration;
     if (options.segment_length > 0)
@@ -230,6 +241,9 @@ Summary minimise_lbfgs(const Function& f, Eigen::VectorXd& x, const LbfgsOptions
     s.best_f = HUGE_VAL;
     const long before = s.iteration;
     s.segment_evaluations = 0;
+    s.segment_start_f = carried_f;
+    run_start_x = s.best_x;
+    run_start_iteration = before;
     try {
       result = opt.optimize(xv, fmin);
     } catch (const nlopt::forced_stop&) {
@@ -283,10 +297,23 @@ Summary minimise_lbfgs(const Function& f, Eigen::VectorXd& x, const LbfgsOptions
   } else if (s.signal) {
     summary.interrupted = true;
     summary.signal = s.signal;
+    summary.interrupted_at = s.iteration;
     summary.termination = "SIGNAL";
-    summary.message = std::string("stopped by ") + (s.signal == SIGINT ? "SIGINT" : s.signal == SIGTERM ? "SIGTERM" : "signal " + std::to_string(s.signal));
+    summary.message = std::string("stopped by ") + (s.signal == SIGINT ? "SIGINT" : s.signal == SIGTERM ? "SIGTERM" : "signal " + std::to_string(s.signal)) +
+                      " at iteration " + std::to_string(s.iteration);
+    if (options.segment_length > 0 && run_start_iteration < s.iteration) {
+      // Back to where this NLopt run began, so that resuming repeats its iterations exactly.
+      x = run_start_x;
+      summary.iterations = run_start_iteration;
+      summary.final_objective = s.segment_start_f;
+      summary.message += "; kept the state at iteration " + std::to_string(run_start_iteration) +
+                         ", where the current segment began, so that --resume repeats an uninterrupted run exactly";
+    } else if (options.segment_length == 0) {
+      summary.message += "; kept the best point so far (without segments a resumed run starts a fresh L-BFGS "
+                         "memory there, so it is not bit for bit the uninterrupted run)";
+    }
     if (options.checkpoint_on_signal && callbacks.checkpoint)
-      callbacks.checkpoint(x, s.iteration, s.best_f, CheckpointReason::Signal);
+      callbacks.checkpoint(x, summary.iterations, summary.final_objective, CheckpointReason::Signal);
   } else {
     summary.termination = nlopt_result_name(result);
     summary.message = nlopt_result_message(result);

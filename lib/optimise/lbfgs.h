@@ -10,8 +10,10 @@
 // starting from the best point of the previous one. A checkpoint written at a segment
 // boundary holds everything the rest of the run depends on (the point and the evaluation
 // count), so resuming from it gives exactly the iterates of an uninterrupted run with the
-// same segment length. A checkpoint written on a signal resumes from the interruption
-// point with fresh L-BFGS memory.
+// same segment length. On a signal the run goes back to where its current segment began
+// (up to segment_length evaluations are done again after --resume), so an interrupted and
+// resumed run is exactly the uninterrupted one; without segments (segment_length 0) it
+// keeps the best point, and resuming starts a fresh L-BFGS memory there.
 #include <Eigen/Dense>
 #include <functional>
 #include <string>
@@ -69,7 +71,11 @@ struct Summary {
   bool converged = false;     // stopped on a tolerance
   bool interrupted = false;   // stopped by SIGINT/SIGTERM
   int signal = 0;
-  long iterations = 0;        // total evaluations (earlier segments included)
+  long interrupted_at = 0;    // evaluations done when the signal came
+  // Total evaluations (earlier segments included) of the state left in x. After a signal
+  // with segment_length > 0 this is where the interrupted segment began (x is its start
+  // point), so that resuming repeats the uninterrupted run's iterates exactly.
+  long iterations = 0;
   long segments = 0;
   long restarts = 0;          // fresh L-BFGS runs after a line-search failure
   long rejected_steps = 0;    // trial points answered with +inf (see max_rejected_steps)

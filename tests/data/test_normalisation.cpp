@@ -47,3 +47,14 @@ TEST_CASE("normalisation: errors name the shapes", "[normalisation]") {
   CHECK_THROWS_WITH(n.apply(Eigen::MatrixXd::Zero(2, 4)), Contains("2 x 4") && Contains("3 columns"));
   CHECK_THROWS_WITH(n.undo(Eigen::MatrixXd::Zero(2, 2)), Contains("undo") && Contains("2 x 2"));
 }
+
+TEST_CASE("normalisation: finite but huge values are refused naming column and row", "[normalisation][hostile]") {
+  Eigen::MatrixXd Y = Eigen::MatrixXd::Random(6, 3);
+  Y(4, 1) = 1e200;  // its square overflows: scale 0, and un-normalising gives NaN
+  CHECK_THROWS_WITH(Normalisation::fit(Y), Contains("column 1") && Contains("row 4") && Contains("not a finite"));
+  Y(4, 1) = std::nan("");
+  CHECK_THROWS_WITH(Normalisation::fit(Y), Contains("column 1") && Contains("non-finite value") && Contains("row 4"));
+  Y(4, 1) = 1e150;  // large but its square is finite: accepted, and undo is finite
+  const Normalisation n = Normalisation::fit(Y);
+  CHECK(n.undo(n.apply(Y)).allFinite());
+}

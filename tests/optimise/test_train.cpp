@@ -109,3 +109,42 @@ TEST_CASE("SIGINT writes a loadable checkpoint and stops training", "[optimise][
   CHECK(l->training.termination == "SIGNAL");
   CHECK(l->params() == m.params());
 }
+
+TEST_CASE("SIGINT mid-segment, then resume, is exactly the uninterrupted run", "[optimise][train][signal][resume]") {
+  const auto dir = test::temp_dir("sigint_exact");
+  const std::string ckpt = (dir / "int.tclvm").string();
+  const Eigen::MatrixXd Y = circle_data(40, 8, 0.2);
+  ModelConfig c = loop_config();
+  c.inducing = 10;
+  TrainOptions o;
+  o.lbfgs.max_iterations = 40;
+  o.lbfgs.segment_length = 10;
+  o.lbfgs.checkpoint_every = 10;
+  o.checkpoint_path = (dir / "full.tclvm").string();
+  LatentVariableModel full(cpu(), c, Y, {});
+  const Summary sf = train(full, o);
+  REQUIRE(sf.iterations == 40);
+
+  LatentVariableModel m(cpu(), c, Y, {});
+  o.checkpoint_path = ckpt;
+  long last_seen = 0;
+  const Summary si = train(m, o, [&](const Progress& p) {
+    last_seen = p.iteration;
+    if (p.iteration == 25) std::raise(SIGINT);
+  });
+  INFO(si.brief_report());
+  REQUIRE(si.interrupted);
+  CHECK(si.interrupted_at == 25);
+  CHECK(si.iterations == 20);  // the state where the interrupted segment began
+  CHECK_THAT(si.message, Catch::Contains("kept the state at iteration 20"));
+  auto resumed = LatentVariableModel::load(cpu(), ckpt);
+  CHECK(resumed->training.iterations == 20);
+  CHECK(resumed->training.termination == "SIGNAL");
+  long evaluations = 0;
+  const Summary sr = train(*resumed, o, [&](const Progress&) { ++evaluations; });
+  INFO(sr.brief_report());
+  CHECK(sr.iterations == 40);
+  CHECK(evaluations == 20);  // no extra iteration
+  CHECK(resumed->params() == full.params());
+  CHECK(sr.final_objective == sf.final_objective);
+}
