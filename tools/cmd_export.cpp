@@ -1,4 +1,5 @@
 // tclvm export --asf A --amc M --bvh OUT: an Acclaim motion as BVH (Blender, MotionBuilder...).
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -30,8 +31,9 @@ int run_export(const Args& args) {
   }
   if (amc.empty()) throw Error("--amc is required (the motion to export)");
   if (bvh.empty()) throw Error("--bvh is required (the file to write)");
-  if (!(scale > 0)) throw Error("--scale " + std::to_string(scale) + ": must be > 0");
-  if (fps < 0) throw Error("--fps " + std::to_string(fps) + ": must be > 0 (or 0 for the folder rule)");
+  if (!(scale > 0) || !std::isfinite(scale)) throw Error("--scale " + std::to_string(scale) + ": must be > 0 (and finite)");
+  if (!(fps >= 0) || !std::isfinite(fps))
+    throw Error("--fps " + std::to_string(fps) + ": must be > 0 and finite (or 0 for the folder rule)");
   const auto asf_path = skeleton_for_amc(amc, asf);
   const mocap::Skeleton s = mocap::read_asf(asf_path);
   mocap::Motion m = mocap::read_amc(amc, s);

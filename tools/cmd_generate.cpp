@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 
 #include "commands.h"
 #include "mocap/motion.h"
@@ -41,13 +42,14 @@ int run_generate(const Args& args) {
   po::options_description opts("tclvm generate --out DIR: write the generated gait (walks and runs) as ASF/AMC files");
   std::string out, layout = "gen";
   synth::GaitOptions o;
+  long long seed = o.seed;  // signed, so that -1 is refused rather than wrapped to 4294967295
   opts.add_options()("help,h", "this help")
       ("out,o", po::value(&out), "folder to write (created), required")
       ("layout", po::value(&layout)->default_value("gen"),
        "gen: gen.asf + 30fps/gen_NN.amc; cmu35: a stand-in with CMU subject 35's layout and trial numbers "
        "(35.asf + 30fps/35_NN.amc, walks 01-16 and 28-34, runs 17-26, 35_29 a 125-frame walk), so every "
        "command that takes a CMU-35 folder runs on it")
-      ("seed", po::value(&o.seed)->default_value(o.seed), "random seed (subjects, speeds, turns, styles)")
+      ("seed", po::value(&seed)->default_value(seed), "random seed (subjects, speeds, turns, styles)")
       ("subjects", po::value(&o.subjects)->default_value(o.subjects),
        "generated subjects (1..20), each with its own body proportions, style and skeleton; with more than one "
        "(gen layout) subject K's skeleton is gen_sK.asf and its trials 30fps/gen_sK_NN.amc")
@@ -64,6 +66,13 @@ int run_generate(const Args& args) {
   if (out.empty()) throw Error("--out is required (the folder to write)");
   if (layout != "gen" && layout != "cmu35") throw Error("--layout '" + layout + "': accepted gen, cmu35");
   o.turning = !vm["straight"].as<bool>();
+  // Each flag's range named by the flag (generate_gait's own checks name its fields).
+  if (seed < 0 || seed > static_cast<long long>(std::numeric_limits<unsigned>::max()))
+    throw Error("--seed " + std::to_string(seed) + ": must be in [0, " + std::to_string(std::numeric_limits<unsigned>::max()) + "]");
+  o.seed = static_cast<unsigned>(seed);
+  if (!(o.noise_degrees >= 0 && o.noise_degrees <= 5)) throw Error("--noise " + std::to_string(o.noise_degrees) + ": must be in [0, 5] degrees");
+  if (!(o.frames_per_second >= 10 && o.frames_per_second <= 240))
+    throw Error("--fps " + std::to_string(o.frames_per_second) + ": must be in [10, 240]");
   // CMU-35 trial numbers: walks 01-16, 28-34 (the last generated walk, 125 frames, is
   // 29, the protocol's test trial), runs 17-26.
   std::vector<int> numbers;

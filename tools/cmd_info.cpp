@@ -3,6 +3,7 @@
 // Dispatch is on the file's extension through kInfoKinds below: adding a file kind (the
 // .tclvm model files) is one entry there and its function.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -134,7 +135,8 @@ int run_info(const Args& args) {
     return 0;
   }
   if (file.empty()) throw Error("no FILE given; accepted files: " + accepted_kinds());
-  if (r.fps < 0) throw Error("--fps " + std::to_string(r.fps) + ": must be > 0 (or 0 for the folder rule)");
+  if (!(r.fps >= 0) || !std::isfinite(r.fps))  // NaN compares false: it must not pass as 0
+    throw Error("--fps " + std::to_string(r.fps) + ": must be > 0 and finite (or 0 for the folder rule)");
   r.file = file;
   const std::string ext = extension_of(r.file);
   for (const auto& k : kInfoKinds)

@@ -69,10 +69,11 @@ int run_simulate(const Args& args) {
   if (model_path.empty()) throw Error("--model is required (a model file written by tclvm train or the figure drivers)");
   if (from.empty()) throw Error("--from is required (the activity to start in)");
   if (bvh.empty()) throw Error("--bvh is required (the BVH file to write)");
-  if (steps < 1) throw Error("--steps " + std::to_string(steps) + ": must be >= 1");
+  // Each step keeps a pose and a latent point: past 10^7 steps the memory runs out.
+  if (steps < 1 || steps > 10'000'000) throw Error("--steps " + std::to_string(steps) + ": must be >= 1 and at most 10000000");
   if (start < 0) throw Error("--transition-start " + std::to_string(start) + ": must be >= 0");
   if (length < 0) throw Error("--transition-length " + std::to_string(length) + ": must be >= 0");
-  if (!(fps > 0)) throw Error("--fps " + std::to_string(fps) + ": must be > 0");
+  if (!(fps > 0) || !std::isfinite(fps)) throw Error("--fps " + std::to_string(fps) + ": must be > 0 and finite");
   if (noise != "predictive" && noise != "process") throw Error("--noise '" + noise + "' (accepted: predictive, process)");
   auto backend = compute::make_backend(device);
   auto model = model::LatentVariableModel::load(*backend, model_path);

@@ -1,6 +1,9 @@
 // tclvm train: fits the GP-LVM (FITC or exact) with L-BFGS and writes a model file.
 #include <boost/program_options.hpp>
 #include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <limits>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -22,6 +25,7 @@
 #include "synth/gait.h"
 #include "util/error.h"
 #include "util/gradient_check.h"
+#include "util/safe_file.h"
 
 namespace po = boost::program_options;
 
@@ -46,6 +50,64 @@ data::Dataset load_amc_files(const std::vector<std::string>& files, const std::s
   }
   return d;
 }
+
+// Ranges of the numeric flags, checked before anything is read, each naming its flag (the
+// option parser would wrap -1 into an unsigned seed, an int NLopt limit past 2^31 - 1).
+void check_train_flags(long iterations, long q, long M, long dynamics_M, long checkpoint_every, double beta,
+                       long long seed) {
+  const long int_max = std::numeric_limits<int>::max();
+  if (iterations < 1 || iterations > int_max)
+    throw Error("--iterations " + std::to_string(iterations) + ": must be in [1, " + std::to_string(int_max) + "]");
+  if (q < 1) throw Error("--latent-dim " + std::to_string(q) + ": must be >= 1");
+  if (M < 1) throw Error("--inducing " + std::to_string(M) + ": must be >= 1");
+  if (dynamics_M < 1) throw Error("--dynamics-inducing " + std::to_string(dynamics_M) + ": must be >= 1");
+  if (checkpoint_every < 0)
+    throw Error("--checkpoint-every " + std::to_string(checkpoint_every) + ": must be >= 0 (0: only at the end)");
+  // The noise precision of data normalised to unit variance: outside [1e-8, 1e8] the noise
+  // variance is absurd and exp(log beta) overflows during training (1e-300 ended at inf).
+  if (!(beta >= 1e-8 && beta <= 1e8))
+    throw Error("--beta " + std::to_string(beta) + ": must be in [1e-8, 1e8] (noise precision of unit-variance data)");
+  if (seed < 0 || seed > static_cast<long long>(std::numeric_limits<unsigned>::max()))
+    throw Error("--seed " + std::to_string(seed) + ": must be in [0, " +
+                std::to_string(std::numeric_limits<unsigned>::max()) + "]");
+}
+
+// A resumed training continues the model in the file: a flag that would describe another
+// model is refused instead of silently ignored.
+void check_resume_flags(const po::variables_map& vm, const model::LatentVariableModel& m, const std::string& file,
+                        long q, long M, const std::string& approx, const std::string& init, long long seed,
+                        double beta, bool free_inducing, bool no_hyperprior) {
+  const auto given = [&](const char* flag) { return vm.count(flag) && !vm[flag].defaulted(); };
+  const auto contradicts = [&](const char* flag, const std::string& asked, const std::string& stored) {
+    if (given(flag) && asked != stored)
+      throw Error("--" + std::string(flag) + " " + asked + " contradicts the model being resumed (" + file +
+                  " has " + stored + "); drop the flag, or train a new model without --resume");
+  };
+  const auto& c = m.config();
+  contradicts("latent-dim", std::to_string(q), std::to_string(c.latent_dim));
+  contradicts("approx", approx, c.mapping.approx);
+  if (c.mapping.approx == "fitc") contradicts("inducing", std::to_string(M), std::to_string(c.inducing));
+  contradicts("init", init, c.init);
+  contradicts("seed", std::to_string(seed), std::to_string(c.seed));
+  contradicts("beta", std::to_string(beta), std::to_string(c.mapping.beta));
+  if (free_inducing && c.tie_inducing)
+    throw Error("--free-inducing contradicts the model being resumed (" + file + " has tied inducing points)");
+  if (no_hyperprior && c.mapping.hyperprior)
+    throw Error("--no-hyperprior contradicts the model being resumed (" + file + " has the eq. 5 hyperprior)");
+  for (const char* flag : {"data", "asf", "dynamics", "dynamics-inducing", "activities", "back-constraint"})
+    if (given(flag))
+      throw Error("--" + std::string(flag) + " cannot be given with --resume: the model being resumed (" + file +
+                  ") keeps its own data and structure; drop the flag");
+  for (const char* flag : {"dynamics-diff", "fixed-dynamics"})
+    if (vm.count(flag) && vm[flag].as<bool>())
+      throw Error("--" + std::string(flag) + " cannot be given with --resume: the model being resumed (" + file +
+                  ") keeps its own dynamics; drop the flag");
+}
+
+bool same_file(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  return std::filesystem::equivalent(a, b, ec);
+}
 }  // namespace
 
 int run_train(const Args& args) {
@@ -55,7 +117,7 @@ int run_train(const Args& args) {
   std::string dynamics = "none", activities, back_constraint = "none";
   long q = 3, M = 100, iterations = 1000, checkpoint_every = 0, segment = 0, dynamics_M = 100;
   bool dynamics_diff = false, fixed_dynamics = false;
-  unsigned seed = 1;
+  long long seed = 1;
   double beta = 1e3;
   bool free_inducing = false, check = false, no_hyperprior = false;
   opts.add_options()("help,h", "this help")
@@ -95,16 +157,30 @@ int run_train(const Args& args) {
     return 0;
   }
   if (out.empty()) throw Error("--out is required (the model file to write)");
+  check_train_flags(iterations, q, M, dynamics_M, checkpoint_every, beta, seed);
   if (approx != "fitc" && approx != "full") throw Error("--approx '" + approx + "': accepted fitc, full");
   if (dynamics != "none" && dynamics != "gp" && dynamics != "gp-fitc")
     throw Error("--dynamics '" + dynamics + "': accepted none, gp, gp-fitc");
   if (dynamics == "none" && (dynamics_diff || fixed_dynamics || !activities.empty()))
     throw Error("--dynamics-diff, --fixed-dynamics and --activities need --dynamics gp or gp-fitc");
   model::BackConstraintSpec::parse(back_constraint);  // a bad value fails before any data is read
+  // Before any data is read or any iteration runs: a training whose result cannot be
+  // written is not started, and a second training on the same --out refuses.
+  check_writable_output(out, "--out");
+  const OutputLock lock(out);
   auto backend = compute::make_backend(device);
   std::unique_ptr<model::LatentVariableModel> m;
+  double resumed_objective = 0;
+  long resumed_iterations = 0;
   if (!resume.empty()) {
     m = model::LatentVariableModel::load(*backend, resume);
+    check_resume_flags(vm, *m, resume, q, M, approx, init, seed, beta, free_inducing, no_hyperprior);
+    if (iterations <= m->training.iterations)
+      throw Error("--iterations " + std::to_string(iterations) + " is the total to reach, and " + resume +
+                  " has done " + std::to_string(m->training.iterations) + " already: ask for more than " +
+                  std::to_string(m->training.iterations) + " to continue (nothing was changed)");
+    resumed_objective = m->training.objective;
+    resumed_iterations = m->training.iterations;
     std::printf("resuming %s at iteration %ld (objective %.6f)\n", resume.c_str(),
                 static_cast<long>(m->training.iterations), m->training.objective);
     if (m->training.segment_length != checkpoint_every)
@@ -150,7 +226,7 @@ int run_train(const Args& args) {
     c.inducing = M;
     c.tie_inducing = !free_inducing;
     c.init = init;
-    c.seed = seed;
+    c.seed = static_cast<unsigned>(seed);
     c.mapping.approx = approx;
     c.mapping.beta = beta;
     c.mapping.hyperprior = !no_hyperprior;
@@ -199,8 +275,22 @@ int run_train(const Args& args) {
                   p.objective, p.gradient_norm, 1e3 * p.seconds_per_iteration, p.eta_seconds);
     std::fflush(stdout);
   });
+  std::printf("%s\n", s.brief_report().c_str());
+  std::printf("iterations: asked for %ld in total, %ld done (%ld of them before this run)\n", iterations,
+              s.iterations, resumed_iterations);
+  // Never replace a model with a worse record: no evaluation succeeded (the objective is
+  // inf), or the resumed file itself would get a higher objective than it holds.
+  if (!std::isfinite(s.final_objective)) {
+    std::printf("not written: no evaluation of the objective succeeded; %s is unchanged\n", out.c_str());
+    return 1;
+  }
+  if (!resume.empty() && same_file(resume, out) && s.final_objective > resumed_objective) {
+    std::printf("not written: the objective %.6f is worse than the %.6f %s holds; it is unchanged\n",
+                s.final_objective, resumed_objective, out.c_str());
+    return 1;
+  }
   m->save(out);
-  std::printf("%s\nwrote %s\n", s.brief_report().c_str(), out.c_str());
+  std::printf("wrote %s\n", out.c_str());
   if (s.interrupted) {
     std::printf("interrupted: continue with  tclvm train --resume %s --out %s --iterations %ld --checkpoint-every %ld\n",
                 out.c_str(), out.c_str(), iterations, checkpoint_every);

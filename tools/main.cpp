@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -82,6 +83,10 @@ int main(int argc, char** argv) {
     if (name == c.name) {
       try {
         return c.run(Args(argv + 2, argv + argc));
+      } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "tclvm %s: error: out of memory: a size given in a file or a flag is too large "
+                     "for this machine\n", c.name);
+        return 1;
       } catch (const std::exception& e) {
         std::fprintf(stderr, "tclvm %s: error: %s\n", c.name, e.what());
         return 1;
