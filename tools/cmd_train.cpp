@@ -10,6 +10,7 @@
 
 #include "commands.h"
 #include "compute/make_backend.h"
+#include "covariance/registry.h"
 #include "data/activities.h"
 #include "data/cmu35.h"
 #include "data/data_source.h"
@@ -19,6 +20,7 @@
 #include "mocap/pose59.h"
 #include "mocap/skeleton.h"
 #include "motion_input.h"
+#include "model/kernel_spec.h"
 #include "model/latent_variable_model.h"
 #include "model/model_builder.h"
 #include "optimise/train.h"
@@ -115,6 +117,7 @@ int run_train(const Args& args) {
   std::vector<std::string> data;
   std::string asf, approx = "fitc", out, device, resume, init = "pca";
   std::string dynamics = "none", activities, back_constraint = "none";
+  std::string kernel = model::GpMappingConfig{}.kernel;
   long q = 3, M = 100, iterations = 1000, checkpoint_every = 0, segment = 0, dynamics_M = 100;
   bool dynamics_diff = false, fixed_dynamics = false;
   long long seed = 1;
@@ -128,6 +131,9 @@ int run_train(const Args& args) {
       ("free-inducing", po::bool_switch(&free_inducing), "optimise Z freely (default: tied to frames round(linspace(1,N,M)))")
       ("iterations", po::value(&iterations)->default_value(1000), "L-BFGS iterations (objective evaluations), total")
       ("approx", po::value(&approx)->default_value("fitc"), "fitc | full")
+      ("kernel", po::value(&kernel)->default_value(kernel),
+       ("the mapping's covariance, a spec such as sum(product(rbf,linear),white) or sum(rbfard,bias,white); names: " +
+        covariance::kernel_names()).c_str())
       ("init", po::value(&init)->default_value("pca"), "pca | random")
       ("beta", po::value(&beta)->default_value(1e3), "initial noise precision")
       ("no-hyperprior", po::bool_switch(&no_hyperprior), "drop the eq. 5 prior on the hyperparameters")
@@ -164,6 +170,9 @@ int run_train(const Args& args) {
   if (dynamics == "none" && (dynamics_diff || fixed_dynamics || !activities.empty()))
     throw Error("--dynamics-diff, --fixed-dynamics and --activities need --dynamics gp or gp-fitc");
   model::BackConstraintSpec::parse(back_constraint);  // a bad value fails before any data is read
+  if (!vm["kernel"].defaulted() && !resume.empty())
+    throw Error("--kernel cannot change the kernel of a resumed model (it is in the model file)");
+  model::make_kernel(kernel, q);  // likewise a bad --kernel, naming where the spec goes wrong
   // Before any data is read or any iteration runs: a training whose result cannot be
   // written is not started, and a second training on the same --out refuses.
   check_writable_output(out, "--out");
@@ -228,6 +237,7 @@ int run_train(const Args& args) {
     c.init = init;
     c.seed = static_cast<unsigned>(seed);
     c.mapping.approx = approx;
+    c.mapping.kernel = kernel;
     c.mapping.beta = beta;
     c.mapping.hyperprior = !no_hyperprior;
     m = model::build_model(*backend, spec, norm.apply(Yraw),

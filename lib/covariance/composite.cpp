@@ -64,6 +64,13 @@ std::vector<std::string> Composite::param_names() const {
   return n;
 }
 
+void Composite::save(RecordWriter& w, const std::string& prefix) const {
+  w.put(prefix + "kind", kind_);
+  w.put(prefix + "params", Eigen::MatrixXd(params()));
+  w.put(prefix + "parts", std::int64_t(parts_.size()));
+  for (std::size_t i = 0; i < parts_.size(); ++i) parts_[i]->save(w, prefix + "part" + std::to_string(i) + ".");
+}
+
 std::string Composite::name() const {
   std::string s = kind_ + "(";
   for (std::size_t i = 0; i < parts_.size(); ++i) s += (i ? "," : "") + parts_[i]->name();

@@ -15,6 +15,8 @@ class Composite : public Covariance {
   void set_params(const Eigen::VectorXd& params) override;
   std::vector<std::string> param_names() const override;
   std::string name() const override;
+  // kind "sum" or "product", "parts", then each part under prefix + "part<i>.".
+  void save(RecordWriter& w, const std::string& prefix) const override;
 
   std::size_t size() const { return parts_.size(); }
   const Covariance& part(std::size_t i) const { return *parts_.at(i); }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "compute/backend.h"
+#include "covariance/records.h"
 
 namespace tclvm::covariance {
 
@@ -31,6 +32,11 @@ class Covariance {
   virtual Eigen::VectorXd params() const = 0;
   virtual void set_params(const Eigen::VectorXd& params) = 0;
   virtual std::vector<std::string> param_names() const = 0;
+
+  // Writes prefix + "kind" (its registry name) and prefix + "params"; a kernel with more
+  // state (periodic's embedding, transition's sets, a composite's parts) adds it. Loaded
+  // back by covariance::load_covariance (registry.h).
+  virtual void save(RecordWriter& w, const std::string& prefix) const;
 
   // Blocks. X (n x q), Z (m x q).
   virtual void cross(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z,

@@ -24,6 +24,12 @@ void Periodic::set_params(const Eigen::VectorXd& p) {
   rbf_.set_params(p);
 }
 
+void Periodic::save(RecordWriter& w, const std::string& prefix) const {
+  w.put(prefix + "kind", std::string("periodic"));
+  w.put(prefix + "params", Eigen::MatrixXd(params()));
+  w.put(prefix + "embedding", std::int64_t(embedding_));
+}
+
 std::vector<std::string> Periodic::param_names() const {
   return {name() + ".inverse_width", name() + ".variance"};
 }

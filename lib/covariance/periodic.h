@@ -21,6 +21,8 @@ class Periodic final : public Covariance {
   Eigen::VectorXd params() const override { return rbf_.params(); }
   void set_params(const Eigen::VectorXd& params) override;
   std::vector<std::string> param_names() const override;
+  // kind "periodic" and the embedding (0 circle, 1 cos, 2 sin), as format 1 wrote it.
+  void save(RecordWriter& w, const std::string& prefix) const override;
 
   void cross(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z,
              DeviceMatrix& K) const override;

@@ -31,6 +31,15 @@ TransitionSimilarity::TransitionSimilarity(std::vector<std::vector<double>> sets
   variance_ = require_positive("transition", "variance", variance);
 }
 
+void TransitionSimilarity::save(RecordWriter& w, const std::string& prefix) const {
+  Covariance::save(w, prefix);
+  const auto s = sets();
+  w.put(prefix + "sets", std::int64_t(s.size()));
+  for (std::size_t k = 0; k < s.size(); ++k)
+    w.put(prefix + "set" + std::to_string(k),
+          Eigen::MatrixXd(Eigen::Map<const Eigen::VectorXd>(s[k].data(), static_cast<Index>(s[k].size()))));
+}
+
 Eigen::VectorXd TransitionSimilarity::params() const {
   return Eigen::Vector2d(std::log(inverse_width_), std::log(variance_));
 }

@@ -28,6 +28,8 @@ class TransitionSimilarity final : public Covariance {
   std::vector<std::string> param_names() const override {
     return {"transition.inverse_width", "transition.variance"};
   }
+  // Adds "sets" and each set's frames as "set<s>".
+  void save(RecordWriter& w, const std::string& prefix) const override;
 
   void cross(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z,
              DeviceMatrix& K) const override;

@@ -2,9 +2,8 @@
 
 #include "constraints/kernel_back_constraint.h"
 #include "constraints/mlp_back_constraint.h"
-#include "covariance/periodic.h"
-#include "covariance/rbf.h"
-#include "covariance/transition.h"
+#include "covariance/registry.h"
+#include "model/archive_records.h"
 #include "util/error.h"
 
 namespace tclvm::model {
@@ -12,47 +11,15 @@ namespace tclvm::model {
 using namespace constraints;
 
 namespace {
+// A similarity saves itself under "<p>similarity." and loads through the registry; the
+// records (kind, params, and periodic's embedding or transition's sets) are format 1's.
 void save_similarity(Archive& a, const std::string& p, const covariance::Covariance& k) {
-  a.put(p + "similarity.params", Eigen::MatrixXd(k.params()));
-  if (dynamic_cast<const covariance::Rbf*>(&k)) {
-    a.put(p + "similarity.kind", std::string("rbf"));
-  } else if (auto* per = dynamic_cast<const covariance::Periodic*>(&k)) {
-    a.put(p + "similarity.kind", std::string("periodic"));
-    a.put(p + "similarity.embedding", std::int64_t(per->embedding()));
-  } else if (auto* tr = dynamic_cast<const covariance::TransitionSimilarity*>(&k)) {
-    a.put(p + "similarity.kind", std::string("transition"));
-    const auto sets = tr->sets();
-    a.put(p + "similarity.sets", std::int64_t(sets.size()));
-    for (std::size_t s = 0; s < sets.size(); ++s)
-      a.put(p + "similarity.set" + std::to_string(s),
-            Eigen::MatrixXd(Eigen::Map<const Eigen::VectorXd>(sets[s].data(), sets[s].size())));
-  } else {
-    throw Error("model file: a back-constraint similarity '" + k.name() +
-                "' cannot be saved (saved kinds: rbf, periodic, transition)");
-  }
+  ArchiveWriter w(a);
+  k.save(w, p + "similarity.");
 }
 
 std::unique_ptr<covariance::Covariance> load_similarity(const Archive& a, const std::string& p, Index dim) {
-  const std::string kind = a.string(p + "similarity.kind");
-  std::unique_ptr<covariance::Covariance> k;
-  if (kind == "rbf") {
-    k = std::make_unique<covariance::Rbf>(dim);
-  } else if (kind == "periodic") {
-    const auto e = a.integer(p + "similarity.embedding");
-    if (e < 0 || e > 2) throw Error(a.source() + ": " + p + "similarity.embedding " + std::to_string(e) + " is not 0, 1 or 2");
-    k = std::make_unique<covariance::Periodic>(static_cast<covariance::Periodic::Embedding>(e));
-  } else if (kind == "transition") {
-    std::vector<std::vector<double>> sets;
-    for (std::int64_t s = 0; s < a.integer(p + "similarity.sets"); ++s) {
-      const Eigen::VectorXd v = a.vector(p + "similarity.set" + std::to_string(s));
-      sets.emplace_back(v.data(), v.data() + v.size());
-    }
-    k = std::make_unique<covariance::TransitionSimilarity>(sets);
-  } else {
-    throw Error(a.source() + ": " + p + "similarity.kind '" + kind + "' (known: rbf, periodic, transition)");
-  }
-  k->set_params(a.vector(p + "similarity.params"));
-  return k;
+  return covariance::load_covariance(ArchiveReader(a), p + "similarity.", dim);
 }
 }  // namespace
 

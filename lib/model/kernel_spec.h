@@ -1,6 +1,7 @@
 #pragma once
-// Mapping covariances by name, so a model file can rebuild its kernel:
-// "sum(rbf,bias,white)" and any sum of rbf, bias, white, linear (or one of them alone).
+// The model's kernels by spec: "sum(rbf,bias,white)", "sum(product(rbf,periodic),white)",
+// any spec of the registry's grammar (covariance/registry.h, covariance/spec.cpp). A model
+// file records the spec and the parameters, so the same spec rebuilds it.
 #include <memory>
 #include <string>
 
@@ -8,9 +9,9 @@
 
 namespace tclvm::model {
 
-// Parts at their default initial values (GPmat's: rbf inverse width 1 and variance 1,
-// bias variance 1, white variance exp(-2), linear variance 1). Throws naming the part
-// and the accepted names.
+// The kernel on q-dimensional inputs at the registry's default initial values (GPmat's:
+// rbf inverse width 1 and variance 1, bias variance 1, white variance exp(-2), linear
+// variance 1). Throws naming the spec, the position and the accepted names.
 std::unique_ptr<covariance::Covariance> make_kernel(const std::string& spec, Eigen::Index q);
 
 }  // namespace tclvm::model

@@ -1,0 +1,78 @@
+// The kernel spec grammar, a recursive descent over
+//   spec  := name [ "(" spec { "," spec } ")" ]
+//   top   := spec { "," spec }          (several at the top level: their sum, as format 1 read)
+//   name  := [a-z0-9_]+                  (a row of the registry)
+// with spaces allowed between tokens. Every name is looked up in the registry.
+#include <cctype>
+
+#include "covariance/registry.h"
+#include "util/error.h"
+
+namespace tclvm::covariance {
+namespace {
+
+class SpecParser {
+ public:
+  SpecParser(const std::string& spec, Index dim) : s_(spec), dim_(dim) {}
+
+  std::unique_ptr<Covariance> top() {
+    Parts parts;
+    parts.push_back(spec());
+    while (accept(',')) parts.push_back(spec());
+    skip_spaces();
+    if (pos_ != s_.size()) fail("unexpected '" + std::string(1, s_[pos_]) + "'");
+    if (parts.size() == 1) return std::move(parts[0]);
+    return find_kernel("sum", where()).make(dim_, std::move(parts));
+  }
+
+ private:
+  std::unique_ptr<Covariance> spec() {
+    skip_spaces();
+    const std::size_t start = pos_;
+    while (pos_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[pos_])) || s_[pos_] == '_')) ++pos_;
+    if (pos_ == start) fail("expected a kernel name (" + kernel_names() + ")");
+    const std::string name = s_.substr(start, pos_ - start);
+    const KernelEntry& e = find_kernel(name, where(start));
+    Parts parts;
+    if (accept('(')) {
+      if (!e.takes_parts) fail(name + " takes no arguments", start);
+      do parts.push_back(spec());
+      while (accept(','));
+      if (!accept(')')) fail("expected ',' or ')'");
+    } else if (e.takes_parts) {
+      fail(name + " needs its parts, e.g. " + name + "(rbf,white)", start);
+    }
+    return e.make(dim_, std::move(parts));
+  }
+
+  bool accept(char c) {
+    skip_spaces();
+    if (pos_ < s_.size() && s_[pos_] == c) {
+      ++pos_;
+      return true;
+    }
+    return false;
+  }
+  void skip_spaces() {
+    while (pos_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[pos_]))) ++pos_;
+  }
+  std::string where(std::size_t at) const {
+    return "kernel '" + s_ + "' at character " + std::to_string(at + 1);
+  }
+  std::string where() const { return where(pos_); }
+  [[noreturn]] void fail(const std::string& what, std::size_t at) const { throw Error(where(at) + ": " + what); }
+  [[noreturn]] void fail(const std::string& what) const { fail(what, pos_); }
+
+  const std::string& s_;
+  const Index dim_;
+  std::size_t pos_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Covariance> make_covariance(const std::string& spec, Index input_dim) {
+  if (input_dim < 1) throw Error("kernel '" + spec + "': input dimension must be >= 1, got " + std::to_string(input_dim));
+  return SpecParser(spec, input_dim).top();
+}
+
+}  // namespace tclvm::covariance
