@@ -10,6 +10,8 @@
 #include <memory>
 #include <string>
 
+#include "compute/profile.h"
+
 namespace tclvm::compute {
 
 using Index = Eigen::Index;
@@ -112,6 +114,30 @@ class Backend {
                               const Eigen::VectorXd& w, double variance, const DeviceMatrix& G,
                               DeviceMatrix* dX, DeviceMatrix* dZ, Eigen::VectorXd* dw,
                               double* dvariance) = 0;
+
+  // --- stationary profiles (compute/profile.h) --------------------------------------
+  // K(i,j) = variance * f(r2), r2 = sum_d w[d] (X(i,d) - Z(j,d))^2, for the profile f.
+  // The squared exponential runs sqexp_cross itself (bit for bit); the others profile_cross.
+  void stationary_cross(const Profile& p, const DeviceMatrix& X, const DeviceMatrix& Z,
+                        const Eigen::VectorXd& w, double variance, DeviceMatrix& K);
+  // sqexp_contract's contractions for any profile (with t = G(i,j) variance f'(r2)):
+  //   dX(i,d) += 2 w[d] sum_j t (X(i,d) - Z(j,d)),  dZ(j,d) -= 2 w[d] sum_i t (X(i,d) - Z(j,d))
+  //   dw[d] += sum_ij t (X(i,d) - Z(j,d))^2,  *dvariance += sum_ij G(i,j) f(r2)
+  //   *dalpha += sum_ij G(i,j) variance df/dalpha  (the rational quadratic's shape)
+  // each accumulated when non-null; dX and dZ may be the same matrix.
+  void stationary_contract(const Profile& p, const DeviceMatrix& X, const DeviceMatrix& Z,
+                           const Eigen::VectorXd& w, double variance, const DeviceMatrix& G,
+                           DeviceMatrix* dX, DeviceMatrix* dZ, Eigen::VectorXd* dw, double* dvariance,
+                           double* dalpha);
+
+ protected:
+  // The profiles other than the squared exponential (p is checked; the rest is not yet).
+  virtual void profile_cross(const Profile& p, const DeviceMatrix& X, const DeviceMatrix& Z,
+                             const Eigen::VectorXd& w, double variance, DeviceMatrix& K) = 0;
+  virtual void profile_contract(const Profile& p, const DeviceMatrix& X, const DeviceMatrix& Z,
+                                const Eigen::VectorXd& w, double variance, const DeviceMatrix& G,
+                                DeviceMatrix* dX, DeviceMatrix* dZ, Eigen::VectorXd* dw, double* dvariance,
+                                double* dalpha) = 0;
 };
 
 }  // namespace tclvm::compute

@@ -7,7 +7,7 @@
 
 namespace tclvm::covariance {
 
-Rbf::Rbf(Index input_dim, double inverse_width, double variance) : SquaredExponential(input_dim) {
+Rbf::Rbf(Index input_dim, double inverse_width, double variance) : Stationary(input_dim) {
   if (input_dim < 1) throw Error("rbf: input dimension must be >= 1, got " + std::to_string(input_dim));
   inverse_width_ = require_positive("rbf", "inverse_width", inverse_width);
   variance_ = require_positive("rbf", "variance", variance);
@@ -29,7 +29,7 @@ std::vector<std::string> Rbf::param_names() const { return {"rbf.inverse_width",
 
 Eigen::VectorXd Rbf::weights() const { return Eigen::VectorXd::Constant(dim_, inverse_width_); }
 
-void Rbf::map_gradient(const Eigen::VectorXd& dw, double dvariance,
+void Rbf::map_gradient(const Eigen::VectorXd& dw, double dvariance, double /*dalpha: no shape*/,
                        Eigen::Ref<Eigen::VectorXd> dparams) const {
   // w_d = inverse_width for every d; d/d log theta = theta d/d theta.
   dparams[0] += inverse_width_ * dw.sum();

@@ -1,11 +1,11 @@
 #pragma once
 // Isotropic RBF, GPmat's parametrisation: k(x, x') = variance * exp(-0.5 inverse_width |x - x'|^2).
 // Parameters: [log inverse_width, log variance].
-#include "covariance/squared_exponential.h"
+#include "covariance/stationary.h"
 
 namespace tclvm::covariance {
 
-class Rbf final : public SquaredExponential {
+class Rbf final : public Stationary {
  public:
   explicit Rbf(Index input_dim, double inverse_width = 1, double variance = 1);
   std::unique_ptr<Covariance> clone() const override { return std::make_unique<Rbf>(*this); }
@@ -18,7 +18,7 @@ class Rbf final : public SquaredExponential {
 
  protected:
   Eigen::VectorXd weights() const override;
-  void map_gradient(const Eigen::VectorXd& dw, double dvariance,
+  void map_gradient(const Eigen::VectorXd& dw, double dvariance, double /*dalpha: no shape*/,
                     Eigen::Ref<Eigen::VectorXd> dparams) const override;
 
  private:

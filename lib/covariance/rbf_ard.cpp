@@ -9,7 +9,7 @@ namespace tclvm::covariance {
 
 RbfArd::RbfArd(Index input_dim, double inverse_width, double variance,
                const Eigen::VectorXd& input_scales)
-    : SquaredExponential(input_dim) {
+    : Stationary(input_dim) {
   if (input_dim < 1)
     throw Error("rbfard: input dimension must be >= 1, got " + std::to_string(input_dim));
   inverse_width_ = require_positive("rbfard", "inverse_width", inverse_width);
@@ -54,7 +54,7 @@ std::vector<std::string> RbfArd::param_names() const {
 
 Eigen::VectorXd RbfArd::weights() const { return inverse_width_ * scales_; }
 
-void RbfArd::map_gradient(const Eigen::VectorXd& dw, double dvariance,
+void RbfArd::map_gradient(const Eigen::VectorXd& dw, double dvariance, double /*dalpha: no shape*/,
                           Eigen::Ref<Eigen::VectorXd> dparams) const {
   // w_d = inverse_width * s_d, so d/d log inverse_width = sum_d w_d dL/dw_d and
   // d/d log s_d = w_d dL/dw_d.

@@ -3,11 +3,11 @@
 //   k(x, x') = variance * exp(-0.5 inverse_width sum_d s_d (x_d - x'_d)^2).
 // Parameters: [log inverse_width, log variance, log s_0, ..., log s_{q-1}]. (GPmat puts the
 // scales s_d through a sigmoid; every positive parameter here is in log space.)
-#include "covariance/squared_exponential.h"
+#include "covariance/stationary.h"
 
 namespace tclvm::covariance {
 
-class RbfArd final : public SquaredExponential {
+class RbfArd final : public Stationary {
  public:
   // input_scales empty: all ones.
   explicit RbfArd(Index input_dim, double inverse_width = 1, double variance = 1,
@@ -23,7 +23,7 @@ class RbfArd final : public SquaredExponential {
 
  protected:
   Eigen::VectorXd weights() const override;
-  void map_gradient(const Eigen::VectorXd& dw, double dvariance,
+  void map_gradient(const Eigen::VectorXd& dw, double dvariance, double /*dalpha: no shape*/,
                     Eigen::Ref<Eigen::VectorXd> dparams) const override;
 
  private:

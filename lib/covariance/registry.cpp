@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "covariance/bias.h"
+#include "covariance/isotropic.h"
 #include "covariance/linear.h"
 #include "covariance/periodic.h"
 #include "covariance/product.h"
@@ -65,11 +66,20 @@ std::unique_ptr<Covariance> load_transition(const RecordReader& r, const std::st
 // variance 1, white variance exp(-2), linear variance 1).
 std::vector<KernelEntry> built_in() {
   using E = Periodic::Embedding;
+  using compute::Profile;
   return {
       {"rbf", "isotropic squared exponential, [inverse_width, variance]",
        leaf([](Index q) { return std::make_unique<Rbf>(q, 1.0, 1.0); })},
       {"rbfard", "squared exponential with a scale per input dimension (ARD)",
        leaf([](Index q) { return std::make_unique<RbfArd>(q, 1.0, 1.0); })},
+      {"matern32", "Matern 3/2, [inverse_width, variance]",
+       leaf([](Index q) { return std::make_unique<IsotropicStationary>("matern32", q, Profile{Profile::Kind::Matern32}); })},
+      {"matern52", "Matern 5/2, [inverse_width, variance]",
+       leaf([](Index q) { return std::make_unique<IsotropicStationary>("matern52", q, Profile{Profile::Kind::Matern52}); })},
+      {"ratquad", "rational quadratic, [inverse_width, variance, alpha]",
+       leaf([](Index q) {
+         return std::make_unique<IsotropicStationary>("ratquad", q, Profile{Profile::Kind::RationalQuadratic, 1.0});
+       })},
       {"bias", "constant offset, [variance]", leaf([](Index q) { return std::make_unique<Bias>(q, 1.0); })},
       {"white", "white noise on the square block, [variance]",
        leaf([](Index q) { return std::make_unique<White>(q, std::exp(-2.0)); })},

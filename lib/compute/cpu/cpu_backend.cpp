@@ -1,4 +1,5 @@
 #include "compute/cpu/cpu_backend.h"
+#include "compute/cpu/profile_formulas.h"
 
 #include <cmath>
 
@@ -230,6 +231,71 @@ void CpuBackend::sqexp_contract(const DeviceMatrix& X, const DeviceMatrix& Z,
   if (dZ) host(*dZ, "sqexp_contract", "dZ") += gz;
   if (dw) *dw += gw;
   if (dvariance) *dvariance += gv / variance;
+}
+
+// ---- stationary profiles other than the squared exponential ---------------------------
+// Entry by entry through kernels/profile.cl's tclvm_profile (the reference for stationary.cl).
+
+namespace {
+double scaled_r2(const MatrixXd& x, const MatrixXd& z, const Eigen::VectorXd& w, Index i, Index j) {
+  double r2 = 0;
+  for (Index d = 0; d < x.cols(); ++d) r2 += w[d] * (x(i, d) - z(j, d)) * (x(i, d) - z(j, d));
+  return r2;
+}
+}  // namespace
+
+void CpuBackend::profile_cross(const Profile& p, const DeviceMatrix& X, const DeviceMatrix& Z,
+                               const Eigen::VectorXd& w, double variance, DeviceMatrix& K) {
+  const MatrixXd& x = host(X, "stationary_cross", "X");
+  const MatrixXd& z = host(Z, "stationary_cross", "Z");
+  MatrixXd& k = host(K, "stationary_cross", "K");
+  check_sqexp("stationary_cross", X, Z, w, variance);
+  require_shape("stationary_cross", "K", K, X.rows(), Z.rows());
+  double f, df, dfa;
+  for (Index j = 0; j < z.rows(); ++j)
+    for (Index i = 0; i < x.rows(); ++i) {
+      profile_cl::tclvm_profile(static_cast<int>(p.kind), p.alpha, scaled_r2(x, z, w, i, j), &f, &df, &dfa);
+      k(i, j) = variance * f;
+    }
+}
+
+void CpuBackend::profile_contract(const Profile& p, const DeviceMatrix& X, const DeviceMatrix& Z,
+                                  const Eigen::VectorXd& w, double variance, const DeviceMatrix& G,
+                                  DeviceMatrix* dX, DeviceMatrix* dZ, Eigen::VectorXd* dw, double* dvariance,
+                                  double* dalpha) {
+  const char* op = "stationary_contract";
+  const MatrixXd& x = host(X, op, "X");
+  const MatrixXd& z = host(Z, op, "Z");
+  const MatrixXd& g = host(G, op, "G");
+  check_sqexp(op, X, Z, w, variance);
+  require_shape(op, "G", G, X.rows(), Z.rows());
+  const Index n = x.rows(), m = z.rows(), q = x.cols();
+  if (dX) require_shape(op, "dX", *dX, n, q);
+  if (dZ) require_shape(op, "dZ", *dZ, m, q);
+  if (dw && dw->size() != q)
+    shape_error(op, "dw has " + std::to_string(dw->size()) + " entries, expected " + std::to_string(q));
+  // Local sums first: dX and dZ may be the same matrix.
+  MatrixXd gx = MatrixXd::Zero(n, q), gz = MatrixXd::Zero(m, q);
+  Eigen::VectorXd gw = Eigen::VectorXd::Zero(q);
+  double gv = 0, ga = 0, f, df, dfa;
+  for (Index j = 0; j < m; ++j)
+    for (Index i = 0; i < n; ++i) {
+      profile_cl::tclvm_profile(static_cast<int>(p.kind), p.alpha, scaled_r2(x, z, w, i, j), &f, &df, &dfa);
+      const double t = g(i, j) * variance * df;
+      gv += g(i, j) * f;
+      ga += g(i, j) * variance * dfa;
+      for (Index d = 0; d < q; ++d) {
+        const double diff = x(i, d) - z(j, d);
+        gx(i, d) += 2 * w[d] * t * diff;
+        gz(j, d) -= 2 * w[d] * t * diff;
+        gw[d] += t * diff * diff;
+      }
+    }
+  if (dX) host(*dX, op, "dX") += gx;
+  if (dZ) host(*dZ, op, "dZ") += gz;
+  if (dw) *dw += gw;
+  if (dvariance) *dvariance += gv;
+  if (dalpha) *dalpha += ga;
 }
 
 }  // namespace tclvm::compute

@@ -44,6 +44,15 @@ class CpuBackend final : public Backend {
                       double variance, const DeviceMatrix& G, DeviceMatrix* dX,
                       DeviceMatrix* dZ, Eigen::VectorXd* dw, double* dvariance) override;
 
+ protected:
+  void profile_cross(const Profile& p, const DeviceMatrix& X, const DeviceMatrix& Z, const Eigen::VectorXd& w,
+                     double variance, DeviceMatrix& K) override;
+  void profile_contract(const Profile& p, const DeviceMatrix& X, const DeviceMatrix& Z, const Eigen::VectorXd& w,
+                        double variance, const DeviceMatrix& G, DeviceMatrix* dX, DeviceMatrix* dZ,
+                        Eigen::VectorXd* dw, double* dvariance, double* dalpha) override;
+
+ public:
+
   // Host access to a matrix of this backend (no copy).
   Eigen::MatrixXd& host(const DeviceMatrix& m, const char* op, const char* arg);
 };

@@ -590,4 +590,77 @@ void OpenClBackend::sqexp_contract(const DeviceMatrix& X, const DeviceMatrix& Z,
   }
 }
 
+// ---- stationary profiles other than the squared exponential (kernels/stationary.cl) ----
+
+void OpenClBackend::profile_cross(const Profile& p, const DeviceMatrix& X, const DeviceMatrix& Z,
+                                  const Eigen::VectorXd& w, double variance, DeviceMatrix& K) {
+  cl_mem x = buffer(X, "stationary_cross", "X"), z = buffer(Z, "stationary_cross", "Z"),
+         kb = buffer(K, "stationary_cross", "K");
+  check_sqexp("stationary_cross", X, Z, w, variance);
+  require_shape("stationary_cross", "K", K, X.rows(), Z.rows());
+  if (K.size() == 0) return;
+  WeightBuffer wb(context_, w);
+  cl_kernel k = kernel("tclvm_profile_cross");
+  set_args(k, static_cast<cl_long>(X.rows()), static_cast<cl_long>(Z.rows()), static_cast<cl_int>(X.cols()), x, z,
+           wb.mem, variance, static_cast<cl_int>(p.kind), p.alpha, kb);
+  const std::size_t global[2] = {round_up(X.rows(), kLocal), static_cast<std::size_t>(Z.rows())},
+                    local[2] = {kLocal, 1};
+  launch(k, 2, global, local);
+}
+
+// T = G .* dK/dr2 on the device, then the row and column sums of T times the differences;
+// the sums over all (i, j) (variance, alpha, w) are backend reductions or a q x m download.
+void OpenClBackend::profile_contract(const Profile& p, const DeviceMatrix& X, const DeviceMatrix& Z,
+                                     const Eigen::VectorXd& w, double variance, const DeviceMatrix& G,
+                                     DeviceMatrix* dX, DeviceMatrix* dZ, Eigen::VectorXd* dw, double* dvariance,
+                                     double* dalpha) {
+  const char* op = "stationary_contract";
+  cl_mem x = buffer(X, op, "X"), z = buffer(Z, op, "Z"), g = buffer(G, op, "G");
+  check_sqexp(op, X, Z, w, variance);
+  require_shape(op, "G", G, X.rows(), Z.rows());
+  const Index n = X.rows(), m = Z.rows(), q = X.cols();
+  if (dX) require_shape(op, "dX", *dX, n, q);
+  if (dZ) require_shape(op, "dZ", *dZ, m, q);
+  if (dw && dw->size() != q)
+    shape_error(op, "dw has " + std::to_string(dw->size()) + " entries, expected " + std::to_string(q));
+  if (n == 0 || m == 0) return;
+  WeightBuffer wb(context_, w);
+  DeviceMatrix T = allocate(n, m), GF = allocate(n, m), GA = allocate(n, m);
+  cl_kernel ks = kernel("tclvm_profile_slope");
+  set_args(ks, static_cast<cl_long>(n), static_cast<cl_long>(m), static_cast<cl_int>(q), x, z, wb.mem, variance,
+           static_cast<cl_int>(p.kind), p.alpha, g, buffer(T, op, "T"), buffer(GF, op, "GF"), buffer(GA, op, "GA"));
+  const std::size_t global[2] = {round_up(n, kLocal), static_cast<std::size_t>(m)}, local[2] = {kLocal, 1};
+  launch(ks, 2, global, local);
+  if (dvariance) *dvariance += sum(GF);
+  if (dalpha) *dalpha += sum(GA);
+  const DeviceMatrix two_w = upload(Eigen::MatrixXd(2 * w));  // q x 1
+  if (dX) {
+    // dX(i, d) += 2 w[d] P(i, d).
+    DeviceMatrix P = allocate(n, q);
+    cl_kernel kr = kernel("tclvm_profile_rows");
+    set_args(kr, static_cast<cl_long>(n), static_cast<cl_long>(m), x, z, buffer(T, op, "T"), buffer(P, op, "P"));
+    const std::size_t gr[2] = {round_up(n, kLocal), static_cast<std::size_t>(q)};
+    launch(kr, 2, gr, local);
+    scale_columns(two_w, P);
+    axpy(1, P, *dX);
+  }
+  if (dZ || dw) {
+    DeviceMatrix P1 = allocate(m, q), P2 = allocate(m, q);
+    cl_kernel kc = kernel("tclvm_profile_columns");
+    set_args(kc, static_cast<cl_long>(n), static_cast<cl_long>(m), x, z, buffer(T, op, "T"), buffer(P1, op, "P1"),
+             buffer(P2, op, "P2"));
+    const std::size_t gc[2] = {round_up(m, kLocal), static_cast<std::size_t>(q)};
+    launch(kc, 2, gc, local);
+    if (dZ) {
+      scale_columns(two_w, P1);
+      axpy(-1, P1, *dZ);
+    }
+    if (dw) {
+      Eigen::MatrixXd p2;
+      download(P2, p2);
+      *dw += p2.colwise().sum().transpose();
+    }
+  }
+}
+
 }  // namespace tclvm::compute

@@ -58,6 +58,15 @@ class OpenClBackend final : public Backend {
                       double variance, const DeviceMatrix& G, DeviceMatrix* dX,
                       DeviceMatrix* dZ, Eigen::VectorXd* dw, double* dvariance) override;
 
+ protected:
+  void profile_cross(const Profile& p, const DeviceMatrix& X, const DeviceMatrix& Z, const Eigen::VectorXd& w,
+                     double variance, DeviceMatrix& K) override;
+  void profile_contract(const Profile& p, const DeviceMatrix& X, const DeviceMatrix& Z, const Eigen::VectorXd& w,
+                        double variance, const DeviceMatrix& G, DeviceMatrix* dX, DeviceMatrix* dZ,
+                        Eigen::VectorXd* dw, double* dvariance, double* dalpha) override;
+
+ public:
+
   cl_context context() const { return context_; }
   cl_device_id device() const { return device_; }
   cl_command_queue queue() const { return queue_; }

@@ -1,12 +1,14 @@
 #pragma once
-// The machinery the RBF family shares: k(x, x') = variance * exp(-0.5 sum_d w_d (x_d - x'_d)^2)
-// on the backend's fused sqexp_cross / sqexp_contract. A subclass says how its parameters
-// give the per-dimension weights w and maps dL/dw, dL/dvariance back to its parameters.
+// The machinery the stationary covariances share: k(x, x') = variance * f(sum_d w_d (x_d - x'_d)^2)
+// for a profile f of the backend (compute/profile.h: squared exponential, Matern 3/2 and 5/2,
+// rational quadratic) on Backend::stationary_cross / stationary_contract. A subclass says
+// how its parameters give the per-dimension weights w and maps dL/dw, dL/dvariance and
+// dL/dalpha (the profile's shape, when it has one) back to its parameters.
 #include "covariance/covariance.h"
 
 namespace tclvm::covariance {
 
-class SquaredExponential : public Covariance {
+class Stationary : public Covariance {
  public:
   Index input_dim() const override { return dim_; }
 
@@ -25,14 +27,15 @@ class SquaredExponential : public Covariance {
   double variance() const { return variance_; }
 
  protected:
-  explicit SquaredExponential(Index dim) : dim_(dim) {}
+  explicit Stationary(Index dim, compute::Profile profile = {}) : dim_(dim), profile_(profile) {}
   // w (size input_dim), from the current parameters.
   virtual Eigen::VectorXd weights() const = 0;
-  // dparams += d params of (dL/dw, dL/dvariance).
-  virtual void map_gradient(const Eigen::VectorXd& dw, double dvariance,
+  // dparams += d params of (dL/dw, dL/dvariance, dL/dalpha).
+  virtual void map_gradient(const Eigen::VectorXd& dw, double dvariance, double dalpha,
                             Eigen::Ref<Eigen::VectorXd> dparams) const = 0;
 
   Index dim_;
+  compute::Profile profile_;
   double variance_ = 1;
 };
 
