@@ -227,3 +227,53 @@ TEST_CASE("OpenCL matches CPU: fused squared-exponential kernels", "[compute][op
     CHECK(rel(dXs[1], dXs[0]) <= kTol);
   }
 }
+
+// Every profile but the squared exponential (which is sqexp_*, above).
+const Profile kProfiles[] = {{Profile::Kind::Matern32}, {Profile::Kind::Matern52}, {Profile::Kind::RationalQuadratic, 0.7}};
+const char* label(const Profile& p) {
+  return p.kind == Profile::Kind::Matern32 ? "matern32" : p.kind == Profile::Kind::Matern52 ? "matern52" : "ratquad";
+}
+
+TEST_CASE("OpenCL matches CPU: stationary profiles at awkward sizes", "[compute][opencl][profile]") {
+  REQUIRE_OPENCL();
+  Backend& cpu = cpu_backend();
+  Backend& cl = *opencl_backend();
+  std::mt19937 g(7);
+  struct Size {
+    Index n, m, q;
+  };
+  for (const Size s : {Size{1, 1, 1}, Size{7, 5, 3}, Size{13, 17, 2}, Size{70, 9, 5}, Size{33, 3, 9}}) {
+    const MatrixXd X = rnd(g, s.n, s.q), Z = rnd(g, s.m, s.q), G = rnd(g, s.n, s.m), Gs = rnd(g, s.n, s.n);
+    VectorXd w = (rnd(g, s.q, 1).array() + 1.5).matrix();
+    for (const Profile& p : kProfiles) {
+      INFO(label(p) << " n " << s.n << " m " << s.m << " q " << s.q);
+      MatrixXd K[2], dX[2], dZ[2], dS[2];
+      VectorXd dw[2];
+      double dv[2] = {0, 0}, da[2] = {0, 0};
+      Backend* bs[2] = {&cpu, &cl};
+      for (int i = 0; i < 2; ++i) {
+        Backend& b = *bs[i];
+        const auto Xd = b.upload(X), Zd = b.upload(Z);
+        auto Kd = b.allocate(s.n, s.m);
+        b.stationary_cross(p, Xd, Zd, w, 1.3, Kd);
+        K[i] = b.download(Kd);
+        auto dXd = b.upload(MatrixXd::Ones(s.n, s.q)), dZd = b.upload(MatrixXd::Ones(s.m, s.q));
+        dw[i] = VectorXd::Zero(s.q);
+        b.stationary_contract(p, Xd, Zd, w, 1.3, b.upload(G), &dXd, &dZd, &dw[i], &dv[i], &da[i]);
+        dX[i] = b.download(dXd);
+        dZ[i] = b.download(dZd);
+        // The square block: X is both arguments, one gradient matrix.
+        auto both = b.upload(MatrixXd::Zero(s.n, s.q));
+        b.stationary_contract(p, Xd, Xd, w, 1.3, b.upload(Gs), &both, &both, nullptr, nullptr, nullptr);
+        dS[i] = b.download(both);
+      }
+      CHECK(rel(K[1], K[0]) < 1e-12);
+      CHECK(rel(dX[1], dX[0]) < 1e-10);
+      CHECK(rel(dZ[1], dZ[0]) < 1e-10);
+      CHECK(rel(dS[1], dS[0]) < 1e-10);
+      CHECK(rel(dw[1], dw[0]) < 1e-10);
+      CHECK(dv[1] == Approx(dv[0]).epsilon(1e-10));
+      CHECK(da[1] == Approx(da[0]).epsilon(1e-10).margin(1e-12));
+    }
+  }
+}
