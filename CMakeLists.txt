@@ -17,8 +17,28 @@ if(TCLVM_NATIVE)
   add_compile_options(-march=native)
 endif()
 include(cmake/Coverage.cmake)
+# Sanitizers (docs in README "Robustness"): ASan + UBSan on everything, the suite runs under
+# them; any report fails its test (no recovery from UBSan).
+option(TCLVM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# libFuzzer harnesses in tests/fuzz (clang only): every library is built with the fuzzer's
+# coverage instrumentation and ASan + UBSan; tests/fuzz/run.sh configures and runs them.
+option(TCLVM_FUZZ "Build the libFuzzer harnesses of tests/fuzz (needs clang)" OFF)
+if(TCLVM_SANITIZE OR TCLVM_FUZZ)
+  set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(${sanitizers})
+  add_link_options(${sanitizers})
+endif()
+if(TCLVM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "TCLVM_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 # GCC 12 reports false -Wmaybe-uninitialized inside its own AVX-512 intrinsics under Eigen.
-add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-maybe-uninitialized)
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-maybe-uninitialized)
+endif()
 
 # The chosen stack, each through its own CMake package (or CMake's module for OpenCL).
 set(CL_TARGET_OPENCL_VERSION 120)
@@ -36,3 +56,6 @@ tclvm_instrument_for_coverage(lib)
 add_subdirectory(tools)
 add_subdirectory(experiments)
 add_subdirectory(tests)
+if(TCLVM_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

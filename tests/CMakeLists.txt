@@ -12,7 +12,7 @@ target_compile_definitions(tclvm_test_support PUBLIC TCLVM_SOURCE_DIR="${PROJECT
 file(GLOB module_dirs LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/*")
 foreach(dir IN LISTS module_dirs)
   get_filename_component(module "${dir}" NAME)
-  if(NOT IS_DIRECTORY "${dir}" OR module STREQUAL "support" OR module STREQUAL "fixtures")
+  if(NOT IS_DIRECTORY "${dir}" OR module STREQUAL "support" OR module STREQUAL "fixtures" OR module STREQUAL "fuzz")
     continue()
   endif()
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS "${dir}/*.cpp")

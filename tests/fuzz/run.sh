@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer harnesses with clang (ASan + UBSan) in ./build-fuzz, writes their
+# seed corpora from the generated gait, and runs each for SECONDS (default 30).
+# Any crash, leak, sanitizer report or timeout fails; the input is left in build-fuzz/crashes/.
+#   bash tests/fuzz/run.sh [SECONDS] [asf amc bvh model]
+set -euo pipefail
+root=$(cd "$(dirname "$0")/../.." && pwd)
+seconds=${1:-30}
+shift || true
+targets=("$@")
+[ ${#targets[@]} -gt 0 ] || targets=(asf amc bvh model)
+build="$root/build-fuzz"
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
+  -DTCLVM_FUZZ=ON "${launcher[@]}" >/dev/null
+cmake --build "$build" -j "${TCLVM_JOBS:-$(nproc)}" --target fuzz_make_seeds "${targets[@]/#/fuzz_}"
+corpus="$build/corpus"
+"$build/tests/fuzz/fuzz_make_seeds" "$build/seeds"
+mkdir -p "$build/crashes"
+for t in "${targets[@]}"; do
+  mkdir -p "$corpus/$t"
+  echo "fuzz_$t: ${seconds} s from the seeds in $build/seeds/$t"
+  # -rss_limit_mb bounds one input's memory; -timeout one input's time.
+  log="$build/fuzz_$t.log"
+  status=0
+  "$build/tests/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+    -print_final_stats=1 -artifact_prefix="$build/crashes/$t-" "$corpus/$t" "$build/seeds/$t" >"$log" 2>&1 || status=$?
+  grep -E "^(#[0-9]+ +DONE|stat::number_of_executed_units)" "$log" || true
+  if [ "$status" -ne 0 ]; then
+    tail -n 40 "$log"
+    echo "fuzz_$t: FAILED (exit $status; the input is in $build/crashes/, the log in $log)"
+    exit 1
+  fi
+done
+echo "fuzzers: ${targets[*]} ran ${seconds} s each without a failure"
