@@ -31,7 +31,7 @@ tclvm_module(likelihood DEPS tclvm_covariance)
 tclvm_module(priors DEPS tclvm_covariance)
 tclvm_module(constraints DEPS tclvm_covariance)
 tclvm_module(model DEPS tclvm_likelihood tclvm_priors tclvm_constraints)
-tclvm_module(optimise DEPS tclvm_model NLopt::nlopt_cxx)
+tclvm_module(optimise DEPS tclvm_model tclvm_data NLopt::nlopt_cxx)
 tclvm_module(infer DEPS tclvm_model tclvm_optimise)
 
 # Model files record the version that wrote them.

@@ -24,6 +24,7 @@
 #include "model/latent_variable_model.h"
 #include "model/model_builder.h"
 #include "optimise/train.h"
+#include "optimise/train_config.h"
 #include "synth/gait.h"
 #include "util/error.h"
 #include "util/gradient_check.h"
@@ -115,38 +116,34 @@ bool same_file(const std::string& a, const std::string& b) {
 int run_train(const Args& args) {
   po::options_description opts("tclvm train: fit a GP-LVM to motion data and save it");
   std::vector<std::string> data;
-  std::string asf, approx = "fitc", out, device, resume, init = "pca";
-  std::string dynamics = "none", activities, back_constraint = "none";
-  std::string kernel = model::GpMappingConfig{}.kernel;
-  long q = 3, M = 100, iterations = 1000, checkpoint_every = 0, segment = 0, dynamics_M = 100;
-  bool dynamics_diff = false, fixed_dynamics = false;
-  long long seed = 1;
-  double beta = 1e3;
-  bool free_inducing = false, check = false, no_hyperprior = false;
+  std::string asf, out, device, resume, activities;
+  optimise::TrainConfig cfg;  // the model and run flags, shared with Python's tclvm.train
+  long long seed = 1;         // wider than cfg.seed, so that a negative value is refused, not wrapped
+  bool check = false;
   opts.add_options()("help,h", "this help")
       ("data", po::value(&data)->multitoken(), "CMU-35 folder (or one holding cmu35/; its 31 training trials), or AMC files; default $TCLVM_DATA, else the embedded generated gait")
       ("asf", po::value(&asf), "skeleton for AMC files given to --data (default: the ASF each header names)")
-      ("latent-dim,q", po::value(&q)->default_value(3), "latent dimension q")
-      ("inducing,M", po::value(&M)->default_value(100), "inducing points M (FITC)")
-      ("free-inducing", po::bool_switch(&free_inducing), "optimise Z freely (default: tied to frames round(linspace(1,N,M)))")
-      ("iterations", po::value(&iterations)->default_value(1000), "L-BFGS iterations (objective evaluations), total")
-      ("approx", po::value(&approx)->default_value("fitc"), "fitc | full")
-      ("kernel", po::value(&kernel)->default_value(kernel),
+      ("latent-dim,q", po::value(&cfg.latent_dim)->default_value(3), "latent dimension q")
+      ("inducing,M", po::value(&cfg.inducing)->default_value(100), "inducing points M (FITC)")
+      ("free-inducing", po::bool_switch(&cfg.free_inducing), "optimise Z freely (default: tied to frames round(linspace(1,N,M)))")
+      ("iterations", po::value(&cfg.iterations)->default_value(1000), "L-BFGS iterations (objective evaluations), total")
+      ("approx", po::value(&cfg.approx)->default_value("fitc"), "fitc | full")
+      ("kernel", po::value(&cfg.kernel)->default_value(cfg.kernel),
        ("the mapping's covariance, a spec such as sum(product(rbf,linear),white) or sum(rbfard,bias,white); names: " +
         covariance::kernel_names()).c_str())
-      ("init", po::value(&init)->default_value("pca"), "pca | random")
-      ("beta", po::value(&beta)->default_value(1e3), "initial noise precision")
-      ("no-hyperprior", po::bool_switch(&no_hyperprior), "drop the eq. 5 prior on the hyperparameters")
-      ("dynamics", po::value(&dynamics)->default_value("none"), "none | gp | gp-fitc: a GPDM prior (eq. 3) per activity, never across trials")
-      ("dynamics-diff", po::bool_switch(&dynamics_diff), "dynamics outputs x[t+1] - x[t] (as the published Table 1 runs), not x[t+1]")
-      ("dynamics-inducing", po::value(&dynamics_M)->default_value(100), "inducing points of each activity's FITC dynamics")
-      ("fixed-dynamics", po::bool_switch(&fixed_dynamics), "hold the dynamics hyperparameters at their initial values (0.2, 0.01, 0.95)")
+      ("init", po::value(&cfg.init)->default_value("pca"), "pca | random")
+      ("beta", po::value(&cfg.beta)->default_value(1e3), "initial noise precision")
+      ("no-hyperprior", po::bool_switch(&cfg.no_hyperprior), "drop the eq. 5 prior on the hyperparameters")
+      ("dynamics", po::value(&cfg.dynamics)->default_value("none"), "none | gp | gp-fitc: a GPDM prior (eq. 3) per activity, never across trials")
+      ("dynamics-diff", po::bool_switch(&cfg.dynamics_diff), "dynamics outputs x[t+1] - x[t] (as the published Table 1 runs), not x[t+1]")
+      ("dynamics-inducing", po::value(&cfg.dynamics_inducing)->default_value(100), "inducing points of each activity's FITC dynamics")
+      ("fixed-dynamics", po::bool_switch(&cfg.fixed_dynamics), "hold the dynamics hyperparameters at their initial values (0.2, 0.01, 0.95)")
       ("activities", po::value(&activities), "activity labels by trial number, e.g. \"walk:01-16,28,30-34 run:17-26\" (default: CMU-35's walk/run labels)")
-      ("back-constraint", po::value(&back_constraint)->default_value("none"), "none | rbf:INVERSE_WIDTH | mlp:HIDDEN_UNITS: latent points as a function of the pose (section 5)")
+      ("back-constraint", po::value(&cfg.back_constraint)->default_value("none"), "none | rbf:INVERSE_WIDTH | mlp:HIDDEN_UNITS: latent points as a function of the pose (section 5)")
       ("out,o", po::value(&out), "model file to write (.tclvm)")
       ("device", po::value(&device), "cpu | opencl | opencl:PLATFORM:DEVICE (default $TCLVM_DEVICE, else cpu)")
       ("seed", po::value(&seed)->default_value(1), "seed of the random initialisation")
-      ("checkpoint-every", po::value(&checkpoint_every)->default_value(0), "write --out every K iterations (0: only at the end and on SIGINT/SIGTERM)")
+      ("checkpoint-every", po::value(&cfg.checkpoint_every)->default_value(0), "write --out every K iterations (0: only at the end and on SIGINT/SIGTERM)")
       ("resume", po::value(&resume), "continue training from this model/checkpoint file")
       ("check-gradients", po::bool_switch(&check), "finite-difference check of the objective's gradient first (slow for large N)");
   po::variables_map vm;
@@ -163,16 +160,13 @@ int run_train(const Args& args) {
     return 0;
   }
   if (out.empty()) throw Error("--out is required (the model file to write)");
-  check_train_flags(iterations, q, M, dynamics_M, checkpoint_every, beta, seed);
-  if (approx != "fitc" && approx != "full") throw Error("--approx '" + approx + "': accepted fitc, full");
-  if (dynamics != "none" && dynamics != "gp" && dynamics != "gp-fitc")
-    throw Error("--dynamics '" + dynamics + "': accepted none, gp, gp-fitc");
-  if (dynamics == "none" && (dynamics_diff || fixed_dynamics || !activities.empty()))
-    throw Error("--dynamics-diff, --fixed-dynamics and --activities need --dynamics gp or gp-fitc");
-  model::BackConstraintSpec::parse(back_constraint);  // a bad value fails before any data is read
+  check_train_flags(cfg.iterations, cfg.latent_dim, cfg.inducing, cfg.dynamics_inducing, cfg.checkpoint_every,
+                    cfg.beta, seed);
+  cfg.seed = static_cast<unsigned>(seed);
+  cfg.validate(!activities.empty());  // a bad value fails before any data is read
   if (!vm["kernel"].defaulted() && !resume.empty())
     throw Error("--kernel cannot change the kernel of a resumed model (it is in the model file)");
-  model::make_kernel(kernel, q);  // likewise a bad --kernel, naming where the spec goes wrong
+  const long iterations = cfg.iterations, checkpoint_every = cfg.checkpoint_every;
   // Before any data is read or any iteration runs: a training whose result cannot be
   // written is not started, and a second training on the same --out refuses.
   check_writable_output(out, "--out");
@@ -183,7 +177,8 @@ int run_train(const Args& args) {
   long resumed_iterations = 0;
   if (!resume.empty()) {
     m = model::LatentVariableModel::load(*backend, resume);
-    check_resume_flags(vm, *m, resume, q, M, approx, init, seed, beta, free_inducing, no_hyperprior);
+    check_resume_flags(vm, *m, resume, cfg.latent_dim, cfg.inducing, cfg.approx, cfg.init, seed, cfg.beta,
+                       cfg.free_inducing, cfg.no_hyperprior);
     if (iterations <= m->training.iterations)
       throw Error("--iterations " + std::to_string(iterations) + " is the total to reach, and " + resume +
                   " has done " + std::to_string(m->training.iterations) + " already: ask for more than " +
@@ -221,28 +216,9 @@ int run_train(const Args& args) {
     }
     const data::Sequences seqs = ds.concatenate();
     const Eigen::MatrixXd& Yraw = seqs.Y;
-    const auto norm = data::Normalisation::fit(Yraw);
-    model::ModelSpec spec;
-    spec.back_constraint = model::BackConstraintSpec::parse(back_constraint);
-    spec.dynamics = dynamics;
-    spec.dynamics_config.inducing = dynamics_M;
-    spec.dynamics_config.difference = dynamics_diff;
-    spec.dynamics_config.learn_hyperparameters = !fixed_dynamics;
     std::vector<Eigen::Index> lengths;
     for (int i = 0; i < seqs.sequence_count(); ++i) lengths.push_back(seqs.length(i));
-    model::ModelConfig& c = spec.model;
-    c.latent_dim = q;
-    c.inducing = M;
-    c.tie_inducing = !free_inducing;
-    c.init = init;
-    c.seed = static_cast<unsigned>(seed);
-    c.mapping.approx = approx;
-    c.mapping.kernel = kernel;
-    c.mapping.beta = beta;
-    c.mapping.hyperprior = !no_hyperprior;
-    m = model::build_model(*backend, spec, norm.apply(Yraw),
-                           model::Normalisation{norm.bias.transpose(), norm.scale.transpose()},
-                           model::make_sequences(lengths, seqs.activities));
+    m = cfg.build(*backend, Yraw, lengths, seqs.activities);
     std::printf("data: %s, %ld frames x %ld dims, %zu trials\n", source.c_str(), static_cast<long>(Yraw.rows()),
                 static_cast<long>(Yraw.cols()), ds.trials.size());
   }
@@ -267,11 +243,7 @@ int run_train(const Args& args) {
     std::printf("%s\n", r.report(10).c_str());
     if (!r.ok) throw NumericalError("gradient check failed: the analytic gradient disagrees with finite differences");
   }
-  optimise::TrainOptions o;
-  o.lbfgs.max_iterations = iterations;
-  o.lbfgs.segment_length = checkpoint_every;
-  o.lbfgs.checkpoint_every = checkpoint_every;
-  o.checkpoint_path = out;
+  const optimise::TrainOptions o = cfg.train_options(out);
   bool warned = false;
   const long report_every = std::max<long>(1, iterations / 20);
   const optimise::Summary s = optimise::train(*m, o, [&](const optimise::Progress& p) {

@@ -1,0 +1,77 @@
+#include "optimise/train_config.h"
+
+#include <cmath>
+#include <limits>
+
+#include "data/normalisation.h"
+#include "model/gpdm_prior.h"
+#include "model/kernel_spec.h"
+#include "util/error.h"
+
+namespace tclvm::optimise {
+
+void TrainConfig::validate(bool activity_labels) const {
+  // The messages of tclvm train's own range checks (tools/cmd_train.cpp), which run first there.
+  const long int_max = std::numeric_limits<int>::max();
+  if (iterations < 1 || iterations > int_max)
+    throw Error("--iterations " + std::to_string(iterations) + ": must be in [1, " + std::to_string(int_max) + "]");
+  if (latent_dim < 1) throw Error("--latent-dim " + std::to_string(latent_dim) + ": must be >= 1");
+  if (inducing < 1) throw Error("--inducing " + std::to_string(inducing) + ": must be >= 1");
+  if (dynamics_inducing < 1) throw Error("--dynamics-inducing " + std::to_string(dynamics_inducing) + ": must be >= 1");
+  if (checkpoint_every < 0)
+    throw Error("--checkpoint-every " + std::to_string(checkpoint_every) + ": must be >= 0 (0: only at the end)");
+  if (!(beta >= 1e-8 && beta <= 1e8))
+    throw Error("--beta " + std::to_string(beta) + ": must be in [1e-8, 1e8] (noise precision of unit-variance data)");
+  if (approx != "fitc" && approx != "full") throw Error("--approx '" + approx + "': accepted fitc, full");
+  if (init != "pca" && init != "random") throw Error("--init '" + init + "': accepted pca, random");
+  if (dynamics != "none" && dynamics != "gp" && dynamics != "gp-fitc")
+    throw Error("--dynamics '" + dynamics + "': accepted none, gp, gp-fitc");
+  if (dynamics == "none" && (dynamics_diff || fixed_dynamics || activity_labels))
+    throw Error("--dynamics-diff, --fixed-dynamics and --activities need --dynamics gp or gp-fitc");
+  model::BackConstraintSpec::parse(back_constraint);
+  try {
+    model::make_kernel(kernel, latent_dim);
+  } catch (const Error& e) {
+    throw Error("--kernel '" + kernel + "': " + e.what());
+  }
+}
+
+model::ModelSpec TrainConfig::model_spec() const {
+  model::ModelSpec spec;
+  spec.back_constraint = model::BackConstraintSpec::parse(back_constraint);
+  spec.dynamics = dynamics;
+  spec.dynamics_config.inducing = dynamics_inducing;
+  spec.dynamics_config.difference = dynamics_diff;
+  spec.dynamics_config.learn_hyperparameters = !fixed_dynamics;
+  model::ModelConfig& c = spec.model;
+  c.latent_dim = latent_dim;
+  c.inducing = inducing;
+  c.tie_inducing = !free_inducing;
+  c.init = init;
+  c.seed = seed;
+  c.mapping.approx = approx;
+  c.mapping.kernel = kernel;
+  c.mapping.beta = beta;
+  c.mapping.hyperprior = !no_hyperprior;
+  return spec;
+}
+
+TrainOptions TrainConfig::train_options(const std::string& checkpoint_path) const {
+  TrainOptions o;
+  o.lbfgs.max_iterations = iterations;
+  o.lbfgs.segment_length = checkpoint_every;
+  o.lbfgs.checkpoint_every = checkpoint_every;
+  o.checkpoint_path = checkpoint_path;
+  return o;
+}
+
+std::unique_ptr<model::LatentVariableModel> TrainConfig::build(compute::Backend& backend, const Eigen::MatrixXd& Y_raw,
+                                                               const std::vector<Eigen::Index>& lengths,
+                                                               const std::vector<std::string>& activities) const {
+  const auto norm = data::Normalisation::fit(Y_raw);
+  return model::build_model(backend, model_spec(), norm.apply(Y_raw),
+                            model::Normalisation{norm.bias.transpose(), norm.scale.transpose()},
+                            model::make_sequences(lengths, activities));
+}
+
+}  // namespace tclvm::optimise

@@ -1,0 +1,50 @@
+#pragma once
+// What a training run is asked for, as `tclvm train` takes it from flags and Python's
+// tclvm.train from keyword arguments: one set of typed fields, one validation, one
+// translation into the model builder's spec and the trainer's options, so that the two
+// front ends cannot drift apart. Messages name the CLI flag; the Python keyword is the
+// flag's name with '_' for '-' (--latent-dim: latent_dim).
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "compute/backend.h"
+#include "model/latent_variable_model.h"
+#include "model/model_builder.h"
+#include "optimise/train.h"
+
+namespace tclvm::optimise {
+
+struct TrainConfig {
+  Eigen::Index latent_dim = 3;                // --latent-dim, q
+  Eigen::Index inducing = 100;                // --inducing, M (FITC)
+  bool free_inducing = false;                 // --free-inducing: optimise Z (default: tied to frames)
+  long iterations = 1000;                     // --iterations: L-BFGS evaluations, total
+  std::string approx = "fitc";                // --approx: fitc | full
+  std::string kernel = "sum(rbf,bias,white)"; // --kernel: the mapping's covariance
+  std::string init = "pca";                   // --init: pca | random
+  double beta = 1e3;                          // --beta: initial noise precision
+  bool no_hyperprior = false;                 // --no-hyperprior: drop the eq. 5 prior
+  std::string dynamics = "none";              // --dynamics: none | gp | gp-fitc
+  bool dynamics_diff = false;                 // --dynamics-diff: outputs x[t+1] - x[t]
+  Eigen::Index dynamics_inducing = 100;       // --dynamics-inducing
+  bool fixed_dynamics = false;                // --fixed-dynamics
+  std::string back_constraint = "none";       // --back-constraint: none | rbf:W | mlp:H
+  unsigned seed = 1;                          // --seed
+  long checkpoint_every = 0;                  // --checkpoint-every (0: at the end and on signals)
+
+  // Throws tclvm::Error naming the flag, its value and what is accepted. activity_labels:
+  // the caller labels sequences with activities (--activities), which only dynamics use.
+  void validate(bool activity_labels = false) const;
+  model::ModelSpec model_spec() const;
+  // Checkpoints (the whole model file) go to checkpoint_path every checkpoint_every
+  // iterations, on SIGINT/SIGTERM; segments of checkpoint_every make a resumed run exact.
+  TrainOptions train_options(const std::string& checkpoint_path) const;
+  // A new model on raw data (N x D, consecutive sequences of the given lengths and activity
+  // labels), normalised per column by its mean and standard deviation as lib/data does.
+  std::unique_ptr<model::LatentVariableModel> build(compute::Backend& backend, const Eigen::MatrixXd& Y_raw,
+                                                    const std::vector<Eigen::Index>& lengths,
+                                                    const std::vector<std::string>& activities) const;
+};
+
+}  // namespace tclvm::optimise

@@ -1,0 +1,69 @@
+// TrainConfig, what `tclvm train` and Python's tclvm.train share: every bad value names
+// its flag and what is accepted; the spec it builds is the one its fields say; its
+// training options cut segments at the checkpoints (exact resumption).
+#include <catch2/catch.hpp>
+
+#include "compute/make_backend.h"
+#include "model/gpdm_prior.h"
+#include "optimise/train_config.h"
+#include "util/error.h"
+
+using namespace tclvm;
+using Catch::Matchers::Contains;
+using optimise::TrainConfig;
+
+TEST_CASE("TrainConfig rejects bad values naming the flag", "[optimise][train_config]") {
+  const auto fails_with = [](auto change, const std::string& message, bool labels = false) {
+    TrainConfig c;
+    change(c);
+    CHECK_THROWS_WITH(c.validate(labels), Contains(message));
+  };
+  CHECK_NOTHROW(TrainConfig{}.validate());
+  fails_with([](TrainConfig& c) { c.latent_dim = 0; }, "--latent-dim 0: must be >= 1");
+  fails_with([](TrainConfig& c) { c.inducing = -2; }, "--inducing -2: must be >= 1");
+  fails_with([](TrainConfig& c) { c.iterations = 0; }, "--iterations 0: must be in [1, ");
+  fails_with([](TrainConfig& c) { c.checkpoint_every = -1; }, "--checkpoint-every -1: must be >= 0 (0: only at the end)");
+  fails_with([](TrainConfig& c) { c.beta = std::nan(""); }, "--beta nan: must be in [1e-8, 1e8]");
+  fails_with([](TrainConfig& c) { c.approx = "exact"; }, "--approx 'exact': accepted fitc, full");
+  fails_with([](TrainConfig& c) { c.init = "lle"; }, "--init 'lle': accepted pca, random");
+  fails_with([](TrainConfig& c) { c.dynamics = "lds"; }, "--dynamics 'lds': accepted none, gp, gp-fitc");
+  fails_with([](TrainConfig& c) { c.dynamics_diff = true; }, "need --dynamics gp or gp-fitc");
+  fails_with([](TrainConfig&) {}, "need --dynamics gp or gp-fitc", true);
+  fails_with([](TrainConfig& c) { c.back_constraint = "mlp"; }, "mlp:HIDDEN_UNITS");
+  fails_with([](TrainConfig& c) { c.kernel = "sum(rbf,matern)"; }, "--kernel 'sum(rbf,matern)': ");
+}
+
+TEST_CASE("TrainConfig builds the model its fields describe", "[optimise][train_config]") {
+  TrainConfig c;
+  c.latent_dim = 2;
+  c.inducing = 12;
+  c.kernel = "sum(rbf,white)";
+  c.dynamics = "gp";
+  c.dynamics_diff = true;
+  c.back_constraint = "mlp:4";
+  c.no_hyperprior = true;
+  c.checkpoint_every = 5;
+  c.iterations = 30;
+  const model::ModelSpec s = c.model_spec();
+  CHECK(s.model.latent_dim == 2);
+  CHECK(s.model.mapping.kernel == "sum(rbf,white)");
+  CHECK_FALSE(s.model.mapping.hyperprior);
+  CHECK(s.dynamics_config.difference);
+  CHECK(s.back_constraint.hidden_units == 4);
+  const optimise::TrainOptions o = c.train_options("m.tclvm");
+  CHECK(o.lbfgs.max_iterations == 30);
+  CHECK(o.lbfgs.segment_length == 5);
+  CHECK(o.lbfgs.checkpoint_every == 5);
+  CHECK(o.checkpoint_path == "m.tclvm");
+
+  auto backend = compute::make_backend("cpu");
+  Eigen::MatrixXd Y = Eigen::MatrixXd::Random(40, 5) * 3;
+  Y.col(2).array() += 10;
+  const auto m = c.build(*backend, Y, {25, 15}, {"walk", "run"});
+  CHECK(m->config().inducing == 12);
+  CHECK(m->terms().size() == 3);  // mapping, x_prior, dynamics
+  // Normalised per column as lib/data does: zero mean, unit standard deviation.
+  CHECK(m->Y().colwise().mean().cwiseAbs().maxCoeff() < 1e-12);
+  CHECK(m->normalisation().bias(2) == Approx(Y.col(2).mean()).epsilon(1e-14));
+  CHECK_THROWS_WITH(c.build(*backend, Y, {25, 10}, {"walk", "run"}), Contains("35 rows, the data has 40"));
+}
