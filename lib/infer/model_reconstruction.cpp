@@ -1,32 +1,42 @@
 #include "infer/model_reconstruction.h"
 
-#include <cmath>
-#include <optional>
-
-#include "infer/model_simulation.h"
-#include "model/gpdm_prior.h"
+#include "infer/model_posterior.h"
 #include "util/error.h"
 
 namespace tclvm::infer {
 
 namespace {
-std::string dynamics_activity(model::GpdmPrior& g, const std::string& asked) {
-  const auto acts = g.activities();
+std::string list_of(const std::vector<std::string>& names) {
   std::string list;
-  for (const auto& a : acts) list += (list.empty() ? "" : ", ") + a;
-  if (asked.empty()) {
-    if (acts.size() == 1) return acts[0];
-    throw Error("reconstruction: the model has dynamics for several activities (" + list +
-                "); say which one links the frames");
+  for (const auto& a : names) list += (list.empty() ? "" : ", ") + a;
+  return list;
+}
+
+// The index of the dynamics to use: the one asked for, the only one, or the one whose
+// evidence of the complete frames is highest.
+std::size_t dynamics_index(const ModelPosterior& post, const std::string& asked, const Eigen::MatrixXd& Y,
+                           const Observed& observed) {
+  const auto& acts = post.dynamics->activities;
+  if (!asked.empty()) {
+    for (std::size_t k = 0; k < acts.size(); ++k)
+      if (acts[k] == asked) return k;
+    throw Error("reconstruction: activity '" + asked + "' is not in the model (its activities: " + list_of(acts) + ")");
   }
-  for (const auto& a : acts)
-    if (a == asked) return a;
-  throw Error("reconstruction: activity '" + asked + "' is not in the model (its activities: " + list + ")");
+  if (acts.size() == 1) return 0;
+  Observed complete;
+  complete.mask.setConstant(Y.rows(), Y.cols(), false);
+  Index frames = 0;
+  for (Index t = 0; t < Y.rows(); ++t)
+    if (observed.complete(t)) complete.mask.row(t).setConstant(true), ++frames;
+  if (frames < 2)
+    throw Error("reconstruction: " + std::to_string(frames) + " complete frame(s) cannot tell which activity's "
+                "dynamics to use (" + list_of(acts) + "); name the activity");
+  return choose_dynamics(*post.mapping, post.dynamics->dynamics, Y, complete, post.candidates, post.options).chosen;
 }
 }  // namespace
 
-Reconstruction reconstruct_with_model(model::LatentVariableModel& m, const Eigen::MatrixXd& Y_raw,
-                                      const Observed& observed, const ModelReconstructionOptions& o) {
+ModelReconstruction reconstruct_with_model(model::LatentVariableModel& m, const Eigen::MatrixXd& Y_raw,
+                                           const Observed& observed, const ModelReconstructionOptions& o) {
   const Index D = m.Y().cols();
   if (Y_raw.cols() != D)
     throw Error("reconstruction: the data has " + std::to_string(Y_raw.cols()) + " columns, the model " +
@@ -35,43 +45,37 @@ Reconstruction reconstruct_with_model(model::LatentVariableModel& m, const Eigen
     throw Error("reconstruction: the observed mask is " + std::to_string(observed.mask.rows()) + " x " +
                 std::to_string(observed.mask.cols()) + ", the data " + std::to_string(Y_raw.rows()) + " x " +
                 std::to_string(D));
-  if (o.procedure != "point" && o.procedure != "sequence")
-    throw Error("reconstruction: procedure '" + o.procedure + "' (accepted: point, sequence)");
+  if (o.procedure != "authors" && o.procedure != "per-frame" && o.procedure != "sequence")
+    throw Error("reconstruction: procedure '" + o.procedure + "' (accepted: authors, per-frame, sequence)");
   const auto& norm = m.normalisation();
   // Normalised like the training data; the missing entries are zeroed so nothing can leak.
-  Eigen::MatrixXd Y = Y_raw;
-  Y.rowwise() -= norm.bias.transpose();
-  Y.array().rowwise() *= norm.scale.transpose().array();
-  Y = observed.mask.select(Y, Eigen::MatrixXd::Zero(Y.rows(), D));
+  const Eigen::MatrixXd Yn = (Y_raw.rowwise() - norm.bias.transpose()).array().rowwise() * norm.scale.transpose().array();
+  const Eigen::MatrixXd Y = observed.mask.select(Yn, Eigen::MatrixXd::Zero(Y_raw.rows(), D));
 
-  // The mapping's posterior; its variance is that of f (white kernel included), the
-  // observation noise 1/beta.
-  PredictiveState ms;
-  m.mapping().posterior(m.X(), ms.inputs, ms.weights, ms.Q);
-  const Predictive mapping(m.mapping().kernel(), ms);
-  ReconstructionOptions ro;
-  ro.iterations = o.iterations;
-  ro.noise_variance = std::exp(-m.mapping().log_beta());
-  ro.latent_prior_variance = m.config().x_prior_variance;
-  Reconstruction r = reconstruct_points(mapping, Y, observed, ms.inputs, ro);
-  if (o.procedure == "sequence") {
-    model::GpdmPrior& g = model_dynamics(m);
-    const std::string activity = dynamics_activity(g, o.activity);
-    PredictiveState ds;
-    g.posterior(activity, m.X(), ds.inputs, ds.weights, ds.Q);
-    model::GpMapping& dg = g.activity_mapping(activity);
-    const Predictive dynamics(dg.kernel(), ds);
-    DynamicsPredictive dyn;
-    dyn.dynamics = &dynamics;
-    dyn.noise_variance = std::exp(-dg.log_beta());
-    dyn.difference = g.config().difference;
-    r = reconstruct_sequence(mapping, dyn, Y, observed, r.X, ro);
+  ModelPosterior post = model_posterior(m);
+  post.options.iterations = o.iterations;
+  ModelReconstruction out;
+  if (o.procedure == "per-frame") {
+    out.result = reconstruct_points(*post.mapping, Y, observed, post.candidates, post.options);
+  } else {
+    if (!post.dynamics)
+      throw Error("reconstruction: procedure '" + o.procedure + "' needs the model's dynamics (train with dynamics, "
+                  "or use per-frame)");
+    const std::size_t k = dynamics_index(post, o.activity, Y, observed);
+    out.activity = post.dynamics->activities[k];
+    const DynamicsPredictive& dyn = post.dynamics->dynamics[k];
+    if (o.procedure == "authors") {
+      out.result = reconstruct_authors(*post.mapping, dyn, Y, observed, post.candidates, post.options);
+    } else {
+      const Reconstruction start = reconstruct_points(*post.mapping, Y, observed, post.candidates, post.options);
+      out.result = reconstruct_sequence(*post.mapping, dyn, Y, observed, start.X, post.options);
+    }
   }
-  // Back to original units: y / scale + bias.
-  r.Y.array().rowwise() /= norm.scale.transpose().array();
-  r.Y.rowwise() += norm.bias.transpose();
-  r.Y = observed.mask.select(Y_raw, r.Y);
-  return r;
+  // Back to original units (y / scale + bias); present entries exactly as given.
+  Eigen::MatrixXd& R = out.result.Y;
+  R = (R.array().rowwise() / norm.scale.transpose().array()).matrix().rowwise() + norm.bias.transpose();
+  R = observed.mask.select(Y_raw, R);
+  return out;
 }
 
 }  // namespace tclvm::infer

@@ -1,7 +1,7 @@
 #pragma once
-// Missing-data reconstruction with a trained model (lib/infer/reconstruct.h on the
-// model's own posteriors), in the model's original units: what Python's
-// Model.reconstruct runs on a NaN-marked array.
+// Missing-data reconstruction with a trained model (lib/infer/reconstruct.h on the model's
+// posteriors, infer/model_posterior.h), for any pattern of missing values and in the
+// model's original units: what Python's Model.reconstruct runs on a NaN-marked array.
 #include <string>
 
 #include "infer/reconstruct.h"
@@ -10,17 +10,24 @@
 namespace tclvm::infer {
 
 struct ModelReconstructionOptions {
-  std::string procedure = "point";  // "point" (the authors', per frame) | "sequence" (needs dynamics)
-  std::string activity;             // sequence: the activity whose dynamics link the frames
-                                    // (default: the model's only one; an error when it has several)
-  long iterations = 200;            // L-BFGS evaluations per frame (point) or in all (sequence)
+  // "authors" (the published procedure: the whole sequence jointly under the dynamics),
+  // "per-frame" (each frame alone; no dynamics needed) or "sequence" (the per-frame
+  // solution, then the trajectory under per-step dynamics) -- the missing_data driver's names.
+  std::string procedure = "authors";
+  // The activity whose dynamics link the frames; "" = the one whose dynamics explain the
+  // complete frames best (choose_dynamics), or the model's only one.
+  std::string activity;
+  long iterations = 200;  // L-BFGS evaluations per frame (per-frame) or of the joint optimisation
+};
+
+struct ModelReconstruction {
+  Reconstruction result;   // X (T x q), Y (T x D, original units; present entries as given)
+  std::string activity;    // the dynamics used ("" for per-frame)
 };
 
 // Y_raw: T x D in original units, D the model's; entries where observed.mask is false are
-// never read. The mapping's noise is the trained 1/beta, the latent prior the model's.
-// Returns X (T x q) and Y (T x D, original units: present entries as given, missing ones
-// the posterior mean). Throws naming the shape, procedure or activity that is wrong.
-Reconstruction reconstruct_with_model(model::LatentVariableModel& model, const Eigen::MatrixXd& Y_raw,
-                                      const Observed& observed, const ModelReconstructionOptions& options);
+// never read. Throws naming the shape, procedure or activity that is wrong.
+ModelReconstruction reconstruct_with_model(model::LatentVariableModel& model, const Eigen::MatrixXd& Y_raw,
+                                           const Observed& observed, const ModelReconstructionOptions& options);
 
 }  // namespace tclvm::infer

@@ -43,10 +43,12 @@ TEST_CASE("reconstruct_with_model fills the missing entries in original units", 
 
   const Eigen::MatrixXd test = Y.topRows(12);
   infer::Observed obs = infer::Observed::missing_columns(12, 8, {1, 5}, 4);
-  for (const std::string procedure : {"point", "sequence"}) {
+  for (const std::string procedure : {"authors", "per-frame", "sequence"}) {
     infer::ModelReconstructionOptions ro;
     ro.procedure = procedure;
-    const infer::Reconstruction r = infer::reconstruct_with_model(*m, test, obs, ro);
+    const infer::ModelReconstruction mr = infer::reconstruct_with_model(*m, test, obs, ro);
+    const infer::Reconstruction& r = mr.result;
+    CHECK(mr.activity == (procedure == "per-frame" ? "" : "walk"));
     REQUIRE(r.Y.rows() == 12);
     CHECK(r.X.cols() == 2);
     double err = 0, mean_err = 0;
@@ -68,7 +70,7 @@ TEST_CASE("reconstruct_with_model fills the missing entries in original units", 
   CHECK_THROWS_WITH(infer::reconstruct_with_model(*m, test.topRows(5), obs, bad),
                     Contains("the observed mask is 12 x 8, the data 5 x 8"));
   bad.procedure = "joint";
-  CHECK_THROWS_WITH(infer::reconstruct_with_model(*m, test, obs, bad), Contains("procedure 'joint' (accepted: point, sequence)"));
+  CHECK_THROWS_WITH(infer::reconstruct_with_model(*m, test, obs, bad), Contains("procedure 'joint' (accepted: authors, per-frame, sequence)"));
   bad.procedure = "sequence";
   bad.activity = "run";
   CHECK_THROWS_WITH(infer::reconstruct_with_model(*m, test, obs, bad), Contains("activity 'run' is not in the model (its activities: walk)"));
