@@ -39,6 +39,8 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   add_compile_options(-Wno-maybe-uninitialized)
 endif()
+# The static module libraries also go into the Python extension (python/), a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 # The chosen stack, each through its own CMake package (or CMake's module for OpenCL).
 set(CL_TARGET_OPENCL_VERSION 120)
@@ -55,7 +57,12 @@ add_subdirectory(lib)
 tclvm_instrument_for_coverage(lib)
 add_subdirectory(tools)
 add_subdirectory(experiments)
-add_subdirectory(tests)
+# `pip install .` (pyproject.toml) builds the Python module alone, without Catch2 and tests.
+option(TCLVM_TESTS "Build the test suite" ON)
+if(TCLVM_TESTS)
+  add_subdirectory(tests)
+endif()
 if(TCLVM_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
+add_subdirectory(python)

@@ -1,0 +1,51 @@
+# The Python module `tclvm` (pybind11): python/tclvm/ (pure Python) + the extension
+# tclvm._core, laid out in build/python/tclvm so that PYTHONPATH=build/python imports it.
+# Optional: without Python's headers or pybind11 the rest of tclvm builds as before.
+#
+# Debian's /usr/bin/python3 is the default interpreter: it is the one python3-numpy and
+# python3-pybind11 serve, while a pyenv/venv python3 first on PATH may lack numpy.
+# -DPython3_EXECUTABLE=... chooses another (scikit-build-core passes the one pip runs).
+if(NOT DEFINED Python3_EXECUTABLE AND NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+elseif(DEFINED Python_EXECUTABLE AND NOT DEFINED Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE "${Python_EXECUTABLE}")
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module)
+if(Python3_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+  message(STATUS "tclvm: Python module skipped (needs Python 3 headers and pybind11: "
+                 "apt-get install python3-dev pybind11-dev)")
+  return()
+endif()
+message(STATUS "tclvm: Python module for ${Python3_EXECUTABLE} (Python ${Python3_VERSION}, pybind11 ${pybind11_VERSION})")
+
+file(GLOB binding_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+pybind11_add_module(tclvm_python MODULE ${binding_srcs})
+set_target_properties(tclvm_python PROPERTIES OUTPUT_NAME _core
+                      LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/tclvm")
+target_link_libraries(tclvm_python PRIVATE tclvm_all tclvm_experiment_common)
+target_compile_definitions(tclvm_python PRIVATE TCLVM_VERSION="${PROJECT_VERSION}")
+
+# The pure-Python part beside the extension in the build tree (copied on every build).
+file(GLOB package_py CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/tclvm/*.py")
+add_custom_command(TARGET tclvm_python POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${package_py} "${CMAKE_CURRENT_BINARY_DIR}/tclvm/"
+  VERBATIM)
+# pip install . (scikit-build-core): the extension goes beside the package's .py files.
+install(TARGETS tclvm_python LIBRARY DESTINATION tclvm COMPONENT python)
+
+# tests/python with pytest, as one ctest test per file; skipped (ctest code 77) when the
+# interpreter lacks pytest or numpy.
+if(TCLVM_TESTS)
+  file(GLOB python_tests CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/tests/python/test_*.py")
+  foreach(t IN LISTS python_tests)
+    get_filename_component(name "${t}" NAME_WE)
+    add_test(NAME python_${name}
+             COMMAND ${Python3_EXECUTABLE} "${PROJECT_SOURCE_DIR}/tests/python/run_pytest.py" "${t}"
+             WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
+    set_tests_properties(python_${name} PROPERTIES SKIP_RETURN_CODE 77
+      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};TCLVM_BINARY=$<TARGET_FILE:tclvm>;TCLVM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
+endif()

@@ -1,0 +1,205 @@
+// tclvm.Model: load and save, the objective and its gradient, the posterior at latent
+// points, reconstruction of NaN-marked values, simulation. Computation runs without the
+// GIL (other Python threads go on; one model is not to be used by two threads at once).
+#include <pybind11/stl.h>
+
+#include "arrays.h"
+#include "bindings.h"
+#include "compute/make_backend.h"
+#include "infer/model_reconstruction.h"
+#include "infer/model_simulation.h"
+#include "model/gpdm_prior.h"
+
+namespace tclvm::python {
+
+namespace {
+using Lvm = model::LatentVariableModel;
+
+std::vector<std::string> dynamics_activities(Lvm& m) {
+  for (const auto& t : m.terms())
+    if (auto* g = dynamic_cast<const model::GpdmPrior*>(t.get())) return g->activities();
+  return {};
+}
+
+std::string describe(const Model& pm) {
+  const Lvm& m = *pm.model;
+  const auto& c = m.config();
+  std::string s = "tclvm.Model(" + c.mapping.approx + ", N = " + std::to_string(m.Y().rows()) +
+                  ", D = " + std::to_string(m.Y().cols()) + ", q = " + std::to_string(c.latent_dim);
+  if (c.mapping.approx == "fitc")
+    s += ", M = " + std::to_string(c.inducing) + (c.tie_inducing ? " tied" : " free");
+  s += ", kernel " + c.mapping.kernel;
+  for (const auto& t : m.terms()) s += t->name() == "mapping" ? "" : ", " + t->name();
+  s += ", " + std::to_string(m.num_params()) + " parameters, backend " + pm.backend->name() + ")";
+  return s;
+}
+
+// The objective at theta (default: the model's parameters), the model's own parameters
+// left as they were.
+std::pair<double, Eigen::VectorXd> objective_at(Model& pm, const std::optional<py::array>& theta, bool gradient) {
+  Lvm& m = *pm.model;
+  Eigen::VectorXd t = theta ? Eigen::VectorXd(vector_view(*theta, "theta", m.num_params())) : m.params();
+  const Eigen::VectorXd before = m.params();
+  Eigen::VectorXd g;
+  double f;
+  {
+    py::gil_scoped_release nogil;
+    f = m.objective(t, gradient ? &g : nullptr);
+    m.set_params(before);
+  }
+  return {f, std::move(g)};
+}
+}  // namespace
+
+void bind_model(py::module_& mod) {
+  py::class_<optimise::Summary>(mod, "Summary", "How a training run ended (optimise/lbfgs.h).")
+      .def_readonly("termination", &optimise::Summary::termination)
+      .def_readonly("message", &optimise::Summary::message)
+      .def_readonly("converged", &optimise::Summary::converged)
+      .def_readonly("interrupted", &optimise::Summary::interrupted)
+      .def_readonly("iterations", &optimise::Summary::iterations)
+      .def_readonly("segments", &optimise::Summary::segments)
+      .def_readonly("restarts", &optimise::Summary::restarts)
+      .def_readonly("initial_objective", &optimise::Summary::initial_objective)
+      .def_readonly("final_objective", &optimise::Summary::final_objective)
+      .def_readonly("seconds", &optimise::Summary::seconds)
+      .def("brief_report", &optimise::Summary::brief_report)
+      .def("__repr__", [](const optimise::Summary& s) { return "tclvm.Summary(" + s.brief_report() + ")"; });
+
+  py::class_<Model>(mod, "Model", "A trained (or loaded) GP-LVM and the backend it computes on.")
+      .def_static(
+          "load",
+          [](const std::string& path, const std::string& device) {
+            Model pm;
+            pm.backend = compute::make_backend(device);
+            pm.model = Lvm::load(*pm.backend, path);
+            return pm;
+          },
+          py::arg("path"), py::arg("device") = "",
+          "Reads a model file (.tclvm) onto a device: 'cpu', 'opencl', 'opencl:P:D', '' for the default.")
+      .def("save", [](const Model& pm, const std::string& path) { pm.model->save(path); }, py::arg("path"),
+           "Writes the model file (atomically: a temporary file renamed over `path`).")
+      .def("__repr__", &describe)
+      .def_property_readonly("X", [](py::object self) { return readonly_view(self.cast<Model&>().model->X(), self); },
+                             "latent points, N x q (a read-only view)")
+      .def_property_readonly("Y", [](py::object self) { return readonly_view(self.cast<Model&>().model->Y(), self); },
+                             "the training data, normalised, N x D (a read-only view)")
+      .def_property_readonly("bias", [](py::object self) { return readonly_view(self.cast<Model&>().model->normalisation().bias, self); },
+                             "per-column mean of the raw training data: raw = Y / scale + bias")
+      .def_property_readonly("scale", [](py::object self) { return readonly_view(self.cast<Model&>().model->normalisation().scale, self); },
+                             "per-column 1 / standard deviation of the raw training data")
+      .def_property_readonly("latent_dim", [](const Model& pm) { return pm.model->config().latent_dim; })
+      .def_property_readonly("approx", [](const Model& pm) { return pm.model->config().mapping.approx; })
+      .def_property_readonly("kernel", [](const Model& pm) { return pm.model->config().mapping.kernel; })
+      .def_property_readonly("inducing", [](const Model& pm) { return pm.model->config().inducing; })
+      .def_property_readonly("terms", [](const Model& pm) {
+        std::vector<std::string> names;
+        for (const auto& t : pm.model->terms()) names.push_back(t->name());
+        return names;
+      })
+      .def_property_readonly("activities", [](const Model& pm) { return dynamics_activities(*pm.model); },
+                             "activities with dynamics (empty without dynamics)")
+      .def_property_readonly("backend", [](const Model& pm) { return pm.backend->name(); })
+      .def_property_readonly("num_params", [](const Model& pm) { return pm.model->num_params(); })
+      .def_property_readonly("params", [](const Model& pm) { return to_numpy(pm.model->params()); },
+                             "the packed parameter vector theta (a copy)")
+      .def_property_readonly("param_names", [](const Model& pm) { return pm.model->param_names(); })
+      .def_property_readonly("jitter", [](const Model& pm) { return pm.model->mapping().likelihood().jitter(); })
+      .def_property_readonly("training", [](const Model& pm) {
+        const auto& t = pm.model->training;
+        py::dict d;
+        d["iterations"] = t.iterations;
+        d["objective"] = t.objective;
+        d["segment_length"] = t.segment_length;
+        d["termination"] = t.termination;
+        return d;
+      }, "training state saved in the model file: iterations, objective, segment_length, termination")
+      .def_property_readonly("summary", [](const Model& pm) { return pm.summary; },
+                             "how the last train() of this session ended (None for a loaded model)")
+      .def(
+          "objective",
+          [](Model& pm, const std::optional<py::array>& theta) { return objective_at(pm, theta, false).first; },
+          py::arg("theta") = py::none(),
+          "The negative log posterior at theta (default: the model's parameters), as training minimises it.")
+      .def(
+          "objective_gradient",
+          [](Model& pm, const std::optional<py::array>& theta) {
+            auto [f, g] = objective_at(pm, theta, true);
+            return py::make_tuple(f, to_numpy(std::move(g)));
+          },
+          py::arg("theta") = py::none(), "(objective, gradient) at theta (default: the model's parameters).")
+      .def(
+          "predict",
+          [](Model& pm, const py::array& Xs) {
+            Eigen::MatrixXd x = matrix_view(Xs, "X", pm.model->config().latent_dim);
+            Eigen::MatrixXd mean;
+            Eigen::VectorXd var;
+            {
+              py::gil_scoped_release nogil;
+              pm.model->predict(x, mean, var);
+            }
+            return py::make_tuple(to_numpy(std::move(mean)), to_numpy(std::move(var)));
+          },
+          py::arg("X"),
+          "Posterior at latent points X (n x q): (mean n x D in the data's original units, variance n of the "
+          "normalised f).")
+      .def(
+          "reconstruct",
+          [](Model& pm, const py::array& Y, const std::string& procedure, const std::string& activity, long iterations) {
+            const Eigen::MatrixXd y = matrix_view(Y, "Y", pm.model->Y().cols(), 1, Missing::NanMarks);
+            infer::Observed observed;
+            observed.mask = y.array().isNaN() == false;
+            infer::ModelReconstructionOptions o;
+            o.procedure = procedure;
+            o.activity = activity;
+            o.iterations = iterations;
+            infer::ModelReconstruction r;
+            {
+              py::gil_scoped_release nogil;
+              r = infer::reconstruct_with_model(*pm.model, y, observed, o);
+            }
+            return py::make_tuple(to_numpy(std::move(r.result.Y)), to_numpy(std::move(r.result.X)), r.activity);
+          },
+          py::arg("Y"), py::kw_only(), py::arg("procedure") = "authors", py::arg("activity") = "",
+          py::arg("iterations") = 200,
+          "Fills the NaN entries of Y (T x D, original units, consecutive frames) with the posterior mean at latent "
+          "points found for the present values. procedure: 'authors' (the published one: the whole sequence jointly "
+          "under the dynamics), 'per-frame' (each frame alone), 'sequence' (per-frame, then the trajectory under the "
+          "dynamics). activity: whose dynamics ('' = the one that explains the complete frames best). Returns "
+          "(Y filled, latent points T x q, the activity whose dynamics were used or '').")
+      .def(
+          "simulate",
+          [](Model& pm, const std::string& activity, const std::string& to, long steps, long transition_start,
+             long transition_length, bool sample, unsigned seed, const std::string& noise,
+             const std::optional<py::array>& x0) {
+            infer::ModelSimulationOptions o;
+            o.from = activity;
+            o.to = to.empty() ? activity : to;
+            o.steps = steps;
+            o.transition_start = transition_start;
+            o.transition_length = transition_length;
+            o.sample = sample;
+            o.seed = seed;
+            o.noise = noise;
+            if (x0) o.x0 = Eigen::RowVectorXd(vector_view(*x0, "x0", pm.model->config().latent_dim).transpose());
+            infer::ModelSimulation s;
+            {
+              py::gil_scoped_release nogil;
+              s = infer::simulate_model(*pm.model, o);
+            }
+            py::dict d;
+            d["activities"] = s.activities;
+            d["weights"] = to_numpy(std::move(s.weights));
+            d["X"] = to_numpy(std::move(s.X));
+            d["poses"] = to_numpy(std::move(s.poses));
+            d["variance"] = to_numpy(std::move(s.variance));
+            return d;
+          },
+          py::arg("activity"), py::kw_only(), py::arg("to") = "", py::arg("steps") = 200,
+          py::arg("transition_start") = 60, py::arg("transition_length") = 60, py::arg("sample") = false,
+          py::arg("seed") = 1, py::arg("noise") = "predictive", py::arg("x0") = py::none(),
+          "Runs the model's mixture of activity dynamics from `activity` (ramping to `to`) and returns a dict: "
+          "X ((steps+1) x q), poses ((steps+1) x D, original units), weights, variance, activities.");
+}
+
+}  // namespace tclvm::python

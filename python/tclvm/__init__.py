@@ -1,0 +1,88 @@
+"""tclvm from Python: GP latent variable models of human motion (Urtasun, Fleet and
+Lawrence) on the C++ library, not a re-implementation.
+
+    import numpy as np, tclvm
+    d = tclvm.generated_gait()                       # or tclvm.cmu35_training("../shared/data")
+    m = tclvm.train(d["Y"], lengths=d["lengths"], q=3, M=100, iterations=200,
+                    progress=lambda p: print(p.iteration, p.objective))
+    mean, var = m.predict(m.X[:5])
+    filled, X = m.reconstruct(Y_with_nans)
+
+train() takes the options of `tclvm train` as keyword arguments (the flag's name with
+'_' for '-'); library errors arrive as tclvm.Error with the library's message.
+"""
+from ._core import (Error, ParseError, NumericalError, Model, Summary, Progress, TrainConfig,
+                    read_asf, read_amc, write_amc, pose59, pose59_start, pose59_to_channels,
+                    pose59_column_names, check_pose59_layout, write_bvh, write_pose_bvh,
+                    generated_gait, cmu35_training, MissingDataProtocol, missing_data_protocol,
+                    __version__)
+from . import _core
+
+__all__ = ["train", "TrainingInterrupted", "train_options", "Error", "ParseError", "NumericalError",
+           "Model", "Summary", "Progress", "read_asf", "read_amc", "write_amc", "pose59",
+           "pose59_start", "pose59_to_channels", "pose59_column_names", "check_pose59_layout",
+           "write_bvh", "write_pose_bvh", "generated_gait", "cmu35_training",
+           "MissingDataProtocol", "missing_data_protocol"]
+
+# The short names `tclvm train` also accepts (-q, -M).
+_ALIASES = {"q": "latent_dim", "M": "inducing"}
+
+
+def train_options():
+    """The keyword options of train() with their defaults (those of `tclvm train`)."""
+    c = TrainConfig()
+    return {k: getattr(c, k) for k in dir(c) if not k.startswith("_") and k != "validate"}
+
+
+class TrainingInterrupted(KeyboardInterrupt):
+    """Ctrl-C (SIGINT) stopped train(): .model is the model at its best point so far and,
+    when train() was given out=, .checkpoint the file written (resume=.checkpoint goes on)."""
+
+    def __init__(self, message, model, checkpoint):
+        super().__init__(message)
+        self.model = model
+        self.checkpoint = checkpoint
+
+
+def train(Y=None, *, lengths=None, activities=None, device="", out=None, resume=None, progress=None,
+          **options):
+    """Trains a GP-LVM on Y (N x D float64, C or Fortran order; raw values, normalised per
+    column here as `tclvm train` does) and returns a tclvm.Model.
+
+    lengths     consecutive sequences (trials) of Y, default one; dynamics never link two
+    activities  an activity label per sequence (dynamics are one GP per activity)
+    device      'cpu', 'opencl', 'opencl:P:D'; '' = $TCLVM_DEVICE or the default
+    out         model file written at the end, every checkpoint_every iterations and on Ctrl-C
+    resume      a model/checkpoint file to continue (instead of Y); iterations is the total
+    progress    called with a tclvm.Progress after every iteration; an exception it raises
+                stops training (the checkpoint is written) and is raised here
+    **options   `tclvm train`'s flags: latent_dim (q), inducing (M), approx, kernel,
+                dynamics, dynamics_diff, dynamics_inducing, fixed_dynamics, back_constraint,
+                free_inducing, init, beta, no_hyperprior, seed, iterations, checkpoint_every
+                (see train_options() for the defaults)
+
+    Ctrl-C stops training after the current iteration, writes `out` and raises
+    TrainingInterrupted (a KeyboardInterrupt) holding the model.
+    """
+    config = TrainConfig()
+    accepted = train_options()
+    for key, value in options.items():
+        name = _ALIASES.get(key, key)
+        if name not in accepted:
+            raise TypeError("train() got an unknown option '%s' (accepted: %s)"
+                            % (key, ", ".join(sorted(list(accepted) + list(_ALIASES)))))
+        try:
+            setattr(config, name, value)
+        except TypeError:
+            raise TypeError("train() option %s = %r: expected %s" % (
+                key, value, type(accepted[name]).__name__)) from None
+    model = _core.train(config, Y, list(lengths or []), list(activities or []), device,
+                        "" if out is None else str(out), "" if resume is None else str(resume),
+                        progress)
+    if model.summary.interrupted:
+        where = (" and wrote %s; continue with tclvm.train(resume=%r, out=%r, iterations=%d, "
+                 "checkpoint_every=%d)" % (out, str(out), str(out), config.iterations,
+                                            config.checkpoint_every)) if out else " (no out= given: nothing written)"
+        raise TrainingInterrupted("training interrupted at iteration %d%s"
+                                  % (model.summary.iterations, where), model, out)
+    return model

@@ -1,0 +1,110 @@
+"""Ctrl-C during tclvm.train stops it after the current iteration, writes the checkpoint
+and raises TrainingInterrupted (a KeyboardInterrupt) holding the model; an exception in
+the progress callback stops training the same way and comes back unchanged; training
+and evaluation release the GIL."""
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import tclvm
+
+
+@pytest.fixture(scope="module")
+def Y():
+    return tclvm.generated_gait()["Y"]
+
+
+def test_sigint_writes_the_checkpoint_and_resume_goes_on(Y, tmp_path):
+    out = tmp_path / "ck.tclvm"
+
+    def progress(p):
+        if p.iteration == 7:
+            os.kill(os.getpid(), signal.SIGINT)  # what Ctrl-C sends
+
+    with pytest.raises(tclvm.TrainingInterrupted) as e:
+        tclvm.train(Y, M=10, iterations=1000, out=str(out), progress=progress)
+    assert isinstance(e.value, KeyboardInterrupt)
+    assert "interrupted at iteration 7" in str(e.value) and "resume=" in str(e.value)
+    assert e.value.checkpoint == str(out) and e.value.model.summary.interrupted
+    saved = tclvm.Model.load(str(out))
+    assert saved.training["iterations"] == 7 and saved.training["termination"] == "SIGNAL"
+    np.testing.assert_array_equal(saved.params, e.value.model.params)
+    more = tclvm.train(resume=str(out), M=10, iterations=12, out=str(out))
+    assert more.training["iterations"] == 12
+    # Python's own SIGINT handling is back after training.
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+
+
+def test_ctrl_c_from_outside_the_process(tmp_path):
+    out = tmp_path / "outside.tclvm"
+    script = textwrap.dedent("""
+        import sys, tclvm
+        d = tclvm.generated_gait()
+        def progress(p):
+            if p.iteration == 3:
+                print("training", flush=True)
+        try:
+            tclvm.train(d["Y"], M=10, iterations=100000, out=sys.argv[1], progress=progress)
+        except tclvm.TrainingInterrupted as e:
+            print("interrupted", e.model.summary.iterations, flush=True)
+            sys.exit(130)
+    """)
+    p = subprocess.Popen([sys.executable, "-c", script, str(out)], stdout=subprocess.PIPE, text=True,
+                         env=dict(os.environ))
+    try:
+        assert p.stdout.readline().strip() == "training"
+        p.send_signal(signal.SIGINT)
+        rest, _ = p.communicate(timeout=60)
+    finally:
+        if p.poll() is None:
+            p.kill()
+    assert p.returncode == 130, rest
+    iterations = int(rest.split()[1])
+    assert iterations >= 3
+    assert tclvm.Model.load(str(out)).training["iterations"] == iterations
+
+
+def test_an_exception_in_the_progress_callback_stops_training(Y, tmp_path):
+    out = tmp_path / "cb.tclvm"
+
+    class Stop(Exception):
+        pass
+
+    def progress(p):
+        if p.iteration == 4:
+            raise Stop("enough at %d" % p.iteration)
+
+    with pytest.raises(Stop, match="enough at 4"):
+        tclvm.train(Y, M=10, iterations=50, out=str(out), progress=progress)
+    assert tclvm.Model.load(str(out)).training["iterations"] == 4
+
+
+def test_training_releases_the_gil(Y):
+    done = threading.Event()
+    result = {}
+
+    def work():
+        result["model"] = tclvm.train(Y, M=50, iterations=40)
+        done.set()
+
+    t = threading.Thread(target=work)
+    t0 = time.perf_counter()
+    t.start()
+    ticks = [t0]
+    while not done.is_set():
+        time.sleep(0.001)
+        ticks.append(time.perf_counter())
+    t.join()
+    seconds = ticks[-1] - t0
+    # With the GIL held through the C++ call, this thread would not run until it returned:
+    # one gap as long as the training. Released, it ticks all along.
+    longest = max(b - a for a, b in zip(ticks, ticks[1:]))
+    assert len(ticks) > 20 and longest < 0.5 * seconds, (len(ticks), longest, seconds)
+    assert result["model"].training["iterations"] == 40
