@@ -164,17 +164,7 @@ int run(int argc, char** argv) {
       ("no-plots", po::bool_switch(&no_plots), "do not run the plot script")
       ("out", po::value<std::string>(&out_dir)->default_value("./out/crossval"), "folder for crossval.csv, trials/ and the plot");
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(opts).run(), vm);
-    if (vm.count("help")) {
-      std::cout << opts << "\n";
-      return 0;
-    }
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << "crossval: " << e.what() << "\n\n" << opts << "\n";
-    return 2;
-  }
+  if (auto stop = experiments::parse_driver_flags("crossval", argc, argv, opts, vm)) return *stop;
   if (jobs < 1 || s.gplvm.iterations < 1 || s.gplvm.reconstruction_iterations < 1 || s.gplvm.inducing < 1 ||
       s.gplvm.latent_dim < 1) {
     std::cerr << "crossval: --jobs, --iterations, --reconstruction-iterations, --inducing and --latent-dim must be >= 1\n";

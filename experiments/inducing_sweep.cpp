@@ -63,17 +63,7 @@ int run(int argc, char** argv) {
       ("no-plots", po::bool_switch(&no_plots), "do not run the plot script")
       ("out", po::value<std::string>(&out_dir)->default_value("./out"), "folder for inducing_sweep.csv (rows are appended) and the plot");
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(opts).run(), vm);
-    if (vm.count("help")) {
-      std::cout << opts << "\n";
-      return 0;
-    }
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << "inducing_sweep: " << e.what() << "\n\n" << opts << "\n";
-    return 2;
-  }
+  if (auto stop = experiments::parse_driver_flags("inducing_sweep", argc, argv, opts, vm)) return *stop;
   if (vm.count("data")) data_dir = vm["data"].as<std::string>();
   std::vector<int> Ms;
   try {

@@ -165,17 +165,7 @@ int run(int argc, char** argv) {
       ("out", po::value<std::string>(&out_dir)->default_value("./out"), "folder for missing_data.csv, trajectories and plots")
       ("append", po::bool_switch(&append), "append the rows to an existing missing_data.csv (default: the run writes it anew)");
   po::variables_map vm;
-  try {
-    po::store(po::command_line_parser(argc, argv).options(opts).run(), vm);
-    if (vm.count("help")) {
-      std::cout << opts << "\n";
-      return 0;
-    }
-    po::notify(vm);
-  } catch (const po::error& e) {
-    std::cerr << "missing_data: " << e.what() << "\n\n" << opts << "\n";
-    return 2;
-  }
+  if (auto stop = experiments::parse_driver_flags("missing_data", argc, argv, opts, vm)) return *stop;
   if (vm.count("data")) data_dir = vm["data"].as<std::string>();
   const auto& accepted = experiments::accepted_methods();
   if (std::find(accepted.begin(), accepted.end(), method) == accepted.end()) {

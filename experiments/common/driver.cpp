@@ -56,4 +56,22 @@ void run_plot_script(const std::string& name, const std::vector<std::string>& ar
     std::cout << "plot: not made; once numpy and matplotlib are installed, run: " << line << "\n";
 }
 
+std::optional<int> parse_driver_flags(const std::string& driver, int argc, const char* const* argv,
+                                      const boost::program_options::options_description& opts,
+                                      boost::program_options::variables_map& vm) {
+  namespace po = boost::program_options;
+  try {
+    po::store(po::command_line_parser(argc, argv).options(opts).run(), vm);
+    if (vm.count("help")) {
+      std::cout << opts << "\n";
+      return 0;
+    }
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::cerr << driver << ": " << e.what() << "\n\n" << opts << "\n";
+    return 2;
+  }
+  return std::nullopt;
+}
+
 }  // namespace tclvm::experiments

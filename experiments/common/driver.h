@@ -1,12 +1,20 @@
 #pragma once
 // What every experiment driver needs besides its method: list flags and its plot script.
+#include <boost/program_options.hpp>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace tclvm::experiments {
 
 // "3,4,5" -> {3, 4, 5}; throws naming --flag, the text and the accepted range.
+// Parses a driver's flags into vm. Returns the exit code when the driver is to stop
+// (0 after --help, 2 after a bad flag, printed with the options), else nothing.
+std::optional<int> parse_driver_flags(const std::string& driver, int argc, const char* const* argv,
+                                      const boost::program_options::options_description& opts,
+                                      boost::program_options::variables_map& vm);
+
 std::vector<int> parse_int_list(const std::string& flag, const std::string& text, int lo, int hi);
 
 // experiments/NAME in the source tree: $TCLVM_SOURCE_DIR, the working directory, or
