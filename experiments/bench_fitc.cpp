@@ -1,7 +1,10 @@
 // bench_fitc: the Table 1 workload (CMU-35 training set: N = 2613, D = 59, q = 3, M = 100
 // tied inducing points, FITC, RBF + bias + white): median time of one objective+gradient
-// per backend and wall time of L-BFGS training; then N in {1e4, 1e5} (the data tiled with
-// noise) at M = 100 and 500, each in a child process so its peak memory is its own.
+// per backend (OpenCL with its fused FITC passes and, for before/after, without), each
+// beside the first device's time as a ratio, with the FLOPs of one evaluation, the rate
+// they run at and a 2-core DGEMM measured in the same run; then wall time of L-BFGS
+// training; then N in {1e4, 1e5} (the data tiled with noise) at M = 100 and 500, each in a
+// child process so its peak memory is its own.
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -13,6 +16,7 @@
 #include <iostream>
 #include <random>
 #include <sstream>
+#include <thread>
 #include <ctime>
 
 #include "compute/make_backend.h"
@@ -87,6 +91,31 @@ double median_eval_ms(model::LatentVariableModel& m, int reps, double* cpu_ms = 
   return ms[ms.size() / 2];
 }
 
+// FLOPs of one FITC objective+gradient as the fused passes do it, per data row: v = L^-1 k
+// and G = L^-T r (triangular, M^2 each), A^-1 v (2 M^2), the symmetric VLV and VwV (M^2
+// each), VLY, c^T v, (V alpha) alpha (2 M D each), the cross block and its contraction
+// (about 7 M q); the M x M algebra on the host (a few M^3) besides.
+double fitc_flops(double N, double M, double D, double q) {
+  return N * (6 * M * M + 6 * M * D + 7 * M * q) + 5 * M * M * M;
+}
+
+// GFLOP/s of a 1024^3 DGEMM on two threads (Eigen, one half of C each): the machine's
+// double-precision rate to hold the FITC rates against, measured in the same run.
+double two_core_dgemm_gflops() {
+  const Eigen::Index n = 1024;
+  const Eigen::MatrixXd A = Eigen::MatrixXd::Random(n, n), B = Eigen::MatrixXd::Random(n, n);
+  Eigen::MatrixXd C(n, n);
+  double best = 1e300;
+  for (int rep = 0; rep < 3; ++rep) {
+    const auto a = Clock::now();
+    std::thread t([&] { C.leftCols(n / 2).noalias() = A * B.leftCols(n / 2); });
+    C.rightCols(n - n / 2).noalias() = A * B.rightCols(n - n / 2);
+    t.join();
+    best = std::min(best, std::chrono::duration<double>(Clock::now() - a).count());
+  }
+  return 2.0 * n * n * n / best / 1e9;
+}
+
 double peak_rss_mib() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -140,25 +169,42 @@ int main(int argc, char** argv) {
       while (std::getline(ss, d, ',')) list.push_back(d);
     }
     std::string fastest;
-    double best = 1e300;
-    for (const auto& d : list) {
-      std::unique_ptr<compute::Backend> b;
-      try {
-        b = compute::make_backend(d);
-      } catch (const std::exception& e) {
-        std::printf("  %-28s unavailable: %s\n", d.c_str(), e.what());
-        continue;
+    double best = 1e300, first_ms = 0;
+    const double flops = fitc_flops(Y.rows(), 100, Y.cols(), 3);
+    std::printf("one evaluation: %.3g FLOP; 2-core DGEMM (Eigen, 1024^3) here now: %.1f GFLOP/s\n", flops,
+                two_core_dgemm_gflops());
+    std::printf("  %-36s %9s %9s %7s %8s\n", "device", "wall ms", "CPU ms", "ratio", "GFLOP/s");
+    const char* user_env = std::getenv("TCLVM_FITC_TUNING");
+    const std::string user_tuning = user_env ? user_env : "";
+    for (const auto& spec : list) {
+      // opencl twice: the fused FITC passes, then the unfused products (before/after).
+      const bool is_cl = spec.rfind("opencl", 0) == 0;
+      for (int fused = 1; fused >= (is_cl ? 0 : 1); --fused) {
+        if (is_cl) setenv("TCLVM_FITC_TUNING", (user_tuning + (fused ? " fused=1" : " fused=0")).c_str(), 1);
+        std::unique_ptr<compute::Backend> b;
+        try {
+          b = compute::make_backend(spec);
+        } catch (const std::exception& e) {
+          std::printf("  %-36s unavailable: %s\n", spec.c_str(), e.what());
+          break;
+        }
+        model::LatentVariableModel m(*b, table1_config(100), Y, {});
+        double cpu_ms = 0;
+        const double ms = median_eval_ms(m, reps, &cpu_ms);
+        if (first_ms == 0) first_ms = ms;
+        const std::string label = b->name() + (is_cl ? (fused ? " fused" : " unfused") : "");
+        std::printf("  %-36s %9.2f %9.2f %7.2f %8.1f\n", label.c_str(), ms, cpu_ms, ms / first_ms, flops / ms / 1e6);
+        if (ms < best) {
+          best = ms;
+          fastest = spec;
+        }
       }
-      model::LatentVariableModel m(*b, table1_config(100), Y, {});
-      double cpu_ms = 0;
-      const double ms = median_eval_ms(m, reps, &cpu_ms);
-      std::printf("  %-28s %8.2f ms per objective+gradient (median of %d; process CPU %.2f ms each)\n",
-                  b->name().c_str(), ms, reps, cpu_ms);
-      if (ms < best) {
-        best = ms;
-        fastest = d;
-      }
+      if (is_cl && user_env) setenv("TCLVM_FITC_TUNING", user_tuning.c_str(), 1);
+      if (is_cl && !user_env) unsetenv("TCLVM_FITC_TUNING");
     }
+    std::printf("  (wall: median of %d; CPU: process CPU time per evaluation, all threads; ratio: wall / the first "
+                "row's; a shared machine: compare ratios within this run)\n",
+                reps);
     if (iterations > 0 && !fastest.empty()) {
       const std::string dev = train_device.empty() ? fastest : train_device;
       auto b = compute::make_backend(dev);

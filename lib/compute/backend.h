@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 
+#include "compute/fitc_passes.h"
 #include "compute/profile.h"
 
 namespace tclvm::compute {
@@ -18,6 +19,15 @@ using Index = Eigen::Index;
 enum class Transpose { No, Yes };
 
 class Backend;
+
+// What a backend did since reset_counts(): host <-> device transfers, buffers made and
+// work launched (the device-residency test reads them; a counting hook, not a profiler).
+struct BackendCounts {
+  long uploads = 0, downloads = 0;     // write() / upload() and download() calls
+  long bytes_up = 0, bytes_down = 0;
+  long allocations = 0;                // buffers created: allocate(), upload() and internal ones
+  long launches = 0;                   // device kernels and BLAS routines enqueued (0 on the CPU)
+};
 
 // A matrix living on a backend (device memory for OpenCL, host memory for the CPU).
 // Copies share storage (a handle); Backend::copy makes a deep copy.
@@ -66,6 +76,15 @@ class Backend {
   }
   // Waits for queued work (a no-op on the CPU); used by benchmarks.
   virtual void finish() {}
+  const BackendCounts& counts() const { return counts_; }
+  void reset_counts() { counts_ = {}; }
+
+  // Fused FITC row passes (compute/fitc_passes.h) for outputs Y (N x D), M inducing points
+  // in q dimensions; null where the backend has none (the CPU: its unfused products are
+  // the reference) or they are switched off.
+  virtual std::unique_ptr<FitcPasses> make_fitc_passes(const Eigen::MatrixXd& /*Y*/, Index /*M*/, Index /*q*/) {
+    return nullptr;
+  }
 
   // --- dense linear algebra ------------------------------------------------------
   // BLAS semantics throughout: beta == 0 ignores the previous contents of the output.
@@ -131,6 +150,7 @@ class Backend {
                            double* dalpha);
 
  protected:
+  BackendCounts counts_;
   // The profiles other than the squared exponential (p is checked; the rest is not yet).
   virtual void profile_cross(const Profile& p, const DeviceMatrix& X, const DeviceMatrix& Z,
                              const Eigen::VectorXd& w, double variance, DeviceMatrix& K) = 0;

@@ -42,20 +42,35 @@ FitcLikelihood::FitcLikelihood(Backend& backend, Eigen::MatrixXd Y)
   Yt_d_ = backend_.upload(Y_.transpose());
 }
 
-void FitcLikelihood::outputs_changed() { backend_.write(Y_.transpose(), Yt_d_); }
+void FitcLikelihood::outputs_changed() {
+  backend_.write(Y_.transpose(), Yt_d_);
+  if (passes_) passes_->set_outputs(Y_);
+}
 
-void FitcLikelihood::ensure_workspace(Index M) {
-  if (M == M_) return;
+void FitcLikelihood::ensure_workspace(Index M, Index q) {
+  if (M == M_ && q == q_) return;
   Backend& b = backend_;
   const Index N = Y_.rows(), D = Y_.cols();
   for (DeviceMatrix* m : {&Kuu_d_, &Linv_d_, &Ainv_d_, &VLV_d_, &VwV_d_, &GKuu_d_}) *m = b.allocate(M, M);
-  for (DeviceMatrix* m : {&Kuf_d_, &V_d_, &VLh_d_, &VL_d_, &H_d_, &Vw_d_, &Gv_d_, &Vg_d_, &Guf_d_})
-    *m = b.allocate(M, N);
   for (DeviceMatrix* m : {&VLY_d_, &c_d_, &FT_d_}) *m = b.allocate(M, D);
   for (DeviceMatrix* m : {&qd_d_, &dKff_d_, &h_d_, &aa_d_, &ilh_d_, &il_d_, &dil_d_, &w_h_d_, &g_d_})
     *m = b.allocate(N, 1);
-  alphaT_d_ = b.allocate(D, N);
-  M_ = M;
+  passes_ = b.make_fitc_passes(Y_, M, q);
+  if (passes_) {
+    dXs_d_ = b.allocate(N, q);
+    dZs_d_ = b.allocate(M, q);
+  }
+  unfused_ready_ = false;
+  M_ = M, q_ = q;
+}
+
+// The M x N buffers, made on the first unfused evaluation (never, on the fused path).
+void FitcLikelihood::ensure_unfused_workspace() {
+  if (unfused_ready_) return;
+  for (DeviceMatrix* m : {&Kuf_d_, &V_d_, &VLh_d_, &VL_d_, &H_d_, &Vw_d_, &Gv_d_, &Vg_d_, &Guf_d_})
+    *m = backend_.allocate(M_, Y_.rows());
+  alphaT_d_ = backend_.allocate(Y_.cols(), Y_.rows());
+  unfused_ready_ = true;
 }
 
 void FitcLikelihood::check_shapes(const DeviceMatrix& X, const DeviceMatrix& Z) const {
@@ -127,7 +142,7 @@ void FitcLikelihood::set_row_share(RowShare* share) { share_ = share; }
 // on both backends).
 const FitcInducing& FitcLikelihood::factorise_inducing(const DeviceMatrix& Z, const Covariance& k) {
   const Index M = Z.rows();
-  ensure_workspace(M);
+  ensure_workspace(M, Z.cols());
   Backend& b = backend_;
   FitcInducing& u = inducing_;
   k.square(b, Z, Kuu_d_);
@@ -165,6 +180,9 @@ FitcStatistics FitcLikelihood::row_statistics(const DeviceMatrix& X, const Devic
   check_shapes(X, Z);
   if (Z.rows() != M_) throw Error("FitcLikelihood::row_statistics: call factorise_inducing first");
   if (!std::isfinite(log_beta)) throw NumericalError("FitcLikelihood: log beta is not finite");
+  fused_kernel_ = passes_ ? FusedFitcKernel::of(k) : std::nullopt;
+  if (fused_kernel_) return fused_statistics(X, Z, k, std::exp(log_beta));
+  ensure_unfused_workspace();
   Backend& b = backend_;
   k.cross(b, Z, X, Kuf_d_);
   b.gemm(Transpose::No, Transpose::No, 1.0, Linv_d_, Kuf_d_, 0.0, V_d_);
@@ -183,6 +201,46 @@ FitcStatistics FitcLikelihood::row_statistics(const DeviceMatrix& X, const Devic
   s.log_det_lambda = lambda_.array().log().sum();
   s.rows = X.rows();
   return s;
+}
+
+// Stage 2 on the fused passes: the same sums, lambda checked from the smallest one.
+FitcStatistics FitcLikelihood::fused_statistics(const DeviceMatrix& X, const DeviceMatrix& Z, const Covariance& k,
+                                                double beta) {
+  k.diag(backend_, X, dKff_d_);
+  const compute::FitcPassStatistics r =
+      passes_->statistics(X, Z, fused_kernel_->form(), inducing_.Linv, dKff_d_, 1.0 / beta);
+  if (!(r.min_lambda > 0)) {
+    std::ostringstream s;
+    s << "FITC Lambda[" << r.min_row << "] = " << r.min_lambda << " <= 0 (1/beta " << 1 / beta << ")";
+    throw NumericalError(s.str());
+  }
+  FitcStatistics s;
+  s.VLV = r.VLV;
+  s.VLY = r.VLY;
+  s.yLy = r.yLy;
+  s.log_det_lambda = r.log_det_lambda;
+  s.rows = X.rows();
+  return s;
+}
+
+// Stage 4 on the fused passes: dX accumulates on the device, dZ and the cross block's
+// parameter part come back as contractions; the diag part is the kernel's own.
+FitcGradientSums FitcLikelihood::fused_gradient(const DeviceMatrix& X, const Covariance& k, LikelihoodGradient& grad) {
+  Backend& b = backend_;
+  const FitcFactors& f = factors_;
+  if (grad.dY && dY_d_.empty()) dY_d_ = b.allocate(Y_.rows(), Y_.cols());  // once
+  if (!grad.dX) b.fill(0, dXs_d_);
+  const compute::FitcPassGradient r =
+      passes_->gradient(f.Ainv, f.c, f.Valpha, grad.dX ? *grad.dX : dXs_d_, g_d_, grad.dY ? &dY_d_ : nullptr);
+  if (grad.dY) *grad.dY = b.download(dY_d_);
+  if (grad.dZ) {
+    b.write(r.dZ, dZs_d_);
+    b.axpy(1.0, dZs_d_, *grad.dZ);
+  }
+  fused_kernel_->add_gradient(r, grad.dparams);
+  FitcGradientSums sums{r.VwV, r.sum_g, Eigen::VectorXd::Zero(k.num_params())};
+  k.diag_gradient(b, X, g_d_, grad.dX, sums.ddiag);
+  return sums;
 }
 
 // Stage 3: |C| = |A| |Lambda|, tr(C^-1 Y Y^T) = y'Lambda^-1 y - tr(VLY^T A^-1 VLY).
@@ -223,6 +281,7 @@ FitcGradientSums FitcLikelihood::row_gradient(const DeviceMatrix& X, const Devic
   if (grad.dparams.size() != k.num_params())
     throw Error("FitcLikelihood::row_gradient: dparams has " + std::to_string(grad.dparams.size()) +
                 " entries, the kernel " + std::to_string(k.num_params()));
+  if (fused_kernel_) return fused_gradient(X, k, grad);
   Backend& b = backend_;
   Eigen::VectorXd w;
   const Eigen::VectorXd g = row_weights(grad.dY, w);

@@ -17,7 +17,16 @@
 // each its own FitcLikelihood on its rows of Y and X, run 1 everywhere, sum the partial
 // FitcStatistics of 2 (operator+=) before 3, and sum the FitcGradientSums, dZ and
 // dparams that 4 leaves before 5 (dX and dY stay per process: they are the rows').
+//
+// On a backend with fused FITC passes (compute/fitc_passes.h: OpenCL) and a kernel they take
+// (fitc_fused_kernel.h), stages 2 and 4 run as two passes over row blocks that recompute
+// K_uf and keep no N x M matrix; elsewhere as the products below (the CPU reference).
+#include <memory>
+#include <optional>
+
+#include "compute/fitc_passes.h"
 #include "likelihood/fitc_factors.h"
+#include "likelihood/fitc_fused_kernel.h"
 #include "likelihood/likelihood.h"
 #include "likelihood/row_share.h"
 
@@ -52,6 +61,8 @@ class FitcLikelihood final : public Likelihood {
   void set_row_share(RowShare* share);
 
   const FitcInducing& inducing() const { return inducing_; }
+  // Whether the last row_statistics() ran the backend's fused passes.
+  bool fused() const { return fused_kernel_.has_value(); }
   const FitcFactors& factors() const { return factors_; }
 
  protected:
@@ -59,16 +70,24 @@ class FitcLikelihood final : public Likelihood {
 
  private:
   void check_shapes(const DeviceMatrix& X, const DeviceMatrix& Z) const;
-  void ensure_workspace(Index M);
+  void ensure_workspace(Index M, Index q);
+  void ensure_unfused_workspace();
+  FitcStatistics fused_statistics(const DeviceMatrix& X, const DeviceMatrix& Z, const Covariance& k, double beta);
+  FitcGradientSums fused_gradient(const DeviceMatrix& X, const Covariance& k, LikelihoodGradient& grad);
   void compute_lambda(const DeviceMatrix& X, const Covariance& k, double beta);
   Eigen::VectorXd row_weights(Eigen::MatrixXd* dY, Eigen::VectorXd& w);
-  Index M_ = -1;
+  Index M_ = -1, q_ = -1;
   RowShare* share_ = nullptr;
+  bool unfused_ready_ = false;
+  std::unique_ptr<compute::FitcPasses> passes_;   // the backend's fused passes (null: none)
+  std::optional<FusedFitcKernel> fused_kernel_;   // the kernel as their cross form, when fused
+  DeviceMatrix dXs_d_, dZs_d_, dY_d_;  // fused: dX nobody asked for (N x q), dZ (M x q), dY (N x D)
   FitcInducing inducing_;
   FitcFactors factors_;
   // Per-row factors of this likelihood's rows, from stage 2 for stage 4.
   Eigen::VectorXd lambda_, inv_lambda_;  // lambda_i and 1 / lambda_i (N)
-  // Device workspace, allocated once per M; each buffer holds one quantity.
+  // Device workspace, allocated once per M (the M x N ones only for the unfused stages);
+  // each buffer holds one quantity.
   DeviceMatrix Kuu_d_, Linv_d_, Ainv_d_, VLV_d_, VwV_d_, GKuu_d_;   // M x M
   DeviceMatrix Kuf_d_, V_d_;     // K_uf, V = L_uu^-1 K_uf                          (M x N)
   DeviceMatrix VLh_d_, VL_d_;    // V Lambda^-1/2, V Lambda^-1

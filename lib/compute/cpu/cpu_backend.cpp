@@ -29,19 +29,29 @@ DeviceMatrix CpuBackend::allocate(Index rows, Index cols) {
     shape_error("allocate", "negative shape " + shape_str(rows, cols));
   auto s = std::make_shared<CpuStorage>();
   s->m.resize(rows, cols);
+  ++counts_.allocations;
   return DeviceMatrix(this, rows, cols, std::move(s));
 }
 
 DeviceMatrix CpuBackend::upload(const Eigen::Ref<const MatrixXd>& h) {
   auto s = std::make_shared<CpuStorage>();
   s->m = h;
+  ++counts_.allocations;
+  ++counts_.uploads;
+  counts_.bytes_up += static_cast<long>(h.size() * sizeof(double));
   return DeviceMatrix(this, h.rows(), h.cols(), std::move(s));
 }
 
-void CpuBackend::download(const DeviceMatrix& m, MatrixXd& h) { h = host(m, "download", "m"); }
+void CpuBackend::download(const DeviceMatrix& m, MatrixXd& h) {
+  h = host(m, "download", "m");
+  ++counts_.downloads;
+  counts_.bytes_down += static_cast<long>(h.size() * sizeof(double));
+}
 
 void CpuBackend::write(const Eigen::Ref<const MatrixXd>& h, DeviceMatrix& m) {
   MatrixXd& d = host(m, "write", "m");
+  ++counts_.uploads;
+  counts_.bytes_up += static_cast<long>(h.size() * sizeof(double));
   if (h.rows() != m.rows() || h.cols() != m.cols())
     shape_error("write", "host matrix is " + shape_str(h.rows(), h.cols()) +
                              ", device matrix m is " + shape_str(m));

@@ -24,4 +24,21 @@ T device_value(cl_device_id d, cl_device_info what) {
 }
 bool has_fp64(cl_device_id d);
 
+// Kernel arguments: values by type, local memory by size (set_args(k, a0, a1, ...)).
+struct LocalBytes {
+  std::size_t bytes;
+};
+inline void set_arg(cl_kernel k, cl_uint i, const LocalBytes& l) {
+  check(clSetKernelArg(k, i, l.bytes, nullptr), "clSetKernelArg (local)");
+}
+template <class T>
+void set_arg(cl_kernel k, cl_uint i, const T& v) {
+  check(clSetKernelArg(k, i, sizeof(T), &v), "clSetKernelArg");
+}
+template <class... A>
+void set_args(cl_kernel k, const A&... a) {
+  cl_uint i = 0;
+  (set_arg(k, i++, a), ...);
+}
+
 }  // namespace tclvm::compute::cl

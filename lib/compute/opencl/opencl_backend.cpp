@@ -9,6 +9,7 @@
 #include "compute/checks.h"
 #include "compute/devices.h"
 #include "compute/embedded_kernels.h"
+#include "compute/opencl/fitc_passes.h"
 #include "compute/opencl/tuning.h"
 
 namespace tclvm::compute {
@@ -30,24 +31,11 @@ struct ClStorage final : DeviceMatrix::Storage {
 
 std::size_t round_up(std::size_t n, std::size_t m) { return (n + m - 1) / m * m; }
 
-// Kernel arguments: values by type, local memory by size.
-struct LocalBytes {
-  std::size_t bytes;
-};
-void set_arg(cl_kernel k, cl_uint i, const LocalBytes& l) {
-  cl::check(clSetKernelArg(k, i, l.bytes, nullptr), "clSetKernelArg (local)");
-}
-template <class T>
-void set_arg(cl_kernel k, cl_uint i, const T& v) {
-  cl::check(clSetKernelArg(k, i, sizeof(T), &v), "clSetKernelArg");
-}
-template <class... A>
-void set_args(cl_kernel k, const A&... a) {
-  cl_uint i = 0;
-  (set_arg(k, i++, a), ...);
-}
+using cl::LocalBytes;
+using cl::set_args;
 
-void check_clblast(clblast::StatusCode s, const char* routine) {
+void check_clblast(BackendCounts& counts, clblast::StatusCode s, const char* routine) {
+  ++counts.launches;
   if (s != clblast::StatusCode::kSuccess)
     throw Error(std::string("compute::") + routine + ": CLBlast failed with status " +
                 std::to_string(static_cast<int>(s)));
@@ -65,19 +53,6 @@ std::string available_devices() {
     s += " " + d.spec() + " (" + d.device_name + ", fp64 " + (d.fp64 ? "yes" : "no") + ")";
   return s;
 }
-
-// A small read-only buffer holding w, for the kernels' __constant argument.
-struct WeightBuffer {
-  cl_mem mem = nullptr;
-  WeightBuffer(cl_context ctx, const Eigen::VectorXd& w) {
-    cl_int err = CL_SUCCESS;
-    mem = clCreateBuffer(ctx, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR,
-                         sizeof(double) * std::max<Index>(1, w.size()),
-                         const_cast<double*>(w.data()), &err);
-    cl::check(err, "clCreateBuffer (weights)");
-  }
-  ~WeightBuffer() { clReleaseMemObject(mem); }  // OpenCL keeps it alive for queued kernels
-};
 
 }  // namespace
 
@@ -132,7 +107,10 @@ OpenClBackend::OpenClBackend(int platform, int device) {
   const std::size_t len = source.size();
   program_ = clCreateProgramWithSource(context_, 1, &src, &len, &err);
   cl::check(err, "clCreateProgramWithSource");
-  const std::string options = "-cl-std=CL1.2 -DTCLVM_QCHUNK=" + std::to_string(kQChunk);
+  const std::string dev_name = cl::device_string(device_, CL_DEVICE_NAME);
+  fitc_tuning_ = compute::fitc_tuning(dev_name, cl::device_value<cl_device_type>(device_, CL_DEVICE_TYPE) & CL_DEVICE_TYPE_GPU);
+  const std::string options = "-cl-std=CL1.2 -DTCLVM_QCHUNK=" + std::to_string(kQChunk) +
+                              " -DTCLVM_FITC_ROWS=" + std::to_string(fitc_tuning_.rows);
   const auto t0 = std::chrono::steady_clock::now();
   err = clBuildProgram(program_, 1, &device_, options.c_str(), nullptr, nullptr);
   build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -145,7 +123,6 @@ OpenClBackend::OpenClBackend(int platform, int device) {
                 "); compiler log:\n" + log);
   }
 
-  const std::string dev_name = cl::device_string(device_, CL_DEVICE_NAME);
   const std::string tuning = apply_tuning(device_, dev_name);
   char buf[512];
   std::snprintf(buf, sizeof buf, "%s: %s (%s), %u compute units, %.1f GiB, %s; %s", name().c_str(),
@@ -160,6 +137,7 @@ OpenClBackend::~OpenClBackend() {
   if (queue_) clFinish(queue_);
   for (auto& [n, k] : kernels_) clReleaseKernel(k);
   if (scratch_) clReleaseMemObject(scratch_);
+  if (weights_) clReleaseMemObject(weights_);
   if (program_) clReleaseProgram(program_);
   if (queue_) clReleaseCommandQueue(queue_);
   if (context_) clReleaseContext(context_);
@@ -183,6 +161,7 @@ void OpenClBackend::launch(cl_kernel k, std::size_t dims, const std::size_t* glo
                            const std::size_t* local) {
   for (std::size_t d = 0; d < dims; ++d)
     if (global[d] == 0) return;  // an empty matrix: nothing to do
+  ++counts_.launches;
   cl::check(clEnqueueNDRangeKernel(queue_, k, static_cast<cl_uint>(dims), nullptr, global, local, 0,
                                    nullptr, nullptr),
             "clEnqueueNDRangeKernel");
@@ -198,9 +177,44 @@ cl_mem OpenClBackend::scratch(std::size_t doubles) {
     cl_int err = CL_SUCCESS;
     scratch_size_ = std::max<std::size_t>(doubles, 1024);
     scratch_ = clCreateBuffer(context_, CL_MEM_READ_WRITE, scratch_size_ * sizeof(double), nullptr, &err);
+    ++counts_.allocations;
     cl::check(err, "clCreateBuffer (scratch)");
   }
   return scratch_;
+}
+
+cl_mem OpenClBackend::weights(const Eigen::VectorXd& w) {
+  const std::size_t n = static_cast<std::size_t>(std::max<Index>(1, w.size()));
+  if (n > weights_size_) {  // made once (per larger q), then rewritten: no buffer per call
+    if (weights_) {
+      clFinish(queue_);
+      clReleaseMemObject(weights_);
+    }
+    cl_int err = CL_SUCCESS;
+    weights_ = clCreateBuffer(context_, CL_MEM_READ_ONLY, n * sizeof(double), nullptr, &err);
+    cl::check(err, "clCreateBuffer (weights)");
+    ++counts_.allocations;
+    weights_size_ = n;
+  }
+  if (w.size() > 0) {
+    // Blocking: w is the caller's temporary. The in-order queue runs it after the kernels
+    // already queued that read the previous weights.
+    cl::check(clEnqueueWriteBuffer(queue_, weights_, CL_TRUE, 0, w.size() * sizeof(double), w.data(), 0, nullptr,
+                                   nullptr),
+              "clEnqueueWriteBuffer (weights)");
+    ++counts_.uploads;
+    counts_.bytes_up += static_cast<long>(w.size() * sizeof(double));
+  }
+  return weights_;
+}
+
+Index OpenClBackend::compute_units() const {
+  return cl::device_value<cl_uint>(device_, CL_DEVICE_MAX_COMPUTE_UNITS);
+}
+
+std::unique_ptr<FitcPasses> OpenClBackend::make_fitc_passes(const Eigen::MatrixXd& Y, Index M, Index q) {
+  if (!fitc_tuning_.fused || q < 1 || q > 8) return nullptr;  // 8: TCLVM_FITC_QMAX
+  return std::make_unique<OpenClFitcPasses>(*this, Y, M, q, fitc_tuning_);
 }
 
 cl_mem OpenClBackend::buffer(const DeviceMatrix& m, const char* op, const char* arg) const {
@@ -218,6 +232,7 @@ DeviceMatrix OpenClBackend::allocate(Index rows, Index cols) {
   cl_int err = CL_SUCCESS;
   const std::size_t n = static_cast<std::size_t>(std::max<Index>(1, rows * cols));
   s->mem = clCreateBuffer(context_, CL_MEM_READ_WRITE, n * sizeof(double), nullptr, &err);
+  ++counts_.allocations;
   if (err != CL_SUCCESS)
     throw Error("compute::allocate: cannot allocate " + shape_str(rows, cols) + " doubles on " +
                 name() + ": " + cl::error_name(err));
@@ -234,6 +249,7 @@ DeviceMatrix OpenClBackend::upload(const Eigen::Ref<const Eigen::MatrixXd>& host
   cl_int err = CL_SUCCESS;
   const std::size_t n = static_cast<std::size_t>(std::max<Index>(1, host.size()));
   s->mem = clCreateBuffer(context_, CL_MEM_READ_WRITE, n * sizeof(double), nullptr, &err);
+  ++counts_.allocations;
   if (err != CL_SUCCESS)
     throw Error("compute::upload: cannot allocate " + shape_str(host.rows(), host.cols()) + " doubles on " +
                 name() + ": " + cl::error_name(err));
@@ -248,6 +264,8 @@ void OpenClBackend::write(const Eigen::Ref<const Eigen::MatrixXd>& host, DeviceM
     shape_error("write", "host matrix is " + shape_str(host.rows(), host.cols()) +
                              ", device matrix m is " + shape_str(m));
   if (m.size() == 0) return;
+  ++counts_.uploads;
+  counts_.bytes_up += static_cast<long>(m.size() * sizeof(double));
   if (host.outerStride() == host.rows()) {
     cl::check(clEnqueueWriteBuffer(queue_, b, CL_TRUE, 0, m.size() * sizeof(double), host.data(), 0,
                                    nullptr, nullptr),
@@ -264,6 +282,8 @@ void OpenClBackend::download(const DeviceMatrix& m, Eigen::MatrixXd& host) {
   cl_mem b = buffer(m, "download", "m");
   host.resize(m.rows(), m.cols());
   if (m.size() == 0) return;
+  ++counts_.downloads;
+  counts_.bytes_down += static_cast<long>(m.size() * sizeof(double));
   cl::check(clEnqueueReadBuffer(queue_, b, CL_TRUE, 0, m.size() * sizeof(double), host.data(), 0,
                                 nullptr, nullptr),
             "clEnqueueReadBuffer");
@@ -308,12 +328,13 @@ void OpenClBackend::gemm(Transpose ta, Transpose tb, double alpha, const DeviceM
     const std::size_t b_stride = tb == Transpose::No ? kp : kp * B.rows();
     cl_int err = CL_SUCCESS;
     cl_mem stack = clCreateBuffer(context_, CL_MEM_READ_WRITE, sizeof(double) * m * n * slices, nullptr, &err);
+    ++counts_.allocations;
     cl::check(err, "clCreateBuffer (gemm slices)");
     struct Release {
       cl_mem mem;
       ~Release() { clReleaseMemObject(mem); }
     } release{stack};
-    check_clblast(clblast::GemmStridedBatched<double>(clblast::Layout::kColMajor, to_clblast(ta), to_clblast(tb), m,
+    check_clblast(counts_, clblast::GemmStridedBatched<double>(clblast::Layout::kColMajor, to_clblast(ta), to_clblast(tb), m,
                                                       n, kp, alpha, a, 0, A.rows(), a_stride, b, 0, B.rows(),
                                                       b_stride, 0.0, stack, 0, m, m * n, slices, &queue_, nullptr),
                   "gemm (sliced)");
@@ -324,12 +345,12 @@ void OpenClBackend::gemm(Transpose ta, Transpose tb, double alpha, const DeviceM
     const double one = 1;
     cl::check(clEnqueueFillBuffer(queue_, ones, &one, sizeof one, 0, slices * sizeof(double), 0, nullptr, nullptr),
               "clEnqueueFillBuffer");
-    check_clblast(clblast::Gemv<double>(clblast::Layout::kColMajor, clblast::Transpose::kNo, m * n, slices, 1.0,
+    check_clblast(counts_, clblast::Gemv<double>(clblast::Layout::kColMajor, clblast::Transpose::kNo, m * n, slices, 1.0,
                                         stack, 0, m * n, ones, 0, 1, beta, c, 0, 1, &queue_, nullptr),
                   "gemm (slice sum)");
     if (rest > 0) {  // the last k - slices kp terms
       const std::size_t a_off = slices * a_stride, b_off = slices * b_stride;
-      check_clblast(clblast::Gemm<double>(clblast::Layout::kColMajor, to_clblast(ta), to_clblast(tb), m, n, rest,
+      check_clblast(counts_, clblast::Gemm<double>(clblast::Layout::kColMajor, to_clblast(ta), to_clblast(tb), m, n, rest,
                                           alpha, a, a_off, A.rows(), b, b_off, B.rows(), 1.0, c, 0, C.rows(),
                                           &queue_, nullptr),
                     "gemm (slice rest)");
@@ -337,7 +358,7 @@ void OpenClBackend::gemm(Transpose ta, Transpose tb, double alpha, const DeviceM
     clFinish(queue_);  // the stack is released on return
     return;
   }
-  check_clblast(clblast::Gemm<double>(clblast::Layout::kColMajor, to_clblast(ta), to_clblast(tb), m, n, k,
+  check_clblast(counts_, clblast::Gemm<double>(clblast::Layout::kColMajor, to_clblast(ta), to_clblast(tb), m, n, k,
                                       alpha, a, 0, A.rows(), b, 0, B.rows(), beta, c, 0, C.rows(), &queue_,
                                       nullptr),
                 "gemm");
@@ -353,7 +374,7 @@ void OpenClBackend::syrk(Transpose t, double alpha, const DeviceMatrix& A, doubl
     if (beta == 0) fill(0, C); else scale(beta, C);
     return;
   }
-  check_clblast(clblast::Syrk<double>(clblast::Layout::kColMajor, clblast::Triangle::kLower, to_clblast(t), n,
+  check_clblast(counts_, clblast::Syrk<double>(clblast::Layout::kColMajor, clblast::Triangle::kLower, to_clblast(t), n,
                                       k, alpha, a, 0, A.rows(), beta, c, 0, n, &queue_, nullptr),
                 "syrk");
   // CLBlast writes the lower triangle only; the interface promises both.
@@ -374,7 +395,7 @@ void OpenClBackend::gemv(Transpose t, double alpha, const DeviceMatrix& A, const
     return;
   }
   if (beta == 0) fill(0, y);  // CLBlast's gemv reads y even when beta = 0 (NaN * 0 = NaN)
-  check_clblast(clblast::Gemv<double>(clblast::Layout::kColMajor, to_clblast(t), A.rows(), A.cols(), alpha, a,
+  check_clblast(counts_, clblast::Gemv<double>(clblast::Layout::kColMajor, to_clblast(t), A.rows(), A.cols(), alpha, a,
                                       0, A.rows(), xb, 0, 1, beta, yb, 0, 1, &queue_, nullptr),
                 "gemv");
 }
@@ -386,7 +407,7 @@ void OpenClBackend::trsm_lower(Transpose t, const DeviceMatrix& L, DeviceMatrix&
     shape_error("trsm_lower", "B is " + shape_str(B) + ", expected " + std::to_string(L.rows()) +
                                   " rows (L is " + shape_str(L) + ")");
   if (B.size() == 0) return;
-  check_clblast(clblast::Trsm<double>(clblast::Layout::kColMajor, clblast::Side::kLeft, clblast::Triangle::kLower,
+  check_clblast(counts_, clblast::Trsm<double>(clblast::Layout::kColMajor, clblast::Side::kLeft, clblast::Triangle::kLower,
                                       to_clblast(t), clblast::Diagonal::kNonUnit, B.rows(), B.cols(), 1.0, l, 0,
                                       L.rows(), b, 0, B.rows(), &queue_, nullptr),
                 "trsm_lower");
@@ -460,6 +481,8 @@ double OpenClBackend::reduce(long count, long stride, int mode, cl_mem A, cl_mem
   const std::size_t g = groups * kLocal;
   launch(k, 1, &g, &kLocal);
   std::vector<double> host(groups);
+  ++counts_.downloads;
+  counts_.bytes_down += static_cast<long>(groups * sizeof(double));
   cl::check(clEnqueueReadBuffer(queue_, partial, CL_TRUE, 0, groups * sizeof(double), host.data(), 0,
                                 nullptr, nullptr),
             "clEnqueueReadBuffer (partial sums)");
@@ -508,10 +531,10 @@ void OpenClBackend::sqexp_cross(const DeviceMatrix& X, const DeviceMatrix& Z,
   check_sqexp("sqexp_cross", X, Z, w, variance);
   require_shape("sqexp_cross", "K", K, X.rows(), Z.rows());
   if (K.size() == 0) return;
-  WeightBuffer wb(context_, w);
+  cl_mem wb = weights(w);
   cl_kernel k = kernel("tclvm_sqexp_cross");
   set_args(k, static_cast<cl_long>(X.rows()), static_cast<cl_long>(Z.rows()), static_cast<cl_int>(X.cols()), x,
-           z, wb.mem, variance, kb);
+           z, wb, variance, kb);
   const std::size_t items = (X.rows() + kRows - 1) / kRows;
   const std::size_t global[2] = {round_up(items, kLocal), static_cast<std::size_t>(Z.rows())},
                     local[2] = {kLocal, 1};
@@ -536,7 +559,7 @@ void OpenClBackend::sqexp_contract(const DeviceMatrix& X, const DeviceMatrix& Z,
     shape_error("sqexp_contract", "dw has " + std::to_string(dw->size()) + " entries, expected " +
                                       std::to_string(q));
   if (n == 0 || m == 0) return;
-  WeightBuffer wb(context_, w);
+  cl_mem wb = weights(w);
 
   // dX: one work-item per row, private sums over j.
   if (dX) {
@@ -545,7 +568,7 @@ void OpenClBackend::sqexp_contract(const DeviceMatrix& X, const DeviceMatrix& Z,
     for (int d0 = 0; d0 < q; d0 += kQChunk) {
       const cl_int dc = std::min(kQChunk, q - d0);
       set_args(k, static_cast<cl_long>(n), static_cast<cl_long>(m), static_cast<cl_int>(q),
-               static_cast<cl_int>(d0), dc, x, z, wb.mem, variance, g, dx);
+               static_cast<cl_int>(d0), dc, x, z, wb, variance, g, dx);
       launch(k, 1, &global, &kLocal);
     }
   }
@@ -562,17 +585,19 @@ void OpenClBackend::sqexp_contract(const DeviceMatrix& X, const DeviceMatrix& Z,
     const std::size_t nv = 2 * dc + 1, block = static_cast<std::size_t>(m) * B;
     cl_mem partial = scratch(nv * block);
     set_args(kp, static_cast<cl_long>(n), static_cast<cl_long>(m), static_cast<cl_int>(q), static_cast<cl_int>(d0),
-             static_cast<cl_int>(dc), x, z, wb.mem, variance, g, partial, LocalBytes{nv * kLocal * sizeof(double)});
+             static_cast<cl_int>(dc), x, z, wb, variance, g, partial, LocalBytes{nv * kLocal * sizeof(double)});
     const std::size_t global[2] = {B * kLocal, static_cast<std::size_t>(m)}, local[2] = {kLocal, 1};
     launch(kp, 2, global, local);
     if (dZ) {
-      set_args(kz, static_cast<cl_long>(m), static_cast<cl_long>(B), static_cast<cl_int>(d0), partial, wb.mem, dz);
+      set_args(kz, static_cast<cl_long>(m), static_cast<cl_long>(B), static_cast<cl_int>(d0), partial, wb, dz);
       const std::size_t gz[2] = {round_up(m, kLocal), static_cast<std::size_t>(dc)}, lz[2] = {kLocal, 1};
       launch(kz, 2, gz, lz);
     }
     if (dw || (dvariance && d0 == 0)) {
       // The w and variance partial sums (dc + 1 blocks of m B) are few: add them on the host.
       host.resize((dc + 1) * block);
+      ++counts_.downloads;
+      counts_.bytes_down += static_cast<long>(host.size() * sizeof(double));
       cl::check(clEnqueueReadBuffer(queue_, partial, CL_TRUE, dc * block * sizeof(double),
                                     host.size() * sizeof(double), host.data(), 0, nullptr, nullptr),
                 "clEnqueueReadBuffer (partial sums)");
@@ -599,10 +624,10 @@ void OpenClBackend::profile_cross(const Profile& p, const DeviceMatrix& X, const
   check_sqexp("stationary_cross", X, Z, w, variance);
   require_shape("stationary_cross", "K", K, X.rows(), Z.rows());
   if (K.size() == 0) return;
-  WeightBuffer wb(context_, w);
+  cl_mem wb = weights(w);
   cl_kernel k = kernel("tclvm_profile_cross");
   set_args(k, static_cast<cl_long>(X.rows()), static_cast<cl_long>(Z.rows()), static_cast<cl_int>(X.cols()), x, z,
-           wb.mem, variance, static_cast<cl_int>(p.kind), p.alpha, kb);
+           wb, variance, static_cast<cl_int>(p.kind), p.alpha, kb);
   const std::size_t global[2] = {round_up(X.rows(), kLocal), static_cast<std::size_t>(Z.rows())},
                     local[2] = {kLocal, 1};
   launch(k, 2, global, local);
@@ -624,10 +649,10 @@ void OpenClBackend::profile_contract(const Profile& p, const DeviceMatrix& X, co
   if (dw && dw->size() != q)
     shape_error(op, "dw has " + std::to_string(dw->size()) + " entries, expected " + std::to_string(q));
   if (n == 0 || m == 0) return;
-  WeightBuffer wb(context_, w);
+  cl_mem wb = weights(w);
   DeviceMatrix T = allocate(n, m), GF = allocate(n, m), GA = allocate(n, m);
   cl_kernel ks = kernel("tclvm_profile_slope");
-  set_args(ks, static_cast<cl_long>(n), static_cast<cl_long>(m), static_cast<cl_int>(q), x, z, wb.mem, variance,
+  set_args(ks, static_cast<cl_long>(n), static_cast<cl_long>(m), static_cast<cl_int>(q), x, z, wb, variance,
            static_cast<cl_int>(p.kind), p.alpha, g, buffer(T, op, "T"), buffer(GF, op, "GF"), buffer(GA, op, "GA"));
   const std::size_t global[2] = {round_up(n, kLocal), static_cast<std::size_t>(m)}, local[2] = {kLocal, 1};
   launch(ks, 2, global, local);

@@ -8,6 +8,7 @@
 
 #include "compute/backend.h"
 #include "compute/opencl/cl_util.h"
+#include "compute/opencl/tuning.h"
 
 namespace tclvm::compute {
 
@@ -31,6 +32,8 @@ class OpenClBackend final : public Backend {
   void copy(const DeviceMatrix& src, DeviceMatrix& dst) override;
   void fill(double value, DeviceMatrix& m) override;
   void finish() override;
+  std::unique_ptr<FitcPasses> make_fitc_passes(const Eigen::MatrixXd& Y, Index M, Index q) override;
+  const FitcTuning& fitc_tuning() const { return fitc_tuning_; }
 
   void gemm(Transpose ta, Transpose tb, double alpha, const DeviceMatrix& A,
             const DeviceMatrix& B, double beta, DeviceMatrix& C) override;
@@ -74,10 +77,14 @@ class OpenClBackend final : public Backend {
   cl_mem buffer(const DeviceMatrix& m, const char* op, const char* arg) const;
   // Seconds the program build took (PoCL: seconds cold, fast from its kernel cache).
   double build_seconds() const { return build_seconds_; }
-
- private:
+  Index compute_units() const;
+  // For the launchers beside this file (fitc_passes.cpp): a kernel of the program, and its
+  // launch (counted; a zero global size launches nothing).
   cl_kernel kernel(const char* name);
   void launch(cl_kernel k, std::size_t dims, const std::size_t* global, const std::size_t* local);
+
+ private:
+  cl_mem weights(const Eigen::VectorXd& w);  // w in the backend's one small weights buffer
   double reduce(long count, long stride, int mode, cl_mem A, cl_mem B);
   cl_mem scratch(std::size_t doubles);  // a reused device buffer of at least that size
 
@@ -89,6 +96,9 @@ class OpenClBackend final : public Backend {
   std::map<std::string, cl_kernel> kernels_;
   cl_mem scratch_ = nullptr;
   std::size_t scratch_size_ = 0;
+  cl_mem weights_ = nullptr;
+  std::size_t weights_size_ = 0;
+  FitcTuning fitc_tuning_;
   std::string description_;
   double build_seconds_ = 0;
 };

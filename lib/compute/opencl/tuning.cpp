@@ -97,4 +97,51 @@ std::string apply_tuning(cl_device_id device, const std::string& device_name) {
   return summary;
 }
 
+const std::vector<FitcTuning>& builtin_fitc_tuning() {
+  static const std::vector<FitcTuning> table = {
+      // PoCL's CPU device: a work-group runs on one thread, so one work-item per group and
+      // a few per core (load balance over the row steps); 32 rows per step keep a step's
+      // workspace (6 x 32 x M doubles) in L2 for M up to ~500.
+      {"pthread", 32, 4, 1, true, "built-in PoCL-CPU row"},
+      {"cpu", 32, 4, 1, true, "built-in CPU row"},
+      // A GPU needs many more work-items; untuned here (no GPU on this project's machine).
+      {"gpu", 32, 64, 32, true, "built-in GPU row (untuned)"},
+      {"*", 32, 4, 1, true, "built-in default"},
+  };
+  return table;
+}
+
+FitcTuning fitc_tuning(const std::string& device_name, bool is_gpu) {
+  FitcTuning t;
+  for (const auto& r : builtin_fitc_tuning()) {
+    const bool match = r.device_match == "*" || (r.device_match == "gpu" && is_gpu) ||
+                       (r.device_match == "cpu" && !is_gpu) || device_name.find(r.device_match) != std::string::npos;
+    if (match) {
+      t = r;
+      break;
+    }
+  }
+  const char* env = std::getenv("TCLVM_FITC_TUNING");
+  if (!env || !*env) return t;
+  std::istringstream ss(env);
+  std::string word;
+  while (ss >> word) {
+    const auto eq = word.find('=');
+    const std::string key = word.substr(0, eq), value = eq == std::string::npos ? "" : word.substr(eq + 1);
+    if (value.empty() || value.find_first_not_of("0123456789") != std::string::npos)
+      throw Error("TCLVM_FITC_TUNING: expected NAME=VALUE with a non-negative integer, got '" + word +
+                  "' (names: rows, items, local, fused)");
+    const int v = std::stoi(value);
+    if (key == "rows" && v >= 8 && v % 8 == 0) t.rows = v;
+    else if (key == "items" && v >= 1) t.items_per_unit = v;
+    else if (key == "local" && v >= 1) t.local = v;
+    else if (key == "fused" && v <= 1) t.fused = v == 1;
+    else
+      throw Error("TCLVM_FITC_TUNING: '" + word +
+                  "' is not valid (rows: a multiple of 8; items, local: >= 1; fused: 0 or 1)");
+  }
+  t.origin += " + $TCLVM_FITC_TUNING";
+  return t;
+}
+
 }  // namespace tclvm::compute

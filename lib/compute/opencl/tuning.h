@@ -37,4 +37,18 @@ std::vector<TuningRow> read_tuning_file(const std::string& path);
 // Returns a one-line summary ("Xgemm: built-in pthread row; XgemmDirect: CLBlast default").
 std::string apply_tuning(cl_device_id device, const std::string& device_name);
 
+// Launch geometry and knobs of the fused FITC passes (kernels/fitc_*.cl), per device class.
+struct FitcTuning {
+  std::string device_match;  // substring of CL_DEVICE_NAME, or "gpu" / "cpu" (the device type), or "*"
+  int rows = 32;             // TCLVM_FITC_ROWS: rows per step of a work-item (a multiple of 8)
+  int items_per_unit = 4;    // work-items, each with its own partial sums, per compute unit
+  int local = 1;             // work-group size
+  bool fused = true;         // false: the likelihood's unfused stages (before/after timings)
+  std::string origin;        // "built-in ..." or "$TCLVM_FITC_TUNING"
+};
+const std::vector<FitcTuning>& builtin_fitc_tuning();
+// The first built-in row for the device, with $TCLVM_FITC_TUNING applied over it: words
+// "rows=R items=I local=L fused=0|1" (throws tclvm::Error naming a bad word).
+FitcTuning fitc_tuning(const std::string& device_name, bool is_gpu);
+
 }  // namespace tclvm::compute

@@ -1,0 +1,60 @@
+#pragma once
+// Fused FITC row passes on a backend (kernels/fitc_statistics.cl, kernels/fitc_gradient.cl):
+// the sums over data rows of a FITC evaluation (likelihood/fitc_factors.h) computed in two
+// passes that recompute K_uf for a block of rows at a time, so that no N x M matrix exists
+// and nothing but M x M / M x D results crosses to the host. A backend without them (the
+// CPU backend, whose unfused products are the reference) returns none from
+// Backend::make_fitc_passes, and the likelihood runs its unfused stages.
+//
+// The covariance is the squared-exponential family plus a constant, written as
+//   k(z, x) = variance exp(-0.5 sum_d w[d] (z_d - x_d)^2) + bias     (cross block)
+// (diag K_ff comes from the covariance itself, so white noise is any kernel's business).
+#include <Eigen/Dense>
+
+namespace tclvm::compute {
+
+class DeviceMatrix;
+using Index = Eigen::Index;
+
+struct FitcCrossForm {
+  Eigen::VectorXd w;    // per-dimension weights (q)
+  double variance = 1;  // of the squared-exponential part
+  double bias = 0;      // the constant part
+};
+
+// Sums over rows of the statistics pass (the definitions: likelihood/fitc_factors.h).
+struct FitcPassStatistics {
+  Eigen::MatrixXd VLV, VLY;  // M x M (symmetric), M x D
+  double yLy = 0, log_det_lambda = 0;
+  double min_lambda = 0;     // the smallest lambda_r (NaN when one is NaN) ...
+  Index min_row = -1;        // ... and its row
+};
+
+// Raw contractions of the gradient pass with G_uf = dL/dK_uf, and its sums over rows.
+struct FitcPassGradient {
+  Eigen::MatrixXd VwV;  // sum_r w_r v_r v_r^T (M x M, symmetric)
+  Eigen::MatrixXd dZ;   // dL/dZ through K_uf (M x q)
+  Eigen::VectorXd dw;   // dL/dw[d] (q)
+  double sum_GK = 0;    // sum G_uf .* K_rbf  (= variance dL/dvariance)
+  double sum_G = 0;     // sum G_uf           (= dL/dbias)
+  double sum_g = 0;     // sum_r g_r
+};
+
+class FitcPasses {
+ public:
+  virtual ~FitcPasses() = default;
+  // The outputs Y (N x D) are the passes' own copy; set_outputs replaces them (same shape).
+  virtual void set_outputs(const Eigen::MatrixXd& Y) = 0;
+  // X (N x q), Z (M x q) and dKff = diag K_ff (N x 1) on this backend; Linv = L_uu^-1.
+  // Keeps what the gradient pass needs of this call.
+  virtual FitcPassStatistics statistics(const DeviceMatrix& X, const DeviceMatrix& Z, const FitcCrossForm& k,
+                                        const Eigen::MatrixXd& Linv, const DeviceMatrix& dKff, double inv_beta) = 0;
+  // After statistics() at the same parameters, with A^-1 (M x M), c = A^-1 VLY and
+  // Valpha = V alpha (M x D): ACCUMULATES dX (N x q) through K_uf, writes g (N x 1) and,
+  // when dY is non-null, dY = C^-1 Y (N x D).
+  virtual FitcPassGradient gradient(const Eigen::MatrixXd& Ainv, const Eigen::MatrixXd& c,
+                                    const Eigen::MatrixXd& Valpha, DeviceMatrix& dX, DeviceMatrix& g,
+                                    DeviceMatrix* dY) = 0;
+};
+
+}  // namespace tclvm::compute
