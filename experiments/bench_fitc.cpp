@@ -63,7 +63,7 @@ model::ModelConfig table1_config(long M) {
   model::ModelConfig c;
   c.latent_dim = 3;
   c.inducing = M;
-  c.mapping.approx = "fitc";
+  c.mapping.approx = model::Approximation::Fitc;
   return c;
 }
 

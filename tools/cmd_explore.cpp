@@ -171,7 +171,7 @@ int run_explore(const Args& args) {
   const Eigen::MatrixXd &U = post.inputs, &W = post.weights, &Q = post.Q;
   const std::string what = model_path;
   const std::string posterior = JsonObject()
-                                    .add("approx", json_string(m->mapping().config().approx))
+                                    .add("approx", json_string(model::to_string(m->mapping().config().approx)))
                                     .add("kernel", kernel_json(m->mapping().kernel()))
                                     .add("U", json_matrix(U, what + " inputs U"))
                                     .add("W", json_matrix(W, what + " weights W"))
@@ -233,7 +233,7 @@ int run_explore(const Args& args) {
   write_file_atomically(file.string(), page, "HTML page");
   std::printf("wrote %s (%ld training points, q = %ld, %ld %s inputs, %zu trajector%s, %.0f kB): open it in a browser\n",
               file.string().c_str(), static_cast<long>(m->X().rows()), static_cast<long>(q), static_cast<long>(U.rows()),
-              m->mapping().config().approx.c_str(), paths.size(), paths.size() == 1 ? "y" : "ies",
+              model::to_string(m->mapping().config().approx).c_str(), paths.size(), paths.size() == 1 ? "y" : "ies",
               page.size() / 1024.0);
   if (page.size() > (50u << 20))
     std::printf("note: the page is large because the posterior is expressed on %ld inputs (Q is %ld x %ld); browsers "

@@ -116,9 +116,10 @@ void check_resume_flags(const po::variables_map& vm, const model::LatentVariable
   };
   const auto& c = m.config();
   contradicts("latent-dim", std::to_string(cfg.latent_dim), std::to_string(c.latent_dim));
-  contradicts("approx", cfg.approx, c.mapping.approx);
-  if (c.mapping.approx == "fitc") contradicts("inducing", std::to_string(cfg.inducing), std::to_string(c.inducing));
-  contradicts("init", cfg.init, c.init);
+  contradicts("approx", cfg.approx, model::to_string(c.mapping.approx));
+  if (c.mapping.approx == model::Approximation::Fitc)
+    contradicts("inducing", std::to_string(cfg.inducing), std::to_string(c.inducing));
+  contradicts("init", cfg.init, model::to_string(c.init));
   contradicts("seed", std::to_string(cfg.seed), std::to_string(c.seed));
   contradicts("beta", std::to_string(cfg.beta), std::to_string(c.mapping.beta));
   if (cfg.free_inducing && c.tie_inducing)
@@ -258,9 +259,9 @@ int run_train(const Args& args) {
                 static_cast<long>(Yraw.cols()), ds.trials.size());
   }
   const auto& c = m->config();
-  std::printf("model: %s, q = %ld, %s, kernel %s, %ld parameters, backend %s\n", c.mapping.approx.c_str(),
-              static_cast<long>(c.latent_dim),
-              c.mapping.approx == "fitc" ? (std::to_string(c.inducing) + (c.tie_inducing ? " tied" : " free") + " inducing points").c_str() : "exact",
+  std::printf("model: %s, q = %ld, %s, kernel %s, %ld parameters, backend %s\n",
+              model::to_string(c.mapping.approx).c_str(), static_cast<long>(c.latent_dim),
+              c.mapping.approx == model::Approximation::Fitc ? (std::to_string(c.inducing) + (c.tie_inducing ? " tied" : " free") + " inducing points").c_str() : "exact",
               c.mapping.kernel.c_str(), static_cast<long>(m->num_params()), backend->name().c_str());
   if (ranks) {
     ranks->attach(*backend, m.get());
@@ -285,7 +286,7 @@ int run_train(const Args& args) {
   if (const auto* d = m->find_term<const model::GpdmPrior>()) {
     std::string acts;
     for (const auto& a : d->activities()) acts += " " + a;
-    std::printf("dynamics: GPDM (%s%s) per activity:%s\n", d->config().approx.c_str(),
+    std::printf("dynamics: GPDM (%s%s) per activity:%s\n", model::to_string(d->config().approx).c_str(),
                 d->config().difference ? ", differences" : "", acts.c_str());
   }
   if (check) {
@@ -335,7 +336,7 @@ int run_train(const Args& args) {
                 out.c_str(), out.c_str(), iterations, checkpoint_every);
     return 130;
   }
-  return s.termination == "NUMERICAL_ERROR" || s.termination == "ERROR" ? 1 : 0;
+  return s.objective_failed() ? 1 : 0;
 }
 
 }  // namespace tclvm::cli

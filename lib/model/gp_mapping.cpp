@@ -28,7 +28,7 @@ GpMapping::GpMapping(compute::Backend& backend, const GpMappingConfig& config, c
   log_beta_ = std::log(config.beta);
   kernel_ = make_kernel(config.kernel, q);
   kparams_ = kernel_->params();
-  if (config.approx == "fitc") {
+  if (config.approx == Approximation::Fitc) {
     lik_ = std::make_unique<likelihood::FitcLikelihood>(backend, Y);
     if (!tied_.empty()) {
       for (Index i : tied_)
@@ -43,13 +43,11 @@ GpMapping::GpMapping(compute::Backend& backend, const GpMappingConfig& config, c
     M_ = Z_.rows();
     Zd_ = backend.allocate(M_, q);
     dZd_ = backend.allocate(M_, q);
-  } else if (config.approx == "full") {
+  } else {
     lik_ = std::make_unique<likelihood::FullGpLikelihood>(backend, Y);
     Z_.resize(0, q);
     tied_.clear();
     M_ = 0;
-  } else {
-    throw Error("GpMapping: approx '" + config.approx + "' (accepted: fitc, full)");
   }
   Xd_ = backend.allocate(N_, q);
   dXd_ = backend.allocate(N_, q);
@@ -165,7 +163,7 @@ void GpMapping::posterior(const Eigen::MatrixXd& X, Eigen::MatrixXd& U, Eigen::M
 void GpMapping::save(Archive& a) const {
   const std::string p = name() + ".";
   a.put(p + "kind", kind());
-  a.put(p + "approx", config_.approx);
+  a.put(p + "approx", to_string(config_.approx));
   a.put(p + "kernel", config_.kernel);
   a.put(p + "kernel_params", Eigen::MatrixXd(kparams_));
   std::string names;
@@ -184,7 +182,7 @@ std::unique_ptr<GpMapping> GpMapping::load(compute::Backend& backend, const Arch
                                            const Eigen::MatrixXd& Y, Index q) {
   const std::string p = "mapping.";
   GpMappingConfig c;
-  c.approx = a.string(p + "approx");
+  c.approx = parse_approximation(a.string(p + "approx"), a.source() + ": record '" + p + "approx'");
   c.kernel = a.string(p + "kernel");
   c.hyperprior = a.integer(p + "hyperprior") != 0;
   c.beta = a.scalar(p + "initial_beta");

@@ -13,11 +13,12 @@
 #include "likelihood/likelihood.h"
 #include "likelihood/row_share.h"
 #include "model/objective_term.h"
+#include "model/options.h"
 
 namespace tclvm::model {
 
 struct GpMappingConfig {
-  std::string approx = "fitc";                 // "fitc" | "full"
+  Approximation approx = Approximation::Fitc;
   std::string kernel = "sum(rbf,bias,white)";
   bool hyperprior = true;                      // eq. 5
   double beta = 1e3;                           // initial noise precision (the protocol's)
@@ -25,7 +26,7 @@ struct GpMappingConfig {
 
 class GpMapping final : public ObjectiveTerm {
  public:
-  // Z: initial inducing inputs (M x q; ignored for "full"); tied: the 0-based frames Z is
+  // Z: initial inducing inputs (M x q; ignored for the exact GP); tied: the 0-based frames Z is
   // tied to (empty: free Z).
   GpMapping(compute::Backend& backend, const GpMappingConfig& config, const Eigen::MatrixXd& Y,
             Index q, Eigen::MatrixXd Z, std::vector<Index> tied);

@@ -51,12 +51,10 @@ LatentVariableModel::LatentVariableModel(compute::Backend& backend, const ModelC
   if (norm_.bias.size() != Y_.cols() || norm_.scale.size() != Y_.cols())
     throw Error("model: normalisation has " + std::to_string(norm_.bias.size()) + "/" +
                 std::to_string(norm_.scale.size()) + " entries for D = " + std::to_string(Y_.cols()));
-  if (config.init == "pca") X_ = pca_latent(Y_, q);
-  else if (config.init == "random") X_ = random_latent(N, q, config.seed);
-  else throw Error("model: init '" + config.init + "' (accepted: pca, random)");
+  X_ = config.init == Initialisation::Pca ? pca_latent(Y_, q) : random_latent(N, q, config.seed);
   Eigen::MatrixXd Z;
   std::vector<Index> tied;
-  if (config.mapping.approx == "fitc") {
+  if (config.mapping.approx == Approximation::Fitc) {
     if (config.inducing < 1 || config.inducing > N)
       throw Error("model: inducing = " + std::to_string(config.inducing) + " must be in [1, N = " +
                   std::to_string(N) + "]");
@@ -236,7 +234,7 @@ Archive LatentVariableModel::to_archive() const {
   a.put("model.latent_dim", std::int64_t(config_.latent_dim));
   a.put("model.inducing", std::int64_t(config_.inducing));
   a.put("model.tie_inducing", std::int64_t(config_.tie_inducing));
-  a.put("model.init", config_.init);
+  a.put("model.init", to_string(config_.init));
   a.put("model.seed", std::int64_t(config_.seed));
   a.put("data.Y", Y_);
   a.put("data.bias", Eigen::MatrixXd(norm_.bias));
@@ -304,9 +302,9 @@ std::unique_ptr<LatentVariableModel> LatentVariableModel::rebuild(compute::Backe
   c.latent_dim = a.integer("model.latent_dim");
   c.inducing = a.integer("model.inducing");
   c.tie_inducing = a.integer("model.tie_inducing") != 0;
-  c.init = a.string("model.init");
+  c.init = parse_initialisation(a.string("model.init"), a.source() + ": record 'model.init'");
   c.seed = static_cast<unsigned>(a.integer("model.seed"));
-  c.mapping.approx = a.string("mapping.approx");
+  c.mapping.approx = parse_approximation(a.string("mapping.approx"), a.source() + ": record 'mapping.approx'");
   c.mapping.kernel = a.string("mapping.kernel");
   c.mapping.hyperprior = a.integer("mapping.hyperprior") != 0;
   c.mapping.beta = a.scalar("mapping.initial_beta");

@@ -28,7 +28,7 @@ struct ModelConfig {
   Index latent_dim = 3;
   Index inducing = 100;          // M (FITC)
   bool tie_inducing = true;      // Z = X[round(linspace(1, N, M))] (published); else free Z
-  std::string init = "pca";      // "pca" | "random"
+  Initialisation init = Initialisation::Pca;
   unsigned seed = 1;             // random initialisation
   double x_prior_variance = 1.0; // Gaussian prior on X (0: no prior)
   GpMappingConfig mapping;

@@ -49,8 +49,8 @@ ModelSpec ModelSpec::published_table1(Index q, Index M) {
   s.model.latent_dim = q;
   s.model.inducing = M;
   s.model.tie_inducing = true;            // Z = X[round(linspace(1, N, M))]
-  s.model.init = "pca";
-  s.model.mapping.approx = "fitc";
+  s.model.init = Initialisation::Pca;
+  s.model.mapping.approx = Approximation::Fitc;
   s.model.mapping.kernel = "sum(rbf,bias,white)";
   s.model.mapping.beta = 1e3;
   // The authors' objective (GPmat fgplvmLogLikelihood with gpDynamics): the mapping's and
@@ -63,7 +63,7 @@ ModelSpec ModelSpec::published_table1(Index q, Index M) {
   s.model.mapping.hyperprior = false;
   s.back_constraint.kind = "mlp";
   s.back_constraint.hidden_units = 10;
-  s.dynamics = "gp-fitc";
+  s.dynamics = Dynamics::GpFitc;
   s.dynamics_config.inducing = M;
   s.dynamics_config.difference = true;    // outputs x[t+1] - x[t]
   s.dynamics_config.kernel = "sum(rbf,white)";
@@ -75,10 +75,6 @@ ModelSpec ModelSpec::published_table1(Index q, Index M) {
   return s;
 }
 
-void check_feature_kind(const std::string& features, const std::string& where) {
-  if (features != "pose" && features != "cos-phase" && features != "sin-phase")
-    throw Error(where + ": features '" + features + "' (accepted: pose, cos-phase, sin-phase)");
-}
 
 const std::vector<std::string>& ModelSpec::paper_figure_kinds() {
   static const std::vector<std::string> k = {"gpdm", "ll", "ll-topology", "ll-topology-transitions", "bc-rbf",
@@ -95,11 +91,11 @@ ModelSpec ModelSpec::paper_figure(const std::string& kind) {
   }
   ModelSpec s;
   s.model.latent_dim = 3;
-  s.model.init = "pca";
-  s.model.mapping.approx = "full";
+  s.model.init = Initialisation::Pca;
+  s.model.mapping.approx = Approximation::Full;
   s.model.mapping.kernel = "sum(rbf,bias,white)";
   s.model.mapping.beta = 1e2;
-  s.dynamics = "gp";
+  s.dynamics = Dynamics::Gp;
   // Each activity's own dynamics GP x[t] -> x[t+1] (section 6.4) with fixed, smooth
   // hyperparameters (length scale 2 in a unit-scale latent space, noise 1e-2): learned ones
   // shrink the length scale and the noise until mean simulation falls off the data between
@@ -119,20 +115,20 @@ ModelSpec ModelSpec::paper_figure(const std::string& kind) {
   s.locally_linear.sigma2 = 1e-6;
   if (kind.rfind("ll", 0) == 0) {
     const bool topology = kind != "ll";
-    s.locally_linear.dims = {{0, "pose", transitions},
-                             {1, topology ? "cos-phase" : "pose", transitions},
-                             {2, topology ? "sin-phase" : "pose", transitions}};
+    s.locally_linear.dims = {{0, Features::Pose, transitions},
+                             {1, topology ? Features::CosPhase : Features::Pose, transitions},
+                             {2, topology ? Features::SinPhase : Features::Pose, transitions}};
   } else if (kind == "gpdm") {
     // Fig. 1(a): the plain GPDM, nothing but the mapping and the dynamics.
   } else if (kind == "bc-rbf") {
-    s.dim_back_constraints = {{{0, 1, 2}, "pose", 0.02, false}};
+    s.dim_back_constraints = {{{0, 1, 2}, Features::Pose, 0.02, false}};
   } else if (kind.rfind("bc-topology", 0) == 0) {
-    s.dim_back_constraints = {{{0}, "pose", 0.02, transitions},
-                              {{1}, "cos-phase", 4.0, transitions},
-                              {{2}, "sin-phase", 4.0, transitions}};
+    s.dim_back_constraints = {{{0}, Features::Pose, 0.02, transitions},
+                              {{1}, Features::CosPhase, 4.0, transitions},
+                              {{2}, Features::SinPhase, 4.0, transitions}};
   } else {  // hybrid: LLE for the style, back-constraints for the content (section 6.3)
-    s.locally_linear.dims = {{0, "pose", false}};
-    s.dim_back_constraints = {{{1}, "cos-phase", 4.0, true}, {{2}, "sin-phase", 4.0, true}};
+    s.locally_linear.dims = {{0, Features::Pose, false}};
+    s.dim_back_constraints = {{{1}, Features::CosPhase, 4.0, true}, {{2}, Features::SinPhase, 4.0, true}};
     // 16 neighbours, not 8: with 8 a frame's neighbours are its own trial's adjacent frames
     // and the strong prior makes the style dimension one constant per activity (generated
     // gait: the runs' between-trial SD 0.001), so every run maps to the average run and
@@ -145,7 +141,7 @@ ModelSpec ModelSpec::paper_figure(const std::string& kind) {
 }
 
 namespace {
-bool uses_phase(const std::string& features) { return features != "pose"; }
+bool uses_phase(Features features) { return features != Features::Pose; }
 
 void require_gait(const GaitKnowledge& gait, Index N, const std::string& who, bool transitions) {
   if (gait.empty()) throw Error("model: " + who + " needs the gait knowledge (phase and transition sets)");
@@ -164,8 +160,8 @@ void require_gait(const GaitKnowledge& gait, Index N, const std::string& who, bo
   }
 }
 
-Eigen::MatrixXd phase_feature(const GaitKnowledge& gait, const std::string& features) {
-  return features == "cos-phase" ? Eigen::MatrixXd(gait.phase.array().cos().matrix())
+Eigen::MatrixXd phase_feature(const GaitKnowledge& gait, Features features) {
+  return features == Features::CosPhase ? Eigen::MatrixXd(gait.phase.array().cos().matrix())
                                  : Eigen::MatrixXd(gait.phase.array().sin().matrix());
 }
 
@@ -182,23 +178,17 @@ constraints::BackConstraintSet dim_back_constraints(const ModelSpec& spec, const
   for (std::size_t i = 0; i < spec.dim_back_constraints.size(); ++i) {
     const auto& b = spec.dim_back_constraints[i];
     const std::string who = "back-constraint " + std::to_string(i);
-    check_feature_kind(b.features, "model: " + who);
-    if (b.dims.empty()) throw Error("model: " + who + " has no latent dimensions");
-    for (int d : b.dims) check_dim(d, spec.model.latent_dim, who);
-    if (!(b.inverse_width > 0)) throw Error("model: " + who + ": inverse width must be > 0");
     if (uses_phase(b.features) || b.transitions) require_gait(gait, N, who, b.transitions);
     std::vector<constraints::SimilarityTerm> terms;
-    if (b.features == "pose") {
+    if (b.features == Features::Pose) {
       terms.push_back({Y, std::make_unique<covariance::Rbf>(Y.cols(), b.inverse_width)});
     } else {
       // The periodic similarity takes the phase itself and embeds it (cos or sin).
-      const auto embedding = b.features == "cos-phase" ? covariance::Periodic::Embedding::Cos
+      const auto embedding = b.features == Features::CosPhase ? covariance::Periodic::Embedding::Cos
                                                        : covariance::Periodic::Embedding::Sin;
       terms.push_back({Eigen::MatrixXd(gait.phase), std::make_unique<covariance::Periodic>(embedding, b.inverse_width)});
     }
     if (b.transitions) {
-      if (!(b.transition_inverse_width > 0) || !(b.transition_variance > 0))
-        throw Error("model: " + who + ": transition inverse width and variance must be > 0");
       std::vector<std::vector<double>> sets;
       for (const auto& s : gait.transitions) sets.emplace_back(s.begin(), s.end());
       Eigen::MatrixXd t(N, 1);
@@ -220,9 +210,6 @@ std::unique_ptr<LocallyLinearTerm> locally_linear_term(const ModelSpec& spec, co
   for (std::size_t i = 0; i < ll.dims.size(); ++i) {
     const auto& d = ll.dims[i];
     const std::string who = "locally linear prior on dimension " + std::to_string(d.dim);
-    check_feature_kind(d.features, "model: " + who);
-    check_dim(d.dim, spec.model.latent_dim, who);
-    if (std::find(dims.begin(), dims.end(), d.dim) != dims.end()) throw Error("model: " + who + " given twice");
     if (uses_phase(d.features) || d.transitions) require_gait(gait, Y.rows(), who, d.transitions);
     priors::LocallyLinearOptions o;
     o.neighbours = ll.neighbours;
@@ -230,7 +217,7 @@ std::unique_ptr<LocallyLinearTerm> locally_linear_term(const ModelSpec& spec, co
     o.zeta = ll.zeta;
     if (d.transitions)
       for (const auto& s : gait.transitions) o.transition_sets.emplace_back(s.begin(), s.end());
-    const Eigen::MatrixXd F = d.features == "pose" ? Y : phase_feature(gait, d.features);
+    const Eigen::MatrixXd F = d.features == Features::Pose ? Y : phase_feature(gait, d.features);
     dims.push_back(d.dim);
     weights.push_back(priors::locally_linear_weights(F, o));
   }
@@ -241,9 +228,9 @@ std::unique_ptr<LocallyLinearTerm> locally_linear_term(const ModelSpec& spec, co
 void initialise_phase_dims(LatentVariableModel& m, const ModelSpec& spec, const GaitKnowledge& gait) {
   Eigen::MatrixXd X = m.X();
   bool changed = false;
-  const auto put = [&](int d, const std::string& features) {
+  const auto put = [&](int d, Features features) {
     if (!uses_phase(features)) return;
-    require_gait(gait, X.rows(), "a " + features + " latent dimension", false);
+    require_gait(gait, X.rows(), "a " + to_string(features) + " latent dimension", false);
     const Eigen::VectorXd c = X.col(d).array() - X.col(d).mean();
     const double sd = std::max(1e-3, std::sqrt(c.squaredNorm() / std::max<Index>(1, c.size() - 1)));
     X.col(d) = sd * phase_feature(gait, features);
@@ -255,6 +242,32 @@ void initialise_phase_dims(LatentVariableModel& m, const ModelSpec& spec, const 
   if (changed) m.set_X(X);
 }
 }  // namespace
+
+void ModelSpec::validate() const {
+  const Index q = model.latent_dim;
+  std::vector<int> lle_dims;
+  for (const auto& d : locally_linear.dims) {
+    const std::string who = "locally linear prior on dimension " + std::to_string(d.dim);
+    check_dim(d.dim, q, who);
+    if (std::find(lle_dims.begin(), lle_dims.end(), d.dim) != lle_dims.end())
+      throw Error("model: " + who + " given twice");
+    lle_dims.push_back(d.dim);
+  }
+  if (!dim_back_constraints.empty() && back_constraint.kind != "none")
+    throw Error("model: back-constraint '" + back_constraint.str() +
+                "' on every dimension and per-dimension back-constraints given together");
+  if (back_constraint.kind != "none" && back_constraint.kind != "mlp" && back_constraint.kind != "rbf")
+    throw Error("model: back-constraint kind '" + back_constraint.kind + "' (accepted: none, rbf, mlp)");
+  for (std::size_t i = 0; i < dim_back_constraints.size(); ++i) {
+    const auto& b = dim_back_constraints[i];
+    const std::string who = "back-constraint " + std::to_string(i);
+    if (b.dims.empty()) throw Error("model: " + who + " has no latent dimensions");
+    for (int d : b.dims) check_dim(d, q, who);
+    if (!(b.inverse_width > 0)) throw Error("model: " + who + ": inverse width must be > 0");
+    if (b.transitions && (!(b.transition_inverse_width > 0) || !(b.transition_variance > 0)))
+      throw Error("model: " + who + ": transition inverse width and variance must be > 0");
+  }
+}
 
 std::unique_ptr<LatentVariableModel> build_model(compute::Backend& backend, const ModelSpec& spec,
                                                  const Eigen::MatrixXd& Y, Normalisation normalisation,
@@ -271,6 +284,7 @@ std::unique_ptr<LatentVariableModel> build_model(compute::Backend& backend, cons
   if (Y.rows() > 0 && Y.cols() > 0 && (Y.colwise().maxCoeff() - Y.colwise().minCoeff()).maxCoeff() == 0)
     throw Error("model: all " + std::to_string(Y.rows()) + " frames of the data are identical (every one of the " +
                 std::to_string(Y.cols()) + " columns is constant): there is no motion to model");
+  spec.validate();
   auto m = std::make_unique<LatentVariableModel>(backend, spec.model, Y, std::move(normalisation));
   const Index q = spec.model.latent_dim;
   std::vector<int> all(q);
@@ -279,24 +293,17 @@ std::unique_ptr<LatentVariableModel> build_model(compute::Backend& backend, cons
   if (!spec.locally_linear.dims.empty()) m->add_term(locally_linear_term(spec, Y, gait));
   constraints::BackConstraintSet bc;
   if (!spec.dim_back_constraints.empty()) {
-    if (spec.back_constraint.kind != "none")
-      throw Error("model: back-constraint '" + spec.back_constraint.str() +
-                  "' on every dimension and per-dimension back-constraints given together");
     bc = dim_back_constraints(spec, Y, gait);
   } else if (spec.back_constraint.kind == "mlp") {
     bc.add(std::make_unique<constraints::MlpBackConstraint>(all, Y, spec.back_constraint.hidden_units, spec.model.seed));
   } else if (spec.back_constraint.kind == "rbf") {
     bc.add(std::make_unique<constraints::KernelBackConstraint>(
         all, Y, std::make_unique<covariance::Rbf>(Y.cols(), spec.back_constraint.inverse_width)));
-  } else if (spec.back_constraint.kind != "none") {
-    throw Error("model: back-constraint kind '" + spec.back_constraint.kind + "' (accepted: none, rbf, mlp)");
   }
   if (!bc.empty()) m->set_back_constraints(std::move(bc));
-  if (spec.dynamics != "none") {
+  if (spec.dynamics != Dynamics::None) {
     DynamicsConfig dc = spec.dynamics_config;
-    if (spec.dynamics == "gp") dc.approx = "full";
-    else if (spec.dynamics == "gp-fitc") dc.approx = "fitc";
-    else throw Error("model: dynamics '" + spec.dynamics + "' (accepted: none, gp, gp-fitc)");
+    dc.approx = spec.dynamics == Dynamics::Gp ? Approximation::Full : Approximation::Fitc;
     if (sequences.empty()) throw Error("model: dynamics need the training sequences and their activities");
     Index total = 0;
     for (const auto& s : sequences) total = std::max(total, s.start + s.length);

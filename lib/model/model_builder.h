@@ -9,6 +9,7 @@
 #include "compute/backend.h"
 #include "priors/gpdm_prior.h"
 #include "model/latent_variable_model.h"
+#include "model/options.h"
 
 namespace tclvm::model {
 
@@ -30,17 +31,10 @@ struct GaitKnowledge {
   bool empty() const { return phase.size() == 0; }
 };
 
-// Features a per-dimension prior or back-constraint is defined on:
-//   "pose"      the normalised poses Y (Euclidean distance, the usual LLE / RBF mapping)
-//   "cos-phase" cos(phase) (eq. 8; the periodic mapping g^cos of section 6.1)
-//   "sin-phase" sin(phase) (eq. 9; g^sin)
-// Throws naming the text and the accepted values.
-void check_feature_kind(const std::string& features, const std::string& where);
-
 // The locally linear prior on one latent dimension (sections 5.1, 6.2).
 struct LocallyLinearDimSpec {
   int dim = 0;
-  std::string features = "pose";
+  Features features = Features::Pose;
   bool transitions = false;  // eq. 7: same-set transition points become neighbours
 };
 
@@ -57,7 +51,7 @@ struct LocallyLinearSpec {
 // transition similarity (eq. 6) on the frame index (their matrices add: "OR").
 struct DimBackConstraintSpec {
   std::vector<int> dims;
-  std::string features = "pose";
+  Features features = Features::Pose;
   double inverse_width = 0.02;              // of the RBF on the chosen features
   bool transitions = false;
   double transition_inverse_width = 0.5;    // (frames^-2) RBF around each transition frame
@@ -67,7 +61,7 @@ struct DimBackConstraintSpec {
 struct ModelSpec {
   ModelConfig model;                     // latent dimension, inducing points, mapping, init
   BackConstraintSpec back_constraint;    // on every latent dimension
-  std::string dynamics = "none";         // "none" | "gp" (exact) | "gp-fitc"
+  Dynamics dynamics = Dynamics::None;
   DynamicsConfig dynamics_config;        // its approx is set from `dynamics`
   // Topologically constrained models (sections 5-6); need GaitKnowledge when a phase
   // feature or transitions are used. Used instead of `back_constraint` when non-empty.
@@ -93,6 +87,10 @@ struct ModelSpec {
   // Throws listing the kinds.
   static ModelSpec paper_figure(const std::string& kind);
   static const std::vector<std::string>& paper_figure_kinds();
+  // What can be checked without the data: the latent dimensions each prior and
+  // back-constraint names, their widths, one way of back-constraining. Throws naming the
+  // field; build_model calls it first.
+  void validate() const;
 };
 
 // Y: normalised N x D; sequences: consecutive blocks of Y with activity labels (needed

@@ -8,6 +8,7 @@
 #include "model/archive.h"
 #include "model/kernel_spec.h"
 #include "model/model_validation.h"
+#include "model/options.h"
 
 namespace tclvm::model {
 
@@ -46,10 +47,10 @@ std::string describe_model(const Archive& a, const std::string& label) {
   std::ostringstream s;
   s.precision(6);
   const Eigen::MatrixXd Y = a.matrix("data.Y"), X = a.matrix("latent.X");
-  const std::string approx = a.string("mapping.approx");
+  const Approximation approx = parse_approximation(a.string("mapping.approx"), a.source() + ": record 'mapping.approx'");
   s << label << ": tclvm model (format " << kFormatVersion << ", written by " << a.string("format.writer") << ")\n";
-  s << "  GP-LVM, " << approx << ", N = " << Y.rows() << " frames, D = " << Y.cols() << ", q = " << X.cols();
-  if (approx == "fitc") {
+  s << "  GP-LVM, " << to_string(approx) << ", N = " << Y.rows() << " frames, D = " << Y.cols() << ", q = " << X.cols();
+  if (approx == Approximation::Fitc) {
     const auto tied = a.ints("mapping.tied_indices");
     s << ", M = " << a.matrix("mapping.Z").rows() << (tied.empty() ? " free" : " tied") << " inducing points";
   }

@@ -4,6 +4,7 @@
 #include <limits>
 #include <set>
 
+#include "model/options.h"
 #include "util/error.h"
 
 namespace tclvm::model {
@@ -53,6 +54,10 @@ class Checker {
   }
   // Latent dimensions named by a prior or a back-constraint: each in [0, q), none twice
   // within `taken` (shared by all back-constraints: a dimension has one mapping).
+  Approximation approximation(const std::string& name) const {
+    return parse_approximation(a_.string(name), a_.source() + ": record '" + name + "'");
+  }
+
   void dims(const std::string& name, Index q, std::set<std::int64_t>& taken) const {
     const auto d = a_.ints(name);
     if (d.empty()) bad(name, "names no latent dimension");
@@ -88,8 +93,7 @@ class Checker {
 
  private:
   void mapping(Index N, Index q) {
-    const std::string approx = a_.string("mapping.approx");
-    if (approx != "fitc" && approx != "full") bad("mapping.approx", "is '" + approx + "', expected fitc or full");
+    const Approximation approx = approximation("mapping.approx");
     finite_matrix("mapping.kernel_params");
     finite("mapping.log_beta");
     positive("mapping.initial_beta");
@@ -97,7 +101,7 @@ class Checker {
     if (jitter < 0) bad("mapping.jitter", "is " + std::to_string(jitter) + ", expected >= 0");
     const Eigen::MatrixXd Z = finite_matrix("mapping.Z");
     const auto tied = a_.ints("mapping.tied_indices");
-    if (approx == "full") {
+    if (approx == Approximation::Full) {
       if (!tied.empty()) bad("mapping.tied_indices", "has " + std::to_string(tied.size()) + " entries, an exact GP (mapping.approx full) has no inducing points");
       if (Z.rows() != 0) bad("mapping.Z", "has " + std::to_string(Z.rows()) + " rows, an exact GP (mapping.approx full) has no inducing points");
       return;
@@ -149,9 +153,7 @@ class Checker {
 
   void dynamics(Index N) {
     const std::string p = "dynamics.";
-    const std::string approx = a_.string(p + "approx");
-    if (approx != "fitc" && approx != "full") bad(p + "approx", "is '" + approx + "', expected fitc or full");
-    if (approx == "fitc") integer_in(p + "inducing", 1, N);  // per activity, at most its pairs
+    if (approximation(p + "approx") == Approximation::Fitc) integer_in(p + "inducing", 1, N);  // per activity, at most its pairs
     positive(p + "start_variance");
     positive(p + "beta");
     const auto starts = a_.ints(p + "sequence_starts"), lengths = a_.ints(p + "sequence_lengths");

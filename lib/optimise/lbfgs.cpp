@@ -52,6 +52,20 @@ std::string nlopt_result_name(int code) {
   return "UNKNOWN(" + std::to_string(code) + ")";
 }
 
+Termination termination_of(int code) {
+  switch (code) {
+    case NLOPT_SUCCESS:
+    case NLOPT_STOPVAL_REACHED:
+    case NLOPT_FTOL_REACHED:
+    case NLOPT_XTOL_REACHED: return Termination::Converged;
+    case NLOPT_MAXEVAL_REACHED:
+    case NLOPT_MAXTIME_REACHED: return Termination::IterationLimit;
+    case NLOPT_INVALID_ARGS:
+    case NLOPT_OUT_OF_MEMORY: return Termination::OptimiserError;
+  }
+  return Termination::Stalled;  // FAILURE, ROUNDOFF_LIMITED, FORCED_STOP
+}
+
 std::string nlopt_result_message(int code) {
   switch (code) {
     case NLOPT_FAILURE:
@@ -286,10 +300,12 @@ Summary minimise_lbfgs(const Function& f, Eigen::VectorXd& x, const LbfgsOptions
   summary.final_objective = s.best_f;
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - s.start).count();
   if (s.error) {
+    summary.kind = Termination::ObjectiveError;
     summary.termination = "ERROR";
     try {
       std::rethrow_exception(s.error);
     } catch (const NumericalError& e) {
+      summary.kind = Termination::NumericalError;
       summary.termination = "NUMERICAL_ERROR";
       summary.message = e.what();
     } catch (const std::exception& e) {
@@ -300,6 +316,7 @@ Summary minimise_lbfgs(const Function& f, Eigen::VectorXd& x, const LbfgsOptions
     summary.interrupted = true;
     summary.signal = s.signal;
     summary.interrupted_at = s.iteration;
+    summary.kind = Termination::Signal;
     summary.termination = "SIGNAL";
     summary.message = std::string("stopped by ") + (s.signal == SIGINT ? "SIGINT" : s.signal == SIGTERM ? "SIGTERM" : "signal " + std::to_string(s.signal)) +
                       " at iteration " + std::to_string(s.iteration);
@@ -317,6 +334,7 @@ Summary minimise_lbfgs(const Function& f, Eigen::VectorXd& x, const LbfgsOptions
     if (options.checkpoint_on_signal && callbacks.checkpoint)
       callbacks.checkpoint(x, summary.iterations, summary.final_objective, CheckpointReason::Signal);
   } else {
+    summary.kind = termination_of(result);
     summary.termination = nlopt_result_name(result);
     summary.message = nlopt_result_message(result);
     if (s.rejected > 0)
@@ -324,8 +342,7 @@ Summary minimise_lbfgs(const Function& f, Eigen::VectorXd& x, const LbfgsOptions
                          " trial point(s) could not be evaluated: " + s.last_rejection;
     else if (s.total_rejected > 0)
       summary.message += "; last rejected trial point: " + s.last_rejection;
-    summary.converged = result == NLOPT_SUCCESS || result == NLOPT_STOPVAL_REACHED ||
-                        result == NLOPT_FTOL_REACHED || result == NLOPT_XTOL_REACHED;
+    summary.converged = summary.kind == Termination::Converged;
   }
   return summary;
 }

@@ -64,8 +64,23 @@ struct Callbacks {
                      CheckpointReason reason)> checkpoint;
 };
 
+// Why minimise_lbfgs stopped, for code to act on (Summary::termination names the same
+// outcome for people and model files, in NLopt's words).
+enum class Termination {
+  Converged,       // a tolerance or the stop value was reached
+  IterationLimit,  // max_iterations evaluations, or NLopt's time limit
+  Stalled,         // NLopt could go no further (round-off, a failed line search, a forced stop)
+  Signal,          // SIGINT / SIGTERM
+  NumericalError,  // the objective threw NumericalError (a Cholesky that failed, a NaN)
+  ObjectiveError,  // the objective threw another error
+  OptimiserError,  // NLopt rejected its arguments or ran out of memory
+};
+// The outcome of an NLopt result code (nlopt_result enum values -5..6).
+Termination termination_of(int nlopt_code);
+
 struct Summary {
   int nlopt_result = 0;       // last NLopt result code (nlopt_result), or 0 if none ran
+  Termination kind = Termination::IterationLimit;
   std::string termination;    // "MAXEVAL_REACHED", "FTOL_REACHED", "SIGNAL", "NUMERICAL_ERROR", ...
   std::string message;        // one sentence for a person
   bool converged = false;     // stopped on a tolerance
@@ -82,6 +97,8 @@ struct Summary {
   double initial_objective = 0, final_objective = 0;
   double seconds = 0;
   std::string brief_report() const;
+  // Training failed in the objective: the model left is not a trained one.
+  bool objective_failed() const { return kind == Termination::NumericalError || kind == Termination::ObjectiveError; }
 };
 
 // Message for every NLopt result code (nlopt_result enum values -5..6).

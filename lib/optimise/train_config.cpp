@@ -6,6 +6,7 @@
 #include "data/normalisation.h"
 #include "priors/gpdm_prior.h"
 #include "model/kernel_spec.h"
+#include "model/options.h"
 #include "util/error.h"
 
 namespace tclvm::optimise {
@@ -28,11 +29,9 @@ void TrainConfig::validate(bool activity_labels) const {
   if (seed < 0 || seed > static_cast<long long>(std::numeric_limits<unsigned>::max()))
     throw Error("--seed " + std::to_string(seed) + ": must be in [0, " +
                 std::to_string(std::numeric_limits<unsigned>::max()) + "]");
-  if (approx != "fitc" && approx != "full") throw Error("--approx '" + approx + "': accepted fitc, full");
-  if (init != "pca" && init != "random") throw Error("--init '" + init + "': accepted pca, random");
-  if (dynamics != "none" && dynamics != "gp" && dynamics != "gp-fitc")
-    throw Error("--dynamics '" + dynamics + "': accepted none, gp, gp-fitc");
-  if (dynamics == "none" && (dynamics_diff || fixed_dynamics || activity_labels))
+  model::parse_approximation(approx, "--approx");
+  model::parse_initialisation(init, "--init");
+  if (model::parse_dynamics(dynamics, "--dynamics") == model::Dynamics::None && (dynamics_diff || fixed_dynamics || activity_labels))
     throw Error("--dynamics-diff, --fixed-dynamics and --activities need --dynamics gp or gp-fitc");
   model::BackConstraintSpec::parse(back_constraint);
   try {
@@ -45,7 +44,7 @@ void TrainConfig::validate(bool activity_labels) const {
 model::ModelSpec TrainConfig::model_spec() const {
   model::ModelSpec spec;
   spec.back_constraint = model::BackConstraintSpec::parse(back_constraint);
-  spec.dynamics = dynamics;
+  spec.dynamics = model::parse_dynamics(dynamics, "--dynamics");
   spec.dynamics_config.inducing = dynamics_inducing;
   spec.dynamics_config.difference = dynamics_diff;
   spec.dynamics_config.learn_hyperparameters = !fixed_dynamics;
@@ -54,9 +53,9 @@ model::ModelSpec TrainConfig::model_spec() const {
   c.latent_dim = latent_dim;
   c.inducing = inducing;
   c.tie_inducing = !free_inducing;
-  c.init = init;
+  c.init = model::parse_initialisation(init, "--init");
   c.seed = static_cast<unsigned>(seed);  // validate() checked the range
-  c.mapping.approx = approx;
+  c.mapping.approx = model::parse_approximation(approx, "--approx");
   c.mapping.kernel = kernel;
   c.mapping.beta = beta;
   c.mapping.hyperprior = !no_hyperprior;

@@ -2,7 +2,8 @@
 // What a training run is asked for, as `tclvm train` takes it from flags and Python's
 // tclvm.train from keyword arguments: one set of typed fields, one validation, one
 // translation into the model builder's spec and the trainer's options, so that the two
-// front ends cannot drift apart. Messages name the CLI flag; the Python keyword is the
+// front ends cannot drift apart. The choices stay text here, as both front ends take them;
+// model/options.h parses them. Messages name the CLI flag; the Python keyword is the
 // flag's name with '_' for '-' (--latent-dim: latent_dim).
 #include <memory>
 #include <string>

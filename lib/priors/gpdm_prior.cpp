@@ -70,7 +70,7 @@ GpdmPrior::GpdmPrior(compute::Backend& backend, const DynamicsConfig& config,
     gc.beta = config.beta;
     Eigen::MatrixXd Z;
     std::vector<Index> tied;
-    if (config.approx == "fitc") {
+    if (config.approx == Approximation::Fitc) {
       const Index M = std::min(config.inducing, n);
       const auto frames = default_inducing_frames(n, M);
       if (config.tie_inducing) {
@@ -224,7 +224,7 @@ void GpdmPrior::posterior(const std::string& activity, const Eigen::MatrixXd& X,
 void GpdmPrior::save(Archive& ar) const {
   const std::string p = name() + ".";
   ar.put(p + "kind", kind());
-  ar.put(p + "approx", config_.approx);
+  ar.put(p + "approx", to_string(config_.approx));
   ar.put(p + "inducing", std::int64_t(config_.inducing));
   ar.put(p + "tie_inducing", std::int64_t(config_.tie_inducing));
   ar.put(p + "difference", std::int64_t(config_.difference));
@@ -256,7 +256,7 @@ std::unique_ptr<GpdmPrior> GpdmPrior::load(compute::Backend& backend, const Arch
                                            const Eigen::MatrixXd& X) {
   const std::string p = "dynamics.";
   DynamicsConfig c;
-  c.approx = ar.string(p + "approx");
+  c.approx = parse_approximation(ar.string(p + "approx"), ar.source() + ": record '" + p + "approx'");
   c.inducing = ar.integer(p + "inducing");
   c.tie_inducing = ar.integer(p + "tie_inducing") != 0;
   c.difference = ar.integer(p + "difference") != 0;

@@ -29,7 +29,7 @@ struct Sequence {
 };
 
 struct DynamicsConfig {
-  std::string approx = "fitc";   // "fitc" | "full"
+  Approximation approx = Approximation::Fitc;
   Index inducing = 100;          // per activity (capped at its number of pairs)
   bool tie_inducing = true;      // Z = X_in[round(linspace(1, n, M))], or free Z
   bool difference = true;        // outputs x[t+1] - x[t] (else x[t+1])

@@ -23,9 +23,9 @@ std::vector<std::string> dynamics_activities(Lvm& m) {
 std::string describe(const Model& pm) {
   const Lvm& m = *pm.model;
   const auto& c = m.config();
-  std::string s = "tclvm.Model(" + c.mapping.approx + ", N = " + std::to_string(m.Y().rows()) +
+  std::string s = "tclvm.Model(" + model::to_string(c.mapping.approx) + ", N = " + std::to_string(m.Y().rows()) +
                   ", D = " + std::to_string(m.Y().cols()) + ", q = " + std::to_string(c.latent_dim);
-  if (c.mapping.approx == "fitc")
+  if (c.mapping.approx == model::Approximation::Fitc)
     s += ", M = " + std::to_string(c.inducing) + (c.tie_inducing ? " tied" : " free");
   s += ", kernel " + c.mapping.kernel;
   for (const auto& t : m.terms()) s += t->name() == "mapping" ? "" : ", " + t->name();
@@ -108,7 +108,7 @@ void bind_model(py::module_& mod) {
       .def_property_readonly("scale", [](py::object self) { return readonly_view(self.cast<Model&>().model->normalisation().scale, self); },
                              "per-column 1 / standard deviation of the raw training data")
       .def_property_readonly("latent_dim", [](const Model& pm) { return pm.model->config().latent_dim; })
-      .def_property_readonly("approx", [](const Model& pm) { return pm.model->config().mapping.approx; })
+      .def_property_readonly("approx", [](const Model& pm) { return model::to_string(pm.model->config().mapping.approx); })
       .def_property_readonly("kernel", [](const Model& pm) { return pm.model->config().mapping.kernel; })
       .def_property_readonly("inducing", [](const Model& pm) { return pm.model->config().inducing; })
       .def_property_readonly("terms", [](const Model& pm) {

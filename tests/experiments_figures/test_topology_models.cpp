@@ -108,10 +108,8 @@ TEST_CASE("every Fig. 2-3 model kind builds with its priors, back-constraints an
   CHECK_THROWS_WITH(model::build_model(*cpu, model::ModelSpec::paper_figure("bc-topology"), t.norm.apply(t.set.Y), {},
                                        t.sequences),
                     Catch::Contains("needs the gait knowledge"));
-  model::ModelSpec bad = model::ModelSpec::paper_figure("ll-topology");
-  bad.locally_linear.dims[1].features = "tan-phase";
-  CHECK_THROWS_WITH(model::build_model(*cpu, bad, t.norm.apply(t.set.Y), {}, t.sequences, t.gait),
-                    Catch::Contains("accepted: pose, cos-phase, sin-phase"));
+  // Unknown features are refused where text becomes a ModelSpec (their one parser).
+  CHECK_THROWS_WITH(model::parse_features("tan-phase", "features"), Catch::Contains("accepted pose, cos-phase, sin-phase"));
 }
 
 TEST_CASE("the topology-with-transitions models have exact objective gradients", "[figures][gradient]") {

@@ -37,9 +37,9 @@ int main(int argc, char** argv) {
     model::ModelSpec s;
     s.model.latent_dim = 2;
     s.model.inducing = 5;
-    s.model.mapping.approx = approx;
+    s.model.mapping.approx = model::parse_approximation(approx, "seed model");
     if (bc) s.back_constraint = model::BackConstraintSpec::parse("mlp:3");
-    s.dynamics = dynamics;
+    s.dynamics = model::parse_dynamics(dynamics, "seed model");
     s.dynamics_config.inducing = 4;
     build_model(*cpu, s, Yc, {}, model::make_sequences({14, 10}, {"walk", "run"}))->save((dir / "model" / name).string());
   };

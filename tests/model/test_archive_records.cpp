@@ -49,7 +49,7 @@ TEST_CASE("a model's term values add up to its objective", "[model]") {
   ModelConfig c;
   c.latent_dim = 2;
   c.inducing = 5;
-  c.mapping.approx = "fitc";
+  c.mapping.approx = Approximation::Fitc;
   Eigen::MatrixXd Y = test::gaussian_matrix(20, 4, 11);
   Y.rowwise() -= Y.colwise().mean();
   LatentVariableModel m(*cpu, c, Y, {});

@@ -38,7 +38,7 @@ ModelConfig config(const std::string& approx, bool tie, Index M) {
   c.latent_dim = 2;
   c.inducing = M;
   c.tie_inducing = tie;
-  c.mapping.approx = approx;
+  c.mapping.approx = parse_approximation(approx, "config");
   c.mapping.beta = 50;
   return c;
 }

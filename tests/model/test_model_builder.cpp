@@ -58,11 +58,11 @@ TEST_CASE("the published Table 1 model builds with MLP back-constraints and per-
   auto& dyn = dynamic_cast<GpdmPrior&>(*m->terms()[1]);
   CHECK_FALSE(dyn.config().hyperprior);
   CHECK(dyn.activities() == std::vector<std::string>{"walk", "run"});
-  CHECK(dyn.config().approx == "fitc");
+  CHECK(dyn.config().approx == Approximation::Fitc);
   Eigen::VectorXd g;
   CHECK(std::isfinite(m->objective(m->params(), &g)));
-  s.dynamics = "gp-magic";
-  CHECK_THROWS_WITH(build_model(*cpu, s, Y, {}, seqs), Catch::Contains("accepted: none, gp, gp-fitc"));
-  s.dynamics = "gp";
+  // An unknown dynamics is refused where text becomes a ModelSpec (its one parser).
+  CHECK_THROWS_WITH(parse_dynamics("gp-magic", "--dynamics"), Catch::Contains("'gp-magic': accepted none, gp, gp-fitc"));
+  s.dynamics = Dynamics::Gp;
   CHECK_THROWS_WITH(build_model(*cpu, s, Y, {}, make_sequences({25}, {"walk"})), Catch::Contains("cover 25 rows"));
 }

@@ -37,9 +37,9 @@ std::unique_ptr<LatentVariableModel> full_model(bool free_inducing = true) {
   s.model.latent_dim = 2;
   s.model.inducing = 6;
   s.model.tie_inducing = !free_inducing;
-  s.model.mapping.approx = "fitc";
+  s.model.mapping.approx = Approximation::Fitc;
   s.back_constraint = BackConstraintSpec::parse("mlp:3");
-  s.dynamics = "gp";
+  s.dynamics = Dynamics::Gp;
   return build_model(cpu(), s, wave(20, 4), {}, make_sequences({12, 8}, {"walk", "run"}));
 }
 std::string bytes_of(const std::string& path) {
@@ -78,7 +78,7 @@ TEST_CASE("a good model file loads, and models with empty records round-trip", "
   // Exact GP: mapping.Z is 0 x q and mapping.tied_indices empty (once a null memcpy).
   ModelConfig c;
   c.latent_dim = 2;
-  c.mapping.approx = "full";
+  c.mapping.approx = Approximation::Full;
   LatentVariableModel exact(cpu(), c, wave(15, 3), {});
   exact.save(path);
   CHECK(LatentVariableModel::load(cpu(), path)->params() == exact.params());

@@ -33,7 +33,7 @@ Eigen::MatrixXd trajectories(const std::vector<Index>& lengths, Index q, unsigne
 
 DynamicsConfig small_config(const std::string& approx, bool tie, Index M) {
   DynamicsConfig c;
-  c.approx = approx;
+  c.approx = parse_approximation(approx, "small_config");
   c.tie_inducing = tie;
   c.inducing = M;
   // Away from the protocol's near-white start so the RBF part matters in the gradient.

@@ -31,7 +31,7 @@ std::string train_model(const std::filesystem::path& dir, bool dynamics) {
   std::vector<Index> lengths;
   for (int i = 0; i < train.sequence_count(); ++i) lengths.push_back(train.length(i));
   model::ModelSpec spec = model::ModelSpec::published_table1(3, 20);
-  if (!dynamics) spec.dynamics = "none";
+  if (!dynamics) spec.dynamics = model::Dynamics::None;
   auto cpu = compute::make_backend("cpu");
   auto m = model::build_model(*cpu, spec, p.normalisation.apply(train.Y),
                               model::Normalisation{p.normalisation.bias.transpose(), p.normalisation.scale.transpose()},

@@ -36,7 +36,7 @@ std::string tiny_model(const std::filesystem::path& dir, bool dynamics) {
   k.transitions = {std::vector<Index>(set.right_contacts.begin(), set.right_contacts.end()),
                    std::vector<Index>(set.left_contacts.begin(), set.left_contacts.end())};
   model::ModelSpec spec = model::ModelSpec::paper_figure("hybrid");
-  if (!dynamics) spec.dynamics = "none";
+  if (!dynamics) spec.dynamics = model::Dynamics::None;
   auto cpu = compute::make_backend("cpu");
   auto m = model::build_model(*cpu, spec, norm.apply(set.Y), model::Normalisation{norm.bias.transpose(), norm.scale.transpose()},
                               model::make_sequences(std::vector<Index>(set.lengths.begin(), set.lengths.end()), set.activities),

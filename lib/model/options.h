@@ -1,0 +1,32 @@
+#pragma once
+// The model's choices as types, each with the one parser that turns the text of a flag, a
+// Python keyword or a model-file record into it. Code past the boundary switches on the
+// enum, so an unknown value cannot reach it; to_string gives back the text flags and model
+// files use.
+#include <string>
+
+namespace tclvm::model {
+
+// A GP's approximation: FITC with M inducing points, or the exact GP.
+enum class Approximation { Fitc, Full };
+// Where the latent points start: PCA of Y, or N(0, 1e-2) from the seed.
+enum class Initialisation { Pca, Random };
+// The GPDM prior (eq. 3) per activity: none, an exact dynamics GP, or a FITC one.
+enum class Dynamics { None, Gp, GpFitc };
+// What a per-dimension prior or back-constraint is defined on: the normalised poses Y
+// (Euclidean distance), cos(phase) (eq. 8, g^cos of section 6.1) or sin(phase) (eq. 9).
+enum class Features { Pose, CosPhase, SinPhase };
+
+std::string to_string(Approximation a);  // "fitc" | "full"
+std::string to_string(Initialisation i); // "pca" | "random"
+std::string to_string(Dynamics d);       // "none" | "gp" | "gp-fitc"
+std::string to_string(Features f);       // "pose" | "cos-phase" | "sin-phase"
+
+// tclvm::Error "<where> '<text>': accepted a, b, ..." for any other text; where names the
+// flag ("--approx") or the record ("m.tclvm: record 'mapping.approx'").
+Approximation parse_approximation(const std::string& text, const std::string& where);
+Initialisation parse_initialisation(const std::string& text, const std::string& where);
+Dynamics parse_dynamics(const std::string& text, const std::string& where);
+Features parse_features(const std::string& text, const std::string& where);
+
+}  // namespace tclvm::model
