@@ -1,0 +1,97 @@
+#include "missing_data/flags.h"
+
+#include <algorithm>
+#include <boost/program_options.hpp>
+#include <iostream>
+#include <sstream>
+
+#include "common/driver.h"
+#include "common/missing_data_methods.h"
+#include "util/error.h"
+
+namespace po = boost::program_options;
+
+namespace tclvm::missing_data {
+
+namespace {
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+// --reconstruction's comma-separated list; the message when it is bad.
+std::optional<std::string> parse_procedures(const std::string& text, std::set<std::string>& procedures) {
+  std::stringstream list(text);
+  for (std::string r; std::getline(list, r, ',');) {
+    if (r == "all") procedures.insert({"authors", "per-frame", "sequence"});
+    else if (r == "authors" || r == "per-frame" || r == "sequence") procedures.insert(r);
+    else return "--reconstruction " + text + ": '" + r + "' is not one of authors, per-frame, sequence, all";
+  }
+  if (procedures.empty()) return std::string("--reconstruction is empty; accepted: authors, per-frame, sequence, all");
+  return std::nullopt;
+}
+}  // namespace
+
+std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
+  std::string latent_dims = "3,4,5", reconstruction = "all";
+  po::options_description opts(
+      "missing_data: the missing-data experiment (Table 1 of the paper)\n"
+      "usage: missing_data --method nn|gplvm|all [--latent-dims 3,4,5] [--inducing M] [--iterations K]\n"
+      "                    [--reconstruction authors,per-frame,sequence|all] [--seed S] [--seeds N]\n"
+      "                    [--device D] [--data DIR] [--test-sequence NN] [--missing-from FRAME]\n"
+      "                    [--out DIR] [--append]\n"
+      "options");
+  opts.add_options()("help,h", "print this help")
+      ("method", po::value<std::string>(&f.method)->required(), ("reconstruction method; accepted: " + join(experiments::accepted_methods())).c_str())
+      ("latent-dims", po::value<std::string>(&latent_dims)->default_value("3,4,5"), "GP-LVM latent dimensions q (comma-separated)")
+      ("inducing", po::value<int>(&f.inducing)->default_value(0), "inducing points M in the mapping and the dynamics "
+                                                                 "(0: the protocol's, 200 for q = 4, else 100)")
+      ("iterations", po::value<long>(&f.iterations)->default_value(1000), "L-BFGS evaluations of training")
+      ("reconstruction", po::value<std::string>(&reconstruction)->default_value("all"),
+       "GP-LVM reconstructions, comma-separated: authors (the published procedure: the whole test sequence jointly, "
+       "joint posterior covariance + dynamics) | per-frame (each frame alone) | sequence (per-frame likelihoods + "
+       "per-step dynamics, from the per-frame solution) | all")
+      ("reconstruction-iterations", po::value<long>(&f.reconstruction_iterations)->default_value(200),
+       "L-BFGS evaluations per frame (per-frame) or per trajectory (authors, sequence)")
+      ("point-starts", po::value<int>(&f.point_starts)->default_value(1),
+       "per-frame optimisation from the K best inducing points, best optimum kept (1: the best one only)")
+      ("seed", po::value<unsigned>(&f.seed)->default_value(1), "seed of the MLP back-constraint's random hidden layer")
+      ("seeds", po::value<int>(&f.seeds)->default_value(1), "train each q with seeds S, S+1, ..., S+N-1 and report mean and spread")
+      ("device", po::value<std::string>(&f.device)->default_value(""), "cpu | opencl | opencl:PLATFORM:DEVICE (default $TCLVM_DEVICE, else cpu)")
+      ("data", po::value<std::string>(), "CMU subject-35 folder (35.asf and 30fps/35_NN.amc, or a folder holding cmu35/); "
+                                         "default $TCLVM_DATA, else the embedded generated gait")
+      ("test-sequence", po::value<int>(&f.test_sequence)->default_value(29), "CMU test trial 35_NN (the others of the protocol's 31 train)")
+      ("missing-from", po::value<long>(&f.missing_from)->default_value(63),
+       "1-based frame of the test trial's 59-dim sequence from which the parts are removed")
+      ("no-plots", po::bool_switch(&f.no_plots), "write the trajectory CSVs but do not run the plot script")
+      ("out", po::value<std::string>(&f.out_dir)->default_value("./out"), "folder for missing_data.csv, trajectories and plots")
+      ("append", po::bool_switch(&f.append), "append the rows to an existing missing_data.csv (default: the run writes it anew)");
+  po::variables_map vm;
+  if (auto stop = experiments::parse_driver_flags("missing_data", argc, argv, opts, vm)) return stop;
+  if (vm.count("data")) f.data = vm["data"].as<std::string>();
+  f.test_sequence_given = !vm["test-sequence"].defaulted();
+  f.missing_from_given = !vm["missing-from"].defaulted();
+  const auto& accepted = experiments::accepted_methods();
+  if (std::find(accepted.begin(), accepted.end(), f.method) == accepted.end()) {
+    std::cerr << "missing_data: --method " << f.method << ": accepted values are " << join(accepted) << "\n";
+    return 2;
+  }
+  if (auto bad = parse_procedures(reconstruction, f.procedures)) {
+    std::cerr << "missing_data: " << *bad << "\n";
+    return 2;
+  }
+  if (f.iterations < 1 || f.reconstruction_iterations < 1 || f.seeds < 1 || f.inducing < 0 || f.point_starts < 1) {
+    std::cerr << "missing_data: --iterations, --reconstruction-iterations and --seeds and --point-starts must be >= 1, --inducing >= 0\n";
+    return 2;
+  }
+  try {
+    f.latent_dims = experiments::parse_int_list("latent-dims", latent_dims, 1, 59);
+  } catch (const Error& e) {
+    std::cerr << "missing_data: " << e.what() << "\n";
+    return 2;
+  }
+  return std::nullopt;
+}
+
+}  // namespace tclvm::missing_data
