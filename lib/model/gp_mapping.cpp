@@ -141,7 +141,7 @@ void GpMapping::set_row_share(likelihood::RowShare* share) {
   auto* fitc = dynamic_cast<likelihood::FitcLikelihood*>(lik_.get());
   if (!fitc)
     throw Error("GpMapping: only the FITC approximation splits its rows across processes (this mapping is '" +
-                config_.approx + "')");
+                to_string(config_.approx) + "')");
   fitc->set_row_share(share);
   adds_hyperprior_ = !share || share->adds_shared_terms();
 }

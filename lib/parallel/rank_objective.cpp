@@ -11,7 +11,7 @@ ModelShape ModelShape::of(model::LatentVariableModel& m) {
   };
   if (!m.back_constraints().empty()) throw unsupported("a back-constraint");
   model::GpMapping& g = m.mapping();
-  if (g.config().approx != "fitc") throw unsupported("the exact GP mapping (--approx full)");
+  if (g.config().approx != model::Approximation::Fitc) throw unsupported("the exact GP mapping (--approx full)");
   ModelShape s;
   for (std::size_t t = 1; t < m.terms().size(); ++t) {
     const auto* prior = dynamic_cast<const model::GaussianPrior*>(m.terms()[t].get());
@@ -40,7 +40,7 @@ RankObjective::RankObjective(compute::Backend& backend, const ModelShape& shape,
     throw Error("RankObjective: rows [" + std::to_string(row_begin) + ", " + std::to_string(row_begin + n_) +
                 ") outside the model's " + std::to_string(shape.N));
   model::GpMappingConfig c;
-  c.approx = "fitc";
+  c.approx = model::Approximation::Fitc;
   c.kernel = shape.kernel;
   c.hyperprior = shape.hyperprior;
   // Tied or free on rank 0, Z is a free input here: this rank may not hold the tied frames.
