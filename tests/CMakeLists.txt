@@ -88,4 +88,7 @@ else()
     add_test(NAME ${t} COMMAND ${CMAKE_COMMAND} -E echo "TCLVM_TEST_SKIPPED: built without MPI (TCLVM_MPI off, or CMake found no MPI)")
     set_tests_properties(${t} PROPERTIES SKIP_REGULAR_EXPRESSION "TCLVM_TEST_SKIPPED")
   endforeach()
+  # What such a build does under mpirun instead: refuse, saying so.
+  add_test(NAME mpi_refused_without_mpi COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/mpi/without_mpi.sh" $<TARGET_FILE:tclvm>)
+  set_tests_properties(mpi_refused_without_mpi PROPERTIES TIMEOUT 120)
 endif()
