@@ -57,6 +57,9 @@ class LatentVariableModel {
   // Recorded in the model file ("parameters.fixed").
   void fix(const std::string& pattern);
   const std::vector<std::string>& fixed_names() const { return fixed_.names(); }
+  // Which entries of the full vector are fixed (for an objective evaluated elsewhere, as
+  // over MPI ranks, that must pack theta exactly as objective() does).
+  const FixedParameters& fixed() const { return fixed_; }
   // Every parameter, fixed ones included, in the packed order above.
   Index full_num_params() const;
   Eigen::VectorXd full_params() const;

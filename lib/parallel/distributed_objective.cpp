@@ -13,20 +13,32 @@ namespace tclvm::parallel {
 DistributedObjective::DistributedObjective(const MpiWorld& world, RankObjective& share, Eigen::Index num_params)
     : world_(world), share_(share), theta_(num_params) {}
 
+void DistributedObjective::hold_fixed(const model::FixedParameters& fixed, Eigen::VectorXd full) {
+  if (full.size() != theta_.size())
+    throw Error("DistributedObjective::hold_fixed: the full vector has " + std::to_string(full.size()) +
+                " entries, expected " + std::to_string(theta_.size()));
+  fixed_ = fixed;
+  theta_ = std::move(full);
+}
+
 double DistributedObjective::evaluate(const Eigen::VectorXd& theta, Eigen::VectorXd* grad) {
   if (!world_.root()) throw Error("DistributedObjective::evaluate: rank 0 drives the evaluations");
-  if (theta.size() != theta_.size())
+  const Eigen::Index expected = fixed_ ? fixed_->num_free() : theta_.size();
+  if (theta.size() != expected)
     throw Error("DistributedObjective: theta has " + std::to_string(theta.size()) + " entries, expected " +
-                std::to_string(theta_.size()));
+                std::to_string(expected));
   // Refused here, before any rank sees it: a rank's covariance would refuse it alone and
   // leave the others waiting in a sum (the one-process objective refuses it too).
   for (Eigen::Index i = 0; i < theta.size(); ++i)
     if (!std::isfinite(theta[i]))
       throw NumericalError("parameter " + std::to_string(i) + " of theta is not finite (" + std::to_string(theta[i]) + ")");
   world_.broadcast(grad ? kValueAndGradient : kValue);
-  theta_ = theta;
+  if (fixed_)
+    fixed_->scatter(theta, theta_);  // the fixed entries keep hold_fixed's values
+  else
+    theta_ = theta;
   const double value = evaluate_share(grad != nullptr);
-  if (grad) *grad = grad_;
+  if (grad) *grad = fixed_ ? fixed_->gather(grad_) : grad_;
   return value;
 }
 

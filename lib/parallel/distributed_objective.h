@@ -9,7 +9,10 @@
 // backtracks as in one process; the ranks stay in step. Any other error ends the job
 // (MpiWorld::abort) rather than leave a rank waiting.
 #include <Eigen/Dense>
+#include <optional>
 #include <vector>
+
+#include "model/fixed_parameters.h"
 
 #include "parallel/mpi_world.h"
 #include "parallel/rank_objective.h"
@@ -18,7 +21,13 @@ namespace tclvm::parallel {
 
 class DistributedObjective {
  public:
+  // num_params: of the full vector, fixed parameters included (what the ranks evaluate).
   DistributedObjective(const MpiWorld& world, RankObjective& share, Eigen::Index num_params);
+
+  // Rank 0, for a model with fixed parameters (--fix): evaluate() then takes and returns
+  // only the free entries, as LatentVariableModel::objective does, and the fixed ones
+  // keep their values in `full` (the model's full_params(): they never change).
+  void hold_fixed(const model::FixedParameters& fixed, Eigen::VectorXd full);
 
   // Rank 0 only: the whole objective at theta, its gradient in grad when non-null.
   double evaluate(const Eigen::VectorXd& theta, Eigen::VectorXd* grad);
@@ -45,7 +54,8 @@ class DistributedObjective {
   double evaluate_share(bool with_gradient);
   const MpiWorld& world_;
   RankObjective& share_;
-  Eigen::VectorXd theta_, grad_;
+  Eigen::VectorXd theta_, grad_;  // full vectors
+  std::optional<model::FixedParameters> fixed_;  // rank 0, with fixed parameters
   long evaluations_ = 0;
   Timing timing_;
 };

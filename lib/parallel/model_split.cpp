@@ -32,6 +32,7 @@ ModelSplit split_model(const MpiWorld& w, compute::Backend& backend, model::Late
   s.row_share = std::make_unique<MpiRowShare>(w);
   s.share = std::make_unique<RankObjective>(backend, shape, mine, s.row_starts[w.rank()], *s.row_share);
   s.objective = std::make_unique<DistributedObjective>(w, *s.share, shape.num_params);
+  if (m && !m->fixed().empty()) s.objective->hold_fixed(m->fixed(), m->full_params());
   return s;
 }
 

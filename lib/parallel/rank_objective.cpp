@@ -25,7 +25,7 @@ ModelShape ModelShape::of(model::LatentVariableModel& m) {
   s.kernel = g.config().kernel;
   s.hyperprior = g.config().hyperprior;
   s.jitter = g.likelihood().jitter();
-  s.num_params = m.num_params();
+  s.num_params = m.full_num_params();  // fixed ones included: DistributedObjective packs them
   const std::int64_t expected = s.N * s.q + (s.tied.empty() ? s.M * s.q : 0) + g.kernel().num_params() + 1;
   if (s.num_params != expected)
     throw Error("training over MPI ranks: the model has " + std::to_string(s.num_params) +

@@ -26,7 +26,7 @@ using Eigen::Index;
 
 // What every rank needs to know of rank 0's model to evaluate its share.
 struct ModelShape {
-  std::int64_t N = 0, q = 0, M = 0, num_params = 0;
+  std::int64_t N = 0, q = 0, M = 0, num_params = 0;  // num_params: fixed ones included
   std::vector<std::int64_t> tied;  // frames Z is tied to; empty: free Z
   std::string kernel;
   bool hyperprior = true;
@@ -35,7 +35,9 @@ struct ModelShape {
 
   // The shape of a model that training split by rows supports: a FITC mapping, the
   // Gaussian prior on X, no back-constraints, no dynamics or LLE (their terms link rows
-  // across the split). Throws naming what the model has that it does not support.
+  // across the split). Fixed parameters (--fix) are supported: the ranks evaluate the full
+  // vector, and rank 0 packs the free entries (DistributedObjective::hold_fixed). Throws
+  // naming what the model has that it does not support.
   static ModelShape of(model::LatentVariableModel& model);
 };
 

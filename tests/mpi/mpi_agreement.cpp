@@ -177,7 +177,13 @@ int main(int argc, char** argv) {
     free.config.free_inducing = true;
     free.config.kernel = "sum(matern52,white)";
     free.config.no_hyperprior = true;
-    int failures = check_row_share_failure(world) + check(world, tied, ds) + check(world, free, ds);
+    // --fix: rank 0 packs the free entries as the model does; a latent column and a
+    // kernel parameter held, the second across the ranks' shared parameters.
+    Case fixed{"tied Z, two parameter groups fixed", {}};
+    fixed.config.inducing = 20;
+    fixed.config.fix = {"X[*,2]", "mapping.log white.variance"};
+    int failures = check_row_share_failure(world) + check(world, tied, ds) + check(world, free, ds) +
+                   check(world, fixed, ds);
     if (world.root()) std::printf("%s\n", failures == 0 ? "all agree" : "DISAGREEMENT");
     return failures == 0 ? 0 : 1;
   } catch (const std::exception& e) {

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # `mpirun -np P tclvm train` end to end, on the embedded generated gait (tests/CMakeLists.txt):
-#  1. -np 2 trains the same model as one process in 20 iterations (objective to 1e-9);
+#  1. -np 2 trains the same model as one process in 20 iterations (objective to 1e-9),
+#     and with parameters held by --fix;
 #  2. a rank killed (SIGKILL) mid-training ends the whole job with an error naming it, and
 #     the last checkpoint rank 0 wrote is intact (tclvm info reads and checks it);
 #  3. that checkpoint resumes with another P (-np 3) to the same result as one process.
@@ -32,6 +33,17 @@ echo "one process: $a, 2 ranks: $b"
 same "$b" "$a" 1e-9 || fail "2 ranks reached objective $b, one process $a"
 diff <("$tclvm" info "$work/one.tclvm" | tail -n +2) <("$tclvm" info "$work/two.tclvm" | tail -n +2) ||
   fail "tclvm info of the two models differs"
+
+echo "== 1b. --fix on 2 ranks and in one process"
+fix=(--fix "mapping.log white.variance" --fix "X[*,0]")
+"$tclvm" train "${common[@]}" "${fix[@]}" --iterations 10 --out "$work/fix1.tclvm" >"$work/fix1.log"
+"${mpirun[@]}" 2 "$tclvm" train "${common[@]}" "${fix[@]}" --iterations 10 --out "$work/fix2.tclvm" >"$work/fix2.log"
+grep -q "^fixed: " "$work/fix2.log" || fail "the 2-rank run did not say what it held fixed: $(cat "$work/fix2.log")"
+a=$(final_objective "$work/fix1.log"); b=$(final_objective "$work/fix2.log")
+echo "with --fix, one process: $a, 2 ranks: $b"
+same "$b" "$a" 1e-9 || fail "with --fix 2 ranks reached objective $b, one process $a"
+diff <("$tclvm" info "$work/fix1.tclvm" | tail -n +2) <("$tclvm" info "$work/fix2.tclvm" | tail -n +2) ||
+  fail "tclvm info of the two --fix models differs"
 
 echo "== 2. a rank killed during training"
 "${mpirun[@]}" 2 "$tclvm" train "${common[@]}" --iterations 100000 --checkpoint-every 5 \
