@@ -28,6 +28,12 @@ if(TCLVM_SANITIZE OR TCLVM_FUZZ)
   add_compile_options(${sanitizers})
   add_link_options(${sanitizers})
 endif()
+# The sanitized suite's build: -O1 (after the Release -O3 on the command line, so it wins)
+# compiles the Eigen-heavy sources in about half the time of -O3 with the instrumentation,
+# and line tables (-g1, far cheaper than -g) let each frame of a report name file and line.
+if(TCLVM_SANITIZE)
+  add_compile_options(-O1 -g1)
+endif()
 if(TCLVM_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "TCLVM_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++-14")

@@ -26,6 +26,9 @@ TEST_CASE("a failed OpenCL call names the call, the error and its code", "[compu
                    CL_INVALID_WORK_GROUP_SIZE, CL_INVALID_GLOBAL_WORK_SIZE, CL_INVALID_OPERATION})
     CHECK(std::string(cl::error_name(c)).rfind("CL_", 0) == 0);
   CHECK(std::string(cl::error_name(CL_INVALID_KERNEL_ARGS)) == "CL_INVALID_KERNEL_ARGS");
+  // The codes of a failed program build (OpenClBackend's constructor).
+  CHECK(std::string(cl::error_name(CL_INVALID_BUILD_OPTIONS)) == "CL_INVALID_BUILD_OPTIONS");
+  CHECK(std::string(cl::error_name(CL_INVALID_BINARY)) == "CL_INVALID_BINARY");
 }
 
 namespace {

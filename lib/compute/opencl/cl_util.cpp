@@ -26,6 +26,11 @@ const char* error_name(cl_int code) {
     TCLVM_CL_CASE(CL_INVALID_BUFFER_SIZE)
     TCLVM_CL_CASE(CL_INVALID_PROGRAM)
     TCLVM_CL_CASE(CL_INVALID_PROGRAM_EXECUTABLE)
+    TCLVM_CL_CASE(CL_INVALID_BINARY)
+    TCLVM_CL_CASE(CL_INVALID_BUILD_OPTIONS)
+    TCLVM_CL_CASE(CL_INVALID_COMPILER_OPTIONS)
+    TCLVM_CL_CASE(CL_INVALID_LINKER_OPTIONS)
+    TCLVM_CL_CASE(CL_LINK_PROGRAM_FAILURE)
     TCLVM_CL_CASE(CL_INVALID_KERNEL_NAME)
     TCLVM_CL_CASE(CL_INVALID_KERNEL)
     TCLVM_CL_CASE(CL_INVALID_ARG_INDEX)
@@ -90,6 +95,27 @@ bool has_fp64(cl_device_id d) {
   const std::string ext = " " + device_string(d, CL_DEVICE_EXTENSIONS) + " ";
   return ext.find(" cl_khr_fp64 ") != std::string::npos &&
          device_value<cl_device_fp_config>(d, CL_DEVICE_DOUBLE_FP_CONFIG) != 0;
+}
+
+cl_program build_program(cl_context context, cl_device_id d, const std::string& source,
+                         const std::string& options) {
+  const char* src = source.c_str();
+  const std::size_t len = source.size();
+  cl_int err = CL_SUCCESS;
+  cl_program program = clCreateProgramWithSource(context, 1, &src, &len, &err);
+  check(err, "clCreateProgramWithSource");
+  err = clBuildProgram(program, 1, &d, options.c_str(), nullptr, nullptr);
+  if (err == CL_SUCCESS) return program;
+  std::size_t n = 0;
+  std::string log;
+  if (clGetProgramBuildInfo(program, d, CL_PROGRAM_BUILD_LOG, 0, nullptr, &n) == CL_SUCCESS && n > 0) {
+    log.assign(n, '\0');
+    if (clGetProgramBuildInfo(program, d, CL_PROGRAM_BUILD_LOG, n, log.data(), nullptr) != CL_SUCCESS) log.clear();
+    while (!log.empty() && log.back() == '\0') log.pop_back();
+  }
+  clReleaseProgram(program);
+  throw Error(std::string("OpenCL: building kernels/*.cl failed (") + error_name(err) + "); compiler log:\n" +
+              (log.empty() ? "(the compiler gave no log)" : log));
 }
 
 }  // namespace tclvm::compute::cl

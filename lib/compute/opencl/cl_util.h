@@ -24,6 +24,11 @@ T device_value(cl_device_id d, cl_device_info what) {
 }
 bool has_fp64(cl_device_id d);
 
+// A program built from `source` for device d with the compiler options; a failed build
+// throws tclvm::Error with the error code and the compiler's log (and leaks no program).
+cl_program build_program(cl_context context, cl_device_id d, const std::string& source,
+                         const std::string& options);
+
 // Kernel arguments: values by type, local memory by size (set_args(k, a0, a1, ...)).
 struct LocalBytes {
   std::size_t bytes;

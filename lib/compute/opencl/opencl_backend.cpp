@@ -92,6 +92,25 @@ OpenClBackend::OpenClBackend(int platform, int device) {
     device_ = ds[device];
   }
 
+  // The destructor does not run when the constructor throws: release what was made.
+  try {
+    create_context_and_program();
+    const std::string dev_name = cl::device_string(device_, CL_DEVICE_NAME);
+    const std::string tuning = apply_tuning(device_, dev_name);
+    char buf[512];
+    std::snprintf(buf, sizeof buf, "%s: %s (%s), %u compute units, %.1f GiB, %s; %s", name().c_str(),
+                  dev_name.c_str(), cl::platform_string(platforms[platform_index_], CL_PLATFORM_NAME).c_str(),
+                  cl::device_value<cl_uint>(device_, CL_DEVICE_MAX_COMPUTE_UNITS),
+                  cl::device_value<cl_ulong>(device_, CL_DEVICE_GLOBAL_MEM_SIZE) / 1073741824.0,
+                  cl::device_string(device_, CL_DEVICE_VERSION).c_str(), tuning.c_str());
+    description_ = buf;
+  } catch (...) {
+    release();
+    throw;
+  }
+}
+
+void OpenClBackend::create_context_and_program() {
   cl_int err = CL_SUCCESS;
   context_ = clCreateContext(nullptr, 1, &device_, nullptr, nullptr, &err);
   cl::check(err, "clCreateContext");
@@ -103,44 +122,30 @@ OpenClBackend::OpenClBackend(int platform, int device) {
   std::string source;
   for (const auto& [file, text] : embedded_kernel_sources())
     source += "#line 1 \"" + file + "\"\n" + text + "\n";
-  const char* src = source.c_str();
-  const std::size_t len = source.size();
-  program_ = clCreateProgramWithSource(context_, 1, &src, &len, &err);
-  cl::check(err, "clCreateProgramWithSource");
   const std::string dev_name = cl::device_string(device_, CL_DEVICE_NAME);
   fitc_tuning_ = compute::fitc_tuning(dev_name, cl::device_value<cl_device_type>(device_, CL_DEVICE_TYPE) & CL_DEVICE_TYPE_GPU);
   const std::string options = "-cl-std=CL1.2 -DTCLVM_QCHUNK=" + std::to_string(kQChunk) +
                               " -DTCLVM_FITC_ROWS=" + std::to_string(fitc_tuning_.rows);
   const auto t0 = std::chrono::steady_clock::now();
-  err = clBuildProgram(program_, 1, &device_, options.c_str(), nullptr, nullptr);
+  program_ = cl::build_program(context_, device_, source, options);
   build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (err != CL_SUCCESS) {
-    std::size_t n = 0;
-    clGetProgramBuildInfo(program_, device_, CL_PROGRAM_BUILD_LOG, 0, nullptr, &n);
-    std::string log(n, '\0');
-    clGetProgramBuildInfo(program_, device_, CL_PROGRAM_BUILD_LOG, n, log.data(), nullptr);
-    throw Error(std::string("OpenCL: building kernels/*.cl failed (") + cl::error_name(err) +
-                "); compiler log:\n" + log);
-  }
-
-  const std::string tuning = apply_tuning(device_, dev_name);
-  char buf[512];
-  std::snprintf(buf, sizeof buf, "%s: %s (%s), %u compute units, %.1f GiB, %s; %s", name().c_str(),
-                dev_name.c_str(), cl::platform_string(platforms[platform_index_], CL_PLATFORM_NAME).c_str(),
-                cl::device_value<cl_uint>(device_, CL_DEVICE_MAX_COMPUTE_UNITS),
-                cl::device_value<cl_ulong>(device_, CL_DEVICE_GLOBAL_MEM_SIZE) / 1073741824.0,
-                cl::device_string(device_, CL_DEVICE_VERSION).c_str(), tuning.c_str());
-  description_ = buf;
 }
 
-OpenClBackend::~OpenClBackend() {
+OpenClBackend::~OpenClBackend() { release(); }
+
+void OpenClBackend::release() {
   if (queue_) clFinish(queue_);
   for (auto& [n, k] : kernels_) clReleaseKernel(k);
+  kernels_.clear();
   if (scratch_) clReleaseMemObject(scratch_);
   if (weights_) clReleaseMemObject(weights_);
   if (program_) clReleaseProgram(program_);
   if (queue_) clReleaseCommandQueue(queue_);
   if (context_) clReleaseContext(context_);
+  scratch_ = weights_ = nullptr;
+  program_ = nullptr;
+  queue_ = nullptr;
+  context_ = nullptr;
 }
 
 std::string OpenClBackend::name() const {

@@ -84,6 +84,8 @@ class OpenClBackend final : public Backend {
   void launch(cl_kernel k, std::size_t dims, const std::size_t* global, const std::size_t* local);
 
  private:
+  void create_context_and_program();  // the constructor's steps after choosing the device
+  void release();                     // every OpenCL object made so far (destructor, failed constructor)
   cl_mem weights(const Eigen::VectorXd& w);  // w in the backend's one small weights buffer
   double reduce(long count, long stride, int mode, cl_mem A, cl_mem B);
   cl_mem scratch(std::size_t doubles);  // a reused device buffer of at least that size
