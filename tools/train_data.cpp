@@ -1,0 +1,84 @@
+// The training trials of tclvm train's --data (train_data.h).
+#include "train_data.h"
+
+#include <filesystem>
+#include <optional>
+
+#include "data/cmu35.h"
+#include "data/data_source.h"
+#include "data/training_set.h"
+#include "mocap/motion.h"
+#include "mocap/pose59.h"
+#include "mocap/skeleton.h"
+#include "motion_input.h"
+#include "util/error.h"
+
+namespace tclvm::cli {
+
+namespace {
+// AMC files given to --data, each a trial (against --asf or the skeleton its header names).
+data::Dataset load_amc_files(const std::vector<std::string>& files, const std::string& asf) {
+  data::Dataset d;
+  for (const auto& f : files) {
+    if (extension_of(f) != ".amc")
+      throw Error("--data " + f + ": expected a CMU-35 folder or .amc files (got '" + extension_of(f) + "')");
+    const mocap::Skeleton sk = mocap::read_asf(skeleton_for_amc(f, asf));
+    mocap::check_pose59_layout(sk);
+    const mocap::Motion m = mocap::read_amc(f, sk);
+    if (m.frame_count() < 2) throw Error(f + ": a trial needs at least 2 frames for the pose vector");
+    data::Trial t;
+    t.name = std::filesystem::path(f).stem().string();
+    t.activity = "unknown";
+    t.Y = mocap::channels_to_pose59(m.channels);
+    d.trials.push_back(std::move(t));
+  }
+  return d;
+}
+
+double file_bytes(const std::filesystem::path& f) {
+  std::error_code ec;  // an unreadable file is reported by its reader, not here
+  const auto n = std::filesystem::file_size(f, ec);
+  return ec ? 0.0 : static_cast<double>(n);
+}
+}  // namespace
+
+data::Dataset load_training_data(const std::vector<std::string>& data, const std::string& asf, std::string& source,
+                                 TrainRanks* ranks) {
+  data::Dataset ds;
+  const bool files = data.size() > 1 || (data.size() == 1 && extension_of(data[0]) == ".amc");
+  if (files) {
+    std::vector<std::string> mine = data;
+    if (ranks) {
+      std::vector<double> weights;
+      for (const auto& f : data) weights.push_back(file_bytes(f));
+      const auto [first, last] = ranks->my_trials(weights);
+      mine.assign(data.begin() + first, data.begin() + last);
+    }
+    ds = load_amc_files(mine, asf);
+    source = std::to_string(data.size()) + " AMC file(s)";
+  } else {
+    const std::string flag = data.empty() ? "" : data[0];
+    data::TrainingSetOptions o;
+    o.cmu_label = "CMU subject 35 training trials";
+    const auto dir = ranks ? data::resolve_cmu35_dir(data.empty() ? std::nullopt : std::optional<std::string>(flag))
+                           : std::nullopt;
+    if (dir) {
+      std::vector<double> weights;
+      for (const int t : o.cmu_trials) weights.push_back(file_bytes(data::cmu35_trial_path(*dir, t)));
+      const auto [first, last] = ranks->my_trials(weights);
+      o.cmu_trials.assign(o.cmu_trials.begin() + first, o.cmu_trials.begin() + last);
+    }
+    data::TrainingSet ts = data::load_training_set(flag, o);
+    ds = std::move(ts.data);
+    source = ts.source;
+    if (ranks && !ts.cmu_dir) {  // the generated gait: every rank makes it, each keeps its block
+      std::vector<double> weights;
+      for (const auto& t : ds.trials) weights.push_back(static_cast<double>(t.frame_count()));
+      const auto [first, last] = ranks->my_trials(weights);
+      ds.trials = std::vector<data::Trial>(ds.trials.begin() + first, ds.trials.begin() + last);
+    }
+  }
+  return ranks ? ranks->gather(std::move(ds)) : ds;
+}
+
+}  // namespace tclvm::cli

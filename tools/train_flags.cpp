@@ -1,0 +1,104 @@
+// tclvm train's flags (train_flags.h).
+#include "train_flags.h"
+
+#include <boost/program_options.hpp>
+#include <iostream>
+#include <sstream>
+
+#include "covariance/registry.h"
+#include "util/error.h"
+
+namespace po = boost::program_options;
+
+namespace tclvm::cli {
+
+std::optional<int> parse_train_flags(const Args& args, TrainFlags& f) {
+  po::options_description opts("tclvm train: fit a GP-LVM to motion data and save it");
+  optimise::TrainConfig& cfg = f.cfg;
+  opts.add_options()("help,h", "this help")
+      ("data", po::value(&f.data)->multitoken(), "CMU-35 folder (or one holding cmu35/; its 31 training trials), or AMC files; default $TCLVM_DATA, else the embedded generated gait")
+      ("asf", po::value(&f.asf), "skeleton for AMC files given to --data (default: the ASF each header names)")
+      ("latent-dim,q", po::value(&cfg.latent_dim)->default_value(3), "latent dimension q")
+      ("inducing,M", po::value(&cfg.inducing)->default_value(100), "inducing points M (FITC)")
+      ("free-inducing", po::bool_switch(&cfg.free_inducing), "optimise Z freely (default: tied to frames round(linspace(1,N,M)))")
+      ("iterations", po::value(&cfg.iterations)->default_value(1000), "L-BFGS iterations (objective evaluations), total")
+      ("approx", po::value(&cfg.approx)->default_value("fitc"), "fitc | full")
+      ("kernel", po::value(&cfg.kernel)->default_value(cfg.kernel),
+       ("the mapping's covariance, a spec such as sum(product(rbf,linear),white) or sum(rbfard,bias,white); names: " +
+        covariance::kernel_names()).c_str())
+      ("init", po::value(&cfg.init)->default_value("pca"), "pca | random")
+      ("beta", po::value(&cfg.beta)->default_value(1e3), "initial noise precision")
+      ("no-hyperprior", po::bool_switch(&cfg.no_hyperprior), "drop the eq. 5 prior on the hyperparameters (mapping and dynamics)")
+      ("no-latent-prior", po::bool_switch(&cfg.no_latent_prior),
+       "drop the N(0, I) prior on the latent points (with --no-hyperprior and dynamics: the authors' objective)")
+      ("dynamics", po::value(&cfg.dynamics)->default_value("none"), "none | gp | gp-fitc: a GPDM prior (eq. 3) per activity, never across trials")
+      ("dynamics-diff", po::bool_switch(&cfg.dynamics_diff), "dynamics outputs x[t+1] - x[t] (as the published Table 1 runs), not x[t+1]")
+      ("dynamics-inducing", po::value(&cfg.dynamics_inducing)->default_value(100), "inducing points of each activity's FITC dynamics")
+      ("fixed-dynamics", po::bool_switch(&cfg.fixed_dynamics), "hold the dynamics hyperparameters at their initial values (0.2, 0.01, 0.95)")
+      ("activities", po::value(&f.activities), "activity labels by trial number, e.g. \"walk:01-16,28,30-34 run:17-26\" (default: CMU-35's walk/run labels)")
+      ("back-constraint", po::value(&cfg.back_constraint)->default_value("none"), "none | rbf:INVERSE_WIDTH | mlp:HIDDEN_UNITS: latent points as a function of the pose (section 5)")
+      ("out,o", po::value(&f.out), "model file to write (.tclvm)")
+      ("device", po::value(&f.device), "cpu | opencl | opencl:PLATFORM:DEVICE (default $TCLVM_DEVICE, else cpu)")
+      ("seed", po::value(&cfg.seed)->default_value(1), "seed of the random initialisation")
+      ("checkpoint-every", po::value(&cfg.checkpoint_every)->default_value(0), "write --out every K iterations (0: only at the end and on SIGINT/SIGTERM)")
+      ("resume", po::value(&f.resume), "continue training from this model/checkpoint file")
+      ("fix", po::value(&cfg.fix)->composing(), "hold a parameter at its initial value (repeatable; a name as --check-gradients prints it, e.g. \"mapping.log white.variance\", or a glob: \"dynamics.*\")")
+      ("check-gradients", po::bool_switch(&f.check_gradients), "finite-difference check of the objective's gradient first (slow for large N)");
+  po::variables_map vm;
+  try {
+    po::store(po::command_line_parser(args).options(opts).run(), vm);
+    po::notify(vm);
+  } catch (const po::error& e) {
+    std::ostringstream s;
+    s << e.what() << "\n" << opts;
+    throw Error(s.str());
+  }
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return 0;
+  }
+  for (const auto& [name, value] : vm)
+    if (!value.defaulted()) f.given.insert(name);
+  if (f.out.empty()) throw Error("--out is required (the model file to write)");
+  cfg.validate(!f.activities.empty());  // a bad value fails before any data is read
+  if (f.given.count("kernel") && !f.resume.empty())
+    throw Error("--kernel cannot change the kernel of a resumed model (it is in the model file)");
+  if (!cfg.fix.empty() && !f.resume.empty())
+    throw Error("--fix cannot change what a resumed model holds fixed (it is in the model file)");
+  return std::nullopt;
+}
+
+void check_resume_flags(const TrainFlags& f, const model::LatentVariableModel& m) {
+  const optimise::TrainConfig& cfg = f.cfg;
+  const std::string& file = f.resume;
+  const auto contradicts = [&](const char* flag, const std::string& asked, const std::string& stored) {
+    if (f.given.count(flag) && asked != stored)
+      throw Error("--" + std::string(flag) + " " + asked + " contradicts the model being resumed (" + file +
+                  " has " + stored + "); drop the flag, or train a new model without --resume");
+  };
+  const auto& c = m.config();
+  contradicts("latent-dim", std::to_string(cfg.latent_dim), std::to_string(c.latent_dim));
+  contradicts("approx", cfg.approx, model::to_string(c.mapping.approx));
+  if (c.mapping.approx == model::Approximation::Fitc)
+    contradicts("inducing", std::to_string(cfg.inducing), std::to_string(c.inducing));
+  contradicts("init", cfg.init, model::to_string(c.init));
+  contradicts("seed", std::to_string(cfg.seed), std::to_string(c.seed));
+  contradicts("beta", std::to_string(cfg.beta), std::to_string(c.mapping.beta));
+  if (cfg.free_inducing && c.tie_inducing)
+    throw Error("--free-inducing contradicts the model being resumed (" + file + " has tied inducing points)");
+  if (cfg.no_hyperprior && c.mapping.hyperprior)
+    throw Error("--no-hyperprior contradicts the model being resumed (" + file + " has the eq. 5 hyperprior)");
+  if (cfg.no_latent_prior && c.x_prior_variance > 0)
+    throw Error("--no-latent-prior contradicts the model being resumed (" + file + " has the N(0, I) latent prior)");
+  for (const char* flag : {"data", "asf", "dynamics", "dynamics-inducing", "activities", "back-constraint"})
+    if (f.given.count(flag))
+      throw Error("--" + std::string(flag) + " cannot be given with --resume: the model being resumed (" + file +
+                  ") keeps its own data and structure; drop the flag");
+  for (const auto& [flag, on] : {std::pair<const char*, bool>{"dynamics-diff", cfg.dynamics_diff},
+                                 std::pair<const char*, bool>{"fixed-dynamics", cfg.fixed_dynamics}})
+    if (on)
+      throw Error("--" + std::string(flag) + " cannot be given with --resume: the model being resumed (" + file +
+                  ") keeps its own dynamics; drop the flag");
+}
+
+}  // namespace tclvm::cli

@@ -1,0 +1,58 @@
+// Where tclvm train starts from (train_start.h).
+#include "train_start.h"
+
+#include <cstdio>
+
+#include "data/activities.h"
+#include "train_data.h"
+#include "util/error.h"
+
+namespace tclvm::cli {
+
+TrainStart resume_training(const TrainFlags& f, compute::Backend& backend) {
+  TrainStart s;
+  s.model = model::LatentVariableModel::load(backend, f.resume);
+  const model::LatentVariableModel& m = *s.model;
+  check_resume_flags(f, m);
+  const long iterations = f.cfg.iterations;
+  if (iterations <= m.training.iterations)
+    throw Error("--iterations " + std::to_string(iterations) + " is the total to reach, and " + f.resume +
+                " has done " + std::to_string(m.training.iterations) + " already: ask for more than " +
+                std::to_string(m.training.iterations) + " to continue (nothing was changed)");
+  s.resumed_objective = m.training.objective;
+  s.resumed_iterations = m.training.iterations;
+  std::printf("resuming %s at iteration %ld (objective %.6f)\n", f.resume.c_str(),
+              static_cast<long>(m.training.iterations), m.training.objective);
+  if (m.training.segment_length != f.cfg.segment_length())
+    std::fprintf(stderr,
+                 "note: the run was made in segments of %ld iterations, this one uses %ld (--checkpoint-every %ld); "
+                 "it continues correctly but not bit for bit as the uninterrupted run would have\n",
+                 static_cast<long>(m.training.segment_length), f.cfg.segment_length(),
+                 static_cast<long>(f.cfg.checkpoint_every));
+  return s;
+}
+
+TrainStart start_training(const TrainFlags& f, compute::Backend& backend, TrainRanks* ranks) {
+  std::string source;
+  data::Dataset ds = load_training_data(f.data, f.asf, source, ranks);
+  if (ranks && !ranks->root()) return {};
+  if (!f.activities.empty()) {
+    const auto absent = data::apply_activity_map(ds, data::parse_activity_map(f.activities));
+    if (!absent.empty()) {
+      std::string list;
+      for (int n : absent) list += ' ' + std::to_string(n);
+      std::printf("note: --activities labels trials not in the data (ignored):%s\n", list.c_str());
+    }
+  }
+  const data::Sequences seqs = ds.concatenate();
+  const Eigen::MatrixXd& Y = seqs.Y;
+  std::vector<Eigen::Index> lengths;
+  for (int i = 0; i < seqs.sequence_count(); ++i) lengths.push_back(seqs.length(i));
+  TrainStart s;
+  s.model = f.cfg.build(backend, Y, lengths, seqs.activities);
+  std::printf("data: %s, %ld frames x %ld dims, %zu trials\n", source.c_str(), static_cast<long>(Y.rows()),
+              static_cast<long>(Y.cols()), ds.trials.size());
+  return s;
+}
+
+}  // namespace tclvm::cli
