@@ -9,6 +9,7 @@
 
 #include "compute/make_backend.h"
 #include "infer/model_posterior.h"
+#include "infer/procedure.h"
 #include "infer/predictive.h"
 #include "infer/reconstruct.h"
 #include "priors/gpdm_prior.h"
@@ -161,9 +162,9 @@ std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataPro
     r->train_seconds = s_->train_seconds;
   }
   const std::string suffix = o.point_starts > 1 ? "-k" + std::to_string(o.point_starts) : "";
-  authors.reconstruction = "authors";
-  point.reconstruction = "per-frame" + suffix;
-  seq.reconstruction = "sequence" + suffix;
+  authors.reconstruction = infer::to_string(infer::Procedure::Authors);
+  point.reconstruction = infer::to_string(infer::Procedure::PerFrame) + suffix;
+  seq.reconstruction = infer::to_string(infer::Procedure::Sequence) + suffix;
   if (o.authors || o.sequence) authors.dynamics = seq.dynamics = post.dynamics->activities[chosen];
   for (const auto& set : p.missing_sets) {
     std::vector<Index> cols(set.columns.begin(), set.columns.end());

@@ -21,14 +21,19 @@ std::string join(const std::vector<std::string>& v) {
 }
 
 // --reconstruction's comma-separated list; the message when it is bad.
-std::optional<std::string> parse_procedures(const std::string& text, std::set<std::string>& procedures) {
+std::optional<std::string> parse_procedures(const std::string& text, std::set<infer::Procedure>& procedures) {
+  const std::string accepted = infer::accepted_procedures() + ", all";
   std::stringstream list(text);
   for (std::string r; std::getline(list, r, ',');) {
-    if (r == "all") procedures.insert({"authors", "per-frame", "sequence"});
-    else if (r == "authors" || r == "per-frame" || r == "sequence") procedures.insert(r);
-    else return "--reconstruction " + text + ": '" + r + "' is not one of authors, per-frame, sequence, all";
+    if (r == "all") {
+      for (const infer::Procedure p : infer::all_procedures()) procedures.insert(p);
+    } else if (const auto p = infer::find_procedure(r)) {
+      procedures.insert(*p);
+    } else {
+      return "--reconstruction " + text + ": '" + r + "' is not one of " + accepted;
+    }
   }
-  if (procedures.empty()) return std::string("--reconstruction is empty; accepted: authors, per-frame, sequence, all");
+  if (procedures.empty()) return "--reconstruction is empty; accepted: " + accepted;
   return std::nullopt;
 }
 }  // namespace

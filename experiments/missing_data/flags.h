@@ -6,13 +6,15 @@
 #include <string>
 #include <vector>
 
+#include "infer/procedure.h"
+
 namespace tclvm::missing_data {
 
 struct Flags {
   std::string method, out_dir, device;
   std::string data;                    // --data (empty: $TCLVM_DATA, else the generated gait)
   std::vector<int> latent_dims;        // --latent-dims
-  std::set<std::string> procedures;    // --reconstruction: authors, per-frame, sequence
+  std::set<infer::Procedure> procedures;  // --reconstruction: authors, per-frame, sequence
   int test_sequence = 29, inducing = 0, seeds = 1, point_starts = 1;
   bool test_sequence_given = false, missing_from_given = false;
   unsigned seed = 1;

@@ -45,9 +45,9 @@ experiments::GplvmOptions gplvm_options(const Flags& f, int q, int k) {
   o.iterations = f.iterations;
   o.seed = f.seed + static_cast<unsigned>(k);
   o.device = f.device;
-  o.authors = f.procedures.count("authors") > 0;
-  o.per_frame = f.procedures.count("per-frame") > 0;
-  o.sequence = f.procedures.count("sequence") > 0;
+  o.authors = f.procedures.count(infer::Procedure::Authors) > 0;
+  o.per_frame = f.procedures.count(infer::Procedure::PerFrame) > 0;
+  o.sequence = f.procedures.count(infer::Procedure::Sequence) > 0;
   o.reconstruction_iterations = f.reconstruction_iterations;
   o.point_starts = f.point_starts;
   o.log = &std::cout;

@@ -45,8 +45,6 @@ ModelReconstruction reconstruct_with_model(model::LatentVariableModel& m, const 
     throw Error("reconstruction: the observed mask is " + std::to_string(observed.mask.rows()) + " x " +
                 std::to_string(observed.mask.cols()) + ", the data " + std::to_string(Y_raw.rows()) + " x " +
                 std::to_string(D));
-  if (o.procedure != "authors" && o.procedure != "per-frame" && o.procedure != "sequence")
-    throw Error("reconstruction: procedure '" + o.procedure + "' (accepted: authors, per-frame, sequence)");
   const auto& norm = m.normalisation();
   // Normalised like the training data; the missing entries are zeroed so nothing can leak.
   const Eigen::MatrixXd Yn = (Y_raw.rowwise() - norm.bias.transpose()).array().rowwise() * norm.scale.transpose().array();
@@ -55,16 +53,16 @@ ModelReconstruction reconstruct_with_model(model::LatentVariableModel& m, const 
   ModelPosterior post = model_posterior(m);
   post.options.iterations = o.iterations;
   ModelReconstruction out;
-  if (o.procedure == "per-frame") {
+  if (!needs_dynamics(o.procedure)) {
     out.result = reconstruct_points(*post.mapping, Y, observed, post.candidates, post.options);
   } else {
     if (!post.dynamics)
-      throw Error("reconstruction: procedure '" + o.procedure + "' needs the model's dynamics (train with dynamics, "
-                  "or use per-frame)");
+      throw Error("reconstruction: procedure '" + to_string(o.procedure) +
+                  "' needs the model's dynamics (train with dynamics, or use per-frame)");
     const std::size_t k = dynamics_index(post, o.activity, Y, observed);
     out.activity = post.dynamics->activities[k];
     const DynamicsPredictive& dyn = post.dynamics->dynamics[k];
-    if (o.procedure == "authors") {
+    if (o.procedure == Procedure::Authors) {
       out.result = reconstruct_authors(*post.mapping, dyn, Y, observed, post.candidates, post.options);
     } else {
       const Reconstruction start = reconstruct_points(*post.mapping, Y, observed, post.candidates, post.options);

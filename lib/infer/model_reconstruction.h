@@ -4,16 +4,14 @@
 // model's original units: what Python's Model.reconstruct runs on a NaN-marked array.
 #include <string>
 
+#include "infer/procedure.h"
 #include "infer/reconstruct.h"
 #include "model/latent_variable_model.h"
 
 namespace tclvm::infer {
 
 struct ModelReconstructionOptions {
-  // "authors" (the published procedure: the whole sequence jointly under the dynamics),
-  // "per-frame" (each frame alone; no dynamics needed) or "sequence" (the per-frame
-  // solution, then the trajectory under per-step dynamics) -- the missing_data driver's names.
-  std::string procedure = "authors";
+  Procedure procedure = Procedure::Authors;  // infer/procedure.h
   // The activity whose dynamics link the frames; "" = the one whose dynamics explain the
   // complete frames best (choose_dynamics), or the model's only one.
   std::string activity;
@@ -26,7 +24,7 @@ struct ModelReconstruction {
 };
 
 // Y_raw: T x D in original units, D the model's; entries where observed.mask is false are
-// never read. Throws naming the shape, procedure or activity that is wrong.
+// never read. Throws naming the shape or activity that is wrong, or the dynamics a procedure lacks.
 ModelReconstruction reconstruct_with_model(model::LatentVariableModel& model, const Eigen::MatrixXd& Y_raw,
                                            const Observed& observed, const ModelReconstructionOptions& options);
 

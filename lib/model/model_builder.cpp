@@ -14,33 +14,42 @@
 
 namespace tclvm::model {
 
-BackConstraintSpec BackConstraintSpec::parse(const std::string& text) {
+BackConstraintSpec BackConstraintSpec::parse(const std::string& text, const std::string& where) {
   BackConstraintSpec s;
   const auto bad = [&](const std::string& why) {
-    return Error("back-constraint '" + text + "': " + why + " (accepted: none, rbf:INVERSE_WIDTH, mlp:HIDDEN_UNITS)");
+    return Error(where + " '" + text + "': " + why + " (accepted: none, rbf:INVERSE_WIDTH, mlp:HIDDEN_UNITS)");
   };
   if (text == "none") return s;
   const auto colon = text.find(':');
   if (colon == std::string::npos) throw bad("no parameter");
-  s.kind = text.substr(0, colon);
-  const std::string value = text.substr(colon + 1);
+  const std::string kind = text.substr(0, colon), value = text.substr(colon + 1);
+  const auto k = find_name(kBackConstraintKinds, kind);
+  if (!k || *k == BackConstraintKind::None) throw bad("unknown kind '" + kind + "'");
+  s.kind = *k;
   char* end = nullptr;
-  if (s.kind == "rbf") {
-    s.inverse_width = std::strtod(value.c_str(), &end);
-    if (value.empty() || *end != '\0' || !(s.inverse_width > 0)) throw bad("the inverse width must be a number > 0");
-  } else if (s.kind == "mlp") {
-    const long h = std::strtol(value.c_str(), &end, 10);
-    if (value.empty() || *end != '\0' || h < 1 || h > 10000) throw bad("the hidden units must be an integer in [1, 10000]");
-    s.hidden_units = static_cast<int>(h);
-  } else {
-    throw bad("unknown kind '" + s.kind + "'");
+  switch (s.kind) {
+    case BackConstraintKind::Rbf:
+      s.inverse_width = std::strtod(value.c_str(), &end);
+      if (value.empty() || *end != '\0' || !(s.inverse_width > 0)) throw bad("the inverse width must be a number > 0");
+      break;
+    case BackConstraintKind::Mlp: {
+      const long h = std::strtol(value.c_str(), &end, 10);
+      if (value.empty() || *end != '\0' || h < 1 || h > 10000) throw bad("the hidden units must be an integer in [1, 10000]");
+      s.hidden_units = static_cast<int>(h);
+      break;
+    }
+    case BackConstraintKind::None:
+      break;
   }
   return s;
 }
 
 std::string BackConstraintSpec::str() const {
-  if (kind == "rbf") return "rbf:" + std::to_string(inverse_width);
-  if (kind == "mlp") return "mlp:" + std::to_string(hidden_units);
+  switch (kind) {
+    case BackConstraintKind::Rbf: return "rbf:" + std::to_string(inverse_width);
+    case BackConstraintKind::Mlp: return "mlp:" + std::to_string(hidden_units);
+    case BackConstraintKind::None: break;
+  }
   return "none";
 }
 
@@ -61,7 +70,7 @@ ModelSpec ModelSpec::published_table1(Index q, Index M) {
   // them with X), on top of the dynamics' own log-determinant, which already does.
   s.model.x_prior_variance = 0;
   s.model.mapping.hyperprior = false;
-  s.back_constraint.kind = "mlp";
+  s.back_constraint.kind = BackConstraintKind::Mlp;
   s.back_constraint.hidden_units = 10;
   s.dynamics = Dynamics::GpFitc;
   s.dynamics_config.inducing = M;
@@ -253,11 +262,9 @@ void ModelSpec::validate() const {
       throw Error("model: " + who + " given twice");
     lle_dims.push_back(d.dim);
   }
-  if (!dim_back_constraints.empty() && back_constraint.kind != "none")
+  if (!dim_back_constraints.empty() && back_constraint.kind != BackConstraintKind::None)
     throw Error("model: back-constraint '" + back_constraint.str() +
                 "' on every dimension and per-dimension back-constraints given together");
-  if (back_constraint.kind != "none" && back_constraint.kind != "mlp" && back_constraint.kind != "rbf")
-    throw Error("model: back-constraint kind '" + back_constraint.kind + "' (accepted: none, rbf, mlp)");
   for (std::size_t i = 0; i < dim_back_constraints.size(); ++i) {
     const auto& b = dim_back_constraints[i];
     const std::string who = "back-constraint " + std::to_string(i);
@@ -294,9 +301,9 @@ std::unique_ptr<LatentVariableModel> build_model(compute::Backend& backend, cons
   constraints::BackConstraintSet bc;
   if (!spec.dim_back_constraints.empty()) {
     bc = dim_back_constraints(spec, Y, gait);
-  } else if (spec.back_constraint.kind == "mlp") {
+  } else if (spec.back_constraint.kind == BackConstraintKind::Mlp) {
     bc.add(std::make_unique<constraints::MlpBackConstraint>(all, Y, spec.back_constraint.hidden_units, spec.model.seed));
-  } else if (spec.back_constraint.kind == "rbf") {
+  } else if (spec.back_constraint.kind == BackConstraintKind::Rbf) {
     bc.add(std::make_unique<constraints::KernelBackConstraint>(
         all, Y, std::make_unique<covariance::Rbf>(Y.cols(), spec.back_constraint.inverse_width)));
   }

@@ -15,11 +15,12 @@ namespace tclvm::model {
 
 // "none" | "rbf:INVERSE_WIDTH" (kernel regression on the normalised poses) | "mlp:H".
 struct BackConstraintSpec {
-  std::string kind = "none";
+  BackConstraintKind kind = BackConstraintKind::None;
   double inverse_width = 0;  // rbf
   int hidden_units = 0;      // mlp
-  // Throws naming the text and the accepted forms.
-  static BackConstraintSpec parse(const std::string& text);
+  // The one parser of that text; throws "<where> '<text>': why (accepted: none,
+  // rbf:INVERSE_WIDTH, mlp:HIDDEN_UNITS)", where names the flag (--back-constraint).
+  static BackConstraintSpec parse(const std::string& text, const std::string& where = "--back-constraint");
   std::string str() const;
 };
 

@@ -5,6 +5,8 @@
 // files use.
 #include <string>
 
+#include "util/enum_names.h"
+
 namespace tclvm::model {
 
 // A GP's approximation: FITC with M inducing points, or the exact GP.
@@ -16,11 +18,19 @@ enum class Dynamics { None, Gp, GpFitc };
 // What a per-dimension prior or back-constraint is defined on: the normalised poses Y
 // (Euclidean distance), cos(phase) (eq. 8, g^cos of section 6.1) or sin(phase) (eq. 9).
 enum class Features { Pose, CosPhase, SinPhase };
+// The back-constraint on every latent dimension (section 5): none, kernel regression with
+// an RBF on the normalised poses, or an MLP (BackConstraintSpec holds its parameter).
+enum class BackConstraintKind { None, Rbf, Mlp };
+// Its names, in the header because BackConstraintSpec::parse reads the kind before the
+// ':' of "mlp:10" from the same table.
+inline constexpr Names<BackConstraintKind, 3> kBackConstraintKinds{
+    {{BackConstraintKind::None, "none"}, {BackConstraintKind::Rbf, "rbf"}, {BackConstraintKind::Mlp, "mlp"}}};
 
 std::string to_string(Approximation a);  // "fitc" | "full"
 std::string to_string(Initialisation i); // "pca" | "random"
 std::string to_string(Dynamics d);       // "none" | "gp" | "gp-fitc"
 std::string to_string(Features f);       // "pose" | "cos-phase" | "sin-phase"
+std::string to_string(BackConstraintKind k);  // "none" | "rbf" | "mlp"
 
 // tclvm::Error "<where> '<text>': accepted a, b, ..." for any other text; where names the
 // flag ("--approx") or the record ("m.tclvm: record 'mapping.approx'").
@@ -28,5 +38,6 @@ Approximation parse_approximation(const std::string& text, const std::string& wh
 Initialisation parse_initialisation(const std::string& text, const std::string& where);
 Dynamics parse_dynamics(const std::string& text, const std::string& where);
 Features parse_features(const std::string& text, const std::string& where);
+BackConstraintKind parse_back_constraint_kind(const std::string& text, const std::string& where);
 
 }  // namespace tclvm::model

@@ -169,7 +169,7 @@ void bind_model(py::module_& mod) {
             infer::Observed observed;
             observed.mask = y.array().isNaN() == false;
             infer::ModelReconstructionOptions o;
-            o.procedure = procedure;
+            o.procedure = infer::parse_procedure(procedure, "procedure");
             o.activity = activity;
             o.iterations = iterations;
             infer::ModelReconstruction r;

@@ -49,7 +49,8 @@ TEST_CASE("reconstruct_with_model fills the missing entries in original units", 
   infer::Observed obs = infer::Observed::missing_columns(12, 8, {1, 5}, 4);
   for (const std::string procedure : {"authors", "per-frame", "sequence"}) {
     infer::ModelReconstructionOptions ro;
-    ro.procedure = procedure;
+    ro.procedure = infer::parse_procedure(procedure, "procedure");
+    CHECK(infer::to_string(ro.procedure) == procedure);
     const infer::ModelReconstruction mr = infer::reconstruct_with_model(*m, test, obs, ro);
     const infer::Reconstruction& r = mr.result;
     CHECK(mr.activity == (procedure == "per-frame" ? "" : "walk"));
@@ -73,9 +74,9 @@ TEST_CASE("reconstruct_with_model fills the missing entries in original units", 
                     Contains("the data has 7 columns, the model 8"));
   CHECK_THROWS_WITH(infer::reconstruct_with_model(*m, test.topRows(5), obs, bad),
                     Contains("the observed mask is 12 x 8, the data 5 x 8"));
-  bad.procedure = "joint";
-  CHECK_THROWS_WITH(infer::reconstruct_with_model(*m, test, obs, bad), Contains("procedure 'joint' (accepted: authors, per-frame, sequence)"));
-  bad.procedure = "sequence";
+  CHECK_THROWS_WITH(infer::parse_procedure("joint", "--reconstruction"),
+                    Contains("--reconstruction 'joint': accepted authors, per-frame, sequence"));
+  bad.procedure = infer::Procedure::Sequence;
   bad.activity = "run";
   CHECK_THROWS_WITH(infer::reconstruct_with_model(*m, test, obs, bad), Contains("activity 'run' is not in the model (its activities: walk)"));
 }

@@ -9,11 +9,16 @@ using namespace tclvm;
 using namespace tclvm::model;
 
 TEST_CASE("back-constraint specs parse and reject bad text", "[model][builder]") {
-  CHECK(BackConstraintSpec::parse("none").kind == "none");
+  CHECK(BackConstraintSpec::parse("none").kind == BackConstraintKind::None);
+  CHECK(BackConstraintSpec::parse("mlp:10").kind == BackConstraintKind::Mlp);
+  CHECK(BackConstraintSpec::parse("rbf:0.5").kind == BackConstraintKind::Rbf);
   CHECK(BackConstraintSpec::parse("mlp:10").hidden_units == 10);
   CHECK(BackConstraintSpec::parse("rbf:0.001").inverse_width == 0.001);
-  for (const char* bad : {"mlp", "mlp:0", "mlp:x", "rbf:-1", "rbf:", "svm:3"})
+  for (const char* bad : {"mlp", "mlp:0", "mlp:x", "rbf:-1", "rbf:", "svm:3", "none:3"})
     CHECK_THROWS_WITH(BackConstraintSpec::parse(bad), Catch::Contains("accepted: none, rbf:INVERSE_WIDTH, mlp:HIDDEN_UNITS"));
+  // The message names the flag (or what the caller says it came from) and quotes the text.
+  CHECK_THROWS_WITH(BackConstraintSpec::parse("svm:3"), Catch::StartsWith("--back-constraint 'svm:3': unknown kind 'svm'"));
+  CHECK_THROWS_WITH(BackConstraintSpec::parse("mlp", "record 'bc'"), Catch::StartsWith("record 'bc' 'mlp': no parameter"));
   // str() writes the flag text back (messages quote it), and parses to the same spec.
   for (const char* text : {"none", "mlp:10", "rbf:0.5"}) {
     const BackConstraintSpec s = BackConstraintSpec::parse(text);

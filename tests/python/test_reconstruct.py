@@ -96,7 +96,7 @@ def test_present_values_stay_and_missing_ones_are_filled(protocol, table1_model)
 
 def test_reconstruction_options_are_checked(table1_model, protocol):
     y = protocol.with_missing("leg")
-    with pytest.raises(tclvm.Error, match=r"procedure 'joint' \(accepted: authors, per-frame, sequence\)"):
+    with pytest.raises(tclvm.Error, match=r"procedure 'joint': accepted authors, per-frame, sequence"):
         table1_model.reconstruct(y, procedure="joint")
     with pytest.raises(tclvm.Error, match=r"activity 'jog' is not in the model \(its activities: walk, run\)"):
         table1_model.reconstruct(y, activity="jog")
