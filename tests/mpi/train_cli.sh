@@ -4,7 +4,13 @@
 #     and with parameters held by --fix;
 #  2. a rank killed (SIGKILL) mid-training ends the whole job with an error naming it, and
 #     the last checkpoint rank 0 wrote is intact (tclvm info reads and checks it);
-#  3. that checkpoint resumes with another P (-np 3) to the same result as one process.
+#  3. that checkpoint resumes with another P (-np 3) to the same result as one process;
+#  4. Ctrl-C (SIGINT to mpirun: the ranks have process groups of their own, so a terminal
+#     signals mpirun alone): mpirun sends SIGTERM to every rank and kills them
+#     odls_base_sigkill_timeout seconds later; within that
+#     time rank 0 writes the model where its segment began, and resuming it on 2 ranks
+#     gives the uninterrupted one-process run;
+#  5. SIGINT to rank 0 alone: the job ends cleanly (exit 130, no kill), the model written.
 # Usage: train_cli.sh TCLVM "MPIRUN FLAGS... -np"
 set -euo pipefail
 tclvm=$1
@@ -16,7 +22,7 @@ cleanup() {
   rm -rf "$work"
 }
 trap cleanup EXIT
-fail() { echo "FAIL: $*"; exit 1; }
+fail() { echo "FAIL: $*" >&2; exit 1; }  # stderr: also from inside $(...)
 common=(--inducing 25 --device cpu)
 # The final objective of a run's brief report ("objective A -> B": B).
 final_objective() { sed -n 's/.*; objective .* -> \([^ ]*\)$/\1/p' "$1" | tail -1; }
@@ -88,4 +94,69 @@ grep -q "MPI: 3 ranks" "$work/resume3.log" || fail "the resumed run did not run 
 a=$(final_objective "$work/resume1.log"); b=$(final_objective "$work/resume3.log")
 echo "resumed in one process: $a, on 3 ranks: $b"
 same "$b" "$a" 1e-9 || fail "resumed on 3 ranks reached $b, in one process $a"
+
+# Starts a long 2-rank training in the background (job = its mpirun; extra mpirun flags
+# first) and returns once it has written its first checkpoint, so that a signal lands in
+# the middle of training.
+start_long_run() {  # OUT LOG [MPIRUN FLAGS...]
+  local out=$1 log=$2
+  shift 2
+  "${mpirun[@]:0:${#mpirun[@]}-1}" "$@" "${mpirun[-1]}" 2 "$tclvm" train "${common[@]}" --iterations 100000 \
+    --checkpoint-every 5 --out "$out" >"$log" 2>&1 &
+  job=$!
+  for _ in $(seq 600); do
+    [ -f "$out" ] && return 0
+    kill -0 "$job" 2>/dev/null || fail "training ended before its first checkpoint: $(cat "$log")"
+    sleep 0.1
+  done
+  fail "no checkpoint after 60 s"
+}
+# Waits for the job to end (at most 60 s); its exit status in $status.
+wait_job() {
+  for _ in $(seq 600); do kill -0 "$job" 2>/dev/null || break; sleep 0.1; done
+  kill -0 "$job" 2>/dev/null && fail "the job still runs 60 s after the signal"
+  status=0
+  wait "$job" || status=$?
+  job=""
+}
+# The model rank 0 wrote on the signal: intact, recording it; prints its iterations.
+signal_model_iterations() {  # MODEL LOG
+  grep -q "stopped by SIG" "$2" || fail "rank 0 did not stop on the signal: $(cat "$2")"
+  grep -q "^wrote $1" "$2" || fail "rank 0 did not write the model after the signal: $(cat "$2")"
+  "$tclvm" info "$1" >"$1.info" || fail "the model written at the signal is not intact: $(cat "$1.info")"
+  grep -q "^  training: .*SIGNAL" "$1.info" || fail "the model does not record the signal: $(cat "$1.info")"
+  sed -n 's/^  training: \([0-9]*\) iterations.*/\1/p' "$1.info"
+}
+
+echo "== 4. Ctrl-C: SIGINT to mpirun"
+# 3 s for rank 0 to finish its evaluation and write (mpirun's default is 1 s; README).
+start_long_run "$work/ctrlc.tclvm" "$work/ctrlc.log" --mca odls_base_sigkill_timeout 3
+kill -INT "$job"
+wait_job
+echo "mpirun exit status $status; rank 0's last words:"
+grep -A3 "^SIGNAL" "$work/ctrlc.log" || true
+[ "$status" -ne 0 ] || fail "mpirun exited 0 after Ctrl-C"
+kept=$(signal_model_iterations "$work/ctrlc.tclvm" "$work/ctrlc.log")
+target=$((kept + 10))
+"${mpirun[@]}" 2 "$tclvm" train --device cpu --resume "$work/ctrlc.tclvm" --iterations "$target" --checkpoint-every 5 \
+  --out "$work/ctrlc.tclvm" >"$work/ctrlc_resumed.log"
+"$tclvm" train "${common[@]}" --iterations "$target" --checkpoint-every 5 --out "$work/straight.tclvm" >"$work/straight.log"
+a=$(final_objective "$work/straight.log"); b=$(final_objective "$work/ctrlc_resumed.log")
+echo "kept iteration $kept; resumed on 2 ranks to $target: $b, uninterrupted in one process: $a"
+same "$b" "$a" 1e-9 || fail "the resumed run reached $b, the uninterrupted one $a"
+
+echo "== 5. SIGINT to rank 0 alone"
+start_long_run "$work/rank0.tclvm" "$work/rank0.log"
+rank0=""
+for pid in $(pgrep -P "$job"); do
+  if tr '\0' '\n' <"/proc/$pid/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=0"; then rank0=$pid; fi
+done
+[ -n "$rank0" ] || fail "rank 0 not found among mpirun's children"
+kill -INT "$rank0"
+wait_job
+echo "mpirun exit status $status"
+[ "$status" -eq 130 ] || fail "the job ended with status $status, not rank 0's 130: $(cat "$work/rank0.log")"
+grep -q "signal\|Killed" "$work/rank0.log" && fail "a rank was killed: $(cat "$work/rank0.log")"
+kept=$(signal_model_iterations "$work/rank0.tclvm" "$work/rank0.log")
+echo "model written at iteration $kept"
 echo "all agree"
