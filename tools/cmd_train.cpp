@@ -20,8 +20,9 @@ namespace tclvm::cli {
 namespace {
 // A rank other than 0: its share of every evaluation rank 0 asks for, until training ends.
 int serve_as_rank(TrainRanks& ranks, compute::Backend& backend) {
-  // Ctrl-C in a terminal reaches every rank (they share mpirun's process group), and
-  // mpirun passes a SIGINT or SIGTERM it gets on to every rank. Only rank 0 acts on it:
+  // Ctrl-C in a terminal reaches mpirun (each rank has a process group of its own), and
+  // mpirun sends SIGTERM on to every rank for a SIGINT or SIGTERM it gets (then kills them
+  // after odls_base_sigkill_timeout). Only rank 0 acts on it:
   // its L-BFGS stops, it writes the model, then it lets this rank go. Were this rank to
   // die of the signal, rank 0 would be left without its rows and the model unwritten.
   const optimise::SignalGuard only_rank_0_stops;
