@@ -7,16 +7,25 @@ namespace tclvm::parallel {
 ModelShape ModelShape::of(model::LatentVariableModel& m) {
   const auto unsupported = [](const std::string& what) {
     return Error("training over MPI ranks splits the data by rows; " + what +
-                 " links rows across the split and is not supported there (train it in one process)");
+                 " links rows across the split and is not supported there. Over MPI ranks tclvm trains the FITC "
+                 "mapping (any --kernel, tied or --free-inducing points, with or without the hyperprior) with the "
+                 "N(0, I) latent prior or --no-latent-prior, --fix and --resume with any number of ranks; train this "
+                 "model in one process (without mpirun)");
   };
-  if (!m.back_constraints().empty()) throw unsupported("a back-constraint");
+  if (!m.back_constraints().empty()) throw unsupported("a back-constraint (--back-constraint)");
   model::GpMapping& g = m.mapping();
   if (g.config().approx != model::Approximation::Fitc) throw unsupported("the exact GP mapping (--approx full)");
   ModelShape s;
   for (std::size_t t = 1; t < m.terms().size(); ++t) {
     const auto* prior = dynamic_cast<const model::GaussianPrior*>(m.terms()[t].get());
-    if (!prior) throw unsupported("the '" + m.terms()[t]->name() + "' term");
-    s.x_prior_variance = prior->variance();
+    if (prior) {
+      s.x_prior_variance = prior->variance();
+      continue;
+    }
+    const std::string kind = m.terms()[t]->kind();
+    throw unsupported(kind == "gpdm" ? std::string("the GPDM dynamics (--dynamics)")
+                      : kind == "locally_linear" ? std::string("the locally linear (LLE) prior")
+                                                 : "the '" + m.terms()[t]->name() + "' term");
   }
   s.N = m.X().rows();
   s.q = m.X().cols();

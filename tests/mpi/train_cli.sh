@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
 # `mpirun -np P tclvm train` end to end, on the embedded generated gait (tests/CMakeLists.txt):
+#  0. a model with GPDM dynamics, a back-constraint or the exact GP is refused, naming its
+#     flag and what is supported;
 #  1. -np 2 trains the same model as one process in 20 iterations (objective to 1e-9),
 #     and with parameters held by --fix;
 #  2. a rank killed (SIGKILL) mid-training ends the whole job with an error naming it, and
@@ -39,6 +41,20 @@ echo "one process: $a, 2 ranks: $b"
 same "$b" "$a" 1e-9 || fail "2 ranks reached objective $b, one process $a"
 diff <("$tclvm" info "$work/one.tclvm" | tail -n +2) <("$tclvm" info "$work/two.tclvm" | tail -n +2) ||
   fail "tclvm info of the two models differs"
+
+echo "== 0. models whose terms link rows across ranks are refused, naming the flag"
+for flags in "--dynamics gp-fitc" "--back-constraint mlp:5" "--approx full"; do
+  read -r -a f <<<"$flags"
+  status=0
+  "${mpirun[@]}" 2 "$tclvm" train "${common[@]}" "${f[@]}" --iterations 2 --out "$work/refused.tclvm" \
+    >"$work/refused.log" 2>&1 || status=$?
+  [ "$status" -ne 0 ] || fail "mpirun -np 2 with $flags exited 0"
+  grep -q -- "(${f[0]}" "$work/refused.log" || fail "the refusal of $flags does not name ${f[0]}: $(cat "$work/refused.log")"
+  grep -q "Over MPI ranks tclvm trains the FITC mapping" "$work/refused.log" ||
+    fail "the refusal of $flags does not say what is supported: $(cat "$work/refused.log")"
+  [ ! -e "$work/refused.tclvm" ] || fail "the refused run with $flags wrote its --out"
+  echo "$flags: $(grep -m1 -o "error: training over MPI ranks[^;]*; [^.]*" "$work/refused.log")"
+done
 
 echo "== 1b. --fix on 2 ranks and in one process"
 fix=(--fix "mapping.log white.variance" --fix "X[*,0]")
