@@ -1,15 +1,27 @@
 #!/usr/bin/env bash
 # Strong scaling of `tclvm train` over MPI ranks (README "Many machines (MPI)"): one data
-# set of N frames (the generated gait: 20 subjects at a high frame rate), trained for a few
-# L-BFGS iterations in one process and on 2, ... ranks; prints each run's ms per
-# evaluation (the last progress line) and where each rank's time went.
-# Usage: experiments/bench_mpi.sh [BUILD_DIR] [FPS] [M] [ITERATIONS] [RANKS...]
-#   defaults: build 150 200 5 2    (FPS 150 gives N = 94,860 frames)
+# set trained for a few L-BFGS iterations in one process and on 2, ... ranks; prints each
+# run's ms per evaluation (the last progress line), its ratio to one process, and where
+# each rank's time went.
+# Usage: experiments/bench_mpi.sh [--table1 [CMU35_DIR]] [BUILD_DIR] [FPS] [M] [ITERATIONS] [RANKS...]
+#   defaults: build 150 200 5 2    (FPS 150 gives N = 94,860 generated frames)
+#   --table1: Table 1's training set (CMU-35's 31 training trials from CMU35_DIR, else the
+#   embedded generated gait, as `missing_data` takes them) with Table 1's mapping (FITC,
+#   q = 3, 100 tied inducing points, rbf + bias + white) instead of the generated 20 subjects;
+#   FPS is then unused. Its back-constraint and dynamics link rows across ranks and are
+#   refused over MPI, so the workload is the mapping's objective alone.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
+table1=""
+table1_dir=""
+if [ "${1:-}" = "--table1" ]; then
+  table1=1
+  shift
+  if [ -n "${1:-}" ] && [ -d "$1/30fps" -o -f "$1/35_01.amc" -o -d "$1/cmu35" ]; then table1_dir=$1; shift; fi
+fi
 build=${1:-$root/build}
 fps=${2:-150}
-M=${3:-200}
+M=${3:-$([ -n "$table1" ] && echo 100 || echo 200)}
 iterations=${4:-5}
 shift $(( $# < 4 ? $# : 4 ))
 ranks=("${@:-2}")
@@ -20,19 +32,33 @@ trap 'rm -rf "$work"' EXIT
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 mpirun=(mpirun --oversubscribe --mca btl self,vader -np)
 
-"$tclvm" generate --out "$work/gen" --subjects 20 --fps "$fps" >/dev/null
-files=("$work"/gen/*/*.amc)
-echo "data: ${#files[@]} generated trials at $fps fps; M = $M; $iterations iterations; $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
+if [ -n "$table1" ]; then
+  # The published model's objective: no latent prior, no hyperpriors (README, Table 1).
+  data=(--no-latent-prior --no-hyperprior)
+  [ -n "$table1_dir" ] && data+=(--data "$table1_dir")
+  label="Table 1's training set (${table1_dir:-the embedded generated gait}), q = 3, M = $M tied, rbf + bias + white"
+else
+  "$tclvm" generate --out "$work/gen" --subjects 20 --fps "$fps" >/dev/null
+  data=(--data "$work"/gen/*/*.amc)
+  label="$(( ${#data[@]} - 1 )) generated trials at $fps fps; M = $M"
+fi
+echo "data: $label; $iterations iterations; $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
+one_ms=""
 run() {  # label, command...
   local label=$1
   shift
   local log=$work/$label.log
   local TIMEFORMAT="%R s wall, %U s user + %S s system CPU (every rank, data loading included)"
-  { time "$@" train --data "${files[@]}" --inducing "$M" --iterations "$iterations" --device cpu \
+  { time "$@" train "${data[@]}" --inducing "$M" --iterations "$iterations" --device cpu \
       --out "$work/$label.tclvm" >"$log" 2>&1 || { cat "$log"; exit 1; }; } 2>"$work/$label.time"
   echo "== $label"
   grep -E "^data:|^MPI" "$log" || true
   grep -E "^iter " "$log" | tail -1
+  # ms per evaluation over the run (the last progress line's average), against one process.
+  local ms
+  ms=$(grep -E "^iter " "$log" | tail -1 | sed 's/.* \([0-9.]*\) ms\/iter.*/\1/')
+  [ -z "$one_ms" ] && one_ms=$ms
+  echo "ms per evaluation: $ms, $(awk -v a="$ms" -v b="$one_ms" 'BEGIN { printf "%.2f", a / b }') x one process's"
   grep -E "; objective" "$log" | sed 's/.*; objective/objective/'
   cat "$work/$label.time"
 }
