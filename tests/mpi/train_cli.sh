@@ -1,9 +1,8 @@
 #!/usr/bin/env bash
 # `mpirun -np P tclvm train` end to end, on the embedded generated gait (tests/CMakeLists.txt):
-#  0. a model with GPDM dynamics, a back-constraint or the exact GP is refused, naming its
-#     flag and what is supported;
 #  1. -np 2 trains the same model as one process in 20 iterations (objective to 1e-9),
-#     and with parameters held by --fix;
+#     and with parameters held by --fix; a model with GPDM dynamics, a back-constraint or
+#     the exact GP is refused, naming its flag and what is supported;
 #  2. a rank killed (SIGKILL) mid-training ends the whole job with an error naming it, and
 #     the last checkpoint rank 0 wrote is intact (tclvm info reads and checks it);
 #  3. that checkpoint resumes with another P (-np 3) to the same result as one process;
@@ -32,17 +31,31 @@ same() {  # relative difference of two numbers below $3
   awk -v a="$1" -v b="$2" -v tol="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; s = b < 0 ? -b : b; exit !(d <= tol * s) }'
 }
 
-echo "== 1. 20 iterations on 2 ranks and in one process"
-"$tclvm" train "${common[@]}" --iterations 20 --out "$work/one.tclvm" >"$work/one.log"
-"${mpirun[@]}" 2 "$tclvm" train "${common[@]}" --iterations 20 --out "$work/two.tclvm" >"$work/two.log"
-grep -q "MPI: 2 ranks" "$work/two.log" || fail "the 2-rank run did not say it ran on 2 ranks: $(cat "$work/two.log")"
-a=$(final_objective "$work/one.log"); b=$(final_objective "$work/two.log")
-echo "one process: $a, 2 ranks: $b"
-same "$b" "$a" 1e-9 || fail "2 ranks reached objective $b, one process $a"
-diff <("$tclvm" info "$work/one.tclvm" | tail -n +2) <("$tclvm" info "$work/two.tclvm" | tail -n +2) ||
-  fail "tclvm info of the two models differs"
+# Trains NAME in one process and on 2 ranks for ITERATIONS with the extra flags, and
+# checks that both reach the same objective and the same model (tclvm info).
+same_on_two_ranks() {  # NAME ITERATIONS FLAGS...
+  local name=$1 iterations=$2
+  shift 2
+  "$tclvm" train "${common[@]}" "$@" --iterations "$iterations" --out "$work/$name-1.tclvm" >"$work/$name-1.log"
+  "${mpirun[@]}" 2 "$tclvm" train "${common[@]}" "$@" --iterations "$iterations" --out "$work/$name-2.tclvm" \
+    >"$work/$name-2.log"
+  grep -q "MPI: 2 ranks" "$work/$name-2.log" || fail "the 2-rank run did not say it ran on 2 ranks: $(cat "$work/$name-2.log")"
+  local a b
+  a=$(final_objective "$work/$name-1.log"); b=$(final_objective "$work/$name-2.log")
+  echo "one process: $a, 2 ranks: $b"
+  same "$b" "$a" 1e-9 || fail "2 ranks reached objective $b, one process $a"
+  diff <("$tclvm" info "$work/$name-1.tclvm" | tail -n +2) <("$tclvm" info "$work/$name-2.tclvm" | tail -n +2) ||
+    fail "tclvm info of the two models differs"
+}
 
-echo "== 0. models whose terms link rows across ranks are refused, naming the flag"
+echo "== 1. 20 iterations on 2 ranks and in one process"
+same_on_two_ranks plain 20
+
+echo "== 1b. --fix on 2 ranks and in one process"
+same_on_two_ranks fix 10 --fix "mapping.log white.variance" --fix "X[*,0]"
+grep -q "^fixed: " "$work/fix-2.log" || fail "the 2-rank run did not say what it held fixed: $(cat "$work/fix-2.log")"
+
+echo "== 1c. models whose terms link rows across ranks are refused, naming the flag"
 for flags in "--dynamics gp-fitc" "--back-constraint mlp:5" "--approx full"; do
   read -r -a f <<<"$flags"
   status=0
@@ -56,39 +69,51 @@ for flags in "--dynamics gp-fitc" "--back-constraint mlp:5" "--approx full"; do
   echo "$flags: $(grep -m1 -o "error: training over MPI ranks[^;]*; [^.]*" "$work/refused.log")"
 done
 
-echo "== 1b. --fix on 2 ranks and in one process"
-fix=(--fix "mapping.log white.variance" --fix "X[*,0]")
-"$tclvm" train "${common[@]}" "${fix[@]}" --iterations 10 --out "$work/fix1.tclvm" >"$work/fix1.log"
-"${mpirun[@]}" 2 "$tclvm" train "${common[@]}" "${fix[@]}" --iterations 10 --out "$work/fix2.tclvm" >"$work/fix2.log"
-grep -q "^fixed: " "$work/fix2.log" || fail "the 2-rank run did not say what it held fixed: $(cat "$work/fix2.log")"
-a=$(final_objective "$work/fix1.log"); b=$(final_objective "$work/fix2.log")
-echo "with --fix, one process: $a, 2 ranks: $b"
-same "$b" "$a" 1e-9 || fail "with --fix 2 ranks reached objective $b, one process $a"
-diff <("$tclvm" info "$work/fix1.tclvm" | tail -n +2) <("$tclvm" info "$work/fix2.tclvm" | tail -n +2) ||
-  fail "tclvm info of the two --fix models differs"
+# Starts a long 2-rank training in the background (job = its mpirun; extra mpirun flags
+# first) and returns once it has written its first checkpoint, so that a signal lands in
+# the middle of training.
+start_long_run() {  # OUT LOG [MPIRUN FLAGS...]
+  local out=$1 log=$2
+  shift 2
+  "${mpirun[@]:0:${#mpirun[@]}-1}" "$@" "${mpirun[-1]}" 2 "$tclvm" train "${common[@]}" --iterations 100000 \
+    --checkpoint-every 5 --out "$out" >"$log" 2>&1 &
+  job=$!
+  for _ in $(seq 600); do
+    [ -f "$out" ] && return 0
+    kill -0 "$job" 2>/dev/null || fail "training ended before its first checkpoint: $(cat "$log")"
+    sleep 0.1
+  done
+  fail "no checkpoint after 60 s"
+}
+# The pid of rank R of the job: the child of mpirun whose environment says so.
+rank_pid() {  # R
+  local pid
+  for pid in $(pgrep -P "$job"); do
+    if tr '\0' '\n' <"/proc/$pid/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$1"; then echo "$pid"; return 0; fi
+  done
+  fail "rank $1 not found among mpirun's children"
+}
+# Waits for the job to end (at most 60 s); its exit status in $status.
+wait_job() {
+  for _ in $(seq 600); do kill -0 "$job" 2>/dev/null || break; sleep 0.1; done
+  kill -0 "$job" 2>/dev/null && fail "the job still runs 60 s after the signal"
+  status=0
+  wait "$job" || status=$?
+  job=""
+}
+# The model rank 0 wrote on the signal: intact, recording it; prints its iterations.
+signal_model_iterations() {  # MODEL LOG
+  grep -q "stopped by SIG" "$2" || fail "rank 0 did not stop on the signal: $(cat "$2")"
+  grep -q "^wrote $1" "$2" || fail "rank 0 did not write the model after the signal: $(cat "$2")"
+  "$tclvm" info "$1" >"$1.info" || fail "the model written at the signal is not intact: $(cat "$1.info")"
+  grep -q "^  training: .*SIGNAL" "$1.info" || fail "the model does not record the signal: $(cat "$1.info")"
+  sed -n 's/^  training: \([0-9]*\) iterations.*/\1/p' "$1.info"
+}
 
 echo "== 2. a rank killed during training"
-"${mpirun[@]}" 2 "$tclvm" train "${common[@]}" --iterations 100000 --checkpoint-every 5 \
-  --out "$work/killed.tclvm" >"$work/killed.log" 2>&1 &
-job=$!
-for _ in $(seq 600); do
-  [ -f "$work/killed.tclvm" ] && break
-  kill -0 "$job" 2>/dev/null || fail "training ended before its first checkpoint: $(cat "$work/killed.log")"
-  sleep 0.1
-done
-[ -f "$work/killed.tclvm" ] || fail "no checkpoint after 60 s"
-# Rank 1: the child of mpirun whose environment says so.
-victim=""
-for pid in $(pgrep -P "$job"); do
-  if tr '\0' '\n' <"/proc/$pid/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=1"; then victim=$pid; fi
-done
-[ -n "$victim" ] || fail "rank 1 not found among mpirun's children"
-kill -KILL "$victim"
-status=0
-for _ in $(seq 600); do kill -0 "$job" 2>/dev/null || break; sleep 0.1; done
-kill -0 "$job" 2>/dev/null && fail "the job still runs 60 s after rank 1 was killed"
-wait "$job" || status=$?
-job=""
+start_long_run "$work/killed.tclvm" "$work/killed.log"
+kill -KILL "$(rank_pid 1)"
+wait_job
 echo "mpirun exit status $status; its last words:"
 tail -n 6 "$work/killed.log"
 [ "$status" -ne 0 ] || fail "mpirun exited 0 after a rank was killed"
@@ -111,39 +136,6 @@ a=$(final_objective "$work/resume1.log"); b=$(final_objective "$work/resume3.log
 echo "resumed in one process: $a, on 3 ranks: $b"
 same "$b" "$a" 1e-9 || fail "resumed on 3 ranks reached $b, in one process $a"
 
-# Starts a long 2-rank training in the background (job = its mpirun; extra mpirun flags
-# first) and returns once it has written its first checkpoint, so that a signal lands in
-# the middle of training.
-start_long_run() {  # OUT LOG [MPIRUN FLAGS...]
-  local out=$1 log=$2
-  shift 2
-  "${mpirun[@]:0:${#mpirun[@]}-1}" "$@" "${mpirun[-1]}" 2 "$tclvm" train "${common[@]}" --iterations 100000 \
-    --checkpoint-every 5 --out "$out" >"$log" 2>&1 &
-  job=$!
-  for _ in $(seq 600); do
-    [ -f "$out" ] && return 0
-    kill -0 "$job" 2>/dev/null || fail "training ended before its first checkpoint: $(cat "$log")"
-    sleep 0.1
-  done
-  fail "no checkpoint after 60 s"
-}
-# Waits for the job to end (at most 60 s); its exit status in $status.
-wait_job() {
-  for _ in $(seq 600); do kill -0 "$job" 2>/dev/null || break; sleep 0.1; done
-  kill -0 "$job" 2>/dev/null && fail "the job still runs 60 s after the signal"
-  status=0
-  wait "$job" || status=$?
-  job=""
-}
-# The model rank 0 wrote on the signal: intact, recording it; prints its iterations.
-signal_model_iterations() {  # MODEL LOG
-  grep -q "stopped by SIG" "$2" || fail "rank 0 did not stop on the signal: $(cat "$2")"
-  grep -q "^wrote $1" "$2" || fail "rank 0 did not write the model after the signal: $(cat "$2")"
-  "$tclvm" info "$1" >"$1.info" || fail "the model written at the signal is not intact: $(cat "$1.info")"
-  grep -q "^  training: .*SIGNAL" "$1.info" || fail "the model does not record the signal: $(cat "$1.info")"
-  sed -n 's/^  training: \([0-9]*\) iterations.*/\1/p' "$1.info"
-}
-
 echo "== 4. Ctrl-C: SIGINT to mpirun"
 # 3 s for rank 0 to finish its evaluation and write (mpirun's default is 1 s; README).
 start_long_run "$work/ctrlc.tclvm" "$work/ctrlc.log" --mca odls_base_sigkill_timeout 3
@@ -163,12 +155,7 @@ same "$b" "$a" 1e-9 || fail "the resumed run reached $b, the uninterrupted one $
 
 echo "== 5. SIGINT to rank 0 alone"
 start_long_run "$work/rank0.tclvm" "$work/rank0.log"
-rank0=""
-for pid in $(pgrep -P "$job"); do
-  if tr '\0' '\n' <"/proc/$pid/environ" 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=0"; then rank0=$pid; fi
-done
-[ -n "$rank0" ] || fail "rank 0 not found among mpirun's children"
-kill -INT "$rank0"
+kill -INT "$(rank_pid 0)"
 wait_job
 echo "mpirun exit status $status"
 [ "$status" -eq 130 ] || fail "the job ended with status $status, not rank 0's 130: $(cat "$work/rank0.log")"
