@@ -49,8 +49,9 @@ if(TCLVM_TESTS)
       ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};TCLVM_BINARY=$<TARGET_FILE:tclvm>;TCLVM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   endforeach()
   # `pip install .` into a fresh venv, then import tclvm from outside the checkout
-  # (tests/python/install). It builds the library again through scikit-build-core (minutes
-  # the first time), so it runs only when asked: TCLVM_PIP_INSTALL_TEST=1 ctest -L install.
+  # (tests/python/install). It builds the library again through scikit-build-core: seconds
+  # when this tree is built through ccache (then it runs by default), a full build without
+  # it (then only when asked: TCLVM_PIP_INSTALL_TEST=1 ctest -L install).
   add_test(NAME python_pip_install
            COMMAND bash "${PROJECT_SOURCE_DIR}/tests/python/install/pip_install.sh" "${PROJECT_SOURCE_DIR}"
                    "${PROJECT_BINARY_DIR}" "${Python3_EXECUTABLE}")
