@@ -35,7 +35,9 @@ GpMapping::GpMapping(compute::Backend& backend, const GpMappingConfig& config, c
         if (i < 0 || i >= N_)
           throw Error("GpMapping: tied inducing frame " + std::to_string(i) + " outside [0, " +
                       std::to_string(N_) + ")");
-      Z_.resize(static_cast<Index>(tied_.size()), q);
+      // The X rows from each evaluation on; zero until the first, so that a model saved
+      // before one (to_archive) holds no uninitialised memory and is the same every time.
+      Z_.setZero(static_cast<Index>(tied_.size()), q);
     } else if (Z_.cols() != q || Z_.rows() < 1) {
       throw Error("GpMapping: free inducing inputs Z are " + std::to_string(Z_.rows()) + "x" +
                   std::to_string(Z_.cols()) + ", need M x " + std::to_string(q) + " with M >= 1");
