@@ -2,9 +2,10 @@
 
     /usr/bin/python3 examples/table1.py [--data ../shared/data/cmu35] [--iterations 1000] [--gpy 1.13.2 | --no-gpy]
 
-tclvm trains the published model (FITC, M inducing points tied to frames, MLP
-back-constraint, a FITC GPDM per activity on differences; ../shared/docs/missing-data-protocol.md)
-and reconstructs the right leg and, separately, the upper body of the test trial, with the
+tclvm trains the published model, the missing_data driver's (tclvm.published_table1: FITC,
+M inducing points tied to frames, MLP back-constraint, a FITC GPDM per activity on
+differences, the authors' objective without latent prior or hyperpriors;
+../shared/docs/missing-data-protocol.md) and reconstructs the right leg and, separately, the upper body of the test trial, with the
 authors' procedure and with each frame alone. GPy trains its SparseGPLVM (no dynamics, no
 back-constraint: what GPy's GP-LVM offers) on the same normalised rows for the same number
 of objective evaluations and reconstructs each frame with its own infer_newX
@@ -48,8 +49,7 @@ args = a.parse_args()
 p = tclvm.missing_data_protocol(args.data)
 t = p.training
 cpu = time.process_time()
-m = tclvm.train(t["Y"], lengths=t["lengths"], activities=t["activities"], q=args.q, M=args.M,
-                back_constraint="mlp:10", dynamics="gp-fitc", dynamics_diff=True, dynamics_inducing=args.M,
+m = tclvm.train(t["Y"], lengths=t["lengths"], activities=t["activities"], **tclvm.published_table1(args.q, args.M),
                 iterations=args.iterations, seed=1,
                 progress=lambda s: s.iteration % 100 or print(f"  tclvm iteration {s.iteration}: {s.objective:.1f}"))
 train_cpu = time.process_time() - cpu

@@ -63,6 +63,26 @@ model::ModelSpec TrainConfig::model_spec() const {
   return spec;
 }
 
+TrainConfig TrainConfig::published_table1(Eigen::Index q, Eigen::Index M) {
+  const model::ModelSpec s = model::ModelSpec::published_table1(q, M);
+  TrainConfig c;
+  c.latent_dim = s.model.latent_dim;
+  c.inducing = s.model.inducing;
+  c.free_inducing = !s.model.tie_inducing;
+  c.approx = model::to_string(s.model.mapping.approx);
+  c.kernel = s.model.mapping.kernel;
+  c.init = model::to_string(s.model.init);
+  c.beta = s.model.mapping.beta;
+  c.no_hyperprior = !s.model.mapping.hyperprior;
+  c.no_latent_prior = s.model.x_prior_variance == 0;
+  c.dynamics = model::to_string(s.dynamics);
+  c.dynamics_diff = s.dynamics_config.difference;
+  c.dynamics_inducing = s.dynamics_config.inducing;
+  c.fixed_dynamics = !s.dynamics_config.learn_hyperparameters;
+  c.back_constraint = s.back_constraint.str();
+  return c;
+}
+
 long TrainConfig::segment_length() const { return checkpoint_every > 0 ? checkpoint_every : kDefaultSegmentLength; }
 
 TrainOptions TrainConfig::train_options(const std::string& checkpoint_path) const {

@@ -38,6 +38,13 @@ struct TrainConfig {
   long checkpoint_every = 0;                  // --checkpoint-every (0: at the end and on signals)
   std::vector<std::string> fix;               // --fix NAME (repeatable): parameters held fixed
 
+  // The published Table 1 model (model::ModelSpec::published_table1, the missing_data
+  // driver's) as these fields, read off that spec, so that Python's tclvm.published_table1()
+  // and examples/table1.py build exactly the driver's model. The run's fields (iterations,
+  // seed, checkpoints) keep their defaults. A test holds model_spec() of it to the driver's
+  // model byte for byte, which catches a setting of the spec these fields cannot say.
+  static TrainConfig published_table1(Eigen::Index q, Eigen::Index M);
+
   // Throws tclvm::Error naming the flag, its value and what is accepted. activity_labels:
   // the caller labels sequences with activities (--activities), which only dynamics use.
   void validate(bool activity_labels = false) const;

@@ -123,6 +123,8 @@ void bind_model(py::module_& mod) {
       .def_property_readonly("params", [](const Model& pm) { return to_numpy(pm.model->params()); },
                              "the packed parameter vector theta (a copy)")
       .def_property_readonly("param_names", [](const Model& pm) { return pm.model->param_names(); })
+      .def_property_readonly("fixed_names", [](const Model& pm) { return pm.model->fixed_names(); },
+                             "the parameters held fixed (train(fix=...), tclvm train --fix): not in params")
       .def_property_readonly("jitter", [](const Model& pm) { return pm.model->mapping().likelihood().jitter(); })
       .def_property_readonly("training", [](const Model& pm) {
         const auto& t = pm.model->training;

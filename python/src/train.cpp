@@ -113,7 +113,10 @@ void bind_train(py::module_& mod) {
       .def_readwrite("back_constraint", &C::back_constraint)
       .def_readwrite("seed", &C::seed)
       .def_readwrite("checkpoint_every", &C::checkpoint_every)
-      .def("validate", &C::validate, py::arg("activity_labels") = false);
+      .def_readwrite("fix", &C::fix)
+      .def("validate", &C::validate, py::arg("activity_labels") = false)
+      .def_static("published_table1", &C::published_table1, py::arg("q"), py::arg("M"),
+                  "The published Table 1 model's options (the missing_data driver's model).");
 
   mod.def("train", &train, py::arg("config"), py::arg("Y"), py::arg("lengths"), py::arg("activities"),
           py::arg("device"), py::arg("out"), py::arg("resume"), py::arg("progress"),

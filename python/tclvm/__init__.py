@@ -18,7 +18,7 @@ from ._core import (Error, ParseError, NumericalError, Model, Summary, Progress,
                     __version__)
 from . import _core
 
-__all__ = ["train", "TrainingInterrupted", "train_options", "Error", "ParseError", "NumericalError",
+__all__ = ["train", "TrainingInterrupted", "train_options", "published_table1", "Error", "ParseError", "NumericalError",
            "Model", "Summary", "Progress", "read_asf", "read_amc", "write_amc", "pose59",
            "pose59_start", "pose59_to_channels", "pose59_column_names", "check_pose59_layout",
            "write_bvh", "write_pose_bvh", "generated_gait", "cmu35_training",
@@ -28,10 +28,30 @@ __all__ = ["train", "TrainingInterrupted", "train_options", "Error", "ParseError
 _ALIASES = {"q": "latent_dim", "M": "inducing"}
 
 
+def _fields(c):
+    return {k: getattr(c, k) for k in dir(c) if not k.startswith("_") and not callable(getattr(c, k))}
+
+
 def train_options():
     """The keyword options of train() with their defaults (those of `tclvm train`)."""
-    c = TrainConfig()
-    return {k: getattr(c, k) for k in dir(c) if not k.startswith("_") and k != "validate"}
+    return _fields(TrainConfig())
+
+
+# What a run sets rather than the model: left to the caller of published_table1().
+_RUN_OPTIONS = ("iterations", "seed", "checkpoint_every", "fix")
+
+
+def published_table1(q=3, M=100):
+    """The published Table 1 model at latent dimension q with M inducing points, as train()'s
+    keyword options: the missing_data driver's model (C++ ModelSpec::published_table1: FITC
+    with inducing points tied to frames, RBF + bias + white, MLP back-constraint, a FITC GPDM
+    per activity on differences, the authors' objective without latent prior or hyperpriors).
+
+        m = tclvm.train(Y, lengths=..., activities=..., **tclvm.published_table1(3, 100),
+                        iterations=1000, seed=1)
+    """
+    options = _fields(TrainConfig.published_table1(q, M))
+    return {k: v for k, v in options.items() if k not in _RUN_OPTIONS}
 
 
 class TrainingInterrupted(KeyboardInterrupt):
@@ -59,8 +79,8 @@ def train(Y=None, *, lengths=None, activities=None, device="", out=None, resume=
     **options   `tclvm train`'s flags: latent_dim (q), inducing (M), approx, kernel,
                 dynamics, dynamics_diff, dynamics_inducing, fixed_dynamics, back_constraint,
                 free_inducing, init, beta, no_hyperprior, no_latent_prior, seed, iterations,
-                checkpoint_every
-                (see train_options() for the defaults)
+                checkpoint_every, fix (a list of parameter names or globs held fixed)
+                (see train_options() for the defaults; published_table1() for Table 1's)
 
     Ctrl-C stops training after the current iteration, writes `out` and raises
     TrainingInterrupted (a KeyboardInterrupt) holding the model.

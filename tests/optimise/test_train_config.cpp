@@ -6,6 +6,8 @@
 #include "compute/make_backend.h"
 #include "priors/gpdm_prior.h"
 #include "optimise/train_config.h"
+#include "data/normalisation.h"
+#include "model/model_builder.h"
 #include "util/error.h"
 
 using namespace tclvm;
@@ -72,4 +74,31 @@ TEST_CASE("TrainConfig builds the model its fields describe", "[optimise][train_
   const auto authors = c.build(*backend, Y, {25, 15}, {"walk", "run"});
   REQUIRE(authors->terms().size() == 2);
   CHECK(authors->terms()[1]->name() == "dynamics");
+}
+
+TEST_CASE("TrainConfig::published_table1 builds the missing_data driver's model byte for byte",
+          "[optimise][train_config]") {
+  // Raw data of two activities; TrainConfig::build normalises it as the protocol does.
+  Eigen::MatrixXd Y(70, 4);
+  for (Eigen::Index i = 0; i < 70; ++i)
+    Y.row(i) << 3 * std::cos(0.3 * i), std::sin(0.3 * i) + 2, std::cos(0.6 * i), 0.01 * i;
+  const std::vector<Eigen::Index> lengths = {30, 25, 15};
+  const std::vector<std::string> activities = {"walk", "run", "walk"};
+  auto backend = compute::make_backend("cpu");
+  for (const auto& [q, M] : {std::pair<Eigen::Index, Eigen::Index>{3, 20}, {4, 12}}) {
+    const TrainConfig c = TrainConfig::published_table1(q, M);
+    CHECK_NOTHROW(c.validate(true));
+    CHECK(c.no_latent_prior);
+    CHECK(c.no_hyperprior);
+    CHECK(c.back_constraint == "mlp:10");
+    CHECK(c.dynamics == "gp-fitc");
+    const auto from_config = c.build(*backend, Y, lengths, activities);
+    // As experiments/common/gplvm_method.cpp builds it.
+    const auto norm = data::Normalisation::fit(Y);
+    const auto from_spec = model::build_model(*backend, model::ModelSpec::published_table1(q, M), norm.apply(Y),
+                                              model::Normalisation{norm.bias.transpose(), norm.scale.transpose()},
+                                              model::make_sequences(lengths, activities));
+    CHECK(from_config->to_archive().bytes() == from_spec->to_archive().bytes());
+    CHECK(from_config->objective(from_config->params(), nullptr) == from_spec->objective(from_spec->params(), nullptr));
+  }
 }

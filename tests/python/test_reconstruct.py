@@ -23,13 +23,11 @@ def protocol():
 
 @pytest.fixture(scope="module")
 def table1_model(protocol):
-    # The published Table 1 configuration (missing-data-protocol.md) as train() options:
-    # the authors' objective has neither hyperpriors nor a latent prior.
+    # The published Table 1 model (missing-data-protocol.md) by name, as examples/table1.py
+    # builds it: the authors' objective has neither hyperpriors nor a latent prior.
     t = protocol.training
-    return tclvm.train(t["Y"], lengths=t["lengths"], activities=t["activities"], q=3, M=100,
-                       back_constraint="mlp:10", dynamics="gp-fitc", dynamics_diff=True,
-                       dynamics_inducing=100, no_hyperprior=True, no_latent_prior=True,
-                       iterations=ITERATIONS, seed=1)
+    return tclvm.train(t["Y"], lengths=t["lengths"], activities=t["activities"],
+                       **tclvm.published_table1(3, 100), iterations=ITERATIONS, seed=1)
 
 
 @pytest.fixture(scope="module")

@@ -112,3 +112,25 @@ def test_views_are_read_only_and_results_owned(py_model):
     assert np.shares_memory(X, m.X)  # the model's own memory, not a copy
     mean, var = m.predict(X[:4])
     assert mean.flags.writeable and mean.shape == (4, 59) and var.shape == (4,)
+
+
+def test_published_table1_is_the_drivers_configuration():
+    # The model these options build is the missing_data driver's byte for byte (C++
+    # test_train_config; test_reconstruct here trains it); the run's options stay the caller's.
+    assert tclvm.published_table1(4, 200) == dict(
+        latent_dim=4, inducing=200, free_inducing=False, approx="fitc", kernel="sum(rbf,bias,white)",
+        init="pca", beta=1e3, no_hyperprior=True, no_latent_prior=True, dynamics="gp-fitc",
+        dynamics_diff=True, dynamics_inducing=200, fixed_dynamics=False, back_constraint="mlp:10")
+
+
+def test_fix_holds_parameters_out_and_unknown_names_are_refused(gait):
+    kw = dict(iterations=5, M=20)
+    free = tclvm.train(gait["Y"], **kw)
+    held = tclvm.train(gait["Y"], fix=["mapping.log beta"], **kw)  # as tclvm train --fix
+    assert held.fixed_names == ["mapping.log beta"] and free.fixed_names == []
+    assert "mapping.log beta" not in held.param_names  # the optimiser's vector leaves it out
+    assert held.param_names == [n for n in free.param_names if n != "mapping.log beta"]
+    with pytest.raises(tclvm.Error, match="mapping.nonsense"):
+        tclvm.train(gait["Y"], fix=["mapping.nonsense"], **kw)
+    with pytest.raises(TypeError, match="fix"):
+        tclvm.train(gait["Y"], fix="mapping.log beta", **kw)
