@@ -41,6 +41,9 @@ std::optional<int> parse_train_flags(const Args& args, TrainFlags& f) {
       ("device", po::value(&f.device), "cpu | opencl | opencl:PLATFORM:DEVICE (default $TCLVM_DEVICE, else cpu)")
       ("seed", po::value(&cfg.seed)->default_value(1), "seed of the random initialisation")
       ("checkpoint-every", po::value(&cfg.checkpoint_every)->default_value(0), "write --out every K iterations (0: only at the end and on SIGINT/SIGTERM)")
+      ("restart-every", po::value(&cfg.restart_every),
+       "L-BFGS starts afresh every K iterations, where an interrupted run resumes exactly (default: --checkpoint-every, "
+       "else 100); 0: one L-BFGS run, as missing_data trains (a resume then keeps the best point, not L-BFGS's memory)")
       ("resume", po::value(&f.resume), "continue training from this model/checkpoint file")
       ("fix", po::value(&cfg.fix)->composing(), "hold a parameter at its initial value (repeatable; a name as --check-gradients prints it, e.g. \"mapping.log white.variance\", or a glob: \"dynamics.*\")")
       ("check-gradients", po::bool_switch(&f.check_gradients), "finite-difference check of the objective's gradient first (slow for large N)");

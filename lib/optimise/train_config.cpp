@@ -22,6 +22,15 @@ void TrainConfig::validate(bool activity_labels) const {
   if (dynamics_inducing < 1) throw Error("--dynamics-inducing " + std::to_string(dynamics_inducing) + ": must be >= 1");
   if (checkpoint_every < 0)
     throw Error("--checkpoint-every " + std::to_string(checkpoint_every) + ": must be >= 0 (0: only at the end)");
+  if (restart_every < -1)
+    throw Error("--restart-every " + std::to_string(restart_every) + ": must be >= 0 (0: one L-BFGS run)");
+  if (restart_every == 0 && checkpoint_every > 0)
+    throw Error("--checkpoint-every " + std::to_string(checkpoint_every) +
+                " with --restart-every 0: checkpoints are written where L-BFGS restarts; give --restart-every K "
+                "dividing it, or no --checkpoint-every");
+  if (restart_every > 0 && checkpoint_every > 0 && checkpoint_every % restart_every != 0)
+    throw Error("--checkpoint-every " + std::to_string(checkpoint_every) + " is not a multiple of --restart-every " +
+                std::to_string(restart_every) + " (checkpoints are written where L-BFGS restarts)");
   // The noise precision of data normalised to unit variance: outside [1e-8, 1e8] the noise
   // variance is absurd and exp(log beta) overflows during training (1e-300 ended at inf).
   if (!(beta >= 1e-8 && beta <= 1e8))
@@ -80,10 +89,14 @@ TrainConfig TrainConfig::published_table1(Eigen::Index q, Eigen::Index M) {
   c.dynamics_inducing = s.dynamics_config.inducing;
   c.fixed_dynamics = !s.dynamics_config.learn_hyperparameters;
   c.back_constraint = s.back_constraint.str();
+  c.restart_every = 0;  // one L-BFGS run: the driver's optimise::TrainOptions
   return c;
 }
 
-long TrainConfig::segment_length() const { return checkpoint_every > 0 ? checkpoint_every : kDefaultSegmentLength; }
+long TrainConfig::segment_length() const {
+  if (restart_every >= 0) return restart_every;
+  return checkpoint_every > 0 ? checkpoint_every : kDefaultSegmentLength;
+}
 
 TrainOptions TrainConfig::train_options(const std::string& checkpoint_path) const {
   TrainOptions o;

@@ -36,13 +36,19 @@ struct TrainConfig {
   // negative value is refused rather than wrapped.
   long long seed = 1;
   long checkpoint_every = 0;                  // --checkpoint-every (0: at the end and on signals)
+  // --restart-every: L-BFGS starts afresh every K iterations (the points an interrupted run
+  // resumes from exactly); 0: one L-BFGS run, as the experiment drivers train (a resume then
+  // keeps the best point but starts a new L-BFGS memory); -1 (not given): segment_length().
+  long restart_every = -1;
   std::vector<std::string> fix;               // --fix NAME (repeatable): parameters held fixed
 
   // The published Table 1 model (model::ModelSpec::published_table1, the missing_data
   // driver's) as these fields, read off that spec, so that Python's tclvm.published_table1()
   // and examples/table1.py build exactly the driver's model. The run's fields (iterations,
   // seed, checkpoints) keep their defaults. A test holds model_spec() of it to the driver's
-  // model byte for byte, which catches a setting of the spec these fields cannot say.
+  // model byte for byte, which catches a setting of the spec these fields cannot say. It
+  // trains as the driver does, in one L-BFGS run (restart_every 0: the restarts of segments
+  // change the iterates after the first).
   static TrainConfig published_table1(Eigen::Index q, Eigen::Index M);
 
   // Throws tclvm::Error naming the flag, its value and what is accepted. activity_labels:
@@ -54,7 +60,8 @@ struct TrainConfig {
   // Ctrl-C and --resume give the uninterrupted run bit for bit there too (issue #10), at the
   // cost of at most this many evaluations done again.
   static constexpr long kDefaultSegmentLength = 100;
-  // checkpoint_every when given (checkpoints fall on segment boundaries), else the default.
+  // restart_every when given, else checkpoint_every when given (checkpoints fall on segment
+  // boundaries), else the default.
   long segment_length() const;
   // Checkpoints (the whole model file) go to checkpoint_path every checkpoint_every
   // iterations and on SIGINT/SIGTERM, in segments of segment_length().

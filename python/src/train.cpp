@@ -113,6 +113,7 @@ void bind_train(py::module_& mod) {
       .def_readwrite("back_constraint", &C::back_constraint)
       .def_readwrite("seed", &C::seed)
       .def_readwrite("checkpoint_every", &C::checkpoint_every)
+      .def_readwrite("restart_every", &C::restart_every)
       .def_readwrite("fix", &C::fix)
       .def("validate", &C::validate, py::arg("activity_labels") = false)
       .def_static("published_table1", &C::published_table1, py::arg("q"), py::arg("M"),

@@ -45,7 +45,9 @@ def published_table1(q=3, M=100):
     """The published Table 1 model at latent dimension q with M inducing points, as train()'s
     keyword options: the missing_data driver's model (C++ ModelSpec::published_table1: FITC
     with inducing points tied to frames, RBF + bias + white, MLP back-constraint, a FITC GPDM
-    per activity on differences, the authors' objective without latent prior or hyperpriors).
+    per activity on differences, the authors' objective without latent prior or hyperpriors),
+    trained as the driver trains it, in one L-BFGS run (restart_every=0; periodic checkpoints
+    need restarts: replace it, e.g. dict(published_table1(), restart_every=100)).
 
         m = tclvm.train(Y, lengths=..., activities=..., **tclvm.published_table1(3, 100),
                         iterations=1000, seed=1)
@@ -79,7 +81,7 @@ def train(Y=None, *, lengths=None, activities=None, device="", out=None, resume=
     **options   `tclvm train`'s flags: latent_dim (q), inducing (M), approx, kernel,
                 dynamics, dynamics_diff, dynamics_inducing, fixed_dynamics, back_constraint,
                 free_inducing, init, beta, no_hyperprior, no_latent_prior, seed, iterations,
-                checkpoint_every, fix (a list of parameter names or globs held fixed)
+                checkpoint_every, restart_every, fix (a list of parameter names or globs held fixed)
                 (see train_options() for the defaults; published_table1() for Table 1's)
 
     Ctrl-C stops training after the current iteration, writes `out` and raises

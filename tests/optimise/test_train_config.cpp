@@ -33,6 +33,24 @@ TEST_CASE("TrainConfig rejects bad values naming the flag", "[optimise][train_co
   fails_with([](TrainConfig&) {}, "need --dynamics gp or gp-fitc", true);
   fails_with([](TrainConfig& c) { c.back_constraint = "mlp"; }, "mlp:HIDDEN_UNITS");
   fails_with([](TrainConfig& c) { c.kernel = "sum(rbf,matern)"; }, "--kernel 'sum(rbf,matern)': ");
+  fails_with([](TrainConfig& c) { c.restart_every = -2; }, "--restart-every -2: must be >= 0");
+  fails_with([](TrainConfig& c) { c.restart_every = 0, c.checkpoint_every = 50; },
+             "--checkpoint-every 50 with --restart-every 0: checkpoints are written where L-BFGS restarts");
+  fails_with([](TrainConfig& c) { c.restart_every = 40, c.checkpoint_every = 100; },
+             "--checkpoint-every 100 is not a multiple of --restart-every 40");
+}
+
+TEST_CASE("TrainConfig's L-BFGS restarts: --restart-every, else --checkpoint-every, else 100", "[optimise][train_config]") {
+  TrainConfig c;
+  CHECK(c.train_options("").lbfgs.segment_length == TrainConfig::kDefaultSegmentLength);
+  c.checkpoint_every = 30;
+  CHECK(c.train_options("m").lbfgs.segment_length == 30);
+  c.restart_every = 10;
+  CHECK(c.train_options("m").lbfgs.segment_length == 10);
+  c.checkpoint_every = 0;
+  c.restart_every = 0;  // one run, as the experiment drivers train
+  CHECK_NOTHROW(c.validate());
+  CHECK(c.train_options("").lbfgs.segment_length == 0);
 }
 
 TEST_CASE("TrainConfig builds the model its fields describe", "[optimise][train_config]") {
@@ -92,6 +110,8 @@ TEST_CASE("TrainConfig::published_table1 builds the missing_data driver's model 
     CHECK(c.no_hyperprior);
     CHECK(c.back_constraint == "mlp:10");
     CHECK(c.dynamics == "gp-fitc");
+    CHECK(c.train_options("").lbfgs.segment_length == 0);  // one L-BFGS run, as the driver's TrainOptions
+    CHECK(c.train_options("").lbfgs.segment_length == optimise::TrainOptions{}.lbfgs.segment_length);
     const auto from_config = c.build(*backend, Y, lengths, activities);
     // As experiments/common/gplvm_method.cpp builds it.
     const auto norm = data::Normalisation::fit(Y);

@@ -82,6 +82,9 @@ def test_unknown_and_mistyped_options(Y):
     (["--kernel", "sum(rbf,matern)"], dict(kernel="sum(rbf,matern)")),
     (["--latent-dim", "0"], dict(q=0)),
     (["--device", "opencl:9:9"], dict(device="opencl:9:9")),
+    (["--restart-every", "40", "--checkpoint-every", "100"], dict(restart_every=40, checkpoint_every=100)),
+    (["--restart-every", "-2"], dict(restart_every=-2)),
+    (["--fix", "mapping.nonsense"], dict(fix=["mapping.nonsense"])),
 ])
 def test_bad_options_give_the_commands_message(tclvm_cli, Y, tmp_path, flags, options):
     r = tclvm_cli("train", *flags, "--out", tmp_path / "x.tclvm", check=False)

@@ -12,7 +12,9 @@ import pytest
 
 import tclvm
 
-ITERATIONS = 15
+# Past 100, where a run in segments (tclvm train's default) would restart L-BFGS: the
+# published model trains in one run, as the driver does, so the iterates stay the driver's.
+ITERATIONS = 110
 PROCEDURES = ["authors", "per-frame", "sequence"]
 
 

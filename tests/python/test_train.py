@@ -120,7 +120,8 @@ def test_published_table1_is_the_drivers_configuration():
     assert tclvm.published_table1(4, 200) == dict(
         latent_dim=4, inducing=200, free_inducing=False, approx="fitc", kernel="sum(rbf,bias,white)",
         init="pca", beta=1e3, no_hyperprior=True, no_latent_prior=True, dynamics="gp-fitc",
-        dynamics_diff=True, dynamics_inducing=200, fixed_dynamics=False, back_constraint="mlp:10")
+        dynamics_diff=True, dynamics_inducing=200, fixed_dynamics=False, back_constraint="mlp:10",
+        restart_every=0)  # one L-BFGS run, as the driver trains
 
 
 def test_fix_holds_parameters_out_and_unknown_names_are_refused(gait):
