@@ -132,7 +132,9 @@ int main(int argc, char** argv) {
   bool no_scaling = false;
   opts.add_options()("help,h", "this help")
       ("data", po::value(&data), "CMU-35 folder (default $TCLVM_DATA, else a generated stand-in)")
-      ("device", po::value(&devices)->default_value(devices), "comma-separated device specs to time: cpu | opencl | opencl:PLATFORM:DEVICE")
+      ("device", po::value(&devices)->default_value(devices),
+       "comma-separated device specs to time: cpu | opencl | opencl:PLATFORM:DEVICE | default (the device a "
+       "command gets without --device, timed as it comes)")
       ("reps", po::value(&reps)->default_value(reps), "evaluations per median")
       ("iterations", po::value(&iterations)->default_value(iterations), "L-BFGS iterations to time (0: skip)")
       ("train-device", po::value(&train_device), "device spec for the L-BFGS run (default: the faster of --device)")
@@ -176,9 +178,13 @@ int main(int argc, char** argv) {
     std::printf("  %-36s %9s %9s %7s %8s\n", "device", "wall ms", "CPU ms", "ratio", "GFLOP/s");
     const char* user_env = std::getenv("TCLVM_FITC_TUNING");
     const std::string user_tuning = user_env ? user_env : "";
-    for (const auto& spec : list) {
+    for (auto spec : list) {
+      // "default": what make_backend("") picks ($TCLVM_DEVICE, else the built-in choice),
+      // with the user's settings, so that a comparison can name the device users get.
+      const bool is_default = spec == "default";
+      if (is_default) spec = compute::default_backend_choice().spec;
       // opencl twice: the fused FITC passes, then the unfused products (before/after).
-      const bool is_cl = spec.rfind("opencl", 0) == 0;
+      const bool is_cl = !is_default && spec.rfind("opencl", 0) == 0;
       for (int fused = 1; fused >= (is_cl ? 0 : 1); --fused) {
         if (is_cl) setenv("TCLVM_FITC_TUNING", (user_tuning + (fused ? " fused=1" : " fused=0")).c_str(), 1);
         std::unique_ptr<compute::Backend> b;
@@ -192,7 +198,7 @@ int main(int argc, char** argv) {
         double cpu_ms = 0;
         const double ms = median_eval_ms(m, reps, &cpu_ms);
         if (first_ms == 0) first_ms = ms;
-        const std::string label = b->name() + (is_cl ? (fused ? " fused" : " unfused") : "");
+        const std::string label = (is_default ? "default: " : "") + b->name() + (is_cl ? (fused ? " fused" : " unfused") : "");
         std::printf("  %-36s %9.2f %9.2f %7.2f %8.1f\n", label.c_str(), ms, cpu_ms, ms / first_ms, flops / ms / 1e6);
         if (ms < best) {
           best = ms;

@@ -111,8 +111,17 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--data", help="N x D .npy, normalised")
     p.add_argument("--reps", type=int, default=20)
-    p.add_argument("--tclvm-ms", type=float, help="tclvm's process CPU ms per evaluation, for the ratio")
+    p.add_argument("--tclvm", action="append", default=[], metavar="LABEL=WALL_MS,CPU_MS",
+                   help="a tclvm device's ms per evaluation (bench_fitc's), for the ratios; repeatable")
     a = p.parse_args()
+    tclvm_rows = []
+    for text in a.tclvm:
+        label, _, times = text.rpartition("=")
+        try:
+            wall_ms, cpu_ms = (float(v) for v in times.split(","))
+        except ValueError:
+            p.error(f"--tclvm {text!r}: expected LABEL=WALL_MS,CPU_MS")
+        tclvm_rows.append((label, wall_ms, cpu_ms))
     Y = np.load(a.data) if a.data else stand_in()
     N, D = Y.shape
     q, M = 3, 100
@@ -129,9 +138,10 @@ def main():
             print(f"  {label:6s} D = {D}: GPy fails: {type(e).__name__}: {msg}")
             continue
         wall, cpu = timed(m, a.reps, rng)
-        ratio = f";  GPy / tclvm {1e3 * cpu / a.tclvm_ms:.2f}x (process CPU)" if a.tclvm_ms else ""
         print(f"  {label:6s} D = {D}: {1e3 * wall:8.1f} ms wall (median of {a.reps}), {1e3 * cpu:8.1f} ms process CPU"
-              f" per objective+gradient{ratio}")
+              f" per objective+gradient")
+        for name, tclvm_wall, tclvm_cpu in tclvm_rows:
+            print(f"    GPy / tclvm {name}: {1e3 * wall / tclvm_wall:.2f}x wall, {1e3 * cpu / tclvm_cpu:.2f}x process CPU")
         same = objective_is_column_sum(kind, Y, X, Z, m)
         print(f"    objective {m.objective_function():.4f} "
               f"{'equals' if same else 'DIFFERS from'} the sum of {D} one-column models'")
