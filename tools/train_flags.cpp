@@ -66,8 +66,7 @@ std::optional<int> parse_train_flags(const Args& args, TrainFlags& f) {
   cfg.validate(!f.activities.empty());  // a bad value fails before any data is read
   if (f.given.count("kernel") && !f.resume.empty())
     throw Error("--kernel cannot change the kernel of a resumed model (it is in the model file)");
-  if (!cfg.fix.empty() && !f.resume.empty())
-    throw Error("--fix cannot change what a resumed model holds fixed (it is in the model file)");
+  if (!f.resume.empty()) cfg.check_resume();
   return std::nullopt;
 }
 

@@ -50,6 +50,10 @@ void TrainConfig::validate(bool activity_labels) const {
   }
 }
 
+void TrainConfig::check_resume() const {
+  if (!fix.empty()) throw Error("--fix cannot change what a resumed model holds fixed (it is in the model file)");
+}
+
 model::ModelSpec TrainConfig::model_spec() const {
   model::ModelSpec spec;
   spec.back_constraint = model::BackConstraintSpec::parse(back_constraint);

@@ -54,6 +54,8 @@ struct TrainConfig {
   // Throws tclvm::Error naming the flag, its value and what is accepted. activity_labels:
   // the caller labels sequences with activities (--activities), which only dynamics use.
   void validate(bool activity_labels = false) const;
+  // A resumed model keeps what its file holds fixed: --fix with a resume is refused.
+  void check_resume() const;
   model::ModelSpec model_spec() const;
   // Segments (lbfgs.h) are what make a resumed run exact: a signal rolls back to the start of
   // the current one. Without --checkpoint-every a run still has them, of this length, so that

@@ -46,6 +46,7 @@ Model train(const optimise::TrainConfig& cfg, const std::optional<py::array>& Y,
   pm.backend = compute::make_backend(device);
   if (!resume.empty()) {
     if (Y) throw py::value_error("train: give either Y (a new model) or resume (a model file to continue), not both");
+    cfg.check_resume();
     pm.model = model::LatentVariableModel::load(*pm.backend, resume);
   } else {
     if (!Y) throw py::value_error("train: Y (N x D training data) is required unless resume is given");
