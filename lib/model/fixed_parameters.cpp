@@ -79,6 +79,12 @@ void FixedParameters::index(const std::vector<std::string>& names) {
                     listing(names));
 }
 
+std::vector<std::string> FixedParameters::free_names(const std::vector<std::string>& names) const {
+  std::vector<std::string> free;
+  for (const Eigen::Index i : free_) free.push_back(names[static_cast<std::size_t>(i)]);
+  return free;
+}
+
 Eigen::VectorXd FixedParameters::gather(const Eigen::VectorXd& full) const {
   Eigen::VectorXd v(num_free());
   for (Eigen::Index k = 0; k < v.size(); ++k) v[k] = full[free_[static_cast<std::size_t>(k)]];

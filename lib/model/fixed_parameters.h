@@ -2,7 +2,9 @@
 // Which of a model's parameters are fixed (held at their value while the rest are
 // optimised), by name: "mapping.log white.variance", "dynamics.walk.*", "X[*,2]". The
 // optimiser sees only the free ones; packing the free entries out of the full vector and
-// back is done here, once, for every component.
+// back is done here, once, for every component: the model's --fix, and the parameters of
+// each GPDM dynamics GP that the prior never optimises (its beta; its hyperparameters under
+// --fixed-dynamics).
 #include <Eigen/Dense>
 #include <set>
 #include <string>
@@ -27,6 +29,8 @@ class FixedParameters {
   // model's structure (back-constraints, terms). Throws when a fixed name is gone.
   void index(const std::vector<std::string>& names);
   Eigen::Index num_free() const { return static_cast<Eigen::Index>(free_.size()); }
+  // The free entries' names, of `names` (the full list given to index()).
+  std::vector<std::string> free_names(const std::vector<std::string>& names) const;
   // full -> free entries, and free entries written back into full.
   Eigen::VectorXd gather(const Eigen::VectorXd& full) const;
   void scatter(const Eigen::VectorXd& free, Eigen::VectorXd& full) const;

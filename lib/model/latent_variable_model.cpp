@@ -193,10 +193,7 @@ void LatentVariableModel::set_params(const Eigen::VectorXd& theta) {
 std::vector<std::string> LatentVariableModel::param_names() const {
   auto names = full_param_names();
   if (fixed_.empty()) return names;
-  std::vector<std::string> free;
-  for (const auto& n : names)
-    if (std::find(fixed_.names().begin(), fixed_.names().end(), n) == fixed_.names().end()) free.push_back(n);
-  return free;
+  return fixed_.free_names(names);
 }
 
 double LatentVariableModel::objective(const Eigen::VectorXd& theta, Eigen::VectorXd* grad) {

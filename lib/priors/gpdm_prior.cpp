@@ -85,10 +85,10 @@ GpdmPrior::GpdmPrior(compute::Backend& backend, const DynamicsConfig& config,
     set_named(*a.gp, "rbf.variance", config.rbf_variance);
     set_named(*a.gp, "white.variance", config.white_variance);
     // Free inducing inputs always move; kernel hyperparameters when learned; beta never
-    // (the white kernel is the dynamics noise).
+    // (the white kernel is the dynamics noise). The gp's parameters are [Z, kernel, log beta].
     const Index np = a.gp->num_params(), nz = np - a.gp->kernel().num_params() - 1;
-    a.exposed.assign(np, false);
-    for (Index i = 0; i < np - 1; ++i) a.exposed[i] = i < nz || config.learn_hyperparameters;
+    const std::vector<std::string> names = a.gp->param_names();
+    for (Index i = config.learn_hyperparameters ? np - 1 : nz; i < np; ++i) a.held.fix(names[i], names);
     activities_.push_back(std::move(a));
   }
 }
@@ -107,7 +107,7 @@ void GpdmPrior::gather(const Activity& a, const Eigen::MatrixXd& X, Eigen::Matri
 
 Index GpdmPrior::num_params() const {
   Index n = 0;
-  for (const auto& a : activities_) n += std::count(a.exposed.begin(), a.exposed.end(), true);
+  for (const auto& a : activities_) n += a.held.num_free();
   return n;
 }
 
@@ -115,9 +115,8 @@ Eigen::VectorXd GpdmPrior::params() const {
   Eigen::VectorXd p(num_params());
   Index o = 0;
   for (const auto& a : activities_) {
-    const Eigen::VectorXd full = a.gp->params();
-    for (Index i = 0; i < full.size(); ++i)
-      if (a.exposed[i]) p[o++] = full[i];
+    p.segment(o, a.held.num_free()) = a.held.gather(a.gp->params());
+    o += a.held.num_free();
   }
   return p;
 }
@@ -129,19 +128,18 @@ void GpdmPrior::set_params(const Eigen::VectorXd& p) {
   Index o = 0;
   for (auto& a : activities_) {
     Eigen::VectorXd full = a.gp->params();
-    for (Index i = 0; i < full.size(); ++i)
-      if (a.exposed[i]) full[i] = p[o++];
+    a.held.scatter(p.segment(o, a.held.num_free()), full);
+    o += a.held.num_free();
     a.gp->set_params(full);
   }
 }
 
 std::vector<std::string> GpdmPrior::param_names() const {
   std::vector<std::string> names;
-  for (const auto& a : activities_) {
-    const auto full = a.gp->param_names();
-    for (std::size_t i = 0; i < full.size(); ++i)
-      if (a.exposed[i]) names.push_back(a.name + "." + full[i]);  // the model prefixes "dynamics."
-  }
+  for (const auto& a : activities_)
+    for (const auto& n : a.held.free_names(a.gp->param_names()))
+      names.push_back(a.name + "." + n);  // the model prefixes "dynamics."
+
   return names;
 }
 
@@ -174,8 +172,8 @@ double GpdmPrior::evaluate(const Eigen::MatrixXd& X, Eigen::MatrixXd* dX,
       dX->row(out) += dXout.row(r);
       if (config_.difference) dX->row(in) -= dXout.row(r);
     }
-    for (Index i = 0; i < full.size(); ++i)
-      if (a.exposed[i]) dparams[o++] = full[i];
+    dparams.segment(o, a.held.num_free()) = a.held.gather(full);
+    o += a.held.num_free();
   }
   return value;
 }

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "compute/backend.h"
+#include "model/fixed_parameters.h"
 #include "model/gp_mapping.h"
 #include "model/objective_term.h"
 
@@ -84,7 +85,9 @@ class GpdmPrior final : public ObjectiveTerm {
     std::string name;
     std::vector<std::pair<Index, Index>> pairs;  // (row of x[t], row of x[t+1])
     std::unique_ptr<GpMapping> gp;
-    std::vector<bool> exposed;                   // which of gp's parameters are optimised
+    // The gp's parameters the prior holds out of the optimiser: beta always, the kernel's
+    // hyperparameters without learn_hyperparameters (free inducing inputs always move).
+    FixedParameters held;
     Eigen::MatrixXd Xin, Xout, dXin;
   };
   Activity& find(const std::string& activity);

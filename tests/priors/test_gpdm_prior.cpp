@@ -87,6 +87,31 @@ TEST_CASE("GPDM prior gradients match finite differences", "[priors][gpdm][gradi
   }
 }
 
+TEST_CASE("GPDM holds beta, and without learn_hyperparameters the kernel, out of its parameters", "[priors][gpdm]") {
+  auto& cpu = test::cpu_backend();
+  const std::vector<Index> lengths = {9, 7, 8};
+  const Eigen::MatrixXd X = trajectories(lengths, 2, 1);
+  auto c = small_config("fitc", false, 4);
+  const auto seqs = make_sequences(lengths, {"walk", "run", "run"});
+  GpdmPrior learned(cpu, c, seqs, X);
+  c.learn_hyperparameters = false;
+  GpdmPrior fixed(cpu, c, seqs, X);
+  // Learned: Z and the kernel's three per activity; fixed: Z only; beta in neither.
+  CHECK(learned.num_params() == 2 * (4 * 2 + 3));
+  REQUIRE(fixed.num_params() == 2 * (4 * 2));
+  for (const auto& n : learned.param_names()) CHECK(n.find("beta") == std::string::npos);
+  for (const auto& n : fixed.param_names()) CHECK(n.find("Z[") != std::string::npos);
+  CHECK_THAT(fixed.param_names().front(), Catch::EndsWith(".Z[0,0]"));
+  CHECK_THAT(learned.param_names().back(), Catch::EndsWith(".log white.variance"));
+  // The held values stay where set_params cannot reach them; the free ones round-trip.
+  Eigen::VectorXd theta = fixed.params();
+  theta.array() += 0.01;
+  fixed.set_params(theta);
+  CHECK(fixed.params() == theta);
+  CHECK(fixed.activity_mapping("run").kernel().params() == learned.activity_mapping("run").kernel().params());
+  check_prior_gradient(fixed, X);
+}
+
 TEST_CASE("GPDM pairs never cross a sequence boundary", "[priors][gpdm]") {
   auto& cpu = test::cpu_backend();
   const std::vector<Index> lengths = {5, 4};
