@@ -11,6 +11,7 @@
 #include <iostream>
 
 #include "common/csv.h"
+#include "common/driver.h"
 #include "missing_data/flags.h"
 #include "missing_data/report.h"
 #include "missing_data/runs.h"
@@ -42,11 +43,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "missing_data: error: " << e.what() << "\n";
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return experiments::run_driver("missing_data", run, argc, argv); }

@@ -148,11 +148,8 @@ int run_explore(const Args& args) {
                                                    "lib/infer/reconstruct) is overlaid and played beside it; repeatable")
       ("motion-asf", po::value(&motion_asf), "skeleton of the --motion and --reconstruct AMC files (default: the "
                                              "ASF each names)");
-  const auto vm = parse_options(args, opts);
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return 0;
-  }
+  const auto vm = parse_options_or_help(args, opts);
+  if (!vm) return 0;  // --help
   if (model_path.empty()) throw Error("--model is required (a model file written by tclvm train)");
   if (out.empty()) throw Error("--out is required (the folder to write explorer.html into)");
   auto backend = compute::make_backend("cpu");

@@ -25,11 +25,8 @@ int run_export(const Args& args) {
       ("bvh", po::value(&bvh), "BVH file to write, required")
       ("scale", po::value(&scale)->default_value(1.0), "multiply every length (0.056444: CMU ASF units to metres)")
       ("fps", po::value(&fps)->default_value(0), "frame rate for the BVH Frame Time (default: 30 in a 30fps/ folder, else 120)");
-  const auto vm = parse_options(args, opts);
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return 0;
-  }
+  const auto vm = parse_options_or_help(args, opts);
+  if (!vm) return 0;  // --help
   if (amc.empty()) throw Error("--amc is required (the motion to export)");
   if (bvh.empty()) throw Error("--bvh is required (the file to write)");
   if (!(scale > 0) || !std::isfinite(scale)) throw Error("--scale " + std::to_string(scale) + ": must be > 0 (and finite)");

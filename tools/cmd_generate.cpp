@@ -60,14 +60,11 @@ int run_generate(const Args& args) {
       ("runs", po::value(&o.run_trials)->default_value(o.run_trials), "runs per subject (gen layout)")
       ("noise", po::value(&o.noise_degrees)->default_value(o.noise_degrees), "jitter on every angle, degrees (0..5)")
       ("fps", po::value(&o.frames_per_second)->default_value(o.frames_per_second), "frame rate (10..240)");
-  const auto vm = parse_options(args, opts);
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return 0;
-  }
+  const auto vm = parse_options_or_help(args, opts);
+  if (!vm) return 0;  // --help
   if (out.empty()) throw Error("--out is required (the folder to write)");
   if (layout != "gen" && layout != "cmu35") throw Error("--layout '" + layout + "': accepted gen, cmu35");
-  o.turning = !vm["straight"].as<bool>();
+  o.turning = !(*vm)["straight"].as<bool>();
   // Each flag's range named by the flag (generate_gait's own checks name its fields).
   if (seed < 0 || seed > static_cast<long long>(std::numeric_limits<unsigned>::max()))
     throw Error("--seed " + std::to_string(seed) + ": must be in [0, " + std::to_string(std::numeric_limits<unsigned>::max()) + "]");
@@ -83,7 +80,7 @@ int run_generate(const Args& args) {
   // 29, the protocol's test trial), runs 17-26.
   std::vector<int> numbers;
   if (layout == "cmu35") {
-    if (vm["walks"].defaulted() == false || vm["runs"].defaulted() == false)
+    if ((*vm)["walks"].defaulted() == false || (*vm)["runs"].defaulted() == false)
       throw Error("--walks/--runs apply to --layout gen; --layout cmu35 has CMU's 23 walks and 10 runs");
     if (o.subjects != 1) throw Error("--subjects applies to --layout gen; --layout cmu35 is one subject");
     o.walk_trials = 23;

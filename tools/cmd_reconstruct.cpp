@@ -78,17 +78,14 @@ int run_reconstruct(const Args& args) {
       ("device", po::value(&device), "cpu | opencl | opencl:PLATFORM:DEVICE (default $TCLVM_DEVICE, else cpu)")
       ("out", po::value(&out), "AMC file to write, required")
       ("bvh", po::value(&bvh), "also write the result as BVH");
-  const auto vm = parse_options(args, opts);
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return 0;
-  }
+  const auto vm = parse_options_or_help(args, opts);
+  if (!vm) return 0;  // --help
   for (const auto& [flag, value] : std::vector<std::pair<std::string, std::string>>{
            {"model", model_path}, {"asf", asf}, {"amc", amc}, {"out", out}})
     if (value.empty()) throw Error("--" + flag + " is required");
-  if (!missing.empty() && !vm.count("from"))
+  if (!missing.empty() && !vm->count("from"))
     throw Error("--from is required with --missing (the first frame whose --missing channels are removed)");
-  if (missing.empty() && vm.count("from")) throw Error("--from needs --missing (the channels removed from it on)");
+  if (missing.empty() && vm->count("from")) throw Error("--from needs --missing (the channels removed from it on)");
   check_flag_range("iterations", iterations, 1, std::numeric_limits<int>::max(), "NLopt counts evaluations in an int");
   const std::vector<int> removed = missing.empty() ? std::vector<int>{} : missing_columns(missing);
 

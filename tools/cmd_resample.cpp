@@ -23,14 +23,11 @@ int run_resample(const Args& args) {
       ("every", po::value(&every), "keep every Nth frame (N >= 1), required; CMU's 30fps/ folder: 4")
       ("first", po::value(&first)->default_value(1), "1-based position of the first frame kept")
       ("out,o", po::value(&out), "AMC file to write, required");
-  const auto vm = parse_options(args, opts);
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return 0;
-  }
+  const auto vm = parse_options_or_help(args, opts);
+  if (!vm) return 0;  // --help
   if (amc.empty()) throw Error("--amc is required (the motion to resample)");
   if (out.empty()) throw Error("--out is required (the AMC file to write)");
-  if (!vm.count("every")) throw Error("--every is required (keep every Nth frame, N >= 1)");
+  if (!vm->count("every")) throw Error("--every is required (keep every Nth frame, N >= 1)");
   if (every < 1) throw Error("--every " + std::to_string(every) + ": must be >= 1");
   const auto asf_path = skeleton_for_amc(amc, asf);
   const mocap::Skeleton s = mocap::read_asf(asf_path);

@@ -62,11 +62,8 @@ int run_simulate(const Args& args) {
       ("device", po::value(&device), "cpu | opencl | opencl:PLATFORM:DEVICE (default $TCLVM_DEVICE, else cpu)")
       ("bvh", po::value(&bvh), "BVH file to write, required")
       ("csv", po::value(&csv), "also write the latent trajectory: step, x0..x{q-1}, weights, pose variance");
-  const auto vm = parse_options(args, opts);
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return 0;
-  }
+  const auto vm = parse_options_or_help(args, opts);
+  if (!vm) return 0;  // --help
   if (model_path.empty()) throw Error("--model is required (a model file written by tclvm train or the figure drivers)");
   if (from.empty()) throw Error("--from is required (the activity to start in)");
   if (bvh.empty()) throw Error("--bvh is required (the BVH file to write)");
@@ -84,7 +81,7 @@ int run_simulate(const Args& args) {
   o.steps = steps;
   o.transition_start = start;
   o.transition_length = length;
-  o.sample = vm.count("sample") > 0;
+  o.sample = vm->count("sample") > 0;
   o.seed = seed;
   o.noise = noise;
   if (!x0_text.empty()) o.x0 = parse_point(x0_text);

@@ -30,11 +30,8 @@ int run_view(const Args& args) {
                                                  "folder, else 120)");
   po::positional_options_description pos;
   pos.add("motion", -1);
-  const auto vm = parse_options(args, opts, &pos);
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return 0;
-  }
+  const auto vm = parse_options_or_help(args, opts, &pos);
+  if (!vm) return 0;  // --help
   if (motions.empty()) throw Error("a motion file is required (tclvm view MOTION.bvh --out page.html)");
   if (motions.size() > 2) throw Error("at most two motions side by side, got " + std::to_string(motions.size()));
   if (out.empty()) throw Error("--out is required (the HTML page to write)");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 #include "util/error.h"
@@ -27,6 +28,14 @@ po::variables_map parse_options(const Args& args, const po::options_description&
     throw Error(s.str());
   }
   return vm;
+}
+
+std::optional<po::variables_map> parse_options_or_help(const Args& args, const po::options_description& options,
+                                                       const po::positional_options_description* positional) {
+  po::variables_map vm = parse_options(args, options, positional);
+  if (!vm.count("help")) return vm;
+  std::cout << options << "\n";
+  return std::nullopt;
 }
 
 std::string extension_of(const fs::path& file) {

@@ -1,8 +1,9 @@
 #pragma once
-// Shared by the motion-capture subcommands (info, export, resample): option parsing with
-// errors that list what is accepted, and how an AMC file finds its skeleton and frame rate.
+// Shared by the subcommands: option parsing with errors that list what is accepted (and
+// --help), and how an AMC file finds its skeleton and frame rate.
 #include <boost/program_options.hpp>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -13,6 +14,12 @@ namespace tclvm::cli {
 // Parses args; an unknown flag, a missing value or a bad value throws tclvm::Error with
 // the message and the full option list.
 boost::program_options::variables_map parse_options(
+    const Args& args, const boost::program_options::options_description& options,
+    const boost::program_options::positional_options_description* positional = nullptr);
+
+// parse_options, and --help: prints the usage and returns nullopt, for the command to
+// return 0 (each subcommand's --help, said once).
+std::optional<boost::program_options::variables_map> parse_options_or_help(
     const Args& args, const boost::program_options::options_description& options,
     const boost::program_options::positional_options_description* positional = nullptr);
 

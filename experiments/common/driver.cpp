@@ -8,6 +8,15 @@
 
 namespace tclvm::experiments {
 
+int run_driver(const std::string& driver, int (*run)(int, char**), int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << driver << ": error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
 std::vector<int> parse_int_list(const std::string& flag, const std::string& text, int lo, int hi) {
   std::vector<int> out;
   std::stringstream ss(text);

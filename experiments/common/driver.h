@@ -15,6 +15,10 @@ std::optional<int> parse_driver_flags(const std::string& driver, int argc, const
                                       const boost::program_options::options_description& opts,
                                       boost::program_options::variables_map& vm);
 
+// A driver's main(): run(argc, argv)'s exit code, or 1 after "<driver>: error: <what>" on
+// stderr for an exception it threw.
+int run_driver(const std::string& driver, int (*run)(int, char**), int argc, char** argv);
+
 std::vector<int> parse_int_list(const std::string& flag, const std::string& text, int lo, int hi);
 
 // experiments/NAME in the source tree: $TCLVM_SOURCE_DIR, the working directory, or

@@ -5,6 +5,22 @@
 
 namespace tclvm::infer {
 
+namespace {
+// dL/dX (n x q) at the points X: G = dL/dK(X, U) through the kernel's cross block, then
+// `variance_block` adds the contraction of the variance's own block (its diagonal for
+// gradient, the square block for joint_gradient). The kernel's dparams are not wanted.
+template <class VarianceBlock>
+Eigen::MatrixXd latent_gradient(compute::CpuBackend& cpu, const covariance::Covariance& k, const compute::DeviceMatrix& X,
+                                const compute::DeviceMatrix& U, const Eigen::MatrixXd& G, VarianceBlock variance_block) {
+  const auto Gd = cpu.upload(G);
+  auto dX = cpu.upload(Eigen::MatrixXd::Zero(X.rows(), X.cols()));
+  Eigen::VectorXd scratch = Eigen::VectorXd::Zero(k.num_params());
+  k.cross_gradient(cpu, X, U, Gd, &dX, nullptr, scratch);
+  variance_block(dX, scratch);
+  return cpu.download(dX);
+}
+}  // namespace
+
 Predictive::Predictive(const covariance::Covariance& kernel, PredictiveState state)
     : kernel_(kernel.clone()), state_(std::move(state)) {
   const Index M = state_.inputs.rows();
@@ -71,13 +87,10 @@ Eigen::MatrixXd Predictive::gradient(const Eigen::MatrixXd& Xs, const Eigen::Mat
   // dL/dK(x, U): through the mean, and through -k Q k^T in the variance.
   const Eigen::MatrixXd G = dmean * state_.weights.transpose() -
                             2.0 * dvariance.asDiagonal() * (Kxu * state_.Q);
-  auto Gd = cpu_.upload(G);
-  auto gd = cpu_.upload(dvariance);
-  auto dX = cpu_.upload(Eigen::MatrixXd::Zero(n, latent_dim()));
-  Eigen::VectorXd scratch = Eigen::VectorXd::Zero(kernel_->num_params());
-  kernel_->cross_gradient(cpu_, X, U_, Gd, &dX, nullptr, scratch);
-  kernel_->diag_gradient(cpu_, X, gd, &dX, scratch);
-  return cpu_.download(dX);
+  const auto gd = cpu_.upload(dvariance);
+  return latent_gradient(cpu_, *kernel_, X, U_, G, [&](compute::DeviceMatrix& dX, Eigen::VectorXd& scratch) {
+    kernel_->diag_gradient(cpu_, X, gd, &dX, scratch);
+  });
 }
 
 Eigen::MatrixXd Predictive::joint_gradient(const Eigen::MatrixXd& Xs, const Eigen::MatrixXd& dmean,
@@ -93,13 +106,10 @@ Eigen::MatrixXd Predictive::joint_gradient(const Eigen::MatrixXd& Xs, const Eige
   const Eigen::MatrixXd S = 0.5 * (dcovariance + dcovariance.transpose());
   // dL/dK(X, U): through the mean, and through -K(X, U) Q K(U, X) (S and Q symmetric).
   const Eigen::MatrixXd G = dmean * state_.weights.transpose() - 2.0 * S * Kxu * state_.Q;
-  auto Gd = cpu_.upload(G);
-  auto Sd = cpu_.upload(S);
-  auto dX = cpu_.upload(Eigen::MatrixXd::Zero(n, latent_dim()));
-  Eigen::VectorXd scratch = Eigen::VectorXd::Zero(kernel_->num_params());
-  kernel_->cross_gradient(cpu_, X, U_, Gd, &dX, nullptr, scratch);
-  kernel_->square_gradient(cpu_, X, Sd, &dX, scratch);
-  return cpu_.download(dX);
+  const auto Sd = cpu_.upload(S);
+  return latent_gradient(cpu_, *kernel_, X, U_, G, [&](compute::DeviceMatrix& dX, Eigen::VectorXd& scratch) {
+    kernel_->square_gradient(cpu_, X, Sd, &dX, scratch);
+  });
 }
 
 }  // namespace tclvm::infer

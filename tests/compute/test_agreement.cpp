@@ -5,22 +5,18 @@
 #include <random>
 
 #include "support/backends.h"
+#include "support/random.h"
 
 using namespace tclvm::compute;
 using tclvm::test::cpu_backend;
 using tclvm::test::opencl_backend;
 using Eigen::MatrixXd;
+using tclvm::test::uniform_matrix;
 using Eigen::VectorXd;
 
 namespace {
 constexpr double kTol = 1e-10;
 
-MatrixXd rnd(std::mt19937& g, Index r, Index c) {
-  std::uniform_real_distribution<double> u(-1, 1);
-  MatrixXd m(r, c);
-  for (Index i = 0; i < m.size(); ++i) m.data()[i] = u(g);
-  return m;
-}
 double rel(const MatrixXd& a, const MatrixXd& b) {
   REQUIRE(a.rows() == b.rows());
   REQUIRE(a.cols() == b.cols());
@@ -44,10 +40,10 @@ TEST_CASE("OpenCL matches CPU: memory operations", "[compute][opencl]") {
   Pair p;
   std::mt19937 g(1);
   for (auto [r, c] : {std::pair<Index, Index>{1, 1}, {67, 3}, {130, 129}}) {
-    const MatrixXd A = rnd(g, r, c);
+    const MatrixXd A = uniform_matrix(g, r, c);
     auto d = p.cl.upload(A);
     CHECK(p.cl.download(d) == A);
-    const MatrixXd B = rnd(g, r, c);
+    const MatrixXd B = uniform_matrix(g, r, c);
     p.cl.write(B, d);
     CHECK(p.cl.download(d) == B);
     auto e = p.cl.allocate(r, c);
@@ -57,7 +53,7 @@ TEST_CASE("OpenCL matches CPU: memory operations", "[compute][opencl]") {
     CHECK(p.cl.download(e) == MatrixXd::Constant(r, c, 2.5));
   }
   // A block of a larger host matrix (outer stride != rows) uploads as itself.
-  const MatrixXd big = rnd(g, 10, 10);
+  const MatrixXd big = uniform_matrix(g, 10, 10);
   CHECK(p.cl.download(p.cl.upload(big.block(2, 3, 4, 5))) == big.block(2, 3, 4, 5));
 }
 
@@ -69,9 +65,9 @@ TEST_CASE("OpenCL matches CPU: gemm, syrk, gemv, trsm", "[compute][opencl]") {
                         {5, 3, 500}, {1, 1, 100}, {7, 9, 1003}}) {  // the last three: k-sliced gemm
     for (Transpose ta : {Transpose::No, Transpose::Yes})
       for (Transpose tb : {Transpose::No, Transpose::Yes}) {
-        const MatrixXd A = ta == Transpose::No ? rnd(g, m, k) : rnd(g, k, m);
-        const MatrixXd B = tb == Transpose::No ? rnd(g, k, n) : rnd(g, n, k);
-        const MatrixXd C = rnd(g, m, n);
+        const MatrixXd A = ta == Transpose::No ? uniform_matrix(g, m, k) : uniform_matrix(g, k, m);
+        const MatrixXd B = tb == Transpose::No ? uniform_matrix(g, k, n) : uniform_matrix(g, n, k);
+        const MatrixXd C = uniform_matrix(g, m, n);
         MatrixXd out[2];
         int i = 0;
         for (Backend* b : {&p.cpu, &p.cl}) {
@@ -84,14 +80,14 @@ TEST_CASE("OpenCL matches CPU: gemm, syrk, gemv, trsm", "[compute][opencl]") {
       }
     // beta = 0 ignores NaN in C.
     {
-      const MatrixXd A = rnd(g, m, k), B = rnd(g, k, n);
+      const MatrixXd A = uniform_matrix(g, m, k), B = uniform_matrix(g, k, n);
       auto Cd = p.cl.upload(MatrixXd::Constant(m, n, NAN));
       p.cl.gemm(Transpose::No, Transpose::No, 1, p.cl.upload(A), p.cl.upload(B), 0, Cd);
       CHECK(rel(p.cl.download(Cd), A * B) <= kTol);
     }
     for (Transpose t : {Transpose::No, Transpose::Yes}) {
-      const MatrixXd A = t == Transpose::No ? rnd(g, m, k) : rnd(g, k, m);
-      const MatrixXd C0 = rnd(g, m, m), C = C0 + C0.transpose();
+      const MatrixXd A = t == Transpose::No ? uniform_matrix(g, m, k) : uniform_matrix(g, k, m);
+      const MatrixXd C0 = uniform_matrix(g, m, m), C = C0 + C0.transpose();
       MatrixXd out[2];
       int i = 0;
       for (Backend* b : {&p.cpu, &p.cl}) {
@@ -108,8 +104,8 @@ TEST_CASE("OpenCL matches CPU: gemm, syrk, gemv, trsm", "[compute][opencl]") {
         const MatrixXd ref = t == Transpose::No ? MatrixXd(0.7 * A * A.transpose()) : MatrixXd(0.7 * A.transpose() * A);
         CHECK(rel(p.cl.download(Cd), ref) <= kTol);
       }
-      const MatrixXd x = rnd(g, t == Transpose::No ? k : m, 1), y = rnd(g, t == Transpose::No ? m : k, 1);
-      const MatrixXd Ag = rnd(g, m, k);
+      const MatrixXd x = uniform_matrix(g, t == Transpose::No ? k : m, 1), y = uniform_matrix(g, t == Transpose::No ? m : k, 1);
+      const MatrixXd Ag = uniform_matrix(g, m, k);
       i = 0;
       for (Backend* b : {&p.cpu, &p.cl}) {
         auto yd = b->upload(y);
@@ -124,9 +120,9 @@ TEST_CASE("OpenCL matches CPU: gemm, syrk, gemv, trsm", "[compute][opencl]") {
         const MatrixXd ref = t == Transpose::No ? MatrixXd(1.2 * Ag * x) : MatrixXd(1.2 * Ag.transpose() * x);
         CHECK(rel(p.cl.download(yd), ref) <= kTol);
       }
-      MatrixXd L = rnd(g, m, m).triangularView<Eigen::Lower>();
+      MatrixXd L = uniform_matrix(g, m, m).triangularView<Eigen::Lower>();
       L.diagonal().array() += m;  // well conditioned
-      const MatrixXd B = rnd(g, m, n);
+      const MatrixXd B = uniform_matrix(g, m, n);
       i = 0;
       for (Backend* b : {&p.cpu, &p.cl}) {
         auto Bd = b->upload(B);
@@ -144,8 +140,8 @@ TEST_CASE("OpenCL matches CPU: element-wise operations and reductions", "[comput
   Pair p;
   std::mt19937 g(3);
   for (auto [r, c] : {std::pair<Index, Index>{1, 1}, {1, 7}, {67, 3}, {200, 129}, {5000, 2}}) {
-    const MatrixXd A = rnd(g, r, c), B = rnd(g, r, c), vc = rnd(g, c, 1), vr = rnd(g, r, 1);
-    const MatrixXd S = rnd(g, r, r);
+    const MatrixXd A = uniform_matrix(g, r, c), B = uniform_matrix(g, r, c), vc = uniform_matrix(g, c, 1), vr = uniform_matrix(g, r, 1);
+    const MatrixXd S = uniform_matrix(g, r, r);
     MatrixXd out[2][6];
     double sc[2][4];
     int i = 0;
@@ -192,8 +188,8 @@ TEST_CASE("OpenCL matches CPU: fused squared-exponential kernels", "[compute][op
   struct Size { Index n, m, q; };
   for (Size s : {Size{1, 1, 1}, Size{1, 5, 2}, Size{7, 1, 3}, Size{67, 13, 4}, Size{130, 65, 5},
                  Size{1000, 3, 1}, Size{40, 9, 11}}) {
-    const MatrixXd X = rnd(g, s.n, s.q), Z = rnd(g, s.m, s.q), G = rnd(g, s.n, s.m);
-    VectorXd w = (rnd(g, s.q, 1).array() + 1.5).matrix();
+    const MatrixXd X = uniform_matrix(g, s.n, s.q), Z = uniform_matrix(g, s.m, s.q), G = uniform_matrix(g, s.n, s.m);
+    VectorXd w = (uniform_matrix(g, s.q, 1).array() + 1.5).matrix();
     const double var = 0.8;
     MatrixXd K[2], dX[2], dZ[2], dXs[2];
     VectorXd dw[2];
@@ -243,8 +239,8 @@ TEST_CASE("OpenCL matches CPU: stationary profiles at awkward sizes", "[compute]
     Index n, m, q;
   };
   for (const Size s : {Size{1, 1, 1}, Size{7, 5, 3}, Size{13, 17, 2}, Size{70, 9, 5}, Size{33, 3, 9}}) {
-    const MatrixXd X = rnd(g, s.n, s.q), Z = rnd(g, s.m, s.q), G = rnd(g, s.n, s.m), Gs = rnd(g, s.n, s.n);
-    VectorXd w = (rnd(g, s.q, 1).array() + 1.5).matrix();
+    const MatrixXd X = uniform_matrix(g, s.n, s.q), Z = uniform_matrix(g, s.m, s.q), G = uniform_matrix(g, s.n, s.m), Gs = uniform_matrix(g, s.n, s.n);
+    VectorXd w = (uniform_matrix(g, s.q, 1).array() + 1.5).matrix();
     for (const Profile& p : kProfiles) {
       INFO(label(p) << " n " << s.n << " m " << s.m << " q " << s.q);
       MatrixXd K[2], dX[2], dZ[2], dS[2];

@@ -4,17 +4,13 @@
 #include <random>
 
 #include "compute/cpu/cpu_backend.h"
+#include "support/random.h"
 
 using namespace tclvm::compute;
 using Eigen::MatrixXd;
+using tclvm::test::uniform_matrix;
 
 namespace {
-MatrixXd rnd(std::mt19937& g, Index r, Index c) {
-  std::uniform_real_distribution<double> u(-1, 1);
-  MatrixXd m(r, c);
-  for (Index i = 0; i < m.size(); ++i) m.data()[i] = u(g);
-  return m;
-}
 double rel(const MatrixXd& a, const MatrixXd& b) {
   return (a - b).cwiseAbs().maxCoeff() / std::max(1e-300, b.cwiseAbs().maxCoeff());
 }
@@ -24,7 +20,7 @@ TEST_CASE("CpuBackend sqexp_cross and sqexp_contract match naive loops", "[compu
   CpuBackend b;
   std::mt19937 g(3);
   const Index n = 7, m = 5, q = 3;
-  const MatrixXd X = rnd(g, n, q), Z = rnd(g, m, q), G = rnd(g, n, m);
+  const MatrixXd X = uniform_matrix(g, n, q), Z = uniform_matrix(g, m, q), G = uniform_matrix(g, n, m);
   const Eigen::VectorXd w = Eigen::Vector3d(0.7, 1.9, 0.3);
   const double var = 1.6;
   MatrixXd K(n, m), dX = MatrixXd::Zero(n, q), dZ = MatrixXd::Zero(m, q);
@@ -57,7 +53,7 @@ TEST_CASE("CpuBackend sqexp_cross and sqexp_contract match naive loops", "[compu
   CHECK(dvd == Approx(dv + 1).epsilon(1e-14));
 
   // Square block with dX aliasing dZ: both argument terms land in the same matrix.
-  auto Gs = b.upload(rnd(g, n, n));
+  auto Gs = b.upload(uniform_matrix(g, n, n));
   auto both = b.upload(MatrixXd::Zero(n, q)), first = b.upload(MatrixXd::Zero(n, q)),
        second = b.upload(MatrixXd::Zero(n, q));
   b.sqexp_contract(Xd, Xd, w, var, Gs, &both, &both, nullptr, nullptr);
@@ -68,14 +64,14 @@ TEST_CASE("CpuBackend sqexp_cross and sqexp_contract match naive loops", "[compu
 TEST_CASE("CpuBackend dense and element-wise operations match their definitions", "[compute][cpu]") {
   CpuBackend b;
   std::mt19937 g(4);
-  const MatrixXd A = rnd(g, 6, 4), B = rnd(g, 4, 3), C = rnd(g, 6, 3);
+  const MatrixXd A = uniform_matrix(g, 6, 4), B = uniform_matrix(g, 4, 3), C = uniform_matrix(g, 6, 3);
   auto Ad = b.upload(A), Bd = b.upload(B), Cd = b.upload(C);
   b.gemm(Transpose::No, Transpose::No, 2.0, Ad, Bd, 0.5, Cd);
   CHECK(rel(b.download(Cd), 2.0 * A * B + 0.5 * C) < 1e-14);
   auto S = b.upload(MatrixXd::Constant(4, 4, NAN));  // beta = 0 ignores the contents
   b.syrk(Transpose::Yes, 1.5, Ad, 0, S);
   CHECK(rel(b.download(S), 1.5 * A.transpose() * A) < 1e-14);
-  MatrixXd L = rnd(g, 4, 4).triangularView<Eigen::Lower>();
+  MatrixXd L = uniform_matrix(g, 4, 4).triangularView<Eigen::Lower>();
   L.diagonal().array() += 3;
   auto Ld = b.upload(L), Bt = b.upload(B);
   b.trsm_lower(Transpose::Yes, Ld, Bt);

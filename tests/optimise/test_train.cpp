@@ -29,6 +29,17 @@ Eigen::MatrixXd circle_data(Index N, unsigned seed, double noise = 0.03) {
   Y.rowwise() -= Y.colwise().mean();
   return Y;
 }
+// The resume tests' run: 40 points of the loop at noise 0.2 with 10 inducing points, and
+// options for `iterations` in segments with checkpoints to `path`.
+Eigen::MatrixXd resume_data(unsigned seed) { return circle_data(40, seed, 0.2); }
+TrainOptions segmented(long iterations, long segment_length, long checkpoint_every, const std::string& path) {
+  TrainOptions o;
+  o.lbfgs.max_iterations = iterations;
+  o.lbfgs.segment_length = segment_length;
+  o.lbfgs.checkpoint_every = checkpoint_every;
+  o.checkpoint_path = path;
+  return o;
+}
 ModelConfig loop_config() {
   ModelConfig c;
   c.latent_dim = 2;
@@ -68,15 +79,11 @@ TEST_CASE("training recovers a closed loop in latent space", "[optimise][train]"
 TEST_CASE("a saved and reloaded model trains on exactly as an uninterrupted run", "[optimise][train][resume]") {
   const auto dir = test::temp_dir("resume");
   const std::string ckpt = (dir / "ckpt.tclvm").string();
-  const Eigen::MatrixXd Y = circle_data(40, 5, 0.2);
+  const Eigen::MatrixXd Y = resume_data(5);
   ModelConfig c = loop_config();
   c.inducing = 10;
-  TrainOptions o;
-  o.lbfgs.max_iterations = 30;
-  o.lbfgs.segment_length = 10;
-  o.lbfgs.checkpoint_every = 20;
+  TrainOptions o = segmented(30, 10, 20, ckpt);
   o.lbfgs.stop_on_signal = false;
-  o.checkpoint_path = ckpt;
   LatentVariableModel full(cpu(), c, Y, {});
   const Summary sf = train(full, o);  // writes ckpt at iteration 20
   INFO(sf.brief_report());
@@ -113,14 +120,10 @@ TEST_CASE("SIGINT writes a loadable checkpoint and stops training", "[optimise][
 TEST_CASE("SIGINT mid-segment, then resume, is exactly the uninterrupted run", "[optimise][train][signal][resume]") {
   const auto dir = test::temp_dir("sigint_exact");
   const std::string ckpt = (dir / "int.tclvm").string();
-  const Eigen::MatrixXd Y = circle_data(40, 8, 0.2);
+  const Eigen::MatrixXd Y = resume_data(8);
   ModelConfig c = loop_config();
   c.inducing = 10;
-  TrainOptions o;
-  o.lbfgs.max_iterations = 40;
-  o.lbfgs.segment_length = 10;
-  o.lbfgs.checkpoint_every = 10;
-  o.checkpoint_path = (dir / "full.tclvm").string();
+  TrainOptions o = segmented(40, 10, 10, (dir / "full.tclvm").string());
   LatentVariableModel full(cpu(), c, Y, {});
   const Summary sf = train(full, o);
   REQUIRE(sf.iterations == 40);

@@ -172,6 +172,11 @@ void OpenClBackend::launch(cl_kernel k, std::size_t dims, const std::size_t* glo
             "clEnqueueNDRangeKernel");
 }
 
+void OpenClBackend::launch_1d(cl_kernel k, Index items) {
+  const std::size_t g = round_up(items, kLocal);
+  launch(k, 1, &g, &kLocal);
+}
+
 cl_mem OpenClBackend::scratch(std::size_t doubles) {
   if (doubles > scratch_size_) {
     if (scratch_) {
@@ -425,16 +430,14 @@ void OpenClBackend::axpy(double alpha, const DeviceMatrix& X, DeviceMatrix& Y) {
   require_same_shape("axpy", "X", X, "Y", Y);
   cl_kernel k = kernel("tclvm_axpy");
   set_args(k, static_cast<cl_long>(X.size()), alpha, x, y);
-  const std::size_t g = round_up(X.size(), kLocal);
-  launch(k, 1, &g, &kLocal);
+  launch_1d(k, X.size());
 }
 
 void OpenClBackend::scale(double alpha, DeviceMatrix& X) {
   cl_mem x = buffer(X, "scale", "X");
   cl_kernel k = kernel("tclvm_scale");
   set_args(k, static_cast<cl_long>(X.size()), alpha, x);
-  const std::size_t g = round_up(X.size(), kLocal);
-  launch(k, 1, &g, &kLocal);
+  launch_1d(k, X.size());
 }
 
 void OpenClBackend::hadamard(const DeviceMatrix& A, DeviceMatrix& B) {
@@ -442,26 +445,24 @@ void OpenClBackend::hadamard(const DeviceMatrix& A, DeviceMatrix& B) {
   require_same_shape("hadamard", "A", A, "B", B);
   cl_kernel k = kernel("tclvm_hadamard");
   set_args(k, static_cast<cl_long>(A.size()), a, b);
-  const std::size_t g = round_up(A.size(), kLocal);
-  launch(k, 1, &g, &kLocal);
+  launch_1d(k, A.size());
 }
 
 void OpenClBackend::scale_columns(const DeviceMatrix& v, DeviceMatrix& A) {
-  cl_mem vb = buffer(v, "scale_columns", "v"), a = buffer(A, "scale_columns", "A");
-  require_vector("scale_columns", "v", v, A.cols());
-  cl_kernel k = kernel("tclvm_scale_columns");
-  set_args(k, static_cast<cl_long>(A.rows()), static_cast<cl_long>(A.cols()), vb, a);
-  const std::size_t g = round_up(A.size(), kLocal);
-  launch(k, 1, &g, &kLocal);
+  scale_by(v, A.cols(), A, "scale_columns", "tclvm_scale_columns");
 }
 
 void OpenClBackend::scale_rows(const DeviceMatrix& v, DeviceMatrix& A) {
-  cl_mem vb = buffer(v, "scale_rows", "v"), a = buffer(A, "scale_rows", "A");
-  require_vector("scale_rows", "v", v, A.rows());
-  cl_kernel k = kernel("tclvm_scale_rows");
+  scale_by(v, A.rows(), A, "scale_rows", "tclvm_scale_rows");
+}
+
+void OpenClBackend::scale_by(const DeviceMatrix& v, Index length, DeviceMatrix& A, const char* op,
+                             const char* kernel_name) {
+  cl_mem vb = buffer(v, op, "v"), a = buffer(A, op, "A");
+  require_vector(op, "v", v, length);
+  cl_kernel k = kernel(kernel_name);
   set_args(k, static_cast<cl_long>(A.rows()), static_cast<cl_long>(A.cols()), vb, a);
-  const std::size_t g = round_up(A.size(), kLocal);
-  launch(k, 1, &g, &kLocal);
+  launch_1d(k, A.size());
 }
 
 void OpenClBackend::column_dots(const DeviceMatrix& A, const DeviceMatrix& B, DeviceMatrix& out) {
@@ -523,8 +524,7 @@ void OpenClBackend::add_diagonal(double alpha, DeviceMatrix& A) {
   if (A.rows() != A.cols()) shape_error("add_diagonal", "A is " + shape_str(A) + ", not square");
   cl_kernel k = kernel("tclvm_add_diagonal");
   set_args(k, static_cast<cl_long>(A.rows()), alpha, a);
-  const std::size_t g = round_up(A.rows(), kLocal);
-  launch(k, 1, &g, &kLocal);
+  launch_1d(k, A.rows());
 }
 
 // ---- covariance primitives ------------------------------------------------------------

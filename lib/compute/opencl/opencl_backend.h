@@ -82,12 +82,16 @@ class OpenClBackend final : public Backend {
   // launch (counted; a zero global size launches nothing).
   cl_kernel kernel(const char* name);
   void launch(cl_kernel k, std::size_t dims, const std::size_t* global, const std::size_t* local);
+  // One work item per entry (or row), in work-groups of the element-wise kernels' size.
+  void launch_1d(cl_kernel k, Index items);
 
  private:
   void create_context_and_program();  // the constructor's steps after choosing the device
   void release();                     // every OpenCL object made so far (destructor, failed constructor)
   cl_mem weights(const Eigen::VectorXd& w);  // w in the backend's one small weights buffer
   double reduce(long count, long stride, int mode, cl_mem A, cl_mem B);
+  // scale_columns / scale_rows: A's entries times v's (length entries) through kernel_name.
+  void scale_by(const DeviceMatrix& v, Index length, DeviceMatrix& A, const char* op, const char* kernel_name);
   cl_mem scratch(std::size_t doubles);  // a reused device buffer of at least that size
 
   int platform_index_ = -1, device_index_ = -1;
