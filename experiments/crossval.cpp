@@ -23,6 +23,7 @@
 #include <sstream>
 #include <string>
 
+#include "compute/make_backend.h"
 #include "common/csv.h"
 #include "common/driver.h"
 #include "common/gplvm_method.h"
@@ -159,7 +160,7 @@ int run(int argc, char** argv) {
       ("reconstruction-iterations", po::value<long>(&s.gplvm.reconstruction_iterations)->default_value(200),
        "L-BFGS evaluations of each reconstruction")
       ("device", po::value<std::string>(&device)->default_value(""),
-       "cpu | opencl | opencl:PLATFORM:DEVICE for every worker (default $TCLVM_DEVICE, else cpu)")
+       (std::string(compute::kDeviceFlagHelp) + "; the same for every worker").c_str())
       ("jobs", po::value<int>(&jobs)->default_value(1), "trials trained at the same time (worker processes)")
       ("no-plots", po::bool_switch(&no_plots), "do not run the plot script")
       ("out", po::value<std::string>(&out_dir)->default_value("./out/crossval"), "folder for crossval.csv, trials/ and the plot");

@@ -241,7 +241,7 @@ int main(int argc, char** argv) {
       ("seed", po::value(&o.seed)->default_value(5), "Fig. 5: sampling seed")
       ("subjects", po::value(&o.subjects)->default_value(1),
        "Figs. 1 and 3: people in the training set (> 1: CMU-35 with --data, plus generated subjects)")
-      ("device", po::value(&o.device), "cpu | opencl | opencl:PLATFORM:DEVICE (default $TCLVM_DEVICE, else cpu)");
+      ("device", po::value(&o.device), compute::kDeviceFlagHelp);
   try {
     po::variables_map vm;
     po::store(po::command_line_parser(argc, argv).options(opts).run(), vm);

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <string>
 
+#include "compute/make_backend.h"
 #include "common/csv.h"
 #include "common/gplvm_method.h"
 #include "common/missing_data_methods.h"
@@ -55,7 +56,7 @@ int run(int argc, char** argv) {
       ("reconstruction-iterations", po::value<long>(&recon_iterations)->default_value(200),
        "L-BFGS evaluations per frame (per-frame) or per trajectory (sequence)")
       ("seed", po::value<unsigned>(&seed)->default_value(1), "seed of the MLP back-constraint's random hidden layer")
-      ("device", po::value<std::string>(&device)->default_value(""), "cpu | opencl | opencl:PLATFORM:DEVICE (default $TCLVM_DEVICE, else cpu)")
+      ("device", po::value<std::string>(&device)->default_value(""), compute::kDeviceFlagHelp)
       ("select-m", po::bool_switch(&select_m), "pick M by the error on held-out training walks (trained without them)")
       ("validation-trials", po::value<int>(&validation)->default_value(3), "how many of the training set's last walks --select-m holds out")
       ("select-by", po::value<std::string>(&select_by)->default_value("per-frame"), "the reconstruction whose validation error picks M: per-frame | sequence")

@@ -46,7 +46,7 @@ if(TCLVM_TESTS)
              COMMAND ${Python3_EXECUTABLE} "${PROJECT_SOURCE_DIR}/tests/python/run_pytest.py" "${t}"
              WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
     set_tests_properties(python_${name} PROPERTIES SKIP_RETURN_CODE 77
-      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};TCLVM_BINARY=$<TARGET_FILE:tclvm>;TCLVM_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};TCLVM_BINARY=$<TARGET_FILE:tclvm>;TCLVM_SOURCE_DIR=${PROJECT_SOURCE_DIR};TCLVM_DEVICE=cpu;XDG_CACHE_HOME=${PROJECT_BINARY_DIR}/test-cache")
   endforeach()
   # `pip install .` into a fresh venv, then import tclvm from outside the checkout
   # (tests/python/install). It builds the library again through scikit-build-core: seconds

@@ -6,7 +6,8 @@ file(GLOB support_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/support/*.
 add_library(tclvm_test_support STATIC ${support_srcs})
 target_include_directories(tclvm_test_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(tclvm_test_support PUBLIC Catch2::Catch2 Eigen3::Eigen)
-target_compile_definitions(tclvm_test_support PUBLIC TCLVM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(tclvm_test_support PUBLIC TCLVM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           TCLVM_TEST_CACHE_HOME="${PROJECT_BINARY_DIR}/test-cache")
 
 # One test executable per module: tests/<module>/*.cpp -> test_<module>.
 file(GLOB module_dirs LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/*")

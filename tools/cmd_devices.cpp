@@ -26,7 +26,7 @@ int run_devices(const Args& args) {
     throw Error(std::string(e.what()) + "; accepted: --help, --check");
   }
   if (vm.count("help")) {
-    std::cout << opts << "\nselect one with --device SPEC or TCLVM_DEVICE=SPEC, SPEC: cpu | opencl | opencl:PLATFORM:DEVICE\n";
+    std::cout << opts << "\nselect one with --device SPEC or TCLVM_DEVICE=SPEC, SPEC: auto | cpu | opencl | opencl:PLATFORM:DEVICE\n";
     return 0;
   }
   std::fputs(compute::device_report().c_str(), stdout);

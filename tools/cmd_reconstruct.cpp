@@ -75,7 +75,7 @@ int run_reconstruct(const Args& args) {
       ("from", po::value(&from), "first AMC frame (as numbered in the file) whose --missing channels are removed; the "
                                  "frames before it keep them; required with --missing")
       ("iterations", po::value(&iterations)->default_value(1000), "L-BFGS evaluations of the joint optimisation")
-      ("device", po::value(&device), "cpu | opencl | opencl:PLATFORM:DEVICE (default $TCLVM_DEVICE, else cpu)")
+      ("device", po::value(&device), (std::string(compute::kDeviceFlagHelp) + "; auto is the CPU backend here (auto times training's objective, not this command's work)").c_str())
       ("out", po::value(&out), "AMC file to write, required")
       ("bvh", po::value(&bvh), "also write the result as BVH");
   const auto vm = parse_options_or_help(args, opts);

@@ -59,7 +59,7 @@ int run_simulate(const Args& args) {
       ("x0", po::value(&x0_text), "start point, comma-separated latent coordinates (default: the first training "
                                  "frame of --from)")
       ("fps", po::value(&fps)->default_value(30), "frame rate written to the BVH")
-      ("device", po::value(&device), "cpu | opencl | opencl:PLATFORM:DEVICE (default $TCLVM_DEVICE, else cpu)")
+      ("device", po::value(&device), (std::string(compute::kDeviceFlagHelp) + "; auto is the CPU backend here (auto times training's objective, not this command's work)").c_str())
       ("bvh", po::value(&bvh), "BVH file to write, required")
       ("csv", po::value(&csv), "also write the latent trajectory: step, x0..x{q-1}, weights, pose variance");
   const auto vm = parse_options_or_help(args, opts);

@@ -2,11 +2,13 @@
 // The steps live beside it: train_flags (read and check the flags), train_start (resume
 // or build from --data, train_data), train_describe (the lines about the model), train_fit
 // (gradient check, L-BFGS, the model file); train_ranks is what differs under mpirun.
+#include <cstdio>
 #include <memory>
 #include <optional>
 
 #include "commands.h"
 #include "compute/make_backend.h"
+#include "model/device_choice.h"
 #include "train_describe.h"
 #include "train_fit.h"
 #include "train_flags.h"
@@ -39,7 +41,11 @@ int run_train(const Args& args) {
   // Under `mpirun -np P` every rank runs this command (train_ranks.h); rank 0 writes.
   std::unique_ptr<TrainRanks> ranks;
   if (launched_with_several_ranks()) ranks = std::make_unique<TrainRanks>();
-  auto backend = compute::make_backend(f.device);
+  // --device auto (the default) starts on the CPU backend and moves the model, once built,
+  // to the device that evaluates it faster (model/device_choice.h); every MPI rank uses
+  // the device it is given, so under mpirun auto is the CPU backend.
+  if (ranks && model::resolve_device_spec(f.device) == "auto") f.device = "cpu";
+  auto backend = model::make_backend_for_model(f.device);
   if (ranks && !ranks->root() && !f.resume.empty()) return serve_as_rank(*ranks, *backend);
   // Before any data is read or any iteration runs: a training whose result cannot be
   // written is not started, and a second training on the same --out refuses.
@@ -50,6 +56,8 @@ int run_train(const Args& args) {
   }
   TrainStart start = f.resume.empty() ? start_training(f, *backend, ranks.get()) : resume_training(f, *backend);
   if (!start.model) return serve_as_rank(*ranks, *backend);
+  if (const auto placed = model::place_on_fastest_device(f.device, backend, start.model); placed.automatic)
+    std::printf("device: %s\n", placed.reason.c_str());
   model::LatentVariableModel& m = *start.model;
   print_model(m, *backend);
   if (ranks) share_rows(*ranks, *backend, m);

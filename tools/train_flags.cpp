@@ -5,6 +5,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "compute/make_backend.h"
 #include "covariance/registry.h"
 #include "util/error.h"
 
@@ -38,7 +39,7 @@ std::optional<int> parse_train_flags(const Args& args, TrainFlags& f) {
       ("activities", po::value(&f.activities), "activity labels by trial number, e.g. \"walk:01-16,28,30-34 run:17-26\" (default: CMU-35's walk/run labels)")
       ("back-constraint", po::value(&cfg.back_constraint)->default_value("none"), "none | rbf:INVERSE_WIDTH | mlp:HIDDEN_UNITS: latent points as a function of the pose (section 5)")
       ("out,o", po::value(&f.out), "model file to write (.tclvm)")
-      ("device", po::value(&f.device), "cpu | opencl | opencl:PLATFORM:DEVICE (default $TCLVM_DEVICE, else cpu)")
+      ("device", po::value(&f.device), compute::kDeviceFlagHelp)
       ("seed", po::value(&cfg.seed)->default_value(1), "seed of the random initialisation")
       ("checkpoint-every", po::value(&cfg.checkpoint_every)->default_value(0), "write --out every K iterations (0: only at the end and on SIGINT/SIGTERM)")
       ("restart-every", po::value(&cfg.restart_every),

@@ -8,6 +8,7 @@
 #include <ostream>
 
 #include "compute/make_backend.h"
+#include "model/device_choice.h"
 #include "infer/model_posterior.h"
 #include "infer/procedure.h"
 #include "infer/predictive.h"
@@ -97,8 +98,10 @@ TrainedGplvm::TrainedGplvm(const data::MissingDataProtocol& p, const GplvmOption
   model::ModelSpec spec = model::ModelSpec::published_table1(o.latent_dim, o.inducing);
   spec.model.seed = o.seed;
   model::Normalisation norm{p.normalisation.bias.transpose(), p.normalisation.scale.transpose()};
-  s_->backend = compute::make_backend(o.device);
+  s_->backend = model::make_backend_for_model(o.device);
   s_->model = model::build_model(*s_->backend, spec, Y, norm, sequences);
+  if (const auto placed = model::place_on_fastest_device(o.device, s_->backend, s_->model); placed.automatic && o.log)
+    *o.log << "  device: " << placed.reason << "\n";
   model::LatentVariableModel& m = *s_->model;
 
   optimise::TrainOptions to;

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "compute/make_backend.h"
 #include "common/driver.h"
 #include "common/missing_data_methods.h"
 #include "util/error.h"
@@ -63,7 +64,7 @@ std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
        "per-frame optimisation from the K best inducing points, best optimum kept (1: the best one only)")
       ("seed", po::value<unsigned>(&f.seed)->default_value(1), "seed of the MLP back-constraint's random hidden layer")
       ("seeds", po::value<int>(&f.seeds)->default_value(1), "train each q with seeds S, S+1, ..., S+N-1 and report mean and spread")
-      ("device", po::value<std::string>(&f.device)->default_value(""), "cpu | opencl | opencl:PLATFORM:DEVICE (default $TCLVM_DEVICE, else cpu)")
+      ("device", po::value<std::string>(&f.device)->default_value(""), compute::kDeviceFlagHelp)
       ("data", po::value<std::string>(), "CMU subject-35 folder (35.asf and 30fps/35_NN.amc, or a folder holding cmu35/); "
                                          "default $TCLVM_DATA, else the embedded generated gait")
       ("test-sequence", po::value<int>(&f.test_sequence)->default_value(29), "CMU test trial 35_NN (the others of the protocol's 31 train)")

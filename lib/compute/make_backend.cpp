@@ -9,7 +9,7 @@
 
 namespace tclvm::compute {
 namespace {
-const char* kAccepted = "accepted: cpu, opencl, opencl:PLATFORM:DEVICE (see `tclvm devices`)";
+const char* kAccepted = "accepted: auto, cpu, opencl, opencl:PLATFORM:DEVICE (see `tclvm devices`)";
 
 bool parse_index(const std::string& s, int& out) {
   if (s.empty() || s.size() > 4 || s.find_first_not_of("0123456789") != std::string::npos) return false;
@@ -21,16 +21,16 @@ bool parse_index(const std::string& s, int& out) {
 DefaultChoice default_backend_choice() {
   if (const char* env = std::getenv("TCLVM_DEVICE"); env && *env)
     return {env, "from the environment variable TCLVM_DEVICE"};
-  // bench_covariance on the development machine (2-core Xeon, PoCL 3.1, CLBlast 1.5.3; see
-  // README): the CPU backend is faster there for the covariance blocks, their contractions
-  // and GEMM, so it is the default; set TCLVM_DEVICE or --device to choose OpenCL.
-  return {"cpu", "faster than OpenCL (PoCL) in bench_covariance on the development machine"};
+  // Which backend is faster depends on the machine, the build and the model (README,
+  // Speed): each command times its model on both and keeps the faster (model/device_choice.h).
+  return {"auto", "per model: the faster of cpu and the first fp64 OpenCL device, timed once and cached"};
 }
 
 std::string device_report() {
   const DefaultChoice def = default_backend_choice();
   std::string s = "cpu  Eigen, single thread (reference)";
   s += def.spec == "cpu" ? "  [default: " + def.reason + "]\n" : "\n";
+  if (def.spec == "auto") s = "auto  [default: " + def.reason + "]\n" + s;
   const auto devices = list_opencl_devices();
   std::string listing = format_device_list(devices);
   // Mark the device the default resolves to: "opencl" is the first with fp64.
@@ -49,14 +49,16 @@ std::string device_report() {
     }
   }
   s += listing;
-  if (def.spec != "cpu" && def.spec.rfind("opencl", 0) != 0)
+  if (def.spec != "cpu" && def.spec != "auto" && def.spec.rfind("opencl", 0) != 0)
     s += "default '" + def.spec + "' (" + def.reason + ") is not a valid device spec\n";
   return s;
 }
 
 std::unique_ptr<Backend> make_backend(const std::string& spec) {
   const std::string s = spec.empty() ? default_backend_choice().spec : spec;
-  if (s == "cpu") return std::make_unique<CpuBackend>();
+  // "auto" is decided per model once it is built (model/device_choice.h), which starts it
+  // on the CPU backend; without a model to time, auto is the CPU backend.
+  if (s == "cpu" || s == "auto") return std::make_unique<CpuBackend>();
   if (s == "opencl") return std::make_unique<OpenClBackend>();
   if (s.rfind("opencl:", 0) == 0) {
     const std::string rest = s.substr(7);

@@ -7,10 +7,16 @@
 
 namespace tclvm::compute {
 
-// spec: "cpu" | "opencl" (first device with cl_khr_fp64) | "opencl:PLATFORM:DEVICE" |
-// "" (the default: $TCLVM_DEVICE when set, else default_backend_spec()).
+// spec: "auto" | "cpu" | "opencl" (first device with cl_khr_fp64) | "opencl:PLATFORM:DEVICE" |
+// "" (the default: $TCLVM_DEVICE when set, else "auto"). "auto" gives the CPU backend: the
+// choice is made per model by model::place_on_fastest_device once the model is built.
 // Throws tclvm::Error naming the spec and what is accepted/available.
 std::unique_ptr<Backend> make_backend(const std::string& spec = "");
+
+// The help text of every --device flag.
+inline constexpr const char* kDeviceFlagHelp =
+    "auto | cpu | opencl | opencl:PLATFORM:DEVICE (default $TCLVM_DEVICE, else auto: the faster backend for this "
+    "model, timed once and cached)";
 
 // The spec "" resolves to, and why ("TCLVM_DEVICE", or the benchmark-based default).
 struct DefaultChoice {

@@ -2,6 +2,7 @@
 // The pieces of the tclvm._core extension, one file each: errors (module.cpp), the model
 // and training (model.cpp), the data path (data.cpp).
 #include <memory>
+#include <string>
 #include <optional>
 #include <pybind11/pybind11.h>
 
@@ -17,6 +18,7 @@ struct Model {
   std::unique_ptr<compute::Backend> backend;
   std::unique_ptr<model::LatentVariableModel> model;
   std::optional<optimise::Summary> summary;
+  std::string device_choice;  // why the model runs on its backend (--device auto's line)
 };
 
 void bind_model(pybind11::module_& m);

@@ -119,6 +119,10 @@ void bind_model(py::module_& mod) {
       .def_property_readonly("activities", [](const Model& pm) { return dynamics_activities(*pm.model); },
                              "activities with dynamics (empty without dynamics)")
       .def_property_readonly("backend", [](const Model& pm) { return pm.backend->name(); })
+      .def_property_readonly(
+          "device_choice", [](const Model& pm) { return pm.device_choice; },
+          "Why a trained model runs on its backend: what device='auto' (the default) timed, or that the device "
+          "was named; empty for a loaded model.")
       .def_property_readonly("num_params", [](const Model& pm) { return pm.model->num_params(); })
       .def_property_readonly("params", [](const Model& pm) { return to_numpy(pm.model->params()); },
                              "the packed parameter vector theta (a copy)")

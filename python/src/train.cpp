@@ -10,6 +10,7 @@
 #include "arrays.h"
 #include "bindings.h"
 #include "compute/make_backend.h"
+#include "model/device_choice.h"
 #include "optimise/train.h"
 #include "optimise/train_config.h"
 #include "util/error.h"
@@ -43,7 +44,7 @@ Model train(const optimise::TrainConfig& cfg, const std::optional<py::array>& Y,
   const bool labelled = !activities.empty();
   cfg.validate(labelled);
   Model pm;
-  pm.backend = compute::make_backend(device);
+  pm.backend = model::make_backend_for_model(device);  // auto: the CPU backend until the model is built
   if (!resume.empty()) {
     if (Y) throw py::value_error("train: give either Y (a new model) or resume (a model file to continue), not both");
     cfg.check_resume();
@@ -66,6 +67,7 @@ Model train(const optimise::TrainConfig& cfg, const std::optional<py::array>& Y,
                             std::to_string(lengths.size()) + " sequences");
     pm.model = cfg.build(*pm.backend, y, lengths, activities);
   }
+  pm.device_choice = model::place_on_fastest_device(device, pm.backend, pm.model).reason;
   if (cfg.checkpoint_every > 0 && out.empty())
     throw py::value_error("train: checkpoint_every = " + std::to_string(cfg.checkpoint_every) +
                           " needs out= (the checkpoint file)");

@@ -73,7 +73,8 @@ def train(Y=None, *, lengths=None, activities=None, device="", out=None, resume=
 
     lengths     consecutive sequences (trials) of Y, default one; dynamics never link two
     activities  an activity label per sequence (dynamics are one GP per activity)
-    device      'cpu', 'opencl', 'opencl:P:D'; '' = $TCLVM_DEVICE or the default
+    device      'auto', 'cpu', 'opencl', 'opencl:P:D'; '' = $TCLVM_DEVICE, else 'auto' (the faster
+                backend for this model, timed once and cached; model.device_choice says which)
     out         model file written at the end, every checkpoint_every iterations and on Ctrl-C
     resume      a model/checkpoint file to continue (instead of Y); iterations is the total
     progress    called with a tclvm.Progress after every iteration; an exception it raises

@@ -1,0 +1,232 @@
+#include "model/device_choice.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "compute/devices.h"
+#include "compute/embedded_kernels.h"
+#include "compute/make_backend.h"
+#include "util/error.h"
+#include "util/safe_file.h"
+
+namespace tclvm::model {
+namespace {
+
+// FNV-1a: a hash that is the same in every build, so the cache survives a rebuild.
+std::uint64_t fnv1a(const std::string& s, std::uint64_t h = 1469598103934665603ull) {
+  for (const unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+std::string hex(std::uint64_t h) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+std::string cpu_model_name() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 1);
+  return "unknown cpu";
+}
+
+// The machine as the timing saw it: its CPU, its OpenCL devices and drivers, and the
+// kernel sources (new kernels may change the answer).
+std::string machine_key() {
+  std::string m = cpu_model_name() + "|" + std::to_string(std::thread::hardware_concurrency());
+  for (const auto& d : compute::list_opencl_devices())
+    m += "|" + d.spec() + " " + d.platform_name + " " + d.device_name + " " + d.driver_version + " " +
+         std::to_string(d.compute_units);
+  for (const auto& [name, src] : embedded_kernel_sources()) m += "|" + name + ":" + hex(fnv1a(src));
+  return hex(fnv1a(m));
+}
+
+// The OpenCL device "opencl" resolves to: the first with double precision.
+std::string first_fp64_device(std::string& why_none) {
+  const auto devices = compute::list_opencl_devices();
+  for (const auto& d : devices)
+    if (d.fp64) return d.spec();
+  why_none = devices.empty() ? "no OpenCL device on this machine" : "no OpenCL device with double precision";
+  return "";
+}
+
+// One cache line: "<machine> <model key>\t<spec>\t<ms cpu>\t<ms other>".
+struct CacheLine {
+  std::string key, spec, rest;
+};
+
+std::vector<CacheLine> read_cache(const std::string& path) {
+  std::vector<CacheLine> lines;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream s(line);
+    CacheLine c;
+    if (!std::getline(s, c.key, '\t') || !std::getline(s, c.spec, '\t')) continue;  // not ours: ignored
+    std::getline(s, c.rest);
+    if (c.spec != "cpu" && c.spec.rfind("opencl:", 0) != 0) continue;
+    lines.push_back(c);
+  }
+  return lines;
+}
+
+// Best effort: a cache that cannot be written costs a timing next time, nothing else.
+std::string write_cache(const std::string& path, const CacheLine& entry) {
+  try {
+    std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+    std::string out;
+    for (const auto& c : read_cache(path))
+      if (c.key != entry.key) out += c.key + "\t" + c.spec + "\t" + c.rest + "\n";
+    out += entry.key + "\t" + entry.spec + "\t" + entry.rest + "\n";
+    write_file_atomically(path, out, "device cache");
+    return "";
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+}
+
+// Median wall time of one objective + gradient after one warm-up evaluation (which builds
+// the OpenCL kernels and buffers); at most 5 timed, fewer once 2 s have been spent.
+double time_objective(LatentVariableModel& m) {
+  const Eigen::VectorXd theta = m.params();
+  Eigen::VectorXd grad;
+  m.objective(theta, &grad);
+  std::vector<double> ms;
+  const auto start = std::chrono::steady_clock::now();
+  while (ms.size() < 5) {
+    const auto t0 = std::chrono::steady_clock::now();
+    m.objective(theta, &grad);
+    const auto t1 = std::chrono::steady_clock::now();
+    ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    if (std::chrono::duration<double>(t1 - start).count() > 2.0) break;
+  }
+  std::sort(ms.begin(), ms.end());
+  return ms[ms.size() / 2];
+}
+
+std::string format_ms(double ms) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, ms < 10 ? "%.2f ms" : "%.1f ms", ms);
+  return buf;
+}
+
+}  // namespace
+
+std::string resolve_device_spec(const std::string& spec) {
+  if (!spec.empty()) return spec;
+  if (const char* env = std::getenv("TCLVM_DEVICE"); env && *env) return env;
+  return "auto";
+}
+
+std::unique_ptr<compute::Backend> make_backend_for_model(const std::string& spec) {
+  const std::string s = resolve_device_spec(spec);
+  return compute::make_backend(s == "auto" ? "cpu" : s);
+}
+
+std::string device_cache_path() {
+  const char* xdg = std::getenv("XDG_CACHE_HOME");
+  const char* home = std::getenv("HOME");
+  const std::string base = xdg && *xdg ? std::string(xdg) : std::string(home && *home ? home : "/tmp") + "/.cache";
+  return base + "/tclvm/device-choice.txt";
+}
+
+std::string model_shape_key(const LatentVariableModel& m) {
+  const auto& c = m.config();
+  std::string k = "N" + std::to_string(m.X().rows()) + " D" + std::to_string(m.Y().cols()) + " q" +
+                  std::to_string(c.latent_dim) + " " + to_string(c.mapping.approx) + " M" +
+                  std::to_string(c.inducing) + (c.tie_inducing ? "t" : "f") + " " + c.mapping.kernel;
+  for (const auto& t : m.terms()) k += " " + t->name() + ":" + std::to_string(t->num_params());
+  for (const auto& bc : m.back_constraints().mappings()) k += " bc:" + bc->name();
+  return k;
+}
+
+DeviceChoice place_on_fastest_device(const std::string& spec, std::unique_ptr<compute::Backend>& backend,
+                                     std::unique_ptr<LatentVariableModel>& m) {
+  DeviceChoice choice;
+  const std::string s = resolve_device_spec(spec);
+  if (s != "auto") {
+    choice.spec = s;
+    choice.reason = spec.empty() ? "named by TCLVM_DEVICE" : "named by --device";
+    return choice;
+  }
+  choice.automatic = true;
+  if (backend->name() != "cpu")
+    throw Error("place_on_fastest_device: the model must start on the CPU backend (it is on " + backend->name() + ")");
+  std::string why_none;
+  const std::string other = first_fp64_device(why_none);
+  if (other.empty()) {
+    choice.spec = "cpu";
+    choice.reason = "auto: cpu, the only backend (" + why_none + ")";
+    return choice;
+  }
+  const std::string path = device_cache_path();
+  const std::string key = machine_key() + " " + model_shape_key(*m);
+  std::string winner;
+  for (const auto& c : read_cache(path))
+    if (c.key == key && (c.spec == "cpu" || c.spec == other)) {
+      winner = c.spec;
+      choice.from_cache = true;
+      choice.reason = "auto: " + winner + ", the faster for this model and machine when timed (" + c.rest +
+                      "; cached in " + path + ")";
+    }
+  std::unique_ptr<compute::Backend> other_backend;
+  std::unique_ptr<LatentVariableModel> other_model;
+  const auto move_to_other = [&]() -> std::string {  // empty, or why the device cannot take the model
+    try {
+      other_backend = compute::make_backend(other);
+      other_model = LatentVariableModel::from_archive(*other_backend, m->to_archive());
+      return "";
+    } catch (const std::exception& e) {
+      other_model.reset();
+      other_backend.reset();
+      return e.what();
+    }
+  };
+  if (!choice.from_cache) {
+    DeviceTiming cpu{"cpu", time_objective(*m), ""};
+    DeviceTiming dev{other, 0, move_to_other()};
+    if (dev.failure.empty()) {
+      try {
+        dev.ms = time_objective(*other_model);
+      } catch (const std::exception& e) {
+        dev.failure = e.what();
+      }
+    }
+    choice.timings = {cpu, dev};
+    if (!dev.failure.empty()) {
+      choice.spec = "cpu";
+      choice.reason = "auto: cpu (" + other + " failed on this model: " + dev.failure + ")";
+      other_model.reset();
+      return choice;  // not cached: the failure may be passing (memory, a driver)
+    }
+    winner = dev.ms < cpu.ms ? other : "cpu";
+    const std::string times = "cpu " + format_ms(cpu.ms) + ", " + other + " " + format_ms(dev.ms) +
+                              " per objective + gradient";
+    const std::string unsaved = write_cache(path, {key, winner, times});
+    choice.reason = "auto: " + winner + ", the faster for this model (" + times + ", timed now; " +
+                    (unsaved.empty() ? "cached in " + path : "not cached: " + unsaved) + ")";
+  } else if (winner != "cpu") {
+    if (const std::string failure = move_to_other(); !failure.empty()) {
+      choice.spec = "cpu";
+      choice.reason = "auto: cpu (" + other + ", the cached choice, failed: " + failure + ")";
+      return choice;
+    }
+  }
+  choice.spec = winner;
+  if (winner != "cpu") {
+    m = std::move(other_model);  // the CPU model goes first: it refers to the CPU backend
+    backend = std::move(other_backend);
+  }
+  return choice;
+}
+
+}  // namespace tclvm::model
