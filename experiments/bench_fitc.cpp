@@ -20,6 +20,7 @@
 #include <ctime>
 
 #include "compute/make_backend.h"
+#include "model/device_choice.h"
 #include "data/cmu35.h"
 #include "data/data_source.h"
 #include "data/normalisation.h"
@@ -179,7 +180,7 @@ int main(int argc, char** argv) {
     const char* user_env = std::getenv("TCLVM_FITC_TUNING");
     const std::string user_tuning = user_env ? user_env : "";
     for (auto spec : list) {
-      // "default": what make_backend("") picks ($TCLVM_DEVICE, else the built-in choice),
+      // "default": what a command gets without --device ($TCLVM_DEVICE, else auto),
       // with the user's settings, so that a comparison can name the device users get.
       const bool is_default = spec == "default";
       if (is_default) spec = compute::default_backend_choice().spec;
@@ -194,7 +195,12 @@ int main(int argc, char** argv) {
           std::printf("  %-36s unavailable: %s\n", spec.c_str(), e.what());
           break;
         }
-        model::LatentVariableModel m(*b, table1_config(100), Y, {});
+        auto placed_model = std::make_unique<model::LatentVariableModel>(*b, table1_config(100), Y, model::Normalisation{});
+        // The default is auto: the model goes to the device auto picks for it (and says why).
+        if (is_default)
+          if (const auto placed = model::place_on_fastest_device("", b, placed_model); placed.automatic)
+            std::printf("  (default: %s)\n", placed.reason.c_str());
+        model::LatentVariableModel& m = *placed_model;
         double cpu_ms = 0;
         const double ms = median_eval_ms(m, reps, &cpu_ms);
         if (first_ms == 0) first_ms = ms;
