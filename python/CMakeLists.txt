@@ -40,13 +40,23 @@ install(TARGETS tclvm_python LIBRARY DESTINATION tclvm COMPONENT python)
 # interpreter lacks pytest or numpy.
 if(TCLVM_TESTS)
   file(GLOB python_tests CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/tests/python/test_*.py")
+  set(python_test_env "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" "TCLVM_BINARY=$<TARGET_FILE:tclvm>"
+      "TCLVM_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "TCLVM_DEVICE=cpu" "XDG_CACHE_HOME=${PROJECT_BINARY_DIR}/test-cache")
+  if(TCLVM_SANITIZE)
+    # The interpreter is not instrumented, so the ASan runtime must come first for the
+    # instrumented extension to load (LD_PRELOAD); Python frees little at exit by design,
+    # so leaks are not checked in these processes (memory errors and UB still are).
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                    OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND python_test_env "LD_PRELOAD=${asan_runtime}" "ASAN_OPTIONS=detect_leaks=0")
+  endif()
   foreach(t IN LISTS python_tests)
     get_filename_component(name "${t}" NAME_WE)
     add_test(NAME python_${name}
              COMMAND ${Python3_EXECUTABLE} "${PROJECT_SOURCE_DIR}/tests/python/run_pytest.py" "${t}"
              WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
     set_tests_properties(python_${name} PROPERTIES SKIP_RETURN_CODE 77
-      ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};TCLVM_BINARY=$<TARGET_FILE:tclvm>;TCLVM_SOURCE_DIR=${PROJECT_SOURCE_DIR};TCLVM_DEVICE=cpu;XDG_CACHE_HOME=${PROJECT_BINARY_DIR}/test-cache")
+      ENVIRONMENT "${python_test_env}")
   endforeach()
   # `pip install .` into a fresh venv, then import tclvm from outside the checkout
   # (tests/python/install). It builds the library again through scikit-build-core: seconds

@@ -14,6 +14,7 @@
 #include "mocap/skeleton.h"
 #include "mocap/text.h"
 #include "support/paths.h"
+#include "support/time_limits.h"
 #include "util/error.h"
 
 using namespace tclvm;
@@ -113,9 +114,9 @@ TEST_CASE("10^5 BVH joints and 10^5 ASF bones are read in under a second each", 
   CHECK(m.channels.cols() == 100006);
   CHECK(m.channels(0, 100005) == 1.0);
   INFO("BVH " << bvh_s << " s, ASF " << asf_s << " s, AMC " << amc_s << " s (CPU time, best of 3)");
-  CHECK(bvh_s < 1.0);
-  CHECK(asf_s < 1.0);
-  CHECK(amc_s < 1.0);
+  CHECK(bvh_s < tclvm::test::time_limit(1.0));
+  CHECK(asf_s < tclvm::test::time_limit(1.0));
+  CHECK(amc_s < tclvm::test::time_limit(1.0));
   CHECK_THROWS_WITH(parse_bvh(wide_bvh(1000, true), "dup.bvh"),
                     Contains("duplicate joint name 'b0' (first at line"));
 }

@@ -12,6 +12,7 @@
 #include "mocap/motion.h"
 #include "mocap/skeleton.h"
 #include "support/paths.h"
+#include "support/time_limits.h"
 #include "synth/gait.h"
 #include "util/error.h"
 
@@ -90,7 +91,7 @@ TEST_CASE("generate_gait is deterministic, fast and has the promised trials", "[
   const synth::GeneratedGait a = synth::generate_gait();
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   WARN("generate_gait: " << ms << " ms");
-  CHECK(ms < 2000);
+  CHECK(ms < tclvm::test::time_limit(2000));
   const synth::GeneratedGait b = synth::generate_gait();
   REQUIRE(a.trials.size() == 12);
   for (size_t n = 0; n < a.trials.size(); ++n) CHECK(a.trials[n].motion.channels == b.trials[n].motion.channels);

@@ -1,0 +1,24 @@
+#pragma once
+// Time limits of the tests that guard complexity or speed (a linear-time reader, a fast
+// generator). An instrumented build (AddressSanitizer, as scripts/sanitize.sh and the
+// fuzzing build make) runs the same work several times slower, so its limits are scaled: a
+// quadratic reader (a minute where the linear one takes a fraction of a second) still
+// fails them.
+namespace tclvm::test {
+
+#if defined(__SANITIZE_ADDRESS__)  // GCC's macro for -fsanitize=address
+inline constexpr double kTimeLimitScale = 10;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)  // clang's
+inline constexpr double kTimeLimitScale = 10;
+#else
+inline constexpr double kTimeLimitScale = 1;
+#endif
+#else
+inline constexpr double kTimeLimitScale = 1;
+#endif
+
+// `seconds` in an uninstrumented build, scaled in an instrumented one.
+constexpr double time_limit(double seconds) { return seconds * kTimeLimitScale; }
+
+}  // namespace tclvm::test
