@@ -1,10 +1,11 @@
 // bench_fitc: the Table 1 workload (CMU-35 training set: N = 2613, D = 59, q = 3, M = 100
 // tied inducing points, FITC, RBF + bias + white): median time of one objective+gradient
-// per backend (OpenCL with its fused FITC passes and, for before/after, without), each
-// beside the first device's time as a ratio, with the FLOPs of one evaluation, the rate
-// they run at and a 2-core DGEMM measured in the same run; then wall time of L-BFGS
-// training; then N in {1e4, 1e5} (the data tiled with noise) at M = 100 and 500, each in a
-// child process so its peak memory is its own.
+// per backend, each without its fused FITC row passes (the unfused stages: before) and with
+// them (after), beside the first row's time as a ratio, with the FLOPs of one evaluation,
+// the rate they run at and a 2-core DGEMM measured in the same run; then wall time of L-BFGS
+// training; then the scaling sizes (--sizes, default N in {1e4, 1e5} at M = 100 and 500;
+// the data tiled with noise) on --scaling-device, each in a child process so its peak
+// memory is its own.
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -76,9 +77,11 @@ double cpu_seconds() {
 
 // Median wall time of one objective+gradient; cpu_ms gets the process CPU time per
 // evaluation (all threads), which tells how much of the wall time a loaded machine took.
-double median_eval_ms(model::LatentVariableModel& m, int reps, double* cpu_ms = nullptr) {
+// Without the warm-up the first evaluation is timed (allocations and kernel compilation
+// included): the largest scaling sizes, where one evaluation takes minutes.
+double median_eval_ms(model::LatentVariableModel& m, int reps, double* cpu_ms = nullptr, bool warm_up = true) {
   Eigen::VectorXd t = m.params(), g;
-  m.objective(t, &g);  // warm-up (allocations, kernel compilation)
+  if (warm_up) m.objective(t, &g);  // allocations, kernel compilation
   std::vector<double> ms;
   const double c0 = cpu_seconds();
   for (int r = 0; r < reps; ++r) {
@@ -117,6 +120,19 @@ double two_core_dgemm_gflops() {
   return 2.0 * n * n * n / best / 1e9;
 }
 
+// A comma-separated list; an empty entry is an error naming the flag.
+std::vector<std::string> split(const std::string& list, const char* flag) {
+  std::vector<std::string> out;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) throw Error(std::string(flag) + ": empty entry in '" + list + "'");
+    out.push_back(item);
+  }
+  if (out.empty()) throw Error(std::string(flag) + ": empty list");
+  return out;
+}
+
 double peak_rss_mib() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -127,7 +143,8 @@ double peak_rss_mib() {
 
 int main(int argc, char** argv) {
   po::options_description opts("bench_fitc: FITC objective+gradient timings");
-  std::string data, devices = "cpu,opencl", train_device;
+  std::string data, devices = "cpu,opencl", train_device, sizes = "10000:100,10000:500,100000:100,100000:500",
+                    scaling_devices;
   int reps = 30;
   long iterations = 1000;
   bool no_scaling = false;
@@ -139,7 +156,9 @@ int main(int argc, char** argv) {
       ("reps", po::value(&reps)->default_value(reps), "evaluations per median")
       ("iterations", po::value(&iterations)->default_value(iterations), "L-BFGS iterations to time (0: skip)")
       ("train-device", po::value(&train_device), "device spec for the L-BFGS run (default: the faster of --device)")
-      ("no-scaling", po::bool_switch(&no_scaling), "skip the N = 1e4, 1e5 runs");
+      ("no-scaling", po::bool_switch(&no_scaling), "skip the scaling runs")
+      ("sizes", po::value(&sizes)->default_value(sizes), "scaling runs: comma-separated N:M (e.g. 1000000:500)")
+      ("scaling-device", po::value(&scaling_devices), "comma-separated device specs for the scaling runs (default: the fastest timed)");
   po::variables_map vm;
   try {
     po::store(po::parse_command_line(argc, argv, opts), vm);
@@ -165,11 +184,17 @@ int main(int argc, char** argv) {
     }
     std::printf("workload: %s, N = %ld, D = %ld, q = 3, M = 100 tied, FITC, rbf+bias+white\n", source.c_str(),
                 static_cast<long>(Y.rows()), static_cast<long>(Y.cols()));
-    std::vector<std::string> list;
-    {
-      std::stringstream ss(devices);
-      std::string d;
-      while (std::getline(ss, d, ',')) list.push_back(d);
+    const std::vector<std::string> list = split(devices, "--device");
+    std::vector<std::pair<long, long>> scaling;  // (N, M)
+    for (const std::string& nm : split(sizes, "--sizes")) {
+      const auto colon = nm.find(':');
+      char* end = nullptr;
+      const long N = colon == std::string::npos ? 0 : std::strtol(nm.c_str(), &end, 10);
+      const bool n_ok = end == nm.c_str() + colon;
+      const long M = n_ok ? std::strtol(nm.c_str() + colon + 1, &end, 10) : 0;
+      if (!n_ok || *end || N < 1 || M < 1)
+        throw Error("--sizes: '" + nm + "' is not N:M with two positive integers (e.g. 1000000:500)");
+      scaling.emplace_back(N, M);
     }
     std::string fastest;
     double best = 1e300, first_ms = 0;
@@ -184,10 +209,9 @@ int main(int argc, char** argv) {
       // with the user's settings, so that a comparison can name the device users get.
       const bool is_default = spec == "default";
       if (is_default) spec = compute::default_backend_choice().spec;
-      // opencl twice: the fused FITC passes, then the unfused products (before/after).
-      const bool is_cl = !is_default && spec.rfind("opencl", 0) == 0;
-      for (int fused = 1; fused >= (is_cl ? 0 : 1); --fused) {
-        if (is_cl) setenv("TCLVM_FITC_TUNING", (user_tuning + (fused ? " fused=1" : " fused=0")).c_str(), 1);
+      // Every other backend twice: the unfused stages (before), then its fused FITC row passes.
+      for (int fused = is_default ? 1 : 0; fused <= 1; ++fused) {
+        if (!is_default) setenv("TCLVM_FITC_TUNING", (user_tuning + (fused ? " fused=1" : " fused=0")).c_str(), 1);
         std::unique_ptr<compute::Backend> b;
         try {
           b = compute::make_backend(spec);
@@ -204,15 +228,15 @@ int main(int argc, char** argv) {
         double cpu_ms = 0;
         const double ms = median_eval_ms(m, reps, &cpu_ms);
         if (first_ms == 0) first_ms = ms;
-        const std::string label = (is_default ? "default: " : "") + b->name() + (is_cl ? (fused ? " fused" : " unfused") : "");
+        const std::string label = is_default ? "default: " + b->name() : b->name() + (fused ? " fused" : " unfused");
         std::printf("  %-36s %9.2f %9.2f %7.2f %8.1f\n", label.c_str(), ms, cpu_ms, ms / first_ms, flops / ms / 1e6);
         if (ms < best) {
           best = ms;
           fastest = spec;
         }
       }
-      if (is_cl && user_env) setenv("TCLVM_FITC_TUNING", user_tuning.c_str(), 1);
-      if (is_cl && !user_env) unsetenv("TCLVM_FITC_TUNING");
+      if (user_env) setenv("TCLVM_FITC_TUNING", user_tuning.c_str(), 1);  // the user's settings again
+      else unsetenv("TCLVM_FITC_TUNING");
     }
     std::printf("  (wall: median of %d; CPU: process CPU time per evaluation, all threads; ratio: wall / the first "
                 "row's; a shared machine: compare ratios within this run)\n",
@@ -232,29 +256,34 @@ int main(int argc, char** argv) {
                   b->name().c_str(), s.iterations, sec, cpu_seconds() - c0, 1e3 * sec / std::max<long>(s.iterations, 1),
                   s.termination.c_str(), s.initial_objective, s.final_objective);
     }
-    if (!no_scaling && !fastest.empty()) {
-      std::printf("scaling (%s, data tiled with N(0, 0.05^2) noise; each run in its own process):\n", fastest.c_str());
-      for (long N : {10000L, 100000L})
-        for (long M : {100L, 500L}) {
-          std::fflush(stdout);
-          const pid_t pid = fork();
-          if (pid == 0) {
-            try {
-              auto b = compute::make_backend(fastest);
-              model::LatentVariableModel m(*b, table1_config(M), tile(Y, N, 7), {});
-              double cpu_ms = 0;
-              const double ms = median_eval_ms(m, N >= 100000 ? 3 : 5, &cpu_ms);
-              std::printf("  N = %6ld  M = %3ld  %9.1f ms per objective+gradient (CPU %9.1f ms)  peak memory %7.1f MiB\n",
-                          N, M, ms, cpu_ms, peak_rss_mib());
-            } catch (const std::exception& e) {
-              std::printf("  N = %6ld  M = %3ld  failed: %s\n", N, M, e.what());
-            }
-            std::fflush(stdout);
-            _exit(0);
+    const std::vector<std::string> scaling_list =
+        scaling_devices.empty() ? std::vector<std::string>{fastest} : split(scaling_devices, "--scaling-device");
+    for (const std::string& dev : no_scaling || fastest.empty() ? std::vector<std::string>{} : scaling_list) {
+      std::printf("scaling (%s, data tiled with N(0, 0.05^2) noise; each run in its own process):\n", dev.c_str());
+      for (const auto& [N, M] : scaling) {
+        std::fflush(stdout);
+        const pid_t pid = fork();
+        if (pid == 0) {
+          try {
+            auto b = compute::make_backend(dev);
+            model::LatentVariableModel m(*b, table1_config(M), tile(Y, N, 7), {});
+            double cpu_ms = 0;
+            const bool huge = N >= 1000000;  // one evaluation, the first: minutes each
+            const double ms = median_eval_ms(m, huge ? 1 : N >= 100000 ? 3 : 5, &cpu_ms, !huge);
+            std::printf("  N = %7ld  M = %3ld  %9.1f ms per objective+gradient (CPU %9.1f ms)  peak memory %7.1f MiB%s\n",
+                        N, M, ms, cpu_ms, peak_rss_mib(), huge ? "  (one evaluation, no warm-up)" : "");
+          } catch (const std::exception& e) {
+            std::printf("  N = %7ld  M = %3ld  failed: %s\n", N, M, e.what());
           }
-          int st = 0;
-          waitpid(pid, &st, 0);
+          std::fflush(stdout);
+          _exit(0);
         }
+        int st = 0;
+        waitpid(pid, &st, 0);
+        if (!WIFEXITED(st))  // e.g. killed for memory: say so rather than print nothing
+          std::printf("  N = %7ld  M = %3ld  failed: the run ended by signal %d\n", N, M,
+                      WIFSIGNALED(st) ? WTERMSIG(st) : 0);
+      }
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_fitc: error: %s\n", e.what());

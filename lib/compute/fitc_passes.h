@@ -1,15 +1,17 @@
 #pragma once
-// Fused FITC row passes on a backend (kernels/fitc_statistics.cl, kernels/fitc_gradient.cl):
-// the sums over data rows of a FITC evaluation (likelihood/fitc_factors.h) computed in two
-// passes that recompute K_uf for a block of rows at a time, so that no N x M matrix exists
-// and nothing but M x M / M x D results crosses to the host. A backend without them (the
-// CPU backend, whose unfused products are the reference) returns none from
-// Backend::make_fitc_passes, and the likelihood runs its unfused stages.
+// Fused FITC row passes on a backend: the sums over data rows of a FITC evaluation
+// (likelihood/fitc_factors.h) computed in two passes that recompute K_uf for a block of rows
+// at a time, so that no N x M matrix exists and nothing but M x M / M x D results crosses to
+// the host. OpenCL: kernels/fitc_statistics.cl, kernels/fitc_gradient.cl; the CPU backend:
+// cpu/fitc_passes.cpp, the same formulas on Eigen blocks. A backend returns none from
+// Backend::make_fitc_passes when they are switched off (TCLVM_FITC_TUNING=fused=0), and the
+// likelihood then runs its unfused stages (the reference the passes are tested against).
 //
 // The covariance is the squared-exponential family plus a constant, written as
 //   k(z, x) = variance exp(-0.5 sum_d w[d] (z_d - x_d)^2) + bias     (cross block)
 // (diag K_ff comes from the covariance itself, so white noise is any kernel's business).
 #include <Eigen/Dense>
+#include <optional>
 
 namespace tclvm::compute {
 
@@ -38,6 +40,28 @@ struct FitcPassGradient {
   double sum_GK = 0;    // sum G_uf .* K_rbf  (= variance dL/dvariance)
   double sum_G = 0;     // sum G_uf           (= dL/dbias)
   double sum_g = 0;     // sum_r g_r
+};
+
+// $TCLVM_FITC_TUNING, the words "rows=R items=I local=L fused=0|1" (any subset), parsed in
+// one place for both backends: rows (a multiple of 8) is the rows per step or block, items
+// and local the OpenCL launch geometry, fused=0 switches the passes off on both backends
+// (before/after timings). Throws tclvm::Error naming a bad word.
+struct FitcTuningWords {
+  std::optional<int> rows, items, local;
+  std::optional<bool> fused;
+  bool any() const { return rows || items || local || fused; }
+};
+FitcTuningWords fitc_tuning_words();
+
+// The shapes one set of passes is made for, and the checks of their calls' arguments
+// (tclvm::Error naming the call and the shapes), shared by the backends' passes.
+struct FitcPassShape {
+  Index N, D, M, q;
+  void check_outputs(const Eigen::MatrixXd& Y) const;
+  void check_statistics(const DeviceMatrix& X, const DeviceMatrix& Z, const FitcCrossForm& k,
+                        const Eigen::MatrixXd& Linv, const DeviceMatrix& dKff) const;
+  void check_gradient(const Eigen::MatrixXd& Ainv, const Eigen::MatrixXd& c, const Eigen::MatrixXd& Valpha,
+                      const DeviceMatrix& dX, const DeviceMatrix& g, const DeviceMatrix* dY) const;
 };
 
 class FitcPasses {

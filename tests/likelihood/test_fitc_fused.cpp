@@ -1,9 +1,11 @@
-// The fused OpenCL FITC passes (kernels/fitc_*.cl) against the CPU backend's unfused stages:
-// value and every gradient block to 1e-10 relative at awkward sizes (N not a multiple of a
-// row step, M = 1, M > N, q = 1..6), free and coincident (tied) inducing points, the three
-// kernels the passes take; and what one evaluation moves between host and device, counted.
+// Both backends' fused FITC passes (OpenCL: kernels/fitc_*.cl; CPU: cpu/fitc_passes.cpp, at
+// its default block and at 16 rows a block) against the CPU backend's unfused stages: value
+// and every gradient block to 1e-10 relative at awkward sizes (N not a multiple of a row
+// step or block, M = 1, M > N, q = 1..6), free and coincident (tied) inducing points, the
+// three kernels the passes take; and what one evaluation moves between host and device, counted.
 #include <catch2/catch.hpp>
 
+#include "compute/cpu/cpu_backend.h"
 #include "covariance/rbf_ard.h"
 #include "likelihood/fitc_likelihood.h"
 #include "likelihood_helpers.h"
@@ -36,50 +38,62 @@ double rel(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return (a - b).cwiseAbs().maxCoeff() / scale;
 }
 
+// Every backend's passes: the CPU's at its default block and at 16 rows (many blocks, a
+// partial last one), and OpenCL's where a device exists.
+std::vector<std::pair<std::string, compute::Backend*>> fused_backends() {
+  static compute::CpuBackend small_blocks(compute::CpuFitcOptions{true, 16});
+  std::vector<std::pair<std::string, compute::Backend*>> v = {{"cpu", &cpu_backend()}, {"cpu rows=16", &small_blocks}};
+  if (compute::Backend* cl = opencl_backend()) v.emplace_back("opencl", cl);
+  return v;
+}
+
 }  // namespace
 
-TEST_CASE("fused OpenCL FITC agrees with the CPU backend's unfused stages to 1e-10", "[likelihood][fitc][opencl]") {
-  TCLVM_REQUIRE_OPENCL_BACKEND(cl);
+TEST_CASE("fused FITC passes agree with the CPU backend's unfused stages to 1e-10", "[likelihood][fitc]") {
+  if (!opencl_backend()) WARN("no OpenCL device (" << opencl_unavailable_reason() << "): the CPU passes only");
   const std::vector<Case> cases = {
       {37, 5, 1, 3, false, 0},  {100, 1, 2, 4, false, 0}, {20, 33, 3, 5, false, 0},  {64, 16, 4, 1, false, 1},
       {257, 40, 6, 7, true, 0}, {95, 12, 5, 9, true, 2},  {300, 37, 3, 59, false, 0}, {33, 9, 2, 2, false, 2},
   };
-  for (const Case& c : cases) {
-    INFO("N " << c.N << " M " << c.M << " q " << c.q << " D " << c.D << (c.tied ? " tied" : " free") << " kernel "
-              << c.kernel);
-    Eigen::MatrixXd X, Y;
-    make_data(c.N, c.q, c.D, static_cast<unsigned>(c.N + c.M), X, Y);
-    const Eigen::MatrixXd Z = c.tied ? Eigen::MatrixXd(X.topRows(c.M))
-                                     : Eigen::MatrixXd(1.2 * Eigen::MatrixXd::Random(c.M, c.q));
-    auto k = make_kernel(c.kernel, c.q);
-    likelihood::FitcLikelihood lc(cpu_backend(), Y), lo(*cl, Y);
-    LikelihoodProblem pc{&cpu_backend(), &lc, k.get(), c.N, c.M, c.q, true};
-    LikelihoodProblem po{cl, &lo, k.get(), c.N, c.M, c.q, true};
-    const Eigen::VectorXd t = pc.pack(X, Z, std::log(40.0));
-    Eigen::VectorXd gc, go;
-    const double vc = pc(t, &gc), vo = po(t, &go);
-    CHECK(lo.fused());
-    CHECK_FALSE(lc.fused());
-    CHECK(std::abs(vo - vc) <= 1e-10 * std::abs(vc));
-    const Eigen::Index nx = c.N * c.q, nz = c.M * c.q, np = k->num_params();
-    CHECK(rel(go.head(nx), gc.head(nx)) <= 1e-10);                 // dX
-    CHECK(rel(go.segment(nx, nz), gc.segment(nx, nz)) <= 1e-10);   // dZ
-    CHECK(rel(go.segment(nx + nz, np), gc.segment(nx + nz, np)) <= 1e-10);  // kernel parameters
-    CHECK(std::abs(go[nx + nz + np] - gc[nx + nz + np]) <= 1e-10 * std::abs(gc[nx + nz + np]));  // log beta
-    // dL/dY (the GPDM's outputs are latent points), and the posterior prediction uses.
-    Eigen::MatrixXd dYc, dYo, Wc, Qc, Wo, Qo;
-    compute::DeviceMatrix Xc = cpu_backend().upload(X), Zc = cpu_backend().upload(Z), Xo = cl->upload(X),
-                          Zo = cl->upload(Z), dXc = cpu_backend().allocate(c.N, c.q), dXo = cl->allocate(c.N, c.q);
-    likelihood::LikelihoodGradient g1, g2;
-    g1.dY = &dYc, g2.dY = &dYo;
-    g1.dX = &dXc, g2.dX = &dXo;
-    lc.evaluate(Xc, &Zc, *k, std::log(40.0), &g1);
-    lo.evaluate(Xo, &Zo, *k, std::log(40.0), &g2);
-    CHECK(rel(Eigen::Map<Eigen::VectorXd>(dYo.data(), dYo.size()), Eigen::Map<Eigen::VectorXd>(dYc.data(), dYc.size())) <=
-          1e-10);
-    lc.posterior(Wc, Qc);
-    lo.posterior(Wo, Qo);
-    CHECK((Wo - Wc).cwiseAbs().maxCoeff() <= 1e-9 * Wc.cwiseAbs().maxCoeff());
+  for (const auto& [label, fused] : fused_backends()) {
+    for (const Case& c : cases) {
+      INFO(label << ": N " << c.N << " M " << c.M << " q " << c.q << " D " << c.D << (c.tied ? " tied" : " free") << " kernel "
+                << c.kernel);
+      Eigen::MatrixXd X, Y;
+      make_data(c.N, c.q, c.D, static_cast<unsigned>(c.N + c.M), X, Y);
+      const Eigen::MatrixXd Z = c.tied ? Eigen::MatrixXd(X.topRows(c.M))
+                                       : Eigen::MatrixXd(1.2 * Eigen::MatrixXd::Random(c.M, c.q));
+      auto k = make_kernel(c.kernel, c.q);
+      compute::Backend& ref = unfused_cpu_backend();
+      likelihood::FitcLikelihood lc(ref, Y), lo(*fused, Y);
+      LikelihoodProblem pc{&ref, &lc, k.get(), c.N, c.M, c.q, true};
+      LikelihoodProblem po{fused, &lo, k.get(), c.N, c.M, c.q, true};
+      const Eigen::VectorXd t = pc.pack(X, Z, std::log(40.0));
+      Eigen::VectorXd gc, go;
+      const double vc = pc(t, &gc), vo = po(t, &go);
+      CHECK(lo.fused());
+      CHECK_FALSE(lc.fused());
+      CHECK(std::abs(vo - vc) <= 1e-10 * std::abs(vc));
+      const Eigen::Index nx = c.N * c.q, nz = c.M * c.q, np = k->num_params();
+      CHECK(rel(go.head(nx), gc.head(nx)) <= 1e-10);                 // dX
+      CHECK(rel(go.segment(nx, nz), gc.segment(nx, nz)) <= 1e-10);   // dZ
+      CHECK(rel(go.segment(nx + nz, np), gc.segment(nx + nz, np)) <= 1e-10);  // kernel parameters
+      CHECK(std::abs(go[nx + nz + np] - gc[nx + nz + np]) <= 1e-10 * std::abs(gc[nx + nz + np]));  // log beta
+      // dL/dY (the GPDM's outputs are latent points), and the posterior prediction uses.
+      Eigen::MatrixXd dYc, dYo, Wc, Qc, Wo, Qo;
+      compute::DeviceMatrix Xc = ref.upload(X), Zc = ref.upload(Z), Xo = fused->upload(X), Zo = fused->upload(Z),
+                            dXc = ref.allocate(c.N, c.q), dXo = fused->allocate(c.N, c.q);
+      likelihood::LikelihoodGradient g1, g2;
+      g1.dY = &dYc, g2.dY = &dYo;
+      g1.dX = &dXc, g2.dX = &dXo;
+      lc.evaluate(Xc, &Zc, *k, std::log(40.0), &g1);
+      lo.evaluate(Xo, &Zo, *k, std::log(40.0), &g2);
+      CHECK(rel(Eigen::Map<Eigen::VectorXd>(dYo.data(), dYo.size()), Eigen::Map<Eigen::VectorXd>(dYc.data(), dYc.size())) <=
+            1e-10);
+      lc.posterior(Wc, Qc);
+      lo.posterior(Wo, Qo);
+      CHECK((Wo - Wc).cwiseAbs().maxCoeff() <= 1e-9 * Wc.cwiseAbs().maxCoeff());
+    }
   }
 }
 

@@ -33,9 +33,12 @@ std::uint64_t checks_of_one_evaluation(compute::Backend& b, const covariance::Co
 
 TEST_CASE("one FITC evaluation checks its inputs once per call, not once per kernel part",
           "[likelihood][fitc][covariance][errors]") {
-  auto& b = cpu_backend();
+  auto& b = unfused_cpu_backend();
   // Kuu (Z), Kuf (Z, X), diag Kff (X), and the three gradients with the same inputs.
   const std::uint64_t per_evaluation = 1 + 2 + 1 + 2 + 1 + 1;
+  // The fused row passes compute K_uf and its contraction themselves: K_uu, diag K_ff and
+  // their gradients remain.
+  CHECK(checks_of_one_evaluation(cpu_backend(), *covariance::make_covariance("rbf", 2)) == 1 + 1 + 1 + 1);
   CHECK(checks_of_one_evaluation(b, *covariance::make_covariance("rbf", 2)) == per_evaluation);
   // Before the checks moved to the public entry points, this kernel made 3 x 8 = 24.
   CHECK(checks_of_one_evaluation(b, *covariance::make_covariance("sum(rbf,bias,white)", 2)) == per_evaluation);

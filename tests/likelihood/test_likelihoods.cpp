@@ -12,8 +12,10 @@ using namespace tclvm;
 using namespace tclvm::test;
 
 TEST_CASE("FITC gradients match finite differences for X, Z, kernel and beta", "[likelihood][fitc][gradient]") {
-  for (compute::Backend* b : test_backends()) {
-    INFO("backend " << b->name());
+  std::vector<compute::Backend*> backends = test_backends();  // their FITC row passes
+  backends.push_back(&unfused_cpu_backend());                 // and the unfused stages
+  for (compute::Backend* b : backends) {
+    INFO("backend " << b->name() << (b == &unfused_cpu_backend() ? " (unfused)" : ""));
     Eigen::MatrixXd X, Y;
     make_data(40, 2, 3, 7, X, Y);
     const Eigen::MatrixXd Z = X.topRows(8) + 0.1 * Eigen::MatrixXd::Random(8, 2);

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "compute/cpu/cpu_backend.h"
 #include "compute/make_backend.h"
 #include "support/skip.h"
 
@@ -21,6 +22,13 @@ namespace tclvm::test {
 inline compute::Backend& cpu_backend() {
   static std::unique_ptr<compute::Backend> b = compute::make_backend("cpu");
   return *b;
+}
+
+// The CPU backend with its FITC row passes off (compute/cpu/fitc_passes.h): the FITC
+// likelihood's unfused stages, the reference both backends' passes are tested against.
+inline compute::Backend& unfused_cpu_backend() {
+  static compute::CpuBackend b(compute::CpuFitcOptions{false, 256});
+  return b;
 }
 
 // Null when there is no usable OpenCL device (the reason is in opencl_unavailable_reason()).

@@ -1,5 +1,7 @@
 #include "compute/cpu/cpu_backend.h"
+#include "compute/cpu/fitc_passes.h"
 #include "compute/cpu/profile_formulas.h"
+#include "compute/cpu/sqexp_columns.h"
 
 #include <cmath>
 
@@ -17,6 +19,19 @@ std::string CpuBackend::description() const {
   return "cpu: Eigen " + std::to_string(EIGEN_WORLD_VERSION) + "." +
          std::to_string(EIGEN_MAJOR_VERSION) + "." + std::to_string(EIGEN_MINOR_VERSION) +
          ", single thread (the reference backend)";
+}
+
+CpuFitcOptions CpuFitcOptions::from_environment() {
+  const FitcTuningWords words = fitc_tuning_words();
+  CpuFitcOptions o;
+  o.passes = words.fused.value_or(o.passes);
+  o.rows = words.rows.value_or(static_cast<int>(o.rows));
+  return o;
+}
+
+std::unique_ptr<FitcPasses> CpuBackend::make_fitc_passes(const Eigen::MatrixXd& Y, Index M, Index q) {
+  if (!fitc_.passes) return nullptr;
+  return std::make_unique<CpuFitcPasses>(*this, Y, M, q, fitc_.rows);
 }
 
 MatrixXd& CpuBackend::host(const DeviceMatrix& m, const char* op, const char* arg) {
@@ -195,13 +210,8 @@ void CpuBackend::sqexp_cross(const DeviceMatrix& X, const DeviceMatrix& Z,
   MatrixXd& k = host(K, "sqexp_cross", "K");
   check_sqexp("sqexp_cross", X, Z, w, variance);
   require_shape("sqexp_cross", "K", K, X.rows(), Z.rows());
-  const Index n = x.rows(), q = x.cols();
-  Eigen::ArrayXd r2(n);
-  for (Index j = 0; j < z.rows(); ++j) {
-    r2.setZero();
-    for (Index d = 0; d < q; ++d) r2 += w[d] * (x.col(d).array() - z(j, d)).square();
-    k.col(j) = variance * (-0.5 * r2).exp();
-  }
+  Eigen::ArrayXd r2;
+  for (Index j = 0; j < z.rows(); ++j) cpu_sqexp::cross_column(x, z, j, w, variance, r2, k.col(j));
 }
 
 void CpuBackend::sqexp_contract(const DeviceMatrix& X, const DeviceMatrix& Z,
@@ -223,19 +233,12 @@ void CpuBackend::sqexp_contract(const DeviceMatrix& X, const DeviceMatrix& Z,
   if (dw && dw->size() != q)
     shape_error("sqexp_contract", "dw has " + std::to_string(dw->size()) + " entries, expected " +
                                       std::to_string(q));
-  Eigen::ArrayXd r2(n), t(n), diff(n);
+  Eigen::ArrayXd r2, t(n), diff(n);
   for (Index j = 0; j < m; ++j) {
-    r2.setZero();
-    for (Index d = 0; d < q; ++d) r2 += w[d] * (x.col(d).array() - z(j, d)).square();
-    t = g.col(j).array() * variance * (-0.5 * r2).exp();  // G .* K, column j
+    cpu_sqexp::cross_column(x, z, j, w, 1.0, r2, t);
+    t = g.col(j).array() * variance * t;  // G .* K, column j (in this order: training paths depend on the last bit)
     if (dvariance) gv += t.sum();
-    if (!dX && !dZ && !dw) continue;
-    for (Index d = 0; d < q; ++d) {
-      diff = x.col(d).array() - z(j, d);
-      if (dX) gx.col(d).array() -= w[d] * t * diff;
-      if (dZ) gz(j, d) += w[d] * (t * diff).sum();
-      if (dw) gw[d] -= 0.5 * (t * diff.square()).sum();
-    }
+    cpu_sqexp::contract_column(x, z, j, w, t, diff, dX ? &gx : nullptr, dZ ? &gz : nullptr, dw ? &gw : nullptr);
   }
   if (dX) host(*dX, "sqexp_contract", "dX") += gx;
   if (dZ) host(*dZ, "sqexp_contract", "dZ") += gz;

@@ -5,10 +5,23 @@
 
 namespace tclvm::compute {
 
+// The CPU backend's FITC row passes (cpu/fitc_passes.h): on by default, 256 rows a block
+// (a block's V, K and two scratch matrices stay in L2 at the Table 1 M = 100);
+// $TCLVM_FITC_TUNING's fused and rows words apply over these.
+struct CpuFitcOptions {
+  bool passes = true;
+  Index rows = 256;
+  static CpuFitcOptions from_environment();
+};
+
 class CpuBackend final : public Backend {
  public:
+  CpuBackend() : CpuBackend(CpuFitcOptions::from_environment()) {}
+  explicit CpuBackend(CpuFitcOptions fitc) : fitc_(fitc) {}
   std::string name() const override { return "cpu"; }
   std::string description() const override;
+  // Null when the options switch the passes off: the likelihood's unfused stages (the reference).
+  std::unique_ptr<FitcPasses> make_fitc_passes(const Eigen::MatrixXd& Y, Index M, Index q) override;
 
   DeviceMatrix allocate(Index rows, Index cols) override;
   DeviceMatrix upload(const Eigen::Ref<const Eigen::MatrixXd>& host) override;
@@ -55,6 +68,9 @@ class CpuBackend final : public Backend {
 
   // Host access to a matrix of this backend (no copy).
   Eigen::MatrixXd& host(const DeviceMatrix& m, const char* op, const char* arg);
+
+ private:
+  CpuFitcOptions fitc_;
 };
 
 }  // namespace tclvm::compute

@@ -32,7 +32,7 @@ Eigen::MatrixXd symmetric_from_rows(const double* rows, Index M, Index LP) {
 
 OpenClFitcPasses::OpenClFitcPasses(OpenClBackend& b, const Eigen::MatrixXd& Y, Index M, Index q,
                                    const FitcTuning& tuning)
-    : b_(b), N_(Y.rows()), D_(Y.cols()), M_(M), q_(q), MP_(round8(M)), DP_(round8(Y.cols())), tuning_(tuning) {
+    : b_(b), shape_{Y.rows(), Y.cols(), M, q}, N_(Y.rows()), D_(Y.cols()), M_(M), q_(q), MP_(round8(M)), DP_(round8(Y.cols())), tuning_(tuning) {
   if (q < 1 || q > kQMax)
     throw Error("fused FITC passes take 1 to " + std::to_string(kQMax) + " latent dimensions, not " +
                 std::to_string(q));
@@ -58,9 +58,7 @@ OpenClFitcPasses::OpenClFitcPasses(OpenClBackend& b, const Eigen::MatrixXd& Y, I
 }
 
 void OpenClFitcPasses::set_outputs(const Eigen::MatrixXd& Y) {
-  if (Y.rows() != N_ || Y.cols() != D_)
-    throw Error("fused FITC passes: outputs are " + std::to_string(Y.rows()) + "x" + std::to_string(Y.cols()) +
-                ", expected " + std::to_string(N_) + "x" + std::to_string(D_));
+  shape_.check_outputs(Y);
   Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(DP_, Yrows_.rows() / DP_);  // column r = row r of Y
   rows.topLeftCorner(D_, N_) = Y.transpose();
   b_.write(Y, Y_);
@@ -80,10 +78,7 @@ void OpenClFitcPasses::sum_partials(Index count, bool min_pair) {
 FitcPassStatistics OpenClFitcPasses::statistics(const DeviceMatrix& X, const DeviceMatrix& Z,
                                                 const FitcCrossForm& form, const Eigen::MatrixXd& Linv,
                                                 const DeviceMatrix& dKff, double inv_beta) {
-  if (X.rows() != N_ || X.cols() != q_ || Z.rows() != M_ || Z.cols() != q_ || Linv.rows() != M_ ||
-      form.w.size() != q_ || dKff.rows() != N_)
-    throw Error("fused FITC statistics: shapes do not match the passes (N " + std::to_string(N_) + ", M " +
-                std::to_string(M_) + ", q " + std::to_string(q_) + ")");
+  shape_.check_statistics(X, Z, form, Linv, dKff);
   X_ = &X, Z_ = &Z, dKff_ = &dKff, form_ = form, inv_beta_ = inv_beta;
   fac_h_.setZero();
   double* f = fac_h_.data();
@@ -120,10 +115,7 @@ FitcPassGradient OpenClFitcPasses::gradient(const Eigen::MatrixXd& Ainv, const E
                                             const Eigen::MatrixXd& Valpha, DeviceMatrix& dX, DeviceMatrix& g,
                                             DeviceMatrix* dY) {
   if (!X_) throw Error("fused FITC gradient: run statistics() first");
-  if (Ainv.rows() != M_ || c.rows() != M_ || c.cols() != D_ || Valpha.rows() != M_ || Valpha.cols() != D_ ||
-      dX.rows() != N_ || dX.cols() != q_ || g.rows() != N_ || (dY && (dY->rows() != N_ || dY->cols() != D_)))
-    throw Error("fused FITC gradient: shapes do not match the passes (N " + std::to_string(N_) + ", M " +
-                std::to_string(M_) + ", D " + std::to_string(D_) + ", q " + std::to_string(q_) + ")");
+  shape_.check_gradient(Ainv, c, Valpha, dX, g, dY);
   gfac_h_.setZero();
   double* f = gfac_h_.data();
   pack(Ainv, MP_, f);

@@ -24,6 +24,7 @@ class OpenClFitcPasses final : public FitcPasses {
  private:
   void sum_partials(Index count, bool min_pair);
   OpenClBackend& b_;
+  FitcPassShape shape_;
   Index N_, D_, M_, q_, MP_, DP_, items_;
   FitcTuning tuning_;
   Index wstride_, pstride_;

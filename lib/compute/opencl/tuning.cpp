@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "compute/fitc_passes.h"
 #include "util/error.h"
 
 namespace tclvm::compute {
@@ -121,25 +122,12 @@ FitcTuning fitc_tuning(const std::string& device_name, bool is_gpu) {
       break;
     }
   }
-  const char* env = std::getenv("TCLVM_FITC_TUNING");
-  if (!env || !*env) return t;
-  std::istringstream ss(env);
-  std::string word;
-  while (ss >> word) {
-    const auto eq = word.find('=');
-    const std::string key = word.substr(0, eq), value = eq == std::string::npos ? "" : word.substr(eq + 1);
-    if (value.empty() || value.find_first_not_of("0123456789") != std::string::npos)
-      throw Error("TCLVM_FITC_TUNING: expected NAME=VALUE with a non-negative integer, got '" + word +
-                  "' (names: rows, items, local, fused)");
-    const int v = std::stoi(value);
-    if (key == "rows" && v >= 8 && v % 8 == 0) t.rows = v;
-    else if (key == "items" && v >= 1) t.items_per_unit = v;
-    else if (key == "local" && v >= 1) t.local = v;
-    else if (key == "fused" && v <= 1) t.fused = v == 1;
-    else
-      throw Error("TCLVM_FITC_TUNING: '" + word +
-                  "' is not valid (rows: a multiple of 8; items, local: >= 1; fused: 0 or 1)");
-  }
+  const FitcTuningWords words = fitc_tuning_words();  // compute/fitc_passes.h: one parser for both backends
+  if (!words.any()) return t;
+  t.rows = words.rows.value_or(t.rows);
+  t.items_per_unit = words.items.value_or(t.items_per_unit);
+  t.local = words.local.value_or(t.local);
+  t.fused = words.fused.value_or(t.fused);
   t.origin += " + $TCLVM_FITC_TUNING";
   return t;
 }
