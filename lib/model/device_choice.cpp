@@ -1,5 +1,7 @@
 #include "model/device_choice.h"
 
+#include <dlfcn.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
@@ -39,6 +41,19 @@ std::string cpu_model_name() {
   return "unknown cpu";
 }
 
+// The binary that holds this code (the tclvm executable, a driver, or the Python module) by
+// its size and modification time: a rebuild may change either backend's speed (the CPU
+// backend's code is not in the kernel sources), so it is timed again once.
+std::string build_identity() {
+  Dl_info info{};
+  if (!dladdr(reinterpret_cast<void*>(&fnv1a), &info) || !info.dli_fname) return "unknown build";
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(info.dli_fname, ec);
+  const auto when = std::filesystem::last_write_time(info.dli_fname, ec);
+  return std::string(info.dli_fname) + ":" + std::to_string(size) + ":" +
+         std::to_string(when.time_since_epoch().count());
+}
+
 // The machine as the timing saw it: its CPU, its OpenCL devices and drivers, and the
 // kernel sources (new kernels may change the answer).
 std::string machine_key() {
@@ -47,6 +62,7 @@ std::string machine_key() {
     m += "|" + d.spec() + " " + d.platform_name + " " + d.device_name + " " + d.driver_version + " " +
          std::to_string(d.compute_units);
   for (const auto& [name, src] : embedded_kernel_sources()) m += "|" + name + ":" + hex(fnv1a(src));
+  m += "|" + build_identity();
   return hex(fnv1a(m));
 }
 
@@ -113,6 +129,11 @@ double time_objective(LatentVariableModel& m) {
   return ms[ms.size() / 2];
 }
 
+// OpenCL must beat the CPU backend (the reference) by this factor to be chosen: near a tie
+// the timing's noise would flip the choice from one first run to the next, and with it the
+// last digits of everything trained (the backends sum in different orders).
+constexpr double kClearlyFaster = 1.5;
+
 std::string format_ms(double ms) {
   char buf[32];
   std::snprintf(buf, sizeof buf, ms < 10 ? "%.2f ms" : "%.1f ms", ms);
@@ -175,7 +196,7 @@ DeviceChoice place_on_fastest_device(const std::string& spec, std::unique_ptr<co
     if (c.key == key && (c.spec == "cpu" || c.spec == other)) {
       winner = c.spec;
       choice.from_cache = true;
-      choice.reason = "auto: " + winner + ", the faster for this model and machine when timed (" + c.rest +
+      choice.reason = "auto: " + winner + ", chosen for this model and machine when timed (" + c.rest +
                       "; cached in " + path + ")";
     }
   std::unique_ptr<compute::Backend> other_backend;
@@ -208,11 +229,11 @@ DeviceChoice place_on_fastest_device(const std::string& spec, std::unique_ptr<co
       other_model.reset();
       return choice;  // not cached: the failure may be passing (memory, a driver)
     }
-    winner = dev.ms < cpu.ms ? other : "cpu";
+    winner = dev.ms * kClearlyFaster < cpu.ms ? other : "cpu";
     const std::string times = "cpu " + format_ms(cpu.ms) + ", " + other + " " + format_ms(dev.ms) +
                               " per objective + gradient";
     const std::string unsaved = write_cache(path, {key, winner, times});
-    choice.reason = "auto: " + winner + ", the faster for this model (" + times + ", timed now; " +
+    choice.reason = "auto: " + winner + (winner == "cpu" ? ", the reference, as " + other + " is not 1.5x faster for this model (" : ", 1.5x faster or more for this model (") + times + ", timed now; " +
                     (unsaved.empty() ? "cached in " + path : "not cached: " + unsaved) + ")";
   } else if (winner != "cpu") {
     if (const std::string failure = move_to_other(); !failure.empty()) {

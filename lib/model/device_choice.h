@@ -5,8 +5,9 @@
 // the CPU it runs on; a GPU changes everything), on the build (the CPU backend's Eigen code
 // is portable SSE2 unless -DTCLVM_NATIVE=ON) and on the model's shape (N, M, the terms).
 // A fixed default is wrong somewhere, so the model is timed: one objective + gradient on
-// the CPU backend and on the first OpenCL device with double precision, the faster wins.
-// The answer is cached per machine, kernel sources and model shape under the user's cache
+// the CPU backend and on the first OpenCL device with double precision; OpenCL wins when it
+// is at least 1.5x faster (near a tie the CPU backend, the reference, keeps the model).
+// The answer is cached per machine, build, kernel sources and model shape under the user's cache
 // folder ($XDG_CACHE_HOME/tclvm, else ~/.cache/tclvm), so it costs a second or two once,
 // and so that a resumed training picks the same device as the run it continues.
 #include <functional>

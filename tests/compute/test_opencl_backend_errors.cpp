@@ -4,6 +4,8 @@
 // after making its context, and a destructor that releases every OpenCL object it made
 // (checked through the OpenCL reference counts, which a missing release leaves raised).
 #include <catch2/catch.hpp>
+#include <chrono>
+#include <thread>
 
 #include "compute/opencl/cl_util.h"
 #include "compute/opencl/opencl_backend.h"
@@ -139,6 +141,20 @@ TEST_CASE("a backend whose constructor fails after making its context is an erro
   CHECK(again.download(again.upload(MatrixXd::Constant(3, 1, 2.0))).sum() == 6.0);
 }
 
+// PoCL drops the references its finished commands hold on a buffer and a context from a
+// worker thread, a little after the call that released them returns (under load, later):
+// a count is read until it reaches `want`, for at most 5 s, so a leak still fails.
+template <class Count>
+cl_uint settled_references(Count count, cl_uint want) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  cl_uint n = count();
+  while (n != want && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    n = count();
+  }
+  return n;
+}
+
 TEST_CASE("destroying matrices and a backend releases every OpenCL object they made", "[compute][opencl]") {
   TCLVM_REQUIRE_OPENCL_BACKEND(shared);
   cl_context context = nullptr;
@@ -157,14 +173,14 @@ TEST_CASE("destroying matrices and a backend releases every OpenCL object they m
       CHECK(std::isfinite(b.sum(K)));
       mem = b.buffer(K, "test", "K");
       cl::check(clRetainMemObject(mem), "clRetainMemObject");
-      CHECK(buffer_references(mem) == 2);  // K's storage and ours
+      CHECK(settled_references([&] { return buffer_references(mem); }, 2) == 2);  // K's storage and ours
       CHECK(context_references(context) > 2);
     }
-    CHECK(buffer_references(mem) == 1);  // K released its buffer
+    CHECK(settled_references([&] { return buffer_references(mem); }, 1) == 1);  // K released its buffer
     clReleaseMemObject(mem);
   }
   // Only our own reference is left: the backend released its queue, program, kernels,
   // scratch and weights buffers and the context itself.
-  CHECK(context_references(context) == 1);
+  CHECK(settled_references([&] { return context_references(context); }, 1) == 1);
   clReleaseContext(context);
 }

@@ -116,7 +116,7 @@ TEST_CASE("auto times both backends, keeps the faster, caches it, and the model'
   CHECK(c.timings[0].ms > 0);
   CHECK(c.timings[1].failure.empty());
   CHECK(c.timings[1].ms > 0);
-  const bool opencl_faster = c.timings[1].ms < c.timings[0].ms;
+  const bool opencl_faster = c.timings[1].ms * 1.5 < c.timings[0].ms;  // clearly faster, or the reference stays
   CHECK(c.spec == (opencl_faster ? c.timings[1].spec : std::string("cpu")));
   CHECK(backend->name() == c.spec);
   CHECK(&m->mapping().likelihood() != nullptr);
