@@ -1,10 +1,8 @@
 // tclvm devices: the compute backends of this machine: the CPU reference and every OpenCL
 // platform and device, with double-precision support, compute units and memory, and which
 // one --device's default (TCLVM_DEVICE, else the faster backend) picks.
-#include <algorithm>
 #include <boost/program_options.hpp>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 
 #include "commands.h"
@@ -47,16 +45,10 @@ int run_devices(const Args& args) {
   }
   std::printf("default backend: auto, chosen per model when a command builds it; %s\n", opencl.c_str());
   const std::string path = model::device_cache_path();
-  std::ifstream in(path);
-  std::string line;
   int n = 0;
-  while (std::getline(in, line)) {
-    const auto tab = line.find('\t'), space = line.find(' ');
-    if (tab == std::string::npos || space == std::string::npos || space > tab) continue;
+  for (const auto& c : model::cached_device_choices()) {
     if (n++ == 0) std::printf("choices cached in %s (model shape -> device, timings):\n", path.c_str());
-    std::string rest = line.substr(tab + 1);
-    std::replace(rest.begin(), rest.end(), '\t', ' ');
-    std::printf("  %s -> %s\n", line.substr(space + 1, tab - space - 1).c_str(), rest.c_str());
+    std::printf("  %s -> %s %s\n", c.model_shape.c_str(), c.spec.c_str(), c.timings.c_str());
   }
   if (n == 0) std::printf("no choice cached yet (%s)\n", path.c_str());
   return 0;

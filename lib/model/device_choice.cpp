@@ -56,9 +56,9 @@ std::string build_identity() {
 
 // The machine as the timing saw it: its CPU, its OpenCL devices and drivers, and the
 // kernel sources (new kernels may change the answer).
-std::string machine_key() {
+std::string machine_key(const std::vector<compute::DeviceInfo>& devices) {
   std::string m = cpu_model_name() + "|" + std::to_string(std::thread::hardware_concurrency());
-  for (const auto& d : compute::list_opencl_devices())
+  for (const auto& d : devices)
     m += "|" + d.spec() + " " + d.platform_name + " " + d.device_name + " " + d.driver_version + " " +
          std::to_string(d.compute_units);
   for (const auto& [name, src] : embedded_kernel_sources()) m += "|" + name + ":" + hex(fnv1a(src));
@@ -67,8 +67,7 @@ std::string machine_key() {
 }
 
 // The OpenCL device "opencl" resolves to: the first with double precision.
-std::string first_fp64_device(std::string& why_none) {
-  const auto devices = compute::list_opencl_devices();
+std::string first_fp64_device(const std::vector<compute::DeviceInfo>& devices, std::string& why_none) {
   for (const auto& d : devices)
     if (d.fp64) return d.spec();
   why_none = devices.empty() ? "no OpenCL device on this machine" : "no OpenCL device with double precision";
@@ -134,6 +133,12 @@ double time_objective(LatentVariableModel& m) {
 // last digits of everything trained (the backends sum in different orders).
 constexpr double kClearlyFaster = 1.5;
 
+std::string format_factor(double f) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%gx", f);
+  return buf;
+}
+
 std::string format_ms(double ms) {
   char buf[32];
   std::snprintf(buf, sizeof buf, ms < 10 ? "%.2f ms" : "%.1f ms", ms);
@@ -160,6 +165,18 @@ std::string device_cache_path() {
   return base + "/tclvm/device-choice.txt";
 }
 
+std::vector<CachedChoice> cached_device_choices() {
+  std::vector<CachedChoice> out;
+  for (const auto& c : read_cache(device_cache_path())) {
+    const auto space = c.key.find(' ');  // "<machine hash> <model shape>"
+    if (space == std::string::npos) continue;
+    std::string timings = c.rest;
+    std::replace(timings.begin(), timings.end(), '\t', ' ');
+    out.push_back({c.key.substr(space + 1), c.spec, timings});
+  }
+  return out;
+}
+
 std::string model_shape_key(const LatentVariableModel& m) {
   const auto& c = m.config();
   std::string k = "N" + std::to_string(m.X().rows()) + " D" + std::to_string(m.Y().cols()) + " q" +
@@ -183,14 +200,15 @@ DeviceChoice place_on_fastest_device(const std::string& spec, std::unique_ptr<co
   if (backend->name() != "cpu")
     throw Error("place_on_fastest_device: the model must start on the CPU backend (it is on " + backend->name() + ")");
   std::string why_none;
-  const std::string other = first_fp64_device(why_none);
+  const auto devices = compute::list_opencl_devices();  // enumerated once: it loads the ICDs
+  const std::string other = first_fp64_device(devices, why_none);
   if (other.empty()) {
     choice.spec = "cpu";
     choice.reason = "auto: cpu, the only backend (" + why_none + ")";
     return choice;
   }
   const std::string path = device_cache_path();
-  const std::string key = machine_key() + " " + model_shape_key(*m);
+  const std::string key = machine_key(devices) + " " + model_shape_key(*m);
   std::string winner;
   for (const auto& c : read_cache(path))
     if (c.key == key && (c.spec == "cpu" || c.spec == other)) {
@@ -233,7 +251,11 @@ DeviceChoice place_on_fastest_device(const std::string& spec, std::unique_ptr<co
     const std::string times = "cpu " + format_ms(cpu.ms) + ", " + other + " " + format_ms(dev.ms) +
                               " per objective + gradient";
     const std::string unsaved = write_cache(path, {key, winner, times});
-    choice.reason = "auto: " + winner + (winner == "cpu" ? ", the reference, as " + other + " is not 1.5x faster for this model (" : ", 1.5x faster or more for this model (") + times + ", timed now; " +
+    const std::string margin = format_factor(kClearlyFaster);
+    choice.reason = "auto: " + winner +
+                    (winner == "cpu" ? ", the reference, as " + other + " is not " + margin + " faster for this model ("
+                                     : ", " + margin + " faster or more for this model (") +
+                    times + ", timed now; " +
                     (unsaved.empty() ? "cached in " + path : "not cached: " + unsaved) + ")";
   } else if (winner != "cpu") {
     if (const std::string failure = move_to_other(); !failure.empty()) {

@@ -13,6 +13,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "compute/backend.h"
 #include "model/latent_variable_model.h"
@@ -51,6 +52,12 @@ std::unique_ptr<compute::Backend> make_backend_for_model(const std::string& spec
 
 // The cache file (for `tclvm devices` and the tests).
 std::string device_cache_path();
+
+// What the cache holds, for `tclvm devices --check`: every line any machine wrote.
+struct CachedChoice {
+  std::string model_shape, spec, timings;
+};
+std::vector<CachedChoice> cached_device_choices();
 
 // What the cache keys a choice by: the model's shape (N, D, q, M, kernel, terms), without
 // parameter values. Exposed for the tests.
