@@ -85,6 +85,7 @@ if not args.no_gpy:
     rows += gpy_rows()
 print(f"\n{p.source}; values removed from row {p.missing_from + 1} on; "
       f"q = {args.q}, M = {args.M}, {args.iterations} objective evaluations each")
+print(f"tclvm device: {m.device_choice}")  # what device='auto' timed, so a row can be reproduced
 print(f"{'model, reconstruction':40s} {'dyn':>5s} {'leg':>6s} {'body':>6s} {'train CPU s':>12s} {'recon CPU s':>12s}")
 for name, e, tr, rc, dyn in rows:
     print(f"{name:40s} {dyn:>5s} {e['leg']:6.2f} {e['body']:6.2f} {tr:12.1f} {rc:12.1f}")

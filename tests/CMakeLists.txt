@@ -93,3 +93,12 @@ else()
   add_test(NAME mpi_refused_without_mpi COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/mpi/without_mpi.sh" $<TARGET_FILE:tclvm>)
   set_tests_properties(mpi_refused_without_mpi PROPERTIES TIMEOUT 120)
 endif()
+
+# tests/readme: every command line the README shows runs a program of this build and
+# passes only flags that program's --help lists (run as the README says, with whatever
+# `python3` comes first on PATH for the Python tools: they must find numpy themselves).
+find_program(readme_python python3 REQUIRED)
+add_test(NAME readme_commands
+         COMMAND ${readme_python} "${CMAKE_CURRENT_SOURCE_DIR}/readme/check_commands.py"
+                 "${PROJECT_SOURCE_DIR}/README.md" "${PROJECT_BINARY_DIR}")
+set_tests_properties(readme_commands PROPERTIES TIMEOUT 300)
