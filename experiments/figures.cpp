@@ -89,7 +89,7 @@ bool simulate(model::LatentVariableModel& m, const data::GaitCycleSet& set, cons
   so.transition_start = o.transition_start;
   so.transition_length = o.transition_length;
   so.sample = sample;
-  so.noise = "process";
+  so.noise = "free";  // the style dimension wanders, the phase dimensions follow the mean
   so.seed = o.seed;
   so.x0 = Eigen::RowVectorXd(m.X().row(x0row));
   const infer::ModelSimulation s = infer::simulate_model(m, so);

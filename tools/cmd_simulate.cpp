@@ -54,8 +54,9 @@ int run_simulate(const Args& args) {
       ("sample", "draw each step from the mixture's predictive instead of following its mean")
       ("seed", po::value(&seed)->default_value(1), "random seed for --sample")
       ("noise", po::value(&noise)->default_value("predictive"),
-       "what --sample draws: predictive (the mixture's predictive variance) or process (the dynamics noise only, "
-       "which keeps sampled motion near the learned cycles)")
+       "what --sample draws: predictive (the mixture's predictive variance), process (the dynamics noise only) or "
+       "free (that noise on the free latent dimensions only, the back-constrained ones follow the mean: sampled "
+       "motion stays on the learned cycles)")
       ("x0", po::value(&x0_text), "start point, comma-separated latent coordinates (default: the first training "
                                  "frame of --from)")
       ("fps", po::value(&fps)->default_value(30), "frame rate written to the BVH")
@@ -72,7 +73,8 @@ int run_simulate(const Args& args) {
   if (start < 0) throw Error("--transition-start " + std::to_string(start) + ": must be >= 0");
   if (length < 0) throw Error("--transition-length " + std::to_string(length) + ": must be >= 0");
   if (!(fps > 0) || !std::isfinite(fps)) throw Error("--fps " + std::to_string(fps) + ": must be > 0 and finite");
-  if (noise != "predictive" && noise != "process") throw Error("--noise '" + noise + "' (accepted: predictive, process)");
+  if (noise != "predictive" && noise != "process" && noise != "free")
+    throw Error("--noise '" + noise + "' (accepted: predictive, process, free)");
   auto backend = compute::make_backend(device);
   auto model = model::LatentVariableModel::load(*backend, model_path);
   infer::ModelSimulationOptions o;

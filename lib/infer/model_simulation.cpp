@@ -14,6 +14,20 @@ model::GpdmPrior& model_dynamics(model::LatentVariableModel& model) {
   throw Error("simulation: the model has no dynamics (train it with GPDM dynamics, e.g. --dynamics gp)");
 }
 
+namespace {
+// The dynamics GP's own noise: its white kernel's variance plus 1/beta.
+double process_noise_variance(model::GpdmPrior& dyn, const DynamicsPredictive& act, const std::string& activity) {
+  const auto& k = dyn.activity_mapping(activity).kernel();
+  const auto names = k.param_names();
+  const Eigen::VectorXd p = k.params();
+  double v = act.noise_variance;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i].find("white.variance") != std::string::npos) v += std::exp(p[static_cast<Index>(i)]);
+  return v;
+}
+
+}  // namespace
+
 ModelSimulation simulate_model(model::LatentVariableModel& model, const ModelSimulationOptions& o) {
   model::GpdmPrior& dyn = model_dynamics(model);
   ModelSimulation sim;
@@ -49,19 +63,22 @@ ModelSimulation simulate_model(model::LatentVariableModel& model, const ModelSim
   // Each activity's dynamics posterior at the trained latent positions.
   const auto posteriors = dynamics_posteriors(dyn, X);
   const std::vector<DynamicsPredictive>& acts = posteriors->dynamics;
-  if (o.noise != "predictive" && o.noise != "process")
-    throw Error("simulation: noise '" + o.noise + "' (accepted: predictive, process)");
-  if (o.sample && o.noise == "process") {
+  if (o.noise != "predictive" && o.noise != "process" && o.noise != "free")
+    throw Error("simulation: noise '" + o.noise + "' (accepted: predictive, process, free)");
+  if (o.sample && o.noise != "predictive") {
     // The mixture's mean step plus the activities' process noise, weighted like the means.
-    std::vector<double> noise(A);
-    for (Index a = 0; a < A; ++a) {
-      const auto& k = dyn.activity_mapping(sim.activities[a]).kernel();
-      const auto names = k.param_names();
-      const Eigen::VectorXd p = k.params();
-      noise[a] = acts[a].noise_variance;
-      for (std::size_t i = 0; i < names.size(); ++i)
-        if (names[i].find("white.variance") != std::string::npos) noise[a] += std::exp(p[static_cast<Index>(i)]);
+    // "free": only on the free latent dimensions. A back-constrained dimension is a function
+    // of its features (the hybrid's two topology dimensions: of the phase), not a latent
+    // variable that wanders: noise there pushes the path off the cycle's radius (CMU-35,
+    // Fig. 5: out to 2.7x the run cylinder's, at 2.9x the on-data predictive variance),
+    // while the style dimension is what a new running style varies.
+    Eigen::RowVectorXd on = Eigen::RowVectorXd::Ones(x0.size());
+    if (o.noise == "free") {
+      on.setZero();
+      for (int d : model.free_dims()) on[d] = 1;
     }
+    std::vector<Eigen::RowVectorXd> noise(A);
+    for (Index a = 0; a < A; ++a) noise[a] = process_noise_variance(dyn, acts[a], sim.activities[a]) * on;
     std::mt19937 rng(o.seed);
     std::normal_distribution<double> normal(0, 1);
     sim.X.resize(o.steps + 1, x0.size());
@@ -69,10 +86,10 @@ ModelSimulation simulate_model(model::LatentVariableModel& model, const ModelSim
     for (Index t = 0; t < o.steps; ++t) {
       SimulationOptions one;  // one mean step of the mixture at this step's weights
       const Eigen::MatrixXd step = simulate_latent(acts, sim.X.row(t), sim.weights.row(t), one);
-      double v = 0;
+      Eigen::RowVectorXd v = Eigen::RowVectorXd::Zero(x0.size());
       for (Index a = 0; a < A; ++a) v += sim.weights(t, a) * noise[a];
       sim.X.row(t + 1) = step.row(1);
-      for (Index d = 0; d < x0.size(); ++d) sim.X(t + 1, d) += std::sqrt(v) * normal(rng);
+      for (Index d = 0; d < x0.size(); ++d) sim.X(t + 1, d) += std::sqrt(v[d]) * normal(rng);
     }
   } else {
     SimulationOptions so;

@@ -25,8 +25,10 @@ struct ModelSimulationOptions {
   unsigned seed = 1;
   // What a sampled step draws: "predictive" (the mixture's predictive variance, which
   // grows away from the training data, so a walk off the data keeps going) or "process"
-  // (only each dynamics GP's own noise, white + 1/beta: sampled motion stays near the
-  // learned cycles while its style and speed vary).
+  // (only each dynamics GP's own noise, white + 1/beta) or "free" (that noise on the
+  // model's free latent dimensions only; the back-constrained ones, functions of their
+  // features such as the phase, follow the mean: sampled motion stays on the learned
+  // cycles while its style and speed vary).
   std::string noise = "predictive";
   // Start point; default: the latent point of the first frame of the first training
   // sequence of `from`.
