@@ -106,12 +106,16 @@ ModelSpec ModelSpec::paper_figure(const std::string& kind) {
   s.model.mapping.beta = 1e2;
   s.dynamics = Dynamics::Gp;
   // Each activity's own dynamics GP x[t] -> x[t+1] (section 6.4) with fixed, smooth
-  // hyperparameters (length scale 2 in a unit-scale latent space, noise 1e-2): learned ones
-  // shrink the length scale and the noise until mean simulation falls off the data between
-  // activities (measured on Fig. 4: a run then never reaches the walks).
+  // hyperparameters (length scale 1, noise 1e-2): learned ones shrink the length scale and
+  // the noise until mean simulation falls off the data between activities (measured on
+  // Fig. 4: a run then never reaches the walks; at length scale 0.5 the mean stops on a
+  // fixed point). Length scale 1 is about the cylinders' radius (0.58-0.59 on CMU-35 and
+  // the generated gait); at 2, wider than a whole cycle, the dynamics were nearly linear
+  // over it and the generated gait's mean walk came out damped (Fig. 4 knee range 78 % of
+  // a walk's at its speed, now 85 %; figures --figure 3 prints it).
   s.dynamics_config.difference = false;
   s.dynamics_config.kernel = "sum(rbf,white)";
-  s.dynamics_config.inverse_width = 0.25;
+  s.dynamics_config.inverse_width = 1.0;
   s.dynamics_config.rbf_variance = 1.0;
   s.dynamics_config.white_variance = 1e-2;
   s.dynamics_config.learn_hyperparameters = false;

@@ -1,0 +1,31 @@
+// The figures driver's Figs. 4-5 on the embedded generated gait, as the README shows them:
+// the hybrid model trained as `figures --figure 3` trains it (6 walks + 6 runs, 300
+// iterations) and both simulations judged by every one of their criteria. It takes about
+// 20-30 s (the training), in the default suite because these are the paper's claims and
+// nothing smaller showed it: the tiny model of tests/experiments_figures met Fig. 4 while
+// the figure's model missed its knee range (78 % of 80 %) and Fig. 5 its flight phase.
+#include <catch2/catch.hpp>
+
+#include <string>
+
+#include "run_tclvm.h"
+#include "support/paths.h"
+
+using Catch::Contains;
+
+TEST_CASE("figures --figure 3 on the generated gait: every Fig. 4 and Fig. 5 criterion holds", "[cli][figures]") {
+  const auto out = tclvm::test::temp_dir("cli_figures").string();
+  // Without TCLVM_DATA the driver trains on the embedded generated gait.
+  const auto r = tclvm::test::run_program(
+      "env", {"-u", "TCLVM_DATA", std::string(TCLVM_DRIVERS_DIR) + "/figures", "--figure", "3", "--device", "cpu",
+              "--out", out});
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Contains("embedded generated gait"));
+  // Six criteria for Fig. 4 and three for Fig. 5, each printed [ok] or [FAIL].
+  long ok = 0;
+  for (auto p = r.out.find("[ok]"); p != std::string::npos; p = r.out.find("[ok]", p + 1)) ++ok;
+  CHECK(ok == 9);
+  CHECK_THAT(r.out, !Contains("[FAIL]"));
+  CHECK_THAT(r.out, Contains("Fig. 4 criteria hold, Fig. 5 criteria hold"));
+}
