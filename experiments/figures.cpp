@@ -184,6 +184,7 @@ int figure3(compute::Backend& backend, const Options& o) {
   model::LatentVariableModel& m = *loaded;
   print_latent_measures("hybrid", m.X(), set);
   print_style_order(m.X(), set, d);
+  print_reconstructed_gait(m, set, d);
   print_subject_measures(m.X(), set);
   const std::filesystem::path out(o.out);
   write_latent(out / "fig3_latent.csv", m, set);

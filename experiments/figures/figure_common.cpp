@@ -206,6 +206,37 @@ void print_style_order(const Eigen::MatrixXd& X, const data::GaitCycleSet& set, 
   std::fflush(stdout);
 }
 
+void print_reconstructed_gait(model::LatentVariableModel& m, const data::GaitCycleSet& set, const data::Dataset& d) {
+  Eigen::MatrixXd mean;
+  Eigen::VectorXd var;
+  m.predict(m.X(), mean, var);
+  const long window = data::GaitMeasureOptions{}.window;
+  for (const std::string a : {"walk", "run"}) {
+    struct Range {
+      double lo = 1e300, hi = -1e300;
+      void add(double v) { lo = std::min(lo, v), hi = std::max(hi, v); }
+    } data_speed, data_knee, model_speed, model_knee;
+    long trials = 0, start = 0;
+    for (std::size_t t = 0; t < set.names.size(); start += set.lengths[t], ++t) {
+      if (set.activities[t] != a || set.lengths[t] < window) continue;
+      const data::GaitWindow y = data::gait_windows(set.Y.middleRows(start, window), *d.skeleton)[0];
+      const data::GaitWindow f = data::gait_windows(mean.middleRows(start, window), *d.skeleton)[0];
+      data_speed.add(y.speed_kmh), data_knee.add(y.knee_range_deg);
+      model_speed.add(f.speed_kmh), model_knee.add(f.knee_range_deg);
+      ++trials;
+    }
+    if (trials == 0) {
+      std::printf("  %s reconstructed at the training points: no trial of >= %ld frames\n", a.c_str(), window);
+      continue;
+    }
+    std::printf("  %s reconstructed at the training points (%ld trials): %.1f-%.1f km/h, knee range %.0f-%.0f deg "
+                "(data %.1f-%.1f km/h, %.0f-%.0f deg)\n",
+                a.c_str(), trials, model_speed.lo, model_speed.hi, model_knee.lo, model_knee.hi, data_speed.lo,
+                data_speed.hi, data_knee.lo, data_knee.hi);
+  }
+  std::fflush(stdout);
+}
+
 data::SimulatedGait simulated_gait(model::LatentVariableModel& m, const infer::ModelSimulation& s,
                                    const data::Dataset& d, const std::vector<data::GaitProfile>& profiles) {
   data::SimulatedGait g;

@@ -68,6 +68,11 @@ void print_latent_measures(const std::string& kind, const Eigen::MatrixXd& X, co
 // orders them by speed (data::style_order against each trial's mean window speed).
 void print_style_order(const Eigen::MatrixXd& X, const data::GaitCycleSet& set, const data::Dataset& d);
 
+// Per activity, the gait of the mapping's mean pose at the training points against the
+// data's own (first 30-frame window of each trial long enough): what the model reproduces
+// of its training gait, and so the best a simulation on the data can move like.
+void print_reconstructed_gait(model::LatentVariableModel& m, const data::GaitCycleSet& set, const data::Dataset& d);
+
 // Gait windows of a simulation, their classes and the variance ratio to the training points.
 data::SimulatedGait simulated_gait(model::LatentVariableModel& m, const infer::ModelSimulation& s,
                                    const data::Dataset& d, const std::vector<data::GaitProfile>& profiles);
