@@ -24,7 +24,7 @@ optimise::Summary fit(model::LatentVariableModel& m, const TrainFlags& f, TrainR
   const auto objective = [&](const Eigen::VectorXd& t, Eigen::VectorXd* g) {
     if (!ranks) return m.objective(t, g);
     const double v = ranks->objective(t, g);
-    m.mapping().likelihood().set_jitter(ranks->jitter());  // so that checkpoints record it
+    ranks->record_jitters(m);  // so that checkpoints record them
     return v;
   };
   const auto jitter_grew = [&] { return ranks ? ranks->jitter_grew() : m.mapping().likelihood().jitter_grew(); };

@@ -8,6 +8,7 @@
 #ifdef TCLVM_HAVE_MPI
 #include "parallel/model_split.h"
 #include "parallel/partition.h"
+#include "priors/gpdm_prior.h"
 #endif
 
 namespace tclvm::cli {
@@ -71,12 +72,17 @@ data::Dataset TrainRanks::gather(data::Dataset mine) {
 void TrainRanks::attach(compute::Backend& backend, model::LatentVariableModel* m) {
   std::vector<std::int64_t> row_starts;
   if (root()) {
-    // Each rank keeps the rows of the trials it read; a resumed model's rows split evenly.
-    const Eigen::Index N = m->Y().rows();
+    // Each rank keeps the rows of the trials it read; a resumed model's rows split evenly,
+    // by whole sequences when it has dynamics.
+    std::vector<std::int64_t> lengths(static_cast<std::size_t>(m->Y().rows()), 1);
+    if (const auto* dynamics = m->find_term<model::GpdmPrior>()) {
+      lengths.clear();
+      for (const auto& q : dynamics->sequences()) lengths.push_back(q.length);
+    }
+    const std::vector<double> weights(lengths.begin(), lengths.end());
     row_starts = !s_->trial_blocks.empty()
                      ? parallel::block_row_starts(s_->trial_lengths, s_->trial_blocks)
-                     : parallel::block_row_starts(std::vector<std::int64_t>(N, 1),
-                                                  parallel::contiguous_blocks(std::vector<double>(N, 1.0), size()));
+                     : parallel::block_row_starts(lengths, parallel::contiguous_blocks(weights, size()));
   }
   s_->split = parallel::split_model(s_->world, backend, m, std::move(row_starts));
 }
@@ -99,7 +105,7 @@ void TrainRanks::report_timing() {
                 r, t[r].evaluations, static_cast<long>(s_->split.row_starts[r + 1] - s_->split.row_starts[r]),
                 t[r].share_wall, t[r].share_cpu, t[r].communication_wall);
 }
-double TrainRanks::jitter() const { return s_->split.share->jitter(); }
+void TrainRanks::record_jitters(model::LatentVariableModel& m) const { s_->split.share->record_jitters(m); }
 bool TrainRanks::jitter_grew() const { return s_->split.share->jitter_grew(); }
 
 #else  // built without MPI: there are no ranks to train on
@@ -123,7 +129,7 @@ double TrainRanks::objective(const Eigen::VectorXd&, Eigen::VectorXd*) { no_mpi(
 void TrainRanks::serve() { no_mpi(); }
 void TrainRanks::finish() { no_mpi(); }
 void TrainRanks::report_timing() { no_mpi(); }
-double TrainRanks::jitter() const { no_mpi(); }
+void TrainRanks::record_jitters(model::LatentVariableModel&) const { no_mpi(); }
 bool TrainRanks::jitter_grew() const { no_mpi(); }
 
 #endif

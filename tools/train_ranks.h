@@ -50,8 +50,9 @@ class TrainRanks {
   void finish();
   // Collective, after finish() / serve(): rank 0 prints where each rank's time went.
   void report_timing();
-  // The K_uu jitter the shares use (identical on every rank) and whether it grew.
-  double jitter() const;
+  // The K_uu jitters the shares use (identical on every rank: the mapping's and each
+  // dynamics GP's) into rank 0's model, and whether any grew.
+  void record_jitters(model::LatentVariableModel& root_model) const;
   bool jitter_grew() const;
 
  private:

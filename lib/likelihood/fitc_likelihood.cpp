@@ -105,37 +105,66 @@ double FitcLikelihood::evaluate(const DeviceMatrix& X, const DeviceMatrix* Z, co
     s.VLV = Eigen::MatrixXd::Zero(M, M);
     s.VLY = Eigen::MatrixXd::Zero(M, D);
   }
-  {
-    Eigen::VectorXd buf(M * M + M * D + 3);
-    buf << Eigen::Map<const Eigen::VectorXd>(s.VLV.data(), M * M), Eigen::Map<const Eigen::VectorXd>(s.VLY.data(), M * D),
-        s.yLy, s.log_det_lambda, static_cast<double>(s.rows);
-    share_->sum(buf.data(), static_cast<std::size_t>(buf.size()), failure);
-    s.VLV = Eigen::Map<const Eigen::MatrixXd>(buf.data(), M, M);
-    s.VLY = Eigen::Map<const Eigen::MatrixXd>(buf.data() + M * M, M, D);
-    s.yLy = buf[M * M + M * D];
-    s.log_det_lambda = buf[M * M + M * D + 1];
-    s.rows = static_cast<Index>(buf[M * M + M * D + 2]);
-  }
+  sum_over_shares(*share_, s, failure);
   const double value = combine(s);
   const bool shared_terms = share_->adds_shared_terms();
   if (!grad) return shared_terms ? value : 0.0;
   grad->dparams.setZero(k.num_params());
   FitcGradientSums g = row_gradient(X, *Z, k, *grad);
-  {
-    const Index nk = g.ddiag.size();
-    Eigen::VectorXd buf(M * M + 1 + nk);
-    buf << Eigen::Map<const Eigen::VectorXd>(g.VwV.data(), M * M), g.sum_g, g.ddiag;
-    share_->sum(buf.data(), static_cast<std::size_t>(buf.size()), "");
-    g.VwV = Eigen::Map<const Eigen::MatrixXd>(buf.data(), M, M);
-    g.sum_g = buf[M * M];
-    g.ddiag = buf.tail(nk);
-  }
+  sum_over_shares(*share_, g);
   if (shared_terms) finish_gradient(g, *Z, k, log_beta, *grad);
   else grad->dlog_beta = 0;
   return shared_terms ? value : 0.0;
 }
 
 void FitcLikelihood::set_row_share(RowShare* share) { share_ = share; }
+
+// The two sums of a share's evaluate(), in one layout for the shares with rows and those without.
+void FitcLikelihood::sum_over_shares(RowShare& share, FitcStatistics& s, const std::string& failure) {
+  const Index M = s.VLV.rows(), D = s.VLY.cols();
+  Eigen::VectorXd buf(M * M + M * D + 3);
+  buf << Eigen::Map<const Eigen::VectorXd>(s.VLV.data(), M * M), Eigen::Map<const Eigen::VectorXd>(s.VLY.data(), M * D),
+      s.yLy, s.log_det_lambda, static_cast<double>(s.rows);
+  share.sum(buf.data(), static_cast<std::size_t>(buf.size()), failure);
+  s.VLV = Eigen::Map<const Eigen::MatrixXd>(buf.data(), M, M);
+  s.VLY = Eigen::Map<const Eigen::MatrixXd>(buf.data() + M * M, M, D);
+  s.yLy = buf[M * M + M * D];
+  s.log_det_lambda = buf[M * M + M * D + 1];
+  s.rows = static_cast<Index>(buf[M * M + M * D + 2]);
+}
+
+void FitcLikelihood::sum_over_shares(RowShare& share, FitcGradientSums& g) {
+  const Index M = g.VwV.rows(), nk = g.ddiag.size();
+  Eigen::VectorXd buf(M * M + 1 + nk);
+  buf << Eigen::Map<const Eigen::VectorXd>(g.VwV.data(), M * M), g.sum_g, g.ddiag;
+  share.sum(buf.data(), static_cast<std::size_t>(buf.size()), "");
+  g.VwV = Eigen::Map<const Eigen::MatrixXd>(buf.data(), M, M);
+  g.sum_g = buf[M * M];
+  g.ddiag = buf.tail(nk);
+}
+
+bool FitcLikelihood::take_part_without_rows(Backend& b, RowShare& share, const DeviceMatrix& Z, const Covariance& k,
+                                            double& jitter, Index D, bool with_gradient) {
+  if (share.adds_shared_terms())
+    throw Error("FitcLikelihood::take_part_without_rows: the share that adds the shared terms needs rows");
+  // Stage 1 as the shares with rows run it, so that a K_uu that cannot be factorised fails
+  // here too (before the sums, as there) and the jitter grows alike.
+  const Index M = Z.rows();
+  DeviceMatrix Kuu_d = b.allocate(M, M);
+  k.square(b, Z, Kuu_d);
+  Eigen::MatrixXd Lu;
+  const bool grew = jitter_cholesky(b.download(Kuu_d), jitter, Lu, "FITC K_uu");
+  FitcStatistics s;
+  s.VLV = Eigen::MatrixXd::Zero(M, M);
+  s.VLY = Eigen::MatrixXd::Zero(M, D);
+  sum_over_shares(share, s, "");
+  if (!with_gradient) return grew;
+  FitcGradientSums g;
+  g.VwV = Eigen::MatrixXd::Zero(M, M);
+  g.ddiag = Eigen::VectorXd::Zero(k.num_params());
+  sum_over_shares(share, g);
+  return grew;
+}
 
 // Stage 1. Every N x M product below is a gemm/syrk with an M x M matrix formed here on
 // the host (triangular solves with N right-hand sides are several times slower than gemm

@@ -59,6 +59,15 @@ class FitcLikelihood final : public Likelihood {
   // gradient (the value and the finishing stage on the share that adds the shared terms).
   // Null: the whole data set. The share must outlive the evaluations.
   void set_row_share(RowShare* share);
+  // A share that holds no rows of a likelihood split across processes (a GPDM activity
+  // none of whose sequences is on this MPI rank) still takes part in every evaluation, so
+  // that no share waits: this runs stage 1 (K_uu at Z with the jitter, in/out, as
+  // jitter_cholesky takes it; a K_uu that fails fails here as on the others) and makes
+  // the sums evaluate() makes, adding nothing (D outputs). Returns whether the jitter grew.
+  // Throws NumericalError, as evaluate() does, when another share failed; refuses the share
+  // that adds the shared terms (those need the factors).
+  static bool take_part_without_rows(Backend& backend, RowShare& share, const DeviceMatrix& Z, const Covariance& k,
+                                     double& jitter, Index D, bool with_gradient);
 
   const FitcInducing& inducing() const { return inducing_; }
   // Whether the last row_statistics() ran the backend's fused passes.
@@ -69,6 +78,8 @@ class FitcLikelihood final : public Likelihood {
   void outputs_changed() override;
 
  private:
+  static void sum_over_shares(RowShare& share, FitcStatistics& s, const std::string& failure);
+  static void sum_over_shares(RowShare& share, FitcGradientSums& g);
   void check_shapes(const DeviceMatrix& X, const DeviceMatrix& Z) const;
   void ensure_workspace(Index M, Index q);
   void ensure_unfused_workspace();

@@ -57,16 +57,19 @@ class MpiWorld {
 };
 
 // One rank's rows of a likelihood split across the ranks (likelihood/row_share.h): the
-// statistics are summed with MPI_Allreduce; rank 0 adds the shared terms. A failure on
-// any rank becomes the same NumericalError on every rank, naming that rank's message.
+// statistics are summed with MPI_Allreduce; rank shared_terms_rank (0 unless a likelihood
+// has no rows there, as a GPDM activity may not) adds the shared terms. A failure on any
+// rank becomes the same NumericalError on every rank, naming that rank's message.
 class MpiRowShare final : public likelihood::RowShare {
  public:
-  explicit MpiRowShare(const MpiWorld& world) : world_(world) {}
+  explicit MpiRowShare(const MpiWorld& world, int shared_terms_rank = 0)
+      : world_(world), shared_terms_rank_(shared_terms_rank) {}
   void sum(double* data, std::size_t n, const std::string& failure) override;
-  bool adds_shared_terms() const override { return world_.root(); }
+  bool adds_shared_terms() const override { return world_.rank() == shared_terms_rank_; }
 
  private:
   const MpiWorld& world_;
+  int shared_terms_rank_;
   std::vector<double> buffer_;
 };
 

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 
 #include "util/error.h"
 
@@ -45,22 +44,15 @@ GpdmPrior::GpdmPrior(compute::Backend& backend, const DynamicsConfig& config,
     : backend_(backend), config_(config), sequences_(std::move(sequences)) {
   if (!(config.start_variance > 0))
     throw Error("dynamics: start variance must be > 0, got " + std::to_string(config.start_variance));
-  std::map<std::string, std::vector<std::pair<Index, Index>>> pairs;
-  std::vector<std::string> order;
-  for (const auto& s : sequences_) {
+  for (const auto& s : sequences_)
     if (s.length < 1 || s.start < 0 || s.start + s.length > X.rows())
       throw Error("dynamics: sequence rows [" + std::to_string(s.start) + ", " +
                   std::to_string(s.start + s.length) + ") outside the " + std::to_string(X.rows()) +
                   " latent points");
-    if (!pairs.count(s.activity)) order.push_back(s.activity);
-    auto& p = pairs[s.activity];
-    for (Index t = 0; t + 1 < s.length; ++t) p.emplace_back(s.start + t, s.start + t + 1);
-  }
-  for (const auto& name : order) {
+  for (auto& ap : model::activity_pairs(sequences_)) {
     Activity a;
-    a.name = name;
-    a.pairs = std::move(pairs[name]);
-    if (a.pairs.empty()) continue;  // single-frame sequences only: no dynamics to learn
+    a.name = std::move(ap.name);
+    a.pairs = std::move(ap.pairs);
     gather(a, X, a.Xin, a.Xout);
     const Index n = static_cast<Index>(a.pairs.size()), q = X.cols();
     GpMappingConfig gc;
@@ -93,16 +85,55 @@ GpdmPrior::GpdmPrior(compute::Backend& backend, const DynamicsConfig& config,
   }
 }
 
-void GpdmPrior::gather(const Activity& a, const Eigen::MatrixXd& X, Eigen::MatrixXd& Xin,
-                       Eigen::MatrixXd& Xout) const {
-  const Index n = static_cast<Index>(a.pairs.size());
+std::vector<ActivityPairs> activity_pairs(const std::vector<Sequence>& sequences) {
+  std::vector<ActivityPairs> out;
+  for (const auto& s : sequences) {
+    auto it = std::find_if(out.begin(), out.end(), [&](const ActivityPairs& a) { return a.name == s.activity; });
+    if (it == out.end()) it = out.insert(out.end(), ActivityPairs{s.activity, {}});
+    for (Index t = 0; t + 1 < s.length; ++t) it->pairs.emplace_back(s.start + t, s.start + t + 1);
+  }
+  // Single-frame sequences only: no dynamics to learn (the order of the rest is kept).
+  std::erase_if(out, [](const ActivityPairs& a) { return a.pairs.empty(); });
+  return out;
+}
+
+void gather_pairs(const std::vector<std::pair<Index, Index>>& pairs, const Eigen::MatrixXd& X, bool difference,
+                  Eigen::MatrixXd& Xin, Eigen::MatrixXd& Xout) {
+  const Index n = static_cast<Index>(pairs.size());
   Xin.resize(n, X.cols());
   Xout.resize(n, X.cols());
   for (Index r = 0; r < n; ++r) {
-    Xin.row(r) = X.row(a.pairs[r].first);
-    Xout.row(r) = X.row(a.pairs[r].second);
-    if (config_.difference) Xout.row(r) -= Xin.row(r);
+    Xin.row(r) = X.row(pairs[r].first);
+    Xout.row(r) = X.row(pairs[r].second);
+    if (difference) Xout.row(r) -= Xin.row(r);
   }
+}
+
+void scatter_pair_gradient(const std::vector<std::pair<Index, Index>>& pairs, const Eigen::MatrixXd& dXin,
+                           const Eigen::MatrixXd& dXout, bool difference, Eigen::MatrixXd& dX) {
+  for (std::size_t r = 0; r < pairs.size(); ++r) {
+    const auto [in, out] = pairs[r];
+    const auto i = static_cast<Index>(r);
+    dX.row(in) += dXin.row(i);
+    dX.row(out) += dXout.row(i);
+    if (difference) dX.row(in) -= dXout.row(i);  // x[t] enters the output x[t+1] - x[t] too
+  }
+}
+
+double start_points(const std::vector<Sequence>& sequences, const Eigen::MatrixXd& X, double start_variance,
+                    Eigen::MatrixXd* dX) {
+  const double q = static_cast<double>(X.cols()), s0 = start_variance;
+  double value = 0;
+  for (const auto& s : sequences) {
+    value += 0.5 * X.row(s.start).squaredNorm() / s0 + 0.5 * q * std::log(2 * M_PI * s0);
+    if (dX) dX->row(s.start) += X.row(s.start) / s0;
+  }
+  return value;
+}
+
+void GpdmPrior::gather(const Activity& a, const Eigen::MatrixXd& X, Eigen::MatrixXd& Xin,
+                       Eigen::MatrixXd& Xout) const {
+  gather_pairs(a.pairs, X, config_.difference, Xin, Xout);
 }
 
 Index GpdmPrior::num_params() const {
@@ -145,14 +176,7 @@ std::vector<std::string> GpdmPrior::param_names() const {
 
 double GpdmPrior::evaluate(const Eigen::MatrixXd& X, Eigen::MatrixXd* dX,
                            Eigen::Ref<Eigen::VectorXd> dparams) {
-  const double q = static_cast<double>(X.cols());
-  const double s0 = config_.start_variance;
-  double value = 0;
-  // Each sequence's first point: isotropic Gaussian.
-  for (const auto& s : sequences_) {
-    value += 0.5 * X.row(s.start).squaredNorm() / s0 + 0.5 * q * std::log(2 * M_PI * s0);
-    if (dX) dX->row(s.start) += X.row(s.start) / s0;
-  }
+  double value = start_points(sequences_, X, config_.start_variance, dX);
   Index o = 0;
   for (auto& a : activities_) {
     gather(a, X, a.Xin, a.Xout);
@@ -165,13 +189,7 @@ double GpdmPrior::evaluate(const Eigen::MatrixXd& X, Eigen::MatrixXd* dX,
     a.dXin.setZero(a.Xin.rows(), a.Xin.cols());
     Eigen::VectorXd full(a.gp->num_params());
     value += a.gp->evaluate(a.Xin, &a.dXin, full);
-    const Eigen::MatrixXd& dXout = a.gp->output_gradient();
-    for (std::size_t r = 0; r < a.pairs.size(); ++r) {
-      const auto [in, out] = a.pairs[r];
-      dX->row(in) += a.dXin.row(r);
-      dX->row(out) += dXout.row(r);
-      if (config_.difference) dX->row(in) -= dXout.row(r);
-    }
+    scatter_pair_gradient(a.pairs, a.dXin, a.gp->output_gradient(), config_.difference, *dX);
     dparams.segment(o, a.held.num_free()) = a.held.gather(full);
     o += a.held.num_free();
   }

@@ -69,6 +69,8 @@ class GpdmPrior final : public ObjectiveTerm {
   // The dynamics GP of one activity and its (input, output) row pairs of X.
   GpMapping& activity_mapping(const std::string& activity);
   const std::vector<std::pair<Index, Index>>& activity_pairs(const std::string& activity) const;
+  // Which of that GP's parameters the prior optimises (its num_free() entries of params()).
+  const FixedParameters& activity_held(const std::string& activity) const { return find(activity).held; }
 
   // Mean of the next latent point given x[t] under one activity's dynamics (n x q inputs;
   // the difference model adds x[t] back), and the predictive variance per point.
@@ -103,5 +105,25 @@ class GpdmPrior final : public ObjectiveTerm {
 // Sequences from consecutive blocks: lengths and activity labels in row order.
 std::vector<Sequence> make_sequences(const std::vector<Index>& lengths,
                                      const std::vector<std::string>& activities);
+
+// The pieces of eq. 3 that GpdmPrior and a share of it on one MPI rank (lib/parallel) both
+// evaluate, each in one place.
+//
+// Each activity's (row of x[t], row of x[t+1]) pairs within its sequences, activities in
+// the order they first appear; one whose sequences are all single frames has no entry.
+struct ActivityPairs {
+  std::string name;
+  std::vector<std::pair<Index, Index>> pairs;
+};
+std::vector<ActivityPairs> activity_pairs(const std::vector<Sequence>& sequences);
+// The dynamics GP's inputs x[t] and outputs x[t+1] (x[t+1] - x[t] when difference) of pairs.
+void gather_pairs(const std::vector<std::pair<Index, Index>>& pairs, const Eigen::MatrixXd& X, bool difference,
+                  Eigen::MatrixXd& Xin, Eigen::MatrixXd& Xout);
+// dL/dX from the gradients with respect to those inputs and outputs, accumulated into dX.
+void scatter_pair_gradient(const std::vector<std::pair<Index, Index>>& pairs, const Eigen::MatrixXd& dXin,
+                           const Eigen::MatrixXd& dXout, bool difference, Eigen::MatrixXd& dX);
+// sum over sequences of -log N(x_start | 0, s0^2 I); its gradient accumulated into dX when non-null.
+double start_points(const std::vector<Sequence>& sequences, const Eigen::MatrixXd& X, double start_variance,
+                    Eigen::MatrixXd* dX);
 
 }  // namespace tclvm::model

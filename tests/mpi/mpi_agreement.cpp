@@ -1,8 +1,8 @@
 // Run under `mpirun -np P` (tests/CMakeLists.txt: P = 2 and 3): the objective and gradient
 // of a model split by rows across P ranks against the one-process objective of the same
-// model, and 20 L-BFGS iterations of each. Rank 0 prints what it measured and the exit
-// status says whether it agreed; the trials are the embedded generated gait's (several
-// per rank, uneven blocks when P = 3).
+// model, and 20 L-BFGS iterations of each, for the FITC mapping alone and with GPDM
+// dynamics. Rank 0 prints what it measured and the exit status says whether it agreed; the
+// trials are the embedded generated gait's (several per rank, uneven blocks when P = 3).
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -14,6 +14,7 @@
 #include "optimise/train_config.h"
 #include "parallel/model_split.h"
 #include "parallel/partition.h"
+#include "priors/gpdm_prior.h"
 #include "synth/gait.h"
 #include "util/error.h"
 
@@ -28,6 +29,9 @@ double relative(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 struct Case {
   std::string name;
   optimise::TrainConfig config;
+  // Adds FITC GPDM dynamics with free inducing inputs (no flag builds them) to the model
+  // the config builds, beside its Gaussian prior on X.
+  bool free_dynamics_inducing = false;
 };
 
 // One configuration on every rank; returns the number of failed checks (on rank 0).
@@ -46,6 +50,12 @@ int check(const parallel::MpiWorld& world, const Case& c, const data::Dataset& d
       weights.push_back(static_cast<double>(seqs.length(i)));
     }
     m = c.config.build(*backend, seqs.Y, lengths, seqs.activities);
+    if (c.free_dynamics_inducing) {
+      model::DynamicsConfig dc;
+      dc.inducing = 15;
+      dc.tie_inducing = false;
+      m->add_term(std::make_unique<model::GpdmPrior>(*backend, dc, model::make_sequences(lengths, seqs.activities), m->X()));
+    }
     row_starts = parallel::block_row_starts(lengths64, parallel::contiguous_blocks(weights, world.size()));
   }
   parallel::ModelSplit split = parallel::split_model(world, *backend, m.get(), row_starts);
@@ -62,6 +72,19 @@ int check(const parallel::MpiWorld& world, const Case& c, const data::Dataset& d
   for (int r = 0; r < world.size(); ++r) rows += " " + std::to_string(split.row_starts[r + 1] - split.row_starts[r]);
   std::printf("%s: N = %ld over %d ranks, rows per rank:%s, %ld parameters\n", c.name.c_str(),
               static_cast<long>(m->Y().rows()), world.size(), rows.c_str(), static_cast<long>(m->num_params()));
+  if (const auto* dynamics = m->find_term<model::GpdmPrior>()) {
+    // The case the split must handle: a rank that holds no pairs of an activity still
+    // takes part in its GP's sums (FitcLikelihood::take_part_without_rows).
+    std::string without;
+    for (const std::string& activity : dynamics->activities())
+      for (int r = 0; r < world.size(); ++r) {
+        bool holds = false;
+        for (const auto& q : dynamics->sequences())
+          holds |= q.activity == activity && q.length > 1 && q.start >= split.row_starts[r] && q.start < split.row_starts[r + 1];
+        if (!holds) without += " rank " + std::to_string(r) + " (" + activity + ")";
+      }
+    expect(!without.empty(), "some rank holds no pairs of an activity:" + without);
+  }
 
   // The objective and gradient at the start and at two points around it.
   std::mt19937_64 rng(7);
@@ -182,8 +205,26 @@ int main(int argc, char** argv) {
     Case fixed{"tied Z, two parameter groups fixed", {}};
     fixed.config.inducing = 20;
     fixed.config.fix = {"X[*,2]", "mapping.log white.variance"};
+    // GPDM dynamics (FITC, one GP per activity): every rank evaluates its own sequences'
+    // pairs; with P = 2 and 3 some rank holds no run, so it takes part in the run GP's
+    // sums with no pairs of it.
+    Case gpdm{"GPDM dynamics, tied Z, x[t+1] - x[t]", {}};
+    gpdm.config.inducing = 20;
+    gpdm.config.dynamics = "gp-fitc";
+    gpdm.config.dynamics_diff = true;
+    gpdm.config.dynamics_inducing = 12;
+    Case gpdm_fixed{"GPDM dynamics, x[t+1], fixed dynamics hyperparameters, free mapping Z", {}};
+    gpdm_fixed.config.inducing = 15;
+    gpdm_fixed.config.free_inducing = true;
+    gpdm_fixed.config.dynamics = "gp-fitc";
+    gpdm_fixed.config.fixed_dynamics = true;
+    gpdm_fixed.config.dynamics_inducing = 10;
+    Case gpdm_free{"GPDM dynamics with free Z beside the N(0, I) prior", {}};
+    gpdm_free.config.inducing = 20;
+    gpdm_free.free_dynamics_inducing = true;
     int failures = check_row_share_failure(world) + check(world, tied, ds) + check(world, free, ds) +
-                   check(world, fixed, ds);
+                   check(world, fixed, ds) + check(world, gpdm, ds) + check(world, gpdm_fixed, ds) +
+                   check(world, gpdm_free, ds);
     if (world.root()) std::printf("%s\n", failures == 0 ? "all agree" : "DISAGREEMENT");
     return failures == 0 ? 0 : 1;
   } catch (const std::exception& e) {

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # `mpirun -np P tclvm train` end to end, on the embedded generated gait (tests/CMakeLists.txt):
 #  1. -np 2 trains the same model as one process in 20 iterations (objective to 1e-9),
-#     and with parameters held by --fix; a model with GPDM dynamics, a back-constraint or
-#     the exact GP is refused, naming its flag and what is supported;
+#     with parameters held by --fix, and with FITC GPDM dynamics (whose checkpoint then
+#     resumes on 3 ranks as in one process); a model with the exact GP dynamics, a
+#     back-constraint or the exact GP mapping is refused, naming its flag and what is
+#     supported;
 #  2. a rank killed (SIGKILL) mid-training ends the whole job with an error naming it, and
 #     the last checkpoint rank 0 wrote is intact (tclvm info reads and checks it);
 #  3. that checkpoint resumes with another P (-np 3) to the same result as one process;
@@ -55,8 +57,21 @@ echo "== 1b. --fix on 2 ranks and in one process"
 same_on_two_ranks fix 10 --fix "mapping.log white.variance" --fix "X[*,0]"
 grep -q "^fixed: " "$work/fix-2.log" || fail "the 2-rank run did not say what it held fixed: $(cat "$work/fix-2.log")"
 
-echo "== 1c. models whose terms link rows across ranks are refused, naming the flag"
-for flags in "--dynamics gp-fitc" "--back-constraint mlp:5" "--approx full"; do
+echo "== 1c. GPDM dynamics (FITC) on 2 ranks and in one process; resumed on 3 ranks, split by sequences"
+same_on_two_ranks gpdm 10 --dynamics gp-fitc --dynamics-diff --dynamics-inducing 12 --checkpoint-every 5
+cp "$work/gpdm-2.tclvm" "$work/gpdm-r1.tclvm"
+cp "$work/gpdm-2.tclvm" "$work/gpdm-r3.tclvm"
+"$tclvm" train --device cpu --resume "$work/gpdm-r1.tclvm" --iterations 20 --checkpoint-every 5 \
+  --out "$work/gpdm-r1.tclvm" >"$work/gpdm-r1.log"
+"${mpirun[@]}" 3 "$tclvm" train --device cpu --resume "$work/gpdm-r3.tclvm" --iterations 20 --checkpoint-every 5 \
+  --out "$work/gpdm-r3.tclvm" >"$work/gpdm-r3.log"
+grep -q "MPI: 3 ranks" "$work/gpdm-r3.log" || fail "the resumed GPDM run did not run on 3 ranks: $(cat "$work/gpdm-r3.log")"
+a=$(final_objective "$work/gpdm-r1.log"); b=$(final_objective "$work/gpdm-r3.log")
+echo "GPDM resumed in one process: $a, on 3 ranks: $b"
+same "$b" "$a" 1e-9 || fail "the GPDM model resumed on 3 ranks reached $b, in one process $a"
+
+echo "== 1d. models whose terms link rows across ranks are refused, naming the flag"
+for flags in "--dynamics gp" "--back-constraint mlp:5" "--approx full"; do
   read -r -a f <<<"$flags"
   status=0
   "${mpirun[@]}" 2 "$tclvm" train "${common[@]}" "${f[@]}" --iterations 2 --out "$work/refused.tclvm" \
