@@ -146,7 +146,7 @@ int main(int argc, char** argv) {
   std::string data, devices = "cpu,opencl", train_device, sizes = "10000:100,10000:500,100000:100,100000:500",
                     scaling_devices;
   int reps = 30;
-  long iterations = 1000;
+  long iterations = 1000, scaling_iterations = 0;
   bool no_scaling = false;
   opts.add_options()("help,h", "this help")
       ("data", po::value(&data), "CMU-35 folder (default $TCLVM_DATA, else a generated stand-in)")
@@ -158,7 +158,10 @@ int main(int argc, char** argv) {
       ("train-device", po::value(&train_device), "device spec for the L-BFGS run (default: the faster of --device)")
       ("no-scaling", po::bool_switch(&no_scaling), "skip the scaling runs")
       ("sizes", po::value(&sizes)->default_value(sizes), "scaling runs: comma-separated N:M (e.g. 1000000:500)")
-      ("scaling-device", po::value(&scaling_devices), "comma-separated device specs for the scaling runs (default: the fastest timed)");
+      ("scaling-device", po::value(&scaling_devices), "comma-separated device specs for the scaling runs (default: the fastest timed)")
+      ("scaling-iterations", po::value(&scaling_iterations)->default_value(scaling_iterations),
+       "L-BFGS iterations to train in each scaling run after its timing (0: none), so that its peak memory "
+       "includes the optimiser's");
   po::variables_map vm;
   try {
     po::store(po::parse_command_line(argc, argv, opts), vm);
@@ -272,6 +275,19 @@ int main(int argc, char** argv) {
             const double ms = median_eval_ms(m, huge ? 1 : N >= 100000 ? 3 : 5, &cpu_ms, !huge);
             std::printf("  N = %7ld  M = %3ld  %9.1f ms per objective+gradient (CPU %9.1f ms)  peak memory %7.1f MiB%s\n",
                         N, M, ms, cpu_ms, peak_rss_mib(), huge ? "  (one evaluation, no warm-up)" : "");
+            if (scaling_iterations > 0) {
+              std::fflush(stdout);
+              optimise::TrainOptions o;
+              o.lbfgs.max_iterations = scaling_iterations;
+              o.lbfgs.stop_on_signal = false;
+              const auto a = Clock::now();
+              const double c0 = cpu_seconds();
+              const auto s = optimise::train(m, o);
+              std::printf("  N = %7ld  M = %3ld  trained %ld L-BFGS iterations (%s) in %.1f s wall, %.1f s CPU; "
+                          "peak memory with the optimiser %7.1f MiB\n",
+                          N, M, s.iterations, s.termination.c_str(), std::chrono::duration<double>(Clock::now() - a).count(),
+                          cpu_seconds() - c0, peak_rss_mib());
+            }
           } catch (const std::exception& e) {
             std::printf("  N = %7ld  M = %3ld  failed: %s\n", N, M, e.what());
           }
