@@ -83,7 +83,7 @@ int check(const parallel::MpiWorld& world, const Case& c, const data::Dataset& d
           holds |= q.activity == activity && q.length > 1 && q.start >= split.row_starts[r] && q.start < split.row_starts[r + 1];
         if (!holds) without += " rank " + std::to_string(r) + " (" + activity + ")";
       }
-    expect(!without.empty(), "some rank holds no pairs of an activity:" + without);
+    if (world.size() > 1) expect(!without.empty(), "some rank holds no pairs of an activity:" + without);
   }
 
   // The objective and gradient at the start and at two points around it.
@@ -190,6 +190,12 @@ int check_row_share_failure(const parallel::MpiWorld& world) {
 }
 
 int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
+      std::printf("usage: mpirun -np P mpi_agreement\n  the objective, gradient and 20 L-BFGS iterations of models split "
+                  "across the P ranks against one process (no flags)\n");
+      return 0;
+    }
   parallel::MpiWorld world(&argc, &argv);
   try {
     const data::Dataset ds = data::dataset_from_gait(synth::generate_gait());
