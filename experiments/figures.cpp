@@ -242,6 +242,9 @@ int main(int argc, char** argv) {
       ("seed", po::value(&o.seed)->default_value(5), "Fig. 5: sampling seed")
       ("subjects", po::value(&o.subjects)->default_value(1),
        "Figs. 1 and 3: people in the training set (> 1: CMU-35 with --data, plus generated subjects)")
+      ("style", po::value(&o.style),
+       "Figs. 1 and 3: the hybrid's style features, pose or gait-style (cadence and phase; default: pose for "
+       "one subject, gait-style for several)")
       ("device", po::value(&o.device), compute::kDeviceFlagHelp);
   try {
     po::variables_map vm;
@@ -259,6 +262,11 @@ int main(int argc, char** argv) {
     if (o.cycles < -1) throw Error("--cycles must be >= 0");
     if (o.subjects < 1 || o.subjects > 20) throw Error("--subjects " + std::to_string(o.subjects) + " (accepted: 1-20)");
     if (o.subjects > 1 && o.figure == 2) throw Error("--subjects is for --figure 1 and 3 (Fig. 2 is one subject's 4 trials)");
+    if (!o.style.empty()) {
+      const model::Features f = model::parse_features(o.style, "--style");
+      if (f != model::Features::Pose && f != model::Features::GaitStyle)
+        throw Error("--style '" + o.style + "' (accepted: pose, gait-style)");
+    }
     std::filesystem::create_directories(o.out);
     auto backend = compute::make_backend(o.device);
     return o.figure == 1 ? figure1(*backend, o) : o.figure == 2 ? figure2(*backend, o) : figure3(*backend, o);

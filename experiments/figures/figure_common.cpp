@@ -91,18 +91,30 @@ namespace {
 model::GaitKnowledge knowledge(const data::GaitCycleSet& set) {
   model::GaitKnowledge k;
   k.phase = set.phase;
+  k.cycle_rate = set.cycle_rate;
   k.transitions = {std::vector<Index>(set.right_contacts.begin(), set.right_contacts.end()),
                    std::vector<Index>(set.left_contacts.begin(), set.left_contacts.end())};
   return k;
 }
 }  // namespace
 
+model::Features style_features(const Options& o) {
+  if (!o.style.empty()) return model::parse_features(o.style, "--style");
+  return o.subjects > 1 ? model::Features::GaitStyle : model::Features::Pose;
+}
+
 Trained train(compute::Backend& backend, const std::string& kind, const data::GaitCycleSet& set, const Options& o) {
   const auto norm = data::Normalisation::fit(set.Y);
   std::vector<Index> lengths(set.lengths.begin(), set.lengths.end());
   const auto seqs = model::make_sequences(lengths, set.activities);
+  model::ModelSpec spec = model::ModelSpec::paper_figure(kind);
+  if (kind == "hybrid") {
+    spec.locally_linear.dims.at(0).features = style_features(o);
+    if (spec.locally_linear.dims[0].features == model::Features::GaitStyle)
+      std::printf("  hybrid's style prior on the gait style (each trial's cadence and the phase), not the poses\n");
+  }
   Trained t;
-  t.model = model::build_model(backend, model::ModelSpec::paper_figure(kind), norm.apply(set.Y),
+  t.model = model::build_model(backend, spec, norm.apply(set.Y),
                                model::Normalisation{norm.bias.transpose(), norm.scale.transpose()}, seqs,
                                knowledge(set));
   optimise::TrainOptions to;
@@ -160,6 +172,22 @@ void print_subject_measures(const Eigen::MatrixXd& X, const data::GaitCycleSet& 
   }
   if (subjects.size() < 2) return;
   const auto rough = data::trajectory_roughness(X, set.lengths);
+  // The style axis's spread within an activity, every subject's frames pooled: a style axis
+  // that holds people apart has a wide one, so each subject's walk-run gap over it is small.
+  double sum[2] = {0, 0}, sum2[2] = {0, 0};
+  long count[2] = {0, 0};
+  for (Index i = 0; i < X.rows(); ++i) {
+    const int run = set.activities[set.trial_of_row[i]] == "run";
+    sum[run] += X(i, 0), sum2[run] += X(i, 0) * X(i, 0), ++count[run];
+  }
+  double var = 0;
+  for (int a = 0; a < 2; ++a)
+    if (count[a] > 0) var += 0.5 * (sum2[a] / double(count[a]) - std::pow(sum[a] / double(count[a]), 2));
+  const double spread = std::sqrt(std::max(var, 0.0));
+  if (count[0] && count[1])
+    std::printf("  style (dimension 1) across subjects: runs - walks %.3f over the within-activity SD %.3f = %.1f\n",
+                sum[1] / double(count[1]) - sum[0] / double(count[0]), spread,
+                (sum[1] / double(count[1]) - sum[0] / double(count[0])) / spread);
   for (const auto& s : subjects) {
     std::vector<double> r;
     double style[2] = {0, 0};
@@ -171,10 +199,12 @@ void print_subject_measures(const Eigen::MatrixXd& X, const data::GaitCycleSet& 
         const int run = set.activities[set.trial_of_row[i]] == "run";
         style[run] += X(i, 0), ++n[run];
       }
-    std::printf("  subject %-6s roughness %.2f  phase misalignment to %s %.2f rad  style: walks %.3f, runs %.3f\n",
+    const double walks = n[0] ? style[0] / double(n[0]) : std::nan(""), runs = n[1] ? style[1] / double(n[1]) : std::nan("");
+    std::printf("  subject %-6s roughness %.2f  phase misalignment to %s %.2f rad  style: walks %.3f, runs %.3f, "
+                "gap %.1f within-activity SDs\n",
                 s.c_str(), data::median(r), subjects[0].c_str(),
-                s == subjects[0] ? 0.0 : data::phase_misalignment(X, row_subject, set.phase, subjects[0], s),
-                n[0] ? style[0] / double(n[0]) : std::nan(""), n[1] ? style[1] / double(n[1]) : std::nan(""));
+                s == subjects[0] ? 0.0 : data::phase_misalignment(X, row_subject, set.phase, subjects[0], s), walks, runs,
+                (runs - walks) / spread);
   }
   std::fflush(stdout);
 }

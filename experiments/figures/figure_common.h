@@ -28,7 +28,13 @@ struct Options {
   long transition_start = 30, transition_length = 20;
   unsigned seed = 5;
   int subjects = 1;  // Figs. 1 and 3: people in the training set (load_data)
+  std::string style;  // the hybrid's style features ("pose", "gait-style"; "": style_features' default)
 };
+
+// The features of the hybrid model's style prior: --style, else the poses for one subject
+// and the gait style (cadence and phase, model::Features::GaitStyle) for several, where the
+// poses tell people apart rather than walks from runs.
+model::Features style_features(const Options& o);
 
 // large: Figs. 1 and 3 (CMU walks 01-09, runs 17-26; 6 + 6 generated trials), else Fig. 2
 // (CMU 01, 02, 17, 18; 2 + 2 generated). `source` says which.

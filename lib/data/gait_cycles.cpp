@@ -1,11 +1,16 @@
 #include "data/gait_cycles.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "data/gait_analysis.h"
 #include "util/error.h"
 
 namespace tclvm::data {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}  // namespace
 
 GaitCycleSet gait_cycles(const Dataset& dataset, int cycles) {
   if (dataset.trials.empty()) throw Error("gait cycles: the data set has no trials");
@@ -49,6 +54,15 @@ GaitCycleSet gait_cycles(const Dataset& dataset, int cycles) {
     add(g.left_contacts, out.left_contacts);
     out.phase.conservativeResize(total + n);
     for (long r = 0; r < n; ++r) out.phase[total + r] = g.phase.at(first + r);
+    // The phase wraps at 2 pi; each step's advance is taken modulo 2 pi (a step never covers
+    // a whole cycle: a run's is about a twentieth of one at 30 frames/s).
+    double advance = 0;
+    for (long r = 1; r < n; ++r) {
+      const double d = out.phase[total + r] - out.phase[total + r - 1];
+      advance += d - 2 * kPi * std::floor(d / (2 * kPi));
+    }
+    out.cycle_rate.conservativeResize(total + n);
+    out.cycle_rate.segment(total, n).setConstant(advance / (2 * kPi * static_cast<double>(std::max(1L, n - 1))));
     total += n;
   }
   out.Y.resize(total, blocks.front().cols());

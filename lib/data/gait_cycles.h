@@ -17,6 +17,9 @@ struct GaitCycleSet {
   std::vector<std::string> names, activities;
   std::vector<long> lengths;               // rows per trial, in order
   Eigen::VectorXd phase;                   // per row, radians
+  // Per row: its trial's gait cycles per frame over the kept rows (the phase's mean advance
+  // over 2 pi), the cadence that tells walks from runs across people.
+  Eigen::VectorXd cycle_rate;
   std::vector<long> right_contacts, left_contacts;  // rows of Y
   std::vector<long> trial_of_row;          // index into names per row
 };

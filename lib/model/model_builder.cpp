@@ -156,11 +156,21 @@ ModelSpec ModelSpec::paper_figure(const std::string& kind) {
 namespace {
 bool uses_phase(Features features) { return features != Features::Pose; }
 
-void require_gait(const GaitKnowledge& gait, Index N, const std::string& who, bool transitions) {
+void require_gait(const GaitKnowledge& gait, Index N, const std::string& who, bool transitions,
+                  bool cycle_rate = false) {
   if (gait.empty()) throw Error("model: " + who + " needs the gait knowledge (phase and transition sets)");
   if (gait.phase.size() != N)
     throw Error("model: the gait phase has " + std::to_string(gait.phase.size()) + " entries, the data " +
                 std::to_string(N) + " rows");
+  if (cycle_rate) {
+    if (gait.cycle_rate.size() != N)
+      throw Error("model: " + who + " needs the cycle rate of every row: it has " +
+                  std::to_string(gait.cycle_rate.size()) + " entries, the data " + std::to_string(N) + " rows");
+    for (Index r = 0; r < N; ++r)
+      if (!(gait.cycle_rate[r] > 0) || !std::isfinite(gait.cycle_rate[r]))
+        throw Error("model: " + who + ": the cycle rate of row " + std::to_string(r) + " is " +
+                    std::to_string(gait.cycle_rate[r]) + " (gait cycles per frame must be > 0)");
+  }
   if (transitions) {
     if (gait.transitions.empty()) throw Error("model: " + who + " needs transition sets, none given");
     for (std::size_t s = 0; s < gait.transitions.size(); ++s) {
@@ -178,6 +188,25 @@ Eigen::MatrixXd phase_feature(const GaitKnowledge& gait, Features features) {
                                  : Eigen::MatrixXd(gait.phase.array().sin().matrix());
 }
 
+// Features::GaitStyle: (w log(cadence / its mean), cos phase, sin phase) per row. Cadence
+// tells walks from runs whoever moves (walks 0.87-0.91, runs 1.32-1.34 strides/s on CMU-35
+// and every generated subject: people of other leg lengths move at like Froude numbers, so
+// their cadences differ by the square root of their leg lengths' ratio, a few per cent), and
+// the poses do not: they differ more between people than between one person's walks and
+// runs. The phase makes a frame's neighbours the same moment of the cycle in trials of like
+// cadence. w = 2 puts walks and runs (log 1.5 = 0.41 apart) 0.8 apart, beyond the phase
+// spacing of 16 neighbours (about 0.5), so no neighbourhood joins a walk to a run, while
+// trials within 10-20 % of one cadence share neighbourhoods.
+constexpr double kGaitStyleCadenceWeight = 2.0;
+Eigen::MatrixXd gait_style_features(const GaitKnowledge& gait) {
+  const Eigen::ArrayXd log_rate = gait.cycle_rate.array().log();
+  Eigen::MatrixXd F(gait.phase.size(), 3);
+  F.col(0) = kGaitStyleCadenceWeight * (log_rate - log_rate.mean()).matrix();
+  F.col(1) = gait.phase.array().cos().matrix();
+  F.col(2) = gait.phase.array().sin().matrix();
+  return F;
+}
+
 void check_dim(int d, Index q, const std::string& who) {
   if (d < 0 || d >= q)
     throw Error("model: " + who + " names latent dimension " + std::to_string(d) + " of q = " + std::to_string(q));
@@ -191,10 +220,14 @@ constraints::BackConstraintSet dim_back_constraints(const ModelSpec& spec, const
   for (std::size_t i = 0; i < spec.dim_back_constraints.size(); ++i) {
     const auto& b = spec.dim_back_constraints[i];
     const std::string who = "back-constraint " + std::to_string(i);
-    if (uses_phase(b.features) || b.transitions) require_gait(gait, N, who, b.transitions);
+    if (uses_phase(b.features) || b.transitions)
+      require_gait(gait, N, who, b.transitions, b.features == Features::GaitStyle);
     std::vector<constraints::SimilarityTerm> terms;
     if (b.features == Features::Pose) {
       terms.push_back({Y, std::make_unique<covariance::Rbf>(Y.cols(), b.inverse_width)});
+    } else if (b.features == Features::GaitStyle) {
+      Eigen::MatrixXd F = gait_style_features(gait);
+      terms.push_back({F, std::make_unique<covariance::Rbf>(F.cols(), b.inverse_width)});
     } else {
       // The periodic similarity takes the phase itself and embeds it (cos or sin).
       const auto embedding = b.features == Features::CosPhase ? covariance::Periodic::Embedding::Cos
@@ -223,14 +256,17 @@ std::unique_ptr<LocallyLinearTerm> locally_linear_term(const ModelSpec& spec, co
   for (std::size_t i = 0; i < ll.dims.size(); ++i) {
     const auto& d = ll.dims[i];
     const std::string who = "locally linear prior on dimension " + std::to_string(d.dim);
-    if (uses_phase(d.features) || d.transitions) require_gait(gait, Y.rows(), who, d.transitions);
+    if (uses_phase(d.features) || d.transitions)
+      require_gait(gait, Y.rows(), who, d.transitions, d.features == Features::GaitStyle);
     priors::LocallyLinearOptions o;
     o.neighbours = ll.neighbours;
     o.regularisation = ll.regularisation;
     o.zeta = ll.zeta;
     if (d.transitions)
       for (const auto& s : gait.transitions) o.transition_sets.emplace_back(s.begin(), s.end());
-    const Eigen::MatrixXd F = d.features == Features::Pose ? Y : phase_feature(gait, d.features);
+    const Eigen::MatrixXd F = d.features == Features::Pose        ? Y
+                              : d.features == Features::GaitStyle ? gait_style_features(gait)
+                                                                  : phase_feature(gait, d.features);
     dims.push_back(d.dim);
     weights.push_back(priors::locally_linear_weights(F, o));
   }
@@ -241,12 +277,30 @@ std::unique_ptr<LocallyLinearTerm> locally_linear_term(const ModelSpec& spec, co
 void initialise_phase_dims(LatentVariableModel& m, const ModelSpec& spec, const GaitKnowledge& gait) {
   Eigen::MatrixXd X = m.X();
   bool changed = false;
+  const auto sd_of = [](const Eigen::VectorXd& v) {
+    const Eigen::VectorXd c = v.array() - v.mean();
+    return std::sqrt(c.squaredNorm() / std::max<Index>(1, c.size() - 1));
+  };
   const auto put = [&](int d, Features features) {
-    if (!uses_phase(features)) return;
-    require_gait(gait, X.rows(), "a " + to_string(features) + " latent dimension", false);
-    const Eigen::VectorXd c = X.col(d).array() - X.col(d).mean();
-    const double sd = std::max(1e-3, std::sqrt(c.squaredNorm() / std::max<Index>(1, c.size() - 1)));
-    X.col(d) = sd * phase_feature(gait, features);
+    if (features == Features::Pose) return;
+    const bool style = features == Features::GaitStyle;
+    require_gait(gait, X.rows(), "a " + to_string(features) + " latent dimension", false, style);
+    const double sd = std::max(1e-3, sd_of(X.col(d)));
+    if (style) {
+      // The style dimension starts along the cadence, walks at one end and runs at the other
+      // for every person: from PCA's column, which holds people apart as much as activities,
+      // the strong prior (sigma^2 = 1e-6) moves whole activities too stiffly to sort them
+      // (three generated subjects: walk-run gap 0.01, walks and runs mixed). The optimiser
+      // keeps about the gap it starts with, so the scale is chosen: a quarter of PCA's, which
+      // starts walks and runs about a cylinder's radius apart (0.57 on three generated
+      // subjects), inside the dynamics' length scale 1. At PCA's own scale they end 1.96
+      // apart, and Fig. 4's run -> walk crosses two length scales of empty latent space:
+      // the legs freeze (knee range 17 % of a walk's, against 56 % at a quarter).
+      const Eigen::VectorXd f = gait_style_features(gait).col(0);
+      X.col(d) = 0.25 * sd / std::max(1e-12, sd_of(f)) * (f.array() - f.mean()).matrix();
+    } else {
+      X.col(d) = sd * phase_feature(gait, features);
+    }
     changed = true;
   };
   for (const auto& b : spec.dim_back_constraints)

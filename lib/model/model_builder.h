@@ -29,6 +29,9 @@ struct BackConstraintSpec {
 struct GaitKnowledge {
   Eigen::VectorXd phase;                          // N, radians
   std::vector<std::vector<Index>> transitions;    // rows of Y per set
+  // N: gait cycles per frame of each row's trial (Features::GaitStyle needs it; may be empty
+  // otherwise).
+  Eigen::VectorXd cycle_rate;
   bool empty() const { return phase.size() == 0; }
 };
 

@@ -9,8 +9,10 @@ namespace {
 constexpr Names<Approximation, 2> kApproximations{{{Approximation::Fitc, "fitc"}, {Approximation::Full, "full"}}};
 constexpr Names<Initialisation, 2> kInitialisations{{{Initialisation::Pca, "pca"}, {Initialisation::Random, "random"}}};
 constexpr Names<Dynamics, 3> kDynamics{{{Dynamics::None, "none"}, {Dynamics::Gp, "gp"}, {Dynamics::GpFitc, "gp-fitc"}}};
-constexpr Names<Features, 3> kFeatures{
-    {{Features::Pose, "pose"}, {Features::CosPhase, "cos-phase"}, {Features::SinPhase, "sin-phase"}}};
+constexpr Names<Features, 4> kFeatures{{{Features::Pose, "pose"},
+                                        {Features::CosPhase, "cos-phase"},
+                                        {Features::SinPhase, "sin-phase"},
+                                        {Features::GaitStyle, "gait-style"}}};
 }  // namespace
 
 std::string to_string(Approximation a) { return name_of(kApproximations, a); }

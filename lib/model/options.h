@@ -16,8 +16,10 @@ enum class Initialisation { Pca, Random };
 // The GPDM prior (eq. 3) per activity: none, an exact dynamics GP, or a FITC one.
 enum class Dynamics { None, Gp, GpFitc };
 // What a per-dimension prior or back-constraint is defined on: the normalised poses Y
-// (Euclidean distance), cos(phase) (eq. 8, g^cos of section 6.1) or sin(phase) (eq. 9).
-enum class Features { Pose, CosPhase, SinPhase };
+// (Euclidean distance), cos(phase) (eq. 8, g^cos of section 6.1), sin(phase) (eq. 9), or
+// the gait style: the trial's cadence with the phase (GaitKnowledge::cycle_rate), which tells
+// walks from runs whoever moves (model_builder.cpp, gait_style_features).
+enum class Features { Pose, CosPhase, SinPhase, GaitStyle };
 // The back-constraint on every latent dimension (section 5): none, kernel regression with
 // an RBF on the normalised poses, or an MLP (BackConstraintSpec holds its parameter).
 enum class BackConstraintKind { None, Rbf, Mlp };
@@ -29,7 +31,7 @@ inline constexpr Names<BackConstraintKind, 3> kBackConstraintKinds{
 std::string to_string(Approximation a);  // "fitc" | "full"
 std::string to_string(Initialisation i); // "pca" | "random"
 std::string to_string(Dynamics d);       // "none" | "gp" | "gp-fitc"
-std::string to_string(Features f);       // "pose" | "cos-phase" | "sin-phase"
+std::string to_string(Features f);       // "pose" | "cos-phase" | "sin-phase" | "gait-style"
 std::string to_string(BackConstraintKind k);  // "none" | "rbf" | "mlp"
 
 // tclvm::Error "<where> '<text>': accepted a, b, ..." for any other text; where names the

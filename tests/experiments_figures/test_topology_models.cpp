@@ -54,6 +54,18 @@ std::unique_ptr<model::LatentVariableModel> build(compute::Backend& b, const std
                             t.gait);
 }
 
+// The model's whole objective against finite differences, every parameter named.
+void check_objective_gradient(model::LatentVariableModel& m) {
+  GradientCheckOptions o;
+  o.names = m.param_names();
+  o.relative_tolerance = 1e-4;
+  o.absolute_tolerance = 1e-6;
+  const auto r = check_gradient([&](const Eigen::VectorXd& th, Eigen::VectorXd* g) { return m.objective(th, g); },
+                                m.params(), o);
+  INFO(r.report(10));
+  CHECK(r.ok);
+}
+
 const model::LocallyLinearTerm* lle_term(const model::LatentVariableModel& m) {
   for (const auto& term : m.terms())
     if (auto* l = dynamic_cast<const model::LocallyLinearTerm*>(term.get())) return l;
@@ -118,14 +130,7 @@ TEST_CASE("the topology-with-transitions models have exact objective gradients",
   for (const char* kind : {"ll-topology-transitions", "bc-topology-transitions", "hybrid"}) {
     INFO(kind);
     auto m = build(*cpu, kind, t);
-    GradientCheckOptions o;
-    o.names = m->param_names();
-    o.relative_tolerance = 1e-4;
-    o.absolute_tolerance = 1e-6;
-    const auto r = check_gradient([&](const Eigen::VectorXd& th, Eigen::VectorXd* g) { return m->objective(th, g); },
-                                  m->params(), o);
-    INFO(r.report(10));
-    CHECK(r.ok);
+    check_objective_gradient(*m);
   }
 }
 
@@ -320,4 +325,44 @@ TEST_CASE("simulation with process noise: sampled steps spread with the dynamics
   // A bad noise kind names the accepted ones.
   so.noise = "thermal";
   CHECK_THROWS_WITH(infer::simulate_model(*m, so), Catch::Contains("predictive, process, free"));
+}
+
+// Several subjects (figures --subjects K): the hybrid's style prior on the gait style
+// (cadence and phase) instead of the poses, which tell people apart more than activities.
+TEST_CASE("the gait-style hybrid: cadence per trial, style starting walks apart from runs, exact gradient",
+          "[figures][builder][gait-style]") {
+  auto cpu = compute::make_backend("cpu");
+  Tiny t = tiny_gait(2, 2);
+  // One cycle per trial, heel strike to heel strike inclusive: its rows - 1 frames make about
+  // one cycle (the strikes fall between frames, so to within a frame's share of the phase).
+  long start = 0;
+  for (std::size_t i = 0; i < t.set.lengths.size(); start += t.set.lengths[i], ++i) {
+    CHECK(t.set.cycle_rate[start] == Approx(1.0 / double(t.set.lengths[i] - 1)).epsilon(0.02));
+    CHECK(t.set.cycle_rate[start + t.set.lengths[i] - 1] == t.set.cycle_rate[start]);
+  }
+  t.gait.cycle_rate = t.set.cycle_rate;
+  model::ModelSpec spec = model::ModelSpec::paper_figure("hybrid");
+  spec.locally_linear.dims.at(0).features = model::Features::GaitStyle;
+  auto m = model::build_model(*cpu, spec, t.norm.apply(t.set.Y),
+                              model::Normalisation{t.norm.bias.transpose(), t.norm.scale.transpose()}, t.sequences,
+                              t.gait);
+  // Runs have the higher cadence, so every run starts above every walk on the style axis.
+  double walk_max = -1e300, run_min = 1e300;
+  for (Index r = 0; r < m->X().rows(); ++r) {
+    if (t.set.activities[t.set.trial_of_row[r]] == "run")
+      run_min = std::min(run_min, m->X()(r, 0));
+    else
+      walk_max = std::max(walk_max, m->X()(r, 0));
+  }
+  CHECK(run_min > walk_max);
+  check_objective_gradient(*m);
+  // Without the cadence, or with an absurd one, the builder names what is wrong.
+  model::GaitKnowledge no_rate = t.gait;
+  no_rate.cycle_rate.resize(0);
+  CHECK_THROWS_WITH(model::build_model(*cpu, spec, t.norm.apply(t.set.Y), {}, t.sequences, no_rate),
+                    Catch::Contains("needs the cycle rate of every row"));
+  model::GaitKnowledge bad_rate = t.gait;
+  bad_rate.cycle_rate[3] = std::nan("");
+  CHECK_THROWS_WITH(model::build_model(*cpu, spec, t.norm.apply(t.set.Y), {}, t.sequences, bad_rate),
+                    Catch::Contains("the cycle rate of row 3"));
 }

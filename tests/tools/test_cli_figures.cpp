@@ -29,3 +29,37 @@ TEST_CASE("figures --figure 3 on the generated gait: every Fig. 4 and Fig. 5 cri
   CHECK_THAT(r.out, !Contains("[FAIL]"));
   CHECK_THAT(r.out, Contains("Fig. 4 criteria hold, Fig. 5 criteria hold"));
 }
+
+// Fig. 3's "different subjects": three generated people of different body proportions and
+// styles. With the style prior on the poses the style axis held them all at one point
+// (walk-run gap 0.0 within-activity SDs for every subject); on the gait style (cadence and
+// phase, the default for several subjects) every subject's runs lie well apart from its
+// walks, on the same side. Figs. 4-5's criteria are printed but not required here (they do
+// not all hold on several subjects: README).
+TEST_CASE("figures --figure 3 --subjects 3: the style axis holds every subject's walks apart from its runs",
+          "[cli][figures][subjects]") {
+  const auto out = tclvm::test::temp_dir("cli_figures_subjects").string();
+  const auto r = tclvm::test::run_program(
+      "env", {"-u", "TCLVM_DATA", std::string(TCLVM_DRIVERS_DIR) + "/figures", "--figure", "3", "--subjects", "3",
+              "--device", "cpu", "--out", out});
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  long subjects = 0;
+  for (auto p = r.out.find("  subject "); p != std::string::npos; p = r.out.find("  subject ", p + 1)) {
+    const auto line = r.out.substr(p, r.out.find('\n', p) - p);
+    const auto g = line.find(", gap ");
+    REQUIRE(g != std::string::npos);
+    INFO(line);
+    CHECK(std::stod(line.substr(g + 6)) >= 5.0);
+    ++subjects;
+  }
+  CHECK(subjects == 3);
+}
+
+TEST_CASE("figures --style names the accepted features", "[cli][figures]") {
+  const auto out = tclvm::test::temp_dir("cli_figures_style").string();
+  const auto r = tclvm::test::run_program(std::string(TCLVM_DRIVERS_DIR) + "/figures",
+                                          {"--figure", "3", "--style", "cos-phase", "--out", out});
+  CHECK(r.status == 1);
+  CHECK_THAT(r.err, Contains("--style 'cos-phase' (accepted: pose, gait-style)"));
+}
