@@ -32,7 +32,7 @@ TEST_CASE("figures --figure 3 on the generated gait: every Fig. 4 and Fig. 5 cri
 
 // Fig. 3's "different subjects": three generated people of different body proportions and
 // styles. With the style prior on the poses the style axis held them all at one point
-// (walk-run gap 0.0 within-activity SDs for every subject); on the gait style (cadence and
+// (runs - walks -0.3 to -0.8 within-activity SDs per subject); on the gait style (cadence and
 // phase, the default for several subjects) every subject's runs lie well apart from its
 // walks, on the same side. Figs. 4-5's criteria are printed but not required here (they do
 // not all hold on several subjects: README).
