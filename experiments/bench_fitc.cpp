@@ -283,10 +283,10 @@ int main(int argc, char** argv) {
               const auto a = Clock::now();
               const double c0 = cpu_seconds();
               const auto s = optimise::train(m, o);
-              std::printf("  N = %7ld  M = %3ld  trained %ld L-BFGS iterations (%s) in %.1f s wall, %.1f s CPU; "
+              std::printf("  N = %7ld  M = %3ld  trained %ld L-BFGS iterations (%s: %s) in %.1f s wall, %.1f s CPU; "
                           "peak memory with the optimiser %7.1f MiB\n",
-                          N, M, s.iterations, s.termination.c_str(), std::chrono::duration<double>(Clock::now() - a).count(),
-                          cpu_seconds() - c0, peak_rss_mib());
+                          N, M, s.iterations, s.termination.c_str(), s.message.c_str(),
+                          std::chrono::duration<double>(Clock::now() - a).count(), cpu_seconds() - c0, peak_rss_mib());
             }
           } catch (const std::exception& e) {
             std::printf("  N = %7ld  M = %3ld  failed: %s\n", N, M, e.what());

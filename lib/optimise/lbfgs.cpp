@@ -210,6 +210,13 @@ Summary minimise_lbfgs(const Function& f, Eigen::VectorXd& x, const LbfgsOptions
                        const Callbacks& callbacks, long start_iteration) {
   options.validate();
   if (x.size() == 0) throw Error("minimise_lbfgs: empty parameter vector");
+  if (x.size() > kMaxLbfgsParameters)
+    throw Error("minimise_lbfgs: " + std::to_string(x.size()) + " parameters exceed the " +
+                std::to_string(kMaxLbfgsParameters) +
+                " that NLopt's L-BFGS (Luksan's PLIS) can take: its restart counter, 999 times the parameter count, "
+                "is an int and overflows, and the run then stops with FAILURE after its first evaluation (a GP-LVM "
+                "with q = 3 passes it at about N = 716,500 rows; splitting the rows over MPI ranks does not help: rank 0's "
+                "optimiser holds every latent point)");
   if (options.max_iterations > std::numeric_limits<int>::max())
     throw Error("minimise_lbfgs: max_iterations " + std::to_string(options.max_iterations) +
                 " exceeds NLopt's limit of " + std::to_string(std::numeric_limits<int>::max()) + " evaluations");

@@ -107,10 +107,16 @@ std::string nlopt_result_name(int code);
 
 using Function = std::function<double(const Eigen::VectorXd& x, Eigen::VectorXd& grad)>;
 
+// The most parameters NLopt's L-BFGS (Luksan's PLIS, NLopt 2.7) handles: it starts its
+// restart counter at -(999 n) in an int, which overflows beyond this, and then gives up
+// (FAILURE) after the first evaluation. minimise_lbfgs refuses more, saying so.
+constexpr Eigen::Index kMaxLbfgsParameters = 2147483647 / 999;
+
 // Minimises f from x (overwritten by the best point found). start_iteration is the number
 // of evaluations already done (from a checkpoint). A tclvm::Error thrown by f (e.g. a
 // NumericalError) stops the run; the summary says so and x holds the best point before it.
 // Non-finite values or gradients are turned into a NumericalError naming the iteration.
+// Throws tclvm::Error for more than kMaxLbfgsParameters parameters.
 Summary minimise_lbfgs(const Function& f, Eigen::VectorXd& x, const LbfgsOptions& options,
                        const Callbacks& callbacks = {}, long start_iteration = 0);
 

@@ -132,3 +132,27 @@ TEST_CASE("arguments NLopt cannot take are refused before it runs", "[optimise][
   bad.memory = 0;
   CHECK_THROWS_WITH(minimise_lbfgs(f, x, bad), Contains("memory"));
 }
+
+// NLopt's L-BFGS overflows an int counter past kMaxLbfgsParameters (lbfgs.h) and stops after
+// one evaluation with FAILURE, as a GP-LVM with 10^6 rows did (3 x 10^6 latent values):
+// refused with the reason, while the largest size it handles trains.
+TEST_CASE("more parameters than NLopt's L-BFGS handles are refused naming the limit, and the limit itself trains",
+          "[optimise][failures]") {
+  const auto quadratic = [](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+    const Eigen::ArrayXd c = 1.0 + Eigen::ArrayXd::LinSpaced(x.size(), 0, 1);
+    g = (2 * c * x.array()).matrix();
+    return (c * x.array().square()).sum();
+  };
+  LbfgsOptions o = quiet(4);
+  o.memory = 1;  // NLopt's work arrays then hold 8 vectors of the 2.1 million
+  Eigen::VectorXd too_many = Eigen::VectorXd::Ones(kMaxLbfgsParameters + 1);
+  CHECK_THROWS_WITH(minimise_lbfgs(quadratic, too_many, o),
+                    Contains(std::to_string(kMaxLbfgsParameters + 1) + " parameters exceed the " +
+                             std::to_string(kMaxLbfgsParameters)) && Contains("overflows"));
+  Eigen::VectorXd at_limit = Eigen::VectorXd::Ones(kMaxLbfgsParameters);
+  const double f0 = (1.0 + Eigen::ArrayXd::LinSpaced(at_limit.size(), 0, 1)).sum();
+  const Summary s = minimise_lbfgs(quadratic, at_limit, o);
+  CHECK(s.termination == "MAXEVAL_REACHED");
+  CHECK(s.iterations == 4);
+  CHECK(s.final_objective < 0.5 * f0);
+}
