@@ -8,6 +8,7 @@
 #include "mocap/bvh.h"
 #include "mocap/motion.h"
 #include "mocap/skeleton.h"
+#include "mocap/text.h"
 #include "motion_input.h"
 #include "util/error.h"
 
@@ -29,7 +30,7 @@ int run_export(const Args& args) {
   if (!vm) return 0;  // --help
   if (amc.empty()) throw Error("--amc is required (the motion to export)");
   if (bvh.empty()) throw Error("--bvh is required (the file to write)");
-  if (!(scale > 0) || !std::isfinite(scale)) throw Error("--scale " + std::to_string(scale) + ": must be > 0 (and finite)");
+  if (!(scale > 0) || !std::isfinite(scale)) throw Error("--scale " + mocap::text::format_double(scale) + ": must be > 0 (and finite)");
   check_fps_flag(fps);
   const auto asf_path = skeleton_for_amc(amc, asf);
   const mocap::Skeleton s = mocap::read_asf(asf_path);

@@ -11,6 +11,7 @@
 #include "flag_checks.h"
 #include "mocap/motion.h"
 #include "mocap/skeleton.h"
+#include "mocap/text.h"
 #include "motion_input.h"
 #include "synth/gait.h"
 #include "util/error.h"
@@ -73,9 +74,9 @@ int run_generate(const Args& args) {
   check_flag_range("walks", o.walk_trials, 0, 99);
   check_flag_range("runs", o.run_trials, 0, 99);
   if (o.walk_trials + o.run_trials == 0) throw Error("--walks 0 --runs 0: at least one trial is needed");
-  if (!(o.noise_degrees >= 0 && o.noise_degrees <= 5)) throw Error("--noise " + std::to_string(o.noise_degrees) + ": must be in [0, 5] degrees");
+  if (!(o.noise_degrees >= 0 && o.noise_degrees <= 5)) throw Error("--noise " + mocap::text::format_double(o.noise_degrees) + ": must be in [0, 5] degrees");
   if (!(o.frames_per_second >= 10 && o.frames_per_second <= 240))
-    throw Error("--fps " + std::to_string(o.frames_per_second) + ": must be in [10, 240]");
+    throw Error("--fps " + mocap::text::format_double(o.frames_per_second) + ": must be in [10, 240]");
   // CMU-35 trial numbers: walks 01-16, 28-34 (the last generated walk, 125 frames, is
   // 29, the protocol's test trial), runs 17-26.
   std::vector<int> numbers;

@@ -11,6 +11,7 @@
 #include "compute/make_backend.h"
 #include "data/simulated_motion.h"
 #include "infer/model_simulation.h"
+#include "mocap/text.h"
 #include "model/latent_variable_model.h"
 #include "motion_input.h"
 #include "util/error.h"
@@ -72,7 +73,7 @@ int run_simulate(const Args& args) {
   if (steps < 1 || steps > 10'000'000) throw Error("--steps " + std::to_string(steps) + ": must be >= 1 and at most 10000000");
   if (start < 0) throw Error("--transition-start " + std::to_string(start) + ": must be >= 0");
   if (length < 0) throw Error("--transition-length " + std::to_string(length) + ": must be >= 0");
-  if (!(fps > 0) || !std::isfinite(fps)) throw Error("--fps " + std::to_string(fps) + ": must be > 0 and finite");
+  if (!(fps > 0) || !std::isfinite(fps)) throw Error("--fps " + mocap::text::format_double(fps) + ": must be > 0 and finite");
   if (noise != "predictive" && noise != "process" && noise != "free")
     throw Error("--noise '" + noise + "' (accepted: predictive, process, free)");
   auto backend = compute::make_backend(device);

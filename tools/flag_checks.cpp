@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "mocap/text.h"
 #include "util/error.h"
 
 namespace tclvm::cli {
@@ -15,7 +16,7 @@ void check_flag_range(const std::string& flag, long value, long lo, long hi, con
 void check_fps_flag(double fps) {
   if (fps == 0) return;
   if (!(fps > 0 && fps <= kMaxFramesPerSecond) || !std::isfinite(fps))
-    throw Error("--fps " + std::to_string(fps) + ": must be > 0 and finite, at most " +
+    throw Error("--fps " + mocap::text::format_double(fps) + ": must be > 0 and finite, at most " +
                 std::to_string(static_cast<long>(kMaxFramesPerSecond)) + " (or 0 for the file's or folder's rate)");
 }
 

@@ -7,6 +7,7 @@
 
 #include "compute/make_backend.h"
 #include "covariance/registry.h"
+#include "mocap/text.h"
 #include "util/error.h"
 
 namespace po = boost::program_options;
@@ -86,7 +87,7 @@ void check_resume_flags(const TrainFlags& f, const model::LatentVariableModel& m
     contradicts("inducing", std::to_string(cfg.inducing), std::to_string(c.inducing));
   contradicts("init", cfg.init, model::to_string(c.init));
   contradicts("seed", std::to_string(cfg.seed), std::to_string(c.seed));
-  contradicts("beta", std::to_string(cfg.beta), std::to_string(c.mapping.beta));
+  contradicts("beta", mocap::text::format_double(cfg.beta), mocap::text::format_double(c.mapping.beta));
   if (cfg.free_inducing && c.tie_inducing)
     throw Error("--free-inducing contradicts the model being resumed (" + file + " has tied inducing points)");
   if (cfg.no_hyperprior && c.mapping.hyperprior)

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "data/normalisation.h"
+#include "mocap/text.h"
 #include "priors/gpdm_prior.h"
 #include "model/kernel_spec.h"
 #include "model/options.h"
@@ -34,7 +35,7 @@ void TrainConfig::validate(bool activity_labels) const {
   // The noise precision of data normalised to unit variance: outside [1e-8, 1e8] the noise
   // variance is absurd and exp(log beta) overflows during training (1e-300 ended at inf).
   if (!(beta >= 1e-8 && beta <= 1e8))
-    throw Error("--beta " + std::to_string(beta) + ": must be in [1e-8, 1e8] (noise precision of unit-variance data)");
+    throw Error("--beta " + mocap::text::format_double(beta) + ": must be in [1e-8, 1e8] (noise precision of unit-variance data)");
   if (seed < 0 || seed > static_cast<long long>(std::numeric_limits<unsigned>::max()))
     throw Error("--seed " + std::to_string(seed) + ": must be in [0, " +
                 std::to_string(std::numeric_limits<unsigned>::max()) + "]");
