@@ -62,8 +62,17 @@ if(TCLVM_TESTS)
   # (tests/python/install). It builds the library again through scikit-build-core: seconds
   # when this tree is built through ccache (then it runs by default), a full build without
   # it (then only when asked: TCLVM_PIP_INSTALL_TEST=1 ctest -L install).
-  add_test(NAME python_pip_install
-           COMMAND bash "${PROJECT_SOURCE_DIR}/tests/python/install/pip_install.sh" "${PROJECT_SOURCE_DIR}"
-                   "${PROJECT_BINARY_DIR}" "${Python3_EXECUTABLE}")
+  # In a sanitized build the wheel would still be built without the sanitizers (pyproject.toml
+  # configures a Release build), so the test would check nothing they see, at the cost of a
+  # second build of the library: skipped there, saying so.
+  if(TCLVM_SANITIZE)
+    add_test(NAME python_pip_install COMMAND ${CMAKE_COMMAND} -E echo
+             "TCLVM_TEST_SKIPPED: pip install . builds an uninstrumented Release wheel; run it in a normal build")
+    set_tests_properties(python_pip_install PROPERTIES SKIP_REGULAR_EXPRESSION "TCLVM_TEST_SKIPPED")
+  else()
+    add_test(NAME python_pip_install
+             COMMAND bash "${PROJECT_SOURCE_DIR}/tests/python/install/pip_install.sh" "${PROJECT_SOURCE_DIR}"
+                     "${PROJECT_BINARY_DIR}" "${Python3_EXECUTABLE}")
+  endif()
   set_tests_properties(python_pip_install PROPERTIES LABELS install SKIP_RETURN_CODE 77 TIMEOUT 3600)
 endif()

@@ -4,7 +4,7 @@
 # library, test and tool instrumented), then runs ctest there. A sanitizer report fails its
 # test: ASan stops at the first bad access, UBSan is built without recovery, and a leak
 # (LeakSanitizer, at each process's exit) makes the exit code non-zero. No report is
-# suppressed: PoCL (the OpenCL tests) ran without one.
+# suppressed but PoCL's own leaks in its kernel compiler (scripts/lsan.supp says which and why).
 # Extra arguments go to ctest (e.g. -R mocap for one area).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -19,6 +19,7 @@ cmake --build "$build" -j "$jobs"
 # Tests inherit these, and so do the tclvm processes they start.
 export ASAN_OPTIONS="detect_leaks=1:check_initialization_order=1:strict_init_order=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0"
 export TCLVM_REQUIRE_OPENCL=${TCLVM_REQUIRE_OPENCL:-1}
 cd "$build"
 start=$(date +%s)

@@ -82,8 +82,16 @@ if(TCLVM_MPI)
   endforeach()
   string(REPLACE ";" " " mpirun_words "${mpirun}")  # one argument, split by the script
   add_test(NAME mpi_train_cli COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/mpi/train_cli.sh" $<TARGET_FILE:tclvm> "${mpirun_words}")
+  set(mpi_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 TCLVM_DEVICE=cpu)
+  if(TCLVM_SANITIZE)
+    # Every rank reports ~120 kB kept by Open MPI at exit (ompi_op_base_op_select among the
+    # frames it can name; most frames lie in MCA components unloaded at MPI_Finalize, which
+    # LeakSanitizer cannot name, so no suppression can match them), none from tclvm's frames.
+    # Leaks are not checked in these processes; memory errors and UB still are.
+    list(APPEND mpi_env "ASAN_OPTIONS=detect_leaks=0")
+  endif()
   set_tests_properties(${mpi_tests} PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "TCLVM_TEST_SKIPPED"
-    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;TCLVM_DEVICE=cpu")
+    ENVIRONMENT "${mpi_env}")
 else()
   foreach(t IN LISTS mpi_tests)
     add_test(NAME ${t} COMMAND ${CMAKE_COMMAND} -E echo "TCLVM_TEST_SKIPPED: built without MPI (TCLVM_MPI off, or CMake found no MPI)")
