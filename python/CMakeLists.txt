@@ -46,9 +46,16 @@ if(TCLVM_TESTS)
     # The interpreter is not instrumented, so the ASan runtime must come first for the
     # instrumented extension to load (LD_PRELOAD); Python frees little at exit by design,
     # so leaks are not checked in these processes (memory errors and UB still are).
-    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
-                    OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
-    list(APPEND python_test_env "LD_PRELOAD=${asan_runtime}" "ASAN_OPTIONS=detect_leaks=0")
+    # libstdc++ is preloaded too: the interpreter does not link it, so when ASan starts it
+    # finds no __cxa_throw to intercept, and the first C++ exception the extension threw
+    # (every refused input) aborted the test with "CHECK failed ... real___cxa_throw".
+    foreach(lib asan stdc++)
+      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=lib${lib}.so
+                      OUTPUT_VARIABLE runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+      list(APPEND preload "${runtime}")
+    endforeach()
+    list(JOIN preload ":" preload)
+    list(APPEND python_test_env "LD_PRELOAD=${preload}" "ASAN_OPTIONS=detect_leaks=0")
   endif()
   foreach(t IN LISTS python_tests)
     get_filename_component(name "${t}" NAME_WE)
