@@ -3,11 +3,10 @@
 // wrong shapes, procedures and activities are errors that name them.
 #include <catch2/catch.hpp>
 
-#include "compute/cpu/cpu_backend.h"
-#include "compute/make_backend.h"
 #include "infer/model_reconstruction.h"
 #include "optimise/train.h"
 #include "optimise/train_config.h"
+#include "support/backends.h"
 #include "util/error.h"
 
 using namespace tclvm;
@@ -27,51 +26,74 @@ Eigen::MatrixXd loops(Eigen::Index n) {
   }
   return Y;
 }
+
+// The model every backend trains: the per-frame procedure's candidates are its inducing
+// points, here one every other frame of the loop. With 15 (one every 4 frames) frame 11's best
+// candidate scored 237 against -10.7 at its own latent point, and from that far a start the
+// first line search either fell into the data's basin or out of the data, where the mean is
+// the bias and the variance the kernel's (a local optimum at 20.6): which one, the last bits
+// of the gradient chose (per-frame error 1.0 or 46.8 against the bound 18.4, and 140 or 160
+// training iterations broke the CPU reference as well). With 30 every start lies in its
+// frame's basin: error about 1 on every backend, at 140 to 300 iterations alike.
+std::unique_ptr<model::LatentVariableModel> trained_loops_model(compute::Backend& backend, const Eigen::MatrixXd& Y) {
+  optimise::TrainConfig c;
+  c.latent_dim = 2;
+  c.inducing = 30;
+  c.iterations = 150;
+  c.dynamics = "gp";
+  auto m = c.build(backend, Y, {30, 30}, {"walk", "walk"});
+  optimise::TrainOptions o = c.train_options("");
+  o.lbfgs.stop_on_signal = false;
+  // One NLopt run: at 150 iterations on 60 frames the model depends on where L-BFGS
+  // restarts, and this test is about reconstruction, not training.
+  o.lbfgs.segment_length = 0;
+  optimise::train(*m, o);
+  return m;
+}
 }  // namespace
 
 TEST_CASE("reconstruct_with_model fills the missing entries in original units", "[infer][reconstruct]") {
-  // The CPU backend without its FITC row passes, as this test was calibrated: their last bits
-  // take 150 L-BFGS iterations elsewhere (per-frame error 64.9 against the threshold 18.4).
-  auto backend = std::make_unique<compute::CpuBackend>(compute::CpuFitcOptions{false, 256});
-  optimise::TrainConfig c;
-  c.latent_dim = 2;
-  c.inducing = 15;
-  c.iterations = 150;
-  c.dynamics = "gp";
+  // The CPU reference (unfused FITC stages), the CPU row passes and OpenCL differ in the
+  // last bits of every gradient; the reconstruction must not care.
+  std::vector<std::pair<std::string, compute::Backend*>> backends = {
+      {"cpu (unfused stages)", &test::unfused_cpu_backend()}, {"cpu (row passes)", &test::cpu_backend()}};
+  if (compute::Backend* cl = test::opencl_backend()) backends.emplace_back("opencl", cl);
   const Eigen::MatrixXd Y = loops(30);
-  auto m = c.build(*backend, Y, {30, 30}, {"walk", "walk"});
-  optimise::TrainOptions o = c.train_options("");
-  o.lbfgs.stop_on_signal = false;
-  // One NLopt run, as this test was calibrated with: at 150 iterations on 60 frames the
-  // model's quality depends on where L-BFGS restarts (segments of 100: objective -771,
-  // none: -816, of 50: -828), and this test is about reconstruction, not training.
-  o.lbfgs.segment_length = 0;
-  optimise::train(*m, o);
-
   const Eigen::MatrixXd test = Y.topRows(12);
   infer::Observed obs = infer::Observed::missing_columns(12, 8, {1, 5}, 4);
-  for (const std::string procedure : {"authors", "per-frame", "sequence"}) {
-    infer::ModelReconstructionOptions ro;
-    ro.procedure = infer::parse_procedure(procedure, "procedure");
-    CHECK(infer::to_string(ro.procedure) == procedure);
-    const infer::ModelReconstruction mr = infer::reconstruct_with_model(*m, test, obs, ro);
-    const infer::Reconstruction& r = mr.result;
-    CHECK(mr.activity == (procedure == "per-frame" ? "" : "walk"));
-    REQUIRE(r.Y.rows() == 12);
-    CHECK(r.X.cols() == 2);
-    double err = 0, mean_err = 0;
-    for (Eigen::Index t = 0; t < 12; ++t)
-      for (Eigen::Index d = 0; d < 8; ++d) {
-        if (obs.mask(t, d)) {
-          CHECK(r.Y(t, d) == test(t, d));
-        } else {
-          err += std::abs(r.Y(t, d) - test(t, d));
-          mean_err += std::abs(Y.col(d).mean() - test(t, d));
+  for (const auto& [backend_name, backend] : backends) {
+    const auto m = trained_loops_model(*backend, Y);
+    for (const std::string procedure : {"authors", "per-frame", "sequence"}) {
+      INFO(backend_name << ", " << procedure);
+      infer::ModelReconstructionOptions ro;
+      ro.procedure = infer::parse_procedure(procedure, "procedure");
+      CHECK(infer::to_string(ro.procedure) == procedure);
+      const infer::ModelReconstruction mr = infer::reconstruct_with_model(*m, test, obs, ro);
+      const infer::Reconstruction& r = mr.result;
+      CHECK(mr.activity == (procedure == "per-frame" ? "" : "walk"));
+      REQUIRE(r.Y.rows() == 12);
+      CHECK(r.X.cols() == 2);
+      double err = 0, mean_err = 0;
+      for (Eigen::Index t = 0; t < 12; ++t)
+        for (Eigen::Index d = 0; d < 8; ++d) {
+          if (obs.mask(t, d)) {
+            CHECK(r.Y(t, d) == test(t, d));
+          } else {
+            err += std::abs(r.Y(t, d) - test(t, d));
+            mean_err += std::abs(Y.col(d).mean() - test(t, d));
+          }
         }
-      }
-    INFO(procedure << ": error " << err << " vs the column means' " << mean_err);
-    CHECK(err < 0.5 * mean_err);
+      INFO("error " << err << " vs the column means' " << mean_err);
+      CHECK(err < 0.5 * mean_err);
+    }
   }
+}
+
+TEST_CASE("reconstruct_with_model refuses wrong shapes, procedures and activities", "[infer][reconstruct]") {
+  const Eigen::MatrixXd Y = loops(30);
+  const auto m = trained_loops_model(test::cpu_backend(), Y);
+  const Eigen::MatrixXd test = Y.topRows(12);
+  infer::Observed obs = infer::Observed::missing_columns(12, 8, {1, 5}, 4);
   infer::ModelReconstructionOptions bad;
   CHECK_THROWS_WITH(infer::reconstruct_with_model(*m, Eigen::MatrixXd::Zero(3, 7), obs, bad),
                     Contains("the data has 7 columns, the model 8"));
