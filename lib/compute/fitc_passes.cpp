@@ -46,20 +46,34 @@ void FitcPassShape::check_outputs(const Eigen::MatrixXd& Y) const {
                 ", expected " + std::to_string(N) + "x" + std::to_string(D));
 }
 
-void FitcPassShape::check_statistics(const DeviceMatrix& X, const DeviceMatrix& Z, const FitcCrossForm& k,
-                                     const Eigen::MatrixXd& Linv, const DeviceMatrix& dKff) const {
-  if (X.rows() != N || X.cols() != q || Z.rows() != M || Z.cols() != q || Linv.rows() != M || Linv.cols() != M ||
-      k.w.size() != q || dKff.rows() != N)
+void FitcPassShape::check_statistics(const FitcStatisticsArgs& a) const {
+  if (a.X.rows() != N || a.X.cols() != q || a.Z.rows() != M || a.Z.cols() != q || a.Linv.rows() != M ||
+      a.Linv.cols() != M || a.k.w.size() != q || a.dKff.rows() != N)
     throw Error("fused FITC statistics: shapes do not match the passes (" + dims(*this) + ")");
 }
 
-void FitcPassShape::check_gradient(const Eigen::MatrixXd& Ainv, const Eigen::MatrixXd& c,
-                                   const Eigen::MatrixXd& Valpha, const DeviceMatrix& dX, const DeviceMatrix& g,
-                                   const DeviceMatrix* dY) const {
-  if (Ainv.rows() != M || Ainv.cols() != M || c.rows() != M || c.cols() != D || Valpha.rows() != M ||
-      Valpha.cols() != D || dX.rows() != N || dX.cols() != q || g.rows() != N ||
-      (dY && (dY->rows() != N || dY->cols() != D)))
+void FitcPassShape::check_gradient(const FitcGradientArgs& a) const {
+  if (a.Ainv.rows() != M || a.Ainv.cols() != M || a.c.rows() != M || a.c.cols() != D || a.Valpha.rows() != M ||
+      a.Valpha.cols() != D || a.dX.rows() != N || a.dX.cols() != q || a.g.rows() != N ||
+      (a.dY && (a.dY->rows() != N || a.dY->cols() != D)))
     throw Error("fused FITC gradient: shapes do not match the passes (" + dims(*this) + ")");
+}
+
+void FitcPasses::set_outputs(const Eigen::MatrixXd& Y) {
+  shape_.check_outputs(Y);
+  do_set_outputs(Y);
+}
+
+FitcPassStatistics FitcPasses::statistics(const FitcStatisticsArgs& a) {
+  shape_.check_statistics(a);
+  last_.emplace(a);
+  return do_statistics(a);
+}
+
+FitcPassGradient FitcPasses::gradient(const FitcGradientArgs& a) {
+  if (!last_) throw Error("fused FITC gradient: run statistics() first");
+  shape_.check_gradient(a);
+  return do_gradient(*last_, a);
 }
 
 }  // namespace tclvm::compute

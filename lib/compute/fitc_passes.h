@@ -53,32 +53,61 @@ struct FitcTuningWords {
 };
 FitcTuningWords fitc_tuning_words();
 
+// The statistics pass's arguments: X (N x q), Z (M x q) and dKff = diag K_ff (N x 1) on the
+// passes' backend, the cross form k, Linv = L_uu^-1 (M x M, lower, host) and the noise
+// 1/beta. The gradient pass continues the same evaluation from them, so they must outlive it.
+struct FitcStatisticsArgs {
+  const DeviceMatrix& X;
+  const DeviceMatrix& Z;
+  const DeviceMatrix& dKff;
+  const FitcCrossForm& k;
+  const Eigen::MatrixXd& Linv;
+  double inv_beta;
+};
+
+// The gradient pass's host factors A^-1 (M x M), c = A^-1 VLY and Valpha = V alpha (M x D),
+// and its outputs: it ACCUMULATES dX (N x q) through K_uf, writes g (N x 1) and, when dY is
+// non-null, dY = C^-1 Y (N x D).
+struct FitcGradientArgs {
+  const Eigen::MatrixXd& Ainv;
+  const Eigen::MatrixXd& c;
+  const Eigen::MatrixXd& Valpha;
+  DeviceMatrix& dX;
+  DeviceMatrix& g;
+  DeviceMatrix* dY;
+};
+
 // The shapes one set of passes is made for, and the checks of their calls' arguments
-// (tclvm::Error naming the call and the shapes), shared by the backends' passes.
+// (tclvm::Error naming the call and the shapes).
 struct FitcPassShape {
   Index N, D, M, q;
   void check_outputs(const Eigen::MatrixXd& Y) const;
-  void check_statistics(const DeviceMatrix& X, const DeviceMatrix& Z, const FitcCrossForm& k,
-                        const Eigen::MatrixXd& Linv, const DeviceMatrix& dKff) const;
-  void check_gradient(const Eigen::MatrixXd& Ainv, const Eigen::MatrixXd& c, const Eigen::MatrixXd& Valpha,
-                      const DeviceMatrix& dX, const DeviceMatrix& g, const DeviceMatrix* dY) const;
+  void check_statistics(const FitcStatisticsArgs& a) const;
+  void check_gradient(const FitcGradientArgs& a) const;
 };
 
+// Check once at the boundary (as covariance.h does): the public calls check their arguments
+// against the shape and keep the statistics call for the gradient pass; a backend's passes
+// implement the protected do_*, which check nothing.
 class FitcPasses {
  public:
   virtual ~FitcPasses() = default;
   // The outputs Y (N x D) are the passes' own copy; set_outputs replaces them (same shape).
-  virtual void set_outputs(const Eigen::MatrixXd& Y) = 0;
-  // X (N x q), Z (M x q) and dKff = diag K_ff (N x 1) on this backend; Linv = L_uu^-1.
-  // Keeps what the gradient pass needs of this call.
-  virtual FitcPassStatistics statistics(const DeviceMatrix& X, const DeviceMatrix& Z, const FitcCrossForm& k,
-                                        const Eigen::MatrixXd& Linv, const DeviceMatrix& dKff, double inv_beta) = 0;
-  // After statistics() at the same parameters, with A^-1 (M x M), c = A^-1 VLY and
-  // Valpha = V alpha (M x D): ACCUMULATES dX (N x q) through K_uf, writes g (N x 1) and,
-  // when dY is non-null, dY = C^-1 Y (N x D).
-  virtual FitcPassGradient gradient(const Eigen::MatrixXd& Ainv, const Eigen::MatrixXd& c,
-                                    const Eigen::MatrixXd& Valpha, DeviceMatrix& dX, DeviceMatrix& g,
-                                    DeviceMatrix* dY) = 0;
+  void set_outputs(const Eigen::MatrixXd& Y);
+  FitcPassStatistics statistics(const FitcStatisticsArgs& a);
+  // After statistics() at the same parameters.
+  FitcPassGradient gradient(const FitcGradientArgs& a);
+
+ protected:
+  explicit FitcPasses(const FitcPassShape& shape) : shape_(shape) {}
+  virtual void do_set_outputs(const Eigen::MatrixXd& Y) = 0;
+  virtual FitcPassStatistics do_statistics(const FitcStatisticsArgs& a) = 0;
+  // s: the statistics call this gradient pass continues.
+  virtual FitcPassGradient do_gradient(const FitcStatisticsArgs& s, const FitcGradientArgs& a) = 0;
+  const FitcPassShape shape_;
+
+ private:
+  std::optional<FitcStatisticsArgs> last_;
 };
 
 }  // namespace tclvm::compute

@@ -237,7 +237,7 @@ FitcStatistics FitcLikelihood::fused_statistics(const DeviceMatrix& X, const Dev
                                                 double beta) {
   k.diag(backend_, X, dKff_d_);
   const compute::FitcPassStatistics r =
-      passes_->statistics(X, Z, fused_kernel_->form(), inducing_.Linv, dKff_d_, 1.0 / beta);
+      passes_->statistics({X, Z, dKff_d_, fused_kernel_->form(), inducing_.Linv, 1.0 / beta});
   if (!(r.min_lambda > 0)) {
     std::ostringstream s;
     s << "FITC Lambda[" << r.min_row << "] = " << r.min_lambda << " <= 0 (1/beta " << 1 / beta << ")";
@@ -260,7 +260,7 @@ FitcGradientSums FitcLikelihood::fused_gradient(const DeviceMatrix& X, const Cov
   if (grad.dY && dY_d_.empty()) dY_d_ = b.allocate(Y_.rows(), Y_.cols());  // once
   if (!grad.dX) b.fill(0, dXs_d_);
   const compute::FitcPassGradient r =
-      passes_->gradient(f.Ainv, f.c, f.Valpha, grad.dX ? *grad.dX : dXs_d_, g_d_, grad.dY ? &dY_d_ : nullptr);
+      passes_->gradient({f.Ainv, f.c, f.Valpha, grad.dX ? *grad.dX : dXs_d_, g_d_, grad.dY ? &dY_d_ : nullptr});
   if (grad.dY) *grad.dY = b.download(dY_d_);
   if (grad.dZ) {
     b.write(r.dZ, dZs_d_);

@@ -11,15 +11,14 @@
 namespace tclvm::compute {
 
 CpuFitcPasses::CpuFitcPasses(CpuBackend& b, const Eigen::MatrixXd& Y, Index M, Index q, Index rows)
-    : b_(b), shape_{Y.rows(), Y.cols(), M, q}, rows_(std::max<Index>(1, rows)) {
+    : FitcPasses({Y.rows(), Y.cols(), M, q}), b_(b), rows_(std::max<Index>(1, rows)) {
   const Index R = std::min(rows_, std::max<Index>(Y.rows(), 1));
   for (Eigen::MatrixXd* m : {&K_, &V_, &U_, &G_}) m->resize(R, M);
   alpha_.resize(R, Y.cols());
   set_outputs(Y);
 }
 
-void CpuFitcPasses::set_outputs(const Eigen::MatrixXd& Y) {
-  shape_.check_outputs(Y);
+void CpuFitcPasses::do_set_outputs(const Eigen::MatrixXd& Y) {
   Y_ = Y;
   yy_ = Y.rowwise().squaredNorm();
 }
@@ -27,27 +26,23 @@ void CpuFitcPasses::set_outputs(const Eigen::MatrixXd& Y) {
 // The rows [r0, r0 + R) as fitc_cross8 and fitc_matvec8 (shape 1) of fitc_common.cl make
 // them, then lambda as both kernels do: K = the squared-exponential part of K_fu,
 // V^T = (K + bias) L_uu^-T = K L_uu^-T + bias s^T, lambda_r = diag K_ff(r) - |v_r|^2 + 1/beta.
-void CpuFitcPasses::cross_block(Index r0, Index R) {
-  const auto x = b_.host(*X_, "fitc passes", "X").middleRows(r0, R);
-  const Eigen::MatrixXd& z = b_.host(*Z_, "fitc passes", "Z");
+void CpuFitcPasses::cross_block(const FitcStatisticsArgs& s, Index r0, Index R) {
+  const auto x = b_.host(s.X, "fitc passes", "X").middleRows(r0, R);
+  const Eigen::MatrixXd& z = b_.host(s.Z, "fitc passes", "Z");
   auto K = K_.topRows(R);
   auto V = V_.topRows(R);
-  for (Index j = 0; j < shape_.M; ++j) cpu_sqexp::cross_column(x, z, j, form_.w, form_.variance, r2_, K.col(j));
-  V.noalias() = K * Linv_.transpose().triangularView<Eigen::Upper>();
+  for (Index j = 0; j < shape_.M; ++j) cpu_sqexp::cross_column(x, z, j, s.k.w, s.k.variance, r2_, K.col(j));
+  V.noalias() = K * s.Linv.transpose().triangularView<Eigen::Upper>();
   V.rowwise() += bias_s_;
-  lambda_ = b_.host(*dKff_, "fitc passes", "dKff").col(0).segment(r0, R).array() -
-            V.rowwise().squaredNorm().array() + inv_beta_;
+  lambda_ = b_.host(s.dKff, "fitc passes", "dKff").col(0).segment(r0, R).array() -
+            V.rowwise().squaredNorm().array() + s.inv_beta;
 }
 
 // tclvm_fitc_statistics (kernels/fitc_statistics.cl) over blocks of rows:
 //   VLV = sum_r v_r v_r^T / lambda_r, VLY = sum_r v_r y_r^T / lambda_r,
 //   yLy = sum_r |y_r|^2 / lambda_r, log det Lambda = sum_r log lambda_r, the smallest lambda.
-FitcPassStatistics CpuFitcPasses::statistics(const DeviceMatrix& X, const DeviceMatrix& Z, const FitcCrossForm& form,
-                                             const Eigen::MatrixXd& Linv, const DeviceMatrix& dKff, double inv_beta) {
-  shape_.check_statistics(X, Z, form, Linv, dKff);
-  X_ = &X, Z_ = &Z, dKff_ = &dKff, form_ = form, inv_beta_ = inv_beta;
-  Linv_ = Linv;
-  bias_s_ = form.bias * Linv.rowwise().sum().transpose();
+FitcPassStatistics CpuFitcPasses::do_statistics(const FitcStatisticsArgs& a) {
+  bias_s_ = a.k.bias * a.Linv.rowwise().sum().transpose();
   const Index N = shape_.N, M = shape_.M;
   FitcPassStatistics s;
   s.VLV = Eigen::MatrixXd::Zero(M, M);
@@ -55,7 +50,7 @@ FitcPassStatistics CpuFitcPasses::statistics(const DeviceMatrix& X, const Device
   s.min_lambda = std::numeric_limits<double>::infinity();
   for (Index r0 = 0; r0 < N; r0 += rows_) {
     const Index R = std::min(rows_, N - r0);
-    cross_block(r0, R);
+    cross_block(a, r0, R);
     for (Index i = 0; i < R && s.min_lambda > 0; ++i)  // the first row not > 0 stays, else the smallest
       if (!(lambda_[i] > 0) || lambda_[i] < s.min_lambda) {
         s.min_lambda = lambda_[i];
@@ -80,25 +75,22 @@ FitcPassStatistics CpuFitcPasses::statistics(const DeviceMatrix& X, const Device
 //   G_uf(:, r) = L_uu^-T (D A^-1 v_r / lambda_r - 2 g_r v_r - (V alpha) alpha_r),
 // G_uf contracted with the squared-exponential block to X, Z and the weights, variance and
 // bias, and VwV = sum_r w_r v_r v_r^T, sum_r g_r.
-FitcPassGradient CpuFitcPasses::gradient(const Eigen::MatrixXd& Ainv, const Eigen::MatrixXd& c,
-                                         const Eigen::MatrixXd& Valpha, DeviceMatrix& dX, DeviceMatrix& g,
-                                         DeviceMatrix* dY) {
-  if (!X_) throw Error("fused FITC gradient: run statistics() first");
-  shape_.check_gradient(Ainv, c, Valpha, dX, g, dY);
+FitcPassGradient CpuFitcPasses::do_gradient(const FitcStatisticsArgs& s, const FitcGradientArgs& a) {
+  const Eigen::MatrixXd &Ainv = a.Ainv, &c = a.c, &Valpha = a.Valpha;
   const Index N = shape_.N, M = shape_.M, q = shape_.q;
   const double D = static_cast<double>(shape_.D);
-  const Eigen::MatrixXd& X = b_.host(*X_, "fitc passes", "X");
-  const Eigen::MatrixXd& Z = b_.host(*Z_, "fitc passes", "Z");
-  Eigen::MatrixXd& dXh = b_.host(dX, "fitc gradient", "dX");
-  Eigen::MatrixXd& gh = b_.host(g, "fitc gradient", "g");
-  Eigen::MatrixXd* dYh = dY ? &b_.host(*dY, "fitc gradient", "dY") : nullptr;
+  const Eigen::MatrixXd& X = b_.host(s.X, "fitc passes", "X");
+  const Eigen::MatrixXd& Z = b_.host(s.Z, "fitc passes", "Z");
+  Eigen::MatrixXd& dXh = b_.host(a.dX, "fitc gradient", "dX");
+  Eigen::MatrixXd& gh = b_.host(a.g, "fitc gradient", "g");
+  Eigen::MatrixXd* dYh = a.dY ? &b_.host(*a.dY, "fitc gradient", "dY") : nullptr;
   FitcPassGradient r;
   r.VwV = Eigen::MatrixXd::Zero(M, M);
   r.dZ = Eigen::MatrixXd::Zero(M, q);
   r.dw = Eigen::VectorXd::Zero(q);
   for (Index r0 = 0; r0 < N; r0 += rows_) {
     const Index R = std::min(rows_, N - r0);
-    cross_block(r0, R);
+    cross_block(s, r0, R);
     auto K = K_.topRows(R), V = V_.topRows(R), H = U_.topRows(R), G = G_.topRows(R);
     auto alpha = alpha_.topRows(R);
     const Eigen::ArrayXd inv = lambda_.inverse();
@@ -118,7 +110,7 @@ FitcPassGradient CpuFitcPasses::gradient(const Eigen::MatrixXd& Ainv, const Eige
     H = (D * inv).matrix().asDiagonal() * H;
     H.noalias() -= (2.0 * gr).matrix().asDiagonal() * V;
     H.noalias() -= alpha * Valpha.transpose();
-    G.noalias() = H * Linv_.triangularView<Eigen::Lower>();  // fitc_matvec8 shape 2 with L_uu^-T
+    G.noalias() = H * s.Linv.triangularView<Eigen::Lower>();  // fitc_matvec8 shape 2 with L_uu^-T
     // The contraction with the squared-exponential block (the kernel's loop over j).
     const auto x = X.middleRows(r0, R);
     gx_.setZero(R, q);
@@ -126,7 +118,7 @@ FitcPassGradient CpuFitcPasses::gradient(const Eigen::MatrixXd& Ainv, const Eige
       t_ = G.col(j).array() * K.col(j).array();
       r.sum_G += G.col(j).sum();
       r.sum_GK += t_.sum();
-      cpu_sqexp::contract_column(x, Z, j, form_.w, t_, diff_, &gx_, &r.dZ, &r.dw);
+      cpu_sqexp::contract_column(x, Z, j, s.k.w, t_, diff_, &gx_, &r.dZ, &r.dw);
     }
     dXh.middleRows(r0, R) += gx_;
   }

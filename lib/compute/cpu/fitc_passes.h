@@ -24,24 +24,16 @@ class CpuFitcPasses final : public FitcPasses {
  public:
   // rows: data rows per block (the last block has the rest).
   CpuFitcPasses(CpuBackend& backend, const Eigen::MatrixXd& Y, Index M, Index q, Index rows);
-  void set_outputs(const Eigen::MatrixXd& Y) override;
-  FitcPassStatistics statistics(const DeviceMatrix& X, const DeviceMatrix& Z, const FitcCrossForm& k,
-                                const Eigen::MatrixXd& Linv, const DeviceMatrix& dKff, double inv_beta) override;
-  FitcPassGradient gradient(const Eigen::MatrixXd& Ainv, const Eigen::MatrixXd& c, const Eigen::MatrixXd& Valpha,
-                            DeviceMatrix& dX, DeviceMatrix& g, DeviceMatrix* dY) override;
 
  private:
-  void cross_block(Index r0, Index R);
+  void do_set_outputs(const Eigen::MatrixXd& Y) override;
+  FitcPassStatistics do_statistics(const FitcStatisticsArgs& a) override;
+  FitcPassGradient do_gradient(const FitcStatisticsArgs& s, const FitcGradientArgs& a) override;
+  void cross_block(const FitcStatisticsArgs& s, Index r0, Index R);
   CpuBackend& b_;
-  FitcPassShape shape_;
   Index rows_;
   Eigen::MatrixXd Y_;   // the outputs (N x D)
   Eigen::VectorXd yy_;  // |y_r|^2 (N)
-  // The statistics call the gradient pass continues (same parameters).
-  const DeviceMatrix *X_ = nullptr, *Z_ = nullptr, *dKff_ = nullptr;
-  FitcCrossForm form_;
-  double inv_beta_ = 0;
-  Eigen::MatrixXd Linv_;      // L_uu^-1 (lower)
   Eigen::RowVectorXd bias_s_;  // bias (L_uu^-1 1)^T: the constant part of each row of V
   // One block's workspace (rows_ x M; the last block uses the top rows).
   Eigen::MatrixXd K_, V_, U_, G_;  // sq.-exp. part of K_fu; V^T; scaled copies of V^T; G_uf^T

@@ -32,7 +32,7 @@ Eigen::MatrixXd symmetric_from_rows(const double* rows, Index M, Index LP) {
 
 OpenClFitcPasses::OpenClFitcPasses(OpenClBackend& b, const Eigen::MatrixXd& Y, Index M, Index q,
                                    const FitcTuning& tuning)
-    : b_(b), shape_{Y.rows(), Y.cols(), M, q}, N_(Y.rows()), D_(Y.cols()), M_(M), q_(q), MP_(round8(M)), DP_(round8(Y.cols())), tuning_(tuning) {
+    : FitcPasses({Y.rows(), Y.cols(), M, q}), b_(b), N_(Y.rows()), D_(Y.cols()), M_(M), q_(q), MP_(round8(M)), DP_(round8(Y.cols())), tuning_(tuning) {
   if (q < 1 || q > kQMax)
     throw Error("fused FITC passes take 1 to " + std::to_string(kQMax) + " latent dimensions, not " +
                 std::to_string(q));
@@ -57,8 +57,7 @@ OpenClFitcPasses::OpenClFitcPasses(OpenClBackend& b, const Eigen::MatrixXd& Y, I
   set_outputs(Y);
 }
 
-void OpenClFitcPasses::set_outputs(const Eigen::MatrixXd& Y) {
-  shape_.check_outputs(Y);
+void OpenClFitcPasses::do_set_outputs(const Eigen::MatrixXd& Y) {
   Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(DP_, Yrows_.rows() / DP_);  // column r = row r of Y
   rows.topLeftCorner(D_, N_) = Y.transpose();
   b_.write(Y, Y_);
@@ -75,24 +74,21 @@ void OpenClFitcPasses::sum_partials(Index count, bool min_pair) {
   b_.launch(k, 1, &global, nullptr);
 }
 
-FitcPassStatistics OpenClFitcPasses::statistics(const DeviceMatrix& X, const DeviceMatrix& Z,
-                                                const FitcCrossForm& form, const Eigen::MatrixXd& Linv,
-                                                const DeviceMatrix& dKff, double inv_beta) {
-  shape_.check_statistics(X, Z, form, Linv, dKff);
-  X_ = &X, Z_ = &Z, dKff_ = &dKff, form_ = form, inv_beta_ = inv_beta;
+FitcPassStatistics OpenClFitcPasses::do_statistics(const FitcStatisticsArgs& a) {
+  const Eigen::MatrixXd& Linv = a.Linv;
   fac_h_.setZero();
   double* f = fac_h_.data();
   pack(Linv, MP_, f);
   pack(Linv.transpose(), MP_, f + MP_ * MP_);
   Eigen::Map<Eigen::VectorXd>(f + 2 * MP_ * MP_, M_) = Linv.rowwise().sum();  // s = L_uu^-1 1
-  Eigen::Map<Eigen::VectorXd>(f + 2 * MP_ * MP_ + MP_, q_) = form.w;
+  Eigen::Map<Eigen::VectorXd>(f + 2 * MP_ * MP_ + MP_, q_) = a.k.w;
   b_.write(fac_h_, fac_);
   cl_kernel k = b_.kernel("tclvm_fitc_statistics");
   cl::set_args(k, static_cast<cl_long>(N_), static_cast<cl_int>(M_), static_cast<cl_int>(MP_),
                      static_cast<cl_int>(D_), static_cast<cl_int>(DP_), static_cast<cl_int>(q_),
-                     b_.buffer(X, "fitc statistics", "X"), b_.buffer(Z, "fitc statistics", "Z"),
-                     b_.buffer(fac_, "fitc", "fac"), form.variance, form.bias,
-                     b_.buffer(dKff, "fitc statistics", "dKff"), inv_beta, b_.buffer(Yrows_, "fitc", "Y"),
+                     b_.buffer(a.X, "fitc statistics", "X"), b_.buffer(a.Z, "fitc statistics", "Z"),
+                     b_.buffer(fac_, "fitc", "fac"), a.k.variance, a.k.bias,
+                     b_.buffer(a.dKff, "fitc statistics", "dKff"), a.inv_beta, b_.buffer(Yrows_, "fitc", "Y"),
                      b_.buffer(yy_, "fitc", "yy"), b_.buffer(work_, "fitc", "work"), static_cast<cl_long>(wstride_),
                      b_.buffer(partial_, "fitc", "partial"), static_cast<cl_long>(pstride_));
   const std::size_t global = static_cast<std::size_t>(items_), local = static_cast<std::size_t>(tuning_.local);
@@ -111,26 +107,22 @@ FitcPassStatistics OpenClFitcPasses::statistics(const DeviceMatrix& X, const Dev
   return s;
 }
 
-FitcPassGradient OpenClFitcPasses::gradient(const Eigen::MatrixXd& Ainv, const Eigen::MatrixXd& c,
-                                            const Eigen::MatrixXd& Valpha, DeviceMatrix& dX, DeviceMatrix& g,
-                                            DeviceMatrix* dY) {
-  if (!X_) throw Error("fused FITC gradient: run statistics() first");
-  shape_.check_gradient(Ainv, c, Valpha, dX, g, dY);
+FitcPassGradient OpenClFitcPasses::do_gradient(const FitcStatisticsArgs& s, const FitcGradientArgs& a) {
   gfac_h_.setZero();
   double* f = gfac_h_.data();
-  pack(Ainv, MP_, f);
-  pack(c, MP_, f + MP_ * MP_);
-  pack(Valpha, MP_, f + MP_ * MP_ + MP_ * DP_);
+  pack(a.Ainv, MP_, f);
+  pack(a.c, MP_, f + MP_ * MP_);
+  pack(a.Valpha, MP_, f + MP_ * MP_ + MP_ * DP_);
   b_.write(gfac_h_, gfac_);
   cl_kernel k = b_.kernel("tclvm_fitc_gradient");
-  cl_mem dy = dY ? b_.buffer(*dY, "fitc gradient", "dY") : nullptr;
+  cl_mem dy = a.dY ? b_.buffer(*a.dY, "fitc gradient", "dY") : nullptr;
   cl::set_args(k, static_cast<cl_long>(N_), static_cast<cl_int>(M_), static_cast<cl_int>(MP_),
                      static_cast<cl_int>(D_), static_cast<cl_int>(DP_), static_cast<cl_int>(q_),
-                     b_.buffer(*X_, "fitc gradient", "X"), b_.buffer(*Z_, "fitc gradient", "Z"),
-                     b_.buffer(fac_, "fitc", "fac"), form_.variance, form_.bias,
-                     b_.buffer(*dKff_, "fitc gradient", "dKff"), inv_beta_, b_.buffer(Y_, "fitc", "Y"),
-                     b_.buffer(gfac_, "fitc", "gfac"), b_.buffer(dX, "fitc gradient", "dX"),
-                     b_.buffer(g, "fitc gradient", "g"), dy, b_.buffer(work_, "fitc", "work"),
+                     b_.buffer(s.X, "fitc gradient", "X"), b_.buffer(s.Z, "fitc gradient", "Z"),
+                     b_.buffer(fac_, "fitc", "fac"), s.k.variance, s.k.bias,
+                     b_.buffer(s.dKff, "fitc gradient", "dKff"), s.inv_beta, b_.buffer(Y_, "fitc", "Y"),
+                     b_.buffer(gfac_, "fitc", "gfac"), b_.buffer(a.dX, "fitc gradient", "dX"),
+                     b_.buffer(a.g, "fitc gradient", "g"), dy, b_.buffer(work_, "fitc", "work"),
                      static_cast<cl_long>(wstride_), b_.buffer(partial_, "fitc", "partial"),
                      static_cast<cl_long>(pstride_));
   const std::size_t global = static_cast<std::size_t>(items_), local = static_cast<std::size_t>(tuning_.local);
