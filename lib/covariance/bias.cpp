@@ -9,14 +9,12 @@ void Bias::do_cross(Backend& b, const DeviceMatrix&, const DeviceMatrix&, Device
 void Bias::do_diag(Backend& b, const DeviceMatrix&, DeviceMatrix& d) const { b.fill(variance_, d); }
 
 // Nothing depends on the inputs: only the variance has a gradient, variance * sum(G).
-void Bias::do_cross_gradient(Backend& b, const DeviceMatrix&, const DeviceMatrix&, const DeviceMatrix& G,
-                             DeviceMatrix*, DeviceMatrix*, Eigen::Ref<Eigen::VectorXd> dparams) const {
-  dparams[0] += variance_ * b.sum(G);
+void Bias::do_cross_gradient(Backend& b, const DeviceMatrix&, const DeviceMatrix&, Contraction c) const {
+  c.dparams[0] += variance_ * b.sum(c.G);
 }
 
-void Bias::do_diag_gradient(Backend& b, const DeviceMatrix&, const DeviceMatrix& g, DeviceMatrix*,
-                            Eigen::Ref<Eigen::VectorXd> dparams) const {
-  dparams[0] += variance_ * b.sum(g);
+void Bias::do_diag_gradient(Backend& b, const DeviceMatrix&, Contraction c) const {
+  c.dparams[0] += variance_ * b.sum(c.G);
 }
 
 }  // namespace tclvm::covariance

@@ -13,10 +13,8 @@ class Bias final : public SingleVariance {
  protected:
   void do_cross(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, DeviceMatrix& K) const override;
   void do_diag(Backend& b, const DeviceMatrix& X, DeviceMatrix& d) const override;
-  void do_cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, const DeviceMatrix& G,
-                         DeviceMatrix* dX, DeviceMatrix* dZ, Eigen::Ref<Eigen::VectorXd> dparams) const override;
-  void do_diag_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& g, DeviceMatrix* dX,
-                        Eigen::Ref<Eigen::VectorXd> dparams) const override;
+  void do_cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, Contraction c) const override;
+  void do_diag_gradient(Backend& b, const DeviceMatrix& X, Contraction c) const override;
 };
 
 }  // namespace tclvm::covariance

@@ -59,12 +59,6 @@ double positive_from_log(const std::string& who, const std::string& param, doubl
   return v;
 }
 
-void check_param_count(const std::string& who, const Eigen::VectorXd& p, Index n) {
-  if (p.size() != n)
-    throw Error(who + ".set_params: got " + std::to_string(p.size()) + " parameters, expected " +
-                std::to_string(n));
-}
-
 void scaled_row_norms(Backend& b, const DeviceMatrix& A, double scale, DeviceMatrix& d) {
   DeviceMatrix sq = b.allocate(A.rows(), A.cols());
   b.copy(A, sq);

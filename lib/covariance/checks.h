@@ -6,6 +6,7 @@
 #include <string>
 
 #include "covariance/covariance.h"
+#include "util/parameters.h"
 
 namespace tclvm::covariance {
 
@@ -37,7 +38,5 @@ double positive_from_log(const std::string& who, const std::string& param, doubl
 // d = scale * (|a_i|^2 per row of A): the diagonal of scale * A A^T, which the linear kernel
 // (A = X) and the transition similarity (A = its features) both are.
 void scaled_row_norms(Backend& b, const DeviceMatrix& A, double scale, DeviceMatrix& d);
-// set_params' size check.
-void check_param_count(const std::string& who, const Eigen::VectorXd& p, Index n);
 
 }  // namespace tclvm::covariance

@@ -22,11 +22,7 @@ Composite::Composite(const Composite& other) : kind_(other.kind_), dim_(other.di
   for (const auto& p : other.parts_) parts_.push_back(p->clone());
 }
 
-Index Composite::num_params() const {
-  Index n = 0;
-  for (const auto& p : parts_) n += p->num_params();
-  return n;
-}
+Index Composite::num_params() const { return total_params(parts_); }
 
 Index Composite::offset(std::size_t i) const {
   Index o = 0;
@@ -34,15 +30,7 @@ Index Composite::offset(std::size_t i) const {
   return o;
 }
 
-Eigen::VectorXd Composite::params() const {
-  Eigen::VectorXd p(num_params());
-  Index o = 0;
-  for (const auto& c : parts_) {
-    p.segment(o, c->num_params()) = c->params();
-    o += c->num_params();
-  }
-  return p;
-}
+Eigen::VectorXd Composite::params() const { return concatenated_params(parts_); }
 
 void Composite::set_params(const Eigen::VectorXd& p) {
   check_param_count(name(), p, num_params());
@@ -57,12 +45,7 @@ void Composite::set_params(const Eigen::VectorXd& p) {
   parts_ = std::move(next);
 }
 
-std::vector<std::string> Composite::param_names() const {
-  std::vector<std::string> n;
-  for (const auto& c : parts_)
-    for (auto& s : c->param_names()) n.push_back(std::move(s));
-  return n;
-}
+std::vector<std::string> Composite::param_names() const { return concatenated_names(parts_); }
 
 void Composite::save(RecordWriter& w, const std::string& prefix) const {
   w.put(prefix + "kind", kind_);
@@ -101,34 +84,33 @@ void Composite::do_diag(Backend& b, const DeviceMatrix& X, DeviceMatrix& d) cons
            [&](const DeviceMatrix& T, DeviceMatrix& A) { combine(b, T, A); });
 }
 
-void Composite::do_cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, const DeviceMatrix& G,
-                                  DeviceMatrix* dX, DeviceMatrix* dZ, Eigen::Ref<Eigen::VectorXd> dparams) const {
+// Each part's contraction gets the composite's outputs with its share Gi of G and its own
+// segment of dparams.
+void Composite::do_cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, Contraction c) const {
   contract(
-      b, G, [&](const Covariance& p, DeviceMatrix& K) { part_cross(p, b, X, Z, K); },
+      b, c.G, [&](const Covariance& p, DeviceMatrix& K) { part_cross(p, b, X, Z, K); },
       [&](const Covariance& p, const DeviceMatrix& Gi, Eigen::Ref<Eigen::VectorXd> dp) {
-        part_cross_gradient(p, b, X, Z, Gi, dX, dZ, dp);
+        part_cross_gradient(p, b, X, Z, {Gi, c.dX, c.dZ, dp});
       },
-      dparams);
+      c.dparams);
 }
 
-void Composite::do_square_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& G, DeviceMatrix* dX,
-                                   Eigen::Ref<Eigen::VectorXd> dparams) const {
+void Composite::do_square_gradient(Backend& b, const DeviceMatrix& X, Contraction c) const {
   contract(
-      b, G, [&](const Covariance& p, DeviceMatrix& K) { part_square(p, b, X, K); },
+      b, c.G, [&](const Covariance& p, DeviceMatrix& K) { part_square(p, b, X, K); },
       [&](const Covariance& p, const DeviceMatrix& Gi, Eigen::Ref<Eigen::VectorXd> dp) {
-        part_square_gradient(p, b, X, Gi, dX, dp);
+        part_square_gradient(p, b, X, {Gi, c.dX, nullptr, dp});
       },
-      dparams);
+      c.dparams);
 }
 
-void Composite::do_diag_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& g, DeviceMatrix* dX,
-                                 Eigen::Ref<Eigen::VectorXd> dparams) const {
+void Composite::do_diag_gradient(Backend& b, const DeviceMatrix& X, Contraction c) const {
   contract(
-      b, g, [&](const Covariance& p, DeviceMatrix& d) { part_diag(p, b, X, d); },
+      b, c.G, [&](const Covariance& p, DeviceMatrix& d) { part_diag(p, b, X, d); },
       [&](const Covariance& p, const DeviceMatrix& gi, Eigen::Ref<Eigen::VectorXd> dp) {
-        part_diag_gradient(p, b, X, gi, dX, dp);
+        part_diag_gradient(p, b, X, {gi, c.dX, nullptr, dp});
       },
-      dparams);
+      c.dparams);
 }
 
 std::string Composite::name() const {

@@ -50,12 +50,9 @@ class Composite : public Covariance {
   void do_cross(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, DeviceMatrix& K) const final;
   void do_square(Backend& b, const DeviceMatrix& X, DeviceMatrix& K) const final;
   void do_diag(Backend& b, const DeviceMatrix& X, DeviceMatrix& d) const final;
-  void do_cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, const DeviceMatrix& G,
-                         DeviceMatrix* dX, DeviceMatrix* dZ, Eigen::Ref<Eigen::VectorXd> dparams) const final;
-  void do_square_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& G, DeviceMatrix* dX,
-                          Eigen::Ref<Eigen::VectorXd> dparams) const final;
-  void do_diag_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& g, DeviceMatrix* dX,
-                        Eigen::Ref<Eigen::VectorXd> dparams) const final;
+  void do_cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, Contraction c) const final;
+  void do_square_gradient(Backend& b, const DeviceMatrix& X, Contraction c) const final;
+  void do_diag_gradient(Backend& b, const DeviceMatrix& X, Contraction c) const final;
 
   std::string kind_;
   Index dim_ = 0;

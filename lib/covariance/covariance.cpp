@@ -53,19 +53,19 @@ void Covariance::diag(Backend& b, const DeviceMatrix& X, DeviceMatrix& d) const 
 void Covariance::cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, const DeviceMatrix& G,
                                 DeviceMatrix* dX, DeviceMatrix* dZ, Eigen::Ref<Eigen::VectorXd> dparams) const {
   check_cross_gradient_args(b, name() + ".cross_gradient", X, Z, G, dX, dZ, dparams, input_dim(), num_params());
-  do_cross_gradient(b, X, Z, G, dX, dZ, dparams);
+  do_cross_gradient(b, X, Z, {G, dX, dZ, dparams});
 }
 
 void Covariance::square_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& G, DeviceMatrix* dX,
                                  Eigen::Ref<Eigen::VectorXd> dparams) const {
   check_square_gradient_args(b, name() + ".square_gradient", X, G, dX, dparams, input_dim(), num_params());
-  do_square_gradient(b, X, G, dX, dparams);
+  do_square_gradient(b, X, {G, dX, nullptr, dparams});
 }
 
 void Covariance::diag_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& g, DeviceMatrix* dX,
                                Eigen::Ref<Eigen::VectorXd> dparams) const {
   check_diag_gradient_args(b, name() + ".diag_gradient", X, g, dX, dparams, input_dim(), num_params());
-  do_diag_gradient(b, X, g, dX, dparams);
+  do_diag_gradient(b, X, {g, dX, nullptr, dparams});
 }
 
 }  // namespace tclvm::covariance

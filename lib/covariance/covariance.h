@@ -64,21 +64,29 @@ class Covariance {
                      Eigen::Ref<Eigen::VectorXd> dparams) const;
 
  protected:
+  // A gradient contraction's arguments, as the do_* receive them: G = dL/dK of the block
+  // (dL/d diag, n x 1, for the diagonal), and where to ACCUMULATE (+=): dX and dZ when
+  // non-null (dZ is the cross block's alone), dparams always. Passed by value: it holds
+  // references, and a kernel writes through c.dparams.
+  struct Contraction {
+    const DeviceMatrix& G;
+    DeviceMatrix* dX;
+    DeviceMatrix* dZ;
+    Eigen::Ref<Eigen::VectorXd> dparams;
+  };
+
   // The same contracts on arguments the public functions have checked. The square block
-  // and its gradient default to the cross block with X in both arguments; a kernel
-  // overrides them only where the square block differs (white) or has a cheaper form
-  // (syrk for linear and transition).
+  // and its gradient default to the cross block with X in both arguments (and dZ = dX); a
+  // kernel overrides them only where the square block differs (white) or has a cheaper
+  // form (syrk for linear and transition).
   virtual void do_cross(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, DeviceMatrix& K) const = 0;
   virtual void do_square(Backend& b, const DeviceMatrix& X, DeviceMatrix& K) const { do_cross(b, X, X, K); }
   virtual void do_diag(Backend& b, const DeviceMatrix& X, DeviceMatrix& d) const = 0;
-  virtual void do_cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, const DeviceMatrix& G,
-                                 DeviceMatrix* dX, DeviceMatrix* dZ, Eigen::Ref<Eigen::VectorXd> dparams) const = 0;
-  virtual void do_square_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& G, DeviceMatrix* dX,
-                                  Eigen::Ref<Eigen::VectorXd> dparams) const {
-    do_cross_gradient(b, X, X, G, dX, dX, dparams);
+  virtual void do_cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, Contraction c) const = 0;
+  virtual void do_square_gradient(Backend& b, const DeviceMatrix& X, Contraction c) const {
+    do_cross_gradient(b, X, X, {c.G, c.dX, c.dX, c.dparams});
   }
-  virtual void do_diag_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& g, DeviceMatrix* dX,
-                                Eigen::Ref<Eigen::VectorXd> dparams) const = 0;
+  virtual void do_diag_gradient(Backend& b, const DeviceMatrix& X, Contraction c) const = 0;
 
   // A part's do_* for the kernels built from others (C++ lets a subclass call a protected
   // member only on its own type, so these forward on the part's behalf).
@@ -93,17 +101,14 @@ class Covariance {
     k.do_diag(b, X, d);
   }
   static void part_cross_gradient(const Covariance& k, Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z,
-                                  const DeviceMatrix& G, DeviceMatrix* dX, DeviceMatrix* dZ,
-                                  Eigen::Ref<Eigen::VectorXd> dparams) {
-    k.do_cross_gradient(b, X, Z, G, dX, dZ, dparams);
+                                  Contraction c) {
+    k.do_cross_gradient(b, X, Z, c);
   }
-  static void part_square_gradient(const Covariance& k, Backend& b, const DeviceMatrix& X, const DeviceMatrix& G,
-                                   DeviceMatrix* dX, Eigen::Ref<Eigen::VectorXd> dparams) {
-    k.do_square_gradient(b, X, G, dX, dparams);
+  static void part_square_gradient(const Covariance& k, Backend& b, const DeviceMatrix& X, Contraction c) {
+    k.do_square_gradient(b, X, c);
   }
-  static void part_diag_gradient(const Covariance& k, Backend& b, const DeviceMatrix& X, const DeviceMatrix& g,
-                                 DeviceMatrix* dX, Eigen::Ref<Eigen::VectorXd> dparams) {
-    k.do_diag_gradient(b, X, g, dX, dparams);
+  static void part_diag_gradient(const Covariance& k, Backend& b, const DeviceMatrix& X, Contraction c) {
+    k.do_diag_gradient(b, X, c);
   }
 };
 

@@ -77,27 +77,24 @@ void Periodic::do_diag(Backend& b, const DeviceMatrix& X, DeviceMatrix& d) const
   part_diag(rbf_, b, embed(b, X), d);
 }
 
-void Periodic::do_cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, const DeviceMatrix& G,
-                                 DeviceMatrix* dX, DeviceMatrix* dZ, Eigen::Ref<Eigen::VectorXd> dparams) const {
+void Periodic::do_cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, Contraction c) const {
   const DeviceMatrix U = embed(b, X), V = embed(b, Z);
-  DeviceMatrix dU = zero_like(b, U, dX), dV = zero_like(b, V, dZ);
-  part_cross_gradient(rbf_, b, U, V, G, dX ? &dU : nullptr, dZ ? &dV : nullptr, dparams);
-  if (dX) embed_gradient(b, X, dU, *dX);
-  if (dZ) embed_gradient(b, Z, dV, *dZ);
+  DeviceMatrix dU = zero_like(b, U, c.dX), dV = zero_like(b, V, c.dZ);
+  part_cross_gradient(rbf_, b, U, V, {c.G, c.dX ? &dU : nullptr, c.dZ ? &dV : nullptr, c.dparams});
+  if (c.dX) embed_gradient(b, X, dU, *c.dX);
+  if (c.dZ) embed_gradient(b, Z, dV, *c.dZ);
 }
 
-void Periodic::do_square_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& G, DeviceMatrix* dX,
-                                  Eigen::Ref<Eigen::VectorXd> dparams) const {
+void Periodic::do_square_gradient(Backend& b, const DeviceMatrix& X, Contraction c) const {
   const DeviceMatrix U = embed(b, X);
-  DeviceMatrix dU = zero_like(b, U, dX);
-  part_square_gradient(rbf_, b, U, G, dX ? &dU : nullptr, dparams);
-  if (dX) embed_gradient(b, X, dU, *dX);
+  DeviceMatrix dU = zero_like(b, U, c.dX);
+  part_square_gradient(rbf_, b, U, {c.G, c.dX ? &dU : nullptr, nullptr, c.dparams});
+  if (c.dX) embed_gradient(b, X, dU, *c.dX);
 }
 
-void Periodic::do_diag_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& g, DeviceMatrix*,
-                                Eigen::Ref<Eigen::VectorXd> dparams) const {
+void Periodic::do_diag_gradient(Backend& b, const DeviceMatrix& X, Contraction c) const {
   // k(phi, phi) = variance: nothing depends on phi.
-  part_diag_gradient(rbf_, b, embed(b, X), g, nullptr, dparams);
+  part_diag_gradient(rbf_, b, embed(b, X), {c.G, nullptr, nullptr, c.dparams});
 }
 
 }  // namespace tclvm::covariance

@@ -19,10 +19,8 @@ class Stationary : public Covariance {
   // defaults): X's gradient is then the sum of the first- and second-argument terms.
   void do_cross(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, DeviceMatrix& K) const override;
   void do_diag(Backend& b, const DeviceMatrix& X, DeviceMatrix& d) const override;
-  void do_cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, const DeviceMatrix& G,
-                         DeviceMatrix* dX, DeviceMatrix* dZ, Eigen::Ref<Eigen::VectorXd> dparams) const override;
-  void do_diag_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& g, DeviceMatrix* dX,
-                        Eigen::Ref<Eigen::VectorXd> dparams) const override;
+  void do_cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, Contraction c) const override;
+  void do_diag_gradient(Backend& b, const DeviceMatrix& X, Contraction c) const override;
   // w (size input_dim), from the current parameters.
   virtual Eigen::VectorXd weights() const = 0;
   // dparams += d params of (dL/dw, dL/dvariance, dL/dalpha).

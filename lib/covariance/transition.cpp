@@ -87,39 +87,33 @@ void TransitionSimilarity::do_diag(Backend& b, const DeviceMatrix& X, DeviceMatr
 }
 
 void TransitionSimilarity::do_cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z,
-                                          const DeviceMatrix& G, DeviceMatrix* dX,
-                                          DeviceMatrix* dZ,
-                                          Eigen::Ref<Eigen::VectorXd> dparams) const {
+                                             Contraction c) const {
   const DeviceMatrix PX = features(b, X), PZ = features(b, Z);
   DeviceMatrix dPX = b.allocate(PX.rows(), PX.cols()), dPZ = b.allocate(PZ.rows(), PZ.cols());
-  b.gemm(Transpose::No, Transpose::No, variance_, G, PZ, 0, dPX);   // dL/dPhi_X
-  b.gemm(Transpose::Yes, Transpose::No, variance_, G, PX, 0, dPZ);  // dL/dPhi_Z
-  dparams[1] += b.dot(PX, dPX);  // = variance dL/dvariance
-  features_gradient(b, X, dPX, dX, dparams);
-  features_gradient(b, Z, dPZ, dZ, dparams);
+  b.gemm(Transpose::No, Transpose::No, variance_, c.G, PZ, 0, dPX);   // dL/dPhi_X
+  b.gemm(Transpose::Yes, Transpose::No, variance_, c.G, PX, 0, dPZ);  // dL/dPhi_Z
+  c.dparams[1] += b.dot(PX, dPX);  // = variance dL/dvariance
+  features_gradient(b, X, dPX, c.dX, c.dparams);
+  features_gradient(b, Z, dPZ, c.dZ, c.dparams);
 }
 
-void TransitionSimilarity::do_square_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& G,
-                                           DeviceMatrix* dX,
-                                           Eigen::Ref<Eigen::VectorXd> dparams) const {
+void TransitionSimilarity::do_square_gradient(Backend& b, const DeviceMatrix& X, Contraction c) const {
   const DeviceMatrix P = features(b, X);
   DeviceMatrix dP = b.allocate(P.rows(), P.cols());
-  b.gemm(Transpose::No, Transpose::No, variance_, G, P, 0, dP);  // (G + G^T) P variance
-  b.gemm(Transpose::Yes, Transpose::No, variance_, G, P, 1, dP);
-  dparams[1] += 0.5 * b.dot(P, dP);
-  features_gradient(b, X, dP, dX, dparams);
+  b.gemm(Transpose::No, Transpose::No, variance_, c.G, P, 0, dP);  // (G + G^T) P variance
+  b.gemm(Transpose::Yes, Transpose::No, variance_, c.G, P, 1, dP);
+  c.dparams[1] += 0.5 * b.dot(P, dP);
+  features_gradient(b, X, dP, c.dX, c.dparams);
 }
 
-void TransitionSimilarity::do_diag_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& g,
-                                         DeviceMatrix* dX,
-                                         Eigen::Ref<Eigen::VectorXd> dparams) const {
+void TransitionSimilarity::do_diag_gradient(Backend& b, const DeviceMatrix& X, Contraction c) const {
   const DeviceMatrix P = features(b, X);
   DeviceMatrix dP = b.allocate(P.rows(), P.cols());  // 2 variance diag(g) Phi
   b.copy(P, dP);
-  b.scale_rows(g, dP);
+  b.scale_rows(c.G, dP);
   b.scale(2 * variance_, dP);
-  dparams[1] += 0.5 * b.dot(P, dP);
-  features_gradient(b, X, dP, dX, dparams);
+  c.dparams[1] += 0.5 * b.dot(P, dP);
+  features_gradient(b, X, dP, c.dX, c.dparams);
 }
 
 }  // namespace tclvm::covariance

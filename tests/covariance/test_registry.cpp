@@ -69,24 +69,22 @@ class Poly2 final : public Covariance {
     const Eigen::MatrixXd x = b.download(X);
     b.write(variance_ * x.rowwise().squaredNorm().array().square().matrix(), d);
   }
-  void do_cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, const DeviceMatrix& G,
-                         DeviceMatrix* dX, DeviceMatrix* dZ, Eigen::Ref<Eigen::VectorXd> dp) const override {
+  void do_cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, Contraction c) const override {
     // L = sum G .* v S.^2, S = X Z^T: dL/dS = 2 v G .* S, dX = dL/dS Z, dZ = dL/dS^T X.
     DeviceMatrix S = b.allocate(X.rows(), Z.rows());
     b.gemm(tclvm::compute::Transpose::No, tclvm::compute::Transpose::Yes, 1, X, Z, 0, S);
     DeviceMatrix T = b.allocate(S.rows(), S.cols());
-    b.copy(G, T);
+    b.copy(c.G, T);
     b.hadamard(S, T);
-    dp[0] += variance_ * b.dot(T, S);
-    if (dX) b.gemm(tclvm::compute::Transpose::No, tclvm::compute::Transpose::No, 2 * variance_, T, Z, 1, *dX);
-    if (dZ) b.gemm(tclvm::compute::Transpose::Yes, tclvm::compute::Transpose::No, 2 * variance_, T, X, 1, *dZ);
+    c.dparams[0] += variance_ * b.dot(T, S);
+    if (c.dX) b.gemm(tclvm::compute::Transpose::No, tclvm::compute::Transpose::No, 2 * variance_, T, Z, 1, *c.dX);
+    if (c.dZ) b.gemm(tclvm::compute::Transpose::Yes, tclvm::compute::Transpose::No, 2 * variance_, T, X, 1, *c.dZ);
   }
-  void do_diag_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& g, DeviceMatrix* dX,
-                        Eigen::Ref<Eigen::VectorXd> dp) const override {
-    const Eigen::MatrixXd x = b.download(X), gh = b.download(g);
+  void do_diag_gradient(Backend& b, const DeviceMatrix& X, Contraction c) const override {
+    const Eigen::MatrixXd x = b.download(X), gh = b.download(c.G);
     const Eigen::ArrayXd s = x.rowwise().squaredNorm().array();
-    dp[0] += variance_ * (gh.col(0).array() * s.square()).sum();
-    if (dX) b.axpy(1, b.upload(((4 * variance_ * gh.col(0).array() * s).matrix().asDiagonal() * x).eval()), *dX);
+    c.dparams[0] += variance_ * (gh.col(0).array() * s.square()).sum();
+    if (c.dX) b.axpy(1, b.upload(((4 * variance_ * gh.col(0).array() * s).matrix().asDiagonal() * x).eval()), *c.dX);
   }
 
  private:
