@@ -3,8 +3,26 @@
 #include <algorithm>
 
 #include "util/error.h"
+#include "util/parameters.h"
 
 namespace tclvm::constraints {
+
+void BackConstraint::map(Eigen::MatrixXd& X) const {
+  if (X.rows() != num_points())
+    throw Error(name() + ": latent matrix has " + std::to_string(X.rows()) + " rows, mapping has " +
+                std::to_string(num_points()) + " points");
+  const Eigen::MatrixXd out = do_map();
+  for (std::size_t j = 0; j < dims_.size(); ++j) X.col(dims_[j]) = out.col(j);
+}
+
+void BackConstraint::gradient(const Eigen::MatrixXd& dX, Eigen::Ref<Eigen::VectorXd> dparams) const {
+  if (dparams.size() != num_params())
+    throw Error(name() + ": gradient buffer has " + std::to_string(dparams.size()) +
+                " entries, expected " + std::to_string(num_params()));
+  Eigen::MatrixXd G(num_points(), static_cast<Index>(dims_.size()));
+  for (std::size_t j = 0; j < dims_.size(); ++j) G.col(j) = dX.col(dims_[j]);
+  do_gradient(G, dparams);
+}
 
 BackConstraintSet::BackConstraintSet(const BackConstraintSet& other) { *this = other; }
 
@@ -40,26 +58,12 @@ std::vector<int> BackConstraintSet::free_dims(int q) const {
   return free;
 }
 
-Index BackConstraintSet::num_params() const {
-  Index n = 0;
-  for (const auto& m : mappings_) n += m->num_params();
-  return n;
-}
+Index BackConstraintSet::num_params() const { return total_params(mappings_); }
 
-Eigen::VectorXd BackConstraintSet::params() const {
-  Eigen::VectorXd p(num_params());
-  Index at = 0;
-  for (const auto& m : mappings_) {
-    p.segment(at, m->num_params()) = m->params();
-    at += m->num_params();
-  }
-  return p;
-}
+Eigen::VectorXd BackConstraintSet::params() const { return concatenated_params(mappings_); }
 
 void BackConstraintSet::set_params(const Eigen::VectorXd& p) {
-  if (p.size() != num_params())
-    throw Error("back-constraint parameters: expected " + std::to_string(num_params()) +
-                " values, got " + std::to_string(p.size()));
+  check_param_count("back-constraints", p, num_params());
   Index at = 0;
   for (auto& m : mappings_) {
     m->set_params(p.segment(at, m->num_params()));
@@ -67,14 +71,7 @@ void BackConstraintSet::set_params(const Eigen::VectorXd& p) {
   }
 }
 
-std::vector<std::string> BackConstraintSet::param_names() const {
-  std::vector<std::string> names;
-  for (const auto& m : mappings_) {
-    auto n = m->param_names();
-    names.insert(names.end(), n.begin(), n.end());
-  }
-  return names;
-}
+std::vector<std::string> BackConstraintSet::param_names() const { return concatenated_names(mappings_); }
 
 void BackConstraintSet::map(Eigen::MatrixXd& X) const {
   for (const auto& m : mappings_) m->map(X);

@@ -33,9 +33,9 @@ class BackConstraint {
   virtual std::vector<std::string> param_names() const = 0;
 
   // Writes X(:, dims()) for the training points (X: num_points x q).
-  virtual void map(Eigen::MatrixXd& X) const = 0;
+  void map(Eigen::MatrixXd& X) const;
   // Given dL/dX (num_points x q), accumulates (+=) dL/dparams (size num_params()).
-  virtual void gradient(const Eigen::MatrixXd& dX, Eigen::Ref<Eigen::VectorXd> dparams) const = 0;
+  void gradient(const Eigen::MatrixXd& dX, Eigen::Ref<Eigen::VectorXd> dparams) const;
   // Sets the parameters so that map() reproduces X0(:, dims()) as closely as the mapping
   // can (least squares): how a back-constrained model starts from a PCA initialisation.
   virtual void fit(const Eigen::MatrixXd& X0) = 0;
@@ -45,6 +45,11 @@ class BackConstraint {
 
  protected:
   explicit BackConstraint(std::vector<int> dims) : dims_(std::move(dims)) {}
+  // What map and gradient ask of a mapping, once they have checked the shapes: the mapped
+  // coordinates of the training points (num_points x dims().size()), and given
+  // G = dL/d(those coordinates), dparams += dL/dparams.
+  virtual Eigen::MatrixXd do_map() const = 0;
+  virtual void do_gradient(const Eigen::MatrixXd& G, Eigen::Ref<Eigen::VectorXd> dparams) const = 0;
   std::vector<int> dims_;
 };
 

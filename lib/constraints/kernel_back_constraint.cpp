@@ -2,6 +2,7 @@
 
 #include "compute/cpu/cpu_backend.h"
 #include "util/error.h"
+#include "util/parameters.h"
 
 namespace tclvm::constraints {
 
@@ -98,9 +99,7 @@ Eigen::VectorXd KernelBackConstraint::params() const {
 }
 
 void KernelBackConstraint::set_params(const Eigen::VectorXd& p) {
-  if (p.size() != num_params())
-    throw Error(name() + ": expected " + std::to_string(num_params()) + " parameters, got " +
-                std::to_string(p.size()));
+  check_param_count(name(), p, num_params());
   A_.reshaped() = p.head(A_.size());
   b_ = p.tail(b_.size());
 }
@@ -108,27 +107,14 @@ void KernelBackConstraint::set_params(const Eigen::VectorXd& p) {
 std::vector<std::string> KernelBackConstraint::param_names() const {
   std::vector<std::string> names;
   const std::string prefix = "kbr" + std::to_string(dims_.front()) + ".";
-  for (Index j = 0; j < A_.cols(); ++j)
-    for (Index m = 0; m < A_.rows(); ++m)
-      names.push_back(prefix + "a[" + std::to_string(m) + "," + std::to_string(j) + "]");
-  for (Index j = 0; j < b_.size(); ++j) names.push_back(prefix + "b[" + std::to_string(j) + "]");
+  append_entry_names(names, prefix + "a", A_.rows(), A_.cols());
+  append_entry_names(names, prefix + "b", b_.size());
   return names;
 }
 
-void KernelBackConstraint::map(Eigen::MatrixXd& X) const {
-  if (X.rows() != F_.rows())
-    throw Error(name() + ": latent matrix has " + std::to_string(X.rows()) + " rows, mapping has " +
-                std::to_string(F_.rows()) + " points");
-  const Eigen::MatrixXd out = (K_ * A_).rowwise() + b_.transpose();
-  for (std::size_t j = 0; j < dims_.size(); ++j) X.col(dims_[j]) = out.col(j);
-}
+Eigen::MatrixXd KernelBackConstraint::do_map() const { return (K_ * A_).rowwise() + b_.transpose(); }
 
-void KernelBackConstraint::gradient(const Eigen::MatrixXd& dX, Eigen::Ref<Eigen::VectorXd> dparams) const {
-  if (dparams.size() != num_params())
-    throw Error(name() + ": gradient buffer has " + std::to_string(dparams.size()) +
-                " entries, expected " + std::to_string(num_params()));
-  Eigen::MatrixXd G(F_.rows(), static_cast<Index>(dims_.size()));
-  for (std::size_t j = 0; j < dims_.size(); ++j) G.col(j) = dX.col(dims_[j]);
+void KernelBackConstraint::do_gradient(const Eigen::MatrixXd& G, Eigen::Ref<Eigen::VectorXd> dparams) const {
   dparams.head(A_.size()) += (K_.transpose() * G).reshaped();
   dparams.tail(b_.size()) += G.colwise().sum().transpose();
 }

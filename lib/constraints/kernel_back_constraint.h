@@ -36,8 +36,6 @@ class KernelBackConstraint : public BackConstraint {
   Eigen::VectorXd params() const override;
   void set_params(const Eigen::VectorXd& params) override;
   std::vector<std::string> param_names() const override;
-  void map(Eigen::MatrixXd& X) const override;
-  void gradient(const Eigen::MatrixXd& dX, Eigen::Ref<Eigen::VectorXd> dparams) const override;
   // Ridge regression of X0(:, dims) on the similarity matrix (ridge 1e-6 of its mean
   // diagonal, because a smooth similarity matrix is numerically singular).
   void fit(const Eigen::MatrixXd& X0) override;
@@ -52,6 +50,10 @@ class KernelBackConstraint : public BackConstraint {
   Index num_terms() const { return 1 + static_cast<Index>(extra_.size()); }
   const Eigen::MatrixXd& term_features(Index t) const;
   const covariance::Covariance& term_similarity(Index t) const;
+
+ protected:
+  Eigen::MatrixXd do_map() const override;
+  void do_gradient(const Eigen::MatrixXd& G, Eigen::Ref<Eigen::VectorXd> dparams) const override;
 
  private:
   void check_term(const Eigen::MatrixXd& F, const covariance::Covariance* k, Index t) const;

@@ -3,6 +3,7 @@
 #include <random>
 
 #include "util/error.h"
+#include "util/parameters.h"
 
 namespace tclvm::constraints {
 
@@ -38,9 +39,7 @@ Eigen::VectorXd MlpBackConstraint::params() const {
 }
 
 void MlpBackConstraint::set_params(const Eigen::VectorXd& p) {
-  if (p.size() != num_params())
-    throw Error(name() + ": expected " + std::to_string(num_params()) + " parameters, got " +
-                std::to_string(p.size()));
+  check_param_count(name(), p, num_params());
   Index at = 0;
   auto take = [&](auto& m) {
     m.reshaped() = p.segment(at, m.size());
@@ -55,14 +54,10 @@ void MlpBackConstraint::set_params(const Eigen::VectorXd& p) {
 std::vector<std::string> MlpBackConstraint::param_names() const {
   std::vector<std::string> names;
   const std::string prefix = "mlp" + std::to_string(dims_.front()) + ".";
-  for (Index h = 0; h < W1_.cols(); ++h)
-    for (Index i = 0; i < W1_.rows(); ++i)
-      names.push_back(prefix + "W1[" + std::to_string(i) + "," + std::to_string(h) + "]");
-  for (Index h = 0; h < b1_.size(); ++h) names.push_back(prefix + "b1[" + std::to_string(h) + "]");
-  for (Index j = 0; j < W2_.cols(); ++j)
-    for (Index h = 0; h < W2_.rows(); ++h)
-      names.push_back(prefix + "W2[" + std::to_string(h) + "," + std::to_string(j) + "]");
-  for (Index j = 0; j < b2_.size(); ++j) names.push_back(prefix + "b2[" + std::to_string(j) + "]");
+  append_entry_names(names, prefix + "W1", W1_.rows(), W1_.cols());
+  append_entry_names(names, prefix + "b1", b1_.size());
+  append_entry_names(names, prefix + "W2", W2_.rows(), W2_.cols());
+  append_entry_names(names, prefix + "b2", b2_.size());
   return names;
 }
 
@@ -70,21 +65,10 @@ Eigen::MatrixXd MlpBackConstraint::hidden(const Eigen::MatrixXd& F) const {
   return ((F * W1_).rowwise() + b1_.transpose()).array().tanh().matrix();
 }
 
-void MlpBackConstraint::map(Eigen::MatrixXd& X) const {
-  if (X.rows() != F_.rows())
-    throw Error(name() + ": latent matrix has " + std::to_string(X.rows()) + " rows, mapping has " +
-                std::to_string(F_.rows()) + " points");
-  const Eigen::MatrixXd out = (hidden(F_) * W2_).rowwise() + b2_.transpose();
-  for (std::size_t j = 0; j < dims_.size(); ++j) X.col(dims_[j]) = out.col(j);
-}
+Eigen::MatrixXd MlpBackConstraint::do_map() const { return (hidden(F_) * W2_).rowwise() + b2_.transpose(); }
 
-void MlpBackConstraint::gradient(const Eigen::MatrixXd& dX, Eigen::Ref<Eigen::VectorXd> dparams) const {
-  if (dparams.size() != num_params())
-    throw Error(name() + ": gradient buffer has " + std::to_string(dparams.size()) +
-                " entries, expected " + std::to_string(num_params()));
+void MlpBackConstraint::do_gradient(const Eigen::MatrixXd& G, Eigen::Ref<Eigen::VectorXd> dparams) const {
   const Eigen::MatrixXd Hd = hidden(F_);
-  Eigen::MatrixXd G(F_.rows(), static_cast<Index>(dims_.size()));
-  for (std::size_t j = 0; j < dims_.size(); ++j) G.col(j) = dX.col(dims_[j]);
   const Eigen::MatrixXd dZ1 = ((G * W2_.transpose()).array() * (1.0 - Hd.array().square())).matrix();
   Index at = 0;
   auto add = [&](const Eigen::MatrixXd& g) {

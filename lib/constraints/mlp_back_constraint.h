@@ -19,8 +19,6 @@ class MlpBackConstraint : public BackConstraint {
   Eigen::VectorXd params() const override;
   void set_params(const Eigen::VectorXd& params) override;
   std::vector<std::string> param_names() const override;
-  void map(Eigen::MatrixXd& X) const override;
-  void gradient(const Eigen::MatrixXd& dX, Eigen::Ref<Eigen::VectorXd> dparams) const override;
   // A random hidden layer (weights ~ N(0, 1/p), biases ~ N(0, 1)), then the output layer
   // by least squares.
   void fit(const Eigen::MatrixXd& X0) override;
@@ -28,6 +26,10 @@ class MlpBackConstraint : public BackConstraint {
 
   int hidden_units() const { return static_cast<int>(W1_.cols()); }
   const Eigen::MatrixXd& features() const { return F_; }
+
+ protected:
+  Eigen::MatrixXd do_map() const override;
+  void do_gradient(const Eigen::MatrixXd& G, Eigen::Ref<Eigen::VectorXd> dparams) const override;
 
  private:
   Eigen::MatrixXd hidden(const Eigen::MatrixXd& F) const;  // tanh(F W1 + b1)

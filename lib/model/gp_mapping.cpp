@@ -6,6 +6,7 @@
 #include "likelihood/full_gp_likelihood.h"
 #include "model/kernel_spec.h"
 #include "util/error.h"
+#include "util/parameters.h"
 
 namespace tclvm::model {
 
@@ -72,9 +73,7 @@ Eigen::VectorXd GpMapping::params() const {
 }
 
 void GpMapping::set_params(const Eigen::VectorXd& p) {
-  if (p.size() != num_params())
-    throw Error("GpMapping::set_params: " + std::to_string(p.size()) + " values, expected " +
-                std::to_string(num_params()));
+  check_param_count(name(), p, num_params());
   Index o = 0;
   if (!tied() && M_ > 0) {
     Z_ = Eigen::Map<const Eigen::MatrixXd>(p.data(), M_, q_);
@@ -87,9 +86,7 @@ void GpMapping::set_params(const Eigen::VectorXd& p) {
 
 std::vector<std::string> GpMapping::param_names() const {
   std::vector<std::string> n;
-  if (!tied() && M_ > 0)
-    for (Index d = 0; d < q_; ++d)
-      for (Index j = 0; j < M_; ++j) n.push_back("Z[" + std::to_string(j) + "," + std::to_string(d) + "]");
+  if (!tied() && M_ > 0) append_entry_names(n, "Z", M_, q_);
   for (auto& s : kernel_->param_names()) n.push_back("log " + s);
   n.push_back("log beta");
   return n;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "util/error.h"
+#include "util/parameters.h"
 
 namespace tclvm::model {
 
@@ -153,9 +154,7 @@ Eigen::VectorXd GpdmPrior::params() const {
 }
 
 void GpdmPrior::set_params(const Eigen::VectorXd& p) {
-  if (p.size() != num_params())
-    throw Error("dynamics: " + std::to_string(p.size()) + " parameters given, expected " +
-                std::to_string(num_params()));
+  check_param_count(name(), p, num_params());
   Index o = 0;
   for (auto& a : activities_) {
     Eigen::VectorXd full = a.gp->params();
