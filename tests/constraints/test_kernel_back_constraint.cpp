@@ -12,20 +12,14 @@
 using namespace tclvm::constraints;
 using tclvm::covariance::Rbf;
 
-namespace {
-Eigen::MatrixXd random_matrix(Eigen::Index r, Eigen::Index c, unsigned seed) {
-  return tclvm::test::gaussian_matrix(r, c, seed);
-}
-}  // namespace
-
 TEST_CASE("kernel back-constraint maps with K A + b and its gradient is exact", "[constraints][kbr][gradient]") {
-  const Eigen::MatrixXd F = random_matrix(12, 3, 1);
+  const Eigen::MatrixXd F = tclvm::test::gaussian_matrix(12, 3, 1);
   KernelBackConstraint kbr({1, 2}, F, std::make_unique<Rbf>(3, 0.5, 1.0));
   // The similarity matrix is the RBF on the features, computed independently here.
   const auto& K = kbr.similarity_matrix();
   CHECK(std::abs(K(3, 7) - std::exp(-0.25 * (F.row(3) - F.row(7)).squaredNorm())) < 1e-14);
-  const Eigen::MatrixXd W = random_matrix(12, 3, 2);
-  Eigen::VectorXd p0 = random_matrix(kbr.num_params(), 1, 3).col(0);
+  const Eigen::MatrixXd W = tclvm::test::gaussian_matrix(12, 3, 2);
+  Eigen::VectorXd p0 = tclvm::test::gaussian_matrix(kbr.num_params(), 1, 3).col(0);
   auto f = [&](const Eigen::VectorXd& p, Eigen::VectorXd* g) {
     KernelBackConstraint m = kbr;
     m.set_params(p);
@@ -43,7 +37,7 @@ TEST_CASE("kernel back-constraint maps with K A + b and its gradient is exact", 
 }
 
 TEST_CASE("kernel back-constraint fit and map_new", "[constraints][kbr]") {
-  const Eigen::MatrixXd F = random_matrix(30, 2, 4);
+  const Eigen::MatrixXd F = tclvm::test::gaussian_matrix(30, 2, 4);
   Eigen::MatrixXd X0(30, 2);
   X0.col(0) = F.col(0).array().sin();  // smooth in the features
   X0.col(1) = F.col(1);
@@ -57,7 +51,7 @@ TEST_CASE("kernel back-constraint fit and map_new", "[constraints][kbr]") {
 }
 
 TEST_CASE("kernel back-constraint rejects bad input", "[constraints][kbr][errors]") {
-  const Eigen::MatrixXd F = random_matrix(5, 2, 5);
+  const Eigen::MatrixXd F = tclvm::test::gaussian_matrix(5, 2, 5);
   CHECK_THROWS_WITH(KernelBackConstraint({0}, F, std::make_unique<Rbf>(3)), Catch::Contains("takes 3"));
   CHECK_THROWS_WITH(KernelBackConstraint({}, F, std::make_unique<Rbf>(2)), Catch::Contains("no latent"));
   Eigen::MatrixXd bad = F;
@@ -68,9 +62,9 @@ TEST_CASE("kernel back-constraint rejects bad input", "[constraints][kbr][errors
 TEST_CASE("a cloned kernel back-constraint maps as the original and is independent of it", "[constraints][kbr]") {
   // BackConstraintSet copies (a model's copy) go through clone(); a clone that shared the
   // parameters, or lost the similarity, would move or break the original.
-  const Eigen::MatrixXd F = random_matrix(10, 3, 6);
+  const Eigen::MatrixXd F = tclvm::test::gaussian_matrix(10, 3, 6);
   KernelBackConstraint kbr({0, 2}, F, std::make_unique<Rbf>(3, 0.7, 1.0));
-  kbr.set_params(random_matrix(kbr.num_params(), 1, 7).col(0));
+  kbr.set_params(tclvm::test::gaussian_matrix(kbr.num_params(), 1, 7).col(0));
   const std::unique_ptr<BackConstraint> copy = kbr.clone();
   REQUIRE(dynamic_cast<KernelBackConstraint*>(copy.get()) != nullptr);
   CHECK(copy->name() == kbr.name());

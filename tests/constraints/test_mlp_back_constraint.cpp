@@ -11,17 +11,11 @@
 
 using namespace tclvm::constraints;
 
-namespace {
-Eigen::MatrixXd random_matrix(Eigen::Index r, Eigen::Index c, unsigned seed) {
-  return tclvm::test::gaussian_matrix(r, c, seed);
-}
-}  // namespace
-
 TEST_CASE("MLP back-constraint gradient matches finite differences", "[constraints][mlp][gradient]") {
-  const Eigen::MatrixXd F = random_matrix(15, 4, 1);
-  const Eigen::MatrixXd W = random_matrix(15, 3, 2);  // dL/dX weights: L = sum W .* X
+  const Eigen::MatrixXd F = tclvm::test::gaussian_matrix(15, 4, 1);
+  const Eigen::MatrixXd W = tclvm::test::gaussian_matrix(15, 3, 2);  // dL/dX weights: L = sum W .* X
   MlpBackConstraint mlp({0, 2}, F, 5, 3);
-  mlp.fit(random_matrix(15, 3, 4));
+  mlp.fit(tclvm::test::gaussian_matrix(15, 3, 4));
   auto f = [&](const Eigen::VectorXd& p, Eigen::VectorXd* g) {
     MlpBackConstraint m = mlp;
     m.set_params(p);
@@ -42,9 +36,9 @@ TEST_CASE("MLP back-constraint gradient matches finite differences", "[constrain
 }
 
 TEST_CASE("MLP back-constraint sets only its own dimensions and maps new points", "[constraints][mlp]") {
-  const Eigen::MatrixXd F = random_matrix(20, 3, 5);
+  const Eigen::MatrixXd F = tclvm::test::gaussian_matrix(20, 3, 5);
   MlpBackConstraint mlp({1}, F, 4, 7);
-  const Eigen::MatrixXd X0 = random_matrix(20, 3, 6);
+  const Eigen::MatrixXd X0 = tclvm::test::gaussian_matrix(20, 3, 6);
   mlp.fit(X0);
   Eigen::MatrixXd X = Eigen::MatrixXd::Constant(20, 3, 42.0);
   mlp.map(X);
@@ -55,7 +49,7 @@ TEST_CASE("MLP back-constraint sets only its own dimensions and maps new points"
 }
 
 TEST_CASE("MLP fit reproduces a target the network can represent", "[constraints][mlp]") {
-  const Eigen::MatrixXd F = random_matrix(40, 2, 8);
+  const Eigen::MatrixXd F = tclvm::test::gaussian_matrix(40, 2, 8);
   Eigen::MatrixXd X0(40, 1);
   X0.col(0) = 2.0 * F.col(0) - F.col(1) + Eigen::VectorXd::Constant(40, 0.5);  // linear in F
   MlpBackConstraint mlp({0}, F, 30, 9);
@@ -66,7 +60,7 @@ TEST_CASE("MLP fit reproduces a target the network can represent", "[constraints
 }
 
 TEST_CASE("MLP back-constraint rejects bad input", "[constraints][mlp][errors]") {
-  const Eigen::MatrixXd F = random_matrix(5, 2, 10);
+  const Eigen::MatrixXd F = tclvm::test::gaussian_matrix(5, 2, 10);
   CHECK_THROWS_WITH(MlpBackConstraint({0}, F, 0), Catch::Contains("hidden units"));
   Eigen::MatrixXd bad = F;
   bad(2, 1) = std::nan("");
@@ -77,7 +71,7 @@ TEST_CASE("MLP back-constraint rejects bad input", "[constraints][mlp][errors]")
 }
 
 TEST_CASE("BackConstraintSet packs mappings and refuses overlapping dimensions", "[constraints]") {
-  const Eigen::MatrixXd F = random_matrix(10, 3, 11);
+  const Eigen::MatrixXd F = tclvm::test::gaussian_matrix(10, 3, 11);
   BackConstraintSet set;
   set.add(std::make_unique<MlpBackConstraint>(std::vector<int>{0}, F, 2));
   set.add(std::make_unique<MlpBackConstraint>(std::vector<int>{2}, F, 3));

@@ -17,10 +17,13 @@
 #include "common/missing_data_methods.h"
 #include "data/generated.h"
 #include "support/paths.h"
+#include "support/text.h"
 
 using Catch::Matchers::Contains;
 namespace fs = std::filesystem;
 namespace test = tclvm::test;
+using tclvm::test::lines;
+using tclvm::test::read_all;
 using namespace tclvm;
 
 namespace {
@@ -28,20 +31,6 @@ namespace {
 fs::path driver() {
   const fs::path self = fs::read_symlink("/proc/self/exe");
   return self.parent_path().parent_path() / "experiments" / "missing_data";
-}
-
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::vector<std::string> lines(const std::string& s) {
-  std::vector<std::string> out;
-  std::istringstream in(s);
-  for (std::string l; std::getline(in, l);) out.push_back(l);
-  return out;
 }
 
 std::vector<std::string> fields(const std::string& line) { return test::csv_fields(line); }

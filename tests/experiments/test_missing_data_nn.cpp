@@ -11,10 +11,13 @@
 #include <unistd.h>
 
 #include "support/paths.h"
+#include "support/text.h"
 
 using Catch::Matchers::Contains;
 namespace fs = std::filesystem;
 namespace test = tclvm::test;
+using tclvm::test::lines;
+using tclvm::test::read_all;
 
 namespace {
 
@@ -29,13 +32,6 @@ struct Run {
   std::string output;
 };
 
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 Run run(const std::string& env, const std::string& args) {
   const fs::path exe = driver();
   INFO("build the missing_data target first: " << exe.string());
@@ -44,13 +40,6 @@ Run run(const std::string& env, const std::string& args) {
   const std::string cmd = env + " '" + exe.string() + "' " + args + " > '" + log.string() + "' 2>&1";
   const int rc = std::system(cmd.c_str());
   return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, read_all(log)};
-}
-
-std::vector<std::string> lines(const std::string& s) {
-  std::vector<std::string> out;
-  std::istringstream in(s);
-  for (std::string l; std::getline(in, l);) out.push_back(l);
-  return out;
 }
 
 std::vector<std::string> fields(const std::string& line) { return test::csv_fields(line); }

@@ -13,6 +13,7 @@
 #include "covariance/rbf.h"
 #include "priors/gpdm_prior.h"
 #include "model/latent_variable_model.h"
+#include "support/backends.h"
 #include "support/paths.h"
 #include "util/error.h"
 #include "util/gradient_check.h"
@@ -21,10 +22,6 @@ using namespace tclvm;
 using namespace tclvm::model;
 
 namespace {
-compute::Backend& cpu() {
-  static auto b = compute::make_backend("cpu");
-  return *b;
-}
 // Two "sequences" of a noisy loop in D = 5.
 Eigen::MatrixXd data(Index N, unsigned seed, Eigen::VectorXd& phase) {
   std::mt19937 rng(seed);
@@ -45,7 +42,7 @@ std::unique_ptr<LatentVariableModel> table1_like_model(const Eigen::MatrixXd& Y,
   c.latent_dim = 3;
   c.inducing = 6;
   c.mapping.beta = 50;
-  auto m = std::make_unique<LatentVariableModel>(cpu(), c, Y, Normalisation{});
+  auto m = std::make_unique<LatentVariableModel>(test::cpu_backend(), c, Y, Normalisation{});
   constraints::BackConstraintSet bc;
   bc.add(std::make_unique<constraints::MlpBackConstraint>(std::vector<int>{0, 1}, Y, 3, 7));
   bc.add(std::make_unique<constraints::KernelBackConstraint>(
@@ -57,7 +54,7 @@ std::unique_ptr<LatentVariableModel> table1_like_model(const Eigen::MatrixXd& Y,
   dc.rbf_variance = 0.5;
   dc.white_variance = 0.1;
   const Index half = Y.rows() / 2;
-  m->add_term(std::make_unique<GpdmPrior>(cpu(), dc, make_sequences({half, Y.rows() - half}, {"walk", "run"}), m->X()));
+  m->add_term(std::make_unique<GpdmPrior>(test::cpu_backend(), dc, make_sequences({half, Y.rows() - half}, {"walk", "run"}), m->X()));
   return m;
 }
 }  // namespace
@@ -92,7 +89,7 @@ TEST_CASE("constrained latent columns follow their mappings, free ones stay para
   ModelConfig c;
   c.latent_dim = 3;
   c.inducing = 5;
-  LatentVariableModel m(cpu(), c, Y, Normalisation{});
+  LatentVariableModel m(test::cpu_backend(), c, Y, Normalisation{});
   const Eigen::MatrixXd X0 = m.X();
   constraints::BackConstraintSet bc;
   bc.add(std::make_unique<constraints::KernelBackConstraint>(std::vector<int>{1}, Y, std::make_unique<covariance::Rbf>(5, 1.0)));
@@ -120,7 +117,7 @@ TEST_CASE("a back-constrained model with dynamics saves and loads exactly", "[mo
   const double v1 = m->objective(t, &g1);
   const auto path = (test::temp_dir("bc_model") / "m.tclvm").string();
   m->save(path);
-  auto loaded = LatentVariableModel::load(cpu(), path);
+  auto loaded = LatentVariableModel::load(test::cpu_backend(), path);
   CHECK(loaded->num_params() == m->num_params());
   CHECK((loaded->params() - t).norm() == 0.0);
   const double v2 = loaded->objective(t, &g2);

@@ -13,6 +13,7 @@
 #include "model/device_choice.h"
 #include "model/model_builder.h"
 #include "support/skip.h"
+#include "support/text.h"
 #include "util/error.h"
 
 using namespace tclvm;
@@ -52,13 +53,6 @@ std::string fresh_cache_home(const std::string& tag) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();
-}
-
-std::string read_all(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 bool has_fp64_device() {
@@ -130,7 +124,7 @@ TEST_CASE("auto times both backends, keeps the faster, caches it, and the model'
   CHECK((g - g_cpu).norm() <= 1e-8 * (1 + g_cpu.norm()));
 
   // The cache holds one line for this model, naming the winner.
-  const std::string text = read_all(device_cache_path());
+  const std::string text = test::read_all(device_cache_path());
   CHECK_THAT(text, Contains(model_shape_key(*m)) && Contains("\t" + c.spec + "\t"));
 
   // A second command with the same model reads the cache and does not time.
@@ -153,7 +147,7 @@ TEST_CASE("the cache is what decides once written, and a broken cache file is ig
   REQUIRE(first.timings.size() == 2);
   // Say the other device won: a later run must follow the cache, without timing.
   const std::string path = device_cache_path();
-  std::string text = read_all(path);
+  std::string text = test::read_all(path);
   const std::string loser = first.spec == "cpu" ? first.timings[1].spec : "cpu";
   const auto at = text.find("\t" + first.spec + "\t");
   REQUIRE(at != std::string::npos);

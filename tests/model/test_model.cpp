@@ -8,6 +8,7 @@
 
 #include "compute/make_backend.h"
 #include "model/latent_variable_model.h"
+#include "support/backends.h"
 #include "support/paths.h"
 #include "support/python.h"
 #include "util/error.h"
@@ -17,10 +18,6 @@ using namespace tclvm;
 using namespace tclvm::model;
 
 namespace {
-compute::Backend& cpu() {
-  static auto b = compute::make_backend("cpu");
-  return *b;
-}
 Eigen::MatrixXd loop_data(Index N, Index D, unsigned seed) {
   std::srand(seed);
   Eigen::MatrixXd W = Eigen::MatrixXd::Random(3, D);
@@ -67,17 +64,17 @@ TEST_CASE("default inducing frames are round(linspace(1, N, M)) made 0-based", "
 }
 
 TEST_CASE("FITC model gradients, tied inducing points", "[model][gradient]") {
-  LatentVariableModel m(cpu(), config("fitc", true, 7), loop_data(30, 4, 1), {});
+  LatentVariableModel m(test::cpu_backend(), config("fitc", true, 7), loop_data(30, 4, 1), {});
   check_model_gradient(m);
 }
 
 TEST_CASE("FITC model gradients, free inducing points", "[model][gradient]") {
-  LatentVariableModel m(cpu(), config("fitc", false, 6), loop_data(30, 4, 2), {});
+  LatentVariableModel m(test::cpu_backend(), config("fitc", false, 6), loop_data(30, 4, 2), {});
   check_model_gradient(m);
 }
 
 TEST_CASE("exact GP model gradients", "[model][gradient]") {
-  LatentVariableModel m(cpu(), config("full", true, 0), loop_data(25, 3, 3), {});
+  LatentVariableModel m(test::cpu_backend(), config("full", true, 0), loop_data(25, 3, 3), {});
   check_model_gradient(m);
 }
 
@@ -95,7 +92,7 @@ TEST_CASE("prediction at the training points reproduces the data, in original un
   Normalisation n{Eigen::Vector3d(1, -2, 3), Eigen::Vector3d(2, 0.5, 4)};
   ModelConfig c = config("full", true, 0);
   c.mapping.beta = 1e4;
-  LatentVariableModel m(cpu(), c, Y, n);
+  LatentVariableModel m(test::cpu_backend(), c, Y, n);
   Eigen::MatrixXd mean;
   Eigen::VectorXd var;
   m.predict(m.X(), mean, var);
@@ -106,7 +103,7 @@ TEST_CASE("prediction at the training points reproduces the data, in original un
   // FITC with Z at all training points predicts like the exact GP.
   ModelConfig cf = config("fitc", true, 40);
   cf.mapping.beta = 1e4;
-  LatentVariableModel mf(cpu(), cf, Y, n);
+  LatentVariableModel mf(test::cpu_backend(), cf, Y, n);
   Eigen::MatrixXd meanf;
   Eigen::VectorXd varf;
   const Eigen::MatrixXd Xs = m.X().topRows(5).array() + 0.1;
@@ -135,14 +132,14 @@ TEST_CASE("model files round-trip exactly and reject bad files", "[model][file]"
   const auto dir = test::temp_dir("model_file");
   const std::string path = (dir / "m.tclvm").string();
   Normalisation n{Eigen::VectorXd::LinSpaced(4, 0, 1), Eigen::VectorXd::LinSpaced(4, 1, 2)};
-  LatentVariableModel m(cpu(), config("fitc", false, 5), loop_data(20, 4, 7), n);
+  LatentVariableModel m(test::cpu_backend(), config("fitc", false, 5), loop_data(20, 4, 7), n);
   Eigen::VectorXd t = m.params();
   t += 0.01 * Eigen::VectorXd::Random(t.size());
   m.set_params(t);
   m.training.iterations = 17;
   m.training.objective = 3.25;
   m.save(path);
-  auto l = LatentVariableModel::load(cpu(), path);
+  auto l = LatentVariableModel::load(test::cpu_backend(), path);
   CHECK(l->params() == m.params());
   CHECK(l->X() == m.X());
   CHECK(l->Y() == m.Y());
@@ -179,7 +176,7 @@ TEST_CASE("tools/tclvm_model.py reads a model file with numpy alone", "[model][f
   if (!py) TCLVM_SKIP("no python3 with numpy");
   const auto dir = test::temp_dir("python_reader");
   const std::string path = (dir / "m.tclvm").string();
-  LatentVariableModel m(cpu(), config("fitc", true, 4), loop_data(12, 3, 8), {});
+  LatentVariableModel m(test::cpu_backend(), config("fitc", true, 4), loop_data(12, 3, 8), {});
   m.save(path);
   // The reader prints X and checks the checksum; compare the sum it computes with ours.
   const std::string script = (dir / "check.py").string();

@@ -12,6 +12,7 @@
 #include "model/latent_variable_model.h"
 #include "model/model_builder.h"
 #include "model/model_info.h"
+#include "support/backends.h"
 #include "support/paths.h"
 #include "util/error.h"
 
@@ -20,10 +21,6 @@ using namespace tclvm::model;
 using Catch::Matchers::Contains;
 
 namespace {
-compute::Backend& cpu() {
-  static auto b = compute::make_backend("cpu");
-  return *b;
-}
 Eigen::MatrixXd wave(Index N, Index D) {
   Eigen::MatrixXd Y(N, D);
   for (Index i = 0; i < N; ++i)
@@ -40,7 +37,7 @@ std::unique_ptr<LatentVariableModel> full_model(bool free_inducing = true) {
   s.model.mapping.approx = Approximation::Fitc;
   s.back_constraint = BackConstraintSpec::parse("mlp:3");
   s.dynamics = Dynamics::Gp;
-  return build_model(cpu(), s, wave(20, 4), {}, make_sequences({12, 8}, {"walk", "run"}));
+  return build_model(test::cpu_backend(), s, wave(20, 4), {}, make_sequences({12, 8}, {"walk", "run"}));
 }
 std::string bytes_of(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -73,15 +70,15 @@ TEST_CASE("a good model file loads, and models with empty records round-trip", "
   const std::string path = (dir / "m.tclvm").string();
   auto m = full_model();
   m->save(path);
-  auto l = LatentVariableModel::load(cpu(), path);
+  auto l = LatentVariableModel::load(test::cpu_backend(), path);
   CHECK(l->params() == m->params());
   // Exact GP: mapping.Z is 0 x q and mapping.tied_indices empty (once a null memcpy).
   ModelConfig c;
   c.latent_dim = 2;
   c.mapping.approx = Approximation::Full;
-  LatentVariableModel exact(cpu(), c, wave(15, 3), {});
+  LatentVariableModel exact(test::cpu_backend(), c, wave(15, 3), {});
   exact.save(path);
-  CHECK(LatentVariableModel::load(cpu(), path)->params() == exact.params());
+  CHECK(LatentVariableModel::load(test::cpu_backend(), path)->params() == exact.params());
   CHECK(Archive::load(path).matrix("mapping.Z").rows() == 0);
   // No temporary stays next to the file.
   int files = 0;
@@ -162,7 +159,7 @@ TEST_CASE("each record is checked against the others on load, naming file and re
   const auto refused = [&](const std::string& path, const std::string& record, const std::string& what) {
     INFO(record);
     const std::string head = path + ": record '" + record + "'";
-    CHECK_THROWS_WITH(LatentVariableModel::load(cpu(), path), Contains(head) && Contains(what));
+    CHECK_THROWS_WITH(LatentVariableModel::load(test::cpu_backend(), path), Contains(head) && Contains(what));
     CHECK_THROWS_WITH(describe_model_file(path), Contains(head) && Contains(what));  // tclvm info
   };
   refused(edited(dir, "x0", [](Archive& a) { a.put("latent.X", Eigen::MatrixXd(0, 2)); }), "latent.X", "is 0x2, expected 20x2");

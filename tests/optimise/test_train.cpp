@@ -5,6 +5,7 @@
 
 #include "compute/make_backend.h"
 #include "optimise/train.h"
+#include "support/backends.h"
 #include "support/paths.h"
 
 using namespace tclvm;
@@ -12,10 +13,6 @@ using namespace tclvm::model;
 using namespace tclvm::optimise;
 
 namespace {
-compute::Backend& cpu() {
-  static auto b = compute::make_backend("cpu");
-  return *b;
-}
 // Points on a circle, mapped nonlinearly to D = 10, plus noise.
 Eigen::MatrixXd circle_data(Index N, unsigned seed, double noise = 0.03) {
   std::srand(seed);
@@ -51,7 +48,7 @@ ModelConfig loop_config() {
 
 TEST_CASE("training recovers a closed loop in latent space", "[optimise][train]") {
   const Index N = 80;
-  LatentVariableModel m(cpu(), loop_config(), circle_data(N, 3), {});
+  LatentVariableModel m(test::cpu_backend(), loop_config(), circle_data(N, 3), {});
   TrainOptions o;
   o.lbfgs.max_iterations = 300;
   o.lbfgs.stop_on_signal = false;
@@ -84,11 +81,11 @@ TEST_CASE("a saved and reloaded model trains on exactly as an uninterrupted run"
   c.inducing = 10;
   TrainOptions o = segmented(30, 10, 20, ckpt);
   o.lbfgs.stop_on_signal = false;
-  LatentVariableModel full(cpu(), c, Y, {});
+  LatentVariableModel full(test::cpu_backend(), c, Y, {});
   const Summary sf = train(full, o);  // writes ckpt at iteration 20
   INFO(sf.brief_report());
   REQUIRE(sf.iterations == 30);
-  auto resumed = LatentVariableModel::load(cpu(), ckpt);
+  auto resumed = LatentVariableModel::load(test::cpu_backend(), ckpt);
   REQUIRE(resumed->training.iterations == 20);
   o.checkpoint_path = (dir / "ckpt2.tclvm").string();
   const Summary s = train(*resumed, o);
@@ -102,7 +99,7 @@ TEST_CASE("SIGINT writes a loadable checkpoint and stops training", "[optimise][
   const std::string ckpt = (dir / "int.tclvm").string();
   ModelConfig c = loop_config();
   c.inducing = 10;
-  LatentVariableModel m(cpu(), c, circle_data(40, 6), {});
+  LatentVariableModel m(test::cpu_backend(), c, circle_data(40, 6), {});
   TrainOptions o;
   o.lbfgs.max_iterations = 200;
   o.checkpoint_path = ckpt;
@@ -111,7 +108,7 @@ TEST_CASE("SIGINT writes a loadable checkpoint and stops training", "[optimise][
   });
   CHECK(s.interrupted);
   CHECK(s.iterations == 5);
-  auto l = LatentVariableModel::load(cpu(), ckpt);
+  auto l = LatentVariableModel::load(test::cpu_backend(), ckpt);
   CHECK(l->training.iterations == 5);
   CHECK(l->training.termination == "SIGNAL");
   CHECK(l->params() == m.params());
@@ -124,11 +121,11 @@ TEST_CASE("SIGINT mid-segment, then resume, is exactly the uninterrupted run", "
   ModelConfig c = loop_config();
   c.inducing = 10;
   TrainOptions o = segmented(40, 10, 10, (dir / "full.tclvm").string());
-  LatentVariableModel full(cpu(), c, Y, {});
+  LatentVariableModel full(test::cpu_backend(), c, Y, {});
   const Summary sf = train(full, o);
   REQUIRE(sf.iterations == 40);
 
-  LatentVariableModel m(cpu(), c, Y, {});
+  LatentVariableModel m(test::cpu_backend(), c, Y, {});
   o.checkpoint_path = ckpt;
   long last_seen = 0;
   const Summary si = train(m, o, [&](const Progress& p) {
@@ -140,7 +137,7 @@ TEST_CASE("SIGINT mid-segment, then resume, is exactly the uninterrupted run", "
   CHECK(si.interrupted_at == 25);
   CHECK(si.iterations == 20);  // the state where the interrupted segment began
   CHECK_THAT(si.message, Catch::Contains("kept the state at iteration 20"));
-  auto resumed = LatentVariableModel::load(cpu(), ckpt);
+  auto resumed = LatentVariableModel::load(test::cpu_backend(), ckpt);
   CHECK(resumed->training.iterations == 20);
   CHECK(resumed->training.termination == "SIGNAL");
   long evaluations = 0;

@@ -14,12 +14,6 @@
 using namespace tclvm;
 using namespace tclvm::priors;
 
-namespace {
-Eigen::MatrixXd random_matrix(Eigen::Index r, Eigen::Index c, unsigned seed) {
-  return tclvm::test::gaussian_matrix(r, c, seed);
-}
-}  // namespace
-
 TEST_CASE("LLE weights reconstruct points on a line exactly and sum to one", "[priors][lle]") {
   // Points on a 1-D line embedded in 3-D: each interior point is the mean of its two
   // neighbours, so K = 2 weights are (1/2, 1/2).
@@ -37,7 +31,7 @@ TEST_CASE("LLE weights reconstruct points on a line exactly and sum to one", "[p
 }
 
 TEST_CASE("LLE weights use the K nearest neighbours of each point", "[priors][lle]") {
-  const Eigen::MatrixXd F = random_matrix(30, 4, 1);
+  const Eigen::MatrixXd F = tclvm::test::gaussian_matrix(30, 4, 1);
   LocallyLinearOptions o;
   o.neighbours = 5;
   const Eigen::MatrixXd W = Eigen::MatrixXd(locally_linear_weights(F, o));
@@ -97,14 +91,14 @@ TEST_CASE("a transition point is reconstructed from its set partners alone, alik
 }
 
 TEST_CASE("locally linear prior gradient matches finite differences", "[priors][lle][gradient]") {
-  const Eigen::MatrixXd Y = random_matrix(25, 5, 2);
-  const Eigen::MatrixXd phase = random_matrix(25, 1, 3);
+  const Eigen::MatrixXd Y = tclvm::test::gaussian_matrix(25, 5, 2);
+  const Eigen::MatrixXd phase = tclvm::test::gaussian_matrix(25, 1, 3);
   LocallyLinearOptions o;
   o.neighbours = 4;
   const SparseMatrix W0 = locally_linear_weights(Y, o);
   const SparseMatrix Wc = locally_linear_weights(phase.array().cos().matrix(), o);
   LocallyLinearPrior prior({0, 2}, {W0, Wc}, 0.7);
-  const Eigen::MatrixXd X = random_matrix(25, 3, 4);
+  const Eigen::MatrixXd X = tclvm::test::gaussian_matrix(25, 3, 4);
   auto f = [&](const Eigen::VectorXd& x, Eigen::VectorXd* g) {
     const Eigen::MatrixXd Xm = x.reshaped(25, 3);
     Eigen::MatrixXd dX = Eigen::MatrixXd::Zero(25, 3);
@@ -122,7 +116,7 @@ TEST_CASE("locally linear prior gradient matches finite differences", "[priors][
 }
 
 TEST_CASE("locally linear prior rejects bad input", "[priors][lle][errors]") {
-  const Eigen::MatrixXd F = random_matrix(5, 2, 5);
+  const Eigen::MatrixXd F = tclvm::test::gaussian_matrix(5, 2, 5);
   LocallyLinearOptions o;
   o.neighbours = 5;
   CHECK_THROWS_WITH(locally_linear_weights(F, o), Catch::Contains("neighbours must be in"));
