@@ -41,7 +41,8 @@ namespace {
 
 const std::vector<std::string> kHeader = {"data", "test_sequence", "activity", "missing_from", "method",
                                           "latent_dim", "inducing", "iterations", "reconstruction", "dynamics",
-                                          "leg_rms_deg", "body_rms_deg", "train_seconds"};
+                                          "leg_rms_deg", "body_rms_deg", "train_seconds",
+                                          "dynamics_fit"};
 
 struct Settings {
   experiments::GplvmOptions gplvm;
@@ -71,7 +72,7 @@ void run_trial(const data::MissingDataProtocol& p, const Settings& s, const fs::
         {s.source, p.test.name, p.test.activity, std::to_string(p.missing_from + 1), r.method,
          std::to_string(s.gplvm.latent_dim), std::to_string(s.gplvm.inducing), std::to_string(s.gplvm.iterations),
          r.reconstruction, r.dynamics, experiments::csv_number(e[0]), experiments::csv_number(e[1]),
-         experiments::csv_number(r.train_seconds)});
+         experiments::csv_number(r.train_seconds), std::to_string(s.gplvm.dynamics_fit)});
   }
   fs::rename(tmp, file);
 }
@@ -148,7 +149,7 @@ int run(int argc, char** argv) {
   po::options_description opts(
       "crossval: every trial held out in turn (the Table 1 task on each trial's last third)\n"
       "usage: crossval [--data DIR] [--trials all|N,N,...] [--latent-dim 3] [--inducing M] [--iterations K]\n"
-      "                [--reconstruction-iterations K] [--jobs N] [--out DIR]\n"
+      "                [--reconstruction-iterations K] [--dynamics-fit K] [--jobs N] [--out DIR]\n"
       "options");
   opts.add_options()("help,h", "print this help")
       ("data", po::value<std::string>(), "CMU subject-35 folder (default $TCLVM_DATA, else the embedded generated gait)")
@@ -159,6 +160,8 @@ int run(int argc, char** argv) {
       ("iterations", po::value<long>(&s.gplvm.iterations)->default_value(1000), "L-BFGS evaluations of training")
       ("reconstruction-iterations", po::value<long>(&s.gplvm.reconstruction_iterations)->default_value(200),
        "L-BFGS evaluations of each reconstruction")
+      ("dynamics-fit", po::value<long>(&s.gplvm.dynamics_fit)->default_value(s.gplvm.dynamics_fit),
+       "after training, evaluations of the dynamics hyperparameters' fit with X held (0: none)")
       ("device", po::value<std::string>(&device)->default_value(""),
        (std::string(compute::kDeviceFlagHelp) + "; the same for every worker").c_str())
       ("jobs", po::value<int>(&jobs)->default_value(1), "trials trained at the same time (worker processes)")
@@ -166,9 +169,9 @@ int run(int argc, char** argv) {
       ("out", po::value<std::string>(&out_dir)->default_value("./out/crossval"), "folder for crossval.csv, trials/ and the plot");
   po::variables_map vm;
   if (auto stop = experiments::parse_driver_flags("crossval", argc, argv, opts, vm)) return *stop;
-  if (jobs < 1 || s.gplvm.iterations < 1 || s.gplvm.reconstruction_iterations < 1 || s.gplvm.inducing < 1 ||
+  if (jobs < 1 || s.gplvm.dynamics_fit < 0 || s.gplvm.iterations < 1 || s.gplvm.reconstruction_iterations < 1 || s.gplvm.inducing < 1 ||
       s.gplvm.latent_dim < 1) {
-    std::cerr << "crossval: --jobs, --iterations, --reconstruction-iterations, --inducing and --latent-dim must be >= 1\n";
+    std::cerr << "crossval: --jobs, --iterations, --reconstruction-iterations, --inducing and --latent-dim must be >= 1, --dynamics-fit >= 0\n";
     return 2;
   }
   s.gplvm.device = device;
@@ -212,7 +215,7 @@ int run(int argc, char** argv) {
     const auto rows = read_rows(f);
     if (rows.empty() || rows[0].size() != kHeader.size() || rows[0][0] != s.source ||
         rows[0][5] != std::to_string(s.gplvm.latent_dim) || rows[0][6] != std::to_string(s.gplvm.inducing) ||
-        rows[0][7] != std::to_string(s.gplvm.iterations))
+        rows[0][7] != std::to_string(s.gplvm.iterations) || rows[0][13] != std::to_string(s.gplvm.dynamics_fit))
       throw Error(f.string() + " was made from other data or settings: choose another --out");
   }
   std::cout << chosen.size() - todo.size() << " trial(s) already done, " << todo.size() << " to run\n" << std::flush;

@@ -37,6 +37,9 @@ std::optional<int> parse_train_flags(const Args& args, TrainFlags& f) {
       ("dynamics-diff", po::bool_switch(&cfg.dynamics_diff), "dynamics outputs x[t+1] - x[t] (as the published Table 1 runs), not x[t+1]")
       ("dynamics-inducing", po::value(&cfg.dynamics_inducing)->default_value(100), "inducing points of each activity's FITC dynamics")
       ("fixed-dynamics", po::bool_switch(&cfg.fixed_dynamics), "hold the dynamics hyperparameters at their initial values (0.2, 0.01, 0.95)")
+      ("dynamics-fit", po::value(&cfg.dynamics_fit)->default_value(500),
+       "after training, converge the dynamics hyperparameters with the latent points held, in at most K evaluations "
+       "of the dynamics term (0: not; 1000 joint iterations leave them far from their optimum)")
       ("activities", po::value(&f.activities), "activity labels by trial number, e.g. \"walk:01-16,28,30-34 run:17-26\" (default: CMU-35's walk/run labels)")
       ("back-constraint", po::value(&cfg.back_constraint)->default_value("none"), "none | rbf:INVERSE_WIDTH | mlp:HIDDEN_UNITS: latent points as a function of the pose (section 5)")
       ("out,o", po::value(&f.out), "model file to write (.tclvm)")

@@ -106,6 +106,7 @@ TrainedGplvm::TrainedGplvm(const data::MissingDataProtocol& p, const GplvmOption
 
   optimise::TrainOptions to;
   to.lbfgs.max_iterations = o.iterations;
+  to.dynamics_fit_iterations = o.dynamics_fit;
   const auto t0 = std::chrono::steady_clock::now();
   const auto progress = [&](const optimise::Progress& pr) {
     if (!o.log || o.progress_every <= 0) return;

@@ -12,6 +12,7 @@
 
 #include "common/missing_data_methods.h"
 #include "data/missing_data_protocol.h"
+#include "optimise/train_config.h"
 
 namespace tclvm::experiments {
 
@@ -25,6 +26,8 @@ struct GplvmOptions {
   bool per_frame = true;           // each frame on its own
   bool sequence = true;            // the variant: per-frame likelihoods + per-step dynamics
   long reconstruction_iterations = 200;
+  // After training, the dynamics hyperparameters converged with X held (TrainConfig::dynamics_fit).
+  long dynamics_fit = optimise::TrainConfig{}.dynamics_fit;
   // Starts of the per-frame optimisation: 1 = the best inducing point only; K > 1 = the K
   // best inducing points, each optimised, the best optimum kept (beyond the paper; the rows
   // are labelled per-frame-kK and sequence-kK).

@@ -255,6 +255,7 @@ Archive LatentVariableModel::to_archive() const {
   a.put("training.objective", training.objective);
   a.put("training.segment_length", training.segment_length);
   a.put("training.termination", training.termination);
+  a.put("training.dynamics_fit", training.dynamics_fit);
   return a;
 }
 
@@ -342,6 +343,8 @@ std::unique_ptr<LatentVariableModel> LatentVariableModel::rebuild(compute::Backe
   m->training.objective = a.scalar("training.objective");
   m->training.segment_length = a.integer("training.segment_length");
   m->training.termination = a.string("training.termination");
+  // Files written before the dynamics fit existed have no record: not done.
+  if (a.has("training.dynamics_fit")) m->training.dynamics_fit = a.integer("training.dynamics_fit");
   return m;
 }
 

@@ -103,6 +103,8 @@ class LatentVariableModel {
     double objective = 0;
     std::int64_t segment_length = 0;
     std::string termination;
+    // Evaluations of the dynamics fit after the run (optimise/dynamics_fit.h); 0: not done.
+    std::int64_t dynamics_fit = 0;
   };
   TrainingState training;
 

@@ -107,7 +107,11 @@ std::string describe_model(const Archive& a, const std::string& label) {
     s << "\n";
   }
   s << "  training: " << a.integer("training.iterations") << " iterations, objective "
-    << a.scalar("training.objective") << ", " << a.string("training.termination") << "\n";
+    << a.scalar("training.objective") << ", " << a.string("training.termination");
+  if (a.has("training.dynamics_fit") && a.integer("training.dynamics_fit") > 0)
+    s << "; then the dynamics hyperparameters fitted with X held (" << a.integer("training.dynamics_fit")
+      << " evaluations)";
+  s << "\n";
   s << "  latent extent:";
   for (Eigen::Index d = 0; d < X.cols(); ++d)
     s << " [" << X.col(d).minCoeff() << ", " << X.col(d).maxCoeff() << "]";

@@ -88,6 +88,7 @@ class Checker {
     if (a_.has("lle.dims")) locally_linear(N, q);
     integer_in("training.iterations", 0, std::numeric_limits<long>::max());
     integer_in("training.segment_length", 0, std::numeric_limits<long>::max());
+    if (a_.has("training.dynamics_fit")) integer_in("training.dynamics_fit", 0, std::numeric_limits<long>::max());
     if (std::isnan(a_.scalar("training.objective"))) bad("training.objective", "is NaN");
   }
 

@@ -1,5 +1,8 @@
 #include "optimise/train.h"
 
+#include <algorithm>
+
+#include "optimise/dynamics_fit.h"
 #include "util/error.h"
 
 namespace tclvm::optimise {
@@ -34,7 +37,18 @@ Summary train(model::LatentVariableModel& model, const TrainOptions& options,
   model.training.objective = s.final_objective;
   model.training.segment_length = options.lbfgs.segment_length;
   model.training.termination = s.termination;
-  return s;
+  Summary out = s;
+  const bool finished = !s.interrupted && !s.objective_failed();
+  if (options.dynamics_fit_iterations > 0 && !options.objective && finished && model.training.dynamics_fit == 0) {
+    const DynamicsFit fit = fit_dynamics(model, options.dynamics_fit_iterations);
+    if (fit.ran) {
+      // Only the dynamics term moved: the objective falls by what it gained.
+      out.final_objective -= fit.before - fit.after;
+      model.training.objective = out.final_objective;
+      model.training.dynamics_fit = std::max<long>(1, fit.summary.iterations);
+    }
+  }
+  return out;
 }
 
 }  // namespace tclvm::optimise

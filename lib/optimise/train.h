@@ -19,6 +19,11 @@ struct TrainOptions {
   // The objective to minimise in place of the model's own (same parameters, same value):
   // training split across MPI ranks evaluates it there (lib/parallel). Empty: the model's.
   std::function<double(const Eigen::VectorXd& theta, Eigen::VectorXd& grad)> objective;
+  // After a run that reached its end, the dynamics' hyperparameters converged with X held
+  // (dynamics_fit.h) for at most this many evaluations of the dynamics term; 0: not. Done
+  // once: the model records it (training.dynamics_fit), so a resumed finished run does not
+  // move them again. Not with `objective` (the ranks hold the split objective).
+  long dynamics_fit_iterations = 0;
 };
 
 Summary train(model::LatentVariableModel& model, const TrainOptions& options,

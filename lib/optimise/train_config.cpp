@@ -23,6 +23,8 @@ void TrainConfig::validate(bool activity_labels) const {
   if (dynamics_inducing < 1) throw Error("--dynamics-inducing " + std::to_string(dynamics_inducing) + ": must be >= 1");
   if (checkpoint_every < 0)
     throw Error("--checkpoint-every " + std::to_string(checkpoint_every) + ": must be >= 0 (0: only at the end)");
+  if (dynamics_fit < 0)
+    throw Error("--dynamics-fit " + std::to_string(dynamics_fit) + ": must be >= 0 (0: no fit after training)");
   if (restart_every < -1)
     throw Error("--restart-every " + std::to_string(restart_every) + ": must be >= 0 (0: one L-BFGS run)");
   if (restart_every == 0 && checkpoint_every > 0)
@@ -109,6 +111,7 @@ TrainOptions TrainConfig::train_options(const std::string& checkpoint_path) cons
   o.lbfgs.segment_length = segment_length();
   o.lbfgs.checkpoint_every = checkpoint_every;
   o.checkpoint_path = checkpoint_path;
+  o.dynamics_fit_iterations = dynamics_fit;
   return o;
 }
 

@@ -41,6 +41,9 @@ struct TrainConfig {
   // keeps the best point but starts a new L-BFGS memory); -1 (not given): segment_length().
   long restart_every = -1;
   std::vector<std::string> fix;               // --fix NAME (repeatable): parameters held fixed
+  // --dynamics-fit K: after training, the dynamics hyperparameters converged with X held,
+  // in at most K evaluations of the dynamics term (optimise/dynamics_fit.h); 0: not.
+  long dynamics_fit = 500;
 
   // The published Table 1 model (model::ModelSpec::published_table1, the missing_data
   // driver's) as these fields, read off that spec, so that Python's tclvm.published_table1()

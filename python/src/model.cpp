@@ -137,8 +137,10 @@ void bind_model(py::module_& mod) {
         d["objective"] = t.objective;
         d["segment_length"] = t.segment_length;
         d["termination"] = t.termination;
+        d["dynamics_fit"] = t.dynamics_fit;
         return d;
-      }, "training state saved in the model file: iterations, objective, segment_length, termination")
+      }, "training state saved in the model file: iterations, objective, segment_length, termination, "
+         "dynamics_fit (evaluations of the dynamics fit after training, 0: none)")
       .def_property_readonly("summary", [](const Model& pm) { return pm.summary; },
                              "how the last train() of this session ended (None for a loaded model)")
       .def(

@@ -82,7 +82,8 @@ def train(Y=None, *, lengths=None, activities=None, device="", out=None, resume=
     **options   `tclvm train`'s flags: latent_dim (q), inducing (M), approx, kernel,
                 dynamics, dynamics_diff, dynamics_inducing, fixed_dynamics, back_constraint,
                 free_inducing, init, beta, no_hyperprior, no_latent_prior, seed, iterations,
-                checkpoint_every, restart_every, fix (a list of parameter names or globs held fixed)
+                checkpoint_every, restart_every, fix (a list of parameter names or globs held fixed),
+                dynamics_fit (evaluations of the dynamics hyperparameters' fit after training; 0: none)
                 (see train_options() for the defaults; published_table1() for Table 1's)
 
     Ctrl-C stops training after the current iteration, writes `out` and raises

@@ -48,12 +48,12 @@ TEST_CASE("crossval holds out each chosen trial, summarises walks and runs apart
   std::string line;
   std::getline(f, line);
   CHECK(line == "data,test_sequence,activity,missing_from,method,latent_dim,inducing,iterations,reconstruction,"
-                "dynamics,leg_rms_deg,body_rms_deg,train_seconds");
+                "dynamics,leg_rms_deg,body_rms_deg,train_seconds,dynamics_fit");
   int rows = 0;
   std::map<std::string, int> per_trial;
   while (std::getline(f, line)) {
     const auto v = test::csv_fields(line);
-    REQUIRE(v.size() == 13);
+    REQUIRE(v.size() == 14);
     ++rows, ++per_trial[v[1]];
     CHECK(v[0] == "embedded generated gait");
     CHECK(v[2] == (v[1] == "gen_08" ? "walk" : "run"));

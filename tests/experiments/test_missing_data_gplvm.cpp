@@ -140,6 +140,27 @@ TEST_CASE("gplvm reconstruction wiring: a test trial seen in training is reconst
   }
 }
 
+TEST_CASE("gplvm: a held-out run is reconstructed with the run dynamics, a walk with the walk's",
+          "[missing_data][gplvm][dynamics]") {
+  // The evidence of the complete frames decides (the trial's label is not read). Before the
+  // dynamics fit after training, the run dynamics kept a noise variance far above their
+  // steps and every CMU-35 run was reconstructed with the walk dynamics.
+  const data::Dataset all = data::dataset_from_gait(synth::generate_gait({}));
+  for (const int k : {7, 9}) {  // gen_08 (a walk) and gen_10 (a run), as crossval's test holds them out
+    data::Dataset training = all;
+    training.trials.erase(training.trials.begin() + k);
+    const data::Trial& test = all.trials[static_cast<std::size_t>(k)];
+    const long T = test.Y.rows();
+    const auto p = data::make_missing_data("generated gait", training, test, T - T / 3 + 1);
+    auto o = fast_options();
+    o.per_frame = o.sequence = false;
+    const auto rs = experiments::gplvm(p, o);
+    REQUIRE(rs.size() == 1);
+    INFO(test.name << " (" << test.activity << ")");
+    CHECK(rs[0].dynamics == test.activity);
+  }
+}
+
 TEST_CASE("gplvm: bad requests are errors naming what is wrong", "[missing_data][gplvm]") {
   const data::MissingDataProtocol p = data::generated_missing_data();
   auto o = fast_options();

@@ -7,6 +7,7 @@
 #include "priors/gpdm_prior.h"
 #include "model/latent_variable_model.h"
 #include "support/backends.h"
+#include "support/dynamics_model.h"
 #include "support/paths.h"
 #include "util/error.h"
 #include "util/gradient_check.h"
@@ -19,22 +20,9 @@ namespace {
 compute::Backend& cpu() { return test::cpu_backend(); }
 // A loop in D = 4 as two sequences of two activities, with a GPDM prior.
 std::unique_ptr<LatentVariableModel> model_with_dynamics() {
-  const Index N = 30;
-  Eigen::MatrixXd Y(N, 4);
-  for (Index i = 0; i < N; ++i) {
-    const double t = 4 * M_PI * i / N;
-    Y.row(i) << std::cos(t), std::sin(t), 0.5 * std::cos(2 * t), 0.2 * std::sin(3 * t);
-  }
-  Y.rowwise() -= Y.colwise().mean();
-  ModelConfig c;
-  c.latent_dim = 2;
-  c.inducing = 6;
-  c.mapping.beta = 50;
-  auto m = std::make_unique<LatentVariableModel>(cpu(), c, Y, Normalisation{});
   DynamicsConfig dc;
   dc.inducing = 4;
-  m->add_term(std::make_unique<GpdmPrior>(cpu(), dc, make_sequences({15, 15}, {"walk", "run"}), m->X()));
-  return m;
+  return test::loop_model_with_dynamics(30, 6, dc);
 }
 Index index_of(const std::vector<std::string>& names, const std::string& n) {
   return static_cast<Index>(std::find(names.begin(), names.end(), n) - names.begin());

@@ -73,7 +73,10 @@ def test_gradient_matches_finite_differences(cli_model):
 def test_progress_callback_sees_every_iteration(py_model):
     m, _, seen = py_model
     assert [i for i, _ in seen] == list(range(1, 21))
-    assert min(f for _, f in seen) == m.training["objective"]
+    # The recorded objective is the best one seen, less what the dynamics fit after the run
+    # gained (only the dynamics' hyperparameters move there, with X held).
+    assert m.training["dynamics_fit"] > 0
+    assert m.training["objective"] < min(f for _, f in seen)
     assert m.summary.iterations == 20 and m.summary.termination == "MAXEVAL_REACHED"
 
 
@@ -121,7 +124,8 @@ def test_published_table1_is_the_drivers_configuration():
         latent_dim=4, inducing=200, free_inducing=False, approx="fitc", kernel="sum(rbf,bias,white)",
         init="pca", beta=1e3, no_hyperprior=True, no_latent_prior=True, dynamics="gp-fitc",
         dynamics_diff=True, dynamics_inducing=200, fixed_dynamics=False, back_constraint="mlp:10",
-        restart_every=0)  # one L-BFGS run, as the driver trains
+        restart_every=0,  # one L-BFGS run, as the driver trains
+        dynamics_fit=500)  # and the dynamics' hyperparameters fitted after it, as the driver does
 
 
 def test_fix_holds_parameters_out_and_unknown_names_are_refused(gait):
