@@ -1,5 +1,7 @@
 #include "optimise/dynamics_fit.h"
 
+#include <algorithm>
+
 #include "model/fixed_parameters.h"
 #include "priors/gpdm_prior.h"
 #include "util/error.h"
@@ -22,6 +24,11 @@ DynamicsFit fit_dynamics(model::LatentVariableModel& m, long iterations) {
     } catch (const Error&) {
     }
   }
+  // Free inducing inputs of the dynamics stay where training left them: the fit is of the
+  // hyperparameters (a handful, well determined), not of M x q more coordinates per activity.
+  const std::string inducing = "dynamics.*.Z[*";
+  if (std::any_of(names.begin(), names.end(), [&](const std::string& n) { return model::name_matches(inducing, n); }))
+    held.fix(inducing, names);
   held.index(names);
   if (held.num_free() == 0) return out;
   const Eigen::MatrixXd& X = m.X();

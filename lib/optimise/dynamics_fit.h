@@ -18,9 +18,9 @@ struct DynamicsFit {
   Summary summary;
 };
 
-// Minimises the model's GPDM term over its free parameters (the model's --fix names are
-// held) at the model's current X, for at most `iterations` evaluations; the best point is
-// left in the model.
+// Minimises the model's GPDM term over its free kernel hyperparameters (the model's --fix
+// names and free dynamics inducing inputs are held) at the model's current X, for at most
+// `iterations` evaluations; the best point is left in the model.
 DynamicsFit fit_dynamics(model::LatentVariableModel& model, long iterations);
 
 }  // namespace tclvm::optimise

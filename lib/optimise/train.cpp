@@ -39,7 +39,9 @@ Summary train(model::LatentVariableModel& model, const TrainOptions& options,
   model.training.termination = s.termination;
   Summary out = s;
   const bool finished = !s.interrupted && !s.objective_failed();
-  if (options.dynamics_fit_iterations > 0 && !options.objective && finished && model.training.dynamics_fit == 0) {
+  // Under MPI (options.objective) rank 0 holds the whole model, as one process does: the fit
+  // runs there, on its own dynamics term, while the other ranks wait for the next call.
+  if (options.dynamics_fit_iterations > 0 && finished && model.training.dynamics_fit == 0) {
     const DynamicsFit fit = fit_dynamics(model, options.dynamics_fit_iterations);
     if (fit.ran) {
       // Only the dynamics term moved: the objective falls by what it gained.

@@ -22,7 +22,7 @@ struct TrainOptions {
   // After a run that reached its end, the dynamics' hyperparameters converged with X held
   // (dynamics_fit.h) for at most this many evaluations of the dynamics term; 0: not. Done
   // once: the model records it (training.dynamics_fit), so a resumed finished run does not
-  // move them again. Not with `objective` (the ranks hold the split objective).
+  // move them again.
   long dynamics_fit_iterations = 0;
 };
 

@@ -61,6 +61,29 @@ TEST_CASE("the dynamics fit moves only the dynamics' free parameters and lowers 
   }
 }
 
+TEST_CASE("the dynamics fit holds free dynamics inducing inputs", "[optimise][dynamics_fit]") {
+  DynamicsConfig dc;
+  dc.inducing = 6;
+  dc.tie_inducing = false;
+  auto m = test::loop_model_with_dynamics(40, 8, dc);
+  const auto names = m->full_param_names();
+  const Eigen::VectorXd start = m->full_params();
+  REQUIRE(fit_dynamics(*m, 200).ran);
+  const Eigen::VectorXd end = m->full_params();
+  Index inducing = 0, moved = 0;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    const auto k = static_cast<Index>(i);
+    if (names[i].find(".Z[") != std::string::npos) {
+      ++inducing;
+      CHECK(end[k] == start[k]);
+    } else {
+      moved += end[k] != start[k];
+    }
+  }
+  CHECK(inducing == 2 * 6 * 2);  // two activities, M = 6, q = 2
+  CHECK(moved > 0);
+}
+
 TEST_CASE("the dynamics fit is a no-op without dynamics or with every dynamics parameter fixed",
           "[optimise][dynamics_fit]") {
   auto m = model_with_dynamics();
