@@ -38,6 +38,7 @@ optimise::Summary fit(model::LatentVariableModel& m, const TrainFlags& f, TrainR
   optimise::TrainOptions o = f.cfg.train_options(f.out);
   if (ranks) o.objective = [&](const Eigen::VectorXd& t, Eigen::VectorXd& g) { return objective(t, &g); };
   bool warned = false;
+  const long fitted_before = m.training.dynamics_fit;  // a resumed, finished run does not fit again
   const long report_every = std::max<long>(1, f.cfg.iterations / 20);
   const optimise::Summary s = optimise::train(m, o, [&](const optimise::Progress& p) {
     if (!warned && jitter_grew()) {
@@ -54,6 +55,10 @@ optimise::Summary fit(model::LatentVariableModel& m, const TrainFlags& f, TrainR
     ranks->finish();
     ranks->report_timing();
   }
+  // The fit after the last iteration moves the objective past the last progress line: say so.
+  if (m.training.dynamics_fit != fitted_before)
+    std::printf("then the dynamics' hyperparameters fitted with X held (%ld evaluations, --dynamics-fit); "
+                "the objective below includes it\n", m.training.dynamics_fit);
   return s;
 }
 

@@ -20,6 +20,7 @@ TEST_CASE("tclvm train fits a back-constrained GP-LVM with per-activity dynamics
   CHECK_THAT(r.out, Contains("back-constraint: mlp(H=10)"));
   CHECK_THAT(r.out, Contains("dynamics: GPDM (fitc, differences) per activity: walk run"));
   CHECK_THAT(r.out, Contains("wrote " + model));
+  CHECK_THAT(r.out, Contains("then the dynamics' hyperparameters fitted with X held ("));
   const auto info = run_tclvm({"info", model});
   CHECK(info.status == 0);
   CHECK_THAT(info.out, Contains("mapping,x_prior,dynamics"));
@@ -30,6 +31,7 @@ TEST_CASE("tclvm train fits a back-constrained GP-LVM with per-activity dynamics
   INFO(more.out << more.err);
   CHECK(more.status == 0);
   CHECK_THAT(more.out, Contains("resuming " + model + " at iteration 20"));
+  CHECK_THAT(more.out, !Contains("dynamics' hyperparameters fitted"));  // fitted once, at iteration 20
 }
 
 TEST_CASE("tclvm train rejects bad model flags naming the accepted values", "[cli][train]") {
