@@ -19,6 +19,7 @@
 #include "model/model_info.h"
 #include "motion_input.h"
 #include "util/error.h"
+#include "util/lists.h"
 
 namespace fs = std::filesystem;
 namespace po = boost::program_options;
@@ -37,16 +38,10 @@ int bones_with_dofs(const mocap::Skeleton& s) {
   return static_cast<int>(std::count_if(s.bones.begin(), s.bones.end(), [](const mocap::Bone& b) { return !b.dofs.empty(); }));
 }
 
-std::string join(const std::vector<std::string>& v, const char* sep = " ") {
-  std::string out;
-  for (size_t i = 0; i < v.size(); ++i) out += (i ? sep : "") + v[i];
-  return out;
-}
-
 void print_skeleton_summary(const mocap::Skeleton& s) {
   std::printf("  bones: %zu (%d with DOFs)\n", s.bones.size(), bones_with_dofs(s));
   std::printf("  channels: %d (root %s, then every bone's DOFs in :bonedata order)\n", s.channel_count(),
-              join(s.root_order).c_str());
+              join(s.root_order, " ").c_str());
 }
 
 int info_asf(const InfoRequest& r) {
@@ -54,11 +49,11 @@ int info_asf(const InfoRequest& r) {
   std::printf("%s: ASF skeleton '%s'\n", r.file.string().c_str(), s.name.c_str());
   std::printf("  units: length %g, mass %g, angles in %s\n", s.length_unit, s.mass_unit,
               s.angles_in_degrees ? "degrees" : "radians");
-  std::printf("  root: order %s, axis %s\n", join(s.root_order).c_str(), s.root_axis.c_str());
+  std::printf("  root: order %s, axis %s\n", join(s.root_order, " ").c_str(), s.root_axis.c_str());
   print_skeleton_summary(s);
   std::printf("  %-3s %-10s %-9s %-10s %s\n", "id", "bone", "dofs", "length", "parent");
   for (const auto& b : s.bones)
-    std::printf("  %-3d %-10s %-9s %-10g %s\n", b.id, b.name.c_str(), b.dofs.empty() ? "-" : join(b.dofs).c_str(),
+    std::printf("  %-3d %-10s %-9s %-10g %s\n", b.id, b.name.c_str(), b.dofs.empty() ? "-" : join(b.dofs, " ").c_str(),
                 b.length, b.parent < 0 ? "root" : s.bones[b.parent].name.c_str());
   return 0;
 }

@@ -9,18 +9,13 @@
 #include "common/driver.h"
 #include "common/missing_data_methods.h"
 #include "util/error.h"
+#include "util/lists.h"
 
 namespace po = boost::program_options;
 
 namespace tclvm::missing_data {
 
 namespace {
-std::string join(const std::vector<std::string>& v) {
-  std::string s;
-  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
-  return s;
-}
-
 // --reconstruction's comma-separated list; the message when it is bad.
 std::optional<std::string> parse_procedures(const std::string& text, std::set<infer::Procedure>& procedures) {
   const std::string accepted = infer::accepted_procedures() + ", all";

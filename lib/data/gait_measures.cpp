@@ -7,6 +7,7 @@
 #include "data/simulated_motion.h"
 #include "mocap/kinematics.h"
 #include "util/error.h"
+#include "util/lists.h"
 
 namespace tclvm::data {
 
@@ -168,9 +169,7 @@ const std::vector<std::string>& gait_feature_names() {
 
 std::vector<GaitProfile> gait_profiles(const std::vector<GaitWindow>& windows,
                                        const std::vector<std::string>& activities) {
-  if (windows.size() != activities.size())
-    throw Error("gait profiles: " + std::to_string(windows.size()) + " windows but " +
-                std::to_string(activities.size()) + " labels");
+  require_paired("gait profiles", windows.size(), "windows", activities.size(), "labels");
   std::vector<GaitProfile> out;
   for (std::size_t i = 0; i < windows.size(); ++i) {
     auto it = std::find_if(out.begin(), out.end(), [&](const GaitProfile& p) { return p.activity == activities[i]; });

@@ -2,16 +2,11 @@
 
 #include "infer/model_posterior.h"
 #include "util/error.h"
+#include "util/lists.h"
 
 namespace tclvm::infer {
 
 namespace {
-std::string list_of(const std::vector<std::string>& names) {
-  std::string list;
-  for (const auto& a : names) list += (list.empty() ? "" : ", ") + a;
-  return list;
-}
-
 // The index of the dynamics to use: the one asked for, the only one, or the one whose
 // evidence of the complete frames is highest.
 std::size_t dynamics_index(const ModelPosterior& post, const std::string& asked, const Eigen::MatrixXd& Y,
@@ -20,7 +15,7 @@ std::size_t dynamics_index(const ModelPosterior& post, const std::string& asked,
   if (!asked.empty()) {
     for (std::size_t k = 0; k < acts.size(); ++k)
       if (acts[k] == asked) return k;
-    throw Error("reconstruction: activity '" + asked + "' is not in the model (its activities: " + list_of(acts) + ")");
+    throw Error("reconstruction: activity '" + asked + "' is not in the model (its activities: " + join(acts) + ")");
   }
   if (acts.size() == 1) return 0;
   Observed complete;
@@ -30,7 +25,7 @@ std::size_t dynamics_index(const ModelPosterior& post, const std::string& asked,
     if (observed.complete(t)) complete.mask.row(t).setConstant(true), ++frames;
   if (frames < 2)
     throw Error("reconstruction: " + std::to_string(frames) + " complete frame(s) cannot tell which activity's "
-                "dynamics to use (" + list_of(acts) + "); name the activity");
+                "dynamics to use (" + join(acts) + "); name the activity");
   return choose_dynamics(*post.mapping, post.dynamics->dynamics, Y, complete, post.candidates, post.options).chosen;
 }
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include "infer/model_posterior.h"
 #include "util/error.h"
+#include "util/lists.h"
 
 namespace tclvm::infer {
 
@@ -34,12 +35,9 @@ ModelSimulation simulate_model(model::LatentVariableModel& model, const ModelSim
   sim.activities = dyn.activities();
   const auto index_of = [&](const std::string& a, const char* which) {
     const auto it = std::find(sim.activities.begin(), sim.activities.end(), a);
-    if (it == sim.activities.end()) {
-      std::string list;
-      for (const auto& s : sim.activities) list += (list.empty() ? "" : ", ") + s;
+    if (it == sim.activities.end())
       throw Error(std::string("simulation: --") + which + " activity '" + a + "' is not in the model (its activities: " +
-                  list + ")");
-    }
+                  join(sim.activities) + ")");
     return static_cast<Index>(it - sim.activities.begin());
   };
   const Index from = index_of(o.from, "from"), to = index_of(o.to, "to");

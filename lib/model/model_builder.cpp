@@ -11,6 +11,7 @@
 #include "covariance/transition.h"
 #include "model/locally_linear_term.h"
 #include "util/error.h"
+#include "util/lists.h"
 
 namespace tclvm::model {
 
@@ -93,11 +94,8 @@ const std::vector<std::string>& ModelSpec::paper_figure_kinds() {
 
 ModelSpec ModelSpec::paper_figure(const std::string& kind) {
   const auto& kinds = paper_figure_kinds();
-  if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end()) {
-    std::string list;
-    for (const auto& k : kinds) list += (list.empty() ? "" : ", ") + k;
-    throw Error("model kind '" + kind + "' (accepted: " + list + ")");
-  }
+  if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end())
+    throw Error("model kind '" + kind + "' (accepted: " + join(kinds) + ")");
   ModelSpec s;
   s.model.latent_dim = 3;
   s.model.init = Initialisation::Pca;

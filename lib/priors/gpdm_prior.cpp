@@ -4,15 +4,14 @@
 #include <cmath>
 
 #include "util/error.h"
+#include "util/lists.h"
 #include "util/parameters.h"
 
 namespace tclvm::model {
 
 std::vector<Sequence> make_sequences(const std::vector<Index>& lengths,
                                      const std::vector<std::string>& activities) {
-  if (lengths.size() != activities.size())
-    throw Error("make_sequences: " + std::to_string(lengths.size()) + " lengths but " +
-                std::to_string(activities.size()) + " activity labels");
+  require_paired("make_sequences", lengths.size(), "lengths", activities.size(), "activity labels");
   std::vector<Sequence> s;
   Index start = 0;
   for (std::size_t i = 0; i < lengths.size(); ++i) {
@@ -28,12 +27,9 @@ namespace {
 void set_named(GpMapping& gp, const std::string& name, double value) {
   const auto names = gp.param_names();
   const auto it = std::find(names.begin(), names.end(), "log " + name);
-  if (it == names.end()) {
-    std::string known;
-    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+  if (it == names.end())
     throw Error("dynamics: the initial value of " + name + " has no parameter to go to in kernel '" +
-                gp.kernel().name() + "' (its parameters: " + known + ")");
-  }
+                gp.kernel().name() + "' (its parameters: " + join(names) + ")");
   Eigen::VectorXd p = gp.params();
   p[it - names.begin()] = std::log(value);
   gp.set_params(p);
