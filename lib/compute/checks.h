@@ -79,4 +79,25 @@ inline void check_sqexp(const char* op, const DeviceMatrix& X, const DeviceMatri
                           std::to_string(w[d]));
 }
 
+// A stationary cross block K (n x m) of X (n x q) and Z (m x q): sqexp_cross and the
+// profiles' stationary_cross, on either backend.
+inline void check_cross(const char* op, const DeviceMatrix& X, const DeviceMatrix& Z, const Eigen::VectorXd& w,
+                        double variance, const DeviceMatrix& K) {
+  check_sqexp(op, X, Z, w, variance);
+  require_shape(op, "K", K, X.rows(), Z.rows());
+}
+
+// Its contraction with G (n x m) into the outputs asked for: dX (n x q), dZ (m x q), dw (q).
+inline void check_contract(const char* op, const DeviceMatrix& X, const DeviceMatrix& Z, const Eigen::VectorXd& w,
+                           double variance, const DeviceMatrix& G, const DeviceMatrix* dX, const DeviceMatrix* dZ,
+                           const Eigen::VectorXd* dw) {
+  check_sqexp(op, X, Z, w, variance);
+  require_shape(op, "G", G, X.rows(), Z.rows());
+  const Index n = X.rows(), m = Z.rows(), q = X.cols();
+  if (dX) require_shape(op, "dX", *dX, n, q);
+  if (dZ) require_shape(op, "dZ", *dZ, m, q);
+  if (dw && dw->size() != q)
+    shape_error(op, "dw has " + std::to_string(dw->size()) + " entries, expected " + std::to_string(q));
+}
+
 }  // namespace tclvm::compute

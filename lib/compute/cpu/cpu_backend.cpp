@@ -208,8 +208,7 @@ void CpuBackend::sqexp_cross(const DeviceMatrix& X, const DeviceMatrix& Z,
   const MatrixXd& x = host(X, "sqexp_cross", "X");
   const MatrixXd& z = host(Z, "sqexp_cross", "Z");
   MatrixXd& k = host(K, "sqexp_cross", "K");
-  check_sqexp("sqexp_cross", X, Z, w, variance);
-  require_shape("sqexp_cross", "K", K, X.rows(), Z.rows());
+  check_cross("sqexp_cross", X, Z, w, variance, K);
   Eigen::ArrayXd r2;
   for (Index j = 0; j < z.rows(); ++j) cpu_sqexp::cross_column(x, z, j, w, variance, r2, k.col(j));
 }
@@ -221,18 +220,12 @@ void CpuBackend::sqexp_contract(const DeviceMatrix& X, const DeviceMatrix& Z,
   const MatrixXd& x = host(X, "sqexp_contract", "X");
   const MatrixXd& z = host(Z, "sqexp_contract", "Z");
   const MatrixXd& g = host(G, "sqexp_contract", "G");
-  check_sqexp("sqexp_contract", X, Z, w, variance);
-  require_shape("sqexp_contract", "G", G, X.rows(), Z.rows());
+  check_contract("sqexp_contract", X, Z, w, variance, G, dX, dZ, dw);
   const Index n = x.rows(), m = z.rows(), q = x.cols();
   // Accumulate into local sums first: dX and dZ may be the same matrix.
   MatrixXd gx = MatrixXd::Zero(dX ? n : 0, q), gz = MatrixXd::Zero(dZ ? m : 0, q);
   Eigen::VectorXd gw = Eigen::VectorXd::Zero(q);
   double gv = 0;
-  if (dX) require_shape("sqexp_contract", "dX", *dX, n, q);
-  if (dZ) require_shape("sqexp_contract", "dZ", *dZ, m, q);
-  if (dw && dw->size() != q)
-    shape_error("sqexp_contract", "dw has " + std::to_string(dw->size()) + " entries, expected " +
-                                      std::to_string(q));
   Eigen::ArrayXd r2, t(n), diff(n);
   for (Index j = 0; j < m; ++j) {
     cpu_sqexp::cross_column(x, z, j, w, 1.0, r2, t);
@@ -262,8 +255,7 @@ void CpuBackend::profile_cross(const Profile& p, const DeviceMatrix& X, const De
   const MatrixXd& x = host(X, "stationary_cross", "X");
   const MatrixXd& z = host(Z, "stationary_cross", "Z");
   MatrixXd& k = host(K, "stationary_cross", "K");
-  check_sqexp("stationary_cross", X, Z, w, variance);
-  require_shape("stationary_cross", "K", K, X.rows(), Z.rows());
+  check_cross("stationary_cross", X, Z, w, variance, K);
   double f, df, dfa;
   for (Index j = 0; j < z.rows(); ++j)
     for (Index i = 0; i < x.rows(); ++i) {
@@ -280,13 +272,8 @@ void CpuBackend::profile_contract(const Profile& p, const DeviceMatrix& X, const
   const MatrixXd& x = host(X, op, "X");
   const MatrixXd& z = host(Z, op, "Z");
   const MatrixXd& g = host(G, op, "G");
-  check_sqexp(op, X, Z, w, variance);
-  require_shape(op, "G", G, X.rows(), Z.rows());
+  check_contract(op, X, Z, w, variance, G, dX, dZ, dw);
   const Index n = x.rows(), m = z.rows(), q = x.cols();
-  if (dX) require_shape(op, "dX", *dX, n, q);
-  if (dZ) require_shape(op, "dZ", *dZ, m, q);
-  if (dw && dw->size() != q)
-    shape_error(op, "dw has " + std::to_string(dw->size()) + " entries, expected " + std::to_string(q));
   // Local sums first: dX and dZ may be the same matrix.
   MatrixXd gx = MatrixXd::Zero(n, q), gz = MatrixXd::Zero(m, q);
   Eigen::VectorXd gw = Eigen::VectorXd::Zero(q);

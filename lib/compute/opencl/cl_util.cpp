@@ -73,22 +73,26 @@ std::vector<cl_device_id> devices(cl_platform_id p) {
   return ids;
 }
 
-std::string platform_string(cl_platform_id p, cl_platform_info what) {
+namespace {
+// An info string of a platform or device (clGetPlatformInfo / clGetDeviceInfo: the size
+// first, then the text), without the terminating NUL and trailing blanks some drivers add.
+template <class Get, class Id, class Info>
+std::string info_string(Get get, const char* call, Id id, Info what) {
   size_t n = 0;
-  check(clGetPlatformInfo(p, what, 0, nullptr, &n), "clGetPlatformInfo");
+  check(get(id, what, 0, nullptr, &n), call);
   std::string s(n, '\0');
-  check(clGetPlatformInfo(p, what, n, s.data(), nullptr), "clGetPlatformInfo");
+  check(get(id, what, n, s.data(), nullptr), call);
   while (!s.empty() && (s.back() == '\0' || s.back() == ' ')) s.pop_back();
   return s;
 }
+}  // namespace
+
+std::string platform_string(cl_platform_id p, cl_platform_info what) {
+  return info_string(clGetPlatformInfo, "clGetPlatformInfo", p, what);
+}
 
 std::string device_string(cl_device_id d, cl_device_info what) {
-  size_t n = 0;
-  check(clGetDeviceInfo(d, what, 0, nullptr, &n), "clGetDeviceInfo");
-  std::string s(n, '\0');
-  check(clGetDeviceInfo(d, what, n, s.data(), nullptr), "clGetDeviceInfo");
-  while (!s.empty() && (s.back() == '\0' || s.back() == ' ')) s.pop_back();
-  return s;
+  return info_string(clGetDeviceInfo, "clGetDeviceInfo", d, what);
 }
 
 bool has_fp64(cl_device_id d) {

@@ -529,21 +529,26 @@ void OpenClBackend::add_diagonal(double alpha, DeviceMatrix& A) {
 
 // ---- covariance primitives ------------------------------------------------------------
 
-void OpenClBackend::sqexp_cross(const DeviceMatrix& X, const DeviceMatrix& Z,
-                                const Eigen::VectorXd& w, double variance, DeviceMatrix& K) {
-  cl_mem x = buffer(X, "sqexp_cross", "X"), z = buffer(Z, "sqexp_cross", "Z"),
-         kb = buffer(K, "sqexp_cross", "K");
-  check_sqexp("sqexp_cross", X, Z, w, variance);
-  require_shape("sqexp_cross", "K", K, X.rows(), Z.rows());
+template <class... Extra>
+void OpenClBackend::cross_block(const char* op, const char* kernel_name, std::size_t rows_per_item,
+                                const DeviceMatrix& X, const DeviceMatrix& Z, const Eigen::VectorXd& w,
+                                double variance, DeviceMatrix& K, Extra... extra) {
+  cl_mem x = buffer(X, op, "X"), z = buffer(Z, op, "Z"), kb = buffer(K, op, "K");
+  check_cross(op, X, Z, w, variance, K);
   if (K.size() == 0) return;
   cl_mem wb = weights(w);
-  cl_kernel k = kernel("tclvm_sqexp_cross");
+  cl_kernel k = kernel(kernel_name);
   set_args(k, static_cast<cl_long>(X.rows()), static_cast<cl_long>(Z.rows()), static_cast<cl_int>(X.cols()), x,
-           z, wb, variance, kb);
-  const std::size_t items = (X.rows() + kRows - 1) / kRows;
+           z, wb, variance, extra..., kb);
+  const std::size_t items = (X.rows() + rows_per_item - 1) / rows_per_item;
   const std::size_t global[2] = {round_up(items, kLocal), static_cast<std::size_t>(Z.rows())},
                     local[2] = {kLocal, 1};
   launch(k, 2, global, local);
+}
+
+void OpenClBackend::sqexp_cross(const DeviceMatrix& X, const DeviceMatrix& Z,
+                                const Eigen::VectorXd& w, double variance, DeviceMatrix& K) {
+  cross_block("sqexp_cross", "tclvm_sqexp_cross", kRows, X, Z, w, variance, K);
 }
 
 void OpenClBackend::sqexp_contract(const DeviceMatrix& X, const DeviceMatrix& Z,
@@ -552,17 +557,11 @@ void OpenClBackend::sqexp_contract(const DeviceMatrix& X, const DeviceMatrix& Z,
                                    double* dvariance) {
   cl_mem x = buffer(X, "sqexp_contract", "X"), z = buffer(Z, "sqexp_contract", "Z"),
          g = buffer(G, "sqexp_contract", "G");
-  check_sqexp("sqexp_contract", X, Z, w, variance);
-  require_shape("sqexp_contract", "G", G, X.rows(), Z.rows());
+  check_contract("sqexp_contract", X, Z, w, variance, G, dX, dZ, dw);
   const long n = X.rows(), m = Z.rows();
   const int q = static_cast<int>(X.cols());
   cl_mem dx = dX ? buffer(*dX, "sqexp_contract", "dX") : nullptr;
   cl_mem dz = dZ ? buffer(*dZ, "sqexp_contract", "dZ") : nullptr;
-  if (dX) require_shape("sqexp_contract", "dX", *dX, n, q);
-  if (dZ) require_shape("sqexp_contract", "dZ", *dZ, m, q);
-  if (dw && dw->size() != q)
-    shape_error("sqexp_contract", "dw has " + std::to_string(dw->size()) + " entries, expected " +
-                                      std::to_string(q));
   if (n == 0 || m == 0) return;
   cl_mem wb = weights(w);
 
@@ -624,18 +623,8 @@ void OpenClBackend::sqexp_contract(const DeviceMatrix& X, const DeviceMatrix& Z,
 
 void OpenClBackend::profile_cross(const Profile& p, const DeviceMatrix& X, const DeviceMatrix& Z,
                                   const Eigen::VectorXd& w, double variance, DeviceMatrix& K) {
-  cl_mem x = buffer(X, "stationary_cross", "X"), z = buffer(Z, "stationary_cross", "Z"),
-         kb = buffer(K, "stationary_cross", "K");
-  check_sqexp("stationary_cross", X, Z, w, variance);
-  require_shape("stationary_cross", "K", K, X.rows(), Z.rows());
-  if (K.size() == 0) return;
-  cl_mem wb = weights(w);
-  cl_kernel k = kernel("tclvm_profile_cross");
-  set_args(k, static_cast<cl_long>(X.rows()), static_cast<cl_long>(Z.rows()), static_cast<cl_int>(X.cols()), x, z,
-           wb, variance, static_cast<cl_int>(p.kind), p.alpha, kb);
-  const std::size_t global[2] = {round_up(X.rows(), kLocal), static_cast<std::size_t>(Z.rows())},
-                    local[2] = {kLocal, 1};
-  launch(k, 2, global, local);
+  cross_block("stationary_cross", "tclvm_profile_cross", 1, X, Z, w, variance, K, static_cast<cl_int>(p.kind),
+              p.alpha);
 }
 
 // T = G .* dK/dr2 on the device, then the row and column sums of T times the differences;
@@ -646,13 +635,8 @@ void OpenClBackend::profile_contract(const Profile& p, const DeviceMatrix& X, co
                                      double* dalpha) {
   const char* op = "stationary_contract";
   cl_mem x = buffer(X, op, "X"), z = buffer(Z, op, "Z"), g = buffer(G, op, "G");
-  check_sqexp(op, X, Z, w, variance);
-  require_shape(op, "G", G, X.rows(), Z.rows());
+  check_contract(op, X, Z, w, variance, G, dX, dZ, dw);
   const Index n = X.rows(), m = Z.rows(), q = X.cols();
-  if (dX) require_shape(op, "dX", *dX, n, q);
-  if (dZ) require_shape(op, "dZ", *dZ, m, q);
-  if (dw && dw->size() != q)
-    shape_error(op, "dw has " + std::to_string(dw->size()) + " entries, expected " + std::to_string(q));
   if (n == 0 || m == 0) return;
   cl_mem wb = weights(w);
   DeviceMatrix T = allocate(n, m), GF = allocate(n, m), GA = allocate(n, m);

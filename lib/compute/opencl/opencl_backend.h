@@ -93,6 +93,11 @@ class OpenClBackend final : public Backend {
   // scale_columns / scale_rows: A's entries times v's (length entries) through kernel_name.
   void scale_by(const DeviceMatrix& v, Index length, DeviceMatrix& A, const char* op, const char* kernel_name);
   cl_mem scratch(std::size_t doubles);  // a reused device buffer of at least that size
+  // sqexp_cross and profile_cross: the checks, then kernel_name on (n, m, q, X, Z, w, variance,
+  // extra..., K) over (n / rows_per_item) x m work items.
+  template <class... Extra>
+  void cross_block(const char* op, const char* kernel_name, std::size_t rows_per_item, const DeviceMatrix& X,
+                   const DeviceMatrix& Z, const Eigen::VectorXd& w, double variance, DeviceMatrix& K, Extra... extra);
 
   int platform_index_ = -1, device_index_ = -1;
   cl_context context_ = nullptr;
