@@ -50,4 +50,20 @@ inline infer::PredictiveState difference_dynamics(const covariance::Covariance& 
   return exact_state(k, Xin, X.bottomRows(X.rows() - 1) - Xin, noise);
 }
 
+// A function of latent points for check_gradient: x is the n x q points column-major, and
+// the value is the sum of the terms, each called as term(X, dX) with dX null when no
+// gradient is asked and otherwise the n x q gradient it adds to (the mapping's likelihood,
+// the dynamics'), in the order given.
+template <class... Terms>
+auto latent_objective(Index n, Index q, Terms... terms) {
+  return [=](const Eigen::VectorXd& x, Eigen::VectorXd* g) {
+    const Eigen::MatrixXd X = x.reshaped(n, q);
+    Eigen::MatrixXd dX = Eigen::MatrixXd::Zero(n, q);
+    double v = 0;
+    ((v += terms(X, g ? &dX : nullptr)), ...);
+    if (g) *g = dX.reshaped();
+    return v;
+  };
+}
+
 }  // namespace tclvm::test

@@ -27,14 +27,12 @@ TEST_CASE("frame and dynamics likelihood gradients match finite differences", "[
   const Eigen::MatrixXd Yt = poses(circle(8, 0.3));
   const Observed obs = Observed::missing_columns(8, 6, {1, 4}, 3);
   const DynamicsPredictive dp{&dyn, 1e-2, true};
-  auto f = [&](const Eigen::VectorXd& x, Eigen::VectorXd* g) {
-    const Eigen::MatrixXd X = x.reshaped(8, 2);
-    Eigen::MatrixXd dX = Eigen::MatrixXd::Zero(8, 2);
-    const double v = frame_negative_log_likelihood(mapping, 1e-2, X, Yt, obs, g ? &dX : nullptr) +
-                     dynamics_negative_log_likelihood(dp, X, g ? &dX : nullptr);
-    if (g) *g = dX.reshaped();
-    return v;
-  };
+  const auto f = test::latent_objective(
+      8, 2,
+      [&](const Eigen::MatrixXd& X, Eigen::MatrixXd* dX) {
+        return frame_negative_log_likelihood(mapping, 1e-2, X, Yt, obs, dX);
+      },
+      [&](const Eigen::MatrixXd& X, Eigen::MatrixXd* dX) { return dynamics_negative_log_likelihood(dp, X, dX); });
   const Eigen::MatrixXd X0 = circle(8, 0.5) * 0.9;
   const auto r = check_gradient(f, X0.reshaped());
   INFO(r.report());
@@ -57,12 +55,8 @@ TEST_CASE("a computed predictive variance below zero is floored, not refused", "
   dyn.predict(Xd.topRows(6), mean, var);
   REQUIRE(var.maxCoeff() < -1e-3);  // the case the floor is for
   const DynamicsPredictive dp{&dyn, 1e-6, true};
-  auto f = [&](const Eigen::VectorXd& x, Eigen::VectorXd* g) {
-    Eigen::MatrixXd dX = Eigen::MatrixXd::Zero(6, 2);
-    const double v = dynamics_negative_log_likelihood(dp, x.reshaped(6, 2), g ? &dX : nullptr);
-    if (g) *g = dX.reshaped();
-    return v;
-  };
+  const auto f = test::latent_objective(
+      6, 2, [&](const Eigen::MatrixXd& X, Eigen::MatrixXd* dX) { return dynamics_negative_log_likelihood(dp, X, dX); });
   Eigen::VectorXd g;
   CHECK(std::isfinite(f(Xd.topRows(6).reshaped(), &g)));
   // Every step's variance is the floor (the noise): the gradient is the mean's alone.

@@ -58,14 +58,14 @@ TEST_CASE("sequence likelihoods: gradients match finite differences, one frame i
   const Observed obs = Observed::missing_columns(8, 6, {1, 4}, 3);
   for (const bool difference : {true, false}) {
     const DynamicsPredictive dp{&dyn, 1e-2, difference};
-    const auto f = [&](const Eigen::VectorXd& x, Eigen::VectorXd* g) {
-      const Eigen::MatrixXd X = x.reshaped(8, 2);
-      Eigen::MatrixXd dX = Eigen::MatrixXd::Zero(8, 2);
-      const double v = sequence_negative_log_likelihood(mapping, 1e-2, X, Yt, obs, g ? &dX : nullptr) +
-                       dynamics_sequence_negative_log_likelihood(dp, X, g ? &dX : nullptr);
-      if (g) *g = dX.reshaped();
-      return v;
-    };
+    const auto f = test::latent_objective(
+        8, 2,
+        [&](const Eigen::MatrixXd& X, Eigen::MatrixXd* dX) {
+          return sequence_negative_log_likelihood(mapping, 1e-2, X, Yt, obs, dX);
+        },
+        [&](const Eigen::MatrixXd& X, Eigen::MatrixXd* dX) {
+          return dynamics_sequence_negative_log_likelihood(dp, X, dX);
+        });
     const auto r = check_gradient(f, (circle(8, 0.5) * 0.9).reshaped());
     INFO("difference " << difference << "\n" << r.report());
     CHECK(r.ok);

@@ -7,6 +7,7 @@
 
 #include "mocap/motion.h"
 #include "mocap/skeleton.h"
+#include "support/parse_errors.h"
 #include "support/paths.h"
 #include "util/error.h"
 
@@ -25,15 +26,7 @@ const std::string kHeader = ":FULLY-SPECIFIED\n:DEGREES\n";
 const std::string kFrame1 = "1\nroot 1 2 3 4 5 6\nfemur 7 8 9\ntibia 10\nspine 11\n";
 
 void require_parse_error(const std::string& content, long line, const std::string& what) {
-  try {
-    parse_amc(content, "test.amc", tiny_skeleton());
-    FAIL("expected a ParseError containing: " << what);
-  } catch (const ParseError& e) {
-    INFO(e.what());
-    CHECK(e.file() == "test.amc");
-    CHECK(e.line() == line);
-    CHECK_THAT(e.what(), Contains("test.amc:" + std::to_string(line) + ": ") && Contains(what));
-  }
+  test::require_parse_error_at([&] { parse_amc(content, "test.amc", tiny_skeleton()); }, "test.amc", line, what);
 }
 
 void require_file_error(const char* name, const std::string& what) {

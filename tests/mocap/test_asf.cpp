@@ -6,6 +6,7 @@
 #include <string>
 
 #include "mocap/skeleton.h"
+#include "support/parse_errors.h"
 #include "support/paths.h"
 #include "util/error.h"
 
@@ -60,15 +61,7 @@ std::string replaced(const std::string& from, const std::string& to) {
 
 // Parses text expecting a ParseError at `line` whose message contains `what`.
 void require_parse_error(const std::string& content, long line, const std::string& what) {
-  try {
-    parse_asf(content, "test.asf");
-    FAIL("expected a ParseError containing: " << what);
-  } catch (const ParseError& e) {
-    INFO(e.what());
-    CHECK(e.file() == "test.asf");
-    CHECK(e.line() == line);
-    CHECK_THAT(e.what(), Contains("test.asf:" + std::to_string(line) + ": ") && Contains(what));
-  }
+  test::require_parse_error_at([&] { parse_asf(content, "test.asf"); }, "test.asf", line, what);
 }
 
 }  // namespace

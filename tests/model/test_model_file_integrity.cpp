@@ -14,6 +14,7 @@
 #include "model/model_info.h"
 #include "support/backends.h"
 #include "support/paths.h"
+#include "support/text.h"
 #include "util/error.h"
 
 using namespace tclvm;
@@ -38,10 +39,6 @@ std::unique_ptr<LatentVariableModel> full_model(bool free_inducing = true) {
   s.back_constraint = BackConstraintSpec::parse("mlp:3");
   s.dynamics = Dynamics::Gp;
   return build_model(test::cpu_backend(), s, wave(20, 4), {}, make_sequences({12, 8}, {"walk", "run"}));
-}
-std::string bytes_of(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 std::string write(const std::filesystem::path& dir, const std::string& name, const std::string& bytes) {
   const std::string p = (dir / name).string();
@@ -90,7 +87,7 @@ TEST_CASE("each refusal of the model-file container, on its own", "[model][file]
   const auto dir = test::temp_dir("integrity_container");
   const std::string good = (dir / "good.tclvm").string();
   full_model()->save(good);
-  const std::string b = bytes_of(good);
+  const std::string b = test::read_all(good);
   REQUIRE_NOTHROW(Archive::load(good));
   SECTION("missing") { CHECK_THROWS_WITH(Archive::load((dir / "none.tclvm").string()), Contains("cannot open model file")); }
   SECTION("a directory") { CHECK_THROWS_WITH(Archive::load(dir.string()), Contains(dir.string()) && Contains("is a directory")); }

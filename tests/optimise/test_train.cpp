@@ -37,10 +37,11 @@ TrainOptions segmented(long iterations, long segment_length, long checkpoint_eve
   o.checkpoint_path = path;
   return o;
 }
-ModelConfig loop_config() {
+// The loop's model; the checkpoint and signal tests take 10 inducing points.
+ModelConfig loop_config(Eigen::Index inducing = 20) {
   ModelConfig c;
   c.latent_dim = 2;
-  c.inducing = 20;
+  c.inducing = inducing;
   c.mapping.beta = 100;
   return c;
 }
@@ -77,8 +78,7 @@ TEST_CASE("a saved and reloaded model trains on exactly as an uninterrupted run"
   const auto dir = test::temp_dir("resume");
   const std::string ckpt = (dir / "ckpt.tclvm").string();
   const Eigen::MatrixXd Y = resume_data(5);
-  ModelConfig c = loop_config();
-  c.inducing = 10;
+  const ModelConfig c = loop_config(10);
   TrainOptions o = segmented(30, 10, 20, ckpt);
   o.lbfgs.stop_on_signal = false;
   LatentVariableModel full(test::cpu_backend(), c, Y, {});
@@ -97,8 +97,7 @@ TEST_CASE("a saved and reloaded model trains on exactly as an uninterrupted run"
 TEST_CASE("SIGINT writes a loadable checkpoint and stops training", "[optimise][train][signal]") {
   const auto dir = test::temp_dir("sigint");
   const std::string ckpt = (dir / "int.tclvm").string();
-  ModelConfig c = loop_config();
-  c.inducing = 10;
+  const ModelConfig c = loop_config(10);
   LatentVariableModel m(test::cpu_backend(), c, circle_data(40, 6), {});
   TrainOptions o;
   o.lbfgs.max_iterations = 200;
@@ -118,8 +117,7 @@ TEST_CASE("SIGINT mid-segment, then resume, is exactly the uninterrupted run", "
   const auto dir = test::temp_dir("sigint_exact");
   const std::string ckpt = (dir / "int.tclvm").string();
   const Eigen::MatrixXd Y = resume_data(8);
-  ModelConfig c = loop_config();
-  c.inducing = 10;
+  const ModelConfig c = loop_config(10);
   TrainOptions o = segmented(40, 10, 10, (dir / "full.tclvm").string());
   LatentVariableModel full(test::cpu_backend(), c, Y, {});
   const Summary sf = train(full, o);

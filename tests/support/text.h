@@ -1,6 +1,7 @@
 #pragma once
 // A file's whole text and a text's lines: how the tests that run a program read what it
-// wrote (its log, its CSV, a cache file).
+// wrote (its log, its CSV, a cache file), and how the tests of file writing compare a
+// file's bytes before and after.
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -10,8 +11,9 @@
 namespace tclvm::test {
 
 // Empty when the file cannot be read (the test's own checks then say what is missing).
+// Binary: the bytes as they are on disk (a model file's, too).
 inline std::string read_all(const std::filesystem::path& p) {
-  std::ifstream in(p);
+  std::ifstream in(p, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();

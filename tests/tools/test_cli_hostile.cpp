@@ -10,6 +10,7 @@
 #include "model/latent_variable_model.h"
 #include "run_tclvm.h"
 #include "support/paths.h"
+#include "support/text.h"
 #include "util/safe_file.h"
 
 using Catch::Matchers::Contains;
@@ -17,10 +18,6 @@ using tclvm::test::run_tclvm;
 namespace fs = std::filesystem;
 
 namespace {
-std::string bytes_of(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 std::unique_ptr<tclvm::model::LatentVariableModel> load(const std::string& path) {
   static auto cpu = tclvm::compute::make_backend("cpu");
   return tclvm::model::LatentVariableModel::load(*cpu, path);
@@ -54,12 +51,12 @@ TEST_CASE("tclvm train --resume continues to the asked total with the uninterrup
   CHECK_THAT(run_tclvm({"info", part}).out, Contains("training: 30 iterations"));
 
   // Asking for no more than is done changes nothing and says so.
-  const std::string before = bytes_of(part);
+  const std::string before = tclvm::test::read_all(part);
   const auto d = run_tclvm({"train", "--resume", part, "--iterations", "30", "--checkpoint-every", "10", "--device", "cpu", "--out", part});
   CHECK(d.status == 1);
   CHECK_THAT(d.err, Contains("--iterations 30 is the total to reach") && Contains("has done 30 already"));
   CHECK_THAT(d.out, !Contains("objective 0 -> inf"));
-  CHECK(bytes_of(part) == before);
+  CHECK(tclvm::test::read_all(part) == before);
 
   // Flags that describe another model are refused, not ignored.
   for (const auto& [flag, value, says] : std::vector<std::tuple<std::string, std::string, std::string>>{
@@ -74,7 +71,7 @@ TEST_CASE("tclvm train --resume continues to the asked total with the uninterrup
   }
   const auto same = run_tclvm({"train", "--resume", part, "--iterations", "31", "--latent-dim", "3", "--checkpoint-every", "10", "--device", "cpu", "--out", part});
   CHECK(same.status == 0);  // agreeing with the model is fine
-  CHECK(bytes_of(part) != before);
+  CHECK(tclvm::test::read_all(part) != before);
 }
 
 TEST_CASE("tclvm numeric flags out of range are refused naming the flag", "[cli][hostile]") {

@@ -24,16 +24,13 @@ TEST_CASE("tclvm train --kernel trains and saves a nested kernel spec", "[cli][t
   const auto more = run_tclvm({"train", "--resume", model, "--iterations", "8", "--out", model});
   INFO(more.out << more.err);
   CHECK(more.status == 0);
-  const auto clash = run_tclvm({"train", "--resume", model, "--kernel", "rbf", "--out", model});
-  CHECK(clash.status == 1);
-  CHECK_THAT(clash.err, Contains("--kernel cannot change the kernel of a resumed model"));
+  tclvm::test::check_tclvm_refuses({"train", "--resume", model, "--kernel", "rbf", "--out", model},
+                                   Contains("--kernel cannot change the kernel of a resumed model"));
 }
 
 TEST_CASE("tclvm train --kernel rejects a bad spec naming the place and the known kernels", "[cli][train][kernel]") {
-  const auto bad = run_tclvm({"train", "--kernel", "sum(rbf,,white)", "--out", "x.tclvm"});
-  CHECK(bad.status == 1);
-  CHECK_THAT(bad.err, Contains("kernel 'sum(rbf,,white)' at character 9: expected a kernel name"));
-  const auto unknown = run_tclvm({"train", "--kernel", "sum(rbf,cubic)", "--out", "x.tclvm"});
-  CHECK(unknown.status == 1);
-  CHECK_THAT(unknown.err, Contains("unknown kernel 'cubic'") && Contains("rbfard"));
+  tclvm::test::check_tclvm_refuses({"train", "--kernel", "sum(rbf,,white)", "--out", "x.tclvm"},
+                                   Contains("kernel 'sum(rbf,,white)' at character 9: expected a kernel name"));
+  tclvm::test::check_tclvm_refuses({"train", "--kernel", "sum(rbf,cubic)", "--out", "x.tclvm"},
+                                   Contains("unknown kernel 'cubic'") && Contains("rbfard"));
 }

@@ -15,9 +15,9 @@
 #include "mocap/pose59.h"
 #include "mocap/skeleton.h"
 #include "model/model_builder.h"
-#include "optimise/train.h"
 #include "run_tclvm.h"
 #include "support/paths.h"
+#include "support/trained_file.h"
 
 using Catch::Matchers::Contains;
 using tclvm::test::run_tclvm;
@@ -36,13 +36,7 @@ std::string train_model(const std::filesystem::path& dir, bool dynamics) {
   auto m = model::build_model(*cpu, spec, p.normalisation.apply(train.Y),
                               model::Normalisation{p.normalisation.bias.transpose(), p.normalisation.scale.transpose()},
                               model::make_sequences(lengths, train.activities));
-  optimise::TrainOptions o;
-  o.lbfgs.max_iterations = 200;
-  o.lbfgs.stop_on_signal = false;
-  optimise::train(*m, o);
-  const auto path = (dir / (dynamics ? "table1.tclvm" : "static.tclvm")).string();
-  m->save(path);
-  return path;
+  return test::train_and_save(*m, 200, dir / (dynamics ? "table1.tclvm" : "static.tclvm"));
 }
 }  // namespace
 
@@ -135,21 +129,12 @@ TEST_CASE("tclvm reconstruct: bad input is a clear error", "[cli][reconstruct][e
     return run_tclvm({"reconstruct", "--model", m, "--asf", skel, "--amc", amc, "--missing", missing, "--from", from,
                       "--iterations", "5", "--out", out});
   };
-  auto r = run(model, asf, "rfemur,rfoo", "40");
-  CHECK(r.status != 0);
-  CHECK_THAT(r.err, Contains("'rfoo' is not a channel") && Contains("rtibia"));
-  r = run(model, asf, "root.ty", "40");
-  CHECK(r.status != 0);
-  CHECK_THAT(r.err, Contains("'root.ty' is not a channel"));
-  r = run(model, asf, "leg", "100000");
-  CHECK(r.status != 0);
-  CHECK_THAT(r.err, Contains("--from 100000: outside the trial"));
-  r = run(model, asf, "leg", "1");
-  CHECK(r.status != 0);
-  CHECK_THAT(r.err, Contains("--from 1: outside the trial") && Contains("at the earliest"));
-  r = run(model, asf, "leg", "3");  // one complete pose row cannot tell walk from run
-  CHECK(r.status != 0);
-  CHECK_THAT(r.err, Contains("1 complete frame"));
+  test::check_failed(run(model, asf, "rfemur,rfoo", "40"), Contains("'rfoo' is not a channel") && Contains("rtibia"));
+  test::check_failed(run(model, asf, "root.ty", "40"), Contains("'root.ty' is not a channel"));
+  test::check_failed(run(model, asf, "leg", "100000"), Contains("--from 100000: outside the trial"));
+  test::check_failed(run(model, asf, "leg", "1"), Contains("--from 1: outside the trial") && Contains("at the earliest"));
+  // One complete pose row cannot tell walk from run.
+  test::check_failed(run(model, asf, "leg", "3"), Contains("1 complete frame"));
   // A valid skeleton of another layout: the left femur renamed.
   std::ifstream f(asf);
   std::stringstream text;
@@ -158,16 +143,10 @@ TEST_CASE("tclvm reconstruct: bad input is a clear error", "[cli][reconstruct][e
   for (auto at = a.find("lfemur"); at != std::string::npos; at = a.find("lfemur", at)) a.replace(at, 6, "lthigh");
   const std::string other = (dir / "other.asf").string();
   std::ofstream(other) << a;
-  r = run(model, other, "leg", "40");
-  CHECK(r.status != 0);
-  CHECK_THAT(r.err, Contains("does not match the model's 59-dim pose vector"));
-  r = run(static_model, asf, "leg", "40");
-  CHECK(r.status != 0);
-  CHECK_THAT(r.err, Contains("has no dynamics"));
-  r = run_tclvm({"reconstruct", "--model", model, "--asf", asf, "--amc", amc, "--missing", "leg", "--out", out});
-  CHECK(r.status != 0);
-  CHECK_THAT(r.err, Contains("--from is required"));
-  r = run_tclvm({"reconstruct", "--model", model, "--asf", asf, "--amc", amc, "--out", out});
-  CHECK(r.status != 0);
-  CHECK_THAT(r.err, Contains("--missing is required") && Contains("gives every bone"));
+  test::check_failed(run(model, other, "leg", "40"), Contains("does not match the model's 59-dim pose vector"));
+  test::check_failed(run(static_model, asf, "leg", "40"), Contains("has no dynamics"));
+  test::check_failed(run_tclvm({"reconstruct", "--model", model, "--asf", asf, "--amc", amc, "--missing", "leg", "--out", out}),
+               Contains("--from is required"));
+  test::check_failed(run_tclvm({"reconstruct", "--model", model, "--asf", asf, "--amc", amc, "--out", out}),
+               Contains("--missing is required") && Contains("gives every bone"));
 }

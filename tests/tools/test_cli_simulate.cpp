@@ -13,9 +13,9 @@
 #include "data/normalisation.h"
 #include "mocap/bvh.h"
 #include "model/model_builder.h"
-#include "optimise/train.h"
 #include "run_tclvm.h"
 #include "support/paths.h"
+#include "support/trained_file.h"
 #include "synth/gait.h"
 
 using Catch::Matchers::Contains;
@@ -41,13 +41,7 @@ std::string tiny_model(const std::filesystem::path& dir, bool dynamics) {
   auto m = model::build_model(*cpu, spec, norm.apply(set.Y), model::Normalisation{norm.bias.transpose(), norm.scale.transpose()},
                               model::make_sequences(std::vector<Index>(set.lengths.begin(), set.lengths.end()), set.activities),
                               k);
-  optimise::TrainOptions o;
-  o.lbfgs.max_iterations = 20;
-  o.lbfgs.stop_on_signal = false;
-  optimise::train(*m, o);
-  const auto path = (dir / (dynamics ? "hybrid.tclvm" : "static.tclvm")).string();
-  m->save(path);
-  return path;
+  return test::train_and_save(*m, 20, dir / (dynamics ? "hybrid.tclvm" : "static.tclvm"));
 }
 }  // namespace
 

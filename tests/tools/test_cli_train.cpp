@@ -35,16 +35,10 @@ TEST_CASE("tclvm train fits a back-constrained GP-LVM with per-activity dynamics
 }
 
 TEST_CASE("tclvm train rejects bad model flags naming the accepted values", "[cli][train]") {
-  const auto bad_dyn = run_tclvm({"train", "--dynamics", "lds", "--out", "x.tclvm"});
-  CHECK(bad_dyn.status == 1);
-  CHECK_THAT(bad_dyn.err, Contains("accepted none, gp, gp-fitc"));
-  const auto bad_bc = run_tclvm({"train", "--back-constraint", "mlp", "--out", "x.tclvm"});
-  CHECK(bad_bc.status == 1);
-  CHECK_THAT(bad_bc.err, Contains("mlp:HIDDEN_UNITS"));
-  const auto lonely = run_tclvm({"train", "--dynamics-diff", "--out", "x.tclvm"});
-  CHECK(lonely.status == 1);
-  CHECK_THAT(lonely.err, Contains("need --dynamics gp or gp-fitc"));
-  const auto bad_act = run_tclvm({"train", "--dynamics", "gp", "--activities", "walk:40", "--out", "x.tclvm"});
-  CHECK(bad_act.status == 1);
-  CHECK_THAT(bad_act.err, Contains("names none of the data's trials"));
+  using tclvm::test::check_tclvm_refuses;
+  check_tclvm_refuses({"train", "--dynamics", "lds", "--out", "x.tclvm"}, Contains("accepted none, gp, gp-fitc"));
+  check_tclvm_refuses({"train", "--back-constraint", "mlp", "--out", "x.tclvm"}, Contains("mlp:HIDDEN_UNITS"));
+  check_tclvm_refuses({"train", "--dynamics-diff", "--out", "x.tclvm"}, Contains("need --dynamics gp or gp-fitc"));
+  check_tclvm_refuses({"train", "--dynamics", "gp", "--activities", "walk:40", "--out", "x.tclvm"},
+                      Contains("names none of the data's trials"));
 }

@@ -10,9 +10,9 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 
 #include "support/paths.h"
+#include "support/text.h"
 #include "support/small_tmpfs.h"
 #include "util/error.h"
 #include "util/safe_file.h"
@@ -21,10 +21,6 @@ using Catch::Matchers::Contains;
 namespace fs = std::filesystem;
 
 namespace {
-std::string bytes_of(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 std::vector<std::string> names_in(const fs::path& dir) {
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
@@ -41,7 +37,7 @@ TEST_CASE("a write to a full disk names the file, keeps the old one and leaves n
   const std::string big(1 << 20, 'x');  // 1 MiB into 64 KiB
   CHECK_THROWS_WITH(tclvm::write_file_atomically(path, big, "model file"),
                     Contains("model file '" + path + "'") && Contains("No space left on device"));
-  CHECK(bytes_of(path) == "the old model");
+  CHECK(tclvm::test::read_all(path) == "the old model");
   CHECK(names_in(disk.dir()) == std::vector<std::string>{"m.tclvm"});
   // The space the failed write took is free again: a write that fits still succeeds.
   tclvm::write_file_atomically(path, std::string(32 * 1024, 'y'), "model file");
@@ -77,6 +73,6 @@ TEST_CASE("a write past the file-size limit names the file, keeps the old one an
   REQUIRE(WIFEXITED(status));
   INFO("child exit: 0 the right error, 1 no error, 2 an error without the file or the reason");
   CHECK(WEXITSTATUS(status) == 0);
-  CHECK(bytes_of(path) == "the old page");
+  CHECK(tclvm::test::read_all(path) == "the old page");
   CHECK(names_in(dir) == std::vector<std::string>{"page.html"});
 }
