@@ -20,6 +20,7 @@
 #include <thread>
 #include <ctime>
 
+#include "common/backends.h"
 #include "compute/make_backend.h"
 #include "model/device_choice.h"
 #include "data/cmu35.h"
@@ -73,6 +74,23 @@ double cpu_seconds() {
   timespec ts{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+// `iterations` L-BFGS evaluations of m, timed: the summary, wall and process CPU seconds.
+struct TimedTraining {
+  optimise::Summary summary;
+  double wall_s, cpu_s;
+};
+TimedTraining timed_train(model::LatentVariableModel& m, long iterations) {
+  optimise::TrainOptions o;
+  o.lbfgs.max_iterations = iterations;
+  o.lbfgs.stop_on_signal = false;
+  const auto a = Clock::now();
+  const double c0 = cpu_seconds();
+  TimedTraining t{optimise::train(m, o), 0, 0};
+  t.wall_s = std::chrono::duration<double>(Clock::now() - a).count();
+  t.cpu_s = cpu_seconds() - c0;
+  return t;
 }
 
 // Median wall time of one objective+gradient; cpu_ms gets the process CPU time per
@@ -215,11 +233,10 @@ int main(int argc, char** argv) {
       // Every other backend twice: the unfused stages (before), then its fused FITC row passes.
       for (int fused = is_default ? 1 : 0; fused <= 1; ++fused) {
         if (!is_default) setenv("TCLVM_FITC_TUNING", (user_tuning + (fused ? " fused=1" : " fused=0")).c_str(), 1);
-        std::unique_ptr<compute::Backend> b;
-        try {
-          b = compute::make_backend(spec);
-        } catch (const std::exception& e) {
-          std::printf("  %-36s unavailable: %s\n", spec.c_str(), e.what());
+        std::string why;
+        std::unique_ptr<compute::Backend> b = experiments::available_backend(spec, why);
+        if (!b) {
+          std::printf("  %-36s unavailable: %s\n", spec.c_str(), why.c_str());
           break;
         }
         auto placed_model = std::make_unique<model::LatentVariableModel>(*b, table1_config(100), Y, model::Normalisation{});
@@ -248,16 +265,12 @@ int main(int argc, char** argv) {
       const std::string dev = train_device.empty() ? fastest : train_device;
       auto b = compute::make_backend(dev);
       model::LatentVariableModel m(*b, table1_config(100), Y, {});
-      optimise::TrainOptions o;
-      o.lbfgs.max_iterations = iterations;
-      o.lbfgs.stop_on_signal = false;
-      const auto a = Clock::now();
-      const double c0 = cpu_seconds();
-      const auto s = optimise::train(m, o);
-      const double sec = std::chrono::duration<double>(Clock::now() - a).count();
+      const TimedTraining t = timed_train(m, iterations);
+      const optimise::Summary& s = t.summary;
       std::printf("  L-BFGS on %s: %ld iterations in %.2f s wall, %.2f s CPU (%.2f ms/iteration); %s, objective %.2f -> %.2f\n",
-                  b->name().c_str(), s.iterations, sec, cpu_seconds() - c0, 1e3 * sec / std::max<long>(s.iterations, 1),
-                  s.termination.c_str(), s.initial_objective, s.final_objective);
+                  b->name().c_str(), s.iterations, t.wall_s, t.cpu_s,
+                  1e3 * t.wall_s / std::max<long>(s.iterations, 1), s.termination.c_str(), s.initial_objective,
+                  s.final_objective);
     }
     const std::vector<std::string> scaling_list =
         scaling_devices.empty() ? std::vector<std::string>{fastest} : split(scaling_devices, "--scaling-device");
@@ -277,16 +290,11 @@ int main(int argc, char** argv) {
                         N, M, ms, cpu_ms, peak_rss_mib(), huge ? "  (one evaluation, no warm-up)" : "");
             if (scaling_iterations > 0) {
               std::fflush(stdout);
-              optimise::TrainOptions o;
-              o.lbfgs.max_iterations = scaling_iterations;
-              o.lbfgs.stop_on_signal = false;
-              const auto a = Clock::now();
-              const double c0 = cpu_seconds();
-              const auto s = optimise::train(m, o);
+              const TimedTraining t = timed_train(m, scaling_iterations);
               std::printf("  N = %7ld  M = %3ld  trained %ld L-BFGS iterations (%s: %s) in %.1f s wall, %.1f s CPU; "
                           "peak memory with the optimiser %7.1f MiB\n",
-                          N, M, s.iterations, s.termination.c_str(), s.message.c_str(),
-                          std::chrono::duration<double>(Clock::now() - a).count(), cpu_seconds() - c0, peak_rss_mib());
+                          N, M, t.summary.iterations, t.summary.termination.c_str(), t.summary.message.c_str(),
+                          t.wall_s, t.cpu_s, peak_rss_mib());
             }
           } catch (const std::exception& e) {
             std::printf("  N = %7ld  M = %3ld  failed: %s\n", N, M, e.what());

@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "compute/make_backend.h"
+#include "common/backends.h"
 #include "data/training_set.h"
 #include "data/normalisation.h"
 #include "model/model_builder.h"
@@ -64,11 +64,10 @@ int main(int argc, char** argv) try {
     const std::size_t comma = backends.find(',', at);
     const std::string spec = backends.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
     at = comma == std::string::npos ? backends.size() + 1 : comma + 1;
-    std::unique_ptr<compute::Backend> b;
-    try {
-      b = compute::make_backend(spec);
-    } catch (const std::exception& e) {
-      std::printf("%s: skipped (%s)\n", spec.c_str(), e.what());
+    std::string why;
+    const std::unique_ptr<compute::Backend> b = experiments::available_backend(spec, why);
+    if (!b) {
+      std::printf("%s: skipped (%s)\n", spec.c_str(), why.c_str());
       continue;
     }
     auto m = model::build_model(*b, model::ModelSpec::published_table1(q, M), norm.apply(seqs.Y),

@@ -43,6 +43,31 @@ namespace {
 
 int cycles_of(const Options& o) { return o.cycles >= 0 ? o.cycles : o.figure == 2 ? 4 : 1; }
 
+// The figure's training data (load_data: the large set for Figs. 1 and 3), where it came
+// from, and its gait cycles, said in the figure's first line.
+struct FigureData {
+  data::Dataset d;
+  data::GaitCycleSet set;
+};
+FigureData figure_data(const Options& o) {
+  FigureData f;
+  std::string source;
+  f.d = load_data(o, o.figure != 2, source);
+  f.set = data::gait_cycles(f.d, cycles_of(o));
+  std::printf("Fig. %d: %s, %ld frames (%d cycle(s) per trial)", o.figure, source.c_str(),
+              static_cast<long>(f.set.Y.rows()), cycles_of(o));
+  if (o.figure == 2)
+    std::printf(", %zu right and %zu left contacts", f.set.right_contacts.size(), f.set.left_contacts.size());
+  std::printf(", %ld iterations\n", o.iterations);
+  return f;
+}
+
+// plot_latent.py on the figure's CSVs in --out, making `png` there; the figure's exit code.
+int plot_figure(const std::string& figure, const Options& o, const std::string& png) {
+  experiments::run_plot_script("plot_latent.py", {figure, o.out}, std::filesystem::path(o.out) / png);
+  return 0;
+}
+
 // Activity of the training point nearest to each simulated point.
 std::vector<std::string> nearest_activity(const Eigen::MatrixXd& Xtrain, const data::GaitCycleSet& set,
                                           const Eigen::MatrixXd& S) {
@@ -115,11 +140,7 @@ void print_profiles(const std::vector<data::GaitProfile>& profiles) {
 }
 
 int figure1(compute::Backend& backend, const Options& o) {
-  std::string source;
-  const data::Dataset d = load_data(o, true, source);
-  const data::GaitCycleSet set = data::gait_cycles(d, cycles_of(o));
-  std::printf("Fig. 1: %s, %ld frames (%d cycle(s) per trial), %ld iterations\n", source.c_str(),
-              static_cast<long>(set.Y.rows()), cycles_of(o), o.iterations);
+  const auto [d, set] = figure_data(o);
   const auto profiles = data::dataset_gait_profiles(d);
   print_profiles(profiles);
   // (a) and (b) as the paper; "ref": the Fig. 3 hybrid model on the same data, for contrast.
@@ -131,17 +152,11 @@ int figure1(compute::Backend& backend, const Options& o) {
     simulate(*t.model, set, d, profiles, o, "fig1" + panel + "_sim", "walk", start_points(t.model->X(), set).near, false);
   }
   std::printf("wrote %s/fig1{a,b,ref}_*.csv, fig1*_sim_latent.csv and .bvh\n", o.out.c_str());
-  experiments::run_plot_script("plot_latent.py", {"fig1", o.out}, std::filesystem::path(o.out) / "fig1.png");
-  return 0;
+  return plot_figure("fig1", o, "fig1.png");
 }
 
 int figure2(compute::Backend& backend, const Options& o) {
-  std::string source;
-  const data::Dataset d = load_data(o, false, source);
-  const data::GaitCycleSet set = data::gait_cycles(d, cycles_of(o));
-  std::printf("Fig. 2: %s, %ld frames (%d cycle(s) per trial), %zu right and %zu left contacts, %ld iterations\n",
-              source.c_str(), static_cast<long>(set.Y.rows()), cycles_of(o), set.right_contacts.size(),
-              set.left_contacts.size(), o.iterations);
+  const auto [d, set] = figure_data(o);
   const std::vector<std::pair<std::string, std::string>> panels = {
       {"a", "ll"}, {"b", "ll-topology"}, {"c", "ll-topology-transitions"},
       {"d", "bc-rbf"}, {"e", "bc-topology"}, {"f", "bc-topology-transitions"}};
@@ -156,16 +171,11 @@ int figure2(compute::Backend& backend, const Options& o) {
               "latent spread):\n");
   for (const auto& [kind, X] : latents) print_latent_measures(kind, X, set);
   std::printf("wrote %s/fig2{a..f}_*.csv and .tclvm\n", o.out.c_str());
-  experiments::run_plot_script("plot_latent.py", {"fig2", o.out}, std::filesystem::path(o.out) / "fig2.png");
-  return 0;
+  return plot_figure("fig2", o, "fig2.png");
 }
 
 int figure3(compute::Backend& backend, const Options& o) {
-  std::string source;
-  const data::Dataset d = load_data(o, true, source);
-  const data::GaitCycleSet set = data::gait_cycles(d, cycles_of(o));
-  std::printf("Fig. 3: %s, %ld frames (%d cycle(s) per trial), %ld iterations\n", source.c_str(),
-              static_cast<long>(set.Y.rows()), cycles_of(o), o.iterations);
+  const auto [d, set] = figure_data(o);
   const auto profiles = data::dataset_gait_profiles(d);
   print_profiles(profiles);
   // --model: a hybrid model trained by an earlier run on the same data (its fig3_hybrid.tclvm),
@@ -217,8 +227,7 @@ int figure3(compute::Backend& backend, const Options& o) {
   const bool fig5 = simulate(m, set, d, profiles, o, "fig5", "run", s.far, true);
   std::printf("Fig. 4 criteria %s, Fig. 5 criteria %s\n", fig4 ? "hold" : "FAIL", fig5 ? "hold" : "FAIL");
   std::printf("wrote %s/fig3_{latent,variance}.csv, fig4/fig5 _latent.csv and .bvh, fig3_hybrid.tclvm\n", o.out.c_str());
-  experiments::run_plot_script("plot_latent.py", {"fig3", o.out}, out / "fig3b.png");
-  return 0;
+  return plot_figure("fig3", o, "fig3b.png");
 }
 
 }  // namespace
