@@ -49,6 +49,11 @@ std::optional<int> parse_train_flags(const Args& args, TrainFlags& f) {
       ("restart-every", po::value(&cfg.restart_every),
        "L-BFGS starts afresh every K iterations, where an interrupted run resumes exactly (default: --checkpoint-every, "
        "else 100); 0: one L-BFGS run, as missing_data trains (a resume then keeps the best point, not L-BFGS's memory)")
+      ("optimiser", po::value(&cfg.optimiser)->default_value(cfg.optimiser),
+       ("auto | nlopt | eigen: the L-BFGS taking the steps; auto: NLopt's up to its " +
+        std::to_string(optimise::kMaxLbfgsParameters) +
+        " parameters (an int in it overflows beyond), the own one over Eigen vectors above")
+           .c_str())
       ("resume", po::value(&f.resume), "continue training from this model/checkpoint file")
       ("fix", po::value(&cfg.fix)->composing(), "hold a parameter at its initial value (repeatable; a name as --check-gradients prints it, e.g. \"mapping.log white.variance\", or a glob: \"dynamics.*\")")
       ("check-gradients", po::bool_switch(&f.check_gradients), "finite-difference check of the objective's gradient first (slow for large N)");

@@ -256,6 +256,7 @@ Archive LatentVariableModel::to_archive() const {
   a.put("training.segment_length", training.segment_length);
   a.put("training.termination", training.termination);
   a.put("training.dynamics_fit", training.dynamics_fit);
+  a.put("training.optimiser", training.optimiser);
   return a;
 }
 
@@ -345,6 +346,8 @@ std::unique_ptr<LatentVariableModel> LatentVariableModel::rebuild(compute::Backe
   m->training.termination = a.string("training.termination");
   // Files written before the dynamics fit existed have no record: not done.
   if (a.has("training.dynamics_fit")) m->training.dynamics_fit = a.integer("training.dynamics_fit");
+  // Files written before the own L-BFGS engine have no record (NLopt trained them).
+  if (a.has("training.optimiser")) m->training.optimiser = a.string("training.optimiser");
   return m;
 }
 

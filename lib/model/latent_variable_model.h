@@ -105,6 +105,9 @@ class LatentVariableModel {
     std::string termination;
     // Evaluations of the dynamics fit after the run (optimise/dynamics_fit.h); 0: not done.
     std::int64_t dynamics_fit = 0;
+    // The L-BFGS engine of the last run ("nlopt", "eigen"; optimise/lbfgs.h); empty: not
+    // trained yet, or a file from before the own engine (NLopt then).
+    std::string optimiser;
   };
   TrainingState training;
 

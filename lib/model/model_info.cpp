@@ -108,6 +108,8 @@ std::string describe_model(const Archive& a, const std::string& label) {
   }
   s << "  training: " << a.integer("training.iterations") << " iterations, objective "
     << a.scalar("training.objective") << ", " << a.string("training.termination");
+  if (a.has("training.optimiser") && !a.string("training.optimiser").empty())
+    s << " (L-BFGS engine " << a.string("training.optimiser") << ")";
   if (a.has("training.dynamics_fit") && a.integer("training.dynamics_fit") > 0)
     s << "; then the dynamics hyperparameters fitted with X held (" << a.integer("training.dynamics_fit")
       << " evaluations)";

@@ -14,10 +14,18 @@ Summary train(model::LatentVariableModel& model, const TrainOptions& options,
     throw Error("train: checkpoint_every = " + std::to_string(options.lbfgs.checkpoint_every) +
                 " needs a checkpoint path");
   Eigen::VectorXd x = model.params();
-  // Unless set, give NLopt the objective per data value (-log p / (N D)): O(1) gradients.
+  // Unless set, give the engine the objective per data value (-log p / (N D)): O(1) gradients.
   LbfgsOptions lbfgs = options.lbfgs;
   if (lbfgs.objective_scale == 1.0 && options.scale_by_data_size)
     lbfgs.objective_scale = 1.0 / static_cast<double>(model.Y().size());
+  // Resuming with another engine is allowed (both keep one contract), but the iterates then
+  // are not those of one uninterrupted run: the summary says so.
+  const std::string engine = to_string(resolve_engine(lbfgs.engine, x.size()));
+  const std::string trained_by = model.training.iterations > 0 && model.training.optimiser.empty()
+                                     ? to_string(LbfgsEngine::Nlopt)  // files from before the own engine
+                                     : model.training.optimiser;
+  const bool engine_changed = model.training.iterations > 0 && trained_by != engine;
+  const long resumed_at = model.training.iterations;
   Function f = options.objective;
   if (!f) f = [&](const Eigen::VectorXd& theta, Eigen::VectorXd& grad) { return model.objective(theta, &grad); };
   Callbacks cb;
@@ -29,9 +37,14 @@ Summary train(model::LatentVariableModel& model, const TrainOptions& options,
       model.training.objective = value;
       model.training.segment_length = options.lbfgs.segment_length;
       model.training.termination = reason == CheckpointReason::Signal ? "SIGNAL" : "CHECKPOINT";
+      model.training.optimiser = engine;
       model.save(options.checkpoint_path);
     };
-  const Summary s = minimise_lbfgs(f, x, lbfgs, cb, model.training.iterations);
+  Summary s = minimise_lbfgs(f, x, lbfgs, cb, model.training.iterations);
+  if (engine_changed)
+    s.message += "; resumed with the " + engine + " L-BFGS engine where " + trained_by + " made the first " +
+                 std::to_string(resumed_at) + " iterations (it continues correctly, not bit for bit as one engine would)";
+  model.training.optimiser = engine;
   model.set_params(x);
   model.training.iterations = s.iterations;
   model.training.objective = s.final_objective;

@@ -41,6 +41,7 @@ void TrainConfig::validate(bool activity_labels) const {
   if (seed < 0 || seed > static_cast<long long>(std::numeric_limits<unsigned>::max()))
     throw Error("--seed " + std::to_string(seed) + ": must be in [0, " +
                 std::to_string(std::numeric_limits<unsigned>::max()) + "]");
+  parse_lbfgs_engine(optimiser, "--optimiser");
   model::parse_approximation(approx, "--approx");
   model::parse_initialisation(init, "--init");
   if (model::parse_dynamics(dynamics, "--dynamics") == model::Dynamics::None && (dynamics_diff || fixed_dynamics || activity_labels))
@@ -108,6 +109,7 @@ long TrainConfig::segment_length() const {
 TrainOptions TrainConfig::train_options(const std::string& checkpoint_path) const {
   TrainOptions o;
   o.lbfgs.max_iterations = iterations;
+  o.lbfgs.engine = parse_lbfgs_engine(optimiser, "--optimiser");
   o.lbfgs.segment_length = segment_length();
   o.lbfgs.checkpoint_every = checkpoint_every;
   o.checkpoint_path = checkpoint_path;

@@ -44,6 +44,9 @@ struct TrainConfig {
   // --dynamics-fit K: after training, the dynamics hyperparameters converged with X held,
   // in at most K evaluations of the dynamics term (optimise/dynamics_fit.h); 0: not.
   long dynamics_fit = 500;
+  // --optimiser: auto | nlopt | eigen, the L-BFGS engine (optimise/lbfgs.h's LbfgsEngine;
+  // auto: NLopt up to its kMaxLbfgsParameters, the own engine above).
+  std::string optimiser = "auto";
 
   // The published Table 1 model (model::ModelSpec::published_table1, the missing_data
   // driver's) as these fields, read off that spec, so that Python's tclvm.published_table1()

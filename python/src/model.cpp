@@ -138,9 +138,11 @@ void bind_model(py::module_& mod) {
         d["segment_length"] = t.segment_length;
         d["termination"] = t.termination;
         d["dynamics_fit"] = t.dynamics_fit;
+        d["optimiser"] = t.optimiser;
         return d;
       }, "training state saved in the model file: iterations, objective, segment_length, termination, "
-         "dynamics_fit (evaluations of the dynamics fit after training, 0: none)")
+         "dynamics_fit (evaluations of the dynamics fit after training, 0: none), optimiser (the L-BFGS "
+         "engine of the last run: 'nlopt' or 'eigen'; '' before training)")
       .def_property_readonly("summary", [](const Model& pm) { return pm.summary; },
                              "how the last train() of this session ended (None for a loaded model)")
       .def(

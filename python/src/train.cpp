@@ -119,6 +119,7 @@ void bind_train(py::module_& mod) {
       .def_readwrite("restart_every", &C::restart_every)
       .def_readwrite("fix", &C::fix)
       .def_readwrite("dynamics_fit", &C::dynamics_fit)
+      .def_readwrite("optimiser", &C::optimiser)
       .def("validate", &C::validate, py::arg("activity_labels") = false)
       .def_static("published_table1", &C::published_table1, py::arg("q"), py::arg("M"),
                   "The published Table 1 model's options (the missing_data driver's model).");

@@ -38,7 +38,7 @@ def train_options():
 
 
 # What a run sets rather than the model: left to the caller of published_table1().
-_RUN_OPTIONS = ("iterations", "seed", "checkpoint_every", "fix")
+_RUN_OPTIONS = ("iterations", "seed", "checkpoint_every", "fix", "optimiser")
 
 
 def published_table1(q=3, M=100):
@@ -83,7 +83,9 @@ def train(Y=None, *, lengths=None, activities=None, device="", out=None, resume=
                 dynamics, dynamics_diff, dynamics_inducing, fixed_dynamics, back_constraint,
                 free_inducing, init, beta, no_hyperprior, no_latent_prior, seed, iterations,
                 checkpoint_every, restart_every, fix (a list of parameter names or globs held fixed),
-                dynamics_fit (evaluations of the dynamics hyperparameters' fit after training; 0: none)
+                dynamics_fit (evaluations of the dynamics hyperparameters' fit after training; 0: none),
+                optimiser ('auto', 'nlopt' or 'eigen': the L-BFGS engine; auto takes the own
+                one, eigen, above NLopt's 2,149,633 parameters)
                 (see train_options() for the defaults; published_table1() for Table 1's)
 
     Ctrl-C stops training after the current iteration, writes `out` and raises

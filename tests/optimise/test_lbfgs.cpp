@@ -1,38 +1,28 @@
 // The L-BFGS wrapper: convergence, option validation, result messages, errors from the
-// objective, exact resumption across segments and the SIGINT checkpoint.
+// objective, exact resumption across segments and the SIGINT checkpoint. The contract is
+// the same for both engines: each case that runs one runs on both (GENERATE).
 #include <catch2/catch.hpp>
 #include <csignal>
 #include <limits>
 
 #include "optimise/lbfgs.h"
+#include "support/test_functions.h"
 #include "util/error.h"
 
 using namespace tclvm;
 using namespace tclvm::optimise;
 
 namespace {
-// Rosenbrock in n dimensions.
-double rosenbrock(const Eigen::VectorXd& x, Eigen::VectorXd& g) {
-  g.setZero(x.size());
-  double f = 0;
-  for (Eigen::Index i = 0; i + 1 < x.size(); ++i) {
-    const double a = x[i + 1] - x[i] * x[i], b = 1 - x[i];
-    f += 100 * a * a + b * b;
-    g[i] += -400 * a * x[i] - 2 * b;
-    g[i + 1] += 200 * a;
-  }
-  return f;
-}
-Eigen::VectorXd start(int n) {
-  Eigen::VectorXd x(n);
-  for (int i = 0; i < n; ++i) x[i] = (i % 2 == 0) ? -1.2 : 1.0;
-  return x;
-}
+using test::rosenbrock;
+Eigen::VectorXd start(int n) { return test::rosenbrock_start(n); }
+LbfgsEngine each_engine() { return GENERATE(LbfgsEngine::Nlopt, LbfgsEngine::Eigen); }
 }  // namespace
 
 TEST_CASE("L-BFGS minimises the Rosenbrock function", "[optimise]") {
   Eigen::VectorXd x = start(6);
   LbfgsOptions o;
+  o.engine = each_engine();
+  INFO("engine " << to_string(o.engine));
   o.max_iterations = 2000;
   o.ftol_rel = 1e-14;
   o.stop_on_signal = false;
@@ -46,7 +36,13 @@ TEST_CASE("L-BFGS minimises the Rosenbrock function", "[optimise]") {
     CHECK(p.eta_seconds >= 0);
   };
   const Summary s = minimise_lbfgs(rosenbrock, x, o, cb);
-  CHECK(s.converged);
+  INFO(s.brief_report());
+  // NLopt stops on a gradient test of its own (SUCCESS near |g| 1e-9); the own engine has
+  // none and runs on to round-off at this minimum of value 0, where no step lowers the
+  // objective and its line search ends the run (LINE_SEARCH_FAILED).
+  if (o.engine == LbfgsEngine::Nlopt) CHECK(s.converged);
+  else CHECK((s.converged || s.termination == "LINE_SEARCH_FAILED"));
+  CHECK(s.engine == o.engine);
   CHECK(s.iterations == calls);
   CHECK(s.final_objective < 1e-10);
   CHECK((x.array() - 1).abs().maxCoeff() < 1e-4);
@@ -88,6 +84,7 @@ TEST_CASE("every NLopt result code has a name and a message", "[optimise]") {
 TEST_CASE("a persistently non-finite objective stops the run with a NumericalError summary", "[optimise]") {
   Eigen::VectorXd x = start(4);
   LbfgsOptions o;
+  o.engine = each_engine();
   o.max_iterations = 100;
   o.stop_on_signal = false;
   int n = 0;
@@ -97,10 +94,11 @@ TEST_CASE("a persistently non-finite objective stops the run with a NumericalErr
     return v;
   };
   const Summary s = minimise_lbfgs(f, x, o);
-  // Rejected points are answered with +inf for the line search; NLopt gives up (FAILURE)
-  // or 21 in a row stop the run (NUMERICAL_ERROR). Either way the summary names the cause.
+  // Rejected points are answered with +inf for the line search; it gives up (NLopt's
+  // FAILURE, the own engine's LINE_SEARCH_FAILED) or 21 in a row stop the run
+  // (NUMERICAL_ERROR). Either way the summary names the cause.
   INFO(s.brief_report());
-  CHECK((s.termination == "NUMERICAL_ERROR" || s.termination == "FAILURE"));
+  CHECK((s.termination == "NUMERICAL_ERROR" || s.termination == "FAILURE" || s.termination == "LINE_SEARCH_FAILED"));
   CHECK_THAT(s.message, Catch::Contains("objective is nan at iteration"));
   CHECK(s.rejected_steps >= 1);
   CHECK_FALSE(s.converged);
@@ -110,6 +108,7 @@ TEST_CASE("a persistently non-finite objective stops the run with a NumericalErr
 
 TEST_CASE("segmented runs resume exactly from a boundary checkpoint", "[optimise]") {
   LbfgsOptions o;
+  o.engine = each_engine();
   o.max_iterations = 60;
   o.segment_length = 10;
   o.checkpoint_every = 20;
@@ -152,6 +151,7 @@ TEST_CASE("segmented runs resume exactly from a boundary checkpoint", "[optimise
 TEST_CASE("SIGINT during training writes a checkpoint and stops", "[optimise]") {
   Eigen::VectorXd x = start(6);
   LbfgsOptions o;
+  o.engine = each_engine();
   o.max_iterations = 500;
   int checkpoints = 0;
   long at = -1;
@@ -177,6 +177,7 @@ TEST_CASE("SIGINT during training writes a checkpoint and stops", "[optimise]") 
 TEST_CASE("a trial point the objective cannot evaluate is rejected and the run goes on", "[optimise]") {
   Eigen::VectorXd x = start(4);
   LbfgsOptions o;
+  o.engine = each_engine();
   o.max_iterations = 3000;
   o.ftol_rel = 1e-14;
   o.stop_on_signal = false;
@@ -185,8 +186,71 @@ TEST_CASE("a trial point the objective cannot evaluate is rejected and the run g
     if (xx.cwiseAbs().maxCoeff() > 3) throw NumericalError("parameter out of range");
     return rosenbrock(xx, g);
   };
-  const Summary s = minimise_lbfgs(f, x, o);
+  long rejected = 0;
+  auto counted = [&](const Eigen::VectorXd& xx, Eigen::VectorXd& g) {
+    try {
+      return f(xx, g);
+    } catch (const NumericalError&) {
+      ++rejected;
+      throw;
+    }
+  };
+  const Summary s = minimise_lbfgs(counted, x, o);
   INFO(s.brief_report());
   CHECK(s.converged);
+  CHECK(s.rejected_steps == rejected);  // every throw was a trial point backed off from
   CHECK((x.array() - 1).abs().maxCoeff() < 1e-3);
+}
+
+TEST_CASE("a SIGINT in a segmented run rolls back to the segment's start, and resuming from there is the "
+          "uninterrupted run",
+          "[optimise]") {
+  LbfgsOptions o;
+  o.engine = each_engine();
+  INFO("engine " << to_string(o.engine));
+  o.max_iterations = 50;
+  o.segment_length = 10;
+  // NLopt may pass its evaluation budget inside a line search, so segments need not end on
+  // multiples of 10: the test reads where they fell rather than assuming it.
+  std::vector<double> uninterrupted;
+  auto f_record = [&](const Eigen::VectorXd& xx, Eigen::VectorXd& g) {
+    const double v = rosenbrock(xx, g);
+    uninterrupted.push_back(v);
+    return v;
+  };
+  Eigen::VectorXd x_full = start(6);
+  const Summary full = minimise_lbfgs(f_record, x_full, o);
+  REQUIRE(full.iterations >= 50);
+  REQUIRE(uninterrupted.size() == static_cast<size_t>(full.iterations));
+  // The same run, interrupted at evaluation 27: it keeps the state where its segment began.
+  Callbacks cb;
+  cb.progress = [&](const Progress& p) {
+    if (p.iteration == 27) std::raise(SIGINT);
+  };
+  long saved_at = -1;
+  Eigen::VectorXd saved;
+  cb.checkpoint = [&](const Eigen::VectorXd& xc, long it, double, CheckpointReason r) {
+    CHECK(r == CheckpointReason::Signal);
+    saved = xc;
+    saved_at = it;
+  };
+  Eigen::VectorXd x = start(6);
+  const Summary s = minimise_lbfgs(rosenbrock, x, o, cb);
+  CHECK(s.interrupted);
+  CHECK(s.interrupted_at == 27);
+  CHECK(s.iterations == saved_at);
+  REQUIRE(saved_at >= 10);  // a segment boundary past the first segment
+  REQUIRE(saved_at < 27);
+  CHECK(x == saved);
+  std::vector<double> resumed;
+  auto f_resumed = [&](const Eigen::VectorXd& xx, Eigen::VectorXd& g) {
+    const double v = rosenbrock(xx, g);
+    resumed.push_back(v);
+    return v;
+  };
+  const Summary rest = minimise_lbfgs(f_resumed, x, o, {}, saved_at);
+  CHECK(rest.iterations == full.iterations);
+  REQUIRE(resumed.size() == uninterrupted.size() - static_cast<size_t>(saved_at));
+  for (size_t i = 0; i < resumed.size(); ++i) CHECK(resumed[i] == uninterrupted[saved_at + i]);
+  CHECK((x - x_full).norm() == 0.0);
 }

@@ -34,6 +34,7 @@ TEST_CASE("TrainConfig rejects bad values naming the flag", "[optimise][train_co
   fails_with([](TrainConfig& c) { c.back_constraint = "mlp"; }, "mlp:HIDDEN_UNITS");
   fails_with([](TrainConfig& c) { c.kernel = "sum(rbf,matern)"; }, "--kernel 'sum(rbf,matern)': ");
   fails_with([](TrainConfig& c) { c.restart_every = -2; }, "--restart-every -2: must be >= 0");
+  fails_with([](TrainConfig& c) { c.optimiser = "lbfgsb"; }, "--optimiser 'lbfgsb': accepted auto, nlopt, eigen");
   fails_with([](TrainConfig& c) { c.restart_every = 0, c.checkpoint_every = 50; },
              "--checkpoint-every 50 with --restart-every 0: checkpoints are written where L-BFGS restarts");
   fails_with([](TrainConfig& c) { c.restart_every = 40, c.checkpoint_every = 100; },
@@ -51,6 +52,16 @@ TEST_CASE("TrainConfig's L-BFGS restarts: --restart-every, else --checkpoint-eve
   c.restart_every = 0;  // one run, as the experiment drivers train
   CHECK_NOTHROW(c.validate());
   CHECK(c.train_options("").lbfgs.segment_length == 0);
+}
+
+TEST_CASE("TrainConfig's --optimiser picks the L-BFGS engine, auto by default", "[optimise][train_config]") {
+  TrainConfig c;
+  CHECK(c.train_options("").lbfgs.engine == optimise::LbfgsEngine::Auto);
+  for (const auto& [engine, name] : optimise::kLbfgsEngineNames) {
+    c.optimiser = std::string(name);
+    CHECK_NOTHROW(c.validate());
+    CHECK(c.train_options("").lbfgs.engine == engine);
+  }
 }
 
 TEST_CASE("TrainConfig builds the model its fields describe", "[optimise][train_config]") {

@@ -84,6 +84,7 @@ def test_unknown_and_mistyped_options(Y):
     (["--device", "opencl:9:9"], dict(device="opencl:9:9")),
     (["--restart-every", "40", "--checkpoint-every", "100"], dict(restart_every=40, checkpoint_every=100)),
     (["--restart-every", "-2"], dict(restart_every=-2)),
+    (["--optimiser", "lbfgsb"], dict(optimiser="lbfgsb")),
     (["--fix", "mapping.nonsense"], dict(fix=["mapping.nonsense"])),
 ])
 def test_bad_options_give_the_commands_message(tclvm_cli, Y, tmp_path, flags, options):
