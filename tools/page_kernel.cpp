@@ -5,8 +5,7 @@
 #include <set>
 #include <vector>
 
-#include "covariance/product.h"
-#include "covariance/sum.h"
+#include "covariance/composite.h"
 #include "json_text.h"
 #include "util/error.h"
 
@@ -23,12 +22,10 @@ const std::set<std::string>& page_kernels() {
 }  // namespace
 
 std::string kernel_json(const covariance::Covariance& k) {
-  const auto* sum = dynamic_cast<const covariance::Sum*>(&k);
-  const auto* product = dynamic_cast<const covariance::Product*>(&k);
-  if (sum || product) {
-    const covariance::Composite& c = sum ? static_cast<const covariance::Composite&>(*sum) : *product;
+  if (const auto* c = dynamic_cast<const covariance::Composite*>(&k)) {
     std::string parts = "[";
-    for (std::size_t i = 0; i < c.size(); ++i) parts += (i ? "," : "") + kernel_json(c.part(i));
+    for (std::size_t i = 0; i < c->size(); ++i) parts += (i ? "," : "") + kernel_json(c->part(i));
+    const bool sum = c->combination() == covariance::Composite::Combination::Sum;
     return JsonObject().add("kind", json_string(sum ? "sum" : "product")).add("parts", parts + "]").str();
   }
   const std::string kind = k.name();

@@ -5,8 +5,9 @@
 
 namespace tclvm::covariance {
 
-Composite::Composite(const char* kind, std::vector<std::unique_ptr<Covariance>> parts)
-    : kind_(kind), parts_(std::move(parts)) {
+Composite::Composite(Combination combination, std::vector<std::unique_ptr<Covariance>> parts)
+    : combination_(combination), kind_(combination == Combination::Sum ? "sum" : "product"),
+      parts_(std::move(parts)) {
   if (parts_.empty()) throw Error(kind_ + ": needs at least one covariance");
   for (std::size_t i = 0; i < parts_.size(); ++i)
     if (!parts_[i]) throw Error(kind_ + ": covariance " + std::to_string(i) + " is null");
@@ -18,7 +19,8 @@ Composite::Composite(const char* kind, std::vector<std::unique_ptr<Covariance>> 
                   std::to_string(dim_));
 }
 
-Composite::Composite(const Composite& other) : kind_(other.kind_), dim_(other.dim_) {
+Composite::Composite(const Composite& other)
+    : combination_(other.combination_), kind_(other.kind_), dim_(other.dim_) {
   for (const auto& p : other.parts_) parts_.push_back(p->clone());
 }
 
@@ -54,63 +56,74 @@ void Composite::save(RecordWriter& w, const std::string& prefix) const {
   for (std::size_t i = 0; i < parts_.size(); ++i) parts_[i]->save(w, prefix + "part" + std::to_string(i) + ".");
 }
 
-namespace {
-// K = part 0's block, then K op= part i's block for the others (op: Composite::combine).
-void combined(Backend& b, const std::vector<std::unique_ptr<Covariance>>& parts, DeviceMatrix& K,
-              const std::function<void(const Covariance&, DeviceMatrix&)>& block,
-              const std::function<void(const DeviceMatrix&, DeviceMatrix&)>& combine) {
-  block(*parts[0], K);
-  if (parts.size() == 1) return;
-  DeviceMatrix T = b.allocate(K.rows(), K.cols());
-  for (std::size_t i = 1; i < parts.size(); ++i) {
-    block(*parts[i], T);
-    combine(T, K);
+void Composite::part_block(Block which, const Covariance& p, Backend& b, const DeviceMatrix& X,
+                           const DeviceMatrix& Z, DeviceMatrix& K) const {
+  switch (which) {
+    case Block::Cross: return part_cross(p, b, X, Z, K);
+    case Block::Square: return part_square(p, b, X, K);
+    case Block::Diag: return part_diag(p, b, X, K);
   }
 }
-}  // namespace
+
+void Composite::block(Block which, Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, DeviceMatrix& K) const {
+  part_block(which, *parts_[0], b, X, Z, K);
+  if (parts_.size() == 1) return;
+  DeviceMatrix T = b.allocate(K.rows(), K.cols());
+  for (std::size_t i = 1; i < parts_.size(); ++i) {
+    part_block(which, *parts_[i], b, X, Z, T);
+    if (combination_ == Combination::Sum)
+      b.axpy(1, T, K);
+    else
+      b.hadamard(T, K);
+  }
+}
+
+void Composite::gradient(Block which, Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, Contraction c) const {
+  // Part i's contraction with its share Gi, into the composite's outputs (dZ: the cross
+  // block's alone) and its own segment of dparams.
+  const auto part_gradient = [&](std::size_t i, const DeviceMatrix& Gi) {
+    const Covariance& p = *parts_[i];
+    const Contraction ci{Gi, c.dX, which == Block::Cross ? c.dZ : nullptr,
+                         c.dparams.segment(offset(i), p.num_params())};
+    switch (which) {
+      case Block::Cross: return part_cross_gradient(p, b, X, Z, ci);
+      case Block::Square: return part_square_gradient(p, b, X, ci);
+      case Block::Diag: return part_diag_gradient(p, b, X, ci);
+    }
+  };
+  if (combination_ == Combination::Sum) {  // dL/dK_i = dL/dK for every part
+    for (std::size_t i = 0; i < parts_.size(); ++i) part_gradient(i, c.G);
+    return;
+  }
+  // dL/dK_i = G .* prod_{j != i} K_j, with every part's block computed once.
+  std::vector<DeviceMatrix> Ks;
+  for (const auto& p : parts_) {
+    Ks.push_back(b.allocate(c.G.rows(), c.G.cols()));
+    part_block(which, *p, b, X, Z, Ks.back());
+  }
+  DeviceMatrix Gi = b.allocate(c.G.rows(), c.G.cols());
+  for (std::size_t i = 0; i < parts_.size(); ++i) {
+    b.copy(c.G, Gi);
+    for (std::size_t j = 0; j < Ks.size(); ++j)
+      if (j != i) b.hadamard(Ks[j], Gi);
+    part_gradient(i, Gi);
+  }
+}
 
 void Composite::do_cross(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, DeviceMatrix& K) const {
-  combined(b, parts_, K, [&](const Covariance& p, DeviceMatrix& T) { part_cross(p, b, X, Z, T); },
-           [&](const DeviceMatrix& T, DeviceMatrix& A) { combine(b, T, A); });
+  block(Block::Cross, b, X, Z, K);
 }
+void Composite::do_square(Backend& b, const DeviceMatrix& X, DeviceMatrix& K) const { block(Block::Square, b, X, X, K); }
+void Composite::do_diag(Backend& b, const DeviceMatrix& X, DeviceMatrix& d) const { block(Block::Diag, b, X, X, d); }
 
-void Composite::do_square(Backend& b, const DeviceMatrix& X, DeviceMatrix& K) const {
-  combined(b, parts_, K, [&](const Covariance& p, DeviceMatrix& T) { part_square(p, b, X, T); },
-           [&](const DeviceMatrix& T, DeviceMatrix& A) { combine(b, T, A); });
-}
-
-void Composite::do_diag(Backend& b, const DeviceMatrix& X, DeviceMatrix& d) const {
-  combined(b, parts_, d, [&](const Covariance& p, DeviceMatrix& T) { part_diag(p, b, X, T); },
-           [&](const DeviceMatrix& T, DeviceMatrix& A) { combine(b, T, A); });
-}
-
-// Each part's contraction gets the composite's outputs with its share Gi of G and its own
-// segment of dparams.
 void Composite::do_cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, Contraction c) const {
-  contract(
-      b, c.G, [&](const Covariance& p, DeviceMatrix& K) { part_cross(p, b, X, Z, K); },
-      [&](const Covariance& p, const DeviceMatrix& Gi, Eigen::Ref<Eigen::VectorXd> dp) {
-        part_cross_gradient(p, b, X, Z, {Gi, c.dX, c.dZ, dp});
-      },
-      c.dparams);
+  gradient(Block::Cross, b, X, Z, c);
 }
-
 void Composite::do_square_gradient(Backend& b, const DeviceMatrix& X, Contraction c) const {
-  contract(
-      b, c.G, [&](const Covariance& p, DeviceMatrix& K) { part_square(p, b, X, K); },
-      [&](const Covariance& p, const DeviceMatrix& Gi, Eigen::Ref<Eigen::VectorXd> dp) {
-        part_square_gradient(p, b, X, {Gi, c.dX, nullptr, dp});
-      },
-      c.dparams);
+  gradient(Block::Square, b, X, X, c);
 }
-
 void Composite::do_diag_gradient(Backend& b, const DeviceMatrix& X, Contraction c) const {
-  contract(
-      b, c.G, [&](const Covariance& p, DeviceMatrix& d) { part_diag(p, b, X, d); },
-      [&](const Covariance& p, const DeviceMatrix& gi, Eigen::Ref<Eigen::VectorXd> dp) {
-        part_diag_gradient(p, b, X, {gi, c.dX, nullptr, dp});
-      },
-      c.dparams);
+  gradient(Block::Diag, b, X, X, c);
 }
 
 std::string Composite::name() const {
@@ -120,6 +133,22 @@ std::string Composite::name() const {
     s += parts_[i]->name();
   }
   return s + ")";
+}
+
+namespace {
+std::unique_ptr<Covariance> composite_of(Composite::Combination c, std::initializer_list<const Covariance*> parts) {
+  std::vector<std::unique_ptr<Covariance>> v;
+  for (const Covariance* p : parts) v.push_back(p ? p->clone() : nullptr);
+  return std::make_unique<Composite>(c, std::move(v));
+}
+}  // namespace
+
+std::unique_ptr<Covariance> make_sum(std::initializer_list<const Covariance*> parts) {
+  return composite_of(Composite::Combination::Sum, parts);
+}
+
+std::unique_ptr<Covariance> make_product(std::initializer_list<const Covariance*> parts) {
+  return composite_of(Composite::Combination::Product, parts);
 }
 
 }  // namespace tclvm::covariance

@@ -1,17 +1,22 @@
 #pragma once
-// What Sum and Product share: a list of child covariances on the same inputs, whose
-// parameter vectors are concatenated in order, and the walk over the parts' blocks and
-// gradients (each part's do_*: the composite's public call has checked the inputs once).
-// A subclass says how two blocks combine and how a part's share of G is formed.
-#include <functional>
+// Sum and product of covariances: k = k_1 + k_2 + ... or k = k_1 * k_2 * ... (element-wise)
+// on the same inputs, whose parameter vectors are concatenated in order. The walk over the
+// parts' blocks and gradients is one (each part's do_*: the composite's public call has
+// checked the inputs once); the two combinations differ only in how two blocks combine and
+// in a part's share of G (composite.cpp).
+#include <initializer_list>
 #include <vector>
 
 #include "covariance/covariance.h"
 
 namespace tclvm::covariance {
 
-class Composite : public Covariance {
+class Composite final : public Covariance {
  public:
+  enum class Combination { Sum, Product };
+  Composite(Combination combination, std::vector<std::unique_ptr<Covariance>> parts);
+  Composite(const Composite& other);
+  std::unique_ptr<Covariance> clone() const override { return std::make_unique<Composite>(*this); }
   Index input_dim() const override { return dim_; }
   Index num_params() const override;
   Eigen::VectorXd params() const override;
@@ -21,6 +26,7 @@ class Composite : public Covariance {
   // kind "sum" or "product", "parts", then each part under prefix + "part<i>.".
   void save(RecordWriter& w, const std::string& prefix) const override;
 
+  Combination combination() const { return combination_; }
   std::size_t size() const { return parts_.size(); }
   const Covariance& part(std::size_t i) const { return *parts_.at(i); }
   Covariance& part(std::size_t i) { return *parts_.at(i); }
@@ -28,35 +34,33 @@ class Composite : public Covariance {
   Index offset(std::size_t i) const;
 
  protected:
-  Composite(const char* kind, std::vector<std::unique_ptr<Covariance>> parts);
-  Composite(const Composite& other);
+  void do_cross(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, DeviceMatrix& K) const override;
+  void do_square(Backend& b, const DeviceMatrix& X, DeviceMatrix& K) const override;
+  void do_diag(Backend& b, const DeviceMatrix& X, DeviceMatrix& d) const override;
+  void do_cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, Contraction c) const override;
+  void do_square_gradient(Backend& b, const DeviceMatrix& X, Contraction c) const override;
+  void do_diag_gradient(Backend& b, const DeviceMatrix& X, Contraction c) const override;
 
-  // A part's block into its argument; a part's contraction with its share Gi of G into
-  // its own segment of dparams.
-  using PartBlock = std::function<void(const Covariance& part, DeviceMatrix& K)>;
-  using PartGradient =
-      std::function<void(const Covariance& part, const DeviceMatrix& Gi, Eigen::Ref<Eigen::VectorXd> dparams)>;
-  // K op= T: the sum adds, the product multiplies element-wise.
-  virtual void combine(Backend& b, const DeviceMatrix& T, DeviceMatrix& K) const = 0;
-  // Calls gradient(part i, Gi, dparams.segment(offset(i), ...)) for every part, with Gi
-  // its share of G (the sum passes G itself; the product weights it by the other parts'
-  // blocks, which it computes through `block`).
-  virtual void contract(Backend& b, const DeviceMatrix& G, const PartBlock& block, const PartGradient& gradient,
-                        Eigen::Ref<Eigen::VectorXd> dparams) const = 0;
-  Eigen::Ref<Eigen::VectorXd> part_params(Eigen::Ref<Eigen::VectorXd> dparams, std::size_t i) const {
-    return dparams.segment(offset(i), parts_[i]->num_params());
-  }
+ private:
+  enum class Block { Cross, Square, Diag };
+  // Part p's block of the given kind into K (Z: the cross block's second argument).
+  void part_block(Block which, const Covariance& p, Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z,
+                  DeviceMatrix& K) const;
+  // The composite's block: part 0's, then K op= each other part's (the sum adds, the
+  // product multiplies element-wise).
+  void block(Block which, Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, DeviceMatrix& K) const;
+  // Every part's contraction of its share Gi of c.G (the sum's is G itself; the product
+  // weights G by the other parts' blocks) into c's outputs and its own segment of c.dparams.
+  void gradient(Block which, Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, Contraction c) const;
 
-  void do_cross(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, DeviceMatrix& K) const final;
-  void do_square(Backend& b, const DeviceMatrix& X, DeviceMatrix& K) const final;
-  void do_diag(Backend& b, const DeviceMatrix& X, DeviceMatrix& d) const final;
-  void do_cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, Contraction c) const final;
-  void do_square_gradient(Backend& b, const DeviceMatrix& X, Contraction c) const final;
-  void do_diag_gradient(Backend& b, const DeviceMatrix& X, Contraction c) const final;
-
-  std::string kind_;
+  Combination combination_;
+  std::string kind_;  // "sum" or "product": its registry name
   Index dim_ = 0;
   std::vector<std::unique_ptr<Covariance>> parts_;
 };
+
+// A Sum or Product of the given covariances (cloned).
+std::unique_ptr<Covariance> make_sum(std::initializer_list<const Covariance*> parts);
+std::unique_ptr<Covariance> make_product(std::initializer_list<const Covariance*> parts);
 
 }  // namespace tclvm::covariance

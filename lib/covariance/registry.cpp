@@ -3,13 +3,12 @@
 #include <cmath>
 
 #include "covariance/bias.h"
+#include "covariance/composite.h"
 #include "covariance/isotropic.h"
 #include "covariance/linear.h"
 #include "covariance/periodic.h"
-#include "covariance/product.h"
 #include "covariance/rbf.h"
 #include "covariance/rbf_ard.h"
-#include "covariance/sum.h"
 #include "covariance/transition.h"
 #include "covariance/white.h"
 #include "util/error.h"
@@ -31,13 +30,13 @@ std::unique_ptr<Covariance> periodic_on(Index q, Periodic::Embedding e) {
 }
 
 // Composites save "parts" and each part under "part<i>." (Composite::save).
-template <class C>
+template <Composite::Combination C>
 std::unique_ptr<Covariance> load_composite(const RecordReader& r, const std::string& p, Index q) {
   const std::int64_t n = r.integer(p + "parts");
   if (n < 1 || n > 64) throw Error(r.source() + ": " + p + "parts " + std::to_string(n) + " is not in [1, 64]");
   Parts parts;
   for (std::int64_t i = 0; i < n; ++i) parts.push_back(load_covariance(r, p + "part" + std::to_string(i) + ".", q));
-  return std::make_unique<C>(std::move(parts));
+  return std::make_unique<Composite>(C, std::move(parts));
 }
 
 std::unique_ptr<Covariance> load_periodic(const RecordReader& r, const std::string& p, Index q) {
@@ -67,6 +66,7 @@ std::unique_ptr<Covariance> load_transition(const RecordReader& r, const std::st
 std::vector<KernelEntry> built_in() {
   using E = Periodic::Embedding;
   using compute::Profile;
+  using C = Composite::Combination;
   return {
       {"rbf", "isotropic squared exponential, [inverse_width, variance]",
        leaf([](Index q) { return std::make_unique<Rbf>(q, 1.0, 1.0); })},
@@ -97,10 +97,11 @@ std::vector<KernelEntry> built_in() {
                      "--back-constraint)");
        },
        false, load_transition},
-      {"sum", "k_1 + k_2 + ...", [](Index, Parts p) { return std::make_unique<Sum>(std::move(p)); }, true,
-       load_composite<Sum>},
+      {"sum", "k_1 + k_2 + ...", [](Index, Parts p) { return std::make_unique<Composite>(C::Sum, std::move(p)); },
+       true, load_composite<C::Sum>},
       {"product", "k_1 * k_2 * ... (element-wise)",
-       [](Index, Parts p) { return std::make_unique<Product>(std::move(p)); }, true, load_composite<Product>},
+       [](Index, Parts p) { return std::make_unique<Composite>(C::Product, std::move(p)); }, true,
+       load_composite<C::Product>},
   };
 }
 

@@ -1,16 +1,17 @@
 #include "likelihood/fitc_fused_kernel.h"
 
 #include "covariance/bias.h"
+#include "covariance/composite.h"
 #include "covariance/rbf.h"
 #include "covariance/rbf_ard.h"
-#include "covariance/sum.h"
 #include "covariance/white.h"
 
 namespace tclvm::likelihood {
 
 std::optional<FusedFitcKernel> FusedFitcKernel::of(const covariance::Covariance& k) {
   std::vector<std::pair<const covariance::Covariance*, Eigen::Index>> parts;  // (part, parameter offset)
-  if (const auto* sum = dynamic_cast<const covariance::Sum*>(&k)) {
+  const auto* sum = dynamic_cast<const covariance::Composite*>(&k);
+  if (sum && sum->combination() == covariance::Composite::Combination::Sum) {
     for (std::size_t i = 0; i < sum->size(); ++i) parts.emplace_back(&sum->part(i), sum->offset(i));
   } else {
     parts.emplace_back(&k, 0);

@@ -7,7 +7,7 @@
 #include "covariance/periodic.h"
 #include "covariance/rbf.h"
 #include "covariance/rbf_ard.h"
-#include "covariance/sum.h"
+#include "covariance/composite.h"
 #include "covariance/transition.h"
 #include "covariance/white.h"
 #include "support/backends.h"

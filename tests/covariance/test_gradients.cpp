@@ -4,10 +4,9 @@
 
 #include "covariance/bias.h"
 #include "covariance/linear.h"
-#include "covariance/product.h"
+#include "covariance/composite.h"
 #include "covariance/rbf.h"
 #include "covariance/rbf_ard.h"
-#include "covariance/sum.h"
 #include "covariance/white.h"
 #include "harness.h"
 #include "support/backends.h"

@@ -4,9 +4,8 @@
 #include <cmath>
 
 #include "covariance/periodic.h"
-#include "covariance/product.h"
+#include "covariance/composite.h"
 #include "covariance/rbf.h"
-#include "covariance/sum.h"
 #include "covariance/transition.h"
 #include "harness.h"
 #include "support/backends.h"

@@ -8,7 +8,7 @@
 #include "covariance/bias.h"
 #include "covariance/linear.h"
 #include "covariance/rbf.h"
-#include "covariance/sum.h"
+#include "covariance/composite.h"
 #include "infer/predictive.h"
 #include "util/error.h"
 #include "util/gradient_check.h"

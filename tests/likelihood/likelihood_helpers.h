@@ -6,7 +6,7 @@
 #include "covariance/bias.h"
 #include "covariance/linear.h"
 #include "covariance/rbf.h"
-#include "covariance/sum.h"
+#include "covariance/composite.h"
 #include "covariance/white.h"
 #include "likelihood/likelihood.h"
 #include "util/gradient_check.h"
