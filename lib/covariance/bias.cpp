@@ -6,14 +6,8 @@ void Bias::do_cross(Backend& b, const DeviceMatrix&, const DeviceMatrix&, Device
   b.fill(variance_, K);
 }
 
-void Bias::do_diag(Backend& b, const DeviceMatrix&, DeviceMatrix& d) const { b.fill(variance_, d); }
-
 // Nothing depends on the inputs: only the variance has a gradient, variance * sum(G).
 void Bias::do_cross_gradient(Backend& b, const DeviceMatrix&, const DeviceMatrix&, Contraction c) const {
-  c.dparams[0] += variance_ * b.sum(c.G);
-}
-
-void Bias::do_diag_gradient(Backend& b, const DeviceMatrix&, Contraction c) const {
   c.dparams[0] += variance_ * b.sum(c.G);
 }
 

@@ -12,9 +12,7 @@ class Bias final : public SingleVariance {
 
  protected:
   void do_cross(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, DeviceMatrix& K) const override;
-  void do_diag(Backend& b, const DeviceMatrix& X, DeviceMatrix& d) const override;
   void do_cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, Contraction c) const override;
-  void do_diag_gradient(Backend& b, const DeviceMatrix& X, Contraction c) const override;
 };
 
 }  // namespace tclvm::covariance

@@ -20,4 +20,10 @@ void SingleVariance::set_params(const Eigen::VectorXd& p) {
   variance_ = positive_from_log(name_, "variance", p[0]);
 }
 
+void SingleVariance::do_diag(Backend& b, const DeviceMatrix&, DeviceMatrix& d) const { b.fill(variance_, d); }
+
+void SingleVariance::do_diag_gradient(Backend& b, const DeviceMatrix&, Contraction c) const {
+  c.dparams[0] += variance_ * b.sum(c.G);
+}
+
 }  // namespace tclvm::covariance

@@ -11,17 +11,11 @@ void White::do_square(Backend& b, const DeviceMatrix&, DeviceMatrix& K) const {
   b.add_diagonal(variance_, K);
 }
 
-void White::do_diag(Backend& b, const DeviceMatrix&, DeviceMatrix& d) const { b.fill(variance_, d); }
-
 // The cross block is identically zero: nothing depends on anything.
 void White::do_cross_gradient(Backend&, const DeviceMatrix&, const DeviceMatrix&, Contraction) const {}
 
 void White::do_square_gradient(Backend& b, const DeviceMatrix&, Contraction c) const {
   c.dparams[0] += variance_ * b.trace(c.G);
-}
-
-void White::do_diag_gradient(Backend& b, const DeviceMatrix&, Contraction c) const {
-  c.dparams[0] += variance_ * b.sum(c.G);
 }
 
 }  // namespace tclvm::covariance
