@@ -4,11 +4,6 @@
 
 namespace tclvm::model {
 
-void LocallyLinearTerm::set_params(const Eigen::VectorXd& params) {
-  if (params.size() != 0)
-    throw Error("lle: the locally linear prior has no parameters, got " + std::to_string(params.size()));
-}
-
 void LocallyLinearTerm::save(Archive& a) const {
   const std::string p = name() + ".";
   a.put(p + "kind", kind());

@@ -8,15 +8,11 @@
 
 namespace tclvm::model {
 
-class LocallyLinearTerm final : public ObjectiveTerm {
+class LocallyLinearTerm final : public ParameterFreeTerm {
  public:
   explicit LocallyLinearTerm(priors::LocallyLinearPrior prior) : prior_(std::move(prior)) {}
   std::string name() const override { return "lle"; }
   std::string kind() const override { return "locally_linear"; }
-  Index num_params() const override { return 0; }
-  Eigen::VectorXd params() const override { return {}; }
-  void set_params(const Eigen::VectorXd& params) override;
-  std::vector<std::string> param_names() const override { return {}; }
   double evaluate(const Eigen::MatrixXd& X, Eigen::MatrixXd* dX,
                   Eigen::Ref<Eigen::VectorXd> dparams) override {
     return prior_.evaluate(X, dX);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "model/archive.h"
+#include "util/error.h"
 
 namespace tclvm::model {
 
@@ -36,6 +37,19 @@ class ObjectiveTerm {
 
   // Everything needed to rebuild the term, under records "<name()>.*".
   virtual void save(Archive& archive) const = 0;
+};
+
+// A term without parameters of its own (the Gaussian prior on X, the LLE prior): it says
+// so here once; set_params accepts the empty vector only.
+class ParameterFreeTerm : public ObjectiveTerm {
+ public:
+  Index num_params() const final { return 0; }
+  Eigen::VectorXd params() const final { return {}; }
+  void set_params(const Eigen::VectorXd& params) final {
+    if (params.size() != 0)
+      throw Error(name() + ".set_params: the term has no parameters, got " + std::to_string(params.size()));
+  }
+  std::vector<std::string> param_names() const final { return {}; }
 };
 
 }  // namespace tclvm::model

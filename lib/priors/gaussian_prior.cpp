@@ -12,11 +12,6 @@ GaussianPrior::GaussianPrior(double variance) : variance_(variance) {
     throw Error("GaussianPrior: variance = " + std::to_string(variance) + ", must be finite and > 0");
 }
 
-void GaussianPrior::set_params(const Eigen::VectorXd& params) {
-  if (params.size() != 0)
-    throw Error("GaussianPrior::set_params: takes no parameters, got " + std::to_string(params.size()));
-}
-
 double GaussianPrior::evaluate(const Eigen::MatrixXd& X, Eigen::MatrixXd* dX, Eigen::Ref<Eigen::VectorXd>) {
   if (dX) *dX += X / variance_;
   return 0.5 * X.squaredNorm() / variance_ + 0.5 * X.size() * std::log(2 * M_PI * variance_);

@@ -9,15 +9,11 @@
 
 namespace tclvm::model {
 
-class GaussianPrior final : public ObjectiveTerm {
+class GaussianPrior final : public ParameterFreeTerm {
  public:
   explicit GaussianPrior(double variance = 1.0);
   std::string name() const override { return "x_prior"; }
   std::string kind() const override { return "gaussian_prior"; }
-  Index num_params() const override { return 0; }
-  Eigen::VectorXd params() const override { return {}; }
-  void set_params(const Eigen::VectorXd& params) override;
-  std::vector<std::string> param_names() const override { return {}; }
   double evaluate(const Eigen::MatrixXd& X, Eigen::MatrixXd* dX,
                   Eigen::Ref<Eigen::VectorXd> dparams) override;
   void save(Archive& archive) const override;
