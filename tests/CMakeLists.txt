@@ -5,6 +5,8 @@ include(Catch)
 file(GLOB support_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp")
 add_library(tclvm_test_support STATIC ${support_srcs})
 target_include_directories(tclvm_test_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+# lib/'s header-only helpers (util/text_cursor.h for the JSON reader); nothing of lib/ is linked.
+target_include_directories(tclvm_test_support PRIVATE "${PROJECT_SOURCE_DIR}/lib")
 target_link_libraries(tclvm_test_support PUBLIC Catch2::Catch2 Eigen3::Eigen)
 target_compile_definitions(tclvm_test_support PUBLIC TCLVM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            TCLVM_TEST_CACHE_HOME="${PROJECT_BINARY_DIR}/test-cache")

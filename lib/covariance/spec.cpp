@@ -7,13 +7,14 @@
 
 #include "covariance/registry.h"
 #include "util/error.h"
+#include "util/text_cursor.h"
 
 namespace tclvm::covariance {
 namespace {
 
-class SpecParser {
+class SpecParser : TextCursor {
  public:
-  SpecParser(const std::string& spec, Index dim) : s_(spec), dim_(dim) {}
+  SpecParser(const std::string& spec, Index dim) : TextCursor(spec), dim_(dim) {}
 
   std::unique_ptr<Covariance> top() {
     Parts parts;
@@ -45,17 +46,6 @@ class SpecParser {
     return e.make(dim_, std::move(parts));
   }
 
-  bool accept(char c) {
-    skip_spaces();
-    if (pos_ < s_.size() && s_[pos_] == c) {
-      ++pos_;
-      return true;
-    }
-    return false;
-  }
-  void skip_spaces() {
-    while (pos_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[pos_]))) ++pos_;
-  }
   std::string where(std::size_t at) const {
     return "kernel '" + s_ + "' at character " + std::to_string(at + 1);
   }
@@ -63,9 +53,7 @@ class SpecParser {
   [[noreturn]] void fail(const std::string& what, std::size_t at) const { throw Error(where(at) + ": " + what); }
   [[noreturn]] void fail(const std::string& what) const { fail(what, pos_); }
 
-  const std::string& s_;
   const Index dim_;
-  std::size_t pos_ = 0;
 };
 
 }  // namespace

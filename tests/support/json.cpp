@@ -7,49 +7,40 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "util/text_cursor.h"
+
 namespace tclvm::test {
 
-class JsonParser {
+class JsonParser : TextCursor {
  public:
-  JsonParser(const std::string& text, const std::string& source) : s_(text), source_(source) {}
+  JsonParser(const std::string& text, const std::string& source) : TextCursor(text), source_(source) {}
 
   Json document() {
     Json v = value(source_ + ": ");
-    skip();
-    if (i_ != s_.size()) fail("end of input");
+    skip_spaces();
+    if (pos_ != s_.size()) fail("end of input");
     return v;
   }
 
  private:
   [[noreturn]] void fail(const std::string& expected) {
     long line = 1;
-    for (std::size_t k = 0; k < i_ && k < s_.size(); ++k) line += s_[k] == '\n';
-    std::string got = i_ < s_.size() ? std::string("'") + s_[i_] + "'" : "end of input";
+    for (std::size_t k = 0; k < pos_ && k < s_.size(); ++k) line += s_[k] == '\n';
+    std::string got = pos_ < s_.size() ? std::string("'") + s_[pos_] + "'" : "end of input";
     throw std::runtime_error(source_ + ":" + std::to_string(line) + ": expected " + expected +
                              ", got " + got);
   }
-  void skip() {
-    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
-  }
-  bool eat(char c) {
-    skip();
-    if (i_ < s_.size() && s_[i_] == c) {
-      ++i_;
-      return true;
-    }
-    return false;
-  }
   void expect(char c) {
-    if (!eat(c)) fail(std::string("'") + c + "'");
+    if (!accept(c)) fail(std::string("'") + c + "'");
   }
   std::string str() {
     expect('"');
     std::string out;
-    while (i_ < s_.size() && s_[i_] != '"') {
-      char c = s_[i_++];
+    while (pos_ < s_.size() && s_[pos_] != '"') {
+      char c = s_[pos_++];
       if (c == '\\') {
-        if (i_ >= s_.size()) fail("an escape character");
-        char e = s_[i_++];
+        if (pos_ >= s_.size()) fail("an escape character");
+        char e = s_[pos_++];
         switch (e) {
           case 'n': out += '\n'; break;
           case 't': out += '\t'; break;
@@ -57,9 +48,9 @@ class JsonParser {
           case 'b': out += '\b'; break;
           case 'f': out += '\f'; break;
           case 'u': {
-            if (i_ + 4 > s_.size()) fail("4 hex digits");
-            unsigned code = std::stoul(s_.substr(i_, 4), nullptr, 16);
-            i_ += 4;
+            if (pos_ + 4 > s_.size()) fail("4 hex digits");
+            unsigned code = std::stoul(s_.substr(pos_, 4), nullptr, 16);
+            pos_ += 4;
             // ASCII is all the oracles need; other code points become '?'.
             out += code < 128 ? static_cast<char>(code) : '?';
             break;
@@ -74,60 +65,58 @@ class JsonParser {
     return out;
   }
   Json value(const std::string& path) {
-    skip();
+    skip_spaces();
     Json v;
     v.path_ = path;
-    if (i_ >= s_.size()) fail("a value");
-    char c = s_[i_];
+    if (pos_ >= s_.size()) fail("a value");
+    char c = s_[pos_];
     if (c == '{') {
-      ++i_;
+      ++pos_;
       v.type_ = Json::Type::Object;
-      if (eat('}')) return v;
+      if (accept('}')) return v;
       do {
-        skip();
+        skip_spaces();
         std::string key = str();
         expect(':');
         v.object_[key] = value(path + "." + key);
-      } while (eat(','));
+      } while (accept(','));
       expect('}');
     } else if (c == '[') {
-      ++i_;
+      ++pos_;
       v.type_ = Json::Type::Array;
-      if (eat(']')) return v;
+      if (accept(']')) return v;
       do {
         v.array_.push_back(value(path + "[" + std::to_string(v.array_.size()) + "]"));
-      } while (eat(','));
+      } while (accept(','));
       expect(']');
     } else if (c == '"') {
       v.type_ = Json::Type::String;
       v.string_ = str();
-    } else if (s_.compare(i_, 4, "true") == 0) {
-      i_ += 4;
+    } else if (s_.compare(pos_, 4, "true") == 0) {
+      pos_ += 4;
       v.type_ = Json::Type::Bool;
       v.bool_ = true;
-    } else if (s_.compare(i_, 5, "false") == 0) {
-      i_ += 5;
+    } else if (s_.compare(pos_, 5, "false") == 0) {
+      pos_ += 5;
       v.type_ = Json::Type::Bool;
-    } else if (s_.compare(i_, 4, "null") == 0) {
-      i_ += 4;
-    } else if (s_.compare(i_, 3, "NaN") == 0) {  // Python's json.dump writes these
-      i_ += 3;
+    } else if (s_.compare(pos_, 4, "null") == 0) {
+      pos_ += 4;
+    } else if (s_.compare(pos_, 3, "NaN") == 0) {  // Python's json.dump writes these
+      pos_ += 3;
       v.type_ = Json::Type::Number;
       v.number_ = std::numeric_limits<double>::quiet_NaN();
     } else {
-      const char* begin = s_.c_str() + i_;
+      const char* begin = s_.c_str() + pos_;
       char* end = nullptr;
       v.number_ = std::strtod(begin, &end);
       if (end == begin) fail("a value (object, array, string, number, true, false, null)");
-      i_ += static_cast<std::size_t>(end - begin);
+      pos_ += static_cast<std::size_t>(end - begin);
       v.type_ = Json::Type::Number;
     }
     return v;
   }
 
-  const std::string& s_;
   std::string source_;
-  std::size_t i_ = 0;
 };
 
 Json Json::parse(const std::string& text, const std::string& source) {
