@@ -119,7 +119,7 @@ TEST_CASE("a fused FITC evaluation moves only M-sized results and makes no N x M
   // CLBlast runs over N x M blocks): the factors up, the M x M / M x D sums down.
   CHECK(n.bytes_up + n.bytes_down < static_cast<long>(N * D * sizeof(double)));
   // The counts of this revision, so that a regression shows: the two buffers made are the
-  // sum kernel's temporaries for K_uu and diag K_ff (covariance/sum.cpp: M x M and N x 1),
+  // sum kernel's temporaries for K_uu and diag K_ff (covariance/composite.cpp: M x M and N x 1),
   // the downloads beyond the passes' two are K_uu and the covariance's diag-gradient sums.
   CHECK(n.allocations <= 2);
   CHECK(n.uploads <= 8);
