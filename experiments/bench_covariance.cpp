@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -70,88 +71,112 @@ double eigen_dgemm_gflops(int repeats) {
   return 2.0 * n * n * n / best / 1e9;
 }
 
-}  // namespace
+// The flags, checked: the device specs as given, N and M as positive-integer lists.
+struct Flags {
+  std::vector<std::string> devices;
+  std::vector<long> Ns, Ms;
+  int q = 3, repeats = 3;
+};
 
-int main(int argc, char** argv) {
+// The flags, or nothing after --help (printed). Throws on a bad flag or value, naming it.
+std::optional<Flags> parse_flags(int argc, char** argv) {
   po::options_description opts("bench_covariance options");
   std::string backends, ns, ms;
-  int q = 3, repeats = 3;
+  Flags f;
   opts.add_options()("help,h", "this help")
       ("device", po::value(&backends)->default_value("cpu,opencl"), "comma-separated device specs to time: cpu | opencl | opencl:PLATFORM:DEVICE")
       ("n", po::value(&ns)->default_value("2613,20000,100000"), "values of N (rows of X)")
       ("m", po::value(&ms)->default_value("100,500"), "values of M (rows of Z)")
-      ("q", po::value(&q)->default_value(3), "input dimension")
-      ("repeats", po::value(&repeats)->default_value(3), "timed repetitions per case (the best is reported)");
-  try {
-    po::variables_map vm;
-    po::store(po::parse_command_line(argc, argv, opts), vm);
-    if (vm.count("help")) {
-      std::cout << opts;
-      return 0;
-    }
-    po::notify(vm);
-    if (q < 1) throw std::runtime_error("--q must be >= 1, got " + std::to_string(q));
-    if (repeats < 1) throw std::runtime_error("--repeats must be >= 1, got " + std::to_string(repeats));
-    const auto Ns = parse_list(ns, "n"), Ms = parse_list(ms, "m");
-    std::vector<std::string> specs;
-    {
-      std::stringstream ss(backends);
-      std::string s;
-      while (std::getline(ss, s, ',')) specs.push_back(s);
-    }
+      ("q", po::value(&f.q)->default_value(3), "input dimension")
+      ("repeats", po::value(&f.repeats)->default_value(3), "timed repetitions per case (the best is reported)");
+  po::variables_map vm;
+  po::store(po::parse_command_line(argc, argv, opts), vm);
+  if (vm.count("help")) {
+    std::cout << opts;
+    return std::nullopt;
+  }
+  po::notify(vm);
+  if (f.q < 1) throw std::runtime_error("--q must be >= 1, got " + std::to_string(f.q));
+  if (f.repeats < 1) throw std::runtime_error("--repeats must be >= 1, got " + std::to_string(f.repeats));
+  f.Ns = parse_list(ns, "n");
+  f.Ms = parse_list(ms, "m");
+  std::stringstream ss(backends);
+  for (std::string s; std::getline(ss, s, ',');) f.devices.push_back(s);
+  return f;
+}
 
+// One line of the table; q is "-" for the square DGEMM, which has none.
+void print_row(const Backend& b, long N, long M, const std::string& q, const char* op, double ms, double flops,
+               double peak) {
+  const double gf = flops / (ms * 1e-3) / 1e9;
+  std::printf("%-12s %7ld %4ld %2s  %-9s %10.2f %9.2f %8.3f\n", b.name().c_str(), N, M, q.c_str(), op, ms, gf,
+              gf / peak);
+  std::fflush(stdout);
+}
+
+// The backend's own square DGEMM, the same product as the machine rate it is held against.
+void time_square_gemm(Backend& b, int repeats, double peak) {
+  const long s = 1000;
+  auto A = b.upload(MatrixXd::Random(s, s)), B = b.upload(MatrixXd::Random(s, s));
+  auto C = b.allocate(s, s);
+  const double ms = best_ms(b, repeats, [&] { b.gemm(Transpose::No, Transpose::No, 1, A, B, 0, C); });
+  print_row(b, s, s, "-", "gemm_nn", ms, 2.0 * s * s * s, peak);
+}
+
+// Uniform(-1, 1) entries from one stream for every case, so that a run's inputs depend only
+// on the flags.
+struct Inputs {
+  std::mt19937 rng{7};
+  std::uniform_real_distribution<double> u{-1, 1};
+  MatrixXd draw(long rows, long cols) {
+    MatrixXd A(rows, cols);
+    for (Eigen::Index i = 0; i < A.size(); ++i) A.data()[i] = u(rng);
+    return A;
+  }
+};
+
+// The four operations at one (N, M): the cross block, its contraction and the two GEMMs of
+// the same shape, with the nominal flop counts of the header.
+void time_case(Backend& b, long N, long M, int q, int repeats, double peak, Inputs& in) {
+  const MatrixXd X = in.draw(N, q), Z = in.draw(M, q);
+  auto Xd = b.upload(X), Zd = b.upload(Z), Gd = b.upload(in.draw(N, M));  // G not kept on the host
+  const Eigen::VectorXd w = Eigen::VectorXd::Constant(q, 2.0);
+  auto Kd = b.allocate(N, M), C = b.allocate(N, M), CM = b.allocate(M, M);
+  auto dX = b.allocate(N, q), dZ = b.allocate(M, q);
+  Eigen::VectorXd dw = Eigen::VectorXd::Zero(q);
+  double dv = 0;
+  const double nm = double(N) * M;
+  struct Row {
+    const char* op;
+    double ms, flops;
+  } rows[] = {
+      {"cross", best_ms(b, repeats, [&] { b.sqexp_cross(Xd, Zd, w, 1.3, Kd); }), nm * (3 * q + 3)},
+      {"contract", best_ms(b, repeats, [&] { b.sqexp_contract(Xd, Zd, w, 1.3, Gd, &dX, &dZ, &dw, &dv); }),
+       nm * (8 * q + 4)},
+      {"gemm_nt", best_ms(b, repeats, [&] { b.gemm(Transpose::No, Transpose::Yes, 1, Xd, Zd, 0, C); }), 2 * nm * q},
+      {"gemm_tn", best_ms(b, repeats, [&] { b.gemm(Transpose::Yes, Transpose::No, 1, Kd, Kd, 0, CM); }),
+       2.0 * M * M * N},
+  };
+  for (const auto& r : rows) print_row(b, N, M, std::to_string(q), r.op, r.ms, r.flops, peak);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const std::optional<Flags> f = parse_flags(argc, argv);
+    if (!f) return 0;
     const double peak = eigen_dgemm_gflops(5);
     std::printf("machine DGEMM rate (Eigen, 1000^3, one thread): %.2f GFLOP/s\n", peak);
     std::printf("%-12s %7s %4s %2s  %-9s %10s %9s %8s\n", "backend", "N", "M", "q", "op", "ms", "GFLOP/s",
                 "/DGEMM");
-    std::mt19937 rng(7);
-    std::uniform_real_distribution<double> u(-1, 1);
-    for (const auto& spec : specs) {
+    Inputs inputs;
+    for (const auto& spec : f->devices) {
       auto b = make_backend(spec);
       std::fprintf(stderr, "# %s\n", b->description().c_str());
-      {  // the backend's own square DGEMM, the same product as the machine rate above
-        const long s = 1000;
-        auto A = b->upload(MatrixXd::Random(s, s)), B = b->upload(MatrixXd::Random(s, s));
-        auto C = b->allocate(s, s);
-        const double ms = best_ms(*b, repeats, [&] { b->gemm(Transpose::No, Transpose::No, 1, A, B, 0, C); });
-        const double gf = 2.0 * s * s * s / (ms * 1e-3) / 1e9;
-        std::printf("%-12s %7ld %4ld %2s  %-9s %10.2f %9.2f %8.3f\n", b->name().c_str(), s, s, "-", "gemm_nn",
-                    ms, gf, gf / peak);
-      }
-      for (long N : Ns)
-        for (long M : Ms) {
-          MatrixXd X(N, q), Z(M, q), G(N, M);
-          for (Eigen::Index i = 0; i < X.size(); ++i) X.data()[i] = u(rng);
-          for (Eigen::Index i = 0; i < Z.size(); ++i) Z.data()[i] = u(rng);
-          for (Eigen::Index i = 0; i < G.size(); ++i) G.data()[i] = u(rng);
-          const Eigen::VectorXd w = Eigen::VectorXd::Constant(q, 2.0);
-          auto Xd = b->upload(X), Zd = b->upload(Z), Gd = b->upload(G);
-          G.resize(0, 0);
-          auto Kd = b->allocate(N, M), C = b->allocate(N, M), CM = b->allocate(M, M);
-          auto dX = b->allocate(N, q), dZ = b->allocate(M, q);
-          Eigen::VectorXd dw = Eigen::VectorXd::Zero(q);
-          double dv = 0;
-          const double nm = double(N) * M;
-          struct Row {
-            const char* op;
-            double ms, flops;
-          } rows[] = {
-              {"cross", best_ms(*b, repeats, [&] { b->sqexp_cross(Xd, Zd, w, 1.3, Kd); }), nm * (3 * q + 3)},
-              {"contract",
-               best_ms(*b, repeats, [&] { b->sqexp_contract(Xd, Zd, w, 1.3, Gd, &dX, &dZ, &dw, &dv); }),
-               nm * (8 * q + 4)},
-              {"gemm_nt", best_ms(*b, repeats, [&] { b->gemm(Transpose::No, Transpose::Yes, 1, Xd, Zd, 0, C); }),
-               2 * nm * q},
-              {"gemm_tn", best_ms(*b, repeats, [&] { b->gemm(Transpose::Yes, Transpose::No, 1, Kd, Kd, 0, CM); }),
-               2.0 * M * M * N},
-          };
-          for (const auto& r : rows) {
-            const double gf = r.flops / (r.ms * 1e-3) / 1e9;
-            std::printf("%-12s %7ld %4ld %2d  %-9s %10.2f %9.2f %8.3f\n", b->name().c_str(), N, M, q, r.op, r.ms, gf,
-                        gf / peak);
-            std::fflush(stdout);
-          }
-        }
+      time_square_gemm(*b, f->repeats, peak);
+      for (long N : f->Ns)
+        for (long M : f->Ms) time_case(*b, N, M, f->q, f->repeats, peak, inputs);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_covariance: error: %s\n", e.what());
