@@ -1,0 +1,47 @@
+#include "crossval/flags.h"
+
+#include <boost/program_options.hpp>
+#include <iostream>
+
+#include "common/driver.h"
+#include "compute/make_backend.h"
+
+namespace po = boost::program_options;
+
+namespace tclvm::crossval {
+
+std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
+  experiments::GplvmOptions& g = f.gplvm;
+  po::options_description opts(
+      "crossval: every trial held out in turn (the Table 1 task on each trial's last third)\n"
+      "usage: crossval [--data DIR] [--trials all|N,N,...] [--latent-dim 3] [--inducing M] [--iterations K]\n"
+      "                [--reconstruction-iterations K] [--dynamics-fit K] [--jobs N] [--out DIR]\n"
+      "options");
+  opts.add_options()("help,h", "print this help")
+      ("data", po::value<std::string>(&f.data), "CMU subject-35 folder (default $TCLVM_DATA, else the embedded generated gait)")
+      ("trials", po::value<std::string>(&f.trials)->default_value("all"),
+       "trials to hold out: all, or comma-separated numbers (CMU 35_NN; generated: 1-based index)")
+      ("latent-dim", po::value<int>(&g.latent_dim)->default_value(3), "latent dimension q")
+      ("inducing", po::value<int>(&g.inducing)->default_value(100), "inducing points in the mapping and the dynamics")
+      ("iterations", po::value<long>(&g.iterations)->default_value(1000), "L-BFGS evaluations of training")
+      ("reconstruction-iterations", po::value<long>(&g.reconstruction_iterations)->default_value(200),
+       "L-BFGS evaluations of each reconstruction")
+      ("dynamics-fit", po::value<long>(&g.dynamics_fit)->default_value(g.dynamics_fit),
+       "after training, evaluations of the dynamics hyperparameters' fit with X held (0: none)")
+      ("device", po::value<std::string>(&g.device)->default_value(""),
+       (std::string(compute::kDeviceFlagHelp) + "; the same for every worker").c_str())
+      ("jobs", po::value<int>(&f.jobs)->default_value(1), "trials trained at the same time (worker processes)")
+      ("no-plots", po::bool_switch(&f.no_plots), "do not run the plot script")
+      ("out", po::value<std::string>(&f.out_dir)->default_value("./out/crossval"), "folder for crossval.csv, trials/ and the plot");
+  po::variables_map vm;
+  if (auto stop = experiments::parse_driver_flags("crossval", argc, argv, opts, vm)) return *stop;
+  if (f.jobs < 1 || g.dynamics_fit < 0 || g.iterations < 1 || g.reconstruction_iterations < 1 || g.inducing < 1 ||
+      g.latent_dim < 1) {
+    std::cerr << "crossval: --jobs, --iterations, --reconstruction-iterations, --inducing and --latent-dim must be >= 1, --dynamics-fit >= 0\n";
+    return 2;
+  }
+  g.progress_every = 0;  // workers report one line per trial, when it is done (run_trials)
+  return std::nullopt;
+}
+
+}  // namespace tclvm::crossval

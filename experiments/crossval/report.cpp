@@ -1,0 +1,107 @@
+#include "crossval/report.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+
+#include "util/error.h"
+
+namespace fs = std::filesystem;
+
+namespace tclvm::crossval {
+
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n == 0 ? NAN : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Each method's (leg, body, nn leg, nn body) per trial of one activity ("" = all), the
+// methods in the order they first appear.
+struct ByMethod {
+  std::map<std::string, std::vector<std::array<double, 4>>> errors;
+  std::vector<std::string> order;
+};
+ByMethod by_method(const std::vector<std::vector<std::string>>& rows, const std::string& activity) {
+  std::map<std::string, double> nn_leg, nn_body;
+  for (const auto& r : rows)
+    if (r[4] == "nn") nn_leg[r[1]] = std::stod(r[10]), nn_body[r[1]] = std::stod(r[11]);
+  ByMethod by;
+  for (const auto& r : rows) {
+    if (!activity.empty() && r[2] != activity) continue;
+    const std::string m = r[4] == "nn" ? "nearest neighbour" : "GP-LVM " + r[8];
+    if (!by.errors.count(m)) by.order.push_back(m);
+    by.errors[m].push_back({std::stod(r[10]), std::stod(r[11]), nn_leg[r[1]], nn_body[r[1]]});
+  }
+  return by;
+}
+
+// Mean, median and wins against nearest neighbour of one method's errors: a printed line
+// and a summary row.
+void summarise_method(const std::string& label, const std::string& m, const std::vector<std::array<double, 4>>& v,
+                      std::ostream& csv) {
+  std::vector<double> leg, body;
+  double sl = 0, sb = 0, snl = 0, snb = 0;
+  int wl = 0, wb = 0, both = 0;
+  for (const auto& e : v) {
+    leg.push_back(e[0]), body.push_back(e[1]);
+    sl += e[0], sb += e[1], snl += e[2], snb += e[3];
+    wl += e[0] < e[2], wb += e[1] < e[3], both += e[0] < e[2] && e[1] < e[3];
+  }
+  const double n = static_cast<double>(v.size());
+  const bool nn = m == "nearest neighbour";
+  std::printf("%-6s %-22s %3zu  mean %5.2f / %5.2f  median %5.2f / %5.2f", label.c_str(), m.c_str(), v.size(), sl / n,
+              sb / n, median(leg), median(body));
+  if (!nn)
+    std::printf("  vs NN: mean %+5.1f%% / %+5.1f%%, wins %d / %d, both %d of %zu", 100 * (sl / snl - 1),
+                100 * (sb / snb - 1), wl, wb, both, v.size());
+  std::printf("\n");
+  csv << label << "," << m << "," << v.size() << "," << sl / n << "," << sb / n << "," << median(leg) << ","
+      << median(body) << "," << (nn ? "" : std::to_string(wl)) << "," << (nn ? "" : std::to_string(wb)) << ","
+      << (nn ? "" : std::to_string(both)) << "\n";
+}
+
+}  // namespace
+
+std::vector<std::vector<std::string>> merge_trials(const Plan& plan) {
+  std::vector<std::vector<std::string>> rows;
+  const fs::path csv = plan.out / "crossval.csv", tmp = plan.out / "crossval.csv.tmp";
+  {
+    std::ofstream f(tmp);
+    for (std::size_t i = 0; i < kHeader.size(); ++i) f << (i ? "," : "") << kHeader[i];
+    f << "\n";
+    for (std::size_t k : plan.chosen) {
+      const fs::path t = plan.trial_file(k);
+      if (!fs::exists(t)) continue;
+      std::ifstream in(t);
+      std::string line;
+      std::getline(in, line);
+      while (std::getline(in, line)) f << line << "\n";
+      for (auto& r : read_rows(t)) rows.push_back(std::move(r));
+    }
+    if (!f) throw Error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, csv);
+  return rows;
+}
+
+void write_summary(const std::vector<std::vector<std::string>>& rows, const fs::path& out) {
+  std::printf("\n(RMS degrees, leg / body; last third of each held-out trial removed)\n");
+  std::ofstream summary(out / "crossval_summary.csv");
+  summary << "trials,method,n,mean_leg,mean_body,median_leg,median_body,wins_leg,wins_body,wins_both\n";
+  for (const std::string activity : {"", "walk", "run"}) {
+    const ByMethod by = by_method(rows, activity);
+    const std::string label = activity.empty() ? "all" : activity + "s";
+    for (const auto& m : by.order) summarise_method(label, m, by.errors.at(m), summary);
+  }
+  std::cout << "wrote " << (out / "crossval.csv").string() << " and " << (out / "crossval_summary.csv").string()
+            << "\n";
+}
+
+}  // namespace tclvm::crossval
