@@ -104,10 +104,47 @@ void LatentVariableModel::set_back_constraints(constraints::BackConstraintSet se
   refresh_fixed();
 }
 
-Index LatentVariableModel::full_num_params() const {
-  Index n = latent_params() + back_constraints_.num_params();
+Index LatentVariableModel::terms_num_params() const {
+  Index n = 0;
   for (auto& t : terms_) n += t->num_params();
   return n;
+}
+
+Index LatentVariableModel::full_num_params() const {
+  return latent_params() + back_constraints_.num_params() + terms_num_params();
+}
+
+Index LatentVariableModel::latent_layout_size() const { return X_.size() + terms_num_params(); }
+
+Eigen::VectorXd LatentVariableModel::latent_layout() const {
+  Eigen::VectorXd p(latent_layout_size());
+  p.head(X_.size()) = Eigen::Map<const Eigen::VectorXd>(X_.data(), X_.size());
+  Index o = X_.size();
+  for (auto& t : terms_) {
+    p.segment(o, t->num_params()) = t->params();
+    o += t->num_params();
+  }
+  return p;
+}
+
+Eigen::VectorXd LatentVariableModel::packed_gradient(const Eigen::VectorXd& g) const {
+  if (g.size() != latent_layout_size())
+    throw Error("model: a gradient in the latent layout has " + std::to_string(g.size()) + " entries, expected " +
+                std::to_string(latent_layout_size()));
+  Eigen::VectorXd packed(full_num_params());
+  const Index n = terms_num_params(), head = packed.size() - n;
+  pack_latent_gradient(Eigen::Map<const Eigen::MatrixXd>(g.data(), X_.rows(), X_.cols()), packed.head(head));
+  packed.tail(n) = g.tail(n);
+  return packed;
+}
+
+// dL/dX reaches the free columns directly and the constrained ones through the mappings.
+void LatentVariableModel::pack_latent_gradient(const Eigen::MatrixXd& dX, Eigen::Ref<Eigen::VectorXd> head) const {
+  const Index N = X_.rows();
+  for (std::size_t k = 0; k < free_dims_.size(); ++k) head.segment(k * N, N) = dX.col(free_dims_[k]);
+  auto dA = head.segment(latent_params(), back_constraints_.num_params());
+  dA.setZero();
+  back_constraints_.gradient(dX, dA);
 }
 
 Eigen::VectorXd LatentVariableModel::full_params() const {
@@ -167,12 +204,7 @@ double LatentVariableModel::full_objective(const Eigen::VectorXd& theta, Eigen::
     value += t->evaluate(X_, &dX_, grad->segment(o, t->num_params()));
     o += t->num_params();
   }
-  // dL/dX reaches the free columns directly and the constrained ones through the mappings.
-  const Index N = X_.rows();
-  for (std::size_t k = 0; k < free_dims_.size(); ++k) grad->segment(k * N, N) = dX_.col(free_dims_[k]);
-  auto dA = grad->segment(latent_params(), back_constraints_.num_params());
-  dA.setZero();
-  back_constraints_.gradient(dX_, dA);
+  pack_latent_gradient(dX_, grad->head(latent_params() + back_constraints_.num_params()));
   return value;
 }
 

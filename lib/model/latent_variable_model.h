@@ -65,6 +65,16 @@ class LatentVariableModel {
   Eigen::VectorXd full_params() const;
   void set_full_params(const Eigen::VectorXd& theta);
   std::vector<std::string> full_param_names() const;
+  // The parameters as an objective evaluated elsewhere takes them (over MPI ranks,
+  // lib/parallel): every latent column explicit,
+  //   [ X (N x q, column-major) | term 0's | term 1's | ... ],
+  // the constrained columns of X the back-constraints' outputs at the current parameters
+  // (set_full_params maps them). Without back-constraints it is full_params().
+  Index latent_layout_size() const;
+  Eigen::VectorXd latent_layout() const;
+  // A gradient in that layout, at the current parameters, in the packed (full_params)
+  // layout by the chain rule, as objective() forms its own.
+  Eigen::VectorXd packed_gradient(const Eigen::VectorXd& latent_layout_gradient) const;
   // Value of each term at the current parameters, by name (for reports).
   std::vector<std::pair<std::string, double>> term_values();
 
@@ -131,6 +141,9 @@ class LatentVariableModel {
   std::vector<int> free_dims_;  // all of 0..q-1 without back-constraints
   FixedParameters fixed_;
   double full_objective(const Eigen::VectorXd& theta, Eigen::VectorXd* grad);
+  // dL/dX into the packed vector's head (its X columns and back-constraint parameters).
+  void pack_latent_gradient(const Eigen::MatrixXd& dX, Eigen::Ref<Eigen::VectorXd> head) const;
+  Index terms_num_params() const;
   void refresh_fixed();  // after the list of parameters changed
   Index latent_params() const { return X_.rows() * static_cast<Index>(free_dims_.size()); }
   static std::unique_ptr<LatentVariableModel> rebuild(compute::Backend& backend, const Archive& a);

@@ -124,3 +124,37 @@ TEST_CASE("a back-constrained model with dynamics saves and loads exactly", "[mo
   CHECK(v2 == v1);
   CHECK((g2 - g1).norm() == 0.0);
 }
+
+// What training over MPI ranks relies on (lib/parallel): the ranks evaluate a model
+// without back-constraints at latent_layout(), and packed_gradient() takes their gradient
+// back through the mappings to the one-process gradient.
+TEST_CASE("back-constrained model: the latent layout and its gradient in the packed one", "[model][back-constraint][gradient]") {
+  Eigen::VectorXd phase;
+  const Eigen::MatrixXd Y = data(24, 3, phase);
+  auto m = table1_like_model(Y, phase);
+  constraints::BackConstraintSet bc;  // dimension 1 free beside constrained 0 and 2
+  bc.add(std::make_unique<constraints::MlpBackConstraint>(std::vector<int>{0, 2}, Y, 3, 7));
+  m->set_back_constraints(std::move(bc));
+  REQUIRE(m->free_dims() == std::vector<int>{1});
+  auto unconstrained = LatentVariableModel::from_archive(test::cpu_backend(), m->to_archive());
+  unconstrained->set_back_constraints({});
+  REQUIRE(unconstrained->full_num_params() == m->latent_layout_size());
+
+  Eigen::VectorXd t = m->params();
+  std::mt19937 rng(4);
+  std::normal_distribution<double> n(0, 0.02);
+  for (Index i = 0; i < t.size(); ++i) t[i] += n(rng);
+  Eigen::VectorXd g, g_latent;
+  const double v = m->objective(t, &g);
+  const Eigen::VectorXd latent = m->latent_layout();
+  CHECK(Eigen::Map<const Eigen::VectorXd>(latent.data(), m->X().size()) ==
+        Eigen::Map<const Eigen::VectorXd>(m->X().data(), m->X().size()));
+  CHECK(unconstrained->objective(latent, &g_latent) == Approx(v).epsilon(1e-13));
+  const Eigen::VectorXd packed = m->packed_gradient(g_latent);
+  REQUIRE(packed.size() == g.size());
+  CHECK((packed - g).lpNorm<Eigen::Infinity>() <= 1e-12 * g.lpNorm<Eigen::Infinity>());
+  CHECK_THROWS_WITH(m->packed_gradient(g), Catch::Contains("latent layout has"));
+
+  // Without back-constraints the latent layout is the packed vector.
+  CHECK(unconstrained->latent_layout() == unconstrained->full_params());
+}
