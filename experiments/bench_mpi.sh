@@ -8,8 +8,9 @@
 #   --table1: Table 1's training set (CMU-35's 31 training trials from CMU35_DIR, else the
 #   embedded generated gait, as `missing_data` takes them) with Table 1's mapping (FITC,
 #   q = 3, 100 tied inducing points, rbf + bias + white) instead of the generated 20 subjects;
-#   FPS is then unused. Its back-constraint and dynamics link rows across ranks and are
-#   refused over MPI, so the workload is the mapping's objective alone.
+#   FPS is then unused. Its back-constraint and dynamics are not added (the README's
+#   measurement predates their split over ranks), so the workload is the mapping's
+#   objective alone.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 table1=""

@@ -13,32 +13,55 @@ namespace tclvm::parallel {
 DistributedObjective::DistributedObjective(const MpiWorld& world, RankObjective& share, Eigen::Index num_params)
     : world_(world), share_(share), theta_(num_params) {}
 
-void DistributedObjective::hold_fixed(const model::FixedParameters& fixed, Eigen::VectorXd full) {
-  if (full.size() != theta_.size())
-    throw Error("DistributedObjective::hold_fixed: the full vector has " + std::to_string(full.size()) +
-                " entries, expected " + std::to_string(theta_.size()));
-  fixed_ = fixed;
-  theta_ = std::move(full);
+void DistributedObjective::map_back_constraints(model::LatentVariableModel& model) {
+  if (fixed_) throw Error("DistributedObjective::map_back_constraints: call it before hold_fixed");
+  if (model.latent_layout_size() != theta_.size())
+    throw Error("DistributedObjective::map_back_constraints: the model's latent layout has " +
+                std::to_string(model.latent_layout_size()) + " entries, the ranks' " + std::to_string(theta_.size()));
+  model_ = &model;
+  packed_ = model.full_params();
 }
+
+void DistributedObjective::hold_fixed(const model::FixedParameters& fixed, Eigen::VectorXd full) {
+  if (full.size() != this->full().size())
+    throw Error("DistributedObjective::hold_fixed: the full vector has " + std::to_string(full.size()) +
+                " entries, expected " + std::to_string(this->full().size()));
+  fixed_ = fixed;
+  this->full() = std::move(full);
+}
+
+namespace {
+// Refused on rank 0, before any rank sees it: a rank's covariance would refuse it alone
+// and leave the others waiting in a sum (the one-process objective refuses it too).
+void require_finite(const Eigen::VectorXd& v, const std::string& noun, const std::string& of) {
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i]))
+      throw NumericalError(noun + " " + std::to_string(i) + " of " + of + " is not finite (" + std::to_string(v[i]) + ")");
+}
+}  // namespace
 
 double DistributedObjective::evaluate(const Eigen::VectorXd& theta, Eigen::VectorXd* grad) {
   if (!world_.root()) throw Error("DistributedObjective::evaluate: rank 0 drives the evaluations");
-  const Eigen::Index expected = fixed_ ? fixed_->num_free() : theta_.size();
+  const Eigen::Index expected = fixed_ ? fixed_->num_free() : full().size();
   if (theta.size() != expected)
     throw Error("DistributedObjective: theta has " + std::to_string(theta.size()) + " entries, expected " +
                 std::to_string(expected));
-  // Refused here, before any rank sees it: a rank's covariance would refuse it alone and
-  // leave the others waiting in a sum (the one-process objective refuses it too).
-  for (Eigen::Index i = 0; i < theta.size(); ++i)
-    if (!std::isfinite(theta[i]))
-      throw NumericalError("parameter " + std::to_string(i) + " of theta is not finite (" + std::to_string(theta[i]) + ")");
-  world_.broadcast(grad ? kValueAndGradient : kValue);
+  require_finite(theta, "parameter", "theta");
   if (fixed_)
-    fixed_->scatter(theta, theta_);  // the fixed entries keep hold_fixed's values
+    fixed_->scatter(theta, full());  // the fixed entries keep hold_fixed's values
   else
-    theta_ = theta;
+    full() = theta;
+  if (model_) {  // X = g(F; A) here, before the ranks are told to evaluate
+    model_->set_full_params(packed_);
+    theta_ = model_->latent_layout();
+    require_finite(theta_, "entry", "the back-constraints' X (column-major) and the terms' parameters");
+  }
+  world_.broadcast(grad ? kValueAndGradient : kValue);
   const double value = evaluate_share(grad != nullptr);
-  if (grad) *grad = fixed_ ? fixed_->gather(grad_) : grad_;
+  if (grad) {
+    const Eigen::VectorXd g = model_ ? model_->packed_gradient(grad_) : grad_;
+    *grad = fixed_ ? fixed_->gather(g) : g;
+  }
   return value;
 }
 

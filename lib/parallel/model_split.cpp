@@ -105,6 +105,7 @@ ModelSplit split_model(const MpiWorld& w, compute::Backend& backend, model::Late
   };
   s.share = std::make_unique<RankObjective>(backend, shape, mine, s.row_starts[w.rank()], *s.row_share, dynamics_shares);
   s.objective = std::make_unique<DistributedObjective>(w, *s.share, shape.num_params);
+  if (m && !m->back_constraints().empty()) s.objective->map_back_constraints(*m);
   if (m && !m->fixed().empty()) s.objective->hold_fixed(m->fixed(), m->full_params());
   return s;
 }

@@ -10,10 +10,10 @@ ModelShape ModelShape::of(model::LatentVariableModel& m) {
     return Error("training over MPI ranks splits the data by rows; " + what +
                  " links rows across the split and is not supported there. Over MPI ranks tclvm trains the FITC "
                  "mapping (any --kernel, tied or --free-inducing points, with or without the hyperprior) with the "
-                 "N(0, I) latent prior, --no-latent-prior or the FITC GPDM dynamics (--dynamics gp-fitc), --fix and "
-                 "--resume with any number of ranks; train this model in one process (without mpirun)");
+                 "N(0, I) latent prior, --no-latent-prior or the FITC GPDM dynamics (--dynamics gp-fitc), any "
+                 "--back-constraint (evaluated on rank 0), --fix and --resume with any number of ranks; train this "
+                 "model in one process (without mpirun)");
   };
-  if (!m.back_constraints().empty()) throw unsupported("a back-constraint (--back-constraint)");
   model::GpMapping& g = m.mapping();
   if (g.config().approx != model::Approximation::Fitc) throw unsupported("the exact GP mapping (--approx full)");
   ModelShape s;
@@ -39,7 +39,9 @@ ModelShape ModelShape::of(model::LatentVariableModel& m) {
   s.kernel = g.config().kernel;
   s.hyperprior = g.config().hyperprior;
   s.jitter = g.likelihood().jitter();
-  s.num_params = m.full_num_params();  // fixed ones included: DistributedObjective packs them
+  // Fixed ones included (DistributedObjective packs them), every latent column explicit:
+  // rank 0 maps the back-constrained ones (DistributedObjective::map_back_constraints).
+  s.num_params = m.latent_layout_size();
   s.mapping_params = (s.tied.empty() ? s.M * s.q : 0) + g.kernel().num_params() + 1;
   std::int64_t expected = s.N * s.q + s.mapping_params;
   if (s.dynamics)

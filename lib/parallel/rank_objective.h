@@ -8,7 +8,8 @@
 //   its sequences' part of the GPDM dynamics prior when the model has one (rank_dynamics.h),
 // with one rank adding the terms that belong to no row (log|A|, the K_uu gradient, the
 // eq. 5 hyperprior). The parts of value and gradient sum over ranks to the one-process
-// LatentVariableModel::objective, theta laid out as that model lays it out:
+// LatentVariableModel::objective, theta in that model's latent layout (latent_layout(): the
+// packed vector itself without back-constraints):
 //   [ X (N x q, column-major) | Z (M x q, free inducing inputs only) | kernel log-params | log beta
 //     | the dynamics' parameters ].
 #include <cstdint>
@@ -30,7 +31,7 @@ using Eigen::Index;
 
 // What every rank needs to know of rank 0's model to evaluate its share.
 struct ModelShape {
-  std::int64_t N = 0, q = 0, M = 0, num_params = 0;  // num_params: fixed ones included
+  std::int64_t N = 0, q = 0, M = 0, num_params = 0;  // num_params: of the latent layout, fixed ones included
   std::int64_t mapping_params = 0;  // Z when free, kernel log-params, log beta: after X in theta
   std::vector<std::int64_t> tied;  // frames Z is tied to; empty: free Z
   std::string kernel;
@@ -41,10 +42,12 @@ struct ModelShape {
 
   // The shape of a model that training split by rows supports: a FITC mapping, the
   // Gaussian prior on X or FITC GPDM dynamics (sequences stay whole on one rank), no
-  // back-constraints, no exact dynamics GP or LLE prior (their terms link rows across the
-  // split). Fixed parameters (--fix) are supported: the ranks evaluate the full vector, and
-  // rank 0 packs the free entries (DistributedObjective::hold_fixed). Throws naming what the
-  // model has that it does not support.
+  // exact dynamics GP or LLE prior (their terms link rows across the split). Fixed
+  // parameters (--fix) are supported: the ranks evaluate the full vector, and rank 0 packs
+  // the free entries (DistributedObjective::hold_fixed). So are back-constraints: the ranks
+  // see X, which rank 0 maps (DistributedObjective::map_back_constraints), so num_params
+  // counts the model's latent layout, not its packed vector. Throws naming what the model
+  // has that it does not support.
   static ModelShape of(model::LatentVariableModel& model);
 };
 

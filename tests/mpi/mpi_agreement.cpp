@@ -1,8 +1,9 @@
 // Run under `mpirun -np P` (tests/CMakeLists.txt: P = 2 and 3): the objective and gradient
 // of a model split by rows across P ranks against the one-process objective of the same
-// model, and 20 L-BFGS iterations of each, for the FITC mapping alone and with GPDM
-// dynamics. Rank 0 prints what it measured and the exit status says whether it agreed; the
-// trials are the embedded generated gait's (several per rank, uneven blocks when P = 3).
+// model, and 20 L-BFGS iterations of each, for the FITC mapping alone, with GPDM
+// dynamics and with back-constraints (which rank 0 maps). Rank 0 prints what it measured
+// and the exit status says whether it agreed; the trials are the embedded generated
+// gait's (several per rank, uneven blocks when P = 3).
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -10,6 +11,7 @@
 
 #include "data/generated.h"
 #include "compute/make_backend.h"
+#include "constraints/mlp_back_constraint.h"
 #include "optimise/train.h"
 #include "optimise/train_config.h"
 #include "parallel/model_split.h"
@@ -32,6 +34,9 @@ struct Case {
   // Adds FITC GPDM dynamics with free inducing inputs (no flag builds them) to the model
   // the config builds, beside its Gaussian prior on X.
   bool free_dynamics_inducing = false;
+  // Replaces the model's back-constraints by an MLP (5 hidden units) on these latent
+  // dimensions of the poses, so that free and constrained columns of X meet.
+  std::vector<int> mlp_dims;
 };
 
 // One configuration on every rank; returns the number of failed checks (on rank 0).
@@ -55,6 +60,11 @@ int check(const parallel::MpiWorld& world, const Case& c, const data::Dataset& d
       dc.inducing = 15;
       dc.tie_inducing = false;
       m->add_term(std::make_unique<model::GpdmPrior>(*backend, dc, model::make_sequences(lengths, seqs.activities), m->X()));
+    }
+    if (!c.mlp_dims.empty()) {
+      constraints::BackConstraintSet bc;
+      bc.add(std::make_unique<constraints::MlpBackConstraint>(c.mlp_dims, m->Y(), 5));
+      m->set_back_constraints(std::move(bc));
     }
     row_starts = parallel::block_row_starts(lengths64, parallel::contiguous_blocks(weights, world.size()));
   }
@@ -228,9 +238,34 @@ int main(int argc, char** argv) {
     Case gpdm_free{"GPDM dynamics with free Z beside the N(0, I) prior", {}};
     gpdm_free.config.inducing = 20;
     gpdm_free.free_dynamics_inducing = true;
+    // Back-constraints, evaluated on rank 0: the ranks see the X it maps, and their
+    // gradient returns through the mappings there. The MLP (--back-constraint mlp:10, every
+    // latent dimension), the kernel one (an N x N matrix on rank 0), an MLP on one of three
+    // dimensions beside free columns, --fix on back-constraint weights, and the Table 1
+    // structure (the MLP with FITC GPDM dynamics per activity on differences).
+    Case mlp{"MLP back-constraint (mlp:10), tied Z", {}};
+    mlp.config.inducing = 20;
+    mlp.config.back_constraint = "mlp:10";
+    Case kernel{"kernel back-constraint (rbf:0.01), tied Z", {}};
+    kernel.config.inducing = 20;
+    kernel.config.back_constraint = "rbf:0.01";
+    Case partial{"MLP back-constraint on latent dimension 1 only, free columns 0 and 2", {}};
+    partial.config.inducing = 20;
+    partial.mlp_dims = {1};
+    Case mlp_fixed{"MLP back-constraint, its output weights and biases fixed", {}};
+    mlp_fixed.config.inducing = 20;
+    mlp_fixed.config.back_constraint = "mlp:10";
+    mlp_fixed.config.fix = {"back_constraint.mlp0.W2*", "back_constraint.mlp0.b2*"};
+    Case table1{"Table 1 structure: mlp:10, FITC GPDM per activity on x[t+1] - x[t]", {}};
+    table1.config.inducing = 20;
+    table1.config.back_constraint = "mlp:10";
+    table1.config.dynamics = "gp-fitc";
+    table1.config.dynamics_diff = true;
+    table1.config.dynamics_inducing = 12;
     int failures = check_row_share_failure(world) + check(world, tied, ds) + check(world, free, ds) +
                    check(world, fixed, ds) + check(world, gpdm, ds) + check(world, gpdm_fixed, ds) +
-                   check(world, gpdm_free, ds);
+                   check(world, gpdm_free, ds) + check(world, mlp, ds) + check(world, kernel, ds) +
+                   check(world, partial, ds) + check(world, mlp_fixed, ds) + check(world, table1, ds);
     if (world.root()) std::printf("%s\n", failures == 0 ? "all agree" : "DISAGREEMENT");
     return failures == 0 ? 0 : 1;
   } catch (const std::exception& e) {

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # `mpirun -np P tclvm train` end to end, on the embedded generated gait (tests/CMakeLists.txt):
 #  1. -np 2 trains the same model as one process in 20 iterations (objective to 1e-9),
-#     with parameters held by --fix, and with FITC GPDM dynamics (whose checkpoint then
-#     resumes on 3 ranks as in one process); a model with the exact GP dynamics, a
-#     back-constraint or the exact GP mapping is refused, naming its flag and what is
-#     supported;
+#     with parameters held by --fix, with FITC GPDM dynamics (whose checkpoint then
+#     resumes on 3 ranks as in one process) and with an MLP back-constraint (alone, with
+#     --fix on its weights, and in the Table 1 structure); a model with the exact GP
+#     dynamics or the exact GP mapping is refused, naming its flag and what is supported;
 #  2. a rank killed (SIGKILL) mid-training ends the whole job with an error naming it, and
 #     the last checkpoint rank 0 wrote is intact (tclvm info reads and checks it);
 #  3. that checkpoint resumes with another P (-np 3) to the same result as one process;
@@ -70,8 +70,14 @@ a=$(final_objective "$work/gpdm-r1.log"); b=$(final_objective "$work/gpdm-r3.log
 echo "GPDM resumed in one process: $a, on 3 ranks: $b"
 same "$b" "$a" 1e-9 || fail "the GPDM model resumed on 3 ranks reached $b, in one process $a"
 
-echo "== 1d. models whose terms link rows across ranks are refused, naming the flag"
-for flags in "--dynamics gp" "--back-constraint mlp:5" "--approx full"; do
+echo "== 1d. back-constraints, mapped on rank 0: the MLP with its output biases fixed; the Table 1 structure"
+same_on_two_ranks mlp 10 --back-constraint mlp:10 --fix "back_constraint.mlp0.b2*"
+grep -q "^back-constraint: " "$work/mlp-2.log" || fail "the 2-rank run did not say its back-constraint: $(cat "$work/mlp-2.log")"
+same_on_two_ranks table1 10 --latent-dim 3 --back-constraint mlp:10 --dynamics gp-fitc --dynamics-diff \
+  --dynamics-inducing 12
+
+echo "== 1e. models whose terms link rows across ranks are refused, naming the flag"
+for flags in "--dynamics gp" "--approx full"; do
   read -r -a f <<<"$flags"
   status=0
   "${mpirun[@]}" 2 "$tclvm" train "${common[@]}" "${f[@]}" --iterations 2 --out "$work/refused.tclvm" \
