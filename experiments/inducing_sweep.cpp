@@ -1,6 +1,7 @@
 // The inducing-point sweep: the published Table 1 model at q = 3 (by default) trained with
 // M inducing points for each M of a list, scored on the missing-data task (leg and body
-// RMS error, both reconstructions), with training time and time per evaluation, in
+// RMS error, for each reconstruction of --reconstruction: by default the authors' procedure,
+// as Table 1, and per frame), with training time and time per evaluation, in
 // DIR/inducing_sweep.csv and one plot. The paper notes that M has no automatic choice
 // and needs a validation set: --select-m holds out training walks, runs the same task on
 // them (their second halves removed) with models trained on the rest, and picks the M of
@@ -12,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -38,7 +40,7 @@ struct Score {
 
 int run(int argc, char** argv) {
   const auto wall0 = std::chrono::steady_clock::now();
-  std::string list = "25,50,100,200,400,800", out_dir, device, select_by = "per-frame";
+  std::string list = "25,50,100,200,400,800", out_dir, device, select_by = "authors", reconstruction = "authors,per-frame";
   std::optional<std::string> data_dir;
   int q = 3, validation = 3;
   unsigned seed = 1;
@@ -47,19 +49,22 @@ int run(int argc, char** argv) {
   po::options_description opts(
       "inducing_sweep: the missing-data task against the number of inducing points M\n"
       "usage: inducing_sweep [--inducing-list 25,50,100,200,400,800] [--latent-dim 3] [--iterations K]\n"
-      "                      [--select-m [--validation-trials 3] [--select-by per-frame|sequence]] [--data DIR] [--out DIR]\n"
+      "                      [--reconstruction authors,per-frame,sequence|all]\n"
+      "                      [--select-m [--validation-trials 3] [--select-by authors|per-frame|sequence]] [--data DIR] [--out DIR]\n"
       "options");
   opts.add_options()("help,h", "print this help")
       ("inducing-list", po::value<std::string>(&list)->default_value(list), "the M values (comma-separated)")
       ("latent-dim", po::value<int>(&q)->default_value(3), "latent dimension q")
       ("iterations", po::value<long>(&iterations)->default_value(1000), "L-BFGS evaluations of training per M")
       ("reconstruction-iterations", po::value<long>(&recon_iterations)->default_value(200),
-       "L-BFGS evaluations per frame (per-frame) or per trajectory (sequence)")
+       "L-BFGS evaluations per frame (per-frame) or per trajectory (authors, sequence)")
+      ("reconstruction", po::value<std::string>(&reconstruction)->default_value(reconstruction),
+       "GP-LVM reconstructions, comma-separated: authors (the published procedure, as Table 1) | per-frame | sequence | all")
       ("seed", po::value<unsigned>(&seed)->default_value(1), "seed of the MLP back-constraint's random hidden layer")
       ("device", po::value<std::string>(&device)->default_value(""), compute::kDeviceFlagHelp)
       ("select-m", po::bool_switch(&select_m), "pick M by the error on held-out training walks (trained without them)")
       ("validation-trials", po::value<int>(&validation)->default_value(3), "how many of the training set's last walks --select-m holds out")
-      ("select-by", po::value<std::string>(&select_by)->default_value("per-frame"), "the reconstruction whose validation error picks M: per-frame | sequence")
+      ("select-by", po::value<std::string>(&select_by)->default_value(select_by), "the reconstruction whose validation error picks M (one of --reconstruction): authors | per-frame | sequence")
       ("data", po::value<std::string>(), "CMU subject-35 folder; default $TCLVM_DATA, else the embedded generated gait")
       ("no-plots", po::bool_switch(&no_plots), "do not run the plot script")
       ("out", po::value<std::string>(&out_dir)->default_value("./out"), "folder for inducing_sweep.csv (rows are appended) and the plot");
@@ -73,8 +78,15 @@ int run(int argc, char** argv) {
     std::cerr << "inducing_sweep: " << e.what() << "\n";
     return 2;
   }
-  if (select_by != "per-frame" && select_by != "sequence") {
-    std::cerr << "inducing_sweep: --select-by " << select_by << ": accepted values are per-frame, sequence\n";
+  std::set<infer::Procedure> procedures;
+  if (auto bad = experiments::parse_procedure_list(reconstruction, procedures)) {
+    std::cerr << "inducing_sweep: " << *bad << "\n";
+    return 2;
+  }
+  const auto select_procedure = infer::find_procedure(select_by);
+  if (!select_procedure || !procedures.count(*select_procedure)) {
+    std::cerr << "inducing_sweep: --select-by " << select_by << ": accepted values are those of --reconstruction ("
+              << reconstruction << ")\n";
     return 2;
   }
   if (q < 1 || iterations < 1 || recon_iterations < 1 || validation < 1) {
@@ -102,7 +114,9 @@ int run(int argc, char** argv) {
     o.seed = seed;
     o.device = device;
     o.reconstruction_iterations = recon_iterations;
-    o.authors = false;  // the sweep compares the per-frame and sequence reconstructions (as README reports)
+    o.authors = procedures.count(infer::Procedure::Authors) > 0;
+    o.per_frame = procedures.count(infer::Procedure::PerFrame) > 0;
+    o.sequence = procedures.count(infer::Procedure::Sequence) > 0;
     o.progress_every = 100;
     o.log = &std::cout;
     return o;
@@ -126,20 +140,20 @@ int run(int argc, char** argv) {
     for (int M : Ms) {
       std::cout << "validation M=" << M << "\n" << std::flush;
       const experiments::TrainedGplvm model(tasks[0], options_for(M));
-      Score point, seq;
-      for (const auto& t : tasks) {
-        const auto rs = model.reconstruct(t);
-        for (const auto& r : rs) {
+      std::map<std::string, Score> scores;  // by reconstruction, the mean over the held-out walks
+      for (const auto& t : tasks)
+        for (const auto& r : model.reconstruct(t)) {
           const auto e = experiments::score(t, r);
-          Score& s = r.reconstruction.rfind("per-frame", 0) == 0 ? point : seq;
+          Score& s = scores[r.reconstruction];
           s.leg += e[0] / tasks.size(), s.body += e[1] / tasks.size();
         }
+      std::printf("validation M=%-4d", M);
+      for (const auto& [recon, s] : scores) {
+        row("validation", M, recon, s, model.train_seconds(), model.evaluations());
+        std::printf(" %s leg %.2f body %.2f |", recon.c_str(), s.leg, s.body);
       }
-      row("validation", M, "per-frame", point, model.train_seconds(), model.evaluations());
-      row("validation", M, "sequence", seq, model.train_seconds(), model.evaluations());
-      std::printf("validation M=%-4d per-frame leg %.2f body %.2f | sequence leg %.2f body %.2f | train %.1f s\n", M, point.leg,
-                  point.body, seq.leg, seq.body, model.train_seconds());
-      const double v = (select_by == "per-frame" ? point : seq).mean();
+      std::printf(" train %.1f s\n", model.train_seconds());
+      const double v = scores.at(infer::to_string(*select_procedure)).mean();
       if (v < best) best = v, selected = M;
     }
     std::printf("selected M = %d (lowest mean of leg and body validation error, %s reconstruction)\n", *selected,

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Plot inducing_sweep.csv: missing-data error (leg, body; both reconstructions) and
+"""Plot inducing_sweep.csv: missing-data error (leg, body; each reconstruction) and
 training time / time per evaluation against the number of inducing points M.
 
 usage: plot_inducing_sweep.py inducing_sweep.csv OUT.png
@@ -28,7 +28,7 @@ def main(argv):
             rows[(r["split"], int(r["inducing"]), r["reconstruction"])] = r
     fig, (ax, at) = plt.subplots(1, 2, figsize=(11, 4))
     for split, ls in (("test", "-"), ("validation", ":")):
-        for recon, marker in (("per-frame", "o"), ("sequence", "s")):
+        for recon, marker in (("authors", "^"), ("per-frame", "o"), ("sequence", "s")):
             Ms = sorted(M for (s, M, rc) in rows if s == split and rc == recon)
             if not Ms:
                 continue
@@ -42,8 +42,10 @@ def main(argv):
     ax.set_title("missing-data error")
     Ms = sorted({M for (s, M, rc) in rows if s == "test"})
     if Ms:
-        tr = [float(rows[(("test", M, "per-frame") if ("test", M, "per-frame") in rows else ("test", M, "sequence"))]["train_seconds"]) for M in Ms]
-        pe = [float(rows[(("test", M, "per-frame") if ("test", M, "per-frame") in rows else ("test", M, "sequence"))]["seconds_per_evaluation"]) for M in Ms]
+        # every reconstruction row of an M carries the same model's times: take any
+        timing = {M: r for (s, M, rc), r in rows.items() if s == "test"}
+        tr = [float(timing[M]["train_seconds"]) for M in Ms]
+        pe = [float(timing[M]["seconds_per_evaluation"]) for M in Ms]
         at.plot(Ms, tr, marker="o", color="k", label="training (s)")
         at.set_xscale("log")
         at.set_yscale("log")

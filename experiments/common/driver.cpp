@@ -37,6 +37,22 @@ std::vector<int> parse_int_list(const std::string& flag, const std::string& text
   return out;
 }
 
+std::optional<std::string> parse_procedure_list(const std::string& text, std::set<infer::Procedure>& procedures) {
+  const std::string accepted = infer::accepted_procedures() + ", all";
+  std::stringstream list(text);
+  for (std::string r; std::getline(list, r, ',');) {
+    if (r == "all") {
+      for (const infer::Procedure p : infer::all_procedures()) procedures.insert(p);
+    } else if (const auto p = infer::find_procedure(r)) {
+      procedures.insert(*p);
+    } else {
+      return "--reconstruction " + text + ": '" + r + "' is not one of " + accepted;
+    }
+  }
+  if (procedures.empty()) return "--reconstruction is empty; accepted: " + accepted;
+  return std::nullopt;
+}
+
 std::filesystem::path experiments_script(const std::string& name) {
   std::vector<std::filesystem::path> roots;
   if (const char* s = std::getenv("TCLVM_SOURCE_DIR")) roots.emplace_back(s);

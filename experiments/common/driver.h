@@ -3,8 +3,11 @@
 #include <boost/program_options.hpp>
 #include <filesystem>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
+
+#include "infer/procedure.h"
 
 namespace tclvm::experiments {
 
@@ -20,6 +23,10 @@ std::optional<int> parse_driver_flags(const std::string& driver, int argc, const
 int run_driver(const std::string& driver, int (*run)(int, char**), int argc, char** argv);
 
 std::vector<int> parse_int_list(const std::string& flag, const std::string& text, int lo, int hi);
+
+// --reconstruction's comma-separated list of procedures ("authors,per-frame", "all") into
+// procedures; the message naming the flag, the item and the accepted names when it is bad.
+std::optional<std::string> parse_procedure_list(const std::string& text, std::set<infer::Procedure>& procedures);
 
 // experiments/NAME in the source tree: $TCLVM_SOURCE_DIR, the working directory, or
 // above the executable (<source>/<build>/experiments/<driver>); empty when not found.

@@ -15,25 +15,6 @@ namespace po = boost::program_options;
 
 namespace tclvm::missing_data {
 
-namespace {
-// --reconstruction's comma-separated list; the message when it is bad.
-std::optional<std::string> parse_procedures(const std::string& text, std::set<infer::Procedure>& procedures) {
-  const std::string accepted = infer::accepted_procedures() + ", all";
-  std::stringstream list(text);
-  for (std::string r; std::getline(list, r, ',');) {
-    if (r == "all") {
-      for (const infer::Procedure p : infer::all_procedures()) procedures.insert(p);
-    } else if (const auto p = infer::find_procedure(r)) {
-      procedures.insert(*p);
-    } else {
-      return "--reconstruction " + text + ": '" + r + "' is not one of " + accepted;
-    }
-  }
-  if (procedures.empty()) return "--reconstruction is empty; accepted: " + accepted;
-  return std::nullopt;
-}
-}  // namespace
-
 std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
   std::string latent_dims = "3,4,5", reconstruction = "all";
   po::options_description opts(
@@ -78,7 +59,7 @@ std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
     std::cerr << "missing_data: --method " << f.method << ": accepted values are " << join(accepted) << "\n";
     return 2;
   }
-  if (auto bad = parse_procedures(reconstruction, f.procedures)) {
+  if (auto bad = experiments::parse_procedure_list(reconstruction, f.procedures)) {
     std::cerr << "missing_data: " << *bad << "\n";
     return 2;
   }
