@@ -28,11 +28,19 @@ set_target_properties(tclvm_python PROPERTIES OUTPUT_NAME _core
 target_link_libraries(tclvm_python PRIVATE tclvm_all tclvm_experiment_common)
 target_compile_definitions(tclvm_python PRIVATE TCLVM_VERSION="${PROJECT_VERSION}")
 
-# The pure-Python part beside the extension in the build tree (copied on every build).
+# The pure-Python part beside the extension in the build tree: each file copied whenever it
+# changes (a POST_BUILD copy ran only when the extension relinked, so an edited .py alone
+# left the build tree's copy stale).
 file(GLOB package_py CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/tclvm/*.py")
-add_custom_command(TARGET tclvm_python POST_BUILD
-  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${package_py} "${CMAKE_CURRENT_BINARY_DIR}/tclvm/"
-  VERBATIM)
+set(package_py_built "")
+foreach(py IN LISTS package_py)
+  get_filename_component(name "${py}" NAME)
+  set(built "${CMAKE_CURRENT_BINARY_DIR}/tclvm/${name}")
+  add_custom_command(OUTPUT "${built}" COMMAND ${CMAKE_COMMAND} -E copy "${py}" "${built}" DEPENDS "${py}" VERBATIM)
+  list(APPEND package_py_built "${built}")
+endforeach()
+add_custom_target(tclvm_python_package ALL DEPENDS ${package_py_built})
+add_dependencies(tclvm_python tclvm_python_package)
 # pip install . (scikit-build-core): the extension goes beside the package's .py files.
 install(TARGETS tclvm_python LIBRARY DESTINATION tclvm COMPONENT python)
 
