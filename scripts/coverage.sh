@@ -23,6 +23,8 @@ rm -rf "$out"
 mkdir -p "$out"
 echo "coverage: running the test suite (instrumented -O1 build: slower than Release)"
 export TCLVM_REQUIRE_OPENCL=${TCLVM_REQUIRE_OPENCL:-1}
+# lib/ at -O1 with counters runs the time-bounded tests a few times slower (time_limits.h).
+export TCLVM_TIME_LIMIT_SCALE=${TCLVM_TIME_LIMIT_SCALE:-5}
 suite=0
 (cd "$build" && ctest -j "$jobs" --output-on-failure "$@") || suite=$?
 

@@ -3,7 +3,11 @@
 // generator). An instrumented build (AddressSanitizer, as scripts/sanitize.sh and the
 // fuzzing build make) runs the same work several times slower, so its limits are scaled: a
 // quadratic reader (a minute where the linear one takes a fraction of a second) still
-// fails them.
+// fails them. The coverage build (scripts/coverage.sh) instruments lib/ at -O1 and says so
+// through TCLVM_TIME_LIMIT_SCALE in the environment (5 there): its tests are the Release
+// ones, so no compile-time flag can tell.
+#include <cstdlib>
+
 namespace tclvm::test {
 
 #if defined(__SANITIZE_ADDRESS__)  // GCC's macro for -fsanitize=address
@@ -18,7 +22,15 @@ inline constexpr double kTimeLimitScale = 1;
 inline constexpr double kTimeLimitScale = 1;
 #endif
 
-// `seconds` in an uninstrumented build, scaled in an instrumented one.
-constexpr double time_limit(double seconds) { return seconds * kTimeLimitScale; }
+// `seconds` in an uninstrumented build, scaled in an instrumented one (and by
+// $TCLVM_TIME_LIMIT_SCALE, a number >= 1, when set).
+inline double time_limit(double seconds) {
+  double scale = kTimeLimitScale;
+  if (const char* s = std::getenv("TCLVM_TIME_LIMIT_SCALE")) {
+    const double v = std::atof(s);
+    if (v >= 1) scale *= v;
+  }
+  return seconds * scale;
+}
 
 }  // namespace tclvm::test
