@@ -162,11 +162,6 @@ Eigen::Vector4d gait_features(const GaitWindow& w) {
   return {w.speed_kmh, w.stride_hz, w.knee_range_deg, w.flight_fraction};
 }
 
-const std::vector<std::string>& gait_feature_names() {
-  static const std::vector<std::string> n = {"speed_kmh", "stride_hz", "knee_range_deg", "flight_fraction"};
-  return n;
-}
-
 std::vector<GaitProfile> gait_profiles(const std::vector<GaitWindow>& windows,
                                        const std::vector<std::string>& activities) {
   require_paired("gait profiles", windows.size(), "windows", activities.size(), "labels");

@@ -40,7 +40,6 @@ std::vector<GaitWindow> gait_windows(const Eigen::MatrixXd& poses, const mocap::
 
 // The four measures a window is classified by, in a fixed order.
 Eigen::Vector4d gait_features(const GaitWindow& w);  // speed, stride frequency, knee range, flight
-const std::vector<std::string>& gait_feature_names();
 
 // Per activity: the mean window of its training motions, the spread of each measure, and
 // the windows themselves (a data set of walks at 3-6 km/h has no one "walk": a slow walk
