@@ -47,11 +47,11 @@ BackConstraintSpec BackConstraintSpec::parse(const std::string& text, const std:
 
 std::string BackConstraintSpec::str() const {
   switch (kind) {
-    case BackConstraintKind::Rbf: return "rbf:" + std::to_string(inverse_width);
-    case BackConstraintKind::Mlp: return "mlp:" + std::to_string(hidden_units);
+    case BackConstraintKind::Rbf: return to_string(kind) + ":" + std::to_string(inverse_width);
+    case BackConstraintKind::Mlp: return to_string(kind) + ":" + std::to_string(hidden_units);
     case BackConstraintKind::None: break;
   }
-  return "none";
+  return to_string(kind);
 }
 
 ModelSpec ModelSpec::published_table1(Index q, Index M) {

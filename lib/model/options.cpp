@@ -29,8 +29,5 @@ Initialisation parse_initialisation(const std::string& text, const std::string& 
 }
 Dynamics parse_dynamics(const std::string& text, const std::string& where) { return parse_name(kDynamics, text, where); }
 Features parse_features(const std::string& text, const std::string& where) { return parse_name(kFeatures, text, where); }
-BackConstraintKind parse_back_constraint_kind(const std::string& text, const std::string& where) {
-  return parse_name(kBackConstraintKinds, text, where);
-}
 
 }  // namespace tclvm::model

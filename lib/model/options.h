@@ -24,7 +24,8 @@ enum class Features { Pose, CosPhase, SinPhase, GaitStyle };
 // an RBF on the normalised poses, or an MLP (BackConstraintSpec holds its parameter).
 enum class BackConstraintKind { None, Rbf, Mlp };
 // Its names, in the header because BackConstraintSpec::parse reads the kind before the
-// ':' of "mlp:10" from the same table.
+// ':' of "mlp:10" from the same table (it parses the whole spec, so it has no
+// parse_back_constraint_kind beside it) and BackConstraintSpec::str writes it back.
 inline constexpr Names<BackConstraintKind, 3> kBackConstraintKinds{
     {{BackConstraintKind::None, "none"}, {BackConstraintKind::Rbf, "rbf"}, {BackConstraintKind::Mlp, "mlp"}}};
 
@@ -40,6 +41,5 @@ Approximation parse_approximation(const std::string& text, const std::string& wh
 Initialisation parse_initialisation(const std::string& text, const std::string& where);
 Dynamics parse_dynamics(const std::string& text, const std::string& where);
 Features parse_features(const std::string& text, const std::string& where);
-BackConstraintKind parse_back_constraint_kind(const std::string& text, const std::string& where);
 
 }  // namespace tclvm::model

@@ -22,6 +22,11 @@ TEST_CASE("options: each name parses back to its value", "[options]") {
   CHECK(to_string(Dynamics::GpFitc) == "gp-fitc");
   CHECK(to_string(Features::CosPhase) == "cos-phase");
   CHECK(to_string(Features::GaitStyle) == "gait-style");
+  // The back-constraint kind is parsed with its parameter (BackConstraintSpec::parse, from
+  // the same table); its names are what BackConstraintSpec::str writes.
+  CHECK(to_string(BackConstraintKind::None) == "none");
+  CHECK(to_string(BackConstraintKind::Rbf) == "rbf");
+  CHECK(to_string(BackConstraintKind::Mlp) == "mlp");
 }
 
 TEST_CASE("options: other text names its origin and the accepted values", "[options]") {
