@@ -3,6 +3,7 @@
 
 #include "support/random.h"
 
+#include <memory>
 #include <random>
 
 #include "covariance/bias.h"
@@ -77,4 +78,36 @@ TEST_CASE("predictive rejects inconsistent shapes", "[infer][predictive][errors]
   Eigen::MatrixXd m;
   Eigen::VectorXd v;
   CHECK_THROWS_WITH(p.predict(Eigen::MatrixXd::Zero(1, 3), m, v), Catch::Contains("3 columns"));
+}
+
+// The copy (what std::vector<Predictive> of the dynamics posteriors may make) has a kernel
+// and a latent-input matrix of its own: it predicts bit for bit as the original once the
+// original and the kernel it was built from are gone (a member-wise copy would keep the
+// original's backend in its inputs).
+TEST_CASE("a copied predictive predicts as the original after the original is gone", "[infer][predictive]") {
+  const Eigen::MatrixXd Xs = random_matrix(5, 2, 7);
+  const Eigen::MatrixXd dmean = random_matrix(5, 3, 8);
+  const Eigen::VectorXd dvar = random_matrix(5, 1, 9).col(0);
+  std::unique_ptr<Predictive> original;
+  {
+    covariance::Rbf k(2, 0.9, 1.1);
+    original = std::make_unique<Predictive>(k, random_state(6, 2, 3));
+  }
+  Eigen::MatrixXd mean0, cov0, jmean0;
+  Eigen::VectorXd var0;
+  original->predict(Xs, mean0, var0);
+  original->predict_joint(Xs, jmean0, cov0);
+  const Eigen::MatrixXd grad0 = original->gradient(Xs, dmean, dvar);
+  const Predictive copy(*original);
+  original.reset();
+  Eigen::MatrixXd mean, cov, jmean;
+  Eigen::VectorXd var;
+  copy.predict(Xs, mean, var);
+  copy.predict_joint(Xs, jmean, cov);
+  CHECK(mean == mean0);
+  CHECK(var == var0);
+  CHECK(jmean == jmean0);
+  CHECK(cov == cov0);
+  CHECK(copy.gradient(Xs, dmean, dvar) == grad0);
+  CHECK(copy.state().Q == random_state(6, 2, 3).Q);
 }
