@@ -4,17 +4,13 @@
 #include <random>
 
 #include "compute/cpu/cpu_backend.h"
+#include "support/compare.h"
 #include "support/random.h"
 
 using namespace tclvm::compute;
 using Eigen::MatrixXd;
+using tclvm::test::rel;
 using tclvm::test::uniform_matrix;
-
-namespace {
-double rel(const MatrixXd& a, const MatrixXd& b) {
-  return (a - b).cwiseAbs().maxCoeff() / std::max(1e-300, b.cwiseAbs().maxCoeff());
-}
-}  // namespace
 
 TEST_CASE("CpuBackend sqexp_cross and sqexp_contract match naive loops", "[compute][cpu]") {
   CpuBackend b;

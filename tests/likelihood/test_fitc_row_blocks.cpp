@@ -7,6 +7,7 @@
 #include "likelihood/fitc_likelihood.h"
 #include "likelihood_helpers.h"
 #include "support/backends.h"
+#include "support/compare.h"
 #include "util/error.h"
 
 using namespace tclvm;
@@ -16,11 +17,6 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 namespace {
-
-double rel(const MatrixXd& a, const MatrixXd& b) {
-  return (a - b).cwiseAbs().maxCoeff() / std::max(b.cwiseAbs().maxCoeff(), 1e-300);
-}
-double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
 
 // Stages 1, 2 of one likelihood on rows [begin, begin + n) of X, Y.
 struct Block {
