@@ -74,7 +74,7 @@ endif()
 # The flags are Open MPI's (Debian's): ranks on one host talk through shared memory
 # (btl self,vader), more ranks than cores are allowed (a CI container has 2), and root
 # may run them (CI runs as root) through the two OMPI_ALLOW_RUN_AS_ROOT variables.
-set(mpi_tests mpi_agreement_np2 mpi_agreement_np3 mpi_train_cli)
+set(mpi_tests mpi_agreement_np2 mpi_agreement_np3 mpi_train_cli mpi_abort)
 if(TCLVM_MPI)
   add_executable(mpi_agreement mpi/mpi_agreement.cpp)
   target_link_libraries(mpi_agreement PRIVATE tclvm_all tclvm_parallel)
@@ -84,6 +84,10 @@ if(TCLVM_MPI)
   endforeach()
   string(REPLACE ";" " " mpirun_words "${mpirun}")  # one argument, split by the script
   add_test(NAME mpi_train_cli COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/mpi/train_cli.sh" $<TARGET_FILE:tclvm> "${mpirun_words}")
+  # A rank's non-numerical error ends the job (MpiWorld::abort), naming the rank.
+  add_executable(mpi_abort mpi/mpi_abort.cpp)
+  target_link_libraries(mpi_abort PRIVATE tclvm_all tclvm_parallel)
+  add_test(NAME mpi_abort COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/mpi/abort.sh" $<TARGET_FILE:mpi_abort> "${mpirun_words}")
   set(mpi_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 TCLVM_DEVICE=cpu)
   if(TCLVM_SANITIZE)
     # Every rank reports ~120 kB kept by Open MPI at exit (ompi_op_base_op_select among the
