@@ -54,6 +54,6 @@ target_link_libraries(tclvm_all INTERFACE ${modules})
 # Training split across MPI ranks: not in tclvm_all, so that only what trains over MPI
 # (the tclvm command, tests/mpi) links MPI, and the Python module does not.
 if(TCLVM_MPI)
-  tclvm_module(parallel DEPS tclvm_model MPI::MPI_CXX)
+  tclvm_module(parallel DEPS tclvm_model tclvm_data MPI::MPI_CXX)
   target_compile_definitions(tclvm_parallel PUBLIC TCLVM_HAVE_MPI=1)
 endif()

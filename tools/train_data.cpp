@@ -78,7 +78,7 @@ data::Dataset load_training_data(const std::vector<std::string>& data, const std
       ds.trials = std::vector<data::Trial>(ds.trials.begin() + first, ds.trials.begin() + last);
     }
   }
-  return ranks ? ranks->gather(std::move(ds)) : ds;
+  return ds;
 }
 
 }  // namespace tclvm::cli

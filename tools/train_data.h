@@ -10,8 +10,8 @@ namespace tclvm::cli {
 
 // The training trials --data names: AMC files, a CMU-35 folder's, or the embedded
 // generated gait (data::load_training_set); `source` says which, for the "data:" line.
-// With ranks, this rank reads only its block of them (balanced by file size, or frames),
-// and rank 0 gets them all, in order (TrainRanks::gather).
+// With ranks, this rank reads only its block of them (balanced by file size, or frames)
+// and gets only those (the caller normalises and gathers them: TrainRanks).
 data::Dataset load_training_data(const std::vector<std::string>& data, const std::string& asf, std::string& source,
                                  TrainRanks* ranks);
 

@@ -8,6 +8,7 @@
 #ifdef TCLVM_HAVE_MPI
 #include "parallel/model_split.h"
 #include "parallel/partition.h"
+#include "parallel/rank_normalisation.h"
 #include "priors/gpdm_prior.h"
 #endif
 
@@ -39,6 +40,12 @@ std::pair<int, int> TrainRanks::my_trials(const std::vector<double>& weights) {
   s_->trial_blocks = parallel::contiguous_blocks(weights, size());
   const int r = s_->world.rank();
   return {static_cast<int>(s_->trial_blocks[r]), static_cast<int>(s_->trial_blocks[r + 1])};
+}
+
+data::Normalisation TrainRanks::normalise(data::Dataset& mine) {
+  const data::Normalisation norm = parallel::fit_normalisation(s_->world, mine.concatenate().Y);
+  for (data::Trial& t : mine.trials) t.Y = norm.apply(t.Y);
+  return norm;
 }
 
 data::Dataset TrainRanks::gather(data::Dataset mine) {
@@ -122,6 +129,7 @@ bool TrainRanks::root() const { no_mpi(); }
 int TrainRanks::size() const { no_mpi(); }
 void TrainRanks::abort(const std::string&) const { no_mpi(); }
 std::pair<int, int> TrainRanks::my_trials(const std::vector<double>&) { no_mpi(); }
+data::Normalisation TrainRanks::normalise(data::Dataset&) { no_mpi(); }
 data::Dataset TrainRanks::gather(data::Dataset) { no_mpi(); }
 void TrainRanks::attach(compute::Backend&, model::LatentVariableModel*) { no_mpi(); }
 std::vector<long> TrainRanks::rows_per_rank() const { no_mpi(); }

@@ -1,8 +1,9 @@
 #pragma once
 // `mpirun -np P tclvm train ...` (README "Many machines (MPI)"): what tclvm train does
 // differently on P ranks. Every rank reads only its own trials (a contiguous block of
-// about equal size); rank 0 gathers them, builds (or resumes) the model exactly as one
-// process would, drives L-BFGS, prints and writes the checkpoints and the model; every
+// about equal size) and normalises them with the statistics summed over the ranks; rank 0
+// gathers the normalised trials, builds (or resumes) the model as one process would, drives
+// L-BFGS, prints and writes the checkpoints and the model; every
 // rank evaluates its rows' share of each objective (lib/parallel). A resumed model's
 // rows are split evenly, so a run resumes with any P.
 // In a build without MPI (TCLVM_MPI off) the constructor throws, saying so.
@@ -13,6 +14,7 @@
 
 #include "compute/backend.h"
 #include "data/dataset.h"
+#include "data/normalisation.h"
 #include "model/latent_variable_model.h"
 
 namespace tclvm::cli {
@@ -34,6 +36,9 @@ class TrainRanks {
   // Of the trials with these weights (file bytes, or frames), the ones this rank reads:
   // [first, last). Remembered, so that each rank's rows are then its own trials' rows.
   std::pair<int, int> my_trials(const std::vector<double>& weights);
+  // Collective: the normalisation of every rank's trials (parallel::fit_normalisation,
+  // from each rank's own statistics), applied to this rank's trials in place.
+  data::Normalisation normalise(data::Dataset& mine);
   // Rank 0: every rank's trials in trial order (the one-process data set); the others:
   // their own, unchanged.
   data::Dataset gather(data::Dataset mine);

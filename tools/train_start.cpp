@@ -2,6 +2,7 @@
 #include "train_start.h"
 
 #include <cstdio>
+#include <optional>
 
 #include "data/activities.h"
 #include "train_data.h"
@@ -35,7 +36,14 @@ TrainStart resume_training(const TrainFlags& f, compute::Backend& backend) {
 TrainStart start_training(const TrainFlags& f, compute::Backend& backend, TrainRanks* ranks) {
   std::string source;
   data::Dataset ds = load_training_data(f.data, f.asf, source, ranks);
-  if (ranks && !ranks->root()) return {};
+  // Over MPI ranks each rank normalises its own trials with the statistics of all of
+  // them (summed over the ranks, not gathered), and rank 0 gathers the normalised trials.
+  std::optional<data::Normalisation> norm;
+  if (ranks) {
+    norm = ranks->normalise(ds);
+    ds = ranks->gather(std::move(ds));
+    if (!ranks->root()) return {};
+  }
   if (!f.activities.empty()) {
     const auto absent = data::apply_activity_map(ds, data::parse_activity_map(f.activities));
     if (!absent.empty()) {
@@ -49,7 +57,8 @@ TrainStart start_training(const TrainFlags& f, compute::Backend& backend, TrainR
   std::vector<Eigen::Index> lengths;
   for (int i = 0; i < seqs.sequence_count(); ++i) lengths.push_back(seqs.length(i));
   TrainStart s;
-  s.model = f.cfg.build(backend, Y, lengths, seqs.activities);
+  s.model = norm ? f.cfg.build_normalised(backend, Y, *norm, lengths, seqs.activities)
+               : f.cfg.build(backend, Y, lengths, seqs.activities);
   std::printf("data: %s, %ld frames x %ld dims, %zu trials\n", source.c_str(), static_cast<long>(Y.rows()),
               static_cast<long>(Y.cols()), ds.trials.size());
   return s;

@@ -121,7 +121,15 @@ std::unique_ptr<model::LatentVariableModel> TrainConfig::build(compute::Backend&
                                                                const std::vector<Eigen::Index>& lengths,
                                                                const std::vector<std::string>& activities) const {
   const auto norm = data::Normalisation::fit(Y_raw);
-  auto m = model::build_model(backend, model_spec(), norm.apply(Y_raw),
+  return build_normalised(backend, norm.apply(Y_raw), norm, lengths, activities);
+}
+
+std::unique_ptr<model::LatentVariableModel> TrainConfig::build_normalised(compute::Backend& backend,
+                                                                          const Eigen::MatrixXd& Y,
+                                                                          const data::Normalisation& norm,
+                                                                          const std::vector<Eigen::Index>& lengths,
+                                                                          const std::vector<std::string>& activities) const {
+  auto m = model::build_model(backend, model_spec(), Y,
                               model::Normalisation{norm.bias.transpose(), norm.scale.transpose()},
                               model::make_sequences(lengths, activities));
   for (const auto& name : fix) m->fix(name);  // after the terms: their names exist now

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "compute/backend.h"
+#include "data/normalisation.h"
 #include "model/latent_variable_model.h"
 #include "model/model_builder.h"
 #include "optimise/train.h"
@@ -79,6 +80,12 @@ struct TrainConfig {
   std::unique_ptr<model::LatentVariableModel> build(compute::Backend& backend, const Eigen::MatrixXd& Y_raw,
                                                     const std::vector<Eigen::Index>& lengths,
                                                     const std::vector<std::string>& activities) const;
+  // The same model from data normalised already by `norm` (Y = norm.apply(Y_raw)), as
+  // training over MPI ranks fits it from every rank's statistics (parallel::fit_normalisation).
+  std::unique_ptr<model::LatentVariableModel> build_normalised(compute::Backend& backend, const Eigen::MatrixXd& Y,
+                                                               const data::Normalisation& norm,
+                                                               const std::vector<Eigen::Index>& lengths,
+                                                               const std::vector<std::string>& activities) const;
 };
 
 }  // namespace tclvm::optimise

@@ -88,6 +88,16 @@ std::int64_t MpiWorld::max(std::int64_t v) const {
   return v;
 }
 
+void MpiWorld::max(double* data, std::size_t n) const {
+  MPI_Allreduce(MPI_IN_PLACE, data, count(n), MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+}
+
+std::int64_t MpiWorld::sum_before(std::int64_t v) const {
+  std::int64_t before = 0;
+  MPI_Exscan(&v, &before, 1, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
+  return root() ? 0 : before;  // MPI_Exscan leaves rank 0's result undefined
+}
+
 Eigen::MatrixXd MpiWorld::gather_rows(const Eigen::MatrixXd& rows) const {
   // Row-major blocks, so that rank r's rows are one contiguous piece of the message.
   const std::int64_t cols = max(rows.cols());

@@ -42,6 +42,10 @@ class MpiWorld {
   void sum_to_root(double* data, std::size_t n) const;
   // The largest value over every rank, on every rank.
   std::int64_t max(std::int64_t v) const;
+  // The largest of each entry over every rank into every rank's data (in place).
+  void max(double* data, std::size_t n) const;
+  // The sum of v over the ranks before this one (0 on rank 0): where its rows start.
+  std::int64_t sum_before(std::int64_t v) const;
   // Rows of every rank stacked in rank order on rank 0 (same column count everywhere);
   // the others get an empty matrix.
   Eigen::MatrixXd gather_rows(const Eigen::MatrixXd& rows) const;

@@ -1,4 +1,5 @@
-// Run under `mpirun -np P` (tests/CMakeLists.txt: P = 2 and 3): the objective and gradient
+// Run under `mpirun -np P` (tests/CMakeLists.txt: P = 2 and 3): the normalisation fitted
+// from each rank's own rows against the one-process one, then the objective and gradient
 // of a model split by rows across P ranks against the one-process objective of the same
 // model, and 20 L-BFGS iterations of each, for the FITC mapping alone, with GPDM
 // dynamics and with back-constraints (which rank 0 maps). Rank 0 prints what it measured
@@ -16,6 +17,7 @@
 #include "optimise/train_config.h"
 #include "parallel/model_split.h"
 #include "parallel/partition.h"
+#include "parallel/rank_normalisation.h"
 #include "priors/gpdm_prior.h"
 #include "synth/gait.h"
 #include "util/error.h"
@@ -199,6 +201,70 @@ int check_row_share_failure(const parallel::MpiWorld& world) {
   return bad == 0 ? 0 : 1;
 }
 
+// The normalisation from each rank's own rows (their statistics summed over the ranks)
+// against Normalisation::fit of every row in one process: bias and scale to 1e-12
+// relative, the same constant columns (issue #10: scale 1, no division by zero), also
+// for a column constant on every rank but not across them, and the same refusal of a
+// non-finite value or an overflowing variance in the last rank's rows (the message names
+// the row of the whole). Every rank's verdict counts.
+int check_normalisation(const parallel::MpiWorld& world, const data::Dataset& ds) {
+  const Eigen::MatrixXd whole = ds.concatenate().Y;
+  std::vector<std::int64_t> lengths;
+  std::vector<double> weights;
+  for (const auto& t : ds.trials) {
+    lengths.push_back(t.frame_count());
+    weights.push_back(static_cast<double>(t.frame_count()));
+  }
+  const auto starts = parallel::block_row_starts(lengths, parallel::contiguous_blocks(weights, world.size()));
+  const Eigen::Index begin = starts[world.rank()], rows = starts[world.rank() + 1] - begin;
+  const Eigen::Index last_rank_row = starts[world.size() - 1] + 3;  // a row of the last rank
+  int bad = 0;
+  const auto report = [&](bool ok, const std::string& what) {
+    if (world.root()) std::printf("%s  normalisation: %s\n", ok ? "ok  " : "FAIL", what.c_str());
+    bad += ok ? 0 : 1;
+  };
+  const auto per_entry = [](const Eigen::RowVectorXd& a, const Eigen::RowVectorXd& b) {
+    return ((a - b).array().abs() / b.array().abs().max(1e-300)).maxCoeff();
+  };
+  const auto agree = [&](const Eigen::MatrixXd& Y, const std::string& name) {
+    const data::Normalisation one = data::Normalisation::fit(Y);
+    const data::Normalisation split = parallel::fit_normalisation(world, Y.middleRows(begin, rows));
+    const double rb = per_entry(split.bias, one.bias), rs = per_entry(split.scale, one.scale);
+    char line[300];
+    std::snprintf(line, sizeof line, "%s: bias rel %.2e, scale rel %.2e, %zu constant column(s) as in one process", name.c_str(),
+                  rb, rs, one.constant_columns.size());
+    report(rb <= 1e-12 && rs <= 1e-12 && split.constant_columns == one.constant_columns, line);
+  };
+  const auto refuses = [&](const Eigen::MatrixXd& Y, const std::string& name) {
+    std::string one, split;
+    try {
+      data::Normalisation::fit(Y);
+    } catch (const Error& e) {
+      one = e.what();
+    }
+    try {
+      parallel::fit_normalisation(world, Y.middleRows(begin, rows));
+    } catch (const Error& e) {
+      split = e.what();
+    }
+    report(!one.empty() && split == one, name + ": \"" + split + "\" (one process: \"" + one + "\")");
+  };
+  agree(whole, "the generated gait");
+  Eigen::MatrixXd Y = whole;
+  Y.col(3).setConstant(0.25);
+  for (int r = 0; r < world.size(); ++r) Y.col(4).segment(starts[r], starts[r + 1] - starts[r]).setConstant(r);
+  agree(Y, "column 3 constant, column 4 constant within each rank only");
+  Y = whole;
+  Y(last_rank_row, 2) = std::nan("");
+  refuses(Y, "a NaN in rank " + std::to_string(world.size() - 1) + "'s rows");
+  Y = whole;
+  Y(last_rank_row, 1) = 1e200;  // its square overflows
+  refuses(Y, "1e200 in rank " + std::to_string(world.size() - 1) + "'s rows");
+  double all = bad;
+  world.sum(&all, 1);
+  return all == 0 ? 0 : 1;
+}
+
 int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "--help" || std::string(argv[i]) == "-h") {
@@ -262,7 +328,7 @@ int main(int argc, char** argv) {
     table1.config.dynamics = "gp-fitc";
     table1.config.dynamics_diff = true;
     table1.config.dynamics_inducing = 12;
-    int failures = check_row_share_failure(world) + check(world, tied, ds) + check(world, free, ds) +
+    int failures = check_row_share_failure(world) + check_normalisation(world, ds) + check(world, tied, ds) + check(world, free, ds) +
                    check(world, fixed, ds) + check(world, gpdm, ds) + check(world, gpdm_fixed, ds) +
                    check(world, gpdm_free, ds) + check(world, mlp, ds) + check(world, kernel, ds) +
                    check(world, partial, ds) + check(world, mlp_fixed, ds) + check(world, table1, ds);
