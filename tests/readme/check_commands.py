@@ -87,8 +87,11 @@ def main():
                 problems.append(f"{name}:{line}: {argv[0]}: no such program ({ask[0]})")
                 helps[key] = None
                 continue
+            # The Python tools import the tclvm module of the build under test, which need not
+            # be build/ (scripts/coverage.sh's is build-coverage/).
+            path = os.pathsep.join(p for p in (os.path.join(build, "python"), os.environ.get("PYTHONPATH")) if p)
             r = subprocess.run(ask, capture_output=True, text=True, cwd=root, timeout=120,
-                               env=dict(os.environ, TCLVM_DEVICE="cpu"))
+                               env=dict(os.environ, TCLVM_DEVICE="cpu", PYTHONPATH=path))
             helps[key] = r.stdout + r.stderr if r.returncode == 0 else None
             if r.returncode != 0:
                 problems.append(f"{name}:{line}: `{' '.join(ask)}` exit {r.returncode}: "
