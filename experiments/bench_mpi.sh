@@ -3,23 +3,32 @@
 # set trained for a few L-BFGS iterations in one process and on 2, ... ranks; prints each
 # run's ms per evaluation (the last progress line), its ratio to one process, and where
 # each rank's time went.
-# Usage: experiments/bench_mpi.sh [--table1 [CMU35_DIR]] [BUILD_DIR] [FPS] [M] [ITERATIONS] [RANKS...]
-#   defaults: build 150 200 5 2    (FPS 150 gives N = 94,860 generated frames)
+# Usage: experiments/bench_mpi.sh [--table1 [CMU35_DIR]] [--table1-model] [BUILD_DIR] [FPS] [M] [ITERATIONS] [RANKS...]
+#   defaults: build 150 200 5 2    (FPS 150 gives N = 97,310 generated frames)
 #   --table1: Table 1's training set (CMU-35's 31 training trials from CMU35_DIR, else the
 #   embedded generated gait, as `missing_data` takes them) with Table 1's mapping (FITC,
 #   q = 3, 100 tied inducing points, rbf + bias + white) instead of the generated 20 subjects;
-#   FPS is then unused. Its back-constraint and dynamics are not added (the README's
-#   measurement predates their split over ranks), so the workload is the mapping's
-#   objective alone.
+#   FPS is then unused.
+#   --table1-model: on either data set, Table 1's whole model (the flags of the README's
+#   Table 1 command over MPI ranks): the MLP back-constraint (mlp:10, mapped on rank 0),
+#   FITC GPDM dynamics on differences with M inducing points, q = 3, no latent prior and
+#   no hyperprior. Without it the model is the FITC mapping alone (with the N(0, I) prior
+#   on X for the generated trials).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 table1=""
 table1_dir=""
-if [ "${1:-}" = "--table1" ]; then
+table1_model=""
+while [ "${1:-}" = "--table1" ] || [ "${1:-}" = "--table1-model" ]; do
+  if [ "$1" = "--table1-model" ]; then
+    table1_model=1
+    shift
+    continue
+  fi
   table1=1
   shift
   if [ -n "${1:-}" ] && [ -d "$1/30fps" -o -f "$1/35_01.amc" -o -d "$1/cmu35" ]; then table1_dir=$1; shift; fi
-fi
+done
 build=${1:-$root/build}
 fps=${2:-150}
 M=${3:-$([ -n "$table1" ] && echo 100 || echo 200)}
@@ -43,6 +52,12 @@ else
   data=(--data "$work"/gen/*/*.amc)
   label="$(( ${#data[@]} - 1 )) generated trials at $fps fps; M = $M"
 fi
+model=()
+if [ -n "$table1_model" ]; then
+  model=(--latent-dim 3 --back-constraint mlp:10 --dynamics gp-fitc --dynamics-diff --dynamics-inducing "$M")
+  [ -n "$table1" ] || model+=(--no-latent-prior --no-hyperprior)
+  label="$label; Table 1's model: mlp:10 back-constraint, FITC GPDM dynamics on differences (M = $M)"
+fi
 echo "data: $label; $iterations iterations; $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
 one_ms=""
 run() {  # label, command...
@@ -50,7 +65,7 @@ run() {  # label, command...
   shift
   local log=$work/$label.log
   local TIMEFORMAT="%R s wall, %U s user + %S s system CPU (every rank, data loading included)"
-  { time "$@" train "${data[@]}" --inducing "$M" --iterations "$iterations" --device cpu \
+  { time "$@" train "${data[@]}" "${model[@]}" --inducing "$M" --iterations "$iterations" --device cpu \
       --out "$work/$label.tclvm" >"$log" 2>&1 || { cat "$log"; exit 1; }; } 2>"$work/$label.time"
   echo "== $label"
   grep -E "^data:|^MPI" "$log" || true
