@@ -24,6 +24,8 @@ function(tclvm_instrument_for_coverage dir)
     if(type STREQUAL "STATIC_LIBRARY")
       # After the Release flags on the command line, so this -O1 wins over their -O3.
       target_compile_options(${t} PRIVATE --coverage -O1 -g -fprofile-update=atomic)
+      # Code that ends its process without exit handlers (MPI_Abort) writes the counters first.
+      target_compile_definitions(${t} PRIVATE TCLVM_COVERAGE_BUILD=1)
     endif()
   endforeach()
 endfunction()

@@ -74,8 +74,8 @@ class Backend {
     download(m, h);
     return h;
   }
-  // Waits for queued work (a no-op on the CPU); used by benchmarks.
-  virtual void finish() {}
+  // Waits for queued work; used by benchmarks.
+  virtual void finish() = 0;
   const BackendCounts& counts() const { return counts_; }
   void reset_counts() { counts_ = {}; }
 

@@ -9,6 +9,10 @@
 
 #include "util/error.h"
 
+#ifdef TCLVM_COVERAGE_BUILD
+extern "C" void __gcov_dump(void);  // libgcov (GCC >= 11)
+#endif
+
 namespace tclvm::parallel {
 
 namespace {
@@ -40,6 +44,9 @@ MpiWorld::~MpiWorld() {
 void MpiWorld::abort(const std::string& message) const {
   std::fprintf(stderr, "tclvm (MPI rank %d of %d): error: %s; ending the job\n", rank_, size_, message.c_str());
   std::fflush(stderr);
+#ifdef TCLVM_COVERAGE_BUILD
+  __gcov_dump();  // MPI_Abort ends the process without exit handlers, where gcov writes its counters
+#endif
   MPI_Abort(MPI_COMM_WORLD, 1);
   std::abort();  // MPI_Abort does not return; this keeps [[noreturn]] honest
 }

@@ -82,6 +82,9 @@ void CpuBackend::copy(const DeviceMatrix& src, DeviceMatrix& dst) {
 
 void CpuBackend::fill(double value, DeviceMatrix& m) { host(m, "fill", "m").setConstant(value); }
 
+// Nothing is ever queued: every call above has finished when it returns.
+void CpuBackend::finish() {}
+
 // ---- dense linear algebra -----------------------------------------------------------
 
 void CpuBackend::gemm(Transpose ta, Transpose tb, double alpha, const DeviceMatrix& A,

@@ -30,6 +30,7 @@ class CpuBackend final : public Backend {
   void write(const Eigen::Ref<const Eigen::MatrixXd>& host, DeviceMatrix& m) override;
   void copy(const DeviceMatrix& src, DeviceMatrix& dst) override;
   void fill(double value, DeviceMatrix& m) override;
+  void finish() override;
 
   void gemm(Transpose ta, Transpose tb, double alpha, const DeviceMatrix& A,
             const DeviceMatrix& B, double beta, DeviceMatrix& C) override;
