@@ -1,13 +1,16 @@
 // bench_terms: where the time of one objective + gradient goes in the full Table 1 model
 // (FITC mapping M = 100 tied, MLP back-constraint H = 10, FITC GPDM per activity on
 // differences, q = 3) on the CMU-35 training set: the median time of the whole evaluation
-// and of each part (the back-constraint's map and chain rule, each objective term), on
-// each backend asked for, and the wall time of a training run.
+// and of each part (the back-constraint's map and chain rule, each objective term), timed
+// in rounds (whole, then each part) so that what the whole spends beyond its parts is
+// measured within one round; what one evaluation moves between host and device (the
+// backend's counts); on each backend asked for; and the wall time of a training run.
 #include <algorithm>
 #include <boost/program_options.hpp>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <vector>
 
 #include "common/backends.h"
 #include "data/training_set.h"
@@ -22,13 +25,12 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 template <class F>
-double median_ms(int repeats, F&& f) {
-  std::vector<double> t;
-  for (int r = 0; r < repeats; ++r) {
-    const auto a = Clock::now();
-    f();
-    t.push_back(std::chrono::duration<double, std::milli>(Clock::now() - a).count());
-  }
+double time_ms(F&& f) {
+  const auto a = Clock::now();
+  f();
+  return std::chrono::duration<double, std::milli>(Clock::now() - a).count();
+}
+double median(std::vector<double> t) {
   std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
   return t[t.size() / 2];
 }
@@ -41,7 +43,7 @@ int main(int argc, char** argv) try {
   po::options_description opts("bench_terms: time per term of the Table 1 model");
   opts.add_options()("help,h", "this help")("data", po::value(&data), "CMU-35 folder (default: $TCLVM_DATA, else the generated gait)")(
       "device", po::value(&backends)->default_value(backends), "comma-separated device specs to time: cpu | opencl | opencl:PLATFORM:DEVICE")(
-      "repeats", po::value(&repeats)->default_value(repeats), "evaluations per median")(
+      "repeats", po::value(&repeats)->default_value(repeats), "rounds (one whole evaluation and each part once) per median")(
       "iterations", po::value(&iterations)->default_value(iterations), "training iterations to time (0: none)")(
       "latent-dim,q", po::value(&q)->default_value(q), "q")("inducing,M", po::value(&M)->default_value(M), "M in both GPs");
   po::variables_map vm;
@@ -51,6 +53,7 @@ int main(int argc, char** argv) try {
     std::cout << opts << "\n";
     return 0;
   }
+  if (repeats < 1) throw Error("--repeats must be at least 1, not " + std::to_string(repeats));
   const data::Sequences seqs = data::load_training_set(data).data.concatenate();
   const auto norm = data::Normalisation::fit(seqs.Y);
   std::vector<Eigen::Index> lengths;
@@ -75,25 +78,50 @@ int main(int argc, char** argv) try {
     const Eigen::VectorXd theta = m->params();
     Eigen::VectorXd g;
     m->objective(theta, &g);  // warm-up (and PoCL's compile)
-    const double total = median_ms(repeats, [&] { m->objective(theta, &g); });
-    std::printf("\n%s: one objective + gradient %.2f ms (median of %d)\n", b->name().c_str(), total, repeats);
-    std::printf("  %-22s %9s %7s\n", "part", "ms", "share");
+    // What one whole evaluation moves and makes (the backend's counting hook).
+    b->reset_counts();
+    m->objective(theta, &g);
+    const compute::BackendCounts n = b->counts();
+    // Rounds: the whole evaluation, then each part once, in the model's order; so that a
+    // change of the shared machine's load between them hits the whole and its parts alike,
+    // and "whole - parts" is a difference within one round, not between two timing loops.
     Eigen::MatrixXd X = m->X(), dX = Eigen::MatrixXd::Zero(X.rows(), X.cols());
     Eigen::VectorXd dA(m->back_constraints().num_params());
-    const double bc = median_ms(repeats, [&] {
-      m->back_constraints().map(X);
-      dA.setZero();
-      m->back_constraints().gradient(dX, dA);
-    });
-    std::printf("  %-22s %9.2f %6.1f%%\n", "back-constraint (mlp)", bc, 100 * bc / total);
-    for (const auto& t : m->terms()) {
-      Eigen::VectorXd dp(t->num_params());
-      const double ms = median_ms(repeats, [&] {
-        dX.setZero();
-        t->evaluate(m->X(), &dX, dp);
-      });
-      std::printf("  %-22s %9.2f %6.1f%%\n", t->name().c_str(), ms, 100 * ms / total);
+    const auto& terms = m->terms();
+    std::vector<Eigen::VectorXd> dp;
+    for (const auto& t : terms) dp.emplace_back(t->num_params());
+    std::vector<std::vector<double>> part_ms(terms.size() + 1);
+    std::vector<double> whole_ms, gap_ms;
+    for (int r = 0; r < repeats; ++r) {
+      whole_ms.push_back(time_ms([&] { m->objective(theta, &g); }));
+      double parts = 0;
+      part_ms[0].push_back(time_ms([&] {
+        m->back_constraints().map(X);
+        dA.setZero();
+        m->back_constraints().gradient(dX, dA);
+      }));
+      parts += part_ms[0].back();
+      for (std::size_t i = 0; i < terms.size(); ++i) {
+        part_ms[i + 1].push_back(time_ms([&] {
+          dX.setZero();
+          terms[i]->evaluate(m->X(), &dX, dp[i]);
+        }));
+        parts += part_ms[i + 1].back();
+      }
+      gap_ms.push_back(whole_ms.back() - parts);
     }
+    const double total = median(whole_ms);
+    std::printf("\n%s: one objective + gradient %.2f ms (median of %d)\n", b->name().c_str(), total, repeats);
+    std::printf("  per evaluation: %ld uploads (%ld B), %ld downloads (%ld B), %ld buffers made, %ld launches\n",
+                n.uploads, n.bytes_up, n.downloads, n.bytes_down, n.allocations, n.launches);
+    std::printf("  %-22s %9s %7s\n", "part", "ms", "share");
+    for (std::size_t i = 0; i <= terms.size(); ++i) {
+      const double ms = median(part_ms[i]);
+      std::printf("  %-22s %9.2f %6.1f%%\n", i == 0 ? "back-constraint (mlp)" : terms[i - 1]->name().c_str(), ms,
+                  100 * ms / total);
+    }
+    std::printf("  %-22s %9.2f %6.1f%%  (whole - sum of the parts, median over rounds)\n", "rest", median(gap_ms),
+                100 * median(gap_ms) / total);
     if (iterations > 0) {
       optimise::TrainOptions o;
       o.lbfgs.max_iterations = iterations;
