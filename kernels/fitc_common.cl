@@ -57,7 +57,7 @@ inline double fitc_hsum8(const double8 v) {
 }
 
 // XT(d, .) = X(r0.., d), then KT(j, .) = the squared-exponential part of K_uf(j, r0..) for
-// one 8-row group `g` of the step (the bias is added through s = L_uu^-1 1 in fitc_v).
+// one 8-row group `g` of the step (the bias is added through s = L_uu^-1 1 in fitc_matvec).
 inline void fitc_cross8(const int g, const long r0, const long N, const int M, const int q,
                         __global const double* X, __global const double* Z, __global const double* w,
                         const double variance, __global double* XT, __global double* KT) {
@@ -73,36 +73,42 @@ inline void fitc_cross8(const int g, const long r0, const long N, const int M, c
   }
 }
 
-// OUT(j, .) = init(j) + sum_l A(j, l) IN(l, .) for j < M, 8-row group g, A column-major with
-// leading dimension MP. shape 0: all l; 1: l <= j (A lower triangular); 2: l >= j (upper).
-// Four j at a time share each load of IN (register blocking); the triangular shapes sum over
-// the block's union, the entries outside the triangle being A's exact zeros.
-inline void fitc_matvec8(const int g, const int M, const int MP, const int shape,
-                         __global const double* A, __global const double* IN, __global double* OUT,
-                         __global const double* init, const double init_scale) {
+// OUT(j, .) = init(j) + sum_l A(j, l) IN(l, .) for j < M and every row of the step, A
+// column-major with leading dimension MP. shape 0: all l; 1: l <= j (A lower triangular);
+// 2: l >= j (upper). Four j at a time share each load of IN (register blocking); the
+// triangular shapes sum over the block's union, the entries outside the triangle being A's
+// exact zeros. The step's 8-row groups run inside the loop over j blocks, so that the
+// block's columns of A (4 x M doubles) are read from memory once per step and from cache for
+// the other groups: at M = 500 the whole of A (2 MB) no longer streams past every 8 rows.
+// Each OUT(j, r) is summed over l in ascending order, as before this blocking.
+inline void fitc_matvec(const int M, const int MP, const int shape, __global const double* A,
+                        __global const double* IN, __global double* OUT, __global const double* init,
+                        const double init_scale) {
   for (int j0 = 0; j0 < M; j0 += 4) {
-    double8 a0 = 0, a1 = 0, a2 = 0, a3 = 0;
-    if (init) {
-      a0 = init_scale * init[j0];
-      a1 = init_scale * init[j0 + 1];
-      a2 = init_scale * init[j0 + 2];
-      a3 = init_scale * init[j0 + 3];
-    }
     const int lo = shape == 2 ? j0 : 0;
     const int hi = shape == 1 ? min(j0 + 4, M) : M;
-    for (int l = lo; l < hi; ++l) {
-      const double8 x = vload8(0, IN + l * TCLVM_FITC_ROWS + 8 * g);
-      __global const double* a = A + j0 + (long)l * MP;
-      a0 += a[0] * x;
-      a1 += a[1] * x;
-      a2 += a[2] * x;
-      a3 += a[3] * x;
+    for (int g = 0; g < TCLVM_FITC_GROUPS; ++g) {
+      double8 a0 = 0, a1 = 0, a2 = 0, a3 = 0;
+      if (init) {
+        a0 = init_scale * init[j0];
+        a1 = init_scale * init[j0 + 1];
+        a2 = init_scale * init[j0 + 2];
+        a3 = init_scale * init[j0 + 3];
+      }
+      for (int l = lo; l < hi; ++l) {
+        const double8 x = vload8(0, IN + l * TCLVM_FITC_ROWS + 8 * g);
+        __global const double* a = A + j0 + (long)l * MP;
+        a0 += a[0] * x;
+        a1 += a[1] * x;
+        a2 += a[2] * x;
+        a3 += a[3] * x;
+      }
+      __global double* o = OUT + j0 * TCLVM_FITC_ROWS + 8 * g;
+      vstore8(a0, 0, o);
+      if (j0 + 1 < M) vstore8(a1, 0, o + TCLVM_FITC_ROWS);
+      if (j0 + 2 < M) vstore8(a2, 0, o + 2 * TCLVM_FITC_ROWS);
+      if (j0 + 3 < M) vstore8(a3, 0, o + 3 * TCLVM_FITC_ROWS);
     }
-    __global double* o = OUT + j0 * TCLVM_FITC_ROWS + 8 * g;
-    vstore8(a0, 0, o);
-    if (j0 + 1 < M) vstore8(a1, 0, o + TCLVM_FITC_ROWS);
-    if (j0 + 2 < M) vstore8(a2, 0, o + 2 * TCLVM_FITC_ROWS);
-    if (j0 + 3 < M) vstore8(a3, 0, o + 3 * TCLVM_FITC_ROWS);
   }
 }
 

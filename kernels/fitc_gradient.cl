@@ -49,11 +49,13 @@ __kernel void tclvm_fitc_gradient(const long N, const int M, const int MP, const
   for (int d = 0; d < TCLVM_FITC_QMAX; ++d) dw8[d] = 0;
   const long steps = (N + RS - 1) / RS;
   for (long step = p; step < steps; step += P) {
+    // The matrix products over the whole step (fitc_matvec: A read once per step), the
+    // per-row work between them group by group.
+    for (int g = 0; g < TCLVM_FITC_GROUPS; ++g) fitc_cross8(g, step * RS + 8 * g, N, M, q, X, Z, w, variance, XT, KT);
+    fitc_matvec(M, MP, 1, Linv, KT, VT, s, bias);  // v = L_uu^-1 (K_rbf + bias 1)
+    fitc_matvec(M, MP, 0, Ainv, VT, HT, 0, 0.0);   // A^-1 v
     for (int g = 0; g < TCLVM_FITC_GROUPS; ++g) {
       const long r0 = step * RS + 8 * g, o = 8 * g;
-      fitc_cross8(g, r0, N, M, q, X, Z, w, variance, XT, KT);
-      fitc_matvec8(g, M, MP, 1, Linv, KT, VT, s, bias);  // v = L_uu^-1 (K_rbf + bias 1)
-      fitc_matvec8(g, M, MP, 0, Ainv, VT, HT, 0, 0.0);   // A^-1 v
       double8 qd = 0, h = 0;
       for (int j = 0; j < M; ++j) {
         const double8 v = vload8(0, VT + j * RS + o);
@@ -86,14 +88,32 @@ __kernel void tclvm_fitc_gradient(const long N, const int M, const int MP, const
       const double8 gr = 0.5 * Dd * inv - wr;
       fitc_store8(gr, gvec, r0, N);
       sum_g += gr;
-      for (int j = 0; j < M; ++j) {  // L_uu^T G_uf = D A^-1 v / lambda - 2 g v - (V alpha) alpha
-        const double8 v = vload8(0, VT + j * RS + o);
-        double8 r = Dd * inv * vload8(0, HT + j * RS + o) - 2.0 * gr * v;
-        for (int d = 0; d < D; ++d) r -= Valpha[j + (long)d * MP] * vload8(0, AT + d * RS + o);
-        vstore8(r, 0, RT + j * RS + o);
-        vstore8(wr * v, 0, WT + j * RS + o);
+      // L_uu^T G_uf = D A^-1 v / lambda - 2 g v - (V alpha) alpha, four j at a time: four
+      // independent sums over d (one alone waits on each add's latency) sharing each load of
+      // alpha; each r_j still sums d in ascending order. V alpha is zero on rows M..MP.
+      for (int j0 = 0; j0 < M; j0 += 4) {
+        double8 r[4];
+        for (int i = 0; i < 4; ++i) {
+          const int j = j0 + i;  // < MP; rows past M are workspace padding, never stored
+          r[i] = Dd * inv * vload8(0, HT + j * RS + o) - 2.0 * gr * vload8(0, VT + j * RS + o);
+        }
+        for (int d = 0; d < D; ++d) {
+          const double8 a = vload8(0, AT + d * RS + o);
+          __global const double* va = Valpha + j0 + (long)d * MP;
+          r[0] -= va[0] * a;
+          r[1] -= va[1] * a;
+          r[2] -= va[2] * a;
+          r[3] -= va[3] * a;
+        }
+        for (int i = 0; i < 4 && j0 + i < M; ++i) {
+          vstore8(r[i], 0, RT + (j0 + i) * RS + o);
+          vstore8(wr * vload8(0, VT + (j0 + i) * RS + o), 0, WT + (j0 + i) * RS + o);
+        }
       }
-      fitc_matvec8(g, M, MP, 2, LinvT, RT, GT, 0, 0.0);  // G_uf = L_uu^-T (...)
+    }
+    fitc_matvec(M, MP, 2, LinvT, RT, GT, 0, 0.0);  // G_uf = L_uu^-T (...)
+    for (int g = 0; g < TCLVM_FITC_GROUPS; ++g) {
+      const long r0 = step * RS + 8 * g, o = 8 * g;
       double8 dx[TCLVM_FITC_QMAX];
       for (int d = 0; d < TCLVM_FITC_QMAX; ++d) dx[d] = 0;
       for (int j = 0; j < M; ++j) {

@@ -36,10 +36,10 @@ __kernel void tclvm_fitc_statistics(const long N, const int M, const int MP, con
   const long steps = (N + TCLVM_FITC_ROWS - 1) / TCLVM_FITC_ROWS;
   for (long step = p; step < steps; step += P) {
     const long rs = step * TCLVM_FITC_ROWS;
+    for (int g = 0; g < TCLVM_FITC_GROUPS; ++g) fitc_cross8(g, rs + 8 * g, N, M, q, X, Z, w, variance, XT, KT);
+    fitc_matvec(M, MP, 1, Linv, KT, VT, s, bias);  // v = L_uu^-1 (K_rbf + bias 1)
     for (int g = 0; g < TCLVM_FITC_GROUPS; ++g) {
       const long r0 = rs + 8 * g;
-      fitc_cross8(g, r0, N, M, q, X, Z, w, variance, XT, KT);
-      fitc_matvec8(g, M, MP, 1, Linv, KT, VT, s, bias);  // v = L_uu^-1 (K_rbf + bias 1)
       double8 qd = 0;
       for (int j = 0; j < M; ++j) {
         const double8 v = vload8(0, VT + j * TCLVM_FITC_ROWS + 8 * g);
