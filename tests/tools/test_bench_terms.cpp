@@ -3,35 +3,25 @@
 // beyond its parts and what one evaluation moves; a round count below one is refused.
 #include <catch2/catch.hpp>
 
-#include <sys/wait.h>
-
 #include <cmath>
-#include <cstdio>
 #include <regex>
 #include <string>
+#include <vector>
+
+#include "run_tclvm.h"
 
 using Catch::Contains;
+using tclvm::test::Run;
 
 namespace {
-struct Run {
-  int status;
-  std::string out;
-};
-Run run_bench_terms(const std::string& args) {
-  const std::string cmd = std::string(TCLVM_DRIVERS_DIR) + "/bench_terms " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p);
-  std::string out;
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+Run run_bench_terms(const std::vector<std::string>& args) {
+  return tclvm::test::run_program(std::string(TCLVM_DRIVERS_DIR) + "/bench_terms", args);
 }
 }  // namespace
 
 TEST_CASE("bench_terms prints the parts, the rest of the whole and one evaluation's counts", "[cli][bench]") {
-  const Run r = run_bench_terms("--device cpu --iterations 0 --repeats 3");
-  INFO(r.out);
+  const Run r = run_bench_terms({"--device", "cpu", "--iterations", "0", "--repeats", "3"});
+  INFO(r.out << r.err);
   REQUIRE(r.status == 0);
   CHECK_THAT(r.out, Contains("cpu: one objective + gradient") && Contains("back-constraint (mlp)") &&
                         Contains("mapping") && Contains("dynamics"));
@@ -47,7 +37,6 @@ TEST_CASE("bench_terms prints the parts, the rest of the whole and one evaluatio
 }
 
 TEST_CASE("bench_terms refuses fewer than one round", "[cli][bench]") {
-  const Run r = run_bench_terms("--device cpu --iterations 0 --repeats 0");
-  CHECK(r.status == 1);
-  CHECK_THAT(r.out, Contains("--repeats must be at least 1, not 0"));
+  const Run r = run_bench_terms({"--device", "cpu", "--iterations", "0", "--repeats", "0"});
+  tclvm::test::check_refused(r, Contains("--repeats must be at least 1, not 0"));
 }

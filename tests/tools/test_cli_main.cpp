@@ -2,7 +2,6 @@
 // mistyped command's suggestion, and one --device flag (same name, same specs) everywhere.
 #include <catch2/catch.hpp>
 
-#include <cstdio>
 #include <string>
 
 #include "run_tclvm.h"
@@ -45,13 +44,8 @@ TEST_CASE("every computing command takes --device and refuses a spec that is not
 TEST_CASE("every experiment driver takes --device, none --backend(s) or --devices", "[cli]") {
   for (const char* driver : {"missing_data", "crossval", "inducing_sweep", "figures", "bench_fitc", "bench_terms", "bench_covariance"}) {
     INFO(driver);
-    const std::string cmd = std::string(TCLVM_DRIVERS_DIR) + "/" + driver + " --help 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    REQUIRE(p);
-    std::string help;
-    char buf[512];
-    while (std::fgets(buf, sizeof buf, p)) help += buf;
-    CHECK(pclose(p) == 0);
-    CHECK_THAT(help, Contains("--device ") && !Contains("--backend") && !Contains("--devices"));
+    const auto r = tclvm::test::run_program(std::string(TCLVM_DRIVERS_DIR) + "/" + driver, {"--help"});
+    CHECK(r.status == 0);
+    CHECK_THAT(r.out, Contains("--device ") && !Contains("--backend") && !Contains("--devices"));
   }
 }
