@@ -38,7 +38,7 @@ struct Case {
   bool free_dynamics_inducing = false;
   // Replaces the model's back-constraints by an MLP (5 hidden units) on these latent
   // dimensions of the poses, so that free and constrained columns of X meet.
-  std::vector<int> mlp_dims;
+  std::vector<int> mlp_dims{};
 };
 
 // One configuration on every rank; returns the number of failed checks (on rank 0).
@@ -81,7 +81,10 @@ int check(const parallel::MpiWorld& world, const Case& c, const data::Dataset& d
     failures += ok ? 0 : 1;
   };
   std::string rows;
-  for (int r = 0; r < world.size(); ++r) rows += " " + std::to_string(split.row_starts[r + 1] - split.row_starts[r]);
+  for (int r = 0; r < world.size(); ++r) {
+    rows += ' ';  // appended apart: GCC 12's -Wrestrict misfires on " " + std::string at -O3
+    rows += std::to_string(split.row_starts[r + 1] - split.row_starts[r]);
+  }
   std::printf("%s: N = %ld over %d ranks, rows per rank:%s, %ld parameters\n", c.name.c_str(),
               static_cast<long>(m->Y().rows()), world.size(), rows.c_str(), static_cast<long>(m->num_params()));
   if (const auto* dynamics = m->find_term<model::GpdmPrior>()) {
