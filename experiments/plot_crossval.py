@@ -17,7 +17,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-COLOURS = {"authors": "tab:red", "per-frame": "tab:blue", "sequence": "tab:green"}
+# oracle-latent (crossval --oracle-latent) is a diagnostic, the error floor of the mapping.
+COLOURS = {"authors": "tab:red", "per-frame": "tab:blue", "sequence": "tab:green", "oracle-latent": "0.55"}
 
 
 def main(argv):

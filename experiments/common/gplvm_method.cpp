@@ -129,6 +129,45 @@ TrainedGplvm::TrainedGplvm(const data::MissingDataProtocol& p, const GplvmOption
   s_->posterior.options.iterations = o.reconstruction_iterations;
 }
 
+Reconstruction TrainedGplvm::oracle_latent(const data::MissingDataProtocol& p) const {
+  const infer::ModelPosterior& post = s_->posterior;
+  Reconstruction r;
+  r.method = "gplvm";
+  r.reconstruction = "oracle-latent";
+  r.latent_dim = s_->options.latent_dim;
+  r.inducing = s_->options.inducing;
+  r.seed = s_->options.seed;
+  r.train_seconds = s_->train_seconds;
+  const auto t0 = std::chrono::steady_clock::now();
+  // The mapping's mean at every training latent point, in raw units.
+  Eigen::MatrixXd mean;
+  Eigen::VectorXd var;
+  post.mapping->predict(s_->model->X(), mean, var);
+  const Eigen::MatrixXd raw = p.normalisation.undo(mean);
+  for (const auto& set : p.missing_sets) {
+    const std::vector<Index> cols(set.columns.begin(), set.columns.end());
+    Eigen::MatrixXd pred(p.missing_rows(), cols.size());
+    for (long t = 0; t < p.missing_rows(); ++t) {
+      // The training point whose predicted removed columns are nearest their true values.
+      double best = INFINITY;
+      for (Index n = 0; n < raw.rows(); ++n) {
+        double d = 0;
+        for (std::size_t j = 0; j < cols.size(); ++j) {
+          const double e = raw(n, cols[j]) - p.test.Y(p.missing_from + t, cols[j]);
+          d += e * e;
+        }
+        if (d < best) {
+          best = d;
+          for (std::size_t j = 0; j < cols.size(); ++j) pred(t, j) = raw(n, cols[j]);
+        }
+      }
+    }
+    r.predicted.push_back(pred);
+  }
+  r.reconstruct_seconds = seconds_since(t0);
+  return r;
+}
+
 std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataProtocol& p) const {
   const GplvmOptions& o = s_->options;
   if (p.normalisation.bias != s_->normalisation.bias || p.normalisation.scale != s_->normalisation.scale)
@@ -210,6 +249,7 @@ std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataPro
   if (o.authors) out.push_back(std::move(authors));
   if (o.per_frame) out.push_back(std::move(point));
   if (o.sequence) out.push_back(std::move(seq));
+  if (o.oracle_latent) out.push_back(oracle_latent(p));
   return out;
 }
 std::vector<Reconstruction> gplvm(const data::MissingDataProtocol& p, const GplvmOptions& o) {

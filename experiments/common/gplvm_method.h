@@ -32,6 +32,14 @@ struct GplvmOptions {
   // best inducing points, each optimised, the best optimum kept (beyond the paper; the rows
   // are labelled per-frame-kK and sequence-kK).
   int point_starts = 1;
+  // A diagnostic row, not a reconstruction (label "oracle-latent"): for each removed frame,
+  // the mapping's mean at the training latent point whose predicted removed columns are
+  // nearest their true values (raw units, which no procedure sees). It is the least error
+  // the mapping reaches on the training points, as nearest neighbour's is the training
+  // frames': at or above nearest neighbour's, the mapping cannot represent the held-out
+  // motion better than a copy; far below the procedures', finding the latent points from
+  // the present columns is what loses.
+  bool oracle_latent = false;
   long progress_every = 50;        // a progress line every this many evaluations (0: none)
   std::ostream* log = nullptr;     // where progress goes (none: quiet)
 };
@@ -47,6 +55,8 @@ class TrainedGplvm {
   // one the model was trained with (tclvm::Error otherwise).
   std::vector<Reconstruction> reconstruct(const data::MissingDataProtocol& p) const;
   double train_seconds() const;
+  // The oracle-latent diagnostic row (GplvmOptions::oracle_latent) of p's test trial.
+  Reconstruction oracle_latent(const data::MissingDataProtocol& p) const;
   long evaluations() const;  // L-BFGS evaluations of training
 
  private:
@@ -54,7 +64,8 @@ class TrainedGplvm {
   std::unique_ptr<State> s_;
 };
 
-// One Reconstruction per procedure asked for ("authors", "per-frame", "sequence"), method
+// One Reconstruction per procedure asked for ("authors", "per-frame", "sequence", then the
+// "oracle-latent" diagnostic when asked for), method
 // "gplvm", with latent_dim, inducing, seed and train_seconds set. The training set must
 // carry activity labels (the dynamics are per activity); the test trial's own label is
 // not used (choose_dynamics decides, and the choice is logged and kept in the rows).

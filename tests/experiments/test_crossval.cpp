@@ -79,3 +79,37 @@ TEST_CASE("crossval holds out each chosen trial, summarises walks and runs apart
   CHECK(bad.status != 0);
   CHECK_THAT(bad.text, Contains("no trial 99"));
 }
+
+TEST_CASE("crossval --oracle-latent adds the mapping's error floor per trial, and does not mix with rows without it",
+          "[crossval]") {
+  const fs::path out = test::temp_dir("crossval_oracle") / "cv";
+  const std::string args = "--trials 8 --iterations 15 --inducing 15 --reconstruction-iterations 15 --no-plots";
+  const Output r = crossval(args + " --oracle-latent", out);
+  INFO(r.text);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.text, Contains("oracle-latent ") && Contains("GP-LVM oracle-latent"));
+  std::ifstream f(out / "crossval.csv");
+  std::string line;
+  std::getline(f, line);
+  std::map<std::string, std::vector<std::string>> by;
+  while (std::getline(f, line)) {
+    const auto v = test::csv_fields(line);
+    REQUIRE(v.size() == 14);
+    by[v[4] == "nn" ? "nn" : v[8]] = v;
+  }
+  REQUIRE(by.count("oracle-latent"));
+  REQUIRE(by.count("per-frame"));
+  const auto& o = by["oracle-latent"];
+  CHECK(o[4] == "gplvm");
+  CHECK(o[9].empty());  // no dynamics: each frame's point is fitted alone
+  // Chosen by the removed columns' true values, its points predict them better than the
+  // per-frame procedure's, which saw only the present columns, unless that procedure found a
+  // latent point off the training points better still (not on this trial).
+  CHECK(std::stod(o[10]) > 0);
+  CHECK(std::stod(o[10]) <= std::stod(by["per-frame"][10]));
+  CHECK(std::stod(o[11]) <= std::stod(by["per-frame"][11]));
+  // The same folder without the flag (or a folder made without it with the flag) is refused.
+  const Output without = crossval(args, out);
+  CHECK(without.status != 0);
+  CHECK_THAT(without.text, Contains("gen_08.csv was made from other data or settings"));
+}
