@@ -127,6 +127,7 @@ TrainedGplvm::TrainedGplvm(const data::MissingDataProtocol& p, const GplvmOption
 
   s_->posterior = infer::model_posterior(m);
   s_->posterior.options.iterations = o.reconstruction_iterations;
+  if (o.training_starts) s_->posterior.candidates = m.X();
 }
 
 Reconstruction TrainedGplvm::oracle_latent(const data::MissingDataProtocol& p) const {
@@ -204,8 +205,9 @@ std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataPro
     r->seed = o.seed;
     r->train_seconds = s_->train_seconds;
   }
-  const std::string suffix = o.point_starts > 1 ? "-k" + std::to_string(o.point_starts) : "";
-  authors.reconstruction = infer::to_string(infer::Procedure::Authors);
+  const std::string starts = o.training_starts ? "-x" : "";
+  const std::string suffix = (o.point_starts > 1 ? "-k" + std::to_string(o.point_starts) : "") + starts;
+  authors.reconstruction = infer::to_string(infer::Procedure::Authors) + starts;
   point.reconstruction = infer::to_string(infer::Procedure::PerFrame) + suffix;
   seq.reconstruction = infer::to_string(infer::Procedure::Sequence) + suffix;
   if (o.authors || o.sequence) authors.dynamics = seq.dynamics = post.dynamics->activities[chosen];

@@ -40,6 +40,11 @@ struct GplvmOptions {
   // motion better than a copy; far below the procedures', finding the latent points from
   // the present columns is what loses.
   bool oracle_latent = false;
+  // Where every procedure's frames start (and choose_dynamics' too): false = the protocol's,
+  // the mapping's inducing inputs; true = every training latent point (beyond the paper: a
+  // start for each phase of each training trial; the rows are labelled authors-x,
+  // per-frame-x, sequence-x).
+  bool training_starts = false;
   long progress_every = 50;        // a progress line every this many evaluations (0: none)
   std::ostream* log = nullptr;     // where progress goes (none: quiet)
 };

@@ -15,7 +15,8 @@ std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
   po::options_description opts(
       "crossval: every trial held out in turn (the Table 1 task on each trial's last third)\n"
       "usage: crossval [--data DIR] [--trials all|N,N,...] [--latent-dim 3] [--inducing M] [--iterations K]\n"
-      "                [--reconstruction-iterations K] [--dynamics-fit K] [--oracle-latent] [--jobs N] [--out DIR]\n"
+      "                [--reconstruction-iterations K] [--dynamics-fit K] [--oracle-latent]\n"
+      "                [--training-starts] [--jobs N] [--out DIR]\n"
       "options");
   opts.add_options()("help,h", "print this help")
       ("data", po::value<std::string>(&f.data), "CMU subject-35 folder (default $TCLVM_DATA, else the embedded generated gait)")
@@ -31,6 +32,9 @@ std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
       ("oracle-latent", po::bool_switch(&g.oracle_latent),
        "also the diagnostic row oracle-latent: for each removed frame, the mapping's mean at the training latent point "
        "that predicts the removed columns' true values best (the mapping's error floor there; not a reconstruction)")
+      ("training-starts", po::bool_switch(&g.training_starts),
+       "start every frame at the best of all training latent points instead of the inducing inputs (the protocol's); "
+       "rows labelled authors-x, per-frame-x, sequence-x")
       ("device", po::value<std::string>(&g.device)->default_value(""),
        (std::string(compute::kDeviceFlagHelp) + "; the same for every worker").c_str())
       ("jobs", po::value<int>(&f.jobs)->default_value(1), "trials trained at the same time (worker processes)")

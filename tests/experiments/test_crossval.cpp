@@ -113,3 +113,16 @@ TEST_CASE("crossval --oracle-latent adds the mapping's error floor per trial, an
   CHECK(without.status != 0);
   CHECK_THAT(without.text, Contains("gen_08.csv was made from other data or settings"));
 }
+
+TEST_CASE("crossval --training-starts labels its rows and does not mix with the protocol's starts", "[crossval]") {
+  const fs::path out = test::temp_dir("crossval_starts") / "cv";
+  const std::string args = "--trials 8 --iterations 15 --inducing 15 --reconstruction-iterations 15 --no-plots";
+  const Output r = crossval(args + " --training-starts", out);
+  INFO(r.text);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.text, Contains("GP-LVM authors-x") && Contains("GP-LVM per-frame-x") && Contains("GP-LVM sequence-x"));
+  CHECK_THAT(r.text, !Contains("GP-LVM authors "));
+  const Output protocol = crossval(args, out);
+  CHECK(protocol.status != 0);
+  CHECK_THAT(protocol.text, Contains("gen_08.csv was made from other data or settings"));
+}
