@@ -17,7 +17,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-# oracle-latent (crossval --oracle-latent) is a diagnostic, the error floor of the mapping;
+# oracle-latent (crossval --diagnostics) is a diagnostic, the error floor of the mapping;
 # NAME-x (--training-starts) is NAME started from the training latent points.
 COLOURS = {"authors": "tab:red", "per-frame": "tab:blue", "sequence": "tab:green", "oracle-latent": "0.55"}
 
@@ -28,7 +28,7 @@ def main(argv):
     with open(argv[1]) as f:
         rows = list(csv.DictReader(f))
     nn = {r["test_sequence"]: r for r in rows if r["method"] == "nn"}
-    methods = sorted({r["reconstruction"] for r in rows if r["method"] != "nn"})
+    methods = sorted({r["reconstruction"] for r in rows if r["method"] == "gplvm"})
     if not nn or not methods:
         sys.exit(f"{argv[1]}: no nearest-neighbour and GP-LVM rows")
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.8))
@@ -37,7 +37,7 @@ def main(argv):
         for m in methods:
             for act, marker in (("walk", "o"), ("run", "^")):
                 pts = [(float(nn[r["test_sequence"]][col]), float(r[col])) for r in rows
-                       if r["reconstruction"] == m and r["activity"] == act and r["test_sequence"] in nn]
+                       if r["method"] == "gplvm" and r["reconstruction"] == m and r["activity"] == act and r["test_sequence"] in nn]
                 if not pts:
                     continue
                 x, y = zip(*pts)

@@ -32,7 +32,7 @@ struct GplvmOptions {
   // best inducing points, each optimised, the best optimum kept (beyond the paper; the rows
   // are labelled per-frame-kK and sequence-kK).
   int point_starts = 1;
-  // A diagnostic row, not a reconstruction (label "oracle-latent"): for each removed frame,
+  // crossval --diagnostics. A diagnostic row, not a reconstruction (label "oracle-latent"): for each removed frame,
   // the mapping's mean at the training latent point whose predicted removed columns are
   // nearest their true values (raw units, which no procedure sees). It is the least error
   // the mapping reaches on the training points, as nearest neighbour's is the training

@@ -7,19 +7,23 @@
 
 namespace tclvm::experiments {
 
-Reconstruction nearest_neighbour(const data::MissingDataProtocol& p) {
+namespace {
+// Nearest neighbour with each present column's difference multiplied by weight(column).
+Reconstruction weighted_nearest_neighbour(const data::MissingDataProtocol& p, const std::string& method,
+                                          const Eigen::RowVectorXd& weight) {
   const data::Sequences train = p.training.concatenate();
   Reconstruction r;
-  r.method = "nn";
+  r.method = method;
   for (const auto& set : p.missing_sets) {
     const std::vector<int> present = p.present_columns(set);
     // Present columns of every training frame, gathered once per set.
     Eigen::MatrixXd X(train.Y.rows(), present.size());
-    for (std::size_t j = 0; j < present.size(); ++j) X.col(j) = train.Y.col(present[j]);
+    for (std::size_t j = 0; j < present.size(); ++j) X.col(j) = train.Y.col(present[j]) * weight(present[j]);
     Eigen::MatrixXd predicted(p.missing_rows(), set.columns.size());
     for (long row = 0; row < p.missing_rows(); ++row) {
       Eigen::RowVectorXd y(present.size());
-      for (std::size_t j = 0; j < present.size(); ++j) y(j) = p.test.Y(p.missing_from + row, present[j]);
+      for (std::size_t j = 0; j < present.size(); ++j)
+        y(j) = p.test.Y(p.missing_from + row, present[j]) * weight(present[j]);
       Eigen::Index best = 0;
       double best_d = std::numeric_limits<double>::infinity();
       for (Eigen::Index i = 0; i < X.rows(); ++i) {
@@ -34,6 +38,15 @@ Reconstruction nearest_neighbour(const data::MissingDataProtocol& p) {
     r.predicted.push_back(std::move(predicted));
   }
   return r;
+}
+}  // namespace
+
+Reconstruction nearest_neighbour(const data::MissingDataProtocol& p) {
+  return weighted_nearest_neighbour(p, "nn", Eigen::RowVectorXd::Ones(p.test.Y.cols()));
+}
+
+Reconstruction nearest_neighbour_normalised(const data::MissingDataProtocol& p) {
+  return weighted_nearest_neighbour(p, "nn-normalised", p.normalisation.scale);
 }
 
 std::vector<double> score(const data::MissingDataProtocol& p, const Reconstruction& r) {

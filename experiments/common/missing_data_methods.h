@@ -28,6 +28,10 @@ struct Reconstruction {
 // present columns (raw, un-normalised units) gives the removed columns. Ties go to the
 // earliest training frame.
 Reconstruction nearest_neighbour(const data::MissingDataProtocol& p);
+// A diagnostic beside it (method "nn-normalised"): the same, with the distance measured in
+// the normalised units the GP-LVM's likelihood weighs the present columns by (every column
+// at unit variance), so that how much that weighting alone costs can be seen.
+Reconstruction nearest_neighbour_normalised(const data::MissingDataProtocol& p);
 
 // RMS errors in degrees, one per missing set (metrics.h).
 std::vector<double> score(const data::MissingDataProtocol& p, const Reconstruction& r);

@@ -15,7 +15,7 @@ std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
   po::options_description opts(
       "crossval: every trial held out in turn (the Table 1 task on each trial's last third)\n"
       "usage: crossval [--data DIR] [--trials all|N,N,...] [--latent-dim 3] [--inducing M] [--iterations K]\n"
-      "                [--reconstruction-iterations K] [--dynamics-fit K] [--oracle-latent]\n"
+      "                [--reconstruction-iterations K] [--dynamics-fit K] [--diagnostics]\n"
       "                [--training-starts] [--jobs N] [--out DIR]\n"
       "options");
   opts.add_options()("help,h", "print this help")
@@ -29,9 +29,10 @@ std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
        "L-BFGS evaluations of each reconstruction")
       ("dynamics-fit", po::value<long>(&g.dynamics_fit)->default_value(g.dynamics_fit),
        "after training, evaluations of the dynamics hyperparameters' fit with X held (0: none)")
-      ("oracle-latent", po::bool_switch(&g.oracle_latent),
-       "also the diagnostic row oracle-latent: for each removed frame, the mapping's mean at the training latent point "
-       "that predicts the removed columns' true values best (the mapping's error floor there; not a reconstruction)")
+      ("diagnostics", po::bool_switch(&g.oracle_latent),
+       "also two diagnostic rows per trial (not reconstructions): oracle-latent, the mapping's mean at the training "
+       "latent point that predicts the removed columns' true values best (its error floor there), and nn-normalised, "
+       "nearest neighbour by distances in the normalised units the model's likelihood weighs the columns by")
       ("training-starts", po::bool_switch(&g.training_starts),
        "start every frame at the best of all training latent points instead of the inducing inputs (the protocol's); "
        "rows labelled authors-x, per-frame-x, sequence-x")

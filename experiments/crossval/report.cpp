@@ -35,7 +35,7 @@ ByMethod by_method(const std::vector<std::vector<std::string>>& rows, const std:
   ByMethod by;
   for (const auto& r : rows) {
     if (!activity.empty() && r[2] != activity) continue;
-    const std::string m = r[4] == "nn" ? "nearest neighbour" : "GP-LVM " + r[8];
+    const std::string m = r[4] == "nn" ? "nearest neighbour" : r[4] == "gplvm" ? "GP-LVM " + r[8] : r[4];
     if (!by.errors.count(m)) by.order.push_back(m);
     by.errors[m].push_back({std::stod(r[10]), std::stod(r[11]), nn_leg[r[1]], nn_body[r[1]]});
   }

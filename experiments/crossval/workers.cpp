@@ -35,6 +35,7 @@ void run_trial(const data::MissingDataProtocol& p, const std::string& source, co
                const fs::path& file) {
   std::vector<experiments::Reconstruction> rs;
   rs.push_back(experiments::nearest_neighbour(p));
+  if (g.oracle_latent) rs.push_back(experiments::nearest_neighbour_normalised(p));  // --diagnostics
   for (auto& r : experiments::gplvm(p, g)) rs.push_back(std::move(r));
   const fs::path tmp = file.string() + ".tmp";
   fs::remove(tmp);
@@ -76,7 +77,7 @@ void report_trial(const Plan& plan, std::size_t k, bool ok, std::size_t finished
   }
   std::printf("[%zu/%zu] %-6s %-4s", finished, total, t.name.c_str(), t.activity.c_str());
   for (const auto& r : read_rows(plan.trial_file(k)))
-    std::printf("  %s%s%s %.2f/%.2f", r[4] == "nn" ? "nn" : r[8].c_str(), r[9].empty() ? "" : "@", r[9].c_str(),
+    std::printf("  %s%s%s %.2f/%.2f", r[4] != "gplvm" ? r[4].c_str() : r[8].c_str(), r[9].empty() ? "" : "@", r[9].c_str(),
                 std::stod(r[10]), std::stod(r[11]));
   std::printf("  (leg/body)  elapsed %.0f s  ETA %.0f s\n", elapsed, eta);
   std::fflush(stdout);

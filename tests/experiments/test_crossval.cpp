@@ -80,14 +80,14 @@ TEST_CASE("crossval holds out each chosen trial, summarises walks and runs apart
   CHECK_THAT(bad.text, Contains("no trial 99"));
 }
 
-TEST_CASE("crossval --oracle-latent adds the mapping's error floor per trial, and does not mix with rows without it",
+TEST_CASE("crossval --diagnostics adds the mapping's error floor and normalised nearest neighbour per trial, unmixed",
           "[crossval]") {
   const fs::path out = test::temp_dir("crossval_oracle") / "cv";
   const std::string args = "--trials 8 --iterations 15 --inducing 15 --reconstruction-iterations 15 --no-plots";
-  const Output r = crossval(args + " --oracle-latent", out);
+  const Output r = crossval(args + " --diagnostics", out);
   INFO(r.text);
   REQUIRE(r.status == 0);
-  CHECK_THAT(r.text, Contains("oracle-latent ") && Contains("GP-LVM oracle-latent"));
+  CHECK_THAT(r.text, Contains("oracle-latent ") && Contains("GP-LVM oracle-latent") && Contains("nn-normalised "));
   std::ifstream f(out / "crossval.csv");
   std::string line;
   std::getline(f, line);
@@ -95,8 +95,11 @@ TEST_CASE("crossval --oracle-latent adds the mapping's error floor per trial, an
   while (std::getline(f, line)) {
     const auto v = test::csv_fields(line);
     REQUIRE(v.size() == 14);
-    by[v[4] == "nn" ? "nn" : v[8]] = v;
+    by[v[4] == "gplvm" ? v[8] : v[4]] = v;
   }
+  REQUIRE(by.count("nn-normalised"));
+  CHECK(by["nn-normalised"][8].empty());
+  CHECK(std::stod(by["nn-normalised"][10]) > 0);
   REQUIRE(by.count("oracle-latent"));
   REQUIRE(by.count("per-frame"));
   const auto& o = by["oracle-latent"];
