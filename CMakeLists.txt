@@ -33,6 +33,20 @@ endif()
 # and line tables (-g1, far cheaper than -g) let each frame of a report name file and line.
 if(TCLVM_SANITIZE)
   add_compile_options(-O1 -g1)
+  # An interpreter that is not instrumented (python3 running the extension: python/ and
+  # the README's Python commands in tests/readme) needs the ASan runtime first (LD_PRELOAD),
+  # and libstdc++ with it: the interpreter does not link libstdc++, so when ASan starts it
+  # finds no __cxa_throw to intercept, and the first C++ exception the extension threw
+  # (every refused input) aborted with "CHECK failed ... real___cxa_throw". Python frees
+  # little at exit by design, so such processes run with leaks unchecked.
+  set(preload "")
+  foreach(lib asan stdc++)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=lib${lib}.so
+                    OUTPUT_VARIABLE runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND preload "${runtime}")
+  endforeach()
+  list(JOIN preload ":" preload)
+  set(TCLVM_SANITIZED_PYTHON_ENV "LD_PRELOAD=${preload}" "ASAN_OPTIONS=detect_leaks=0")
 endif()
 if(TCLVM_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

@@ -50,21 +50,9 @@ if(TCLVM_TESTS)
   file(GLOB python_tests CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/tests/python/test_*.py")
   set(python_test_env "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" "TCLVM_BINARY=$<TARGET_FILE:tclvm>"
       "TCLVM_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "TCLVM_DEVICE=cpu" "XDG_CACHE_HOME=${PROJECT_BINARY_DIR}/test-cache")
-  if(TCLVM_SANITIZE)
-    # The interpreter is not instrumented, so the ASan runtime must come first for the
-    # instrumented extension to load (LD_PRELOAD); Python frees little at exit by design,
-    # so leaks are not checked in these processes (memory errors and UB still are).
-    # libstdc++ is preloaded too: the interpreter does not link it, so when ASan starts it
-    # finds no __cxa_throw to intercept, and the first C++ exception the extension threw
-    # (every refused input) aborted the test with "CHECK failed ... real___cxa_throw".
-    foreach(lib asan stdc++)
-      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=lib${lib}.so
-                      OUTPUT_VARIABLE runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
-      list(APPEND preload "${runtime}")
-    endforeach()
-    list(JOIN preload ":" preload)
-    list(APPEND python_test_env "LD_PRELOAD=${preload}" "ASAN_OPTIONS=detect_leaks=0")
-  endif()
+  # A sanitized build's interpreter needs the ASan runtime preloaded (CMakeLists.txt);
+  # memory errors and UB are still checked, leaks not.
+  list(APPEND python_test_env ${TCLVM_SANITIZED_PYTHON_ENV})
   foreach(t IN LISTS python_tests)
     get_filename_component(name "${t}" NAME_WE)
     add_test(NAME python_${name}

@@ -116,3 +116,7 @@ add_test(NAME readme_commands
          COMMAND ${readme_python} "${CMAKE_CURRENT_SOURCE_DIR}/readme/check_commands.py"
                  "${PROJECT_SOURCE_DIR}/README.md" "${PROJECT_BINARY_DIR}")
 set_tests_properties(readme_commands PROPERTIES TIMEOUT 300)
+if(TCLVM_SANITIZE)
+  # The README's Python commands import the instrumented extension (CMakeLists.txt says why).
+  set_tests_properties(readme_commands PROPERTIES ENVIRONMENT "${TCLVM_SANITIZED_PYTHON_ENV}")
+endif()
