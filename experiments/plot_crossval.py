@@ -18,7 +18,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 # oracle-latent (crossval --diagnostics) is a diagnostic, the error floor of the mapping;
-# NAME-x (--training-starts) is NAME started from the training latent points.
+# NAME-x (--training-starts) is NAME started from the training latent points, NAME-w
+# (--metric-weights) NAME with the metric's column weights.
 COLOURS = {"authors": "tab:red", "per-frame": "tab:blue", "sequence": "tab:green", "oracle-latent": "0.55"}
 
 
@@ -42,7 +43,7 @@ def main(argv):
                     continue
                 x, y = zip(*pts)
                 hi = max(hi, max(x), max(y))
-                ax.scatter(x, y, marker=marker, color=COLOURS.get(m[:-2] if m.endswith("-x") else m, "k"), alpha=0.75, label=f"{m} ({act}s)")
+                ax.scatter(x, y, marker=marker, color=COLOURS.get(m.split("-x")[0].split("-w")[0], "k"), alpha=0.75, label=f"{m} ({act}s)")
         ax.plot([0, hi * 1.05], [0, hi * 1.05], color="0.5", lw=1)
         ax.set_xlabel("nearest neighbour RMS error (deg)")
         ax.set_ylabel("GP-LVM RMS error (deg)")

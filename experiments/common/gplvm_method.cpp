@@ -173,10 +173,17 @@ std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataPro
   const GplvmOptions& o = s_->options;
   if (p.normalisation.bias != s_->normalisation.bias || p.normalisation.scale != s_->normalisation.scale)
     throw Error("gplvm: the protocol's normalisation differs from the one the model was trained with");
-  const Eigen::MatrixXd Yt = p.normalisation.apply(p.test.Y);
-  const Index T = Yt.rows(), D = Yt.cols();
+  const Index T = p.test.Y.rows(), D = p.test.Y.cols();
   const infer::ModelPosterior& post = s_->posterior;
-  const infer::Predictive& mapping = *post.mapping;
+  // --metric-weights: each column's residual weighed as the metric weighs it (in raw units,
+  // y / scale), the weights scaled to a mean of 1. The mapping's mean and the test rows are
+  // scaled by c = (1 / scale) / rms(1 / scale), and the predictions scaled back (take).
+  Eigen::RowVectorXd c = Eigen::RowVectorXd::Ones(D);
+  if (o.metric_weights) c = p.normalisation.scale.cwiseInverse(), c /= std::sqrt(c.squaredNorm() / D);
+  const std::optional<infer::Predictive> weighted =
+      o.metric_weights ? std::optional<infer::Predictive>(post.mapping->with_output_scales(c)) : std::nullopt;
+  const infer::Predictive& mapping = weighted ? *weighted : *post.mapping;
+  const Eigen::MatrixXd Yt = p.normalisation.apply(p.test.Y) * c.asDiagonal();
   // Every activity's dynamics; the one that explains the complete frames best is used.
   std::size_t chosen = 0;
   if (o.authors || o.sequence) {
@@ -205,7 +212,7 @@ std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataPro
     r->seed = o.seed;
     r->train_seconds = s_->train_seconds;
   }
-  const std::string starts = o.training_starts ? "-x" : "";
+  const std::string starts = std::string(o.training_starts ? "-x" : "") + (o.metric_weights ? "-w" : "");
   const std::string suffix = (o.point_starts > 1 ? "-k" + std::to_string(o.point_starts) : "") + starts;
   authors.reconstruction = infer::to_string(infer::Procedure::Authors) + starts;
   point.reconstruction = infer::to_string(infer::Procedure::PerFrame) + suffix;
@@ -221,7 +228,8 @@ std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataPro
       Eigen::MatrixXd pred(p.missing_rows(), cols.size());
       for (long r = 0; r < p.missing_rows(); ++r)
         for (std::size_t j = 0; j < cols.size(); ++j)
-          pred(r, j) = Yhat(p.missing_from + r, cols[j]) / p.normalisation.scale(cols[j]) + p.normalisation.bias(cols[j]);
+          pred(r, j) = Yhat(p.missing_from + r, cols[j]) / c(cols[j]) / p.normalisation.scale(cols[j]) +
+                       p.normalisation.bias(cols[j]);
       return pred;
     };
     if (o.authors) {

@@ -45,6 +45,10 @@ struct GplvmOptions {
   // start for each phase of each training trial; the rows are labelled authors-x,
   // per-frame-x, sequence-x).
   bool training_starts = false;
+  // Every procedure's likelihood weighs each column's residual as the RMS metric (and
+  // nearest neighbour) do, in raw units, instead of in the normalised units the model was
+  // trained in (beyond the paper; rows labelled authors-w, per-frame-w, sequence-w).
+  bool metric_weights = false;
   long progress_every = 50;        // a progress line every this many evaluations (0: none)
   std::ostream* log = nullptr;     // where progress goes (none: quiet)
 };

@@ -69,13 +69,16 @@ std::vector<std::size_t> trials_to_run(const Plan& plan, const Flags& f) {
       continue;
     }
     const auto rows = read_rows(file);
-    const auto has = [&](const char* label) {
+    // The authors' rows' label says which starts and weights made them (gplvm_method.cpp).
+    const std::string authors_label =
+        std::string("authors") + (g.training_starts ? "-x" : "") + (g.metric_weights ? "-w" : "");
+    const auto has = [&](const std::string& label) {
       return std::any_of(rows.begin(), rows.end(), [&](const auto& r) { return r.size() > 8 && r[8] == label; });
     };
     if (rows.empty() || rows[0].size() != kHeader.size() || rows[0][0] != plan.source ||
         rows[0][5] != std::to_string(g.latent_dim) || rows[0][6] != std::to_string(g.inducing) ||
         rows[0][7] != std::to_string(g.iterations) || rows[0][13] != std::to_string(g.dynamics_fit) ||
-        has("oracle-latent") != g.oracle_latent || has("authors-x") != g.training_starts)
+        has("oracle-latent") != g.oracle_latent || !has(authors_label))
       throw Error(file.string() + " was made from other data or settings: choose another --out");
   }
   std::cout << plan.chosen.size() - todo.size() << " trial(s) already done, " << todo.size() << " to run\n"

@@ -36,6 +36,16 @@ Predictive::Predictive(const covariance::Covariance& kernel, PredictiveState sta
 
 Predictive::Predictive(const Predictive& o) : Predictive(*o.kernel_, o.state_) {}
 
+Predictive Predictive::with_output_scales(const Eigen::RowVectorXd& c) const {
+  if (c.size() != output_dim())
+    throw Error("predictive: " + std::to_string(c.size()) + " output scales for " + std::to_string(output_dim()) +
+                " outputs");
+  if (!c.allFinite()) throw Error("predictive: an output scale is not finite");
+  PredictiveState s = state_;
+  s.weights = s.weights * c.asDiagonal();
+  return Predictive(*kernel_, std::move(s));
+}
+
 void Predictive::check_points(const Eigen::MatrixXd& Xs) const {
   if (Xs.cols() != latent_dim())
     throw Error("Predictive: points have " + std::to_string(Xs.cols()) + " columns, the latent space has " +

@@ -42,6 +42,10 @@ class Predictive {
                                  const Eigen::MatrixXd& dcovariance) const;
 
   const PredictiveState& state() const { return state_; }
+  // The same posterior with output column j's mean multiplied by c(j) (the variance is
+  // shared by the columns and unchanged): with the observations scaled alike, a likelihood
+  // that weighs column j's residual by c(j)^2.
+  Predictive with_output_scales(const Eigen::RowVectorXd& c) const;
 
  private:
   std::unique_ptr<covariance::Covariance> kernel_;

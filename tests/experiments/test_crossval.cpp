@@ -129,3 +129,35 @@ TEST_CASE("crossval --training-starts labels its rows and does not mix with the 
   CHECK(protocol.status != 0);
   CHECK_THAT(protocol.text, Contains("gen_08.csv was made from other data or settings"));
 }
+
+TEST_CASE("crossval --metric-weights labels its rows, and keeps them apart from the model's weighting", "[crossval]") {
+  const fs::path out = test::temp_dir("crossval_weights") / "cv";
+  const std::string args = "--trials 8 --iterations 15 --inducing 15 --reconstruction-iterations 15 --no-plots";
+  const Output r = crossval(args + " --metric-weights", out);
+  INFO(r.text);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.text, Contains("GP-LVM authors-w") && Contains("GP-LVM per-frame-w") && Contains("GP-LVM sequence-w"));
+  // Both variants together are one more label, and a folder of one is not resumed as the other.
+  const Output both = crossval(args + " --metric-weights --training-starts", out);
+  CHECK(both.status != 0);
+  CHECK_THAT(both.text, Contains("gen_08.csv was made from other data or settings"));
+  const fs::path plain_out = test::temp_dir("crossval_weights_plain") / "cv";
+  const Output plain = crossval(args, plain_out);
+  REQUIRE(plain.status == 0);
+  CHECK_THAT(plain.text, Contains("GP-LVM authors ") && !Contains("authors-w"));
+  // The weights change what the procedures find (the generated gait's columns differ in scale).
+  const auto authors_leg = [](const fs::path& csv, const std::string& label) {
+    std::ifstream f(csv);
+    std::string line;
+    while (std::getline(f, line)) {
+      const auto v = test::csv_fields(line);
+      if (v.size() == 14 && v[8] == label) return std::stod(v[10]);
+    }
+    return -1.0;
+  };
+  const double weighted = authors_leg(out / "crossval.csv", "authors-w");
+  const double model = authors_leg(plain_out / "crossval.csv", "authors");
+  CHECK(weighted > 0);
+  CHECK(model > 0);
+  CHECK(weighted != model);
+}

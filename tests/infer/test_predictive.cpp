@@ -111,3 +111,26 @@ TEST_CASE("a copied predictive predicts as the original after the original is go
   CHECK(copy.gradient(Xs, dmean, dvar) == grad0);
   CHECK(copy.state().Q == random_state(6, 2, 3).Q);
 }
+
+TEST_CASE("a predictive with output scales multiplies each mean column and keeps the variance", "[infer][predictive]") {
+  covariance::Rbf k(2, 0.7, 1.3);
+  const Predictive p(k, random_state(6, 2, 3));
+  const Eigen::RowVectorXd c = (Eigen::RowVectorXd(3) << 2.0, 0.5, -1.5).finished();
+  const Predictive scaled = p.with_output_scales(c);
+  const Eigen::MatrixXd Xs = random_matrix(4, 2, 4);
+  Eigen::MatrixXd mean, mean_c, cov, cov_c;
+  Eigen::VectorXd var, var_c;
+  p.predict(Xs, mean, var);
+  scaled.predict(Xs, mean_c, var_c);
+  CHECK((mean_c - mean * c.asDiagonal()).norm() < 1e-12 * mean.norm());
+  CHECK((var_c - var).norm() < 1e-14 * var.norm());
+  p.predict_joint(Xs, mean, cov);
+  scaled.predict_joint(Xs, mean_c, cov_c);
+  CHECK((cov_c - cov).norm() < 1e-14 * cov.norm());
+  // The gradient of a loss of the scaled mean is the original's with dmean scaled alike.
+  const Eigen::MatrixXd dmean = random_matrix(4, 3, 5);
+  const Eigen::VectorXd dvar = random_matrix(4, 1, 6);
+  CHECK((scaled.gradient(Xs, dmean, dvar) - p.gradient(Xs, dmean * c.asDiagonal(), dvar)).norm() < 1e-10);
+  CHECK_THROWS_WITH(p.with_output_scales(Eigen::RowVectorXd::Ones(2)), "predictive: 2 output scales for 3 outputs");
+  CHECK_THROWS_WITH(p.with_output_scales(Eigen::RowVectorXd::Constant(3, NAN)), "predictive: an output scale is not finite");
+}
