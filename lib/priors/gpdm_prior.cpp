@@ -38,7 +38,7 @@ void set_named(GpMapping& gp, const std::string& name, double value) {
 
 GpdmPrior::GpdmPrior(compute::Backend& backend, const DynamicsConfig& config,
                      std::vector<Sequence> sequences, const Eigen::MatrixXd& X)
-    : backend_(backend), config_(config), sequences_(std::move(sequences)) {
+    : config_(config), sequences_(std::move(sequences)) {
   if (!(config.start_variance > 0))
     throw Error("dynamics: start variance must be > 0, got " + std::to_string(config.start_variance));
   for (const auto& s : sequences_)

@@ -96,7 +96,6 @@ class GpdmPrior final : public ObjectiveTerm {
   const Activity& find(const std::string& activity) const;
   void gather(const Activity& a, const Eigen::MatrixXd& X, Eigen::MatrixXd& Xin, Eigen::MatrixXd& Xout) const;
 
-  compute::Backend& backend_;
   DynamicsConfig config_;
   std::vector<Sequence> sequences_;
   std::vector<Activity> activities_;
