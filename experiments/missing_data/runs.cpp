@@ -50,6 +50,7 @@ experiments::GplvmOptions gplvm_options(const Flags& f, int q, int k) {
   o.sequence = f.procedures.count(infer::Procedure::Sequence) > 0;
   o.reconstruction_iterations = f.reconstruction_iterations;
   o.point_starts = f.point_starts;
+  o.metric_weights = f.metric_weights;
   o.log = &std::cout;
   return o;
 }

@@ -177,3 +177,29 @@ TEST_CASE("gplvm: bad requests are errors naming what is wrong", "[missing_data]
   o.per_frame = false;
   CHECK_THROWS_WITH(experiments::gplvm(early, o), Contains("1 complete frame"));
 }
+
+TEST_CASE("missing_data --metric-weights: the reconstructions weigh the columns as the metric, rows labelled -w",
+          "[missing_data][gplvm]") {
+  const fs::path out = test::temp_dir("md-gplvm-w");
+  const fs::path log = out / "log.txt";
+  const std::string cmd = "env -u TCLVM_DATA '" + driver().string() +
+                          "' --method gplvm --latent-dims 3 --inducing 20 --iterations 60 --reconstruction-iterations 50"
+                          " --metric-weights --device cpu --no-plots --out '" + out.string() + "' > '" + log.string() +
+                          "' 2>&1";
+  const int rc = std::system(cmd.c_str());
+  const std::string output = read_all(log);
+  INFO(output);
+  REQUIRE(WIFEXITED(rc));
+  REQUIRE(WEXITSTATUS(rc) == 0);
+  const auto csv = lines(read_all(out / "missing_data.csv"));
+  REQUIRE(csv.size() == 4);  // header, authors-w, per-frame-w, sequence-w
+  const auto baseline = training_mean_rms(data::generated_missing_data());
+  const char* procedure[] = {"authors-w", "per-frame-w", "sequence-w"};
+  for (int i = 1; i <= 3; ++i) {
+    const auto f = fields(csv[i]);
+    REQUIRE(f.size() == 12);
+    CHECK(f[6] == procedure[i - 1]);
+    CHECK(std::stod(f[9]) < baseline[0]);
+    CHECK(std::stod(f[10]) < baseline[1]);
+  }
+}
