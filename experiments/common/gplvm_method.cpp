@@ -212,9 +212,11 @@ std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataPro
     r->seed = o.seed;
     r->train_seconds = s_->train_seconds;
   }
-  const std::string starts = std::string(o.training_starts ? "-x" : "") + (o.metric_weights ? "-w" : "");
-  const std::string suffix = (o.point_starts > 1 ? "-k" + std::to_string(o.point_starts) : "") + starts;
-  authors.reconstruction = infer::to_string(infer::Procedure::Authors) + starts;
+  // The label says which variants beyond the paper made a row: -x (training starts), -w
+  // (the metric's weights); -kK (K per-frame starts) on the per-frame-based rows only.
+  const std::string variant = std::string(o.training_starts ? "-x" : "") + (o.metric_weights ? "-w" : "");
+  const std::string suffix = (o.point_starts > 1 ? "-k" + std::to_string(o.point_starts) : "") + variant;
+  authors.reconstruction = infer::to_string(infer::Procedure::Authors) + variant;
   point.reconstruction = infer::to_string(infer::Procedure::PerFrame) + suffix;
   seq.reconstruction = infer::to_string(infer::Procedure::Sequence) + suffix;
   if (o.authors || o.sequence) authors.dynamics = seq.dynamics = post.dynamics->activities[chosen];
