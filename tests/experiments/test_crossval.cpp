@@ -33,6 +33,15 @@ Output crossval(const std::string& args, const fs::path& out) {
   s << in.rdbuf();
   return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, s.str()};
 }
+// One generated trial, quickly: what the variant tests below run.
+const std::string kOneTrial = "--trials 8 --iterations 15 --inducing 15 --reconstruction-iterations 15 --no-plots";
+
+// A folder made with other settings is not resumed with these.
+void check_not_resumed(const std::string& args, const fs::path& out) {
+  const Output o = crossval(args, out);
+  CHECK(o.status != 0);
+  CHECK_THAT(o.text, Contains("gen_08.csv was made from other data or settings"));
+}
 }  // namespace
 
 TEST_CASE("crossval holds out each chosen trial, summarises walks and runs apart and resumes", "[crossval]") {
@@ -83,7 +92,7 @@ TEST_CASE("crossval holds out each chosen trial, summarises walks and runs apart
 TEST_CASE("crossval --diagnostics adds the mapping's error floor and normalised nearest neighbour per trial, unmixed",
           "[crossval]") {
   const fs::path out = test::temp_dir("crossval_oracle") / "cv";
-  const std::string args = "--trials 8 --iterations 15 --inducing 15 --reconstruction-iterations 15 --no-plots";
+  const std::string& args = kOneTrial;
   const Output r = crossval(args + " --diagnostics", out);
   INFO(r.text);
   REQUIRE(r.status == 0);
@@ -112,35 +121,29 @@ TEST_CASE("crossval --diagnostics adds the mapping's error floor and normalised 
   CHECK(std::stod(o[10]) <= std::stod(by["per-frame"][10]));
   CHECK(std::stod(o[11]) <= std::stod(by["per-frame"][11]));
   // The same folder without the flag (or a folder made without it with the flag) is refused.
-  const Output without = crossval(args, out);
-  CHECK(without.status != 0);
-  CHECK_THAT(without.text, Contains("gen_08.csv was made from other data or settings"));
+  check_not_resumed(args, out);
 }
 
 TEST_CASE("crossval --training-starts labels its rows and does not mix with the protocol's starts", "[crossval]") {
   const fs::path out = test::temp_dir("crossval_starts") / "cv";
-  const std::string args = "--trials 8 --iterations 15 --inducing 15 --reconstruction-iterations 15 --no-plots";
+  const std::string& args = kOneTrial;
   const Output r = crossval(args + " --training-starts", out);
   INFO(r.text);
   REQUIRE(r.status == 0);
   CHECK_THAT(r.text, Contains("GP-LVM authors-x") && Contains("GP-LVM per-frame-x") && Contains("GP-LVM sequence-x"));
   CHECK_THAT(r.text, !Contains("GP-LVM authors "));
-  const Output protocol = crossval(args, out);
-  CHECK(protocol.status != 0);
-  CHECK_THAT(protocol.text, Contains("gen_08.csv was made from other data or settings"));
+  check_not_resumed(args, out);
 }
 
 TEST_CASE("crossval --metric-weights labels its rows, and keeps them apart from the model's weighting", "[crossval]") {
   const fs::path out = test::temp_dir("crossval_weights") / "cv";
-  const std::string args = "--trials 8 --iterations 15 --inducing 15 --reconstruction-iterations 15 --no-plots";
+  const std::string& args = kOneTrial;
   const Output r = crossval(args + " --metric-weights", out);
   INFO(r.text);
   REQUIRE(r.status == 0);
   CHECK_THAT(r.text, Contains("GP-LVM authors-w") && Contains("GP-LVM per-frame-w") && Contains("GP-LVM sequence-w"));
   // Both variants together are one more label, and a folder of one is not resumed as the other.
-  const Output both = crossval(args + " --metric-weights --training-starts", out);
-  CHECK(both.status != 0);
-  CHECK_THAT(both.text, Contains("gen_08.csv was made from other data or settings"));
+  check_not_resumed(args + " --metric-weights --training-starts", out);
   const fs::path plain_out = test::temp_dir("crossval_weights_plain") / "cv";
   const Output plain = crossval(args, plain_out);
   REQUIRE(plain.status == 0);
