@@ -33,6 +33,9 @@ std::optional<int> parse_train_flags(const Args& args, TrainFlags& f) {
       ("no-hyperprior", po::bool_switch(&cfg.no_hyperprior), "drop the eq. 5 prior on the hyperparameters (mapping and dynamics)")
       ("no-latent-prior", po::bool_switch(&cfg.no_latent_prior),
        "drop the N(0, I) prior on the latent points (with --no-hyperprior and dynamics: the authors' objective)")
+      ("learn-scales", po::bool_switch(&cfg.learn_scales),
+       "learn one scale per output column (GPmat's learnScales): a column the latent space explains poorly gets a "
+       "larger variance and weighs less, in training and in reconstruction")
       ("dynamics", po::value(&cfg.dynamics)->default_value("none"), "none | gp | gp-fitc: a GPDM prior (eq. 3) per activity, never across trials")
       ("dynamics-diff", po::bool_switch(&cfg.dynamics_diff), "dynamics outputs x[t+1] - x[t] (as the published Table 1 runs), not x[t+1]")
       ("dynamics-inducing", po::value(&cfg.dynamics_inducing)->default_value(100), "inducing points of each activity's FITC dynamics")
@@ -102,6 +105,8 @@ void check_resume_flags(const TrainFlags& f, const model::LatentVariableModel& m
     throw Error("--no-hyperprior contradicts the model being resumed (" + file + " has the eq. 5 hyperprior)");
   if (cfg.no_latent_prior && c.x_prior_variance > 0)
     throw Error("--no-latent-prior contradicts the model being resumed (" + file + " has the N(0, I) latent prior)");
+  if (cfg.learn_scales && !c.mapping.learn_scales)
+    throw Error("--learn-scales contradicts the model being resumed (" + file + " has no learned output scales)");
   for (const char* flag : {"data", "asf", "dynamics", "dynamics-inducing", "activities", "back-constraint"})
     if (f.given.count(flag))
       throw Error("--" + std::string(flag) + " cannot be given with --resume: the model being resumed (" + file +

@@ -97,6 +97,7 @@ TrainedGplvm::TrainedGplvm(const data::MissingDataProtocol& p, const GplvmOption
 
   model::ModelSpec spec = model::ModelSpec::published_table1(o.latent_dim, o.inducing);
   spec.model.seed = o.seed;
+  spec.model.mapping.learn_scales = o.learn_scales;
   model::Normalisation norm{p.normalisation.bias.transpose(), p.normalisation.scale.transpose()};
   s_->backend = model::make_backend_for_model(o.device);
   s_->model = model::build_model(*s_->backend, spec, Y, norm, sequences);
@@ -176,14 +177,15 @@ std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataPro
   const Index T = p.test.Y.rows(), D = p.test.Y.cols();
   const infer::ModelPosterior& post = s_->posterior;
   // --metric-weights: each column's residual weighed as the metric weighs it (in raw units,
-  // y / scale), the weights scaled to a mean of 1. The mapping's mean and the test rows are
-  // scaled by c = (1 / scale) / rms(1 / scale), and the predictions scaled back (take).
-  Eigen::RowVectorXd c = Eigen::RowVectorXd::Ones(D);
-  if (o.metric_weights) c = p.normalisation.scale.cwiseInverse(), c /= std::sqrt(c.squaredNorm() / D);
-  const std::optional<infer::Predictive> weighted =
-      o.metric_weights ? std::optional<infer::Predictive>(post.mapping->with_output_scales(c)) : std::nullopt;
-  const infer::Predictive& mapping = weighted ? *weighted : *post.mapping;
-  const Eigen::MatrixXd Yt = p.normalisation.apply(p.test.Y) * c.asDiagonal();
+  // y / scale), the weights w = (1 / scale) / rms(1 / scale). With the model's learned
+  // output scales s (--learn-scales) the mapping's mean and the test rows are scaled by
+  // c = s w (infer::observation_model), and the predictions scaled back (take).
+  Eigen::RowVectorXd w = Eigen::RowVectorXd::Ones(D);
+  if (o.metric_weights) w = p.normalisation.scale.cwiseInverse(), w /= std::sqrt(w.squaredNorm() / D);
+  const infer::ObservationModel om = infer::observation_model(post, w);
+  const infer::Predictive& mapping = om.mapping;
+  const Eigen::RowVectorXd& c = om.c;
+  const Eigen::MatrixXd Yt = om.to_model(p.normalisation.apply(p.test.Y));
   // Every activity's dynamics; the one that explains the complete frames best is used.
   std::size_t chosen = 0;
   if (o.authors || o.sequence) {
@@ -212,9 +214,10 @@ std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataPro
     r->seed = o.seed;
     r->train_seconds = s_->train_seconds;
   }
-  // The label says which variants beyond the paper made a row: -x (training starts), -w
-  // (the metric's weights); -kK (K per-frame starts) on the per-frame-based rows only.
-  const std::string variant = std::string(o.training_starts ? "-x" : "") + (o.metric_weights ? "-w" : "");
+  // The label says which variants beyond the paper made a row: -s (learned output scales),
+  // -x (training starts), -w (the metric's weights); -kK (K per-frame starts) on the
+  // per-frame-based rows only.
+  const std::string variant = variant_suffix(o);
   const std::string suffix = (o.point_starts > 1 ? "-k" + std::to_string(o.point_starts) : "") + variant;
   authors.reconstruction = infer::to_string(infer::Procedure::Authors) + variant;
   point.reconstruction = infer::to_string(infer::Procedure::PerFrame) + suffix;
@@ -266,6 +269,10 @@ std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataPro
 }
 std::vector<Reconstruction> gplvm(const data::MissingDataProtocol& p, const GplvmOptions& o) {
   return TrainedGplvm(p, o).reconstruct(p);
+}
+
+std::string variant_suffix(const GplvmOptions& o) {
+  return std::string(o.learn_scales ? "-s" : "") + (o.training_starts ? "-x" : "") + (o.metric_weights ? "-w" : "");
 }
 
 }  // namespace tclvm::experiments

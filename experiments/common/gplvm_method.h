@@ -49,9 +49,16 @@ struct GplvmOptions {
   // nearest neighbour) do, in raw units, instead of in the normalised units the model was
   // trained in (beyond the paper; rows labelled authors-w, per-frame-w, sequence-w).
   bool metric_weights = false;
+  // The mapping learns one scale per output column (GpMappingConfig::learn_scales, beyond the
+  // paper), and every procedure weighs the columns by them; rows labelled authors-s, ...
+  bool learn_scales = false;
   long progress_every = 50;        // a progress line every this many evaluations (0: none)
   std::ostream* log = nullptr;     // where progress goes (none: quiet)
 };
+
+// The suffix of the rows' labels that says which variants beyond the paper made them:
+// "-s" (learned output scales), "-x" (training starts), "-w" (the metric's weights), in that order.
+std::string variant_suffix(const GplvmOptions& options);
 
 // A GP-LVM trained on a protocol's training set (with its normalisation), ready to
 // reconstruct the test trial of any protocol that shares that training set.

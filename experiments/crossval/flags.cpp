@@ -16,7 +16,7 @@ std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
       "crossval: every trial held out in turn (the Table 1 task on each trial's last third)\n"
       "usage: crossval [--data DIR] [--trials all|N,N,...] [--latent-dim 3] [--inducing M] [--iterations K]\n"
       "                [--reconstruction-iterations K] [--dynamics-fit K] [--diagnostics]\n"
-      "                [--training-starts] [--metric-weights] [--jobs N] [--out DIR]\n"
+      "                [--training-starts] [--metric-weights] [--learn-scales] [--jobs N] [--out DIR]\n"
       "options");
   opts.add_options()("help,h", "print this help")
       ("data", po::value<std::string>(&f.data), "CMU subject-35 folder (default $TCLVM_DATA, else the embedded generated gait)")
@@ -39,6 +39,9 @@ std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
       ("metric-weights", po::bool_switch(&g.metric_weights),
        "every procedure weighs each present column's residual in raw units, as the metric and nearest neighbour do, "
        "not in the model's normalised units; rows labelled authors-w, per-frame-w, sequence-w")
+      ("learn-scales", po::bool_switch(&g.learn_scales),
+       "the mapping learns one scale per output column (GPmat's learnScales), and every procedure weighs the "
+       "columns by them; rows labelled authors-s, per-frame-s, sequence-s")
       ("device", po::value<std::string>(&g.device)->default_value(""),
        (std::string(compute::kDeviceFlagHelp) + "; the same for every worker").c_str())
       ("jobs", po::value<int>(&f.jobs)->default_value(1), "trials trained at the same time (worker processes)")

@@ -70,8 +70,7 @@ std::vector<std::size_t> trials_to_run(const Plan& plan, const Flags& f) {
     }
     const auto rows = read_rows(file);
     // The authors' rows' label says which starts and weights made them (gplvm_method.cpp).
-    const std::string authors_label =
-        std::string("authors") + (g.training_starts ? "-x" : "") + (g.metric_weights ? "-w" : "");
+    const std::string authors_label = "authors" + variant_suffix(g);
     const auto has = [&](const std::string& label) {
       return std::any_of(rows.begin(), rows.end(), [&](const auto& r) { return r.size() > 8 && r[8] == label; });
     };

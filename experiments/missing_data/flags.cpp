@@ -22,7 +22,7 @@ std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
       "usage: missing_data --method nn|gplvm|all [--latent-dims 3,4,5] [--inducing M] [--iterations K]\n"
       "                    [--reconstruction authors,per-frame,sequence|all] [--seed S] [--seeds N]\n"
       "                    [--device D] [--data DIR] [--test-sequence NN] [--missing-from FRAME]\n"
-      "                    [--metric-weights] [--out DIR] [--append]\n"
+      "                    [--metric-weights] [--learn-scales] [--out DIR] [--append]\n"
       "options");
   opts.add_options()("help,h", "print this help")
       ("method", po::value<std::string>(&f.method)->required(), ("reconstruction method; accepted: " + join(experiments::accepted_methods())).c_str())
@@ -41,6 +41,9 @@ std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
       ("metric-weights", po::bool_switch(&f.metric_weights),
        "the reconstructions weigh each present column's residual in raw units, as the metric and nearest neighbour "
        "do, not in the model's normalised units (beyond the paper; rows labelled authors-w, per-frame-w, sequence-w)")
+      ("learn-scales", po::bool_switch(&f.learn_scales),
+       "the mapping learns one scale per output column (GPmat's learnScales), and the reconstructions weigh the "
+       "columns by them (beyond the paper; rows labelled authors-s, per-frame-s, sequence-s)")
       ("seed", po::value<unsigned>(&f.seed)->default_value(1), "seed of the MLP back-constraint's random hidden layer")
       ("seeds", po::value<int>(&f.seeds)->default_value(1), "train each q with seeds S, S+1, ..., S+N-1 and report mean and spread")
       ("device", po::value<std::string>(&f.device)->default_value(""), compute::kDeviceFlagHelp)

@@ -17,6 +17,7 @@ struct Flags {
   std::set<infer::Procedure> procedures;  // --reconstruction: authors, per-frame, sequence
   int test_sequence = 29, inducing = 0, seeds = 1, point_starts = 1;
   bool metric_weights = false;  // GplvmOptions::metric_weights (rows authors-w, ...)
+  bool learn_scales = false;    // GplvmOptions::learn_scales (rows authors-s, ...)
   bool test_sequence_given = false, missing_from_given = false;
   unsigned seed = 1;
   long missing_from = 63, iterations = 1000, reconstruction_iterations = 200;

@@ -51,6 +51,7 @@ experiments::GplvmOptions gplvm_options(const Flags& f, int q, int k) {
   o.reconstruction_iterations = f.reconstruction_iterations;
   o.point_starts = f.point_starts;
   o.metric_weights = f.metric_weights;
+  o.learn_scales = f.learn_scales;
   o.log = &std::cout;
   return o;
 }

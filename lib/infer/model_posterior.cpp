@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "util/error.h"
+
 namespace tclvm::infer {
 
 std::unique_ptr<DynamicsPosteriors> dynamics_posteriors(model::GpdmPrior& dyn, const Eigen::MatrixXd& X) {
@@ -29,7 +31,17 @@ ModelPosterior model_posterior(model::LatentVariableModel& m) {
   p.options.noise_variance = std::exp(-m.mapping().log_beta());
   p.options.latent_prior_variance = m.config().x_prior_variance;
   if (model::GpdmPrior* g = m.find_term<model::GpdmPrior>()) p.dynamics = dynamics_posteriors(*g, m.X());
+  p.output_scales = m.mapping().output_scales();
   return p;
+}
+
+ObservationModel observation_model(const ModelPosterior& p, const Eigen::RowVectorXd& weights) {
+  if (weights.size() != p.output_scales.size())
+    throw Error("observation model: " + std::to_string(weights.size()) + " column weights for " +
+                std::to_string(p.output_scales.size()) + " outputs");
+  const Eigen::RowVectorXd c = p.output_scales.cwiseProduct(weights);
+  if (!(c.array() > 0).all() || !c.allFinite()) throw Error("observation model: a column weight is not finite and > 0");
+  return {p.mapping->with_output_scales(c), c};
 }
 
 }  // namespace tclvm::infer

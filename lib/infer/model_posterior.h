@@ -30,7 +30,24 @@ struct ModelPosterior {
   Eigen::MatrixXd candidates;              // the mapping's posterior inputs (inducing points)
   ReconstructionOptions options;           // noise 1/beta and the model's latent prior
   std::unique_ptr<DynamicsPosteriors> dynamics;  // null without a dynamics term
+  // The mapping's learned output scales s (1 x D, GpMapping::output_scales; ones without
+  // them). `mapping` predicts in normalised units; a likelihood of observations must weigh
+  // column j by s_j^2, as observation_model() arranges.
+  Eigen::RowVectorXd output_scales;
 };
 ModelPosterior model_posterior(model::LatentVariableModel& model);
+
+// The mapping as a likelihood of normalised observations sees it: column j's mean and
+// observations multiplied by c_j = s_j w_j (s the learned output scales, w further weights
+// such as the metric's; ones: none), so that its residual weighs c_j^2 against the noise.
+// The reconstruction procedures run on `mapping` and to_model(Y); from_model() takes their
+// completed Y back to normalised units.
+struct ObservationModel {
+  Predictive mapping;
+  Eigen::RowVectorXd c;
+  Eigen::MatrixXd to_model(const Eigen::MatrixXd& Y) const { return Y * c.asDiagonal(); }
+  Eigen::MatrixXd from_model(const Eigen::MatrixXd& Y) const { return Y * c.cwiseInverse().asDiagonal(); }
+};
+ObservationModel observation_model(const ModelPosterior& posterior, const Eigen::RowVectorXd& weights);
 
 }  // namespace tclvm::infer

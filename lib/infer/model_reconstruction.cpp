@@ -9,8 +9,8 @@ namespace tclvm::infer {
 namespace {
 // The index of the dynamics to use: the one asked for, the only one, or the one whose
 // evidence of the complete frames is highest.
-std::size_t dynamics_index(const ModelPosterior& post, const std::string& asked, const Eigen::MatrixXd& Y,
-                           const Observed& observed) {
+std::size_t dynamics_index(const ModelPosterior& post, const Predictive& mapping, const std::string& asked,
+                           const Eigen::MatrixXd& Y, const Observed& observed) {
   const auto& acts = post.dynamics->activities;
   if (!asked.empty()) {
     for (std::size_t k = 0; k < acts.size(); ++k)
@@ -26,7 +26,7 @@ std::size_t dynamics_index(const ModelPosterior& post, const std::string& asked,
   if (frames < 2)
     throw Error("reconstruction: " + std::to_string(frames) + " complete frame(s) cannot tell which activity's "
                 "dynamics to use (" + join(acts) + "); name the activity");
-  return choose_dynamics(*post.mapping, post.dynamics->dynamics, Y, complete, post.candidates, post.options).chosen;
+  return choose_dynamics(mapping, post.dynamics->dynamics, Y, complete, post.candidates, post.options).chosen;
 }
 }  // namespace
 
@@ -43,29 +43,32 @@ ModelReconstruction reconstruct_with_model(model::LatentVariableModel& m, const 
   const auto& norm = m.normalisation();
   // Normalised like the training data; the missing entries are zeroed so nothing can leak.
   const Eigen::MatrixXd Yn = (Y_raw.rowwise() - norm.bias.transpose()).array().rowwise() * norm.scale.transpose().array();
-  const Eigen::MatrixXd Y = observed.mask.select(Yn, Eigen::MatrixXd::Zero(Y_raw.rows(), D));
-
   ModelPosterior post = model_posterior(m);
   post.options.iterations = o.iterations;
+  // In the units the mapping was trained in (its learned output scales, if any).
+  const ObservationModel om = observation_model(post, Eigen::RowVectorXd::Ones(D));
+  const Predictive& mapping = om.mapping;
+  const Eigen::MatrixXd Y = om.to_model(observed.mask.select(Yn, Eigen::MatrixXd::Zero(Y_raw.rows(), D)));
   ModelReconstruction out;
   if (!needs_dynamics(o.procedure)) {
-    out.result = reconstruct_points(*post.mapping, Y, observed, post.candidates, post.options);
+    out.result = reconstruct_points(mapping, Y, observed, post.candidates, post.options);
   } else {
     if (!post.dynamics)
       throw Error("reconstruction: procedure '" + to_string(o.procedure) +
                   "' needs the model's dynamics (train with dynamics, or use per-frame)");
-    const std::size_t k = dynamics_index(post, o.activity, Y, observed);
+    const std::size_t k = dynamics_index(post, mapping, o.activity, Y, observed);
     out.activity = post.dynamics->activities[k];
     const DynamicsPredictive& dyn = post.dynamics->dynamics[k];
     if (o.procedure == Procedure::Authors) {
-      out.result = reconstruct_authors(*post.mapping, dyn, Y, observed, post.candidates, post.options);
+      out.result = reconstruct_authors(mapping, dyn, Y, observed, post.candidates, post.options);
     } else {
-      const Reconstruction start = reconstruct_points(*post.mapping, Y, observed, post.candidates, post.options);
-      out.result = reconstruct_sequence(*post.mapping, dyn, Y, observed, start.X, post.options);
+      const Reconstruction start = reconstruct_points(mapping, Y, observed, post.candidates, post.options);
+      out.result = reconstruct_sequence(mapping, dyn, Y, observed, start.X, post.options);
     }
   }
   // Back to original units (y / scale + bias); present entries exactly as given.
   Eigen::MatrixXd& R = out.result.Y;
+  R = om.from_model(R);
   R = (R.array().rowwise() / norm.scale.transpose().array()).matrix().rowwise() + norm.bias.transpose();
   R = observed.mask.select(Y_raw, R);
   return out;

@@ -54,10 +54,34 @@ GpMapping::GpMapping(compute::Backend& backend, const GpMappingConfig& config, c
   }
   Xd_ = backend.allocate(N_, q);
   dXd_ = backend.allocate(N_, q);
+  if (config.learn_scales) {
+    Y0_ = Y;
+    log_scales_.setZero(Y.cols());
+    applied_scales_.setOnes(Y.cols());
+  }
+}
+
+Eigen::RowVectorXd GpMapping::output_scales() const {
+  if (!config_.learn_scales) return Eigen::RowVectorXd::Ones(lik_->Y().cols());
+  return (log_scales_.array() - log_scales_.mean()).exp().matrix().transpose();
+}
+
+void GpMapping::apply_scales() {
+  if (!config_.learn_scales) return;
+  const Eigen::RowVectorXd s = output_scales();
+  if (s == applied_scales_) return;
+  lik_->set_Y(Y0_ * s.asDiagonal());
+  applied_scales_ = s;
+}
+
+void GpMapping::set_outputs(const Eigen::MatrixXd& Y) {
+  if (!config_.learn_scales) return lik_->set_Y(Y);
+  lik_->set_Y(Y * applied_scales_.asDiagonal());  // checks the shape
+  Y0_ = Y;
 }
 
 Index GpMapping::num_params() const {
-  return (tied() || M_ == 0 ? 0 : M_ * q_) + kernel_->num_params() + 1;
+  return (tied() || M_ == 0 ? 0 : M_ * q_) + kernel_->num_params() + 1 + log_scales_.size();
 }
 
 Eigen::VectorXd GpMapping::params() const {
@@ -68,7 +92,9 @@ Eigen::VectorXd GpMapping::params() const {
     o = M_ * q_;
   }
   p.segment(o, kernel_->num_params()) = kparams_;
-  p[p.size() - 1] = log_beta_;
+  o += kernel_->num_params();
+  p[o] = log_beta_;
+  p.tail(log_scales_.size()) = log_scales_;
   return p;
 }
 
@@ -81,7 +107,8 @@ void GpMapping::set_params(const Eigen::VectorXd& p) {
   }
   kparams_ = p.segment(o, kernel_->num_params());
   kernel_->set_params(kparams_);
-  log_beta_ = p[p.size() - 1];
+  log_beta_ = p[o + kernel_->num_params()];
+  log_scales_ = p.tail(log_scales_.size());
 }
 
 std::vector<std::string> GpMapping::param_names() const {
@@ -89,6 +116,7 @@ std::vector<std::string> GpMapping::param_names() const {
   if (!tied() && M_ > 0) append_entry_names(n, "Z", M_, q_);
   for (auto& s : kernel_->param_names()) n.push_back("log " + s);
   n.push_back("log beta");
+  append_entry_names(n, "log scale", log_scales_.size());
   return n;
 }
 
@@ -100,6 +128,7 @@ void GpMapping::upload(const Eigen::MatrixXd& X) {
   if (tied())
     for (Index j = 0; j < M_; ++j) Z_.row(j) = X.row(tied_[j]);
   if (M_ > 0) backend_.write(Z_, Zd_);
+  apply_scales();
 }
 
 double GpMapping::evaluate(const Eigen::MatrixXd& X, Eigen::MatrixXd* dX, Eigen::Ref<Eigen::VectorXd> dparams) {
@@ -130,7 +159,14 @@ double GpMapping::evaluate(const Eigen::MatrixXd& X, Eigen::MatrixXd* dX, Eigen:
     }
     dparams.segment(o, nk) = g.dparams;
     dparams[o + nk] = g.dlog_beta;
-    if (config_.hyperprior && adds_hyperprior_) dparams.tail(nk + 1).array() += 1.0;
+    if (config_.hyperprior && adds_hyperprior_) dparams.segment(o, nk + 1).array() += 1.0;
+    if (config_.learn_scales) {
+      // d/d log s_j of -log p(Y' = Y0 diag(s)): sum_n dL/dY'(n, j) Y'(n, j); the Jacobian's
+      // -N per column and any common part fall out with the mean (geometric mean 1).
+      const Eigen::VectorXd dlog_s = dYh_.cwiseProduct(lik_->Y()).colwise().sum().transpose();
+      dparams.tail(log_scales_.size()) = dlog_s.array() - dlog_s.mean();
+      dYh_ = dYh_ * applied_scales_.asDiagonal();  // dL/dY0, the outputs as given
+    }
   }
   if (config_.hyperprior && adds_hyperprior_) value += kparams_.sum() + log_beta_;
   return value;
@@ -150,12 +186,14 @@ void GpMapping::predict(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Xs, Eig
   upload(X);
   lik_->evaluate(Xd_, M_ > 0 ? &Zd_ : nullptr, *kernel_, log_beta_, nullptr);
   lik_->predict(Xs, Xd_, M_ > 0 ? &Zd_ : nullptr, *kernel_, mean, variance);
+  if (config_.learn_scales) mean = mean * applied_scales_.cwiseInverse().asDiagonal();
 }
 
 void GpMapping::posterior(const Eigen::MatrixXd& X, Eigen::MatrixXd& U, Eigen::MatrixXd& W, Eigen::MatrixXd& Q) {
   upload(X);
   lik_->evaluate(Xd_, M_ > 0 ? &Zd_ : nullptr, *kernel_, log_beta_, nullptr);
   lik_->posterior(W, Q);
+  if (config_.learn_scales) W = W * applied_scales_.cwiseInverse().asDiagonal();
   U = M_ > 0 ? Z_ : X;
 }
 
@@ -175,6 +213,8 @@ void GpMapping::save(Archive& a) const {
   std::vector<std::int64_t> t(tied_.begin(), tied_.end());
   a.put_ints(p + "tied_indices", t);
   a.put(p + "jitter", lik_->jitter());
+  a.put(p + "learn_scales", std::int64_t(config_.learn_scales ? 1 : 0));
+  if (config_.learn_scales) a.put(p + "log_scales", Eigen::MatrixXd(log_scales_));
 }
 
 std::unique_ptr<GpMapping> GpMapping::load(compute::Backend& backend, const Archive& a,
@@ -185,6 +225,8 @@ std::unique_ptr<GpMapping> GpMapping::load(compute::Backend& backend, const Arch
   c.kernel = a.string(p + "kernel");
   c.hyperprior = a.integer(p + "hyperprior") != 0;
   c.beta = a.scalar(p + "initial_beta");
+  // Files written before learned scales have no record: no scales.
+  c.learn_scales = a.has(p + "learn_scales") && a.integer(p + "learn_scales") != 0;
   const auto t = a.ints(p + "tied_indices");
   std::vector<Index> tied(t.begin(), t.end());
   auto m = std::make_unique<GpMapping>(backend, c, Y, q, a.matrix(p + "Z"), tied);
@@ -197,6 +239,13 @@ std::unique_ptr<GpMapping> GpMapping::load(compute::Backend& backend, const Arch
   m->log_beta_ = a.scalar(p + "log_beta");
   if (m->tied()) m->Z_ = a.matrix(p + "Z");
   m->lik_->set_jitter(a.scalar(p + "jitter"));
+  if (c.learn_scales) {
+    const Eigen::VectorXd ls = a.vector(p + "log_scales");
+    if (ls.size() != Y.cols())
+      throw Error(a.source() + ": mapping.log_scales has " + std::to_string(ls.size()) + " values for " +
+                  std::to_string(Y.cols()) + " output columns");
+    m->log_scales_ = ls;
+  }
   return m;
 }
 

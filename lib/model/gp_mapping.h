@@ -5,7 +5,17 @@
 // Inducing inputs Z are free parameters, or tied to the latent positions of chosen training
 // frames (Z = X[indices], the published runs: round(linspace(1, N, M))), in which case
 // their gradient flows into dX and they are not parameters.
-// Parameters (in order): Z (M x q column-major, free only), covariance log-parameters, log beta.
+// Parameters (in order): Z (M x q column-major, free only), covariance log-parameters, log beta,
+// then, with learned output scales, one log scale per output column.
+//
+// Learned output scales (GPmat's learnScales, beyond the paper): column j of the normalised
+// outputs is modelled as y_j = y'_j / s_j with y' ~ the GP above, i.e. column j's whole
+// covariance (signal and noise) is (K + I / beta) / s_j^2, so a column the latent space
+// explains poorly is given a larger variance and weighs less in the fit and in
+// reconstruction. -log p(Y) = -log p(Y diag(s)) - N sum_j log s_j; the scales are
+// s = exp(a - mean(a)), geometric mean 1, because a common factor of all s_j is the kernel's
+// own variance (and the eq. 5 hyperprior would drive it to zero): the Jacobian term is then
+// zero and a's gradient has no mean component.
 #include <memory>
 #include <optional>
 
@@ -22,6 +32,7 @@ struct GpMappingConfig {
   std::string kernel = "sum(rbf,bias,white)";
   bool hyperprior = true;                      // eq. 5
   double beta = 1e3;                           // initial noise precision (the protocol's)
+  bool learn_scales = false;                   // one learned scale per output column (above)
 };
 
 class GpMapping final : public ObjectiveTerm {
@@ -43,18 +54,24 @@ class GpMapping final : public ObjectiveTerm {
                                          const Eigen::MatrixXd& Y, Index q);
 
   // Posterior mean (n x D, normalised units) and variance of f at new latent points, at the
-  // current parameters and training positions X.
+  // current parameters and training positions X. With learned scales the variance is in the
+  // scaled units: column j's is variance / s_j^2 (output_scales()).
   void predict(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Xs, Eigen::MatrixXd& mean,
                Eigen::VectorXd& variance);
 
   // The closed-form posterior at the current parameters and training positions X:
   // mean(x) = k(x, U) W, var(x) = k(x, x) - k(x, U) Q k(U, x); U = Z (FITC) or X (full).
+  // W gives the mean in normalised units; var is in the scaled units, as for predict().
   void posterior(const Eigen::MatrixXd& X, Eigen::MatrixXd& U, Eigen::MatrixXd& W, Eigen::MatrixXd& Q);
 
   // Replaces the outputs (same shape) and, after an evaluate() with gradients, gives
   // dL/dY: what the GPDM prior needs, whose outputs are latent points.
-  void set_outputs(const Eigen::MatrixXd& Y) { lik_->set_Y(Y); }
+  void set_outputs(const Eigen::MatrixXd& Y);
   const Eigen::MatrixXd& output_gradient() const { return dYh_; }
+
+  // s (1 x D): the learned output scales (above), ones without them.
+  Eigen::RowVectorXd output_scales() const;
+  bool learns_scales() const { return config_.learn_scales; }
 
   // Makes this mapping one share of rows split across processes (likelihood/row_share.h):
   // FITC only; the hyperprior is then added by the share that adds the shared terms.
@@ -71,6 +88,7 @@ class GpMapping final : public ObjectiveTerm {
 
  private:
   void upload(const Eigen::MatrixXd& X);
+  void apply_scales();  // the likelihood's outputs Y0 diag(s) at the current scales
   compute::Backend& backend_;
   GpMappingConfig config_;
   Index N_, q_, M_;
@@ -82,6 +100,9 @@ class GpMapping final : public ObjectiveTerm {
   Eigen::MatrixXd Z_;
   std::vector<Index> tied_;
   double log_beta_;
+  Eigen::MatrixXd Y0_;              // the outputs as given (normalised units)
+  Eigen::VectorXd log_scales_;      // a (D; empty without learned scales), as the optimiser set it
+  Eigen::RowVectorXd applied_scales_;  // the s the likelihood's outputs were last scaled by
   bool adds_hyperprior_ = true;  // false on all but one share of split rows
   compute::DeviceMatrix Xd_, Zd_, dXd_, dZd_;
   Eigen::MatrixXd dXh_, dZh_, dYh_;

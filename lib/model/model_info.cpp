@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <vector>
 
 #include "model/archive.h"
 #include "model/kernel_spec.h"
@@ -61,6 +62,19 @@ std::string describe_model(const Archive& a, const std::string& label) {
   const double lb = a.scalar("mapping.log_beta");
   s << "\n  noise precision beta = " << std::exp(lb) << " (variance " << std::exp(-lb) << "), jitter "
     << a.scalar("mapping.jitter") << (a.integer("mapping.hyperprior") ? ", eq. 5 hyperprior on" : ", no hyperprior") << "\n";
+  if (a.has("mapping.learn_scales") && a.integer("mapping.learn_scales")) {
+    // As GpMapping::output_scales: s = exp(a - mean(a)); column j's variance is (K + I / beta) / s_j^2.
+    const Eigen::VectorXd ls = a.vector("mapping.log_scales");
+    const Eigen::VectorXd sc = (ls.array() - ls.mean()).exp();
+    Eigen::Index lo, hi;
+    sc.minCoeff(&lo), sc.maxCoeff(&hi);
+    std::vector<double> sorted(sc.data(), sc.data() + sc.size());
+    std::sort(sorted.begin(), sorted.end());
+    const std::size_t n = sorted.size();
+    const double median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
+    s << "  learned output scales (geometric mean 1): min " << sc[lo] << " (column " << lo << "), median "
+      << median << ", max " << sc[hi] << " (column " << hi << ")\n";
+  }
   std::string terms = a.string("terms.names");
   for (char& c : terms)
     if (c == '\n') c = ',';

@@ -82,7 +82,7 @@ class Checker {
         bad("data.scale", "entry " + std::to_string(j) + " is " + std::to_string(scale(j, 0)) +
                               ", expected > 0 (un-normalising divides by it)");
     shape("latent.X", finite_matrix("latent.X"), N, q, "N = rows of data.Y, q = model.latent_dim");
-    mapping(N, q);
+    mapping(N, q, D);
     back_constraints(N, q);
     if (a_.has("dynamics.approx")) dynamics(N);
     if (a_.has("lle.dims")) locally_linear(N, q);
@@ -93,8 +93,10 @@ class Checker {
   }
 
  private:
-  void mapping(Index N, Index q) {
+  void mapping(Index N, Index q, Index D) {
     const Approximation approx = approximation("mapping.approx");
+    if (a_.has("mapping.learn_scales") && integer_in("mapping.learn_scales", 0, 1) == 1)
+      shape("mapping.log_scales", finite_matrix("mapping.log_scales"), D, 1, "one per output column (D = columns of data.Y)");
     finite_matrix("mapping.kernel_params");
     finite("mapping.log_beta");
     positive("mapping.initial_beta");

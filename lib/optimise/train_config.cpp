@@ -76,6 +76,7 @@ model::ModelSpec TrainConfig::model_spec() const {
   c.mapping.kernel = kernel;
   c.mapping.beta = beta;
   c.mapping.hyperprior = !no_hyperprior;
+  c.mapping.learn_scales = learn_scales;
   c.x_prior_variance = no_latent_prior ? 0 : 1;
   return spec;
 }
@@ -91,6 +92,7 @@ TrainConfig TrainConfig::published_table1(Eigen::Index q, Eigen::Index M) {
   c.init = model::to_string(s.model.init);
   c.beta = s.model.mapping.beta;
   c.no_hyperprior = !s.model.mapping.hyperprior;
+  c.learn_scales = s.model.mapping.learn_scales;
   c.no_latent_prior = s.model.x_prior_variance == 0;
   c.dynamics = model::to_string(s.dynamics);
   c.dynamics_diff = s.dynamics_config.difference;

@@ -28,6 +28,7 @@ struct TrainConfig {
   double beta = 1e3;                          // --beta: initial noise precision
   bool no_hyperprior = false;                 // --no-hyperprior: drop the eq. 5 prior (mapping and dynamics)
   bool no_latent_prior = false;               // --no-latent-prior: drop the N(0, I) prior on X
+  bool learn_scales = false;                  // --learn-scales: one learned scale per output column (gp_mapping.h)
   std::string dynamics = "none";              // --dynamics: none | gp | gp-fitc
   bool dynamics_diff = false;                 // --dynamics-diff: outputs x[t+1] - x[t]
   Eigen::Index dynamics_inducing = 100;       // --dynamics-inducing

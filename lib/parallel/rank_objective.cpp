@@ -16,6 +16,9 @@ ModelShape ModelShape::of(model::LatentVariableModel& m) {
   };
   model::GpMapping& g = m.mapping();
   if (g.config().approx != model::Approximation::Fitc) throw unsupported("the exact GP mapping (--approx full)");
+  if (g.learns_scales())
+    throw Error("training over MPI ranks: learned output scales (--learn-scales) are not split across ranks yet; "
+                "train this model in one process (without mpirun)");
   ModelShape s;
   std::int64_t offset = m.X().size() + g.num_params();  // of the terms after the mapping
   for (std::size_t t = 1; t < m.terms().size(); ++t) {

@@ -109,6 +109,7 @@ void bind_train(py::module_& mod) {
       .def_readwrite("beta", &C::beta)
       .def_readwrite("no_hyperprior", &C::no_hyperprior)
       .def_readwrite("no_latent_prior", &C::no_latent_prior)
+      .def_readwrite("learn_scales", &C::learn_scales)
       .def_readwrite("dynamics", &C::dynamics)
       .def_readwrite("dynamics_diff", &C::dynamics_diff)
       .def_readwrite("dynamics_inducing", &C::dynamics_inducing)

@@ -164,3 +164,13 @@ TEST_CASE("crossval --metric-weights labels its rows, and keeps them apart from 
   CHECK(model > 0);
   CHECK(weighted != model);
 }
+
+TEST_CASE("crossval --learn-scales trains the scales, labels its rows -s and keeps them apart", "[crossval]") {
+  const fs::path out = test::temp_dir("crossval_scales") / "cv";
+  const Output r = crossval(kOneTrial + " --learn-scales", out);
+  INFO(r.text);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.text, Contains("GP-LVM authors-s") && Contains("GP-LVM per-frame-s") && Contains("GP-LVM sequence-s"));
+  check_not_resumed(kOneTrial, out);
+  check_not_resumed(kOneTrial + " --learn-scales --metric-weights", out);
+}

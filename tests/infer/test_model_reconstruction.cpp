@@ -1,8 +1,10 @@
 // Reconstruction with a trained model in original units: present values come back as
 // given, missing ones are predicted (better than the column means on smooth data), and
 // wrong shapes, procedures and activities are errors that name them.
+#include <algorithm>
 #include <catch2/catch.hpp>
 
+#include "infer/model_posterior.h"
 #include "infer/model_reconstruction.h"
 #include "optimise/train.h"
 #include "optimise/train_config.h"
@@ -35,8 +37,10 @@ Eigen::MatrixXd loops(Eigen::Index n) {
 // of the gradient chose (per-frame error 1.0 or 46.8 against the bound 18.4, and 140 or 160
 // training iterations broke the CPU reference as well). With 30 every start lies in its
 // frame's basin: error about 1 on every backend, at 140 to 300 iterations alike.
-std::unique_ptr<model::LatentVariableModel> trained_loops_model(compute::Backend& backend, const Eigen::MatrixXd& Y) {
+std::unique_ptr<model::LatentVariableModel> trained_loops_model(compute::Backend& backend, const Eigen::MatrixXd& Y,
+                                                                bool learn_scales = false) {
   optimise::TrainConfig c;
+  c.learn_scales = learn_scales;
   c.latent_dim = 2;
   c.inducing = 30;
   c.iterations = 150;
@@ -104,4 +108,48 @@ TEST_CASE("reconstruct_with_model refuses wrong shapes, procedures and activitie
   bad.procedure = infer::Procedure::Sequence;
   bad.activity = "run";
   CHECK_THROWS_WITH(infer::reconstruct_with_model(*m, test, obs, bad), Contains("activity 'run' is not in the model (its activities: walk)"));
+}
+
+TEST_CASE("reconstruct_with_model weighs the columns by the model's learned output scales", "[infer][reconstruct][scales]") {
+  const Eigen::MatrixXd Y = loops(30);
+  const auto m = trained_loops_model(test::cpu_backend(), Y, true);
+  const Eigen::MatrixXd test = Y.topRows(12);
+  const infer::Observed obs = infer::Observed::missing_columns(12, 8, {1, 5}, 4);
+  infer::ModelReconstructionOptions ro;
+  ro.procedure = infer::Procedure::PerFrame;
+  const infer::Reconstruction r = infer::reconstruct_with_model(*m, test, obs, ro).result;
+  double err = 0, mean_err = 0;
+  for (Eigen::Index t = 4; t < 12; ++t)
+    for (const Eigen::Index d : {1, 5})
+      err += std::abs(r.Y(t, d) - test(t, d)), mean_err += std::abs(Y.col(d).mean() - test(t, d));
+  INFO("error " << err << " vs the column means' " << mean_err << "; scales " << m->mapping().output_scales());
+  CHECK(err < 0.5 * mean_err);
+  // The observation model scales each column by s_j w_j.
+  const infer::ModelPosterior post = infer::model_posterior(*m);
+  const Eigen::RowVectorXd w = Eigen::RowVectorXd::LinSpaced(8, 0.5, 2.0);
+  const infer::ObservationModel om = infer::observation_model(post, w);
+  CHECK((om.c - m->mapping().output_scales().cwiseProduct(w)).cwiseAbs().maxCoeff() == 0);
+  CHECK_THROWS_WITH(infer::observation_model(post, Eigen::RowVectorXd::Ones(3)), Contains("3 column weights for 8 outputs"));
+
+  // A column given a tiny scale (a huge variance) hardly moves the reconstruction when its
+  // present values are wrong; at scale 1 the same error moves it.
+  const auto names = m->param_names();
+  const auto at = std::find(names.begin(), names.end(), "mapping.log scale[7]");
+  REQUIRE(at != names.end());
+  Eigen::MatrixXd wrong = test;
+  wrong.col(7).array() += 40;  // about 7 of the column's standard deviations
+  const auto shift = [&](double log_scale) {
+    Eigen::VectorXd t = m->params();
+    t[at - names.begin()] = log_scale;
+    m->set_params(t);
+    const Eigen::MatrixXd a = infer::reconstruct_with_model(*m, test, obs, ro).result.Y;
+    const Eigen::MatrixXd b = infer::reconstruct_with_model(*m, wrong, obs, ro).result.Y;
+    double moved = 0;
+    for (const Eigen::Index d : {1, 5}) moved += (a.col(d) - b.col(d)).cwiseAbs().sum();
+    return moved;
+  };
+  const double unweighted = shift(m->params()[at - names.begin()]);
+  const double ignored = shift(-12);
+  INFO("moved by the wrong column: " << unweighted << " at its learned scale, " << ignored << " at a tiny one");
+  CHECK(ignored < 0.1 * unweighted);
 }

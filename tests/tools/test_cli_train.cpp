@@ -42,3 +42,24 @@ TEST_CASE("tclvm train rejects bad model flags naming the accepted values", "[cl
   check_tclvm_refuses({"train", "--dynamics", "gp", "--activities", "walk:40", "--out", "x.tclvm"},
                       Contains("names none of the data's trials"));
 }
+
+TEST_CASE("tclvm train --learn-scales learns one scale per column, shown by info, kept on resume", "[cli][train][scales]") {
+  const auto dir = tclvm::test::temp_dir("cli-scales");
+  const std::string model = (dir / "s.tclvm").string(), plain = (dir / "p.tclvm").string();
+  const auto r = run_tclvm({"train", "--learn-scales", "--iterations", "25", "-M", "20", "--device", "cpu", "--out", model});
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  const auto info = run_tclvm({"info", model});
+  CHECK(info.status == 0);
+  // The generated gait's columns are not explained equally well: the scales spread.
+  CHECK_THAT(info.out, Contains("learned output scales (geometric mean 1): min 0."));
+  const auto more = run_tclvm({"train", "--resume", model, "--iterations", "30", "--device", "cpu", "--out", model});
+  CHECK(more.status == 0);
+  CHECK_THAT(run_tclvm({"info", model}).out, Contains("learned output scales"));
+  // A model without them is not given them by a resume.
+  REQUIRE(run_tclvm({"train", "--iterations", "5", "-M", "20", "--device", "cpu", "--out", plain}).status == 0);
+  CHECK_THAT(run_tclvm({"info", plain}).out, !Contains("learned output scales"));
+  const auto e = run_tclvm({"train", "--resume", plain, "--learn-scales", "--iterations", "9", "--device", "cpu", "--out", plain});
+  CHECK(e.status == 1);
+  CHECK_THAT(e.err, Contains("--learn-scales contradicts the model being resumed"));
+}
