@@ -90,6 +90,15 @@ for flags in "--dynamics gp" "--approx full"; do
   echo "$flags: $(grep -m1 -o "error: training over MPI ranks[^;]*; [^.]*" "$work/refused.log")"
 done
 
+echo "== 1f. learned output scales are refused over ranks, naming the flag"
+status=0
+"${mpirun[@]}" 2 "$tclvm" train "${common[@]}" --learn-scales --iterations 2 --out "$work/refused.tclvm" \
+  >"$work/refused.log" 2>&1 || status=$?
+[ "$status" -ne 0 ] || fail "mpirun -np 2 with --learn-scales exited 0"
+grep -q -- "learned output scales (--learn-scales) are not split across ranks" "$work/refused.log" ||
+  fail "the refusal of --learn-scales does not say why: $(cat "$work/refused.log")"
+[ ! -e "$work/refused.tclvm" ] || fail "the refused run with --learn-scales wrote its --out"
+
 # Starts a long 2-rank training in the background (job = its mpirun; extra mpirun flags
 # first) and returns once it has written its first checkpoint, so that a signal lands in
 # the middle of training.

@@ -122,7 +122,7 @@ def test_published_table1_is_the_drivers_configuration():
     # test_train_config; test_reconstruct here trains it); the run's options stay the caller's.
     assert tclvm.published_table1(4, 200) == dict(
         latent_dim=4, inducing=200, free_inducing=False, approx="fitc", kernel="sum(rbf,bias,white)",
-        init="pca", beta=1e3, no_hyperprior=True, no_latent_prior=True, dynamics="gp-fitc",
+        init="pca", beta=1e3, no_hyperprior=True, no_latent_prior=True, learn_scales=False, dynamics="gp-fitc",
         dynamics_diff=True, dynamics_inducing=200, fixed_dynamics=False, back_constraint="mlp:10",
         restart_every=0,  # one L-BFGS run, as the driver trains
         dynamics_fit=500)  # and the dynamics' hyperparameters fitted after it, as the driver does
@@ -139,3 +139,18 @@ def test_fix_holds_parameters_out_and_unknown_names_are_refused(gait):
         tclvm.train(gait["Y"], fix=["mapping.nonsense"], **kw)
     with pytest.raises(TypeError, match="fix"):
         tclvm.train(gait["Y"], fix="mapping.log beta", **kw)
+
+
+def test_learn_scales_is_the_cli_flag(gait, tclvm_cli, tmp_path):
+    # learn_scales=True trains the model `tclvm train --learn-scales` trains: one log scale
+    # per column among the parameters, the same iterates.
+    kw = dict(iterations=8, M=20, seed=1)
+    m = tclvm.train(gait["Y"], learn_scales=True, **kw)
+    D = gait["Y"].shape[1]
+    assert [n for n in m.param_names if n.startswith("mapping.log scale[")] == \
+        ["mapping.log scale[%d]" % j for j in range(D)]
+    path = tmp_path / "cli.tclvm"
+    tclvm_cli("train", "--learn-scales", "--iterations", "8", "-M", "20", "--seed", "1", "--out", path)
+    cli = tclvm.Model.load(str(path))
+    assert np.array_equal(cli.params, m.params)
+    assert "mapping.log scale[0]" not in tclvm.train(gait["Y"], **kw).param_names
