@@ -18,9 +18,13 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 # oracle-latent (crossval --diagnostics) is a diagnostic, the error floor of the mapping;
-# NAME-x (--training-starts) is NAME started from the training latent points, NAME-w
-# (--metric-weights) NAME with the metric's column weights.
+# a variant is NAME plus suffixes (gplvm_method.cpp's variant_suffix: -s learned output
+# scales, -x training starts, -w the metric's weights; -kK per-frame starts) and has NAME's colour.
 COLOURS = {"authors": "tab:red", "per-frame": "tab:blue", "sequence": "tab:green", "oracle-latent": "0.55"}
+
+
+def colour(label):
+    return next((c for name, c in COLOURS.items() if label == name or label.startswith(name + "-")), "k")
 
 
 def main(argv):
@@ -43,7 +47,7 @@ def main(argv):
                     continue
                 x, y = zip(*pts)
                 hi = max(hi, max(x), max(y))
-                ax.scatter(x, y, marker=marker, color=COLOURS.get(m.split("-x")[0].split("-w")[0], "k"), alpha=0.75, label=f"{m} ({act}s)")
+                ax.scatter(x, y, marker=marker, color=colour(m), alpha=0.75, label=f"{m} ({act}s)")
         ax.plot([0, hi * 1.05], [0, hi * 1.05], color="0.5", lw=1)
         ax.set_xlabel("nearest neighbour RMS error (deg)")
         ax.set_ylabel("GP-LVM RMS error (deg)")
