@@ -129,6 +129,9 @@ void bind_model(py::module_& mod) {
       .def_property_readonly("param_names", [](const Model& pm) { return pm.model->param_names(); })
       .def_property_readonly("fixed_names", [](const Model& pm) { return pm.model->fixed_names(); },
                              "the parameters held fixed (train(fix=...), tclvm train --fix): not in params")
+      .def_property_readonly("output_scales",
+                             [](const Model& pm) { return to_numpy(Eigen::VectorXd(pm.model->mapping().output_scales().transpose())); },
+                             "the learned output scale of each column (train(learn_scales=True)); ones without them")
       .def_property_readonly("jitter", [](const Model& pm) { return pm.model->mapping().likelihood().jitter(); })
       .def_property_readonly("training", [](const Model& pm) {
         const auto& t = pm.model->training;

@@ -153,4 +153,8 @@ def test_learn_scales_is_the_cli_flag(gait, tclvm_cli, tmp_path):
     tclvm_cli("train", "--learn-scales", "--iterations", "8", "-M", "20", "--seed", "1", "--out", path)
     cli = tclvm.Model.load(str(path))
     assert np.array_equal(cli.params, m.params)
-    assert "mapping.log scale[0]" not in tclvm.train(gait["Y"], **kw).param_names
+    s = m.output_scales
+    assert s.shape == (D,) and abs(np.log(s).sum()) < 1e-9 and s.max() / s.min() > 1.5
+    plain = tclvm.train(gait["Y"], **kw)
+    assert "mapping.log scale[0]" not in plain.param_names
+    assert np.array_equal(plain.output_scales, np.ones(D))
