@@ -148,3 +148,16 @@ TEST_CASE("learned output scales survive the model file exactly", "[model][scale
   CHECK(l->objective(l->params(), &g1) == m.objective(m.params(), &g2));
   CHECK(g1 == g2);
 }
+
+TEST_CASE("a model file's learned scales of the wrong length or not finite are refused by name", "[model][scales][file]") {
+  LatentVariableModel m(test::cpu_backend(), config("fitc", true), columns_data(24), {});
+  for (const Eigen::MatrixXd& bad : {Eigen::MatrixXd(Eigen::MatrixXd::Zero(3, 1)),
+                                     Eigen::MatrixXd(Eigen::MatrixXd::Constant(4, 1, std::nan("")))}) {
+    Archive a = m.to_archive();
+    a.put("mapping.log_scales", bad);
+    CHECK_THROWS_WITH(LatentVariableModel::from_archive(test::cpu_backend(), a), Catch::Contains("mapping.log_scales"));
+  }
+  Archive none = m.to_archive();
+  none.put("mapping.learn_scales", std::int64_t(2));
+  CHECK_THROWS_WITH(LatentVariableModel::from_archive(test::cpu_backend(), none), Catch::Contains("mapping.learn_scales"));
+}
