@@ -15,7 +15,8 @@
 // reconstruction. -log p(Y) = -log p(Y diag(s)) - N sum_j log s_j; the scales are
 // s = exp(a - mean(a)), geometric mean 1, because a common factor of all s_j is the kernel's
 // own variance (and the eq. 5 hyperprior would drive it to zero): the Jacobian term is then
-// zero and a's gradient has no mean component.
+// zero and a's gradient has no mean component. (GPmat's learnScales leaves that factor free
+// and adds -sum_j log scale_j once, not N times.)
 #include <memory>
 #include <optional>
 
