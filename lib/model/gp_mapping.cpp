@@ -63,7 +63,11 @@ GpMapping::GpMapping(compute::Backend& backend, const GpMappingConfig& config, c
 
 Eigen::RowVectorXd GpMapping::output_scales() const {
   if (!config_.learn_scales) return Eigen::RowVectorXd::Ones(lik_->Y().cols());
-  return (log_scales_.array() - log_scales_.mean()).exp().matrix().transpose();
+  return scales_of(log_scales_);
+}
+
+Eigen::RowVectorXd GpMapping::scales_of(const Eigen::VectorXd& a) {
+  return (a.array() - a.mean()).exp().matrix().transpose();
 }
 
 void GpMapping::apply_scales() {

@@ -72,6 +72,8 @@ class GpMapping final : public ObjectiveTerm {
 
   // s (1 x D): the learned output scales (above), ones without them.
   Eigen::RowVectorXd output_scales() const;
+  // s = exp(a - mean(a)) of the parameters a (the model file's mapping.log_scales).
+  static Eigen::RowVectorXd scales_of(const Eigen::VectorXd& log_scales);
   bool learns_scales() const { return config_.learn_scales; }
 
   // Makes this mapping one share of rows split across processes (likelihood/row_share.h):

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "model/archive.h"
+#include "model/gp_mapping.h"
 #include "model/kernel_spec.h"
 #include "model/model_validation.h"
 #include "model/options.h"
@@ -63,9 +64,8 @@ std::string describe_model(const Archive& a, const std::string& label) {
   s << "\n  noise precision beta = " << std::exp(lb) << " (variance " << std::exp(-lb) << "), jitter "
     << a.scalar("mapping.jitter") << (a.integer("mapping.hyperprior") ? ", eq. 5 hyperprior on" : ", no hyperprior") << "\n";
   if (a.has("mapping.learn_scales") && a.integer("mapping.learn_scales")) {
-    // As GpMapping::output_scales: s = exp(a - mean(a)); column j's variance is (K + I / beta) / s_j^2.
-    const Eigen::VectorXd ls = a.vector("mapping.log_scales");
-    const Eigen::VectorXd sc = (ls.array() - ls.mean()).exp();
+    // Column j's variance is (K + I / beta) / s_j^2.
+    const Eigen::VectorXd sc = GpMapping::scales_of(a.vector("mapping.log_scales")).transpose();
     Eigen::Index lo, hi;
     sc.minCoeff(&lo), sc.maxCoeff(&hi);
     std::vector<double> sorted(sc.data(), sc.data() + sc.size());
