@@ -137,12 +137,14 @@ int run_reconstruct(const Args& args) {
   const Eigen::Index R = Y.rows(), D = Y.cols(), gap = first - 1;
   infer::Observed obs = infer::Observed::missing_columns(R, D, {removed.begin(), removed.end()}, missing.empty() ? R : gap);
   for (int c : absent) obs.mask.col(c).setConstant(false);
-  const Eigen::MatrixXd Yin = obs.mask.select(Y, Eigen::MatrixXd::Zero(R, D));
+  // In the units the mapping was trained in (its learned output scales, if any).
+  const infer::ObservationModel om = infer::observation_model(post, Eigen::RowVectorXd::Ones(D));
+  const Eigen::MatrixXd Yin = om.to_model(obs.mask.select(Y, Eigen::MatrixXd::Zero(R, D)));
   // The frames before the gap, with every column the trial has, choose the dynamics.
   infer::Observed prefix = obs;
   if (!missing.empty()) prefix.mask.bottomRows(R - gap).setConstant(false);
   const infer::DynamicsChoice choice =
-      infer::choose_dynamics(*post.mapping, post.dynamics->dynamics, Yin, prefix, post.candidates, post.options);
+      infer::choose_dynamics(om.mapping, post.dynamics->dynamics, Yin, prefix, post.candidates, post.options);
   const auto& acts = post.dynamics->activities;
   std::printf("%s: %ld frames", amc.c_str(), T);
   if (!missing.empty()) std::printf("; %zu channel(s) removed from frame %ld on (%ld frames)", removed.size(), from, T - first);
@@ -159,12 +161,12 @@ int run_reconstruct(const Args& args) {
   for (std::size_t k = 0; k < acts.size(); ++k)
     std::printf(" %s %.6g (optimum %.6g)", acts[k].c_str(), choice.evidence[k], choice.objective[k]);
   std::printf(")\n");
-  const infer::Reconstruction r = infer::reconstruct_authors(*post.mapping, post.dynamics->dynamics[choice.chosen],
+  const infer::Reconstruction r = infer::reconstruct_authors(om.mapping, post.dynamics->dynamics[choice.chosen],
                                                              Yin, obs, post.candidates, post.options);
   std::printf("authors' objective %.6g -> %.6g\n", r.initial_objective, r.objective);
 
   // Back to channels; only the removed channels of the removed frames change.
-  const Eigen::MatrixXd raw = (r.Y.array().rowwise() / norm.scale.transpose().array()).matrix().rowwise() +
+  const Eigen::MatrixXd raw = (om.from_model(r.Y).array().rowwise() / norm.scale.transpose().array()).matrix().rowwise() +
                               norm.bias.transpose();
   const Eigen::MatrixXd channels =
       mocap::pose59_to_channels(raw, mocap::pose59_start(motion.channels), Eigen::RowVectorXd(motion.channels.row(0)));

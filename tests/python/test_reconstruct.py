@@ -57,12 +57,14 @@ def test_errors_equal_the_missing_data_drivers(protocol, table1_model, driver_ro
         assert protocol.rms_degrees(name, filled) == pytest.approx(float(row[column]), rel=1e-12, abs=0)
 
 
-def test_a_trial_file_is_filled_in_as_tclvm_reconstruct_does(tclvm_cli, tmp_path):
+# With learned output scales too: both weigh the columns by them (infer::observation_model).
+@pytest.mark.parametrize("scales", [[], ["--learn-scales"]], ids=["plain", "learned-scales"])
+def test_a_trial_file_is_filled_in_as_tclvm_reconstruct_does(tclvm_cli, tmp_path, scales):
     gen = tmp_path / "gen"
     tclvm_cli("generate", "--out", gen)
     model = tmp_path / "m.tclvm"
     tclvm_cli("train", "--iterations", "15", "-M", "30", "--dynamics", "gp-fitc", "--dynamics-diff",
-              "--dynamics-inducing", "30", "--out", model)
+              "--dynamics-inducing", "30", *scales, "--out", model)
     asf = glob.glob(str(gen / "*.asf"))[0]
     amc = sorted(glob.glob(str(gen / "**" / "*.amc"), recursive=True))[-1]
     out = tmp_path / "filled.amc"
