@@ -16,10 +16,10 @@
 #include "commands.h"
 #include "compute/make_backend.h"
 #include "data/normalisation.h"
+#include "infer/model_posterior.h"
 #include "infer/predictive.h"
 #include "infer/reconstruct.h"
 #include "mocap/motion.h"
-#include "priors/gaussian_prior.h"
 #include "mocap/pose59.h"
 #include "priors/gpdm_prior.h"
 #include "model/latent_variable_model.h"
@@ -101,15 +101,15 @@ Eigen::MatrixXd read_trajectory(const std::string& file, Eigen::Index q) {
 
 // The latent path of a CMU-35 motion under the model: each frame's latent point found by the
 // authors' per-frame procedure (lib/infer/reconstruct) with every column present, from the
-// posterior the page also carries. Its first frame is dropped, as the 59-dim vector does.
+// model's posterior (the one the page carries), the columns weighed as the model weighs them
+// (infer::observation_model). Its first frame is dropped, as the 59-dim vector does.
 struct MotionPath {
   Eigen::MatrixXd X;          // (T - 1) x q
   mocap::Pose59Start start;   // the root of the dropped first frame, where the page starts the path
   double fps = 30;            // the motion's, so the path plays in step with it
 };
 
-MotionPath reconstruct_motion(model::LatentVariableModel& m, const infer::PredictiveState& posterior,
-                              const std::string& file, const std::string& asf_flag) {
+MotionPath reconstruct_motion(model::LatentVariableModel& m, const std::string& file, const std::string& asf_flag) {
   if (extension_of(file) != ".amc")
     throw Error("--reconstruct " + file + ": expected an .amc motion with the CMU subject-35 layout");
   const mocap::Skeleton s = mocap::read_asf(skeleton_for_amc(file, asf_flag));
@@ -119,14 +119,12 @@ MotionPath reconstruct_motion(model::LatentVariableModel& m, const infer::Predic
   const Eigen::MatrixXd Y = norm.apply(mocap::channels_to_pose59(motion.channels));
   infer::Observed all;
   all.mask.setConstant(Y.rows(), Y.cols(), true);
-  infer::ReconstructionOptions o;
-  o.noise_variance = std::exp(-m.mapping().log_beta());
-  const auto* x_prior = m.find_term<const model::GaussianPrior>();
-  o.latent_prior_variance = x_prior ? x_prior->variance() : 0;
+  const infer::ModelPosterior post = infer::model_posterior(m);
+  const infer::ObservationModel om = infer::observation_model(post, Eigen::RowVectorXd::Ones(Y.cols()));
   std::printf("reconstructing the latent path of %s (%ld frames)...\n", file.c_str(), static_cast<long>(Y.rows()));
   std::fflush(stdout);
-  const infer::Predictive mapping(m.mapping().kernel(), posterior);
-  return {infer::reconstruct_points(mapping, Y, all, posterior.inputs, o).X, mocap::pose59_start(motion.channels),
+  return {infer::reconstruct_points(om.mapping, om.to_model(Y), all, post.candidates, post.options).X,
+          mocap::pose59_start(motion.channels),
           amc_frame_rate(file, 0).first};
 }
 
@@ -190,7 +188,7 @@ int run_explore(const Args& args) {
                         .add("X", json_matrix(read_trajectory(t, q), t))
                         .str());
   for (const auto& r : reconstructions) {
-    const MotionPath p = reconstruct_motion(*m, post, r, motion_asf);
+    const MotionPath p = reconstruct_motion(*m, r, motion_asf);
     const std::string start = JsonObject()
                                   .add("tx", json_number(p.start.tx, r))
                                   .add("tz", json_number(p.start.tz, r))

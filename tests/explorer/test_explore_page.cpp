@@ -12,6 +12,7 @@
 #include "mocap/kinematics.h"
 #include "mocap/motion.h"
 #include "mocap/pose59.h"
+#include "infer/model_reconstruction.h"
 #include "model/latent_variable_model.h"
 #include "page_tools.h"
 #include "support/json.h"
@@ -293,4 +294,27 @@ TEST_CASE("tclvm explore and view reject bad input with messages that name it", 
   const auto h = run_tclvm({"explore", "--help"});
   CHECK(h.status == 0);
   CHECK_THAT(h.out, Contains("--trajectory"));
+}
+
+TEST_CASE("a motion's latent path in the page is the library's per-frame reconstruction, learned output scales "
+          "weighing the columns", "[explore][scales]") {
+  const auto& tm = tiny_models();
+  const auto model = tiny_model("scales", {"--learn-scales", "-M", "20", "-q", "3"});
+  const auto dir = temp_dir("explore-scales");
+  const auto r = run_tclvm({"explore", "--model", model.string(), "--out", dir.string(), "--reconstruct", tm.amc.string()});
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  const Eigen::MatrixXd X = page_data(dir / "explorer.html").at("trajectories")[0].at("X").matrix();
+  auto cpu = compute::make_backend("cpu");
+  auto m = model::LatentVariableModel::load(*cpu, model.string());
+  REQUIRE(m->mapping().output_scales().maxCoeff() > 1.01);  // the scales are not all 1
+  const mocap::Motion motion = mocap::read_amc(tm.amc, mocap::read_asf(tm.asf));
+  const Eigen::MatrixXd pose = mocap::channels_to_pose59(motion.channels);
+  infer::Observed all;
+  all.mask.setConstant(pose.rows(), pose.cols(), true);
+  infer::ModelReconstructionOptions o;
+  o.procedure = infer::Procedure::PerFrame;
+  const Eigen::MatrixXd expected = infer::reconstruct_with_model(*m, pose, all, o).result.X;
+  REQUIRE(X.rows() == expected.rows());
+  CHECK((X - expected).cwiseAbs().maxCoeff() <= 1e-12);
 }
