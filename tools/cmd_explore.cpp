@@ -120,7 +120,7 @@ MotionPath reconstruct_motion(model::LatentVariableModel& m, const std::string& 
   infer::Observed all;
   all.mask.setConstant(Y.rows(), Y.cols(), true);
   const infer::ModelPosterior post = infer::model_posterior(m);
-  const infer::ObservationModel om = infer::observation_model(post, Eigen::RowVectorXd::Ones(Y.cols()));
+  const infer::ObservationModel om = infer::observation_model(post);
   std::printf("reconstructing the latent path of %s (%ld frames)...\n", file.c_str(), static_cast<long>(Y.rows()));
   std::fflush(stdout);
   return {infer::reconstruct_points(om.mapping, om.to_model(Y), all, post.candidates, post.options).X,

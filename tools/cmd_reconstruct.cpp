@@ -138,7 +138,7 @@ int run_reconstruct(const Args& args) {
   infer::Observed obs = infer::Observed::missing_columns(R, D, {removed.begin(), removed.end()}, missing.empty() ? R : gap);
   for (int c : absent) obs.mask.col(c).setConstant(false);
   // In the units the mapping was trained in (its learned output scales, if any).
-  const infer::ObservationModel om = infer::observation_model(post, Eigen::RowVectorXd::Ones(D));
+  const infer::ObservationModel om = infer::observation_model(post);
   const Eigen::MatrixXd Yin = om.to_model(obs.mask.select(Y, Eigen::MatrixXd::Zero(R, D)));
   // The frames before the gap, with every column the trial has, choose the dynamics.
   infer::Observed prefix = obs;

@@ -184,7 +184,6 @@ std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataPro
   if (o.metric_weights) w = p.normalisation.scale.cwiseInverse(), w /= std::sqrt(w.squaredNorm() / D);
   const infer::ObservationModel om = infer::observation_model(post, w);
   const infer::Predictive& mapping = om.mapping;
-  const Eigen::RowVectorXd& c = om.c;
   const Eigen::MatrixXd Yt = om.to_model(p.normalisation.apply(p.test.Y));
   // Every activity's dynamics; the one that explains the complete frames best is used.
   std::size_t chosen = 0;
@@ -230,11 +229,11 @@ std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataPro
     const Eigen::MatrixXd Yin = obs.mask.select(Yt, Eigen::MatrixXd::Zero(T, D));
     // The removed part, back to raw units with the training normalisation: y / scale + bias.
     const auto take = [&](const Eigen::MatrixXd& Yhat) {
+      const Eigen::MatrixXd Yn = om.from_model(Yhat);
       Eigen::MatrixXd pred(p.missing_rows(), cols.size());
       for (long r = 0; r < p.missing_rows(); ++r)
         for (std::size_t j = 0; j < cols.size(); ++j)
-          pred(r, j) = Yhat(p.missing_from + r, cols[j]) / c(cols[j]) / p.normalisation.scale(cols[j]) +
-                       p.normalisation.bias(cols[j]);
+          pred(r, j) = Yn(p.missing_from + r, cols[j]) / p.normalisation.scale(cols[j]) + p.normalisation.bias(cols[j]);
       return pred;
     };
     if (o.authors) {
@@ -270,6 +269,13 @@ std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataPro
 std::vector<Reconstruction> gplvm(const data::MissingDataProtocol& p, const GplvmOptions& o) {
   return TrainedGplvm(p, o).reconstruct(p);
 }
+
+const char* const kMetricWeightsHelp =
+    "every reconstruction weighs each present column's residual in raw units, as the metric and nearest neighbour "
+    "do, not in the model's normalised units (beyond the paper; rows labelled authors-w, per-frame-w, sequence-w)";
+const char* const kLearnScalesHelp =
+    "the mapping learns one scale per output column (after GPmat's learnScales), and every reconstruction weighs "
+    "the columns by them (beyond the paper; rows labelled authors-s, per-frame-s, sequence-s)";
 
 std::string variant_suffix(const GplvmOptions& o) {
   return std::string(o.learn_scales ? "-s" : "") + (o.training_starts ? "-x" : "") + (o.metric_weights ? "-w" : "");

@@ -56,6 +56,11 @@ struct GplvmOptions {
   std::ostream* log = nullptr;     // where progress goes (none: quiet)
 };
 
+// The help of --metric-weights and --learn-scales, in every driver that takes them
+// (missing_data, crossval).
+extern const char* const kMetricWeightsHelp;
+extern const char* const kLearnScalesHelp;
+
 // The suffix of the rows' labels that says which variants beyond the paper made them:
 // "-s" (learned output scales), "-x" (training starts), "-w" (the metric's weights), in that order.
 std::string variant_suffix(const GplvmOptions& options);

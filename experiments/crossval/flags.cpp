@@ -36,12 +36,8 @@ std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
       ("training-starts", po::bool_switch(&g.training_starts),
        "start every frame at the best of all training latent points instead of the inducing inputs (the protocol's); "
        "rows labelled authors-x, per-frame-x, sequence-x")
-      ("metric-weights", po::bool_switch(&g.metric_weights),
-       "every procedure weighs each present column's residual in raw units, as the metric and nearest neighbour do, "
-       "not in the model's normalised units; rows labelled authors-w, per-frame-w, sequence-w")
-      ("learn-scales", po::bool_switch(&g.learn_scales),
-       "the mapping learns one scale per output column (GPmat's learnScales), and every procedure weighs the "
-       "columns by them; rows labelled authors-s, per-frame-s, sequence-s")
+      ("metric-weights", po::bool_switch(&g.metric_weights), experiments::kMetricWeightsHelp)
+      ("learn-scales", po::bool_switch(&g.learn_scales), experiments::kLearnScalesHelp)
       ("device", po::value<std::string>(&g.device)->default_value(""),
        (std::string(compute::kDeviceFlagHelp) + "; the same for every worker").c_str())
       ("jobs", po::value<int>(&f.jobs)->default_value(1), "trials trained at the same time (worker processes)")

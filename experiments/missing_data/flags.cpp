@@ -7,6 +7,7 @@
 
 #include "compute/make_backend.h"
 #include "common/driver.h"
+#include "common/gplvm_method.h"
 #include "common/missing_data_methods.h"
 #include "util/error.h"
 #include "util/lists.h"
@@ -38,12 +39,8 @@ std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
        "L-BFGS evaluations per frame (per-frame) or per trajectory (authors, sequence)")
       ("point-starts", po::value<int>(&f.point_starts)->default_value(1),
        "per-frame optimisation from the K best inducing points, best optimum kept (1: the best one only)")
-      ("metric-weights", po::bool_switch(&f.metric_weights),
-       "the reconstructions weigh each present column's residual in raw units, as the metric and nearest neighbour "
-       "do, not in the model's normalised units (beyond the paper; rows labelled authors-w, per-frame-w, sequence-w)")
-      ("learn-scales", po::bool_switch(&f.learn_scales),
-       "the mapping learns one scale per output column (GPmat's learnScales), and the reconstructions weigh the "
-       "columns by them (beyond the paper; rows labelled authors-s, per-frame-s, sequence-s)")
+      ("metric-weights", po::bool_switch(&f.metric_weights), experiments::kMetricWeightsHelp)
+      ("learn-scales", po::bool_switch(&f.learn_scales), experiments::kLearnScalesHelp)
       ("seed", po::value<unsigned>(&f.seed)->default_value(1), "seed of the MLP back-constraint's random hidden layer")
       ("seeds", po::value<int>(&f.seeds)->default_value(1), "train each q with seeds S, S+1, ..., S+N-1 and report mean and spread")
       ("device", po::value<std::string>(&f.device)->default_value(""), compute::kDeviceFlagHelp)

@@ -44,4 +44,8 @@ ObservationModel observation_model(const ModelPosterior& p, const Eigen::RowVect
   return {p.mapping->with_output_scales(c), c};
 }
 
+ObservationModel observation_model(const ModelPosterior& p) {
+  return observation_model(p, Eigen::RowVectorXd::Ones(p.output_scales.size()));
+}
+
 }  // namespace tclvm::infer

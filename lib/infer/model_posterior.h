@@ -49,5 +49,7 @@ struct ObservationModel {
   Eigen::MatrixXd from_model(const Eigen::MatrixXd& Y) const { return Y * c.cwiseInverse().asDiagonal(); }
 };
 ObservationModel observation_model(const ModelPosterior& posterior, const Eigen::RowVectorXd& weights);
+// The same with no further weights: the model's own (w = 1).
+ObservationModel observation_model(const ModelPosterior& posterior);
 
 }  // namespace tclvm::infer

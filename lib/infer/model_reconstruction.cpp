@@ -46,7 +46,7 @@ ModelReconstruction reconstruct_with_model(model::LatentVariableModel& m, const 
   ModelPosterior post = model_posterior(m);
   post.options.iterations = o.iterations;
   // In the units the mapping was trained in (its learned output scales, if any).
-  const ObservationModel om = observation_model(post, Eigen::RowVectorXd::Ones(D));
+  const ObservationModel om = observation_model(post);
   const Predictive& mapping = om.mapping;
   const Eigen::MatrixXd Y = om.to_model(observed.mask.select(Yn, Eigen::MatrixXd::Zero(Y_raw.rows(), D)));
   ModelReconstruction out;

@@ -36,6 +36,16 @@ Output crossval(const std::string& args, const fs::path& out) {
 // One generated trial, quickly: what the variant tests below run.
 const std::string kOneTrial = "--trials 8 --iterations 15 --inducing 15 --reconstruction-iterations 15 --no-plots";
 
+// kOneTrial with a variant's flags: it runs, and its three procedures' rows carry `suffix`.
+Output run_variant(const std::string& flags, const std::string& suffix, const fs::path& out) {
+  const Output r = crossval(kOneTrial + " " + flags, out);
+  INFO(r.text);
+  REQUIRE(r.status == 0);
+  for (const char* procedure : {"authors", "per-frame", "sequence"})
+    CHECK_THAT(r.text, Contains(std::string("GP-LVM ") + procedure + suffix));
+  return r;
+}
+
 // A folder made with other settings is not resumed with these.
 void check_not_resumed(const std::string& args, const fs::path& out) {
   const Output o = crossval(args, out);
@@ -127,10 +137,7 @@ TEST_CASE("crossval --diagnostics adds the mapping's error floor and normalised 
 TEST_CASE("crossval --training-starts labels its rows and does not mix with the protocol's starts", "[crossval]") {
   const fs::path out = test::temp_dir("crossval_starts") / "cv";
   const std::string& args = kOneTrial;
-  const Output r = crossval(args + " --training-starts", out);
-  INFO(r.text);
-  REQUIRE(r.status == 0);
-  CHECK_THAT(r.text, Contains("GP-LVM authors-x") && Contains("GP-LVM per-frame-x") && Contains("GP-LVM sequence-x"));
+  const Output r = run_variant("--training-starts", "-x", out);
   CHECK_THAT(r.text, !Contains("GP-LVM authors "));
   check_not_resumed(args, out);
 }
@@ -138,10 +145,7 @@ TEST_CASE("crossval --training-starts labels its rows and does not mix with the 
 TEST_CASE("crossval --metric-weights labels its rows, and keeps them apart from the model's weighting", "[crossval]") {
   const fs::path out = test::temp_dir("crossval_weights") / "cv";
   const std::string& args = kOneTrial;
-  const Output r = crossval(args + " --metric-weights", out);
-  INFO(r.text);
-  REQUIRE(r.status == 0);
-  CHECK_THAT(r.text, Contains("GP-LVM authors-w") && Contains("GP-LVM per-frame-w") && Contains("GP-LVM sequence-w"));
+  run_variant("--metric-weights", "-w", out);
   // Both variants together are one more label, and a folder of one is not resumed as the other.
   check_not_resumed(args + " --metric-weights --training-starts", out);
   const fs::path plain_out = test::temp_dir("crossval_weights_plain") / "cv";
@@ -167,10 +171,7 @@ TEST_CASE("crossval --metric-weights labels its rows, and keeps them apart from 
 
 TEST_CASE("crossval --learn-scales trains the scales, labels its rows -s and keeps them apart", "[crossval]") {
   const fs::path out = test::temp_dir("crossval_scales") / "cv";
-  const Output r = crossval(kOneTrial + " --learn-scales", out);
-  INFO(r.text);
-  REQUIRE(r.status == 0);
-  CHECK_THAT(r.text, Contains("GP-LVM authors-s") && Contains("GP-LVM per-frame-s") && Contains("GP-LVM sequence-s"));
+  run_variant("--learn-scales", "-s", out);
   check_not_resumed(kOneTrial, out);
   check_not_resumed(kOneTrial + " --learn-scales --metric-weights", out);
 }
