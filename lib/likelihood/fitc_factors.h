@@ -38,7 +38,6 @@ struct FitcFactors {
   Eigen::MatrixXd Ainv;    // A^-1
   Eigen::MatrixXd c;       // A^-1 VLY                                (M x D)
   Eigen::MatrixXd Valpha;  // V alpha = VLY - (A - I) c, alpha = C^-1 Y  (M x D)
-  Eigen::MatrixXd FT;      // L_uu^-T V alpha                         (M x D)
   double value = 0;        // -log p(Y)
 };
 

@@ -179,8 +179,7 @@ const FitcInducing& FitcLikelihood::factorise_inducing(const DeviceMatrix& Z, co
   if (jitter_cholesky(u.Kuu, jitter_, u.Lu, "FITC K_uu")) jitter_grew_ = true;
   u.Linv = Eigen::MatrixXd::Identity(M, M);
   u.Lu.triangularView<Eigen::Lower>().solveInPlace(u.Linv);
-  b.write(u.Linv, Linv_d_);
-  return u;
+  return u;  // L_uu^-1 goes to the device only for the unfused stages (row_statistics)
 }
 
 // lambda_i = diag K_ff - |v_i|^2 + 1/beta. diag Q_ff as the squared column norm of V stays
@@ -213,6 +212,7 @@ FitcStatistics FitcLikelihood::row_statistics(const DeviceMatrix& X, const Devic
   if (fused_kernel_) return fused_statistics(X, Z, k, std::exp(log_beta));
   ensure_unfused_workspace();
   Backend& b = backend_;
+  b.write(inducing_.Linv, Linv_d_);
   k.cross(b, Z, X, Kuf_d_);
   b.gemm(Transpose::No, Transpose::No, 1.0, Linv_d_, Kuf_d_, 0.0, V_d_);
   compute_lambda(X, k, std::exp(log_beta));
@@ -293,7 +293,6 @@ double FitcLikelihood::combine(const FitcStatistics& total) {
   f.La.triangularView<Eigen::Lower>().solveInPlace(f.Ainv);
   f.Ainv = (f.Ainv.transpose() * f.Ainv).eval();
   f.Valpha = total.VLY - f.A * f.c + f.c;
-  f.FT = inducing_.Linv.transpose() * f.Valpha;
   const double logdetA = 2 * f.La.diagonal().array().log().sum();
   const double trace = total.yLy - quad_A;
   f.value = 0.5 * D * (total.rows * std::log(2 * M_PI) + logdetA + total.log_det_lambda) + 0.5 * trace;
@@ -326,7 +325,8 @@ FitcGradientSums FitcLikelihood::row_gradient(const DeviceMatrix& X, const Devic
   b.scale_columns(g_d_, Vg_d_);
   b.axpy(-2.0, Vg_d_, Gv_d_);
   b.gemm(Transpose::Yes, Transpose::No, 1.0, Linv_d_, Gv_d_, 0.0, Guf_d_);
-  b.write(factors_.FT, FT_d_);
+  // F^T = L_uu^-T V alpha, here only: the fused passes fold it into their L_uu^-T product.
+  b.write(inducing_.Linv.transpose() * factors_.Valpha, FT_d_);
   b.gemm(Transpose::No, Transpose::No, -1.0, FT_d_, alphaT_d_, 1.0, Guf_d_);
   k.cross_gradient(b, Z, X, Guf_d_, grad.dZ, grad.dX, grad.dparams);
   FitcGradientSums sums{b.download(VwV_d_), g.sum(), Eigen::VectorXd::Zero(k.num_params())};

@@ -120,9 +120,11 @@ TEST_CASE("a fused FITC evaluation moves only M-sized results and makes no N x M
   CHECK(n.bytes_up + n.bytes_down < static_cast<long>(N * D * sizeof(double)));
   // The counts of this revision, so that a regression shows: the two buffers made are the
   // sum kernel's temporaries for K_uu and diag K_ff (covariance/composite.cpp: M x M and N x 1),
-  // the downloads beyond the passes' two are K_uu and the covariance's diag-gradient sums.
+  // the downloads beyond the passes' two are K_uu and the covariance's diag-gradient sums;
+  // the uploads include the passes' two factor buffers and the K_uu gradient, not L_uu^-1
+  // (only the unfused stages read it from the device).
   CHECK(n.allocations <= 2);
-  CHECK(n.uploads <= 8);
+  CHECK(n.uploads <= 6);
   CHECK(n.downloads <= 24);
   CHECK(n.launches <= 40);
 }
