@@ -17,6 +17,7 @@ while [[ $# -gt 0 ]]; do
     --data) data=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
     --latent-dims) q=$2; shift 2 ;;
+    -h|--help) sed -n '2,10s/^# \{0,1\}//p' "$0"; exit 0 ;;
     *) echo "table1_spread: unknown argument '$1' (accepted: --data DIR, --out DIR, --latent-dims Q)" >&2; exit 2 ;;
   esac
 done
