@@ -183,10 +183,12 @@ int figure3(compute::Backend& backend, const Options& o) {
   std::unique_ptr<model::LatentVariableModel> loaded;
   if (!o.model.empty()) {
     loaded = model::LatentVariableModel::load(backend, o.model);
-    if (loaded->X().rows() != set.Y.rows() || loaded->X().cols() != 3)
+    const Index q = hybrid_latent_dim(o);
+    if (loaded->X().rows() != set.Y.rows() || loaded->X().cols() != q)
       throw Error("--model " + o.model + ": " + std::to_string(loaded->X().rows()) + " x " +
                   std::to_string(loaded->X().cols()) + " latent points, but Fig. 3's training set has " +
-                  std::to_string(set.Y.rows()) + " frames in 3 dimensions (train it on the same --data and --cycles)");
+                  std::to_string(set.Y.rows()) + " frames in " + std::to_string(q) +
+                  " dimensions (train it on the same --data, --cycles, --subjects and --style)");
     std::printf("  hybrid                   loaded from %s\n", o.model.c_str());
   } else {
     loaded = train(backend, "hybrid", set, o).model;
@@ -203,14 +205,16 @@ int figure3(compute::Backend& backend, const Options& o) {
   // (a) log predictive variance over the first two dimensions (style and the cos
   // coordinate of the cylinder) at x3 = 0, the cylinder's axial plane: the training
   // surface crosses it in two bands where poses are reconstructed with high certainty.
+  // Further style dimensions (several subjects) stay at their mean.
   const Eigen::MatrixXd& X = m.X();
   const int G = 70;
-  Eigen::MatrixXd grid(G * G, 3);
+  Eigen::MatrixXd grid(G * G, X.cols());
+  for (Index c = 3; c < X.cols(); ++c) grid.col(c).setConstant(X.col(c).mean());
   const double lo0 = X.col(0).minCoeff(), hi0 = X.col(0).maxCoeff(), lo1 = X.col(1).minCoeff(), hi1 = X.col(1).maxCoeff();
   const double m0 = 0.25 * (hi0 - lo0), m1 = 0.25 * (hi1 - lo1), x2 = 0.5 * (X.col(2).minCoeff() + X.col(2).maxCoeff());
   for (int i = 0; i < G; ++i)
     for (int j = 0; j < G; ++j)
-      grid.row(i * G + j) << lo0 - m0 + (hi0 - lo0 + 2 * m0) * i / (G - 1), lo1 - m1 + (hi1 - lo1 + 2 * m1) * j / (G - 1),
+      grid.row(i * G + j).head(3) << lo0 - m0 + (hi0 - lo0 + 2 * m0) * i / (G - 1), lo1 - m1 + (hi1 - lo1 + 2 * m1) * j / (G - 1),
           x2;
   Eigen::MatrixXd mean;
   Eigen::VectorXd var;
@@ -252,8 +256,9 @@ int main(int argc, char** argv) {
       ("subjects", po::value(&o.subjects)->default_value(1),
        "Figs. 1 and 3: people in the training set (> 1: CMU-35 with --data, plus generated subjects)")
       ("style", po::value(&o.style),
-       "Figs. 1 and 3: the hybrid's style features, pose or gait-style (cadence and phase; default: pose for "
-       "one subject, gait-style for several)")
+       "Figs. 1 and 3: the hybrid's style features, pose or gait-style (cadence and phase), one latent "
+       "dimension each: a comma-separated list puts the second on a fourth dimension (default: pose for one "
+       "subject, gait-style,pose for several)")
       ("device", po::value(&o.device), compute::kDeviceFlagHelp);
   try {
     po::variables_map vm;
@@ -271,11 +276,7 @@ int main(int argc, char** argv) {
     if (o.cycles < -1) throw Error("--cycles must be >= 0");
     if (o.subjects < 1 || o.subjects > 20) throw Error("--subjects " + std::to_string(o.subjects) + " (accepted: 1-20)");
     if (o.subjects > 1 && o.figure == 2) throw Error("--subjects is for --figure 1 and 3 (Fig. 2 is one subject's 4 trials)");
-    if (!o.style.empty()) {
-      const model::Features f = model::parse_features(o.style, "--style");
-      if (f != model::Features::Pose && f != model::Features::GaitStyle)
-        throw Error("--style '" + o.style + "' (accepted: pose, gait-style)");
-    }
+    if (!o.style.empty()) parse_style(o.style);
     std::filesystem::create_directories(o.out);
     auto backend = compute::make_backend(o.device);
     return o.figure == 1 ? figure1(*backend, o) : o.figure == 2 ? figure2(*backend, o) : figure3(*backend, o);

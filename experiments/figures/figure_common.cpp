@@ -98,10 +98,29 @@ model::GaitKnowledge knowledge(const data::GaitCycleSet& set) {
 }
 }  // namespace
 
-model::Features style_features(const Options& o) {
-  if (!o.style.empty()) return model::parse_features(o.style, "--style");
-  return o.subjects > 1 ? model::Features::GaitStyle : model::Features::Pose;
+std::vector<model::Features> parse_style(const std::string& style) {
+  std::vector<model::Features> f;
+  std::size_t start = 0;
+  while (start <= style.size()) {
+    const std::size_t comma = std::min(style.find(',', start), style.size());
+    const std::string name = style.substr(start, comma - start);
+    if (name != "pose" && name != "gait-style")
+      throw Error("--style '" + name + "' (accepted: pose, gait-style, or a comma-separated list of them)");
+    const model::Features one = model::parse_features(name, "--style");
+    if (std::find(f.begin(), f.end(), one) != f.end()) throw Error("--style '" + style + "' names '" + name + "' twice");
+    f.push_back(one);
+    start = comma + 1;
+  }
+  return f;
 }
+
+std::vector<model::Features> style_features(const Options& o) {
+  if (!o.style.empty()) return parse_style(o.style);
+  if (o.subjects > 1) return {model::Features::GaitStyle, model::Features::Pose};
+  return {model::Features::Pose};
+}
+
+Index hybrid_latent_dim(const Options& o) { return 2 + static_cast<Index>(style_features(o).size()); }
 
 Trained train(compute::Backend& backend, const std::string& kind, const data::GaitCycleSet& set, const Options& o) {
   const auto norm = data::Normalisation::fit(set.Y);
@@ -109,9 +128,16 @@ Trained train(compute::Backend& backend, const std::string& kind, const data::Ga
   const auto seqs = model::make_sequences(lengths, set.activities);
   model::ModelSpec spec = model::ModelSpec::paper_figure(kind);
   if (kind == "hybrid") {
-    spec.locally_linear.dims.at(0).features = style_features(o);
-    if (spec.locally_linear.dims[0].features == model::Features::GaitStyle)
+    const std::vector<model::Features> styles = style_features(o);
+    spec.locally_linear.dims.at(0).features = styles[0];
+    for (std::size_t k = 1; k < styles.size(); ++k)  // after the phase's dimensions 2 and 3
+      spec.locally_linear.dims.push_back({static_cast<int>(2 + k), styles[k], false});
+    spec.model.latent_dim = hybrid_latent_dim(o);
+    if (styles[0] == model::Features::GaitStyle)
       std::printf("  hybrid's style prior on the gait style (each trial's cadence and the phase), not the poses\n");
+    for (std::size_t k = 1; k < styles.size(); ++k)
+      std::printf("  and a style prior on %s on latent dimension %zu\n",
+                  styles[k] == model::Features::Pose ? "the poses" : "the gait style", 3 + k);
   }
   Trained t;
   t.model = model::build_model(backend, spec, norm.apply(set.Y),
@@ -132,13 +158,16 @@ void write_latent(const std::filesystem::path& path, const model::LatentVariable
                   const data::GaitCycleSet& set) {
   std::ofstream f(path);
   if (!f) throw Error(path.string() + ": cannot open for writing");
-  f << "row,trial,activity,x0,x1,x2,phase,right_contact,left_contact\n";
+  const Index q = std::max<Index>(3, m.X().cols());  // x0..x2 always (the plots' columns)
+  f << "row,trial,activity";
+  for (Index d = 0; d < q; ++d) f << ",x" << d;
+  f << ",phase,right_contact,left_contact\n";
   f.precision(8);
   const auto has = [](const std::vector<long>& v, long r) { return std::find(v.begin(), v.end(), r) != v.end(); };
   for (Index r = 0; r < m.X().rows(); ++r) {
     const long tr = set.trial_of_row[r];
     f << r << "," << set.names[tr] << "," << set.activities[tr];
-    for (Index d = 0; d < 3; ++d) f << "," << (d < m.X().cols() ? m.X()(r, d) : 0.0);
+    for (Index d = 0; d < q; ++d) f << "," << (d < m.X().cols() ? m.X()(r, d) : 0.0);
     f << "," << set.phase[r] << "," << has(set.right_contacts, r) << "," << has(set.left_contacts, r) << "\n";
   }
 }
@@ -297,13 +326,14 @@ void write_simulation(const std::filesystem::path& path, const infer::ModelSimul
                       const std::vector<std::string>& nearest) {
   std::ofstream f(path);
   if (!f) throw Error(path.string() + ": cannot open for writing");
-  f << "step,x0,x1,x2";
+  f << "step";
+  for (Index d = 0; d < s.X.cols(); ++d) f << ",x" << d;
   for (const auto& a : s.activities) f << ",w_" << a;
   f << ",variance,nearest\n";
   f.precision(8);
   for (Index t = 0; t < s.X.rows(); ++t) {
     f << t;
-    for (Index d = 0; d < 3; ++d) f << "," << s.X(t, d);
+    for (Index d = 0; d < s.X.cols(); ++d) f << "," << s.X(t, d);
     const Index w = std::clamp<Index>(t - 1, 0, s.weights.rows() - 1);
     for (Index a = 0; a < s.weights.cols(); ++a) f << "," << s.weights(w, a);
     f << "," << s.variance[t] << "," << nearest[t] << "\n";

@@ -28,13 +28,22 @@ struct Options {
   long transition_start = 30, transition_length = 20;
   unsigned seed = 5;
   int subjects = 1;  // Figs. 1 and 3: people in the training set (load_data)
-  std::string style;  // the hybrid's style features ("pose", "gait-style"; "": style_features' default)
+  std::string style;  // the hybrid's style features, comma-separated ("pose", "gait-style,pose";
+                      // "": style_features' default)
 };
 
-// The features of the hybrid model's style prior: --style, else the poses for one subject
-// and the gait style (cadence and phase, model::Features::GaitStyle) for several, where the
-// poses tell people apart rather than walks from runs.
-model::Features style_features(const Options& o);
+// The features of the hybrid model's style priors, one latent dimension each: dimension 1
+// takes the first, dimensions 4, 5, ... the others (2 and 3 are the phase's). --style, else
+// the poses for one subject; for several, the gait style (cadence and phase,
+// model::Features::GaitStyle), where the poses tell people apart rather than walks from runs,
+// then the poses again on a fourth dimension (README: with one style coordinate the sampled
+// runs of several people stopped or lost their flight phase).
+std::vector<model::Features> style_features(const Options& o);
+// The features --style names (the first checked against the accepted ones): an Error naming
+// the flag otherwise.
+std::vector<model::Features> parse_style(const std::string& style);
+// The hybrid's latent dimensions: the phase's two and one per style prior.
+Eigen::Index hybrid_latent_dim(const Options& o);
 
 // large: Figs. 1 and 3 (CMU walks 01-09, runs 17-26; 6 + 6 generated trials), else Fig. 2
 // (CMU 01, 02, 17, 18; 2 + 2 generated). `source` says which.

@@ -34,8 +34,11 @@ TEST_CASE("figures --figure 3 on the generated gait: every Fig. 4 and Fig. 5 cri
 // styles. With the style prior on the poses the style axis held them all at one point
 // (runs - walks -0.3 to -0.8 within-activity SDs per subject); on the gait style (cadence and
 // phase, the default for several subjects) every subject's runs lie well apart from its
-// walks, on the same side. Figs. 4-5's criteria are printed but not required here (they do
-// not all hold on several subjects: README).
+// walks, on the same side. With that one style dimension the sampled run of Fig. 5 lost its
+// flight phase (1 window of 6 ran); the poses' style prior on a fourth dimension (the default
+// for several subjects) keeps it running on the data, which is required here. Fig. 4's knee
+// range and stride, and Fig. 5's speed range, do not hold on several subjects (README) and
+// are printed only.
 TEST_CASE("figures --figure 3 --subjects 3: the style axis holds every subject's walks apart from its runs",
           "[cli][figures][subjects]") {
   const auto out = tclvm::test::temp_dir("cli_figures_subjects").string();
@@ -54,6 +57,13 @@ TEST_CASE("figures --figure 3 --subjects 3: the style axis holds every subject's
     ++subjects;
   }
   CHECK(subjects == 3);
+  CHECK_THAT(r.out, Contains("and a style prior on the poses on latent dimension 4"));
+  const auto fig5 = r.out.find("  fig5: ");
+  REQUIRE(fig5 != std::string::npos);
+  const std::string sampled = r.out.substr(fig5);
+  CHECK_THAT(sampled, Contains("[ok] keeps running: 6 of 6 windows run with a flight phase"));
+  CHECK_THAT(sampled, Contains("[ok] on the data"));
+  CHECK_THAT(r.out.substr(0, fig5), Contains("[ok] on the data") && Contains("[ok] legs never frozen"));
 }
 
 TEST_CASE("figures --style names the accepted features", "[cli][figures]") {
@@ -61,5 +71,5 @@ TEST_CASE("figures --style names the accepted features", "[cli][figures]") {
   const auto r = tclvm::test::run_program(std::string(TCLVM_DRIVERS_DIR) + "/figures",
                                           {"--figure", "3", "--style", "cos-phase", "--out", out});
   CHECK(r.status == 1);
-  CHECK_THAT(r.err, Contains("--style 'cos-phase' (accepted: pose, gait-style)"));
+  CHECK_THAT(r.err, Contains("--style 'cos-phase' (accepted: pose, gait-style, or a comma-separated list of them)"));
 }
