@@ -109,23 +109,9 @@ std::string write_cache(const std::string& path, const CacheLine& entry) {
   }
 }
 
-// Median wall time of one objective + gradient after one warm-up evaluation (which builds
-// the OpenCL kernels and buffers); at most 5 timed, fewer once 2 s have been spent.
-double time_objective(LatentVariableModel& m) {
-  const Eigen::VectorXd theta = m.params();
-  Eigen::VectorXd grad;
-  m.objective(theta, &grad);
-  std::vector<double> ms;
-  const auto start = std::chrono::steady_clock::now();
-  while (ms.size() < 5) {
-    const auto t0 = std::chrono::steady_clock::now();
-    m.objective(theta, &grad);
-    const auto t1 = std::chrono::steady_clock::now();
-    ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-    if (std::chrono::duration<double>(t1 - start).count() > 2.0) break;
-  }
-  std::sort(ms.begin(), ms.end());
-  return ms[ms.size() / 2];
+// One objective + gradient of m at its own parameters, as a timing callable.
+std::function<void()> evaluation_of(LatentVariableModel& m) {
+  return [&m, theta = Eigen::VectorXd(m.params()), grad = Eigen::VectorXd()]() mutable { m.objective(theta, &grad); };
 }
 
 // OpenCL must beat the CPU backend (the reference) by this factor to be chosen: near a tie
@@ -133,6 +119,41 @@ double time_objective(LatentVariableModel& m) {
 // last digits of everything trained (the backends sum in different orders).
 constexpr double kClearlyFaster = 1.5;
 
+}  // namespace
+
+AlternateTiming time_alternately(const std::function<void()>& a, const std::function<void()>* b, int max_pairs,
+                                 double budget_s) {
+  using clock = std::chrono::steady_clock;
+  AlternateTiming t;
+  const auto ms_of = [](const std::function<void()>& f) {  // a turn: the second of two, timed
+    f();
+    const auto t0 = clock::now();
+    f();
+    return std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+  };
+  const auto try_b = [&]() -> bool {  // b's failures are b's, reported, and end b's timing
+    try {
+      t.b.push_back(ms_of(*b));
+      return true;
+    } catch (const std::exception& e) {
+      t.b_failure = e.what();
+      t.b.clear();
+      return false;
+    }
+  };
+  bool with_b = b != nullptr;
+  const auto start = clock::now();
+  while (static_cast<int>(t.a.size()) < max_pairs) {
+    t.a.push_back(ms_of(a));
+    if (with_b) with_b = try_b();
+    if (std::chrono::duration<double>(clock::now() - start).count() > budget_s) break;
+  }
+  t.a_ms = *std::min_element(t.a.begin(), t.a.end());
+  if (!t.b.empty()) t.b_ms = *std::min_element(t.b.begin(), t.b.end());
+  return t;
+}
+
+namespace {
 std::string format_factor(double f) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%gx", f);
@@ -231,15 +252,14 @@ DeviceChoice place_on_fastest_device(const std::string& spec, std::unique_ptr<co
     }
   };
   if (!choice.from_cache) {
-    DeviceTiming cpu{"cpu", time_objective(*m), ""};
+    DeviceTiming cpu{"cpu", 0, ""};
     DeviceTiming dev{other, 0, move_to_other()};
-    if (dev.failure.empty()) {
-      try {
-        dev.ms = time_objective(*other_model);
-      } catch (const std::exception& e) {
-        dev.failure = e.what();
-      }
-    }
+    const std::function<void()> on_cpu = evaluation_of(*m);
+    const std::function<void()> on_other = other_model ? evaluation_of(*other_model) : std::function<void()>();
+    const AlternateTiming t = time_alternately(on_cpu, other_model ? &on_other : nullptr);
+    cpu.ms = t.a_ms;
+    if (dev.failure.empty()) dev.failure = t.b_failure;
+    if (dev.failure.empty()) dev.ms = t.b_ms;
     choice.timings = {cpu, dev};
     if (!dev.failure.empty()) {
       choice.spec = "cpu";

@@ -5,10 +5,11 @@
 // the CPU it runs on; a GPU changes everything), on the build (the CPU backend's Eigen code
 // is portable SSE2 unless -DTCLVM_NATIVE=ON) and on the model's shape (N, M, the terms).
 // A fixed default is wrong somewhere, so the model is timed: one objective + gradient on
-// the CPU backend and on the first OpenCL device with double precision; OpenCL wins when it
-// is at least 1.5x faster (near a tie the CPU backend, the reference, keeps the model).
+// the CPU backend and on the first OpenCL device with double precision, in alternation
+// (time_alternately); OpenCL wins when it is at least 1.5x faster (near a tie the CPU
+// backend, the reference, keeps the model).
 // The answer is cached per machine, build, kernel sources and model shape under the user's cache
-// folder ($XDG_CACHE_HOME/tclvm, else ~/.cache/tclvm), so it costs a second or two once,
+// folder ($XDG_CACHE_HOME/tclvm, else ~/.cache/tclvm), so it costs a few seconds once,
 // and so that a resumed training picks the same device as the run it continues.
 #include <functional>
 #include <memory>
@@ -22,7 +23,7 @@ namespace tclvm::model {
 
 struct DeviceTiming {
   std::string spec;     // "cpu", "opencl:0:0"
-  double ms = 0;        // median wall time of one objective + gradient (0: not timed)
+  double ms = 0;        // fastest wall time of one objective + gradient (0: not timed; time_alternately)
   std::string failure;  // why this device was not usable (empty: it was)
 };
 
@@ -49,6 +50,27 @@ DeviceChoice place_on_fastest_device(const std::string& spec, std::unique_ptr<co
 // the model once it is built): so a command makes its backend, builds or loads its model,
 // then places it.
 std::unique_ptr<compute::Backend> make_backend_for_model(const std::string& spec);
+
+// The fastest wall times (ms) of a and b, timed in alternating turns a a, b b, a a, b b, ...: each
+// turn calls its function twice and times the second call, so that each device is timed as
+// it runs in training, right after an evaluation of its own (the first call builds the OpenCL
+// kernels and buffers, and wakes PoCL's threads: right after the other device's evaluation
+// one OpenCL evaluation took 20-40 % longer here). Up to max_pairs pairs of turns, fewer once
+// budget_s seconds have been spent (at least one). Timed one block after the other, as
+// before, a change of the shared machine's load between the blocks weighed on one device
+// only; in alternation it weighs on both alike. The fastest turn, not the median, is what a
+// device can do: on two shared cores PoCL's second thread is sometimes kept from its core for
+// a whole evaluation (README: 3 timings in 25 took 12 ms instead of 7), and the median of a few
+// turns then swung the choice from one run to the next. b may be null (a alone), and an
+// exception from b is b's failure (b_failure; b is timed no further), while one from a
+// propagates.
+struct AlternateTiming {
+  double a_ms = 0, b_ms = 0;  // the fastest turns (b_ms 0 when b was not timed)
+  std::vector<double> a, b;   // every timed call, in order
+  std::string b_failure;
+};
+AlternateTiming time_alternately(const std::function<void()>& a, const std::function<void()>* b, int max_pairs = 7,
+                                 double budget_s = 3.0);
 
 // The cache file (for `tclvm devices` and the tests).
 std::string device_cache_path();

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <sstream>
 #include <unistd.h>
@@ -62,6 +63,46 @@ bool has_fp64_device() {
 }
 
 }  // namespace
+
+TEST_CASE("auto times the two backends in alternating turns, each the second of two calls, and names a failing device",
+          "[model][device]") {
+  std::string calls;
+  const std::function<void()> a = [&] { calls += 'a'; };
+  const std::function<void()> b = [&] { calls += 'b'; };
+  const AlternateTiming t = time_alternately(a, &b, 4, 60.0);
+  CHECK(calls == "aabb" "aabb" "aabb" "aabb");  // four pairs of turns, one timing each
+  CHECK(t.a.size() == 4);
+  CHECK(t.b.size() == 4);
+  CHECK(t.b_failure.empty());
+  CHECK(t.a_ms >= 0);
+  CHECK(t.b_ms >= 0);
+
+  // b failing is b's failure: a is still timed, b no further.
+  calls.clear();
+  int b_calls = 0;
+  const std::function<void()> b_fails_third = [&] {
+    calls += 'b';
+    if (++b_calls == 3) throw Error("device lost");
+  };
+  const AlternateTiming f = time_alternately(a, &b_fails_third, 4, 60.0);
+  CHECK(calls == "aabb" "aab" "aa" "aa");  // b's third call throws
+  CHECK(f.b_failure == "device lost");
+  CHECK(f.b.empty());
+  CHECK(f.b_ms == 0);
+  CHECK(f.a.size() == 4);
+
+  // No b: a alone; an exception from a is not b's and propagates.
+  calls.clear();
+  CHECK(time_alternately(a, nullptr, 3, 60.0).a.size() == 3);
+  CHECK(calls == "aa" "aa" "aa");
+  const std::function<void()> a_fails = [] { throw Error("cpu broke"); };
+  CHECK_THROWS_WITH(time_alternately(a_fails, &b, 3, 60.0), Contains("cpu broke"));
+
+  // The budget ends the timing after at least one pair.
+  calls.clear();
+  CHECK(time_alternately(a, &b, 7, 0.0).a.size() == 1);
+  CHECK(calls == "aabb");
+}
 
 TEST_CASE("the device spec defaults to TCLVM_DEVICE, else auto", "[model][device]") {
   {
