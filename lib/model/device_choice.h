@@ -51,19 +51,18 @@ DeviceChoice place_on_fastest_device(const std::string& spec, std::unique_ptr<co
 // then places it.
 std::unique_ptr<compute::Backend> make_backend_for_model(const std::string& spec);
 
-// The fastest wall times (ms) of a and b, timed in alternating turns a a, b b, a a, b b, ...: each
-// turn calls its function twice and times the second call, so that each device is timed as
-// it runs in training, right after an evaluation of its own (the first call builds the OpenCL
-// kernels and buffers, and wakes PoCL's threads: right after the other device's evaluation
-// one OpenCL evaluation took 20-40 % longer here). Up to max_pairs pairs of turns, fewer once
-// budget_s seconds have been spent (at least one). Timed one block after the other, as
-// before, a change of the shared machine's load between the blocks weighed on one device
-// only; in alternation it weighs on both alike. The fastest turn, not the median, is what a
-// device can do: on two shared cores PoCL's second thread is sometimes kept from its core for
-// a whole evaluation (README: 3 timings in 25 took 12 ms instead of 7), and the median of a few
-// turns then swung the choice from one run to the next. b may be null (a alone), and an
-// exception from b is b's failure (b_failure; b is timed no further), while one from a
-// propagates.
+// The fastest wall times (ms) of a and b, timed in alternating turns a a, b b, a a, b b, ...:
+// up to max_pairs pairs, fewer once budget_s seconds have been spent (at least one).
+// - Each turn times the second of two calls: a device is timed as it runs in training, right
+//   after an evaluation of its own (the first call builds the OpenCL kernels and buffers and
+//   wakes PoCL's threads; right after the other device's, one evaluation took 20-40 % longer).
+// - Alternation puts a change of the machine's load on both devices alike; timed in two
+//   blocks, it fell on one of them.
+// - The fastest turn is what a device can do: on two shared cores PoCL's second thread is at
+//   times kept from its core for a whole evaluation (README: 3 timings in 25 took 12 ms, not
+//   7), and a median of a few turns swung with it.
+// b may be null (a alone); an exception from b is b's failure (b_failure; b is timed no
+// further), one from a propagates.
 struct AlternateTiming {
   double a_ms = 0, b_ms = 0;  // the fastest turns (b_ms 0 when b was not timed)
   std::vector<double> a, b;   // every timed call, in order
