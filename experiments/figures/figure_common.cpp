@@ -1,6 +1,7 @@
 #include "figure_common.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -99,14 +100,20 @@ model::GaitKnowledge knowledge(const data::GaitCycleSet& set) {
 }  // namespace
 
 std::vector<model::Features> parse_style(const std::string& style) {
+  // The features a style dimension may be (the phase features are the topology's, not a style).
+  constexpr std::array<model::Features, 2> kStyles{model::Features::Pose, model::Features::GaitStyle};
+  std::string accepted;
+  for (const auto s : kStyles) accepted += model::to_string(s) + ", ";
   std::vector<model::Features> f;
   std::size_t start = 0;
   while (start <= style.size()) {
     const std::size_t comma = std::min(style.find(',', start), style.size());
     const std::string name = style.substr(start, comma - start);
-    if (name != "pose" && name != "gait-style")
-      throw Error("--style '" + name + "' (accepted: pose, gait-style, or a comma-separated list of them)");
-    const model::Features one = model::parse_features(name, "--style");
+    const auto known = std::find_if(kStyles.begin(), kStyles.end(),
+                                    [&](model::Features s) { return model::to_string(s) == name; });
+    if (known == kStyles.end())
+      throw Error("--style '" + name + "' (accepted: " + accepted + "or a comma-separated list of them)");
+    const model::Features one = *known;
     if (std::find(f.begin(), f.end(), one) != f.end()) throw Error("--style '" + style + "' names '" + name + "' twice");
     f.push_back(one);
     start = comma + 1;

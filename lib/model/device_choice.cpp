@@ -148,8 +148,6 @@ AlternateTiming time_alternately(const std::function<void()>& a, const std::func
     if (with_b) with_b = try_b();
     if (std::chrono::duration<double>(clock::now() - start).count() > budget_s) break;
   }
-  t.a_ms = *std::min_element(t.a.begin(), t.a.end());
-  if (!t.b.empty()) t.b_ms = *std::min_element(t.b.begin(), t.b.end());
   return t;
 }
 
@@ -257,9 +255,9 @@ DeviceChoice place_on_fastest_device(const std::string& spec, std::unique_ptr<co
     const std::function<void()> on_cpu = evaluation_of(*m);
     const std::function<void()> on_other = other_model ? evaluation_of(*other_model) : std::function<void()>();
     const AlternateTiming t = time_alternately(on_cpu, other_model ? &on_other : nullptr);
-    cpu.ms = t.a_ms;
+    cpu.ms = t.a_ms();
     if (dev.failure.empty()) dev.failure = t.b_failure;
-    if (dev.failure.empty()) dev.ms = t.b_ms;
+    if (dev.failure.empty()) dev.ms = t.b_ms();
     choice.timings = {cpu, dev};
     if (!dev.failure.empty()) {
       choice.spec = "cpu";

@@ -11,6 +11,7 @@
 // The answer is cached per machine, build, kernel sources and model shape under the user's cache
 // folder ($XDG_CACHE_HOME/tclvm, else ~/.cache/tclvm), so it costs a few seconds once,
 // and so that a resumed training picks the same device as the run it continues.
+#include <algorithm>
 #include <functional>
 #include <memory>
 #include <string>
@@ -64,9 +65,12 @@ std::unique_ptr<compute::Backend> make_backend_for_model(const std::string& spec
 // b may be null (a alone); an exception from b is b's failure (b_failure; b is timed no
 // further), one from a propagates.
 struct AlternateTiming {
-  double a_ms = 0, b_ms = 0;  // the fastest turns (b_ms 0 when b was not timed)
-  std::vector<double> a, b;   // every timed call, in order
+  std::vector<double> a, b;  // every timed call, in order (b empty when b was not timed)
   std::string b_failure;
+  double a_ms() const { return fastest(a); }  // the fastest turns (0 when none)
+  double b_ms() const { return fastest(b); }
+ private:
+  static double fastest(const std::vector<double>& v) { return v.empty() ? 0 : *std::min_element(v.begin(), v.end()); }
 };
 AlternateTiming time_alternately(const std::function<void()>& a, const std::function<void()>* b, int max_pairs = 7,
                                  double budget_s = 3.0);

@@ -2,6 +2,7 @@
 // faster keeps it, the answer is cached (per machine, kernels and model shape), and nothing
 // about the device can make the choice throw or change the model's numbers.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <functional>
@@ -74,8 +75,8 @@ TEST_CASE("auto times the two backends in alternating turns, each the second of 
   CHECK(t.a.size() == 4);
   CHECK(t.b.size() == 4);
   CHECK(t.b_failure.empty());
-  CHECK(t.a_ms >= 0);
-  CHECK(t.b_ms >= 0);
+  CHECK(t.a_ms() == *std::min_element(t.a.begin(), t.a.end()));
+  CHECK(t.b_ms() == *std::min_element(t.b.begin(), t.b.end()));
 
   // b failing is b's failure: a is still timed, b no further.
   calls.clear();
@@ -88,7 +89,7 @@ TEST_CASE("auto times the two backends in alternating turns, each the second of 
   CHECK(calls == "aabb" "aab" "aa" "aa");  // b's third call throws
   CHECK(f.b_failure == "device lost");
   CHECK(f.b.empty());
-  CHECK(f.b_ms == 0);
+  CHECK(f.b_ms() == 0);
   CHECK(f.a.size() == 4);
 
   // No b: a alone; an exception from a is not b's and propagates.
