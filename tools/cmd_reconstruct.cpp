@@ -65,6 +65,7 @@ int run_reconstruct(const Args& args) {
       "--out OUT.amc [--bvh OUT.bvh]: fill in removed joints of a trial with a trained model (the authors' procedure)");
   std::string model_path, asf, amc, missing, out, bvh, device;
   long from = 0, iterations = 1000;
+  bool dynamics_starts = false;
   opts.add_options()("help,h", "this help")
       ("model", po::value(&model_path), "model file (.tclvm) trained on the 59-dim pose vector with GPDM dynamics, required")
       ("asf", po::value(&asf), "skeleton of the trial (CMU subject-35 layout), required")
@@ -75,6 +76,9 @@ int run_reconstruct(const Args& args) {
       ("from", po::value(&from), "first AMC frame (as numbered in the file) whose --missing channels are removed; the "
                                  "frames before it keep them; required with --missing")
       ("iterations", po::value(&iterations)->default_value(1000), "L-BFGS evaluations of the joint optimisation")
+      ("dynamics-starts", po::bool_switch(&dynamics_starts),
+       "start the frames on the path of inducing points chosen for the whole trial under the dynamics, not each "
+       "frame at its own best (beyond the paper: no start jumps across the latent space)")
       ("device", po::value(&device), (std::string(compute::kDeviceFlagHelp) + "; auto is the CPU backend here (auto times training's objective, not this command's work)").c_str())
       ("out", po::value(&out), "AMC file to write, required")
       ("bvh", po::value(&bvh), "also write the result as BVH");
@@ -161,6 +165,10 @@ int run_reconstruct(const Args& args) {
   for (std::size_t k = 0; k < acts.size(); ++k)
     std::printf(" %s %.6g (optimum %.6g)", acts[k].c_str(), choice.evidence[k], choice.objective[k]);
   std::printf(")\n");
+  if (dynamics_starts) {
+    post.options.start_dynamics = &post.dynamics->dynamics[choice.chosen];
+    std::printf("starts: the path of inducing points under the %s dynamics\n", acts[choice.chosen].c_str());
+  }
   const infer::Reconstruction r = infer::reconstruct_authors(om.mapping, post.dynamics->dynamics[choice.chosen],
                                                              Yin, obs, post.candidates, post.options);
   std::printf("authors' objective %.6g -> %.6g\n", r.initial_objective, r.objective);

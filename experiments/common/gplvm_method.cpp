@@ -187,8 +187,10 @@ std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataPro
   const Eigen::MatrixXd Yt = om.to_model(p.normalisation.apply(p.test.Y));
   // Every activity's dynamics; the one that explains the complete frames best is used.
   std::size_t chosen = 0;
-  if (o.authors || o.sequence) {
-    if (!post.dynamics) throw Error("gplvm: the authors' and the sequence reconstruction need the model's dynamics term");
+  if (o.authors || o.sequence || o.dynamics_starts) {
+    if (!post.dynamics)
+      throw Error("gplvm: the authors' and the sequence reconstruction, and the dynamics' starts, need the model's "
+                  "dynamics term");
     infer::Observed prefix;  // the frames before the gap are the complete ones
     prefix.mask.setConstant(T, D, true);
     prefix.mask.bottomRows(T - p.missing_from).setConstant(false);
@@ -222,6 +224,12 @@ std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataPro
   point.reconstruction = infer::to_string(infer::Procedure::PerFrame) + suffix;
   seq.reconstruction = infer::to_string(infer::Procedure::Sequence) + suffix;
   if (o.authors || o.sequence) authors.dynamics = seq.dynamics = post.dynamics->activities[chosen];
+  // --dynamics-starts: every procedure's frames start on a path under the chosen dynamics.
+  infer::ReconstructionOptions ro = post.options;
+  if (o.dynamics_starts) {
+    ro.start_dynamics = &post.dynamics->dynamics[chosen];
+    point.dynamics = post.dynamics->activities[chosen];  // its starts used them
+  }
   for (const auto& set : p.missing_sets) {
     std::vector<Index> cols(set.columns.begin(), set.columns.end());
     const infer::Observed obs = infer::Observed::missing_columns(T, D, cols, p.missing_from);
@@ -239,21 +247,21 @@ std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataPro
     if (o.authors) {
       const auto t0 = std::chrono::steady_clock::now();
       const infer::Reconstruction ra =
-          infer::reconstruct_authors(mapping, post.dynamics->dynamics[chosen], Yin, obs, post.candidates, post.options);
+          infer::reconstruct_authors(mapping, post.dynamics->dynamics[chosen], Yin, obs, post.candidates, ro);
       authors.predicted.push_back(take(ra.Y));
       authors.reconstruct_seconds += seconds_since(t0);
     }
     if (o.per_frame || o.sequence) {
       const auto t0 = std::chrono::steady_clock::now();
       const infer::Reconstruction rp =
-          multistart_points(mapping, Yin, obs, post.candidates, post.options, o.point_starts);
+          multistart_points(mapping, Yin, obs, post.candidates, ro, o.point_starts);
       const double point_seconds = seconds_since(t0);
       point.predicted.push_back(take(rp.Y));
       point.reconstruct_seconds += point_seconds;
       if (o.sequence) {
         const auto t1 = std::chrono::steady_clock::now();
         const infer::Reconstruction rs =
-            infer::reconstruct_sequence(mapping, post.dynamics->dynamics[chosen], Yin, obs, rp.X, post.options);
+            infer::reconstruct_sequence(mapping, post.dynamics->dynamics[chosen], Yin, obs, rp.X, ro);
         seq.predicted.push_back(take(rs.Y));
         seq.reconstruct_seconds += point_seconds + seconds_since(t1);  // it starts from the per-frame solution
       }
@@ -273,12 +281,17 @@ std::vector<Reconstruction> gplvm(const data::MissingDataProtocol& p, const Gplv
 const char* const kMetricWeightsHelp =
     "every reconstruction weighs each present column's residual in raw units, as the metric and nearest neighbour "
     "do, not in the model's normalised units (beyond the paper; rows labelled authors-w, per-frame-w, sequence-w)";
+const char* const kDynamicsStartsHelp =
+    "every reconstruction starts its frames at the inducing points chosen for the whole test sequence at once under "
+    "the chosen dynamics (Viterbi), not each frame at its own best, so that no start jumps across the latent space "
+    "(beyond the paper; rows labelled authors-d, per-frame-d, sequence-d)";
 const char* const kLearnScalesHelp =
     "the mapping learns one scale per output column (after GPmat's learnScales), and every reconstruction weighs "
     "the columns by them (beyond the paper; rows labelled authors-s, per-frame-s, sequence-s)";
 
 std::string variant_suffix(const GplvmOptions& o) {
-  return std::string(o.learn_scales ? "-s" : "") + (o.training_starts ? "-x" : "") + (o.metric_weights ? "-w" : "");
+  return std::string(o.learn_scales ? "-s" : "") + (o.training_starts ? "-x" : "") + (o.metric_weights ? "-w" : "") +
+         (o.dynamics_starts ? "-d" : "");
 }
 
 }  // namespace tclvm::experiments

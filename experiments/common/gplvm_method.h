@@ -52,6 +52,10 @@ struct GplvmOptions {
   // The mapping learns one scale per output column (GpMappingConfig::learn_scales, beyond the
   // paper), and every procedure weighs the columns by them; rows labelled authors-s, ...
   bool learn_scales = false;
+  // Every procedure's frames start at the candidates chosen for the whole test sequence at
+  // once under the chosen activity's dynamics (infer/dynamics_starts.h), not each frame at its
+  // own best (beyond the paper; rows labelled authors-d, per-frame-d, sequence-d).
+  bool dynamics_starts = false;
   long progress_every = 50;        // a progress line every this many evaluations (0: none)
   std::ostream* log = nullptr;     // where progress goes (none: quiet)
 };
@@ -60,9 +64,11 @@ struct GplvmOptions {
 // (missing_data, crossval).
 extern const char* const kMetricWeightsHelp;
 extern const char* const kLearnScalesHelp;
+extern const char* const kDynamicsStartsHelp;
 
 // The suffix of the rows' labels that says which variants beyond the paper made them:
-// "-s" (learned output scales), "-x" (training starts), "-w" (the metric's weights), in that order.
+// "-s" (learned output scales), "-x" (training starts), "-w" (the metric's weights), "-d" (the
+// dynamics' starts), in that order.
 std::string variant_suffix(const GplvmOptions& options);
 
 // A GP-LVM trained on a protocol's training set (with its normalisation), ready to

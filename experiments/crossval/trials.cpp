@@ -16,7 +16,7 @@ namespace tclvm::crossval {
 const std::vector<std::string> kHeader = {"data", "test_sequence", "activity", "missing_from", "method",
                                           "latent_dim", "inducing", "iterations", "reconstruction", "dynamics",
                                           "leg_rms_deg", "body_rms_deg", "train_seconds",
-                                          "dynamics_fit"};
+                                          "dynamics_fit", "reconstruction_iterations"};
 
 fs::path Plan::trial_file(std::size_t k) const { return out / "trials" / (all.trials[k].name + ".csv"); }
 
@@ -77,6 +77,7 @@ std::vector<std::size_t> trials_to_run(const Plan& plan, const Flags& f) {
     if (rows.empty() || rows[0].size() != kHeader.size() || rows[0][0] != plan.source ||
         rows[0][5] != std::to_string(g.latent_dim) || rows[0][6] != std::to_string(g.inducing) ||
         rows[0][7] != std::to_string(g.iterations) || rows[0][13] != std::to_string(g.dynamics_fit) ||
+        rows[0][14] != std::to_string(g.reconstruction_iterations) ||
         has("oracle-latent") != g.oracle_latent || !has(authors_label))
       throw Error(file.string() + " was made from other data or settings: choose another --out");
   }

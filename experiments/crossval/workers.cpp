@@ -46,7 +46,8 @@ void run_trial(const data::MissingDataProtocol& p, const std::string& source, co
         {source, p.test.name, p.test.activity, std::to_string(p.missing_from + 1), r.method,
          std::to_string(g.latent_dim), std::to_string(g.inducing), std::to_string(g.iterations), r.reconstruction,
          r.dynamics, experiments::csv_number(e[0]), experiments::csv_number(e[1]),
-         experiments::csv_number(r.train_seconds), std::to_string(g.dynamics_fit)});
+         experiments::csv_number(r.train_seconds), std::to_string(g.dynamics_fit),
+         std::to_string(g.reconstruction_iterations)});
   }
   fs::rename(tmp, file);
 }

@@ -41,6 +41,7 @@ std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
        "per-frame optimisation from the K best inducing points, best optimum kept (1: the best one only)")
       ("metric-weights", po::bool_switch(&f.metric_weights), experiments::kMetricWeightsHelp)
       ("learn-scales", po::bool_switch(&f.learn_scales), experiments::kLearnScalesHelp)
+      ("dynamics-starts", po::bool_switch(&f.dynamics_starts), experiments::kDynamicsStartsHelp)
       ("seed", po::value<unsigned>(&f.seed)->default_value(1), "seed of the MLP back-constraint's random hidden layer")
       ("seeds", po::value<int>(&f.seeds)->default_value(1), "train each q with seeds S, S+1, ..., S+N-1 and report mean and spread")
       ("device", po::value<std::string>(&f.device)->default_value(""), compute::kDeviceFlagHelp)

@@ -18,6 +18,7 @@ struct Flags {
   int test_sequence = 29, inducing = 0, seeds = 1, point_starts = 1;
   bool metric_weights = false;  // GplvmOptions::metric_weights (rows authors-w, ...)
   bool learn_scales = false;    // GplvmOptions::learn_scales (rows authors-s, ...)
+  bool dynamics_starts = false; // GplvmOptions::dynamics_starts (rows authors-d, ...)
   bool test_sequence_given = false, missing_from_given = false;
   unsigned seed = 1;
   long missing_from = 63, iterations = 1000, reconstruction_iterations = 200;

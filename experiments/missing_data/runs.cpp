@@ -52,6 +52,7 @@ experiments::GplvmOptions gplvm_options(const Flags& f, int q, int k) {
   o.point_starts = f.point_starts;
   o.metric_weights = f.metric_weights;
   o.learn_scales = f.learn_scales;
+  o.dynamics_starts = f.dynamics_starts;
   o.log = &std::cout;
   return o;
 }

@@ -50,21 +50,25 @@ ModelReconstruction reconstruct_with_model(model::LatentVariableModel& m, const 
   const Predictive& mapping = om.mapping;
   const Eigen::MatrixXd Y = om.to_model(observed.mask.select(Yn, Eigen::MatrixXd::Zero(Y_raw.rows(), D)));
   ModelReconstruction out;
-  if (!needs_dynamics(o.procedure)) {
-    out.result = reconstruct_points(mapping, Y, observed, post.candidates, post.options);
-  } else {
+  const DynamicsPredictive* dyn = nullptr;
+  if (needs_dynamics(o.procedure) || o.dynamics_starts) {
     if (!post.dynamics)
-      throw Error("reconstruction: procedure '" + to_string(o.procedure) +
-                  "' needs the model's dynamics (train with dynamics, or use per-frame)");
+      throw Error("reconstruction: " +
+                  (o.dynamics_starts ? std::string("the dynamics' starts need")
+                                     : "procedure '" + to_string(o.procedure) + "' needs") +
+                  " the model's dynamics (train with dynamics, or use per-frame)");
     const std::size_t k = dynamics_index(post, mapping, o.activity, Y, observed);
     out.activity = post.dynamics->activities[k];
-    const DynamicsPredictive& dyn = post.dynamics->dynamics[k];
-    if (o.procedure == Procedure::Authors) {
-      out.result = reconstruct_authors(mapping, dyn, Y, observed, post.candidates, post.options);
-    } else {
-      const Reconstruction start = reconstruct_points(mapping, Y, observed, post.candidates, post.options);
-      out.result = reconstruct_sequence(mapping, dyn, Y, observed, start.X, post.options);
-    }
+    dyn = &post.dynamics->dynamics[k];
+  }
+  if (o.dynamics_starts) post.options.start_dynamics = dyn;  // after dynamics_index: its choice starts as published
+  if (o.procedure == Procedure::PerFrame) {
+    out.result = reconstruct_points(mapping, Y, observed, post.candidates, post.options);
+  } else if (o.procedure == Procedure::Authors) {
+    out.result = reconstruct_authors(mapping, *dyn, Y, observed, post.candidates, post.options);
+  } else {
+    const Reconstruction start = reconstruct_points(mapping, Y, observed, post.candidates, post.options);
+    out.result = reconstruct_sequence(mapping, *dyn, Y, observed, start.X, post.options);
   }
   // Back to original units (y / scale + bias); present entries exactly as given.
   Eigen::MatrixXd& R = out.result.Y;

@@ -16,11 +16,14 @@ struct ModelReconstructionOptions {
   // complete frames best (choose_dynamics), or the model's only one.
   std::string activity;
   long iterations = 200;  // L-BFGS evaluations per frame (per-frame) or of the joint optimisation
+  // Start the frames on the path of inducing points chosen for the whole sequence under the
+  // dynamics (ReconstructionOptions::start_dynamics; beyond the paper), any procedure.
+  bool dynamics_starts = false;
 };
 
 struct ModelReconstruction {
   Reconstruction result;   // X (T x q), Y (T x D, original units; present entries as given)
-  std::string activity;    // the dynamics used ("" for per-frame)
+  std::string activity;    // the dynamics used ("" for per-frame without dynamics_starts)
 };
 
 // Y_raw: T x D in original units, D the model's; entries where observed.mask is false are

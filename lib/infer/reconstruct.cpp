@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "infer/dynamics_starts.h"
 #include "infer/sequence_likelihood.h"
 #include "optimise/lbfgs.h"
 #include "util/error.h"
@@ -19,18 +20,11 @@ Observed Observed::missing_columns(Index T, Index D, const std::vector<Index>& c
   return o;
 }
 
-namespace {
-// The posterior variance of f is >= 0, but k(x, x) - k(x, U) Q k(U, x) is a difference of
-// nearly equal numbers: for a nearly noiseless model (dynamics white variance ~1e-7 under a
-// signal variance 1e4 times larger) the computed value can fall below -noise, and the
-// likelihood would refuse a valid model. The variance is floored at zero; where the floor
-// holds it no longer depends on x, so the returned mask drops its gradient there.
 Eigen::Array<bool, Eigen::Dynamic, 1> floor_variance(Eigen::VectorXd& var) {
   const Eigen::Array<bool, Eigen::Dynamic, 1> floored = var.array() < 0;
   var = var.cwiseMax(0.0);
   return floored;
 }
-}  // namespace
 
 double frame_negative_log_likelihood(const Predictive& mapping, double noise, const Eigen::MatrixXd& X,
                                      const Eigen::MatrixXd& Y, const Observed& observed, Eigen::MatrixXd* dX) {
@@ -52,7 +46,7 @@ double frame_negative_log_likelihood(const Predictive& mapping, double noise, co
   for (Index t = 0; t < X.rows(); ++t) {
     if (!(s[t] > 0)) throw NumericalError("frame likelihood: predictive variance " + std::to_string(s[t]) +
                                           " <= 0 at frame " + std::to_string(t));
-    value += 0.5 * r.row(t).squaredNorm() / s[t] + 0.5 * n[t] * std::log(2 * M_PI * s[t]);
+    value += isotropic_negative_log_likelihood(r.row(t).squaredNorm(), s[t], n[t]);
   }
   if (dX) {
     const Eigen::MatrixXd dmean = -(s.cwiseInverse().asDiagonal() * r);
@@ -97,7 +91,16 @@ double latent_prior(const Eigen::MatrixXd& X, double v, Eigen::MatrixXd* dX) {
   if (v == 0) return 0;
   if (!(v > 0)) throw Error("reconstruction: latent prior variance must be >= 0, got " + std::to_string(v));
   if (dX) *dX += X / v;
-  return 0.5 * X.squaredNorm() / v + 0.5 * X.size() * std::log(2 * M_PI * v);
+  return isotropic_negative_log_likelihood(X.squaredNorm(), v, static_cast<double>(X.size()));
+}
+
+// Every frame's start (ReconstructionOptions::start_dynamics), with the latent prior of
+// variance v in the candidates' scores (0: none).
+Eigen::MatrixXd frame_starts(const Predictive& mapping, const Eigen::MatrixXd& Y, const Observed& observed,
+                             const Eigen::MatrixXd& candidates, const ReconstructionOptions& options, double v) {
+  if (options.start_dynamics)
+    return dynamics_candidates(mapping, *options.start_dynamics, options.noise_variance, Y, observed, candidates, v);
+  return best_candidates(mapping, options.noise_variance, Y, observed, candidates, v);
 }
 
 // The posterior mean fills the missing entries; present entries are kept as given.
@@ -153,7 +156,7 @@ Eigen::VectorXd candidate_scores(const Predictive& mapping, double noise, const 
     if (!(s > 0)) throw NumericalError("reconstruction: predictive variance " + std::to_string(s) +
                                        " <= 0 at candidate " + std::to_string(c));
     const double r2 = (y - mean.row(c)).cwiseProduct(present.cast<double>()).squaredNorm();
-    scores[c] = 0.5 * r2 / s + 0.5 * n * std::log(2 * M_PI * s);
+    scores[c] = isotropic_negative_log_likelihood(r2, s, n);
   }
   if (latent_prior_variance > 0)
     for (Index c = 0; c < C; ++c) scores[c] += latent_prior(candidates.row(c), latent_prior_variance, nullptr);
@@ -176,7 +179,7 @@ Reconstruction reconstruct_points(const Predictive& mapping, const Eigen::Matrix
                                   const Eigen::MatrixXd& candidates, const ReconstructionOptions& options) {
   const Index T = Y.rows(), q = mapping.latent_dim();
   Reconstruction out;
-  out.start = best_candidates(mapping, options.noise_variance, Y, observed, candidates, options.latent_prior_variance);
+  out.start = frame_starts(mapping, Y, observed, candidates, options, options.latent_prior_variance);
   out.X = out.start;
   const double spread = spread_of(candidates);
   for (Index t = 0; t < T; ++t) {
@@ -221,7 +224,7 @@ double dynamics_negative_log_likelihood(const DynamicsPredictive& dyn, const Eig
   double value = 0;
   for (Index t = 0; t + 1 < T; ++t) {
     if (!(s[t] > 0)) throw NumericalError("dynamics likelihood: predictive variance <= 0 at frame " + std::to_string(t));
-    value += 0.5 * r.row(t).squaredNorm() / s[t] + 0.5 * q * std::log(2 * M_PI * s[t]);
+    value += isotropic_negative_log_likelihood(r.row(t).squaredNorm(), s[t], static_cast<double>(q));
   }
   if (dX) {
     const Eigen::MatrixXd dtarget = s.cwiseInverse().asDiagonal() * r;
@@ -255,7 +258,7 @@ Reconstruction reconstruct_authors(const Predictive& mapping, const DynamicsPred
                                    const Eigen::MatrixXd& candidates, const ReconstructionOptions& options) {
   const Index T = Y.rows(), q = mapping.latent_dim();
   // fgplvmPointLogLikelihood ranks the inducing points; no prior beside the dynamics.
-  const Eigen::MatrixXd start = best_candidates(mapping, options.noise_variance, Y, observed, candidates, 0);
+  const Eigen::MatrixXd start = frame_starts(mapping, Y, observed, candidates, options, 0);
   const auto f = [&](const Eigen::VectorXd& xv, Eigen::VectorXd& g) {
     Eigen::MatrixXd dX = Eigen::MatrixXd::Zero(T, q);
     const double v = authors_objective(mapping, dynamics, options.noise_variance, xv.reshaped(T, q), Y, observed, &dX);

@@ -16,7 +16,10 @@
 //    the per-frame likelihoods plus the dynamics' per-step likelihoods -- the authors'
 //    objective with every off-diagonal posterior covariance dropped (frames and steps
 //    independent given X), and with the latent prior.
+// ReconstructionOptions::start_dynamics (dynamics_starts.h, beyond the paper) starts them all
+// on the path of candidates chosen for the whole sequence under a dynamics instead.
 #include <Eigen/Dense>
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -39,6 +42,21 @@ double frame_negative_log_likelihood(const Predictive& mapping, double noise_var
                                      const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y,
                                      const Observed& observed, Eigen::MatrixXd* dX);
 
+// -log N(r | 0, s I) of an n-dimensional residual r with squared norm r2: the one place of the
+// Gaussian term every frame, candidate and dynamics step is scored by.
+inline double isotropic_negative_log_likelihood(double r2, double s, double n) {
+  return 0.5 * r2 / s + 0.5 * n * std::log(2 * M_PI * s);
+}
+
+// The posterior variance of f is >= 0, but k(x, x) - k(x, U) Q k(U, x) is a difference of
+// nearly equal numbers: for a nearly noiseless model (dynamics white variance ~1e-7 under a
+// signal variance 1e4 times larger) the computed value can fall below -noise, and the
+// likelihood would refuse a valid model. The variance is floored at zero; where the floor
+// holds it no longer depends on x, so the returned mask drops its gradient there.
+Eigen::Array<bool, Eigen::Dynamic, 1> floor_variance(Eigen::VectorXd& var);
+
+struct DynamicsPredictive;
+
 struct ReconstructionOptions {
   long iterations = 200;          // L-BFGS evaluations per frame (point) or in all (sequence)
   double noise_variance = 1e-3;   // 1/beta of the trained mapping
@@ -46,6 +64,10 @@ struct ReconstructionOptions {
   // far from the data, where the mean reverts to zero and the variance is the kernel's
   // own, can out-score a poorly fitting start, and the optimiser runs off to it.
   double latent_prior_variance = 1.0;
+  // Where every procedure's frames start: null, each frame at its own best candidate (the
+  // protocol's); else the candidates chosen for the whole sequence at once under these
+  // dynamics (dynamics_starts.h; beyond the paper).
+  const DynamicsPredictive* start_dynamics = nullptr;
 };
 
 struct Reconstruction {

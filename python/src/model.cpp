@@ -177,7 +177,8 @@ void bind_model(py::module_& mod) {
           "normalised f).")
       .def(
           "reconstruct",
-          [](Model& pm, const py::array& Y, const std::string& procedure, const std::string& activity, long iterations) {
+          [](Model& pm, const py::array& Y, const std::string& procedure, const std::string& activity, long iterations,
+             bool dynamics_starts) {
             const Eigen::MatrixXd y = matrix_view(Y, "Y", pm.model->Y().cols(), 1, Missing::NanMarks);
             infer::Observed observed;
             observed.mask = y.array().isNaN() == false;
@@ -185,6 +186,7 @@ void bind_model(py::module_& mod) {
             o.procedure = infer::parse_procedure(procedure, "procedure");
             o.activity = activity;
             o.iterations = iterations;
+            o.dynamics_starts = dynamics_starts;
             infer::ModelReconstruction r;
             {
               py::gil_scoped_release nogil;
@@ -193,12 +195,14 @@ void bind_model(py::module_& mod) {
             return py::make_tuple(to_numpy(std::move(r.result.Y)), to_numpy(std::move(r.result.X)), r.activity);
           },
           py::arg("Y"), py::kw_only(), py::arg("procedure") = "authors", py::arg("activity") = "",
-          py::arg("iterations") = 200,
+          py::arg("iterations") = 200, py::arg("dynamics_starts") = false,
           "Fills the NaN entries of Y (T x D, original units, consecutive frames) with the posterior mean at latent "
           "points found for the present values. procedure: 'authors' (the published one: the whole sequence jointly "
           "under the dynamics), 'per-frame' (each frame alone), 'sequence' (per-frame, then the trajectory under the "
-          "dynamics). activity: whose dynamics ('' = the one that explains the complete frames best). Returns "
-          "(Y filled, latent points T x q, the activity whose dynamics were used or '').")
+          "dynamics). activity: whose dynamics ('' = the one that explains the complete frames best). "
+          "dynamics_starts: start the frames on the path of inducing points chosen for the whole sequence under the "
+          "dynamics, not each at its own best (beyond the paper). Returns (Y filled, latent points T x q, the "
+          "activity whose dynamics were used or '').")
       .def(
           "simulate",
           [](Model& pm, const std::string& activity, const std::string& to, long steps, long transition_start,

@@ -67,12 +67,12 @@ TEST_CASE("crossval holds out each chosen trial, summarises walks and runs apart
   std::string line;
   std::getline(f, line);
   CHECK(line == "data,test_sequence,activity,missing_from,method,latent_dim,inducing,iterations,reconstruction,"
-                "dynamics,leg_rms_deg,body_rms_deg,train_seconds,dynamics_fit");
+                "dynamics,leg_rms_deg,body_rms_deg,train_seconds,dynamics_fit,reconstruction_iterations");
   int rows = 0;
   std::map<std::string, int> per_trial;
   while (std::getline(f, line)) {
     const auto v = test::csv_fields(line);
-    REQUIRE(v.size() == 14);
+    REQUIRE(v.size() == 15);
     ++rows, ++per_trial[v[1]];
     CHECK(v[0] == "embedded generated gait");
     CHECK(v[2] == (v[1] == "gen_08" ? "walk" : "run"));
@@ -80,6 +80,7 @@ TEST_CASE("crossval holds out each chosen trial, summarises walks and runs apart
     CHECK(v[3] == (v[1] == "gen_08" ? "84" : "27"));
     CHECK(std::stod(v[10]) > 0);
     CHECK(std::stod(v[11]) > 0);
+    CHECK(v[14] == "15");
     if (v[4] == "gplvm" && v[8] != "per-frame") CHECK((v[9] == "walk" || v[9] == "run"));
   }
   CHECK(rows == 8);  // nn + authors + per-frame + sequence, two trials
@@ -94,6 +95,8 @@ TEST_CASE("crossval holds out each chosen trial, summarises walks and runs apart
   const Output other = crossval("--trials 8 --iterations 16 --inducing 15 --no-plots", out);
   CHECK(other.status != 0);
   CHECK_THAT(other.text, Contains("gen_08.csv was made from other data or settings"));
+  // So are other reconstruction iterations (the rows would not say which made them).
+  check_not_resumed("--trials 8 --iterations 15 --inducing 15 --reconstruction-iterations 16 --no-plots", out);
   const Output bad = crossval("--trials 99 --no-plots", out);
   CHECK(bad.status != 0);
   CHECK_THAT(bad.text, Contains("no trial 99"));
@@ -113,7 +116,7 @@ TEST_CASE("crossval --diagnostics adds the mapping's error floor and normalised 
   std::map<std::string, std::vector<std::string>> by;
   while (std::getline(f, line)) {
     const auto v = test::csv_fields(line);
-    REQUIRE(v.size() == 14);
+    REQUIRE(v.size() == 15);
     by[v[4] == "gplvm" ? v[8] : v[4]] = v;
   }
   REQUIRE(by.count("nn-normalised"));
@@ -158,7 +161,7 @@ TEST_CASE("crossval --metric-weights labels its rows, and keeps them apart from 
     std::string line;
     while (std::getline(f, line)) {
       const auto v = test::csv_fields(line);
-      if (v.size() == 14 && v[8] == label) return std::stod(v[10]);
+      if (v.size() == 15 && v[8] == label) return std::stod(v[10]);
     }
     return -1.0;
   };
@@ -174,4 +177,24 @@ TEST_CASE("crossval --learn-scales trains the scales, labels its rows -s and kee
   run_variant("--learn-scales", "-s", out);
   check_not_resumed(kOneTrial, out);
   check_not_resumed(kOneTrial + " --learn-scales --metric-weights", out);
+}
+
+TEST_CASE("crossval --dynamics-starts labels its rows -d, names the dynamics of every row and keeps them apart",
+          "[crossval]") {
+  const fs::path out = test::temp_dir("crossval_dynamics_starts") / "cv";
+  run_variant("--dynamics-starts", "-d", out);
+  std::ifstream f(out / "crossval.csv");
+  std::string line;
+  std::getline(f, line);
+  int gplvm_rows = 0;
+  while (std::getline(f, line)) {
+    const auto v = test::csv_fields(line);
+    REQUIRE(v.size() == 15);
+    if (v[4] != "gplvm") continue;
+    ++gplvm_rows;
+    CHECK((v[9] == "walk" || v[9] == "run"));  // per-frame-d too: its starts follow the dynamics
+  }
+  CHECK(gplvm_rows == 3);
+  check_not_resumed(kOneTrial, out);
+  check_not_resumed(kOneTrial + " --dynamics-starts --metric-weights", out);
 }

@@ -5,6 +5,7 @@
 
 #include "compute/cpu/cpu_backend.h"
 #include "covariance/covariance.h"
+#include "covariance/rbf.h"
 #include "infer/predictive.h"
 
 namespace tclvm::test {
@@ -49,6 +50,15 @@ inline infer::PredictiveState difference_dynamics(const covariance::Covariance& 
   const Eigen::MatrixXd Xin = X.topRows(X.rows() - 1);
   return exact_state(k, Xin, X.bottomRows(X.rows() - 1) - Xin, noise);
 }
+
+// A trained-looking model: 40 training points on the circle, the exact mapping to poses() and
+// the dynamics of going round the circle forwards.
+struct CircleModel {
+  covariance::Rbf k{2, 2.0, 1.0};
+  Eigen::MatrixXd Xtr = circle(40, 0), Ytr = poses(Xtr);
+  infer::Predictive mapping{k, exact_state(k, Xtr, Ytr, 1e-4)};
+  infer::Predictive forward{k, difference_dynamics(k, Xtr, 1e-4)};
+};
 
 // A function of latent points for check_gradient: x is the n x q points column-major, and
 // the value is the sum of the terms, each called as term(X, dX) with dX null when no

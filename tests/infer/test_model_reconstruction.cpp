@@ -38,13 +38,14 @@ Eigen::MatrixXd loops(Eigen::Index n) {
 // training iterations broke the CPU reference as well). With 30 every start lies in its
 // frame's basin: error about 1 on every backend, at 140 to 300 iterations alike.
 std::unique_ptr<model::LatentVariableModel> trained_loops_model(compute::Backend& backend, const Eigen::MatrixXd& Y,
-                                                                bool learn_scales = false) {
+                                                                bool learn_scales = false,
+                                                                const std::string& dynamics = "gp") {
   optimise::TrainConfig c;
   c.learn_scales = learn_scales;
   c.latent_dim = 2;
   c.inducing = 30;
   c.iterations = 150;
-  c.dynamics = "gp";
+  c.dynamics = dynamics;
   auto m = c.build(backend, Y, {30, 30}, {"walk", "walk"});
   optimise::TrainOptions o = c.train_options("");
   o.lbfgs.stop_on_signal = false;
@@ -108,6 +109,46 @@ TEST_CASE("reconstruct_with_model refuses wrong shapes, procedures and activitie
   bad.procedure = infer::Procedure::Sequence;
   bad.activity = "run";
   CHECK_THROWS_WITH(infer::reconstruct_with_model(*m, test, obs, bad), Contains("activity 'run' is not in the model (its activities: walk)"));
+}
+
+TEST_CASE("reconstruct_with_model starts on the dynamics' path when asked, for every procedure", "[infer][reconstruct]") {
+  const Eigen::MatrixXd Y = loops(30);
+  const auto m = trained_loops_model(test::cpu_backend(), Y);
+  const Eigen::MatrixXd test = Y.topRows(12);
+  const infer::Observed obs = infer::Observed::missing_columns(12, 8, {1, 5}, 4);
+  for (const auto procedure : {infer::Procedure::Authors, infer::Procedure::PerFrame, infer::Procedure::Sequence}) {
+    INFO(infer::to_string(procedure));
+    infer::ModelReconstructionOptions ro;
+    ro.procedure = procedure;
+    ro.dynamics_starts = true;
+    const infer::ModelReconstruction mr = infer::reconstruct_with_model(*m, test, obs, ro);
+    CHECK(mr.activity == "walk");  // per-frame too: its starts follow the walk's dynamics
+    // Every start is an inducing input (a candidate), and no two neighbours are far apart
+    // (the sequence variant starts from the per-frame optimum, which started there).
+    if (procedure != infer::Procedure::Sequence) {
+      const Eigen::MatrixXd Z = infer::model_posterior(*m).candidates;
+      double worst = 0;
+      for (Eigen::Index t = 0; t < 12; ++t) {
+        CHECK(((Z.rowwise() - mr.result.start.row(t)).rowwise().norm().minCoeff()) == 0);
+        if (t > 0) worst = std::max(worst, (mr.result.start.row(t) - mr.result.start.row(t - 1)).norm());
+      }
+      const double radius = (Z.rowwise() - Z.colwise().mean()).rowwise().norm().maxCoeff();
+      INFO("largest step between starts " << worst << ", the inducing inputs' radius " << radius);
+      CHECK(worst < radius);
+    }
+    double err = 0, mean_err = 0;
+    for (Eigen::Index t = 4; t < 12; ++t)
+      for (const Eigen::Index d : {1, 5})
+        err += std::abs(mr.result.Y(t, d) - test(t, d)), mean_err += std::abs(Y.col(d).mean() - test(t, d));
+    INFO("error " << err << " vs the column means' " << mean_err);
+    CHECK(err < 0.5 * mean_err);
+  }
+  const auto still = trained_loops_model(test::cpu_backend(), Y, false, "none");
+  infer::ModelReconstructionOptions ro;
+  ro.procedure = infer::Procedure::PerFrame;
+  ro.dynamics_starts = true;
+  CHECK_THROWS_WITH(infer::reconstruct_with_model(*still, test, obs, ro),
+                    Contains("the dynamics' starts need the model's dynamics"));
 }
 
 TEST_CASE("reconstruct_with_model weighs the columns by the model's learned output scales", "[infer][reconstruct][scales]") {

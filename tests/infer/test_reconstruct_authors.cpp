@@ -93,11 +93,7 @@ TEST_CASE("joint Gaussian: a covariance that is not positive definite is a clear
 namespace {
 // A trained-looking setting: 40 training points on the circle, the dynamics of going round
 // it, a test sequence between them with columns 0 and 4 hidden from frame 5 on.
-struct Setting {
-  covariance::Rbf k{2, 2.0, 1.0};
-  Eigen::MatrixXd Xtr = circle(40, 0), Ytr = poses(Xtr);
-  Predictive mapping{k, exact_state(k, Xtr, Ytr, 1e-4)};
-  Predictive forward{k, test::difference_dynamics(k, Xtr, 1e-4)};
+struct Setting : test::CircleModel {
   Predictive backward{k, test::difference_dynamics(k, circle(40, 0, -1), 1e-4)};
   static constexpr Index T = 12;
   Eigen::MatrixXd Ytrue = poses(circle(40, 0.5).topRows(T));

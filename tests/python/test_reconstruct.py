@@ -57,9 +57,11 @@ def test_errors_equal_the_missing_data_drivers(protocol, table1_model, driver_ro
         assert protocol.rms_degrees(name, filled) == pytest.approx(float(row[column]), rel=1e-12, abs=0)
 
 
-# With learned output scales too: both weigh the columns by them (infer::observation_model).
-@pytest.mark.parametrize("scales", [[], ["--learn-scales"]], ids=["plain", "learned-scales"])
-def test_a_trial_file_is_filled_in_as_tclvm_reconstruct_does(tclvm_cli, tmp_path, scales):
+# With learned output scales too: both weigh the columns by them (infer::observation_model);
+# and from the dynamics' starts, which both take from the same path.
+@pytest.mark.parametrize("scales,starts", [([], False), (["--learn-scales"], False), ([], True)],
+                         ids=["plain", "learned-scales", "dynamics-starts"])
+def test_a_trial_file_is_filled_in_as_tclvm_reconstruct_does(tclvm_cli, tmp_path, scales, starts):
     gen = tmp_path / "gen"
     tclvm_cli("generate", "--out", gen)
     model = tmp_path / "m.tclvm"
@@ -69,7 +71,7 @@ def test_a_trial_file_is_filled_in_as_tclvm_reconstruct_does(tclvm_cli, tmp_path
     amc = sorted(glob.glob(str(gen / "**" / "*.amc"), recursive=True))[-1]
     out = tmp_path / "filled.amc"
     r = tclvm_cli("reconstruct", "--model", model, "--asf", asf, "--amc", amc, "--missing", "leg", "--from", "20",
-                  "--iterations", "50", "--out", out)
+                  "--iterations", "50", *(["--dynamics-starts"] if starts else []), "--out", out)
     sk = tclvm.read_asf(asf)
     motion = tclvm.read_amc(amc, sk)
     first = motion.frame_numbers.index(20)  # frame index; pose row first - 1
@@ -77,8 +79,9 @@ def test_a_trial_file_is_filled_in_as_tclvm_reconstruct_does(tclvm_cli, tmp_path
     leg = tclvm.missing_data_protocol().missing_sets["leg"]
     y[first - 1:, leg] = np.nan
     m = tclvm.Model.load(str(model))
-    filled, _, activity = m.reconstruct(y, procedure="authors", iterations=50)
+    filled, _, activity = m.reconstruct(y, procedure="authors", iterations=50, dynamics_starts=starts)
     assert ("dynamics: %s " % activity) in r.stdout
+    assert ("starts: the path of inducing points" in r.stdout) == starts
     cli = tclvm.pose59(tclvm.read_amc(str(out), sk).channels)
     np.testing.assert_allclose(filled[first - 1:, leg], cli[first - 1:, leg], rtol=0, atol=1e-10)
 

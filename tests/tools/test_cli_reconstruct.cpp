@@ -78,6 +78,24 @@ TEST_CASE("tclvm reconstruct fills in a removed leg and keeps every present chan
   CHECK(changed == n);                 // filled in by the model, not copied from the input
   CHECK(std::sqrt(err / n) < 20.0);    // and near the truth
   CHECK(mocap::read_bvh(bvh).frames.rows() == in.channels.rows());
+  // --dynamics-starts: the same task from the starts under the walk's dynamics; the present
+  // channels are still copied, the leg still near the truth.
+  const std::string from_path = (dir / "path.amc").string();
+  const auto dyn = run_tclvm({"reconstruct", "--model", model, "--asf", asf, "--amc", amc, "--missing", "leg", "--from",
+                              "40", "--iterations", "100", "--dynamics-starts", "--out", from_path});
+  INFO(dyn.out << dyn.err);
+  REQUIRE(dyn.status == 0);
+  CHECK_THAT(dyn.out, Contains("starts: the path of inducing points under the walk dynamics"));
+  const mocap::Motion along = mocap::read_amc(from_path, s);
+  double derr = 0;
+  for (Index t = 0; t < in.channels.rows(); ++t)
+    for (Index ch = 0; ch < in.channels.cols(); ++ch) {
+      const double d = along.channels(t, ch) - in.channels(t, ch);
+      if (t >= first && std::find(leg.begin(), leg.end(), ch) != leg.end()) derr += d * d;
+      else CHECK(d == 0.0);
+    }
+  INFO("RMS error of the leg from the dynamics' starts " << std::sqrt(derr / n) << " degrees");
+  CHECK(std::sqrt(derr / n) < 20.0);
   // A run trial, bones and single DOFs named: the dynamics are chosen from its complete
   // frames with both activities' evidence printed (which one wins on this 200-iteration
   // model is not asserted: choose_dynamics' own test checks the choice).
