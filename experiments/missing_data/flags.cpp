@@ -71,6 +71,11 @@ std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
     std::cerr << "missing_data: --iterations, --reconstruction-iterations and --seeds and --point-starts must be >= 1, --inducing >= 0\n";
     return 2;
   }
+  if (f.point_starts > 1 && f.dynamics_starts) {
+    std::cerr << "missing_data: --point-starts " << f.point_starts
+              << " and --dynamics-starts choose the starts two ways (each frame's K best, or one path); give one\n";
+    return 2;
+  }
   try {
     f.latent_dims = experiments::parse_int_list("latent-dims", latent_dims, 1, 59);
   } catch (const Error& e) {

@@ -49,3 +49,10 @@ TEST_CASE("every experiment driver takes --device, none --backend(s) or --device
     CHECK_THAT(r.out, Contains("--device ") && !Contains("--backend") && !Contains("--devices"));
   }
 }
+
+TEST_CASE("missing_data refuses two ways of choosing the starts at once", "[cli]") {
+  const auto r = tclvm::test::run_program(std::string(TCLVM_DRIVERS_DIR) + "/missing_data",
+                                          {"--method", "gplvm", "--point-starts", "3", "--dynamics-starts"});
+  CHECK(r.status == 2);
+  CHECK_THAT(r.err, Contains("--point-starts 3 and --dynamics-starts choose the starts two ways"));
+}
