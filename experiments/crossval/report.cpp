@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 
@@ -69,25 +70,34 @@ void summarise_method(const std::string& label, const std::string& m, const std:
 
 }  // namespace
 
-std::vector<std::vector<std::string>> merge_trials(const Plan& plan) {
-  std::vector<std::vector<std::string>> rows;
-  const fs::path csv = plan.out / "crossval.csv", tmp = plan.out / "crossval.csv.tmp";
+namespace {
+// The chosen trials' files (file_of(k)) joined under `header` into out/name, written whole.
+void join_trial_files(const Plan& plan, const std::vector<std::string>& header,
+                      const std::function<fs::path(std::size_t)>& file_of, const std::string& name) {
+  const fs::path csv = plan.out / name, tmp = plan.out / (name + ".tmp");
   {
     std::ofstream f(tmp);
-    for (std::size_t i = 0; i < kHeader.size(); ++i) f << (i ? "," : "") << kHeader[i];
+    for (std::size_t i = 0; i < header.size(); ++i) f << (i ? "," : "") << header[i];
     f << "\n";
     for (std::size_t k : plan.chosen) {
-      const fs::path t = plan.trial_file(k);
-      if (!fs::exists(t)) continue;
-      std::ifstream in(t);
+      std::ifstream in(file_of(k));
       std::string line;
-      std::getline(in, line);
+      if (!in || !std::getline(in, line)) continue;  // a trial that failed has no file
       while (std::getline(in, line)) f << line << "\n";
-      for (auto& r : read_rows(t)) rows.push_back(std::move(r));
     }
     if (!f) throw Error("cannot write " + tmp.string());
   }
   fs::rename(tmp, csv);
+}
+}  // namespace
+
+std::vector<std::vector<std::string>> merge_trials(const Plan& plan) {
+  join_trial_files(plan, kHeader, [&](std::size_t k) { return plan.trial_file(k); }, "crossval.csv");
+  join_trial_files(plan, kJointHeader, [&](std::size_t k) { return plan.joints_file(k); }, "crossval_joints.csv");
+  std::vector<std::vector<std::string>> rows;
+  for (std::size_t k : plan.chosen)
+    if (fs::exists(plan.trial_file(k)))
+      for (auto& r : read_rows(plan.trial_file(k))) rows.push_back(std::move(r));
   return rows;
 }
 
@@ -100,8 +110,8 @@ void write_summary(const std::vector<std::vector<std::string>>& rows, const fs::
     const std::string label = activity.empty() ? "all" : activity + "s";
     for (const auto& m : by.order) summarise_method(label, m, by.errors.at(m), summary);
   }
-  std::cout << "wrote " << (out / "crossval.csv").string() << " and " << (out / "crossval_summary.csv").string()
-            << "\n";
+  std::cout << "wrote " << (out / "crossval.csv").string() << ", " << (out / "crossval_summary.csv").string()
+            << " and " << (out / "crossval_joints.csv").string() << " (each removed column's error)\n";
 }
 
 }  // namespace tclvm::crossval

@@ -10,8 +10,9 @@
 
 namespace tclvm::crossval {
 
-// The chosen trials' kept rows, in --trials order, joined into out/crossval.csv (written
-// whole, by rename); a trial that failed has no file and no rows. Returns the rows.
+// The chosen trials' kept rows, in --trials order, joined into out/crossval.csv and their
+// per-joint rows into out/crossval_joints.csv (each written whole, by rename); a trial that
+// failed has no file and no rows. Returns the rows of crossval.csv.
 std::vector<std::vector<std::string>> merge_trials(const Plan& plan);
 
 // The summary of `rows`, printed and written to out/crossval_summary.csv.

@@ -18,7 +18,11 @@ const std::vector<std::string> kHeader = {"data", "test_sequence", "activity", "
                                           "leg_rms_deg", "body_rms_deg", "train_seconds",
                                           "dynamics_fit", "reconstruction_iterations"};
 
+const std::vector<std::string> kJointHeader = {"data", "test_sequence", "activity", "method", "reconstruction",
+                                               "set", "column", "rms_deg"};
+
 fs::path Plan::trial_file(std::size_t k) const { return out / "trials" / (all.trials[k].name + ".csv"); }
+fs::path Plan::joints_file(std::size_t k) const { return out / "trials" / (all.trials[k].name + ".joints.csv"); }
 
 namespace {
 
@@ -64,7 +68,7 @@ std::vector<std::size_t> trials_to_run(const Plan& plan, const Flags& f) {
   std::vector<std::size_t> todo;
   for (std::size_t k : plan.chosen) {
     const fs::path file = plan.trial_file(k);
-    if (!fs::exists(file)) {
+    if (!fs::exists(file) || !fs::exists(plan.joints_file(k))) {
       todo.push_back(k);
       continue;
     }

@@ -14,6 +14,9 @@ namespace tclvm::crossval {
 // The columns of a trial's rows, of crossval.csv and of the check that a kept trial was
 // made with this run's data and settings.
 extern const std::vector<std::string> kHeader;
+// The columns of a trial's per-joint rows (one per method, missing set and removed column:
+// that column's RMS error in degrees) and of crossval_joints.csv.
+extern const std::vector<std::string> kJointHeader;
 
 struct Plan {
   data::Dataset all;                 // every trial of the data
@@ -21,6 +24,7 @@ struct Plan {
   std::vector<std::size_t> chosen;   // the trials held out (indices into all.trials)
   std::filesystem::path out;         // --out
   std::filesystem::path trial_file(std::size_t k) const;  // out/trials/<trial name>.csv
+  std::filesystem::path joints_file(std::size_t k) const;  // out/trials/<trial name>.joints.csv
 };
 
 // Loads the data (CMU subject 35's 33 trials or the embedded gait's 12), maps --trials to

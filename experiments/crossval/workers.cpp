@@ -9,8 +9,10 @@
 #include <map>
 
 #include "common/csv.h"
+#include "common/metrics.h"
 #include "common/missing_data_methods.h"
 #include "data/missing_data_protocol.h"
+#include "mocap/pose59.h"
 #include "util/error.h"
 
 namespace fs = std::filesystem;
@@ -28,15 +30,37 @@ data::MissingDataProtocol task(const data::Dataset& all, std::size_t k, const st
   return data::make_missing_data(source, std::move(training), test, T - T / 3 + 1);
 }
 
+// Each removed column's RMS error in degrees, per method and missing set (kJointHeader's
+// rows), written to `file` whole: where a method loses, joint by joint.
+void write_joints(const data::MissingDataProtocol& p, const std::string& source,
+                  const std::vector<experiments::Reconstruction>& rs, const fs::path& file) {
+  const auto names = mocap::pose59_column_names();
+  const fs::path tmp = file.string() + ".tmp";
+  fs::remove(tmp);
+  for (const auto& r : rs)
+    for (std::size_t s = 0; s < p.missing_sets.size(); ++s) {
+      const data::MissingSet& set = p.missing_sets[s];
+      for (std::size_t j = 0; j < set.columns.size(); ++j) {
+        const data::MissingSet one{set.name, names[set.columns[j]], {set.columns[j]}};
+        const double e = experiments::missing_rms_degrees(p, one, r.predicted[s].col(static_cast<Eigen::Index>(j)));
+        experiments::append_csv_row(tmp, kJointHeader,
+                                    {source, p.test.name, p.test.activity, r.method, r.reconstruction, set.name,
+                                     names[set.columns[j]], experiments::csv_number(e)});
+      }
+    }
+  fs::rename(tmp, file);
+}
+
 // One trial, in a worker process: nearest neighbour and every GP-LVM reconstruction, its
-// rows written to `file` whole (by rename), so that a killed worker leaves no partial file
-// for a rerun to take as done.
+// rows written to `file` whole (by rename; its per-joint rows to `joints` first), so that a
+// killed worker leaves no partial file for a rerun to take as done.
 void run_trial(const data::MissingDataProtocol& p, const std::string& source, const experiments::GplvmOptions& g,
-               const fs::path& file) {
+               const fs::path& file, const fs::path& joints) {
   std::vector<experiments::Reconstruction> rs;
   rs.push_back(experiments::nearest_neighbour(p));
   if (g.oracle_latent) rs.push_back(experiments::nearest_neighbour_normalised(p));  // --diagnostics
   for (auto& r : experiments::gplvm(p, g)) rs.push_back(std::move(r));
+  write_joints(p, source, rs, joints);
   const fs::path tmp = file.string() + ".tmp";
   fs::remove(tmp);
   for (const auto& r : rs) {
@@ -60,7 +84,7 @@ pid_t start_worker(const Plan& plan, const Flags& f, std::size_t k) {
   if (pid < 0) throw Error("crossval: fork failed");
   if (pid > 0) return pid;
   try {
-    run_trial(p, plan.source, f.gplvm, plan.trial_file(k));
+    run_trial(p, plan.source, f.gplvm, plan.trial_file(k), plan.joints_file(k));
     std::_Exit(0);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "crossval: %s: error: %s\n", plan.all.trials[k].name.c_str(), e.what());

@@ -4,6 +4,7 @@
 // and a refusal to mix results made with other settings.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -70,10 +71,14 @@ TEST_CASE("crossval holds out each chosen trial, summarises walks and runs apart
                 "dynamics,leg_rms_deg,body_rms_deg,train_seconds,dynamics_fit,reconstruction_iterations");
   int rows = 0;
   std::map<std::string, int> per_trial;
+  std::map<std::string, double> set_rms;  // trial|method|reconstruction|set -> its RMS
   while (std::getline(f, line)) {
     const auto v = test::csv_fields(line);
     REQUIRE(v.size() == 15);
     ++rows, ++per_trial[v[1]];
+    const std::string key = v[1] + "|" + v[4] + "|" + v[8] + "|";
+    set_rms[key + "leg"] = std::stod(v[10]);
+    set_rms[key + "body"] = std::stod(v[11]);
     CHECK(v[0] == "embedded generated gait");
     CHECK(v[2] == (v[1] == "gen_08" ? "walk" : "run"));
     // The last third removed: gen_08 has 124 pose rows, gen_10 39.
@@ -86,6 +91,26 @@ TEST_CASE("crossval holds out each chosen trial, summarises walks and runs apart
   CHECK(rows == 8);  // nn + authors + per-frame + sequence, two trials
   CHECK(per_trial["gen_08"] == 4);
   CHECK(per_trial["gen_10"] == 4);
+  // Each removed column's error, per trial, method and set; together they make the set's RMS
+  // (every column has the same removed frames).
+  std::ifstream jf(out / "crossval_joints.csv");
+  std::getline(jf, line);
+  CHECK(line == "data,test_sequence,activity,method,reconstruction,set,column,rms_deg");
+  std::map<std::string, std::pair<double, int>> squares;
+  while (std::getline(jf, line)) {
+    const auto v = test::csv_fields(line);
+    REQUIRE(v.size() == 8);
+    auto& s = squares[v[1] + "|" + v[3] + "|" + v[4] + "|" + v[5]];
+    s.first += std::pow(std::stod(v[7]), 2), ++s.second;
+    if (v[5] == "leg") CHECK(v[6].rfind("r", 0) == 0);  // the right leg's columns, by name
+  }
+  REQUIRE(squares.size() == set_rms.size());  // 2 trials x 4 methods x 2 sets
+  for (const auto& [key, s] : squares) {
+    INFO(key);
+    CHECK(s.second == (key.substr(key.rfind('|') + 1) == "leg" ? 7 : 30));
+    REQUIRE(set_rms.count(key));
+    CHECK(std::sqrt(s.first / s.second) == Approx(set_rms[key]).epsilon(1e-12));
+  }
   // Resumed: nothing to redo, same rows.
   const Output again = crossval(args, out);
   INFO(again.text);
