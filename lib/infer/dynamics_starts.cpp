@@ -32,21 +32,20 @@ Eigen::MatrixXd dynamics_candidates(const Predictive& mapping, const DynamicsPre
     const double s = var[c] + dyn.noise_variance;
     if (!(s > 0)) throw NumericalError("dynamics starts: predictive variance <= 0 at candidate " + std::to_string(c));
     for (Index d = 0; d < C; ++d) {
-      Eigen::RowVectorXd target = candidates.row(d);
-      if (dyn.difference) target -= candidates.row(c);
-      step(c, d) = isotropic_negative_log_likelihood((target - mean.row(c)).squaredNorm(), s, static_cast<double>(q));
+      const double r2 = dyn.difference ? ((candidates.row(d) - candidates.row(c)) - mean.row(c)).squaredNorm()
+                                       : (candidates.row(d) - mean.row(c)).squaredNorm();
+      step(c, d) = isotropic_negative_log_likelihood(r2, s, static_cast<double>(q));
     }
   }
 
   // Viterbi: cost(d) = the least cost of a path over frames 0..t ending at candidate d;
   // from(d, t) = the candidate of frame t - 1 on that path.
-  const auto scores = [&](Index t) {
-    return candidate_scores(mapping, noise_variance, Y.row(t), observed.mask.row(t), candidates, latent_prior_variance);
-  };
-  Eigen::VectorXd cost = scores(0);
+  const Eigen::MatrixXd scores =
+      candidate_score_table(mapping, noise_variance, Y, observed, candidates, latent_prior_variance);
+  Eigen::VectorXd cost = scores.col(0);
   Eigen::Matrix<Index, Eigen::Dynamic, Eigen::Dynamic> from(C, T);
   for (Index t = 1; t < T; ++t) {
-    const Eigen::VectorXd here = scores(t);
+    const auto here = scores.col(t);
     Eigen::VectorXd next(C);
     for (Index d = 0; d < C; ++d) {
       Index best = 0;

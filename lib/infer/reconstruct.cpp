@@ -136,40 +136,55 @@ Reconstruction optimise_trajectory(const Predictive& mapping, const F& f, const 
 }
 }  // namespace
 
-Eigen::VectorXd candidate_scores(const Predictive& mapping, double noise, const Eigen::RowVectorXd& y,
-                                 const Eigen::Matrix<bool, 1, Eigen::Dynamic>& present,
-                                 const Eigen::MatrixXd& candidates, double latent_prior_variance) {
+Eigen::MatrixXd candidate_score_table(const Predictive& mapping, double noise, const Eigen::MatrixXd& Y,
+                                      const Observed& observed, const Eigen::MatrixXd& candidates,
+                                      double latent_prior_variance) {
   if (candidates.rows() < 1 || candidates.cols() != mapping.latent_dim())
     throw Error("reconstruction: candidates are " + std::to_string(candidates.rows()) + "x" +
                 std::to_string(candidates.cols()) + ", need at least one row of " +
                 std::to_string(mapping.latent_dim()));
-  const Index C = candidates.rows();
-  Eigen::VectorXd scores(C);
-  // frame_negative_log_likelihood's density for y at every candidate, in one prediction.
+  const Index C = candidates.rows(), T = Y.rows();
+  // frame_negative_log_likelihood's density for every frame at every candidate, from one
+  // prediction at the candidates (it does not depend on the frame).
   Eigen::MatrixXd mean;
   Eigen::VectorXd var;
   mapping.predict(candidates, mean, var);
   floor_variance(var);
-  const double n = present.cast<double>().sum();
-  for (Index c = 0; c < C; ++c) {
-    const double s = var[c] + noise;
-    if (!(s > 0)) throw NumericalError("reconstruction: predictive variance " + std::to_string(s) +
-                                       " <= 0 at candidate " + std::to_string(c));
-    const double r2 = (y - mean.row(c)).cwiseProduct(present.cast<double>()).squaredNorm();
-    scores[c] = isotropic_negative_log_likelihood(r2, s, n);
-  }
+  Eigen::VectorXd prior = Eigen::VectorXd::Zero(C);
   if (latent_prior_variance > 0)
-    for (Index c = 0; c < C; ++c) scores[c] += latent_prior(candidates.row(c), latent_prior_variance, nullptr);
+    for (Index c = 0; c < C; ++c) prior[c] = latent_prior(candidates.row(c), latent_prior_variance, nullptr);
+  Eigen::MatrixXd scores(C, T);
+  for (Index t = 0; t < T; ++t) {
+    const Eigen::RowVectorXd present = observed.mask.row(t).cast<double>();
+    const double n = present.sum();
+    for (Index c = 0; c < C; ++c) {
+      const double s = var[c] + noise;
+      if (!(s > 0)) throw NumericalError("reconstruction: predictive variance " + std::to_string(s) +
+                                         " <= 0 at candidate " + std::to_string(c));
+      const double r2 = (Y.row(t) - mean.row(c)).cwiseProduct(present).squaredNorm();
+      scores(c, t) = isotropic_negative_log_likelihood(r2, s, n);
+      if (latent_prior_variance > 0) scores(c, t) += prior[c];
+    }
+  }
   return scores;
+}
+
+Eigen::VectorXd candidate_scores(const Predictive& mapping, double noise, const Eigen::RowVectorXd& y,
+                                 const Eigen::Matrix<bool, 1, Eigen::Dynamic>& present,
+                                 const Eigen::MatrixXd& candidates, double latent_prior_variance) {
+  Observed one;
+  one.mask = present;
+  return candidate_score_table(mapping, noise, y, one, candidates, latent_prior_variance).col(0);
 }
 
 Eigen::MatrixXd best_candidates(const Predictive& mapping, double noise, const Eigen::MatrixXd& Y,
                                 const Observed& observed, const Eigen::MatrixXd& candidates,
                                 double latent_prior_variance) {
+  const Eigen::MatrixXd scores = candidate_score_table(mapping, noise, Y, observed, candidates, latent_prior_variance);
   Eigen::MatrixXd X(Y.rows(), mapping.latent_dim());
   for (Index t = 0; t < Y.rows(); ++t) {
     Index best = 0;
-    candidate_scores(mapping, noise, Y.row(t), observed.mask.row(t), candidates, latent_prior_variance).minCoeff(&best);
+    scores.col(t).minCoeff(&best);
     X.row(t) = candidates.row(best);
   }
   return X;

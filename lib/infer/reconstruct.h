@@ -83,6 +83,10 @@ struct Reconstruction {
 Eigen::VectorXd candidate_scores(const Predictive& mapping, double noise_variance, const Eigen::RowVectorXd& y,
                                  const Eigen::Matrix<bool, 1, Eigen::Dynamic>& present,
                                  const Eigen::MatrixXd& candidates, double latent_prior_variance);
+// candidate_scores of every frame of Y (C x T: column t for frame t), from one prediction.
+Eigen::MatrixXd candidate_score_table(const Predictive& mapping, double noise_variance, const Eigen::MatrixXd& Y,
+                                      const Observed& observed, const Eigen::MatrixXd& candidates,
+                                      double latent_prior_variance);
 // Each frame's best-scoring candidate (T x q).
 Eigen::MatrixXd best_candidates(const Predictive& mapping, double noise_variance, const Eigen::MatrixXd& Y,
                                 const Observed& observed, const Eigen::MatrixXd& candidates,
