@@ -17,12 +17,12 @@
 #include "flag_checks.h"
 #include "compute/make_backend.h"
 #include "data/missing_data_protocol.h"
-#include "infer/model_posterior.h"
-#include "infer/reconstruct.h"
+#include "infer/model_reconstruction.h"
 #include "mocap/bvh.h"
 #include "mocap/motion.h"
 #include "mocap/pose59.h"
 #include "model/latent_variable_model.h"
+#include "priors/gpdm_prior.h"
 #include "motion_input.h"
 #include "util/error.h"
 
@@ -129,27 +129,20 @@ int run_reconstruct(const Args& args) {
   if (model->Y().cols() != mocap::kPose59Dim)
     throw Error(model_path + ": the model was trained on " + std::to_string(model->Y().cols()) +
                 "-dim data, not the 59-dim pose vector of an ASF/AMC trial");
-  infer::ModelPosterior post = infer::model_posterior(*model);
-  if (!post.dynamics)
+  if (!model->find_term<model::GpdmPrior>())
     throw Error(model_path + ": the model has no dynamics; the authors' procedure needs them (train with --dynamics)");
-  post.options.iterations = iterations;
 
-  // The trial as the model sees it: pose rows, normalised as the training data.
+  // The trial as pose rows in original units; the removed and absent entries are missing.
+  // The frames before the gap, with every column the trial has, choose the dynamics.
   const Eigen::MatrixXd pose = mocap::channels_to_pose59(motion.channels);
-  const auto& norm = model->normalisation();
-  const Eigen::MatrixXd Y = (pose.rowwise() - norm.bias.transpose()).array().rowwise() * norm.scale.transpose().array();
-  const Eigen::Index R = Y.rows(), D = Y.cols(), gap = first - 1;
+  const Eigen::Index R = pose.rows(), D = pose.cols(), gap = first - 1;
   infer::Observed obs = infer::Observed::missing_columns(R, D, {removed.begin(), removed.end()}, missing.empty() ? R : gap);
   for (int c : absent) obs.mask.col(c).setConstant(false);
-  // In the units the mapping was trained in (its learned output scales, if any).
-  const infer::ObservationModel om = infer::observation_model(post);
-  const Eigen::MatrixXd Yin = om.to_model(obs.mask.select(Y, Eigen::MatrixXd::Zero(R, D)));
-  // The frames before the gap, with every column the trial has, choose the dynamics.
-  infer::Observed prefix = obs;
-  if (!missing.empty()) prefix.mask.bottomRows(R - gap).setConstant(false);
-  const infer::DynamicsChoice choice =
-      infer::choose_dynamics(om.mapping, post.dynamics->dynamics, Yin, prefix, post.candidates, post.options);
-  const auto& acts = post.dynamics->activities;
+  infer::ModelReconstructionOptions ro;
+  ro.procedure = infer::Procedure::Authors;
+  ro.iterations = iterations;
+  ro.dynamics_starts = dynamics_starts;
+  const infer::ModelReconstruction rec = infer::reconstruct_with_model(*model, pose, obs, ro);
   std::printf("%s: %ld frames", amc.c_str(), T);
   if (!missing.empty()) std::printf("; %zu channel(s) removed from frame %ld on (%ld frames)", removed.size(), from, T - first);
   std::printf("\n");
@@ -160,24 +153,23 @@ int run_reconstruct(const Args& args) {
     if (!unmodelled.empty()) std::printf("; %zu channel(s) the model does not know are written as 0", unmodelled.size());
     std::printf(")\n");
   }
-  std::printf("dynamics: %s (-log evidence of the %ld complete frames:", acts[choice.chosen].c_str(),
-              static_cast<long>(choice.frames));
-  for (std::size_t k = 0; k < acts.size(); ++k)
-    std::printf(" %s %.6g (optimum %.6g)", acts[k].c_str(), choice.evidence[k], choice.objective[k]);
-  std::printf(")\n");
-  if (dynamics_starts) {
-    post.options.start_dynamics = &post.dynamics->dynamics[choice.chosen];
-    std::printf("starts: the path of inducing points under the %s dynamics\n", acts[choice.chosen].c_str());
+  std::printf("dynamics: %s", rec.activity.c_str());
+  if (rec.choice) {
+    const auto& acts = rec.activities;
+    std::printf(" (-log evidence of the %ld complete frames:", static_cast<long>(rec.choice->frames));
+    for (std::size_t k = 0; k < acts.size(); ++k)
+      std::printf(" %s %.6g (optimum %.6g)", acts[k].c_str(), rec.choice->evidence[k], rec.choice->objective[k]);
+    std::printf(")");
+  } else {
+    std::printf(" (the model's only dynamics)");
   }
-  const infer::Reconstruction r = infer::reconstruct_authors(om.mapping, post.dynamics->dynamics[choice.chosen],
-                                                             Yin, obs, post.candidates, post.options);
-  std::printf("authors' objective %.6g -> %.6g\n", r.initial_objective, r.objective);
+  std::printf("\n");
+  if (dynamics_starts) std::printf("starts: the path of inducing points under the %s dynamics\n", rec.activity.c_str());
+  std::printf("authors' objective %.6g -> %.6g\n", rec.result.initial_objective, rec.result.objective);
 
   // Back to channels; only the removed channels of the removed frames change.
-  const Eigen::MatrixXd raw = (om.from_model(r.Y).array().rowwise() / norm.scale.transpose().array()).matrix().rowwise() +
-                              norm.bias.transpose();
   const Eigen::MatrixXd channels =
-      mocap::pose59_to_channels(raw, mocap::pose59_start(motion.channels), Eigen::RowVectorXd(motion.channels.row(0)));
+      mocap::pose59_to_channels(rec.result.Y, mocap::pose59_start(motion.channels), Eigen::RowVectorXd(motion.channels.row(0)));
   mocap::Motion result = motion;
   for (int c : removed) {
     const int ch = mocap::pose59_angle_channels()[c];

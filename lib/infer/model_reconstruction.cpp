@@ -7,10 +7,10 @@
 namespace tclvm::infer {
 
 namespace {
-// The index of the dynamics to use: the one asked for, the only one, or the one whose
-// evidence of the complete frames is highest.
+// The dynamics to use: the one asked for, the only one, or the one whose evidence of the
+// complete frames is highest (choose_dynamics, whose choice is returned too).
 std::size_t dynamics_index(const ModelPosterior& post, const Predictive& mapping, const std::string& asked,
-                           const Eigen::MatrixXd& Y, const Observed& observed) {
+                           const Eigen::MatrixXd& Y, const Observed& observed, std::optional<DynamicsChoice>& choice) {
   const auto& acts = post.dynamics->activities;
   if (!asked.empty()) {
     for (std::size_t k = 0; k < acts.size(); ++k)
@@ -18,15 +18,12 @@ std::size_t dynamics_index(const ModelPosterior& post, const Predictive& mapping
     throw Error("reconstruction: activity '" + asked + "' is not in the model (its activities: " + join(acts) + ")");
   }
   if (acts.size() == 1) return 0;
-  Observed complete;
-  complete.mask.setConstant(Y.rows(), Y.cols(), false);
-  Index frames = 0;
-  for (Index t = 0; t < Y.rows(); ++t)
-    if (observed.complete(t)) complete.mask.row(t).setConstant(true), ++frames;
-  if (frames < 2)
-    throw Error("reconstruction: " + std::to_string(frames) + " complete frame(s) cannot tell which activity's "
-                "dynamics to use (" + join(acts) + "); name the activity");
-  return choose_dynamics(mapping, post.dynamics->dynamics, Y, complete, post.candidates, post.options).chosen;
+  try {
+    choice = choose_dynamics(mapping, post.dynamics->dynamics, Y, observed, post.candidates, post.options);
+  } catch (const Error& e) {
+    throw Error("reconstruction: " + std::string(e.what()) + " (or name the activity: " + join(acts) + ")");
+  }
+  return choice->chosen;
 }
 }  // namespace
 
@@ -57,8 +54,9 @@ ModelReconstruction reconstruct_with_model(model::LatentVariableModel& m, const 
                   (o.dynamics_starts ? std::string("the dynamics' starts need")
                                      : "procedure '" + to_string(o.procedure) + "' needs") +
                   " the model's dynamics (train with dynamics, or use per-frame)");
-    const std::size_t k = dynamics_index(post, mapping, o.activity, Y, observed);
-    out.activity = post.dynamics->activities[k];
+    const std::size_t k = dynamics_index(post, mapping, o.activity, Y, observed, out.choice);
+    out.activities = post.dynamics->activities;
+    out.activity = out.activities[k];
     dyn = &post.dynamics->dynamics[k];
   }
   if (o.dynamics_starts) post.options.start_dynamics = dyn;  // after dynamics_index: its choice starts as published

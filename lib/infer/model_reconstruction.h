@@ -2,7 +2,9 @@
 // Missing-data reconstruction with a trained model (lib/infer/reconstruct.h on the model's
 // posteriors, infer/model_posterior.h), for any pattern of missing values and in the
 // model's original units: what Python's Model.reconstruct runs on a NaN-marked array.
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "infer/procedure.h"
 #include "infer/reconstruct.h"
@@ -24,10 +26,15 @@ struct ModelReconstructionOptions {
 struct ModelReconstruction {
   Reconstruction result;   // X (T x q), Y (T x D, original units; present entries as given)
   std::string activity;    // the dynamics used ("" for per-frame without dynamics_starts)
+  // The evidence that chose them, when they were chosen among several (no activity named).
+  std::optional<DynamicsChoice> choice;
+  std::vector<std::string> activities;  // the model's dynamics, in the choice's order
+
 };
 
 // Y_raw: T x D in original units, D the model's; entries where observed.mask is false are
-// never read. Throws naming the shape or activity that is wrong, or the dynamics a procedure lacks.
+// never read (a column absent from every frame is filled in every frame; a frame with every
+// other column is complete). Throws naming the shape or activity that is wrong, or the dynamics a procedure lacks.
 ModelReconstruction reconstruct_with_model(model::LatentVariableModel& model, const Eigen::MatrixXd& Y_raw,
                                            const Observed& observed, const ModelReconstructionOptions& options);
 

@@ -105,6 +105,15 @@ def test_reconstruction_options_are_checked(table1_model, protocol):
         table1_model.reconstruct(y, procedure="joint")
     with pytest.raises(tclvm.Error, match=r"activity 'jog' is not in the model \(its activities: walk, run\)"):
         table1_model.reconstruct(y, activity="jog")
-    y[:, 0] = np.nan  # no complete frame left to choose the dynamics by
-    with pytest.raises(tclvm.Error, match=r"0 complete frame\(s\) cannot tell which activity"):
+    # Every frame lacks a column another frame has: no complete frame to choose the dynamics by.
+    y[::2, 0] = np.nan
+    y[1::2, 1] = np.nan
+    with pytest.raises(tclvm.Error, match=r"0 complete frame\(s\); at least two are needed to tell the activities "
+                                          r"apart \(or name the activity: walk, run\)"):
         table1_model.reconstruct(y)
+    # A column absent from every frame (a channel the data never had) leaves the frames with
+    # every other column complete: they choose the dynamics, and the column is filled in.
+    y = protocol.with_missing("leg")
+    y[:, 0] = np.nan
+    filled, _, activity = table1_model.reconstruct(y, iterations=20)
+    assert activity in ("walk", "run") and np.all(np.isfinite(filled[:, 0]))
