@@ -5,6 +5,7 @@
 
 #include "mocap/text.h"
 #include "util/error.h"
+#include "util/safe_file.h"
 
 namespace tclvm::experiments {
 
@@ -20,6 +21,11 @@ std::string field(const std::string& s) {
   }
   q += '"';
   return q;
+}
+void check_fields(const fs::path& file, const std::vector<std::string>& header, const std::vector<std::string>& row) {
+  if (row.size() != header.size())
+    throw Error("CSV row of " + file.string() + ": " + std::to_string(row.size()) + " fields for " +
+                std::to_string(header.size()) + " columns");
 }
 std::string line_of(const std::vector<std::string>& fields) {
   std::string l;
@@ -38,12 +44,20 @@ bool begin_csv(const fs::path& file, bool append) {
   return true;
 }
 
+void write_csv(const fs::path& file, const std::vector<std::string>& header,
+               const std::vector<std::vector<std::string>>& rows) {
+  std::string text = line_of(header) + "\n";
+  for (const auto& row : rows) {
+    check_fields(file, header, row);
+    text += line_of(row) + "\n";
+  }
+  write_file_atomically(file.string(), text, "result file");
+}
+
 std::string csv_number(double v) { return mocap::text::format_double(v); }
 
 void append_csv_row(const fs::path& file, const std::vector<std::string>& header, const std::vector<std::string>& row) {
-  if (row.size() != header.size())
-    throw Error("append_csv_row " + file.string() + ": " + std::to_string(row.size()) + " fields for " +
-                std::to_string(header.size()) + " columns");
+  check_fields(file, header, row);
   std::error_code ec;
   if (file.has_parent_path()) {
     fs::create_directories(file.parent_path(), ec);

@@ -20,6 +20,12 @@ void append_csv_row(const std::filesystem::path& file, const std::vector<std::st
 // (append_csv_row still refuses a different header). Returns whether a file was removed.
 bool begin_csv(const std::filesystem::path& file, bool append);
 
+// A whole result file at once (header, then rows), replacing `file` atomically
+// (write_file_atomically): a reader or a rerun never sees part of it. tclvm::Error when a
+// row's field count differs from the header's, or the file cannot be written, naming it.
+void write_csv(const std::filesystem::path& file, const std::vector<std::string>& header,
+               const std::vector<std::vector<std::string>>& rows);
+
 // A double as the shortest text that reads back to it ("" for none).
 std::string csv_number(double v);
 

@@ -10,6 +10,7 @@
 #include <map>
 
 #include "util/error.h"
+#include "util/safe_file.h"
 
 namespace fs = std::filesystem;
 
@@ -74,20 +75,16 @@ namespace {
 // The chosen trials' files (file_of(k)) joined under `header` into out/name, written whole.
 void join_trial_files(const Plan& plan, const std::vector<std::string>& header,
                       const std::function<fs::path(std::size_t)>& file_of, const std::string& name) {
-  const fs::path csv = plan.out / name, tmp = plan.out / (name + ".tmp");
-  {
-    std::ofstream f(tmp);
-    for (std::size_t i = 0; i < header.size(); ++i) f << (i ? "," : "") << header[i];
-    f << "\n";
-    for (std::size_t k : plan.chosen) {
-      std::ifstream in(file_of(k));
-      std::string line;
-      if (!in || !std::getline(in, line)) continue;  // a trial that failed has no file
-      while (std::getline(in, line)) f << line << "\n";
-    }
-    if (!f) throw Error("cannot write " + tmp.string());
+  std::string text;
+  for (std::size_t i = 0; i < header.size(); ++i) text += (i ? "," : "") + header[i];
+  text += "\n";
+  for (std::size_t k : plan.chosen) {
+    std::ifstream in(file_of(k));
+    std::string line;
+    if (!in || !std::getline(in, line)) continue;  // a trial that failed has no file
+    while (std::getline(in, line)) text += line + "\n";
   }
-  fs::rename(tmp, csv);
+  write_file_atomically((plan.out / name).string(), text, "result file");
 }
 }  // namespace
 

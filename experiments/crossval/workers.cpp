@@ -35,24 +35,22 @@ data::MissingDataProtocol task(const data::Dataset& all, std::size_t k, const st
 void write_joints(const data::MissingDataProtocol& p, const std::string& source,
                   const std::vector<experiments::Reconstruction>& rs, const fs::path& file) {
   const auto names = mocap::pose59_column_names();
-  const fs::path tmp = file.string() + ".tmp";
-  fs::remove(tmp);
+  std::vector<std::vector<std::string>> rows;
   for (const auto& r : rs)
     for (std::size_t s = 0; s < p.missing_sets.size(); ++s) {
       const data::MissingSet& set = p.missing_sets[s];
       for (std::size_t j = 0; j < set.columns.size(); ++j) {
         const data::MissingSet one{set.name, names[set.columns[j]], {set.columns[j]}};
         const double e = experiments::missing_rms_degrees(p, one, r.predicted[s].col(static_cast<Eigen::Index>(j)));
-        experiments::append_csv_row(tmp, kJointHeader,
-                                    {source, p.test.name, p.test.activity, r.method, r.reconstruction, set.name,
-                                     names[set.columns[j]], experiments::csv_number(e)});
+        rows.push_back({source, p.test.name, p.test.activity, r.method, r.reconstruction, set.name,
+                        names[set.columns[j]], experiments::csv_number(e)});
       }
     }
-  fs::rename(tmp, file);
+  experiments::write_csv(file, kJointHeader, rows);
 }
 
 // One trial, in a worker process: nearest neighbour and every GP-LVM reconstruction, its
-// rows written to `file` whole (by rename; its per-joint rows to `joints` first), so that a
+// rows written to `file` whole (write_csv; its per-joint rows to `joints` first), so that a
 // killed worker leaves no partial file for a rerun to take as done.
 void run_trial(const data::MissingDataProtocol& p, const std::string& source, const experiments::GplvmOptions& g,
                const fs::path& file, const fs::path& joints) {
@@ -61,19 +59,16 @@ void run_trial(const data::MissingDataProtocol& p, const std::string& source, co
   if (g.oracle_latent) rs.push_back(experiments::nearest_neighbour_normalised(p));  // --diagnostics
   for (auto& r : experiments::gplvm(p, g)) rs.push_back(std::move(r));
   write_joints(p, source, rs, joints);
-  const fs::path tmp = file.string() + ".tmp";
-  fs::remove(tmp);
+  std::vector<std::vector<std::string>> rows;
   for (const auto& r : rs) {
     const auto e = experiments::score(p, r);
-    experiments::append_csv_row(
-        tmp, kHeader,
-        {source, p.test.name, p.test.activity, std::to_string(p.missing_from + 1), r.method,
-         std::to_string(g.latent_dim), std::to_string(g.inducing), std::to_string(g.iterations), r.reconstruction,
-         r.dynamics, experiments::csv_number(e[0]), experiments::csv_number(e[1]),
-         experiments::csv_number(r.train_seconds), std::to_string(g.dynamics_fit),
-         std::to_string(g.reconstruction_iterations)});
+    rows.push_back({source, p.test.name, p.test.activity, std::to_string(p.missing_from + 1), r.method,
+                    std::to_string(g.latent_dim), std::to_string(g.inducing), std::to_string(g.iterations),
+                    r.reconstruction, r.dynamics, experiments::csv_number(e[0]), experiments::csv_number(e[1]),
+                    experiments::csv_number(r.train_seconds), std::to_string(g.dynamics_fit),
+                    std::to_string(g.reconstruction_iterations)});
   }
-  fs::rename(tmp, file);
+  experiments::write_csv(file, kHeader, rows);
 }
 
 // Forks the worker of trial k; the child never returns (exit code 1 after its error).
