@@ -23,6 +23,10 @@ std::optional<int> parse_train_flags(const Args& args, TrainFlags& f) {
       ("latent-dim,q", po::value(&cfg.latent_dim)->default_value(3), "latent dimension q")
       ("inducing,M", po::value(&cfg.inducing)->default_value(100), "inducing points M (FITC)")
       ("free-inducing", po::bool_switch(&cfg.free_inducing), "optimise Z freely (default: tied to frames round(linspace(1,N,M)))")
+      ("inducing-placement", po::value(&cfg.inducing_placement)->default_value(cfg.inducing_placement),
+       "spaced | per-activity: the frames the inducing points are: evenly spaced over all frames (published), or M "
+       "split equally over the activities (--activities) and evenly spaced within each, so that a short activity "
+       "gets as many as a long one (beyond the paper)")
       ("iterations", po::value(&cfg.iterations)->default_value(1000), "L-BFGS iterations (objective evaluations), total")
       ("approx", po::value(&cfg.approx)->default_value("fitc"), "fitc | full")
       ("kernel", po::value(&cfg.kernel)->default_value(cfg.kernel),
@@ -97,6 +101,7 @@ void check_resume_flags(const TrainFlags& f, const model::LatentVariableModel& m
   if (c.mapping.approx == model::Approximation::Fitc)
     contradicts("inducing", std::to_string(cfg.inducing), std::to_string(c.inducing));
   contradicts("init", cfg.init, model::to_string(c.init));
+  contradicts("inducing-placement", cfg.inducing_placement, model::to_string(c.inducing_placement));
   contradicts("seed", std::to_string(cfg.seed), std::to_string(c.seed));
   contradicts("beta", mocap::text::format_double(cfg.beta), mocap::text::format_double(c.mapping.beta));
   if (cfg.free_inducing && c.tie_inducing)

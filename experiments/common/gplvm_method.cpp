@@ -98,6 +98,7 @@ TrainedGplvm::TrainedGplvm(const data::MissingDataProtocol& p, const GplvmOption
   model::ModelSpec spec = model::ModelSpec::published_table1(o.latent_dim, o.inducing);
   spec.model.seed = o.seed;
   spec.model.mapping.learn_scales = o.learn_scales;
+  if (o.per_activity_inducing) spec.model.inducing_placement = model::InducingPlacement::PerActivity;
   model::Normalisation norm{p.normalisation.bias.transpose(), p.normalisation.scale.transpose()};
   s_->backend = model::make_backend_for_model(o.device);
   s_->model = model::build_model(*s_->backend, spec, Y, norm, sequences);
@@ -285,12 +286,16 @@ const char* const kDynamicsStartsHelp =
     "every reconstruction starts its frames at the inducing points chosen for the whole test sequence at once under "
     "the chosen dynamics (Viterbi), not each frame at its own best, so that no start jumps across the latent space "
     "(beyond the paper; rows labelled authors-d, per-frame-d, sequence-d)";
+const char* const kPerActivityInducingHelp =
+    "the mapping's inducing points are split equally over the activities and evenly spaced within each, not evenly "
+    "spaced over all frames, so that the runs get as many as the walks (beyond the paper; rows labelled authors-a, "
+    "per-frame-a, sequence-a)";
 const char* const kLearnScalesHelp =
     "the mapping learns one scale per output column (after GPmat's learnScales), and every reconstruction weighs "
     "the columns by them (beyond the paper; rows labelled authors-s, per-frame-s, sequence-s)";
 
 std::string variant_suffix(const GplvmOptions& o) {
-  return std::string(o.learn_scales ? "-s" : "") + (o.training_starts ? "-x" : "") + (o.metric_weights ? "-w" : "") +
+  return std::string(o.learn_scales ? "-s" : "") + (o.per_activity_inducing ? "-a" : "") + (o.training_starts ? "-x" : "") + (o.metric_weights ? "-w" : "") +
          (o.dynamics_starts ? "-d" : "");
 }
 

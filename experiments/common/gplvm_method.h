@@ -52,6 +52,10 @@ struct GplvmOptions {
   // The mapping learns one scale per output column (GpMappingConfig::learn_scales, beyond the
   // paper), and every procedure weighs the columns by them; rows labelled authors-s, ...
   bool learn_scales = false;
+  // The mapping's inducing points are split equally over the activities, evenly spaced
+  // within each (model::InducingPlacement::PerActivity, beyond the paper), not evenly spaced
+  // over all frames; rows labelled authors-a, per-frame-a, sequence-a.
+  bool per_activity_inducing = false;
   // Every procedure's frames start at the candidates chosen for the whole test sequence at
   // once under the chosen activity's dynamics (infer/dynamics_starts.h), not each frame at its
   // own best (beyond the paper; rows labelled authors-d, per-frame-d, sequence-d).
@@ -65,9 +69,10 @@ struct GplvmOptions {
 extern const char* const kMetricWeightsHelp;
 extern const char* const kLearnScalesHelp;
 extern const char* const kDynamicsStartsHelp;
+extern const char* const kPerActivityInducingHelp;
 
 // The suffix of the rows' labels that says which variants beyond the paper made them:
-// "-s" (learned output scales), "-x" (training starts), "-w" (the metric's weights), "-d" (the
+// "-s" (learned output scales), "-a" (inducing points per activity), "-x" (training starts), "-w" (the metric's weights), "-d" (the
 // dynamics' starts), in that order.
 std::string variant_suffix(const GplvmOptions& options);
 

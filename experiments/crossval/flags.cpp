@@ -17,7 +17,7 @@ std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
       "usage: crossval [--data DIR] [--trials all|N,N,...] [--latent-dim 3] [--inducing M] [--iterations K]\n"
       "                [--reconstruction-iterations K] [--dynamics-fit K] [--diagnostics]\n"
       "                [--training-starts] [--metric-weights] [--learn-scales]\n"
-      "                [--dynamics-starts] [--jobs N] [--out DIR]\n"
+      "                [--dynamics-starts] [--per-activity-inducing] [--jobs N] [--out DIR]\n"
       "options");
   opts.add_options()("help,h", "print this help")
       ("data", po::value<std::string>(&f.data), "CMU subject-35 folder (default $TCLVM_DATA, else the embedded generated gait)")
@@ -40,6 +40,7 @@ std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
       ("metric-weights", po::bool_switch(&g.metric_weights), experiments::kMetricWeightsHelp)
       ("learn-scales", po::bool_switch(&g.learn_scales), experiments::kLearnScalesHelp)
       ("dynamics-starts", po::bool_switch(&g.dynamics_starts), experiments::kDynamicsStartsHelp)
+      ("per-activity-inducing", po::bool_switch(&g.per_activity_inducing), experiments::kPerActivityInducingHelp)
       ("device", po::value<std::string>(&g.device)->default_value(""),
        (std::string(compute::kDeviceFlagHelp) + "; the same for every worker").c_str())
       ("jobs", po::value<int>(&f.jobs)->default_value(1), "trials trained at the same time (worker processes)")

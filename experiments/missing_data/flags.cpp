@@ -23,7 +23,8 @@ std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
       "usage: missing_data --method nn|gplvm|all [--latent-dims 3,4,5] [--inducing M] [--iterations K]\n"
       "                    [--reconstruction authors,per-frame,sequence|all] [--seed S] [--seeds N]\n"
       "                    [--device D] [--data DIR] [--test-sequence NN] [--missing-from FRAME]\n"
-      "                    [--metric-weights] [--learn-scales] [--out DIR] [--append]\n"
+      "                    [--metric-weights] [--learn-scales] [--dynamics-starts] [--per-activity-inducing]\n"
+      "                    [--out DIR] [--append]\n"
       "options");
   opts.add_options()("help,h", "print this help")
       ("method", po::value<std::string>(&f.method)->required(), ("reconstruction method; accepted: " + join(experiments::accepted_methods())).c_str())
@@ -42,6 +43,7 @@ std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
       ("metric-weights", po::bool_switch(&f.metric_weights), experiments::kMetricWeightsHelp)
       ("learn-scales", po::bool_switch(&f.learn_scales), experiments::kLearnScalesHelp)
       ("dynamics-starts", po::bool_switch(&f.dynamics_starts), experiments::kDynamicsStartsHelp)
+      ("per-activity-inducing", po::bool_switch(&f.per_activity_inducing), experiments::kPerActivityInducingHelp)
       ("seed", po::value<unsigned>(&f.seed)->default_value(1), "seed of the MLP back-constraint's random hidden layer")
       ("seeds", po::value<int>(&f.seeds)->default_value(1), "train each q with seeds S, S+1, ..., S+N-1 and report mean and spread")
       ("device", po::value<std::string>(&f.device)->default_value(""), compute::kDeviceFlagHelp)

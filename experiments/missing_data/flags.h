@@ -19,6 +19,7 @@ struct Flags {
   bool metric_weights = false;  // GplvmOptions::metric_weights (rows authors-w, ...)
   bool learn_scales = false;    // GplvmOptions::learn_scales (rows authors-s, ...)
   bool dynamics_starts = false; // GplvmOptions::dynamics_starts (rows authors-d, ...)
+  bool per_activity_inducing = false;  // GplvmOptions::per_activity_inducing (rows authors-a, ...)
   bool test_sequence_given = false, missing_from_given = false;
   unsigned seed = 1;
   long missing_from = 63, iterations = 1000, reconstruction_iterations = 200;

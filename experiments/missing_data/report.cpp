@@ -34,13 +34,15 @@ std::optional<Published> published(const std::string& method, std::optional<int>
   return std::nullopt;
 }
 
-const char* kHeader = "%-18s %3s %4s %-10s %-5s %5s %7s %7s   %-13s %9s\n";
+// The table's columns; `recon` as wide as the longest label (at least 10), so that the
+// variants' labels (sequence-a-w-d) do not push the later columns out of line.
+const char* kHeader = "%-18s %3s %4s %-*s %-5s %5s %7s %7s   %-13s %9s\n";
 
-void print_row(const Row& row, bool paper_setting) {
+void print_row(const Row& row, bool paper_setting, int recon_width) {
   const auto& r = row.r;
   const auto pub = published(r.method, r.latent_dim);
   std::printf(kHeader, r.method == "nn" ? "nearest neighbour" : "GP-LVM", r.latent_dim ? std::to_string(*r.latent_dim).c_str() : "-",
-              r.inducing ? std::to_string(*r.inducing).c_str() : "-", r.reconstruction.empty() ? "-" : r.reconstruction.c_str(),
+              r.inducing ? std::to_string(*r.inducing).c_str() : "-", recon_width, r.reconstruction.empty() ? "-" : r.reconstruction.c_str(),
               r.dynamics.empty() ? "-" : r.dynamics.c_str(), r.seed ? std::to_string(*r.seed).c_str() : "-", fixed2(row.rms[0]).c_str(), fixed2(row.rms[1]).c_str(),
               (paper_setting && pub) ? (fixed2(pub->leg) + " / " + fixed2(pub->body)).c_str() : "",
               fixed2(r.train_seconds).c_str());
@@ -61,9 +63,11 @@ void append_row(const std::filesystem::path& csv, const data::MissingDataProtoco
 }
 
 void print_table(const std::vector<Row>& rows, bool paper_setting, int seeds) {
-  std::printf(kHeader, "method", "q", "M", "recon", "dyn", "seed", "leg", "body", paper_setting ? "published" : "",
-              "train s");
-  for (const auto& row : rows) print_row(row, paper_setting);
+  int recon_width = 10;
+  for (const auto& row : rows) recon_width = std::max(recon_width, static_cast<int>(row.r.reconstruction.size()));
+  std::printf(kHeader, "method", "q", "M", recon_width, "recon", "dyn", "seed", "leg", "body",
+              paper_setting ? "published" : "", "train s");
+  for (const auto& row : rows) print_row(row, paper_setting, recon_width);
   if (seeds > 1) {
     std::printf("\nover %d seeds (mean +- standard deviation, min .. max):\n", seeds);
     std::map<std::pair<int, std::string>, std::vector<std::pair<double, double>>> groups;

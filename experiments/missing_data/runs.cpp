@@ -53,6 +53,7 @@ experiments::GplvmOptions gplvm_options(const Flags& f, int q, int k) {
   o.metric_weights = f.metric_weights;
   o.learn_scales = f.learn_scales;
   o.dynamics_starts = f.dynamics_starts;
+  o.per_activity_inducing = f.per_activity_inducing;
   o.log = &std::cout;
   return o;
 }

@@ -1,5 +1,6 @@
 #include "model/gp_mapping.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "likelihood/fitc_likelihood.h"
@@ -18,6 +19,38 @@ std::vector<Index> default_inducing_frames(Index N, Index M) {
     const double t = M == 1 ? 1.0 : 1.0 + double(N - 1) * double(k) / double(M - 1);
     idx[k] = static_cast<Index>(std::round(t)) - 1;  // std::round: halves away from zero, as MATLAB
   }
+  return idx;
+}
+
+std::vector<Index> per_activity_inducing_frames(const std::vector<std::string>& activity, Index M) {
+  const Index N = static_cast<Index>(activity.size());
+  if (M < 1 || M > N)
+    throw Error("inducing points: M = " + std::to_string(M) + " must be in [1, N = " + std::to_string(N) + "]");
+  std::vector<std::string> names;  // in the order of their first frame
+  std::vector<std::vector<Index>> frames;
+  for (Index i = 0; i < N; ++i) {
+    const auto it = std::find(names.begin(), names.end(), activity[i]);
+    const std::size_t a = static_cast<std::size_t>(it - names.begin());
+    if (it == names.end()) names.push_back(activity[i]), frames.emplace_back();
+    frames[a].push_back(i);
+  }
+  const Index A = static_cast<Index>(names.size());
+  std::vector<Index> share(A);
+  for (Index a = 0; a < A; ++a) share[a] = M / A + (a < M % A ? 1 : 0);
+  // An activity shorter than its share keeps every frame; the others take the rest in turn.
+  Index spare = 0;
+  for (Index a = 0; a < A; ++a) {
+    const Index n = static_cast<Index>(frames[a].size());
+    if (share[a] > n) spare += share[a] - n, share[a] = n;
+  }
+  for (Index a = 0; spare > 0; a = (a + 1) % A)
+    if (share[a] < static_cast<Index>(frames[a].size())) ++share[a], --spare;
+  std::vector<Index> idx;
+  for (Index a = 0; a < A; ++a) {
+    if (share[a] == 0) continue;
+    for (Index k : default_inducing_frames(static_cast<Index>(frames[a].size()), share[a])) idx.push_back(frames[a][k]);
+  }
+  std::sort(idx.begin(), idx.end());
   return idx;
 }
 

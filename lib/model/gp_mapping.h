@@ -19,6 +19,8 @@
 // and adds -sum_j log scale_j once, not N times.)
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "compute/backend.h"
 #include "likelihood/likelihood.h"
@@ -113,5 +115,12 @@ class GpMapping final : public ObjectiveTerm {
 
 // The frames round(linspace(1, N, M)) (1-based, as the published runs), returned 0-based.
 std::vector<Index> default_inducing_frames(Index N, Index M);
+// InducingPlacement::PerActivity: `activity` labels each of the N frames. M is split equally
+// over the activities (in the order of their first frame; the first M mod A take one more;
+// an activity with fewer frames than its share keeps them all and passes the rest on),
+// and each activity's share is round(linspace) over its own frames in the data's order.
+// Returned ascending, 0-based. On CMU-35's training set the 9 runs' 356 frames get 50 of
+// 100 instead of 13.
+std::vector<Index> per_activity_inducing_frames(const std::vector<std::string>& activity, Index M);
 
 }  // namespace tclvm::model

@@ -58,7 +58,21 @@ LatentVariableModel::LatentVariableModel(compute::Backend& backend, const ModelC
     if (config.inducing < 1 || config.inducing > N)
       throw Error("model: inducing = " + std::to_string(config.inducing) + " must be in [1, N = " +
                   std::to_string(N) + "]");
-    tied = default_inducing_frames(N, config.inducing);
+    if (config.inducing_frames.empty()) {
+      if (config.inducing_placement != InducingPlacement::Spaced)
+        throw Error("model: inducing placement " + to_string(config.inducing_placement) +
+                    " needs the frames' activities (build the model with model::build_model)");
+      tied = default_inducing_frames(N, config.inducing);
+    } else {
+      tied = config.inducing_frames;
+      if (static_cast<Index>(tied.size()) != config.inducing)
+        throw Error("model: " + std::to_string(tied.size()) + " inducing frames given for M = " +
+                    std::to_string(config.inducing));
+      for (std::size_t j = 0; j < tied.size(); ++j)
+        if (tied[j] < 0 || tied[j] >= N || (j > 0 && tied[j] <= tied[j - 1]))
+          throw Error("model: inducing frame " + std::to_string(tied[j]) + " (entry " + std::to_string(j) +
+                      ") is not an ascending frame of 0.." + std::to_string(N - 1));
+    }
     if (!config.tie_inducing) {
       Z.resize(config.inducing, q);
       for (Index j = 0; j < config.inducing; ++j) Z.row(j) = X_.row(tied[j]);
@@ -263,6 +277,7 @@ Archive LatentVariableModel::to_archive() const {
   a.put("model.latent_dim", std::int64_t(config_.latent_dim));
   a.put("model.inducing", std::int64_t(config_.inducing));
   a.put("model.tie_inducing", std::int64_t(config_.tie_inducing));
+  a.put("model.inducing_placement", to_string(config_.inducing_placement));
   a.put("model.init", to_string(config_.init));
   a.put("model.seed", std::int64_t(config_.seed));
   a.put("data.Y", Y_);
@@ -346,6 +361,11 @@ std::unique_ptr<LatentVariableModel> LatentVariableModel::rebuild(compute::Backe
   c.x_prior_variance = 0;  // rebuilt from the file's terms below
   Normalisation n{a.vector("data.bias"), a.vector("data.scale")};
   auto m = std::make_unique<LatentVariableModel>(backend, c, a.matrix("data.Y"), n);
+  // The frames are the mapping's own record (loaded below); this says how they were chosen.
+  // Files written before the placement was a choice have no record: evenly spaced.
+  if (a.has("model.inducing_placement"))
+    m->config_.inducing_placement = parse_inducing_placement(a.string("model.inducing_placement"),
+                                                             a.source() + ": record 'model.inducing_placement'");
   {
     // The saved mappings already reproduce latent.X: install them without refitting.
     m->back_constraints_ = load_back_constraints(a);

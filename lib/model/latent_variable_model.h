@@ -27,7 +27,11 @@ struct Normalisation {
 struct ModelConfig {
   Index latent_dim = 3;
   Index inducing = 100;          // M (FITC)
-  bool tie_inducing = true;      // Z = X[round(linspace(1, N, M))] (published); else free Z
+  bool tie_inducing = true;      // Z = X[frames] (published); else free Z, starting there
+  // How the frames were chosen (model/options.h); build_model fills `inducing_frames` for
+  // PerActivity from the sequences' activities. Empty frames: round(linspace(1, N, M)).
+  InducingPlacement inducing_placement = InducingPlacement::Spaced;
+  std::vector<Index> inducing_frames;
   Initialisation init = Initialisation::Pca;
   unsigned seed = 1;             // random initialisation
   double x_prior_variance = 1.0; // Gaussian prior on X (0: no prior)

@@ -348,7 +348,18 @@ std::unique_ptr<LatentVariableModel> build_model(compute::Backend& backend, cons
     throw Error("model: all " + std::to_string(Y.rows()) + " frames of the data are identical (every one of the " +
                 std::to_string(Y.cols()) + " columns is constant): there is no motion to model");
   spec.validate();
-  auto m = std::make_unique<LatentVariableModel>(backend, spec.model, Y, std::move(normalisation));
+  ModelConfig config = spec.model;
+  if (config.inducing_placement == InducingPlacement::PerActivity && config.mapping.approx == Approximation::Fitc) {
+    std::vector<std::string> activity(static_cast<std::size_t>(Y.rows()));  // "" where no sequence says
+    for (const Sequence& s : sequences)
+      for (Index t = s.start; t < s.start + s.length && t < Y.rows(); ++t) activity[t] = s.activity;
+    if (std::all_of(activity.begin(), activity.end(), [&](const std::string& a) { return a == activity[0]; }))
+      throw Error("model: inducing placement per-activity needs the frames' activity labels, at least two (the "
+                  "data's, or --activities / activities=); every frame here is '" + activity[0] +
+                  "', for which it is the evenly spaced placement");
+    config.inducing_frames = per_activity_inducing_frames(activity, config.inducing);
+  }
+  auto m = std::make_unique<LatentVariableModel>(backend, config, Y, std::move(normalisation));
   const Index q = spec.model.latent_dim;
   std::vector<int> all(q);
   for (Index d = 0; d < q; ++d) all[d] = static_cast<int>(d);

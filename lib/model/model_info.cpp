@@ -55,6 +55,8 @@ std::string describe_model(const Archive& a, const std::string& label) {
   if (approx == Approximation::Fitc) {
     const auto tied = a.ints("mapping.tied_indices");
     s << ", M = " << a.matrix("mapping.Z").rows() << (tied.empty() ? " free" : " tied") << " inducing points";
+    if (a.has("model.inducing_placement") && a.string("model.inducing_placement") != "spaced")
+      s << " (" << a.string("model.inducing_placement") << " frames)";
   }
   // The kernel rebuilt through the registry from its spec, described by itself.
   const auto kernel = make_kernel(a.string("mapping.kernel"), X.cols());

@@ -13,6 +13,12 @@ namespace tclvm::model {
 enum class Approximation { Fitc, Full };
 // Where the latent points start: PCA of Y, or N(0, 1e-2) from the seed.
 enum class Initialisation { Pca, Random };
+// Which training frames the M inducing points of FITC are (tied to, or start at): evenly
+// spaced over all frames in the data's order, round(linspace(1, N, M)) (the published
+// runs'), or M split equally over the activities and evenly spaced within each activity's
+// frames (per_activity_inducing_frames; beyond the paper), so that a short activity is not
+// left with the few points its share of the frames gives it.
+enum class InducingPlacement { Spaced, PerActivity };
 // The GPDM prior (eq. 3) per activity: none, an exact dynamics GP, or a FITC one.
 enum class Dynamics { None, Gp, GpFitc };
 // What a per-dimension prior or back-constraint is defined on: the normalised poses Y
@@ -31,6 +37,7 @@ inline constexpr Names<BackConstraintKind, 3> kBackConstraintKinds{
 
 std::string to_string(Approximation a);  // "fitc" | "full"
 std::string to_string(Initialisation i); // "pca" | "random"
+std::string to_string(InducingPlacement p);  // "spaced" | "per-activity"
 std::string to_string(Dynamics d);       // "none" | "gp" | "gp-fitc"
 std::string to_string(Features f);       // "pose" | "cos-phase" | "sin-phase" | "gait-style"
 std::string to_string(BackConstraintKind k);  // "none" | "rbf" | "mlp"
@@ -39,6 +46,7 @@ std::string to_string(BackConstraintKind k);  // "none" | "rbf" | "mlp"
 // flag ("--approx") or the record ("m.tclvm: record 'mapping.approx'").
 Approximation parse_approximation(const std::string& text, const std::string& where);
 Initialisation parse_initialisation(const std::string& text, const std::string& where);
+InducingPlacement parse_inducing_placement(const std::string& text, const std::string& where);
 Dynamics parse_dynamics(const std::string& text, const std::string& where);
 Features parse_features(const std::string& text, const std::string& where);
 

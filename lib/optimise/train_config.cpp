@@ -44,6 +44,7 @@ void TrainConfig::validate(bool activity_labels) const {
   parse_lbfgs_engine(optimiser, "--optimiser");
   model::parse_approximation(approx, "--approx");
   model::parse_initialisation(init, "--init");
+  model::parse_inducing_placement(inducing_placement, "--inducing-placement");
   if (model::parse_dynamics(dynamics, "--dynamics") == model::Dynamics::None && (dynamics_diff || fixed_dynamics || activity_labels))
     throw Error("--dynamics-diff, --fixed-dynamics and --activities need --dynamics gp or gp-fitc");
   model::BackConstraintSpec::parse(back_constraint);
@@ -70,6 +71,7 @@ model::ModelSpec TrainConfig::model_spec() const {
   c.latent_dim = latent_dim;
   c.inducing = inducing;
   c.tie_inducing = !free_inducing;
+  c.inducing_placement = model::parse_inducing_placement(inducing_placement, "--inducing-placement");
   c.init = model::parse_initialisation(init, "--init");
   c.seed = static_cast<unsigned>(seed);  // validate() checked the range
   c.mapping.approx = model::parse_approximation(approx, "--approx");
@@ -87,6 +89,7 @@ TrainConfig TrainConfig::published_table1(Eigen::Index q, Eigen::Index M) {
   c.latent_dim = s.model.latent_dim;
   c.inducing = s.model.inducing;
   c.free_inducing = !s.model.tie_inducing;
+  c.inducing_placement = model::to_string(s.model.inducing_placement);
   c.approx = model::to_string(s.model.mapping.approx);
   c.kernel = s.model.mapping.kernel;
   c.init = model::to_string(s.model.init);

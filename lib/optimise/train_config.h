@@ -21,6 +21,7 @@ struct TrainConfig {
   Eigen::Index latent_dim = 3;                // --latent-dim, q
   Eigen::Index inducing = 100;                // --inducing, M (FITC)
   bool free_inducing = false;                 // --free-inducing: optimise Z (default: tied to frames)
+  std::string inducing_placement = "spaced";  // --inducing-placement: spaced | per-activity (model/options.h)
   long iterations = 1000;                     // --iterations: L-BFGS evaluations, total
   std::string approx = "fitc";                // --approx: fitc | full
   std::string kernel = "sum(rbf,bias,white)"; // --kernel: the mapping's covariance

@@ -102,6 +102,7 @@ void bind_train(py::module_& mod) {
       .def_readwrite("latent_dim", &C::latent_dim)
       .def_readwrite("inducing", &C::inducing)
       .def_readwrite("free_inducing", &C::free_inducing)
+      .def_readwrite("inducing_placement", &C::inducing_placement)
       .def_readwrite("iterations", &C::iterations)
       .def_readwrite("approx", &C::approx)
       .def_readwrite("kernel", &C::kernel)

@@ -81,7 +81,7 @@ def train(Y=None, *, lengths=None, activities=None, device="", out=None, resume=
                 stops training (the checkpoint is written) and is raised here
     **options   `tclvm train`'s flags: latent_dim (q), inducing (M), approx, kernel,
                 dynamics, dynamics_diff, dynamics_inducing, fixed_dynamics, back_constraint,
-                free_inducing, init, beta, no_hyperprior, no_latent_prior, learn_scales, seed, iterations,
+                free_inducing, inducing_placement ('spaced' or 'per-activity'), init, beta, no_hyperprior, no_latent_prior, learn_scales, seed, iterations,
                 checkpoint_every, restart_every, fix (a list of parameter names or globs held fixed),
                 dynamics_fit (evaluations of the dynamics hyperparameters' fit after training; 0: none),
                 optimiser ('auto', 'nlopt' or 'eigen': the L-BFGS engine; auto takes the own

@@ -47,6 +47,17 @@ Output run_variant(const std::string& flags, const std::string& suffix, const fs
   return r;
 }
 
+// The leg error of the row labelled `label` in a crossval.csv (-1: none).
+double authors_leg(const fs::path& csv, const std::string& label) {
+  std::ifstream f(csv);
+  std::string line;
+  while (std::getline(f, line)) {
+    const auto v = test::csv_fields(line);
+    if (v.size() == 15 && v[8] == label) return std::stod(v[10]);
+  }
+  return -1.0;
+}
+
 // A folder made with other settings is not resumed with these.
 void check_not_resumed(const std::string& args, const fs::path& out) {
   const Output o = crossval(args, out);
@@ -181,15 +192,6 @@ TEST_CASE("crossval --metric-weights labels its rows, and keeps them apart from 
   REQUIRE(plain.status == 0);
   CHECK_THAT(plain.text, Contains("GP-LVM authors ") && !Contains("authors-w"));
   // The weights change what the procedures find (the generated gait's columns differ in scale).
-  const auto authors_leg = [](const fs::path& csv, const std::string& label) {
-    std::ifstream f(csv);
-    std::string line;
-    while (std::getline(f, line)) {
-      const auto v = test::csv_fields(line);
-      if (v.size() == 15 && v[8] == label) return std::stod(v[10]);
-    }
-    return -1.0;
-  };
   const double weighted = authors_leg(out / "crossval.csv", "authors-w");
   const double model = authors_leg(plain_out / "crossval.csv", "authors");
   CHECK(weighted > 0);
@@ -222,4 +224,19 @@ TEST_CASE("crossval --dynamics-starts labels its rows -d, names the dynamics of 
   CHECK(gplvm_rows == 3);
   check_not_resumed(kOneTrial, out);
   check_not_resumed(kOneTrial + " --dynamics-starts --metric-weights", out);
+}
+
+TEST_CASE("crossval --per-activity-inducing trains on per-activity frames, labels its rows -a and keeps them apart",
+          "[crossval]") {
+  const fs::path out = test::temp_dir("crossval_per_activity") / "cv";
+  run_variant("--per-activity-inducing --metric-weights", "-a-w", out);
+  // The placement is the model's: its errors differ from the evenly spaced frames' model.
+  const fs::path plain = test::temp_dir("crossval_per_activity") / "plain";
+  REQUIRE(crossval(kOneTrial + " --metric-weights", plain).status == 0);
+  const double split = authors_leg(out / "crossval.csv", "authors-a-w");
+  const double spaced = authors_leg(plain / "crossval.csv", "authors-w");
+  CHECK(split > 0);
+  CHECK(spaced > 0);
+  CHECK(split != spaced);
+  check_not_resumed(kOneTrial + " --metric-weights", out);
 }

@@ -2,12 +2,14 @@
 // points, the exact GP), the inducing-frame rule, initialisation, prediction, and the
 // model file (exact round trip; truncated, corrupt and newer files rejected).
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 
 #include "compute/make_backend.h"
 #include "model/latent_variable_model.h"
+#include "model/model_builder.h"
 #include "support/backends.h"
 #include "support/paths.h"
 #include "support/python.h"
@@ -61,6 +63,73 @@ TEST_CASE("default inducing frames are round(linspace(1, N, M)) made 0-based", "
   CHECK(default_inducing_frames(5, 2) == std::vector<Index>{0, 4});
   CHECK(default_inducing_frames(4, 3) == std::vector<Index>{0, 2, 3});  // 2.5 rounds up, as MATLAB
   CHECK_THROWS_WITH(default_inducing_frames(5, 6), Catch::Contains("M = 6"));
+}
+
+TEST_CASE("per-activity inducing frames split M over the activities, evenly within each", "[model]") {
+  // 12 walk frames, then 4 run frames, then 4 more walk frames: M = 6 gives each activity 3,
+  // spaced over its own frames in the data's order (walks 0..11 and 16..19 as one list).
+  std::vector<std::string> a(20, "walk");
+  for (int i = 12; i < 16; ++i) a[i] = "run";
+  CHECK(per_activity_inducing_frames(a, 6) == std::vector<Index>{0, 8, 12, 14, 15, 19});
+  // Against evenly spaced frames, which give the 4 run frames 1 of 6.
+  const auto runs = [&](const std::vector<Index>& idx) {
+    return std::count_if(idx.begin(), idx.end(), [&](Index i) { return a[i] == "run"; });
+  };
+  CHECK(runs(default_inducing_frames(20, 6)) == 1);
+  CHECK(runs(per_activity_inducing_frames(a, 6)) == 3);
+  // An odd M: the activity seen first takes the extra point.
+  CHECK(runs(per_activity_inducing_frames(a, 7)) == 3);
+  // An activity shorter than its share keeps all its frames and passes the rest on.
+  const auto many = per_activity_inducing_frames(a, 14);
+  CHECK(runs(many) == 4);
+  CHECK(many.size() == 14);
+  CHECK(std::adjacent_find(many.begin(), many.end()) == many.end());
+  CHECK(per_activity_inducing_frames(a, 20).size() == 20);
+  // One activity: the evenly spaced frames.
+  CHECK(per_activity_inducing_frames(std::vector<std::string>(20, "walk"), 6) == default_inducing_frames(20, 6));
+  CHECK_THROWS_WITH(per_activity_inducing_frames(a, 21), Catch::Contains("M = 21"));
+  CHECK_THROWS_WITH(per_activity_inducing_frames(a, 0), Catch::Contains("M = 0"));
+}
+
+TEST_CASE("a model with per-activity inducing frames ties them there and keeps the choice in its file",
+          "[model][file]") {
+  const Eigen::MatrixXd Y = loop_data(40, 3, 9);
+  ModelSpec spec;
+  spec.model = config("fitc", true, 6);
+  spec.model.inducing_placement = InducingPlacement::PerActivity;
+  const std::vector<Sequence> seqs = make_sequences({30, 10}, {"walk", "run"});
+  auto m = build_model(test::cpu_backend(), spec, Y, {}, seqs);
+  std::vector<std::string> a(40, "walk");
+  for (int i = 30; i < 40; ++i) a[i] = "run";
+  CHECK(m->mapping().tied_indices() == per_activity_inducing_frames(a, 6));
+  CHECK(m->mapping().tied_indices() != default_inducing_frames(40, 6));
+  check_model_gradient(*m);
+  const auto dir = test::temp_dir("model_placement");
+  const std::string path = (dir / "m.tclvm").string();
+  m->save(path);
+  auto l = LatentVariableModel::load(test::cpu_backend(), path);
+  CHECK(l->config().inducing_placement == InducingPlacement::PerActivity);
+  CHECK(l->mapping().tied_indices() == m->mapping().tied_indices());
+  // Free inducing points start at the same frames.
+  spec.model.tie_inducing = false;
+  auto f = build_model(test::cpu_backend(), spec, Y, {}, seqs);
+  for (Index j = 0; j < 6; ++j) CHECK(f->mapping().Z().row(j) == f->X().row(l->mapping().tied_indices()[j]));
+  // With one activity there is nothing to split by; without any the placement cannot be made,
+  // and explicit frames are checked.
+  CHECK_THROWS_WITH(build_model(test::cpu_backend(), spec, Y, {}, make_sequences({30, 10}, {"walk", "walk"})),
+                    Catch::Contains("at least two") && Catch::Contains("every frame here is 'walk'"));
+  CHECK_THROWS_WITH(LatentVariableModel(test::cpu_backend(), spec.model, Y, {}), Catch::Contains("needs the frames' activities"));
+  ModelConfig c = config("fitc", true, 3);
+  c.inducing_frames = {0, 5, 5};
+  CHECK_THROWS_WITH(LatentVariableModel(test::cpu_backend(), c, Y, {}), Catch::Contains("not an ascending frame"));
+  c.inducing_frames = {0, 5};
+  CHECK_THROWS_WITH(LatentVariableModel(test::cpu_backend(), c, Y, {}), Catch::Contains("2 inducing frames given for M = 3"));
+  // An unknown placement in a file is named with the record.
+  Archive ar = m->to_archive();
+  ar.put("model.inducing_placement", std::string("nearest"));
+  ar.save(path);
+  CHECK_THROWS_WITH(LatentVariableModel::load(test::cpu_backend(), path),
+                    Catch::Contains("record 'model.inducing_placement'") && Catch::Contains("accepted spaced, per-activity"));
 }
 
 TEST_CASE("FITC model gradients, tied inducing points", "[model][gradient]") {

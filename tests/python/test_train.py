@@ -121,7 +121,7 @@ def test_published_table1_is_the_drivers_configuration():
     # The model these options build is the missing_data driver's byte for byte (C++
     # test_train_config; test_reconstruct here trains it); the run's options stay the caller's.
     assert tclvm.published_table1(4, 200) == dict(
-        latent_dim=4, inducing=200, free_inducing=False, approx="fitc", kernel="sum(rbf,bias,white)",
+        latent_dim=4, inducing=200, free_inducing=False, inducing_placement="spaced", approx="fitc", kernel="sum(rbf,bias,white)",
         init="pca", beta=1e3, no_hyperprior=True, no_latent_prior=True, learn_scales=False, dynamics="gp-fitc",
         dynamics_diff=True, dynamics_inducing=200, fixed_dynamics=False, back_constraint="mlp:10",
         restart_every=0,  # one L-BFGS run, as the driver trains
@@ -158,3 +158,22 @@ def test_learn_scales_is_the_cli_flag(gait, tclvm_cli, tmp_path):
     plain = tclvm.train(gait["Y"], **kw)
     assert "mapping.log scale[0]" not in plain.param_names
     assert np.array_equal(plain.output_scales, np.ones(D))
+
+
+def test_inducing_placement_is_the_cli_flag(gait, tclvm_cli, tmp_path):
+    # inducing_placement="per-activity" trains the model `tclvm train --inducing-placement
+    # per-activity` trains (the same iterates), another model than the spaced frames'.
+    kw = dict(iterations=6, M=20, seed=1, dynamics="gp-fitc", dynamics_inducing=20)
+    lengths, activities = gait["lengths"], gait["activities"]
+    m = tclvm.train(gait["Y"], lengths=lengths, activities=activities, inducing_placement="per-activity", **kw)
+    path = tmp_path / "cli.tclvm"
+    tclvm_cli("train", "--inducing-placement", "per-activity", "--iterations", "6", "-M", "20", "--seed", "1",
+              "--dynamics", "gp-fitc", "--dynamics-inducing", "20", "--out", path)
+    assert np.array_equal(tclvm.Model.load(str(path)).params, m.params)
+    plain = tclvm.train(gait["Y"], lengths=lengths, activities=activities, **kw)
+    assert not np.array_equal(plain.params, m.params)
+    with pytest.raises(tclvm.Error, match=r"--inducing-placement 'kmeans': accepted spaced, per-activity"):
+        tclvm.train(gait["Y"], inducing_placement="kmeans", **kw)
+    # Without activity labels there is nothing to split by.
+    with pytest.raises(tclvm.Error, match=r"per-activity needs the frames' activity labels, at least two .* 'unknown'"):
+        tclvm.train(gait["Y"], inducing_placement="per-activity", iterations=2, M=20)

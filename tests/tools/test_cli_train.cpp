@@ -39,6 +39,8 @@ TEST_CASE("tclvm train rejects bad model flags naming the accepted values", "[cl
   check_tclvm_refuses({"train", "--dynamics", "lds", "--out", "x.tclvm"}, Contains("accepted none, gp, gp-fitc"));
   check_tclvm_refuses({"train", "--back-constraint", "mlp", "--out", "x.tclvm"}, Contains("mlp:HIDDEN_UNITS"));
   check_tclvm_refuses({"train", "--dynamics-diff", "--out", "x.tclvm"}, Contains("need --dynamics gp or gp-fitc"));
+  check_tclvm_refuses({"train", "--inducing-placement", "farthest", "--out", "x.tclvm"},
+                      Contains("--inducing-placement 'farthest': accepted spaced, per-activity"));
   check_tclvm_refuses({"train", "--dynamics", "gp", "--activities", "walk:40", "--out", "x.tclvm"},
                       Contains("names none of the data's trials"));
 }
@@ -62,4 +64,25 @@ TEST_CASE("tclvm train --learn-scales learns one scale per column, shown by info
   const auto e = run_tclvm({"train", "--resume", plain, "--learn-scales", "--iterations", "9", "--device", "cpu", "--out", plain});
   CHECK(e.status == 1);
   CHECK_THAT(e.err, Contains("--learn-scales contradicts the model being resumed"));
+}
+
+TEST_CASE("tclvm train --inducing-placement per-activity: shown by info, kept on resume", "[cli][train]") {
+  const auto dir = tclvm::test::temp_dir("cli-placement");
+  const std::string model = (dir / "a.tclvm").string(), plain = (dir / "p.tclvm").string();
+  const auto r = run_tclvm({"train", "--inducing-placement", "per-activity", "--dynamics", "gp-fitc", "--iterations",
+                            "5", "-M", "20", "--dynamics-inducing", "20", "--device", "cpu", "--out", model});
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(run_tclvm({"info", model}).out, Contains("M = 20 tied inducing points (per-activity frames)"));
+  REQUIRE(run_tclvm({"train", "--dynamics", "gp-fitc", "--iterations", "5", "-M", "20", "--dynamics-inducing", "20",
+                     "--device", "cpu", "--out", plain}).status == 0);
+  CHECK_THAT(run_tclvm({"info", plain}).out, Contains("M = 20 tied inducing points") && !Contains("per-activity"));
+  const auto same = run_tclvm({"train", "--resume", model, "--inducing-placement", "per-activity", "--iterations", "8",
+                               "--device", "cpu", "--out", model});
+  CHECK(same.status == 0);
+  const auto e = run_tclvm({"train", "--resume", model, "--inducing-placement", "spaced", "--iterations", "9",
+                            "--device", "cpu", "--out", model});
+  CHECK(e.status == 1);
+  CHECK_THAT(e.err, Contains("--inducing-placement spaced contradicts the model being resumed") &&
+                        Contains("has per-activity"));
 }
