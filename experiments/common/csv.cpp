@@ -54,6 +54,8 @@ void write_csv(const fs::path& file, const std::vector<std::string>& header,
   write_file_atomically(file.string(), text, "result file");
 }
 
+std::string csv_line(const std::vector<std::string>& fields) { return line_of(fields); }
+
 std::string csv_number(double v) { return mocap::text::format_double(v); }
 
 void append_csv_row(const fs::path& file, const std::vector<std::string>& header, const std::vector<std::string>& row) {

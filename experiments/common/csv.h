@@ -26,6 +26,9 @@ bool begin_csv(const std::filesystem::path& file, bool append);
 void write_csv(const std::filesystem::path& file, const std::vector<std::string>& header,
                const std::vector<std::vector<std::string>>& rows);
 
+// One CSV line of `fields` (no newline), quoted where a field needs it.
+std::string csv_line(const std::vector<std::string>& fields);
+
 // A double as the shortest text that reads back to it ("" for none).
 std::string csv_number(double v);
 

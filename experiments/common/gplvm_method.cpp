@@ -295,8 +295,8 @@ const char* const kLearnScalesHelp =
     "the columns by them (beyond the paper; rows labelled authors-s, per-frame-s, sequence-s)";
 
 std::string variant_suffix(const GplvmOptions& o) {
-  return std::string(o.learn_scales ? "-s" : "") + (o.per_activity_inducing ? "-a" : "") + (o.training_starts ? "-x" : "") + (o.metric_weights ? "-w" : "") +
-         (o.dynamics_starts ? "-d" : "");
+  return std::string(o.learn_scales ? "-s" : "") + (o.per_activity_inducing ? "-a" : "") +
+         (o.training_starts ? "-x" : "") + (o.metric_weights ? "-w" : "") + (o.dynamics_starts ? "-d" : "");
 }
 
 }  // namespace tclvm::experiments

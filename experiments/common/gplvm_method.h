@@ -72,8 +72,8 @@ extern const char* const kDynamicsStartsHelp;
 extern const char* const kPerActivityInducingHelp;
 
 // The suffix of the rows' labels that says which variants beyond the paper made them:
-// "-s" (learned output scales), "-a" (inducing points per activity), "-x" (training starts), "-w" (the metric's weights), "-d" (the
-// dynamics' starts), in that order.
+// "-s" (learned output scales), "-a" (inducing points per activity), "-x" (training starts),
+// "-w" (the metric's weights), "-d" (the dynamics' starts), in that order.
 std::string variant_suffix(const GplvmOptions& options);
 
 // A GP-LVM trained on a protocol's training set (with its normalisation), ready to

@@ -9,6 +9,7 @@
 #include <iostream>
 #include <map>
 
+#include "common/csv.h"
 #include "util/error.h"
 #include "util/safe_file.h"
 
@@ -75,9 +76,7 @@ namespace {
 // The chosen trials' files (file_of(k)) joined under `header` into out/name, written whole.
 void join_trial_files(const Plan& plan, const std::vector<std::string>& header,
                       const std::function<fs::path(std::size_t)>& file_of, const std::string& name) {
-  std::string text;
-  for (std::size_t i = 0; i < header.size(); ++i) text += (i ? "," : "") + header[i];
-  text += "\n";
+  std::string text = experiments::csv_line(header) + "\n";
   for (std::size_t k : plan.chosen) {
     std::ifstream in(file_of(k));
     std::string line;

@@ -29,7 +29,6 @@ struct ModelReconstruction {
   // The evidence that chose them, when they were chosen among several (no activity named).
   std::optional<DynamicsChoice> choice;
   std::vector<std::string> activities;  // the model's dynamics, in the choice's order
-
 };
 
 // Y_raw: T x D in original units, D the model's; entries where observed.mask is false are

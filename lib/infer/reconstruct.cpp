@@ -150,6 +150,11 @@ Eigen::MatrixXd candidate_score_table(const Predictive& mapping, double noise, c
   Eigen::VectorXd var;
   mapping.predict(candidates, mean, var);
   floor_variance(var);
+  // Per candidate, once: the variance of its density and its latent prior.
+  const Eigen::VectorXd s = var.array() + noise;
+  for (Index c = 0; c < C; ++c)
+    if (!(s[c] > 0)) throw NumericalError("reconstruction: predictive variance " + std::to_string(s[c]) +
+                                          " <= 0 at candidate " + std::to_string(c));
   Eigen::VectorXd prior = Eigen::VectorXd::Zero(C);
   if (latent_prior_variance > 0)
     for (Index c = 0; c < C; ++c) prior[c] = latent_prior(candidates.row(c), latent_prior_variance, nullptr);
@@ -158,11 +163,8 @@ Eigen::MatrixXd candidate_score_table(const Predictive& mapping, double noise, c
     const Eigen::RowVectorXd present = observed.mask.row(t).cast<double>();
     const double n = present.sum();
     for (Index c = 0; c < C; ++c) {
-      const double s = var[c] + noise;
-      if (!(s > 0)) throw NumericalError("reconstruction: predictive variance " + std::to_string(s) +
-                                         " <= 0 at candidate " + std::to_string(c));
       const double r2 = (Y.row(t) - mean.row(c)).cwiseProduct(present).squaredNorm();
-      scores(c, t) = isotropic_negative_log_likelihood(r2, s, n);
+      scores(c, t) = isotropic_negative_log_likelihood(r2, s[c], n);
       if (latent_prior_variance > 0) scores(c, t) += prior[c];
     }
   }
