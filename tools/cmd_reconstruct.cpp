@@ -63,7 +63,7 @@ int run_reconstruct(const Args& args) {
   po::options_description opts(
       "tclvm reconstruct --model M.tclvm --asf S.asf --amc TRIAL.amc --missing leg|body|CHANNELS --from FRAME "
       "--out OUT.amc [--bvh OUT.bvh]: fill in removed joints of a trial with a trained model (the authors' procedure)");
-  std::string model_path, asf, amc, missing, out, bvh, device;
+  std::string model_path, asf, amc, missing, out, bvh, device, dynamics_choice;
   long from = 0, iterations = 1000;
   bool dynamics_starts = false;
   opts.add_options()("help,h", "this help")
@@ -79,6 +79,10 @@ int run_reconstruct(const Args& args) {
       ("dynamics-starts", po::bool_switch(&dynamics_starts),
        "start the frames on the path of inducing points chosen for the whole trial under the dynamics, not each "
        "frame at its own best (beyond the paper: no start jumps across the latent space)")
+      ("dynamics-choice", po::value(&dynamics_choice)->default_value("evidence"),
+       "how the dynamics are chosen among the model's activities: evidence (the Laplace evidence of the complete "
+       "frames) | validation (the --missing channels rehearsed on the last complete frames, the dynamics that "
+       "reconstruct them best; beyond the paper)")
       ("device", po::value(&device), (std::string(compute::kDeviceFlagHelp) + "; auto is the CPU backend here (auto times training's objective, not this command's work)").c_str())
       ("out", po::value(&out), "AMC file to write, required")
       ("bvh", po::value(&bvh), "also write the result as BVH");
@@ -91,6 +95,7 @@ int run_reconstruct(const Args& args) {
     throw Error("--from is required with --missing (the first frame whose --missing channels are removed)");
   if (missing.empty() && vm->count("from")) throw Error("--from needs --missing (the channels removed from it on)");
   check_flag_range("iterations", iterations, 1, std::numeric_limits<int>::max(), "NLopt counts evaluations in an int");
+  const infer::DynamicsCriterion criterion = infer::parse_dynamics_criterion(dynamics_choice, "--dynamics-choice");
   const std::vector<int> removed = missing.empty() ? std::vector<int>{} : missing_columns(missing);
 
   const mocap::Skeleton skeleton = mocap::read_asf(asf);
@@ -142,6 +147,7 @@ int run_reconstruct(const Args& args) {
   ro.procedure = infer::Procedure::Authors;
   ro.iterations = iterations;
   ro.dynamics_starts = dynamics_starts;
+  ro.dynamics_choice = criterion;
   const infer::ModelReconstruction rec = infer::reconstruct_with_model(*model, pose, obs, ro);
   std::printf("%s: %ld frames", amc.c_str(), T);
   if (!missing.empty()) std::printf("; %zu channel(s) removed from frame %ld on (%ld frames)", removed.size(), from, T - first);
@@ -155,11 +161,7 @@ int run_reconstruct(const Args& args) {
   }
   std::printf("dynamics: %s", rec.activity.c_str());
   if (rec.choice) {
-    const auto& acts = rec.activities;
-    std::printf(" (-log evidence of the %ld complete frames:", static_cast<long>(rec.choice->frames));
-    for (std::size_t k = 0; k < acts.size(); ++k)
-      std::printf(" %s %.6g (optimum %.6g)", acts[k].c_str(), rec.choice->evidence[k], rec.choice->objective[k]);
-    std::printf(")");
+    std::printf(" (%s)", infer::describe(*rec.choice, rec.activities).c_str());
   } else {
     std::printf(" (the model's only dynamics)");
   }

@@ -9,6 +9,7 @@
 
 #include "compute/make_backend.h"
 #include "model/device_choice.h"
+#include "infer/dynamics_choice.h"
 #include "infer/model_posterior.h"
 #include "infer/procedure.h"
 #include "infer/predictive.h"
@@ -29,6 +30,15 @@ namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// One line per choice of dynamics: what chose it, each candidate's number, the trial's label.
+void log_choice(std::ostream& log, const data::MissingDataProtocol& p, const std::vector<std::string>& acts,
+                const infer::DynamicsChoice& c, const std::string& set) {
+  const bool per_set = c.criterion == infer::DynamicsCriterion::Validation;
+  log << "  dynamics for " << p.test.name << (per_set ? " (" + set + ")" : "") << ": " << acts[c.chosen] << " ("
+      << infer::describe(c, acts) << "; labelled " << (p.test.activity.empty() ? "-" : p.test.activity) << ")\n"
+      << std::flush;
 }
 
 // The per-frame procedure from the `starts` best candidates of each frame (by the
@@ -186,27 +196,49 @@ std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataPro
   const infer::ObservationModel om = infer::observation_model(post, w);
   const infer::Predictive& mapping = om.mapping;
   const Eigen::MatrixXd Yt = om.to_model(p.normalisation.apply(p.test.Y));
-  // Every activity's dynamics; the one that explains the complete frames best is used.
-  std::size_t chosen = 0;
-  if (o.authors || o.sequence || o.dynamics_starts) {
-    if (!post.dynamics)
-      throw Error("gplvm: the authors' and the sequence reconstruction, and the dynamics' starts, need the model's "
-                  "dynamics term");
-    infer::Observed prefix;  // the frames before the gap are the complete ones
-    prefix.mask.setConstant(T, D, true);
-    prefix.mask.bottomRows(T - p.missing_from).setConstant(false);
-    const infer::DynamicsChoice choice =
-        infer::choose_dynamics(mapping, post.dynamics->dynamics, Yt, prefix, post.candidates, post.options);
-    chosen = choice.chosen;
-    if (o.log) {
-      const auto& acts = post.dynamics->activities;
-      *o.log << "  dynamics for " << p.test.name << ": " << acts[chosen] << " (-log evidence of its " << choice.frames
-             << " complete frames:";
-      for (std::size_t k = 0; k < acts.size(); ++k)
-        *o.log << " " << acts[k] << " " << choice.evidence[k] << " (optimum " << choice.objective[k] << ")";
-      *o.log << "; labelled " << (p.test.activity.empty() ? "-" : p.test.activity) << ")\n" << std::flush;
+  const bool needs_dynamics = o.authors || o.sequence || o.dynamics_starts;
+  if (needs_dynamics && !post.dynamics)
+    throw Error("gplvm: the authors' and the sequence reconstruction, and the dynamics' starts, need the model's "
+                "dynamics term");
+  // Each missing set: its mask, its input (the removed entries are never read; zeroed so that
+  // nothing could leak), and the dynamics of the activity that explains the complete frames
+  // (those before the gap) best. The evidence does not depend on which columns are missing,
+  // so one choice serves every set; validation rehearses each set's own columns.
+  struct Set {
+    std::vector<Index> cols;
+    infer::Observed obs;
+    Eigen::MatrixXd Yin;
+    std::size_t chosen = 0;
+  };
+  std::vector<Set> sets;
+  for (const auto& ms : p.missing_sets) {
+    Set s;
+    s.cols.assign(ms.columns.begin(), ms.columns.end());
+    s.obs = infer::Observed::missing_columns(T, D, s.cols, p.missing_from);
+    s.Yin = s.obs.mask.select(Yt, Eigen::MatrixXd::Zero(T, D));
+    if (needs_dynamics) {
+      if (!sets.empty() && o.dynamics_choice == infer::DynamicsCriterion::Evidence) {
+        s.chosen = sets.front().chosen;
+      } else {
+        const infer::DynamicsChoice choice = infer::choose_dynamics(
+            mapping, post.dynamics->dynamics, s.Yin, s.obs, post.candidates, post.options,
+            {o.dynamics_choice, o.dynamics_starts});
+        s.chosen = choice.chosen;
+        if (o.log) log_choice(*o.log, p, post.dynamics->activities, choice, ms.name);
+      }
     }
+    sets.push_back(std::move(s));
   }
+  // The rows' dynamics: one activity, or each set's in order (leg/body) when they differ.
+  const auto chosen_activities = [&] {
+    std::string names;
+    bool same = true;
+    for (const Set& s : sets) {
+      same = same && s.chosen == sets.front().chosen;
+      names += (names.empty() ? "" : "/") + post.dynamics->activities[s.chosen];
+    }
+    return same && !sets.empty() ? post.dynamics->activities[sets.front().chosen] : names;
+  };
 
   Reconstruction authors, point, seq;
   for (Reconstruction* r : {&authors, &point, &seq}) {
@@ -217,52 +249,45 @@ std::vector<Reconstruction> TrainedGplvm::reconstruct(const data::MissingDataPro
     r->train_seconds = s_->train_seconds;
   }
   // The label says which variants beyond the paper made a row: -s (learned output scales),
-  // -x (training starts), -w (the metric's weights); -kK (K per-frame starts) on the
+  // -x (training starts), -w (the metric's weights), ...; -kK (K per-frame starts) on the
   // per-frame-based rows only.
   const std::string variant = variant_suffix(o);
   const std::string suffix = (o.point_starts > 1 ? "-k" + std::to_string(o.point_starts) : "") + variant;
   authors.reconstruction = infer::to_string(infer::Procedure::Authors) + variant;
   point.reconstruction = infer::to_string(infer::Procedure::PerFrame) + suffix;
   seq.reconstruction = infer::to_string(infer::Procedure::Sequence) + suffix;
-  if (o.authors || o.sequence) authors.dynamics = seq.dynamics = post.dynamics->activities[chosen];
-  // --dynamics-starts: every procedure's frames start on a path under the chosen dynamics.
-  infer::ReconstructionOptions ro = post.options;
-  if (o.dynamics_starts) {
-    ro.start_dynamics = &post.dynamics->dynamics[chosen];
-    point.dynamics = post.dynamics->activities[chosen];  // its starts used them
-  }
-  for (const auto& set : p.missing_sets) {
-    std::vector<Index> cols(set.columns.begin(), set.columns.end());
-    const infer::Observed obs = infer::Observed::missing_columns(T, D, cols, p.missing_from);
-    // The removed entries are never read; zero them so that nothing could leak.
-    const Eigen::MatrixXd Yin = obs.mask.select(Yt, Eigen::MatrixXd::Zero(T, D));
+  if (o.authors || o.sequence) authors.dynamics = seq.dynamics = chosen_activities();
+  if (o.dynamics_starts) point.dynamics = chosen_activities();  // its starts used them
+  for (const Set& s : sets) {
+    const infer::DynamicsPredictive* dyn = needs_dynamics ? &post.dynamics->dynamics[s.chosen] : nullptr;
+    // --dynamics-starts: every procedure's frames start on a path under the chosen dynamics.
+    infer::ReconstructionOptions ro = post.options;
+    if (o.dynamics_starts) ro.start_dynamics = dyn;
     // The removed part, back to raw units with the training normalisation: y / scale + bias.
     const auto take = [&](const Eigen::MatrixXd& Yhat) {
       const Eigen::MatrixXd Yn = om.from_model(Yhat);
-      Eigen::MatrixXd pred(p.missing_rows(), cols.size());
+      Eigen::MatrixXd pred(p.missing_rows(), s.cols.size());
       for (long r = 0; r < p.missing_rows(); ++r)
-        for (std::size_t j = 0; j < cols.size(); ++j)
-          pred(r, j) = Yn(p.missing_from + r, cols[j]) / p.normalisation.scale(cols[j]) + p.normalisation.bias(cols[j]);
+        for (std::size_t j = 0; j < s.cols.size(); ++j)
+          pred(r, j) = Yn(p.missing_from + r, s.cols[j]) / p.normalisation.scale(s.cols[j]) +
+                       p.normalisation.bias(s.cols[j]);
       return pred;
     };
     if (o.authors) {
       const auto t0 = std::chrono::steady_clock::now();
-      const infer::Reconstruction ra =
-          infer::reconstruct_authors(mapping, post.dynamics->dynamics[chosen], Yin, obs, post.candidates, ro);
+      const infer::Reconstruction ra = infer::reconstruct_authors(mapping, *dyn, s.Yin, s.obs, post.candidates, ro);
       authors.predicted.push_back(take(ra.Y));
       authors.reconstruct_seconds += seconds_since(t0);
     }
     if (o.per_frame || o.sequence) {
       const auto t0 = std::chrono::steady_clock::now();
-      const infer::Reconstruction rp =
-          multistart_points(mapping, Yin, obs, post.candidates, ro, o.point_starts);
+      const infer::Reconstruction rp = multistart_points(mapping, s.Yin, s.obs, post.candidates, ro, o.point_starts);
       const double point_seconds = seconds_since(t0);
       point.predicted.push_back(take(rp.Y));
       point.reconstruct_seconds += point_seconds;
       if (o.sequence) {
         const auto t1 = std::chrono::steady_clock::now();
-        const infer::Reconstruction rs =
-            infer::reconstruct_sequence(mapping, post.dynamics->dynamics[chosen], Yin, obs, rp.X, ro);
+        const infer::Reconstruction rs = infer::reconstruct_sequence(mapping, *dyn, s.Yin, s.obs, rp.X, ro);
         seq.predicted.push_back(take(rs.Y));
         seq.reconstruct_seconds += point_seconds + seconds_since(t1);  // it starts from the per-frame solution
       }
@@ -290,13 +315,19 @@ const char* const kPerActivityInducingHelp =
     "the mapping's inducing points are split equally over the activities and evenly spaced within each, not evenly "
     "spaced over all frames, so that the runs get as many as the walks (beyond the paper; rows labelled authors-a, "
     "per-frame-a, sequence-a)";
+const char* const kDynamicsChoiceHelp =
+    "how the dynamics of a test trial are chosen: evidence (the Laplace evidence of its complete frames under each "
+    "activity's dynamics) | validation (the removed columns rehearsed on the last complete frames, the dynamics "
+    "whose reconstruction of them is nearest chosen, for each missing set; beyond the paper; rows labelled "
+    "authors-v, per-frame-v, sequence-v)";
 const char* const kLearnScalesHelp =
     "the mapping learns one scale per output column (after GPmat's learnScales), and every reconstruction weighs "
     "the columns by them (beyond the paper; rows labelled authors-s, per-frame-s, sequence-s)";
 
 std::string variant_suffix(const GplvmOptions& o) {
   return std::string(o.learn_scales ? "-s" : "") + (o.per_activity_inducing ? "-a" : "") +
-         (o.training_starts ? "-x" : "") + (o.metric_weights ? "-w" : "") + (o.dynamics_starts ? "-d" : "");
+         (o.training_starts ? "-x" : "") + (o.metric_weights ? "-w" : "") + (o.dynamics_starts ? "-d" : "") +
+         (o.dynamics_choice == infer::DynamicsCriterion::Validation ? "-v" : "");
 }
 
 }  // namespace tclvm::experiments

@@ -12,6 +12,7 @@
 
 #include "common/missing_data_methods.h"
 #include "data/missing_data_protocol.h"
+#include "infer/dynamics_choice.h"
 #include "optimise/train_config.h"
 
 namespace tclvm::experiments {
@@ -60,6 +61,10 @@ struct GplvmOptions {
   // once under the chosen activity's dynamics (infer/dynamics_starts.h), not each frame at its
   // own best (beyond the paper; rows labelled authors-d, per-frame-d, sequence-d).
   bool dynamics_starts = false;
+  // How each test trial's dynamics are chosen (infer/dynamics_choice.h): the evidence of its
+  // complete frames, or (beyond the paper) validation, each missing set rehearsed on them;
+  // rows labelled authors-v, per-frame-v, sequence-v.
+  infer::DynamicsCriterion dynamics_choice = infer::DynamicsCriterion::Evidence;
   long progress_every = 50;        // a progress line every this many evaluations (0: none)
   std::ostream* log = nullptr;     // where progress goes (none: quiet)
 };
@@ -70,10 +75,12 @@ extern const char* const kMetricWeightsHelp;
 extern const char* const kLearnScalesHelp;
 extern const char* const kDynamicsStartsHelp;
 extern const char* const kPerActivityInducingHelp;
+extern const char* const kDynamicsChoiceHelp;
 
 // The suffix of the rows' labels that says which variants beyond the paper made them:
 // "-s" (learned output scales), "-a" (inducing points per activity), "-x" (training starts),
-// "-w" (the metric's weights), "-d" (the dynamics' starts), in that order.
+// "-w" (the metric's weights), "-d" (the dynamics' starts), "-v" (the dynamics chosen by
+// validation), in that order.
 std::string variant_suffix(const GplvmOptions& options);
 
 // A GP-LVM trained on a protocol's training set (with its normalisation), ready to

@@ -5,6 +5,7 @@
 
 #include "common/driver.h"
 #include "compute/make_backend.h"
+#include "util/error.h"
 
 namespace po = boost::program_options;
 
@@ -12,12 +13,14 @@ namespace tclvm::crossval {
 
 std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
   experiments::GplvmOptions& g = f.gplvm;
+  std::string dynamics_choice = "evidence";
   po::options_description opts(
       "crossval: every trial held out in turn (the Table 1 task on each trial's last third)\n"
       "usage: crossval [--data DIR] [--trials all|N,N,...] [--latent-dim 3] [--inducing M] [--iterations K]\n"
       "                [--reconstruction-iterations K] [--dynamics-fit K] [--diagnostics]\n"
       "                [--training-starts] [--metric-weights] [--learn-scales]\n"
-      "                [--dynamics-starts] [--per-activity-inducing] [--jobs N] [--out DIR]\n"
+      "                [--dynamics-starts] [--per-activity-inducing]\n"
+      "                [--dynamics-choice evidence|validation] [--jobs N] [--out DIR]\n"
       "options");
   opts.add_options()("help,h", "print this help")
       ("data", po::value<std::string>(&f.data), "CMU subject-35 folder (default $TCLVM_DATA, else the embedded generated gait)")
@@ -41,6 +44,8 @@ std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
       ("learn-scales", po::bool_switch(&g.learn_scales), experiments::kLearnScalesHelp)
       ("dynamics-starts", po::bool_switch(&g.dynamics_starts), experiments::kDynamicsStartsHelp)
       ("per-activity-inducing", po::bool_switch(&g.per_activity_inducing), experiments::kPerActivityInducingHelp)
+      ("dynamics-choice", po::value<std::string>(&dynamics_choice)->default_value("evidence"),
+       experiments::kDynamicsChoiceHelp)
       ("device", po::value<std::string>(&g.device)->default_value(""),
        (std::string(compute::kDeviceFlagHelp) + "; the same for every worker").c_str())
       ("jobs", po::value<int>(&f.jobs)->default_value(1), "trials trained at the same time (worker processes)")
@@ -51,6 +56,12 @@ std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
   if (f.jobs < 1 || g.dynamics_fit < 0 || g.iterations < 1 || g.reconstruction_iterations < 1 || g.inducing < 1 ||
       g.latent_dim < 1) {
     std::cerr << "crossval: --jobs, --iterations, --reconstruction-iterations, --inducing and --latent-dim must be >= 1, --dynamics-fit >= 0\n";
+    return 2;
+  }
+  try {
+    g.dynamics_choice = infer::parse_dynamics_criterion(dynamics_choice, "--dynamics-choice");
+  } catch (const Error& e) {
+    std::cerr << "crossval: " << e.what() << "\n";
     return 2;
   }
   g.progress_every = 0;  // workers report one line per trial, when it is done (run_trials)

@@ -46,9 +46,9 @@ ByMethod by_method(const std::vector<std::vector<std::string>>& rows, const std:
 }
 
 // Mean, median and wins against nearest neighbour of one method's errors: a printed line
-// and a summary row.
-void summarise_method(const std::string& label, const std::string& m, const std::vector<std::array<double, 4>>& v,
-                      std::ostream& csv) {
+// (the method's name padded to `width`) and a summary row.
+std::vector<std::string> summarise_method(const std::string& label, const std::string& m, int width,
+                                          const std::vector<std::array<double, 4>>& v) {
   std::vector<double> leg, body;
   double sl = 0, sb = 0, snl = 0, snb = 0;
   int wl = 0, wb = 0, both = 0;
@@ -59,15 +59,16 @@ void summarise_method(const std::string& label, const std::string& m, const std:
   }
   const double n = static_cast<double>(v.size());
   const bool nn = m == "nearest neighbour";
-  std::printf("%-6s %-22s %3zu  mean %5.2f / %5.2f  median %5.2f / %5.2f", label.c_str(), m.c_str(), v.size(), sl / n,
-              sb / n, median(leg), median(body));
+  std::printf("%-6s %-*s %3zu  mean %5.2f / %5.2f  median %5.2f / %5.2f", label.c_str(), width, m.c_str(), v.size(),
+              sl / n, sb / n, median(leg), median(body));
   if (!nn)
     std::printf("  vs NN: mean %+5.1f%% / %+5.1f%%, wins %d / %d, both %d of %zu", 100 * (sl / snl - 1),
                 100 * (sb / snb - 1), wl, wb, both, v.size());
   std::printf("\n");
-  csv << label << "," << m << "," << v.size() << "," << sl / n << "," << sb / n << "," << median(leg) << ","
-      << median(body) << "," << (nn ? "" : std::to_string(wl)) << "," << (nn ? "" : std::to_string(wb)) << ","
-      << (nn ? "" : std::to_string(both)) << "\n";
+  using experiments::csv_number;
+  return {label, m, std::to_string(v.size()), csv_number(sl / n), csv_number(sb / n), csv_number(median(leg)),
+          csv_number(median(body)), nn ? "" : std::to_string(wl), nn ? "" : std::to_string(wb),
+          nn ? "" : std::to_string(both)};
 }
 
 }  // namespace
@@ -99,13 +100,19 @@ std::vector<std::vector<std::string>> merge_trials(const Plan& plan) {
 
 void write_summary(const std::vector<std::vector<std::string>>& rows, const fs::path& out) {
   std::printf("\n(RMS degrees, leg / body; last third of each held-out trial removed)\n");
-  std::ofstream summary(out / "crossval_summary.csv");
-  summary << "trials,method,n,mean_leg,mean_body,median_leg,median_body,wins_leg,wins_body,wins_both\n";
+  const ByMethod all = by_method(rows, "");
+  int width = 22;  // the methods' column fits the longest label (authors-a-w-d-v, ...)
+  for (const auto& m : all.order) width = std::max(width, static_cast<int>(m.size()));
+  std::vector<std::vector<std::string>> summary;
   for (const std::string activity : {"", "walk", "run"}) {
     const ByMethod by = by_method(rows, activity);
     const std::string label = activity.empty() ? "all" : activity + "s";
-    for (const auto& m : by.order) summarise_method(label, m, by.errors.at(m), summary);
+    for (const auto& m : by.order) summary.push_back(summarise_method(label, m, width, by.errors.at(m)));
   }
+  experiments::write_csv(out / "crossval_summary.csv",
+                         {"trials", "method", "n", "mean_leg", "mean_body", "median_leg", "median_body", "wins_leg",
+                          "wins_body", "wins_both"},
+                         summary);
   std::cout << "wrote " << (out / "crossval.csv").string() << ", " << (out / "crossval_summary.csv").string()
             << " and " << (out / "crossval_joints.csv").string() << " (each removed column's error)\n";
 }

@@ -17,14 +17,14 @@ namespace po = boost::program_options;
 namespace tclvm::missing_data {
 
 std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
-  std::string latent_dims = "3,4,5", reconstruction = "all";
+  std::string latent_dims = "3,4,5", reconstruction = "all", dynamics_choice = "evidence";
   po::options_description opts(
       "missing_data: the missing-data experiment (Table 1 of the paper)\n"
       "usage: missing_data --method nn|gplvm|all [--latent-dims 3,4,5] [--inducing M] [--iterations K]\n"
       "                    [--reconstruction authors,per-frame,sequence|all] [--seed S] [--seeds N]\n"
       "                    [--device D] [--data DIR] [--test-sequence NN] [--missing-from FRAME]\n"
       "                    [--metric-weights] [--learn-scales] [--dynamics-starts] [--per-activity-inducing]\n"
-      "                    [--out DIR] [--append]\n"
+      "                    [--dynamics-choice evidence|validation] [--out DIR] [--append]\n"
       "options");
   opts.add_options()("help,h", "print this help")
       ("method", po::value<std::string>(&f.method)->required(), ("reconstruction method; accepted: " + join(experiments::accepted_methods())).c_str())
@@ -44,6 +44,8 @@ std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
       ("learn-scales", po::bool_switch(&f.learn_scales), experiments::kLearnScalesHelp)
       ("dynamics-starts", po::bool_switch(&f.dynamics_starts), experiments::kDynamicsStartsHelp)
       ("per-activity-inducing", po::bool_switch(&f.per_activity_inducing), experiments::kPerActivityInducingHelp)
+      ("dynamics-choice", po::value<std::string>(&dynamics_choice)->default_value("evidence"),
+       experiments::kDynamicsChoiceHelp)
       ("seed", po::value<unsigned>(&f.seed)->default_value(1), "seed of the MLP back-constraint's random hidden layer")
       ("seeds", po::value<int>(&f.seeds)->default_value(1), "train each q with seeds S, S+1, ..., S+N-1 and report mean and spread")
       ("device", po::value<std::string>(&f.device)->default_value(""), compute::kDeviceFlagHelp)
@@ -80,6 +82,7 @@ std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
   }
   try {
     f.latent_dims = experiments::parse_int_list("latent-dims", latent_dims, 1, 59);
+    f.dynamics_choice = infer::parse_dynamics_criterion(dynamics_choice, "--dynamics-choice");
   } catch (const Error& e) {
     std::cerr << "missing_data: " << e.what() << "\n";
     return 2;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "infer/dynamics_choice.h"
 #include "infer/procedure.h"
 
 namespace tclvm::missing_data {
@@ -20,6 +21,8 @@ struct Flags {
   bool learn_scales = false;    // GplvmOptions::learn_scales (rows authors-s, ...)
   bool dynamics_starts = false; // GplvmOptions::dynamics_starts (rows authors-d, ...)
   bool per_activity_inducing = false;  // GplvmOptions::per_activity_inducing (rows authors-a, ...)
+  // GplvmOptions::dynamics_choice (validation: rows authors-v, ...)
+  infer::DynamicsCriterion dynamics_choice = infer::DynamicsCriterion::Evidence;
   bool test_sequence_given = false, missing_from_given = false;
   unsigned seed = 1;
   long missing_from = 63, iterations = 1000, reconstruction_iterations = 200;

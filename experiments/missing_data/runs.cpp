@@ -54,6 +54,7 @@ experiments::GplvmOptions gplvm_options(const Flags& f, int q, int k) {
   o.learn_scales = f.learn_scales;
   o.dynamics_starts = f.dynamics_starts;
   o.per_activity_inducing = f.per_activity_inducing;
+  o.dynamics_choice = f.dynamics_choice;
   o.log = &std::cout;
   return o;
 }

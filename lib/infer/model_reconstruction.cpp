@@ -7,10 +7,11 @@
 namespace tclvm::infer {
 
 namespace {
-// The dynamics to use: the one asked for, the only one, or the one whose evidence of the
-// complete frames is highest (choose_dynamics, whose choice is returned too).
-std::size_t dynamics_index(const ModelPosterior& post, const Predictive& mapping, const std::string& asked,
+// The dynamics to use: the one asked for, the only one, or the one that explains the
+// complete frames best (choose_dynamics, whose choice is returned too).
+std::size_t dynamics_index(const ModelPosterior& post, const Predictive& mapping, const ModelReconstructionOptions& o,
                            const Eigen::MatrixXd& Y, const Observed& observed, std::optional<DynamicsChoice>& choice) {
+  const std::string& asked = o.activity;
   const auto& acts = post.dynamics->activities;
   if (!asked.empty()) {
     for (std::size_t k = 0; k < acts.size(); ++k)
@@ -19,7 +20,8 @@ std::size_t dynamics_index(const ModelPosterior& post, const Predictive& mapping
   }
   if (acts.size() == 1) return 0;
   try {
-    choice = choose_dynamics(mapping, post.dynamics->dynamics, Y, observed, post.candidates, post.options);
+    choice = choose_dynamics(mapping, post.dynamics->dynamics, Y, observed, post.candidates, post.options,
+                             {o.dynamics_choice, o.dynamics_starts});
   } catch (const Error& e) {
     throw Error("reconstruction: " + std::string(e.what()) + " (or name the activity: " + join(acts) + ")");
   }
@@ -54,12 +56,14 @@ ModelReconstruction reconstruct_with_model(model::LatentVariableModel& m, const 
                   (o.dynamics_starts ? std::string("the dynamics' starts need")
                                      : "procedure '" + to_string(o.procedure) + "' needs") +
                   " the model's dynamics (train with dynamics, or use per-frame)");
-    const std::size_t k = dynamics_index(post, mapping, o.activity, Y, observed, out.choice);
+    const std::size_t k = dynamics_index(post, mapping, o, Y, observed, out.choice);
     out.activities = post.dynamics->activities;
     out.activity = out.activities[k];
     dyn = &post.dynamics->dynamics[k];
   }
-  if (o.dynamics_starts) post.options.start_dynamics = dyn;  // after dynamics_index: its choice starts as published
+  // After dynamics_index: the evidence's reconstructions start as published, validation's under
+  // each candidate's dynamics.
+  if (o.dynamics_starts) post.options.start_dynamics = dyn;
   if (o.procedure == Procedure::PerFrame) {
     out.result = reconstruct_points(mapping, Y, observed, post.candidates, post.options);
   } else if (o.procedure == Procedure::Authors) {

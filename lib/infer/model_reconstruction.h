@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "infer/dynamics_choice.h"
 #include "infer/procedure.h"
 #include "infer/reconstruct.h"
 #include "model/latent_variable_model.h"
@@ -21,12 +22,14 @@ struct ModelReconstructionOptions {
   // Start the frames on the path of inducing points chosen for the whole sequence under the
   // dynamics (ReconstructionOptions::start_dynamics; beyond the paper), any procedure.
   bool dynamics_starts = false;
+  // How the dynamics are chosen when no activity is named (infer/dynamics_choice.h).
+  DynamicsCriterion dynamics_choice = DynamicsCriterion::Evidence;
 };
 
 struct ModelReconstruction {
   Reconstruction result;   // X (T x q), Y (T x D, original units; present entries as given)
   std::string activity;    // the dynamics used ("" for per-frame without dynamics_starts)
-  // The evidence that chose them, when they were chosen among several (no activity named).
+  // What chose them, when they were chosen among several (no activity named).
   std::optional<DynamicsChoice> choice;
   std::vector<std::string> activities;  // the model's dynamics, in the choice's order
 };

@@ -321,33 +321,4 @@ double laplace_negative_log_evidence(const Predictive& mapping, const DynamicsPr
   return f + 0.5 * logdet - 0.5 * n * std::log(2 * M_PI);
 }
 
-DynamicsChoice choose_dynamics(const Predictive& mapping, const std::vector<DynamicsPredictive>& dynamics,
-                               const Eigen::MatrixXd& Y, const Observed& observed,
-                               const Eigen::MatrixXd& candidates, const ReconstructionOptions& options) {
-  if (dynamics.empty()) throw Error("choose dynamics: no candidate dynamics given");
-  if (observed.rows() != Y.rows()) throw Error("choose dynamics: the mask and Y differ in rows");
-  // A column no frame has (a channel absent from the trial's file) does not make every
-  // frame incomplete: a frame is complete when it has every column the sequence has.
-  const Eigen::Array<bool, 1, Eigen::Dynamic> somewhere = observed.mask.colwise().any().array();
-  std::vector<Index> rows;
-  for (Index t = 0; t < Y.rows(); ++t)
-    if ((observed.mask.row(t).array() == somewhere).all() && somewhere.any()) rows.push_back(t);
-  if (rows.size() < 2)
-    throw Error("choose dynamics: the test sequence has " + std::to_string(rows.size()) +
-                " complete frame(s); at least two are needed to tell the activities apart");
-  DynamicsChoice choice;
-  choice.frames = static_cast<Index>(rows.size());
-  const Eigen::MatrixXd Yc = Y(rows, Eigen::all);
-  Observed all;
-  all.mask = observed.mask(rows, Eigen::all);
-  for (const auto& d : dynamics) {
-    const Reconstruction r = reconstruct_authors(mapping, d, Yc, all, candidates, options);
-    choice.objective.push_back(r.objective);
-    choice.evidence.push_back(laplace_negative_log_evidence(mapping, d, options.noise_variance, r.X, Yc, all));
-  }
-  choice.chosen = static_cast<std::size_t>(
-      std::min_element(choice.evidence.begin(), choice.evidence.end()) - choice.evidence.begin());
-  return choice;
-}
-
 }  // namespace tclvm::infer

@@ -132,20 +132,4 @@ double laplace_negative_log_evidence(const Predictive& mapping, const DynamicsPr
                                      double noise_variance, const Eigen::MatrixXd& X, const Eigen::MatrixXd& Y,
                                      const Observed& observed);
 
-// Which activity's dynamics a test sequence follows: the authors' procedure on its
-// complete frames alone under each candidate dynamics, and the evidence of those frames
-// under each (Laplace). The highest evidence wins -- not the lowest optimum: a dynamics
-// with tiny noise lets the optimised trajectory follow it exactly and scores a high
-// density for any sequence; the evidence charges that through the curvature |H|.
-// Needs at least two complete frames (a column absent from every frame does not count).
-struct DynamicsChoice {
-  std::size_t chosen = 0;
-  std::vector<double> objective;  // per candidate: the optimum of the authors' objective
-  std::vector<double> evidence;   // per candidate: -log evidence (Laplace), what decides
-  Index frames = 0;               // complete frames used
-};
-DynamicsChoice choose_dynamics(const Predictive& mapping, const std::vector<DynamicsPredictive>& dynamics,
-                               const Eigen::MatrixXd& Y, const Observed& observed,
-                               const Eigen::MatrixXd& candidates, const ReconstructionOptions& options);
-
 }  // namespace tclvm::infer

@@ -178,7 +178,7 @@ void bind_model(py::module_& mod) {
       .def(
           "reconstruct",
           [](Model& pm, const py::array& Y, const std::string& procedure, const std::string& activity, long iterations,
-             bool dynamics_starts) {
+             bool dynamics_starts, const std::string& dynamics_choice) {
             const Eigen::MatrixXd y = matrix_view(Y, "Y", pm.model->Y().cols(), 1, Missing::NanMarks);
             infer::Observed observed;
             observed.mask = y.array().isNaN() == false;
@@ -187,6 +187,7 @@ void bind_model(py::module_& mod) {
             o.activity = activity;
             o.iterations = iterations;
             o.dynamics_starts = dynamics_starts;
+            o.dynamics_choice = infer::parse_dynamics_criterion(dynamics_choice, "dynamics_choice");
             infer::ModelReconstruction r;
             {
               py::gil_scoped_release nogil;
@@ -195,13 +196,16 @@ void bind_model(py::module_& mod) {
             return py::make_tuple(to_numpy(std::move(r.result.Y)), to_numpy(std::move(r.result.X)), r.activity);
           },
           py::arg("Y"), py::kw_only(), py::arg("procedure") = "authors", py::arg("activity") = "",
-          py::arg("iterations") = 200, py::arg("dynamics_starts") = false,
+          py::arg("iterations") = 200, py::arg("dynamics_starts") = false, py::arg("dynamics_choice") = "evidence",
           "Fills the NaN entries of Y (T x D, original units, consecutive frames) with the posterior mean at latent "
           "points found for the present values. procedure: 'authors' (the published one: the whole sequence jointly "
           "under the dynamics), 'per-frame' (each frame alone), 'sequence' (per-frame, then the trajectory under the "
           "dynamics). activity: whose dynamics ('' = the one that explains the complete frames best). "
           "dynamics_starts: start the frames on the path of inducing points chosen for the whole sequence under the "
-          "dynamics, not each at its own best (beyond the paper). Returns (Y filled, latent points T x q, the "
+          "dynamics, not each at its own best (beyond the paper). dynamics_choice: how the dynamics are chosen when no "
+          "activity is named: 'evidence' (the Laplace evidence of the complete frames) or 'validation' (the missing "
+          "columns rehearsed on the last complete frames, the dynamics that reconstruct them best; beyond the "
+          "paper). Returns (Y filled, latent points T x q, the "
           "activity whose dynamics were used or '').")
       .def(
           "simulate",

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <sys/wait.h>
 
@@ -239,4 +240,28 @@ TEST_CASE("crossval --per-activity-inducing trains on per-activity frames, label
   CHECK(spaced > 0);
   CHECK(split != spaced);
   check_not_resumed(kOneTrial + " --metric-weights", out);
+}
+
+TEST_CASE("crossval --dynamics-choice validation labels its rows -v, names each set's dynamics and keeps them apart",
+          "[crossval]") {
+  const fs::path out = test::temp_dir("crossval_validation") / "cv";
+  run_variant("--dynamics-choice validation", "-v", out);
+  std::ifstream f(out / "crossval.csv");
+  std::string line;
+  std::getline(f, line);
+  int dynamics_rows = 0;
+  while (std::getline(f, line)) {
+    const auto v = test::csv_fields(line);
+    REQUIRE(v.size() == 15);
+    if (v[8] != "authors-v" && v[8] != "sequence-v") continue;
+    ++dynamics_rows;
+    // One activity when both sets chose it, else the leg's and the body's in that order.
+    const std::set<std::string> names{"walk", "run", "walk/run", "run/walk"};
+    CHECK(names.count(v[9]) == 1);
+  }
+  CHECK(dynamics_rows == 2);
+  check_not_resumed(kOneTrial, out);
+  const Output bad = crossval(kOneTrial + " --dynamics-choice likelihood", out);
+  CHECK(bad.status == 2);
+  CHECK_THAT(bad.text, Contains("--dynamics-choice 'likelihood': accepted evidence, validation"));
 }

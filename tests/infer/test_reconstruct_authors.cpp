@@ -7,6 +7,7 @@
 #include <random>
 
 #include "covariance/rbf.h"
+#include "infer/dynamics_choice.h"
 #include "infer/reconstruct.h"
 #include "infer/reconstruct_fixture.h"
 #include "infer/sequence_likelihood.h"
@@ -178,4 +179,56 @@ TEST_CASE("choose_dynamics picks the activity whose dynamics explain the complet
   const Observed none = Observed::missing_columns(Setting::T, 6, s.hidden, 1);
   CHECK_THROWS_WITH(choose_dynamics(s.mapping, {{&s.forward, 1e-4, true}}, s.Y, none, s.every(4), o),
                     Catch::Contains("1 complete frame"));
+}
+
+TEST_CASE("choose_dynamics by validation rehearses the hidden columns on the complete frames", "[infer][reconstruct]") {
+  Setting s;
+  ReconstructionOptions o;
+  o.noise_variance = 1e-4;
+  const std::vector<DynamicsPredictive> both{{&s.backward, 1e-4, true}, {&s.forward, 1e-4, true}};
+  const DynamicsChoiceOptions by_validation{DynamicsCriterion::Validation, false};
+  const DynamicsChoice forwards = choose_dynamics(s.mapping, both, s.Y, s.obs, s.every(4), o, by_validation);
+  INFO("validation " << forwards.validation[0] << ", " << forwards.validation[1]);
+  CHECK(forwards.criterion == DynamicsCriterion::Validation);
+  CHECK(forwards.chosen == 1);
+  CHECK(forwards.frames == 5);
+  // 7 of the 12 frames are incomplete: that share of the 5 complete ones (3 of them) is hidden.
+  CHECK(forwards.hidden_frames == 3);
+  CHECK(forwards.validation.size() == 2);
+  CHECK(forwards.evidence.empty());
+  CHECK(forwards.validation[0] > 2 * forwards.validation[1]);
+  CHECK(std::isfinite(forwards.validation[1]));  // the 1e6 of the removed entries were never read
+  // Reversed in time, the backward dynamics reconstruct the rehearsal better.
+  const Eigen::MatrixXd Yrev = s.Y.colwise().reverse();
+  Observed obs_rev;
+  obs_rev.mask = s.obs.mask.colwise().reverse();
+  CHECK(choose_dynamics(s.mapping, both, Yrev, obs_rev, s.every(4), o, by_validation).chosen == 0);
+  // The starts under each candidate's dynamics change the rehearsal, not the answer here.
+  CHECK(choose_dynamics(s.mapping, both, s.Y, s.obs, s.every(4), o, {DynamicsCriterion::Validation, true}).chosen == 1);
+  // Nothing missing: nothing to rehearse, so the evidence decides.
+  Observed all;
+  all.mask.setConstant(Setting::T, 6, true);
+  const DynamicsChoice complete = choose_dynamics(s.mapping, both, s.Ytrue, all, s.every(4), o, by_validation);
+  CHECK(complete.criterion == DynamicsCriterion::Evidence);
+  CHECK(complete.evidence.size() == 2);
+  CHECK(complete.chosen == 1);
+}
+
+TEST_CASE("dynamics choice: names, and the line that says what decided", "[infer][reconstruct]") {
+  CHECK(to_string(DynamicsCriterion::Validation) == "validation");
+  CHECK(parse_dynamics_criterion("evidence", "--dynamics-choice") == DynamicsCriterion::Evidence);
+  CHECK_THROWS_WITH(parse_dynamics_criterion("likelihood", "--dynamics-choice"),
+                    Catch::Contains("--dynamics-choice 'likelihood': accepted evidence, validation"));
+  DynamicsChoice c;
+  c.frames = 40;
+  c.evidence = {817.7, 1117.0};
+  c.objective = {790.5, 1100.25};
+  CHECK(describe(c, {"walk", "run"}) ==
+        "-log evidence of its 40 complete frames: walk 817.7 (optimum 790.5) run 1117 (optimum 1100.25)");
+  c.criterion = DynamicsCriterion::Validation;
+  c.hidden_frames = 9;
+  c.validation = {0.25, 0.125};
+  CHECK(describe(c, {"walk", "run"}) ==
+        "RMS error of the columns hidden from the last 9 of its 40 complete frames: walk 0.25 run 0.125");
+  CHECK_THROWS_WITH(describe(c, {"walk"}), Catch::Contains("1 activity name(s) for 2 candidate(s)"));
 }

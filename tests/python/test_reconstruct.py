@@ -58,10 +58,12 @@ def test_errors_equal_the_missing_data_drivers(protocol, table1_model, driver_ro
 
 
 # With learned output scales too: both weigh the columns by them (infer::observation_model);
-# and from the dynamics' starts, which both take from the same path.
-@pytest.mark.parametrize("scales,starts", [([], False), (["--learn-scales"], False), ([], True)],
-                         ids=["plain", "learned-scales", "dynamics-starts"])
-def test_a_trial_file_is_filled_in_as_tclvm_reconstruct_does(tclvm_cli, tmp_path, scales, starts):
+# and from the dynamics' starts, which both take from the same path; and with the dynamics
+# chosen by validation.
+@pytest.mark.parametrize("scales,starts,choice", [([], False, "evidence"), (["--learn-scales"], False, "evidence"),
+                                                  ([], True, "evidence"), ([], True, "validation")],
+                         ids=["plain", "learned-scales", "dynamics-starts", "validation"])
+def test_a_trial_file_is_filled_in_as_tclvm_reconstruct_does(tclvm_cli, tmp_path, scales, starts, choice):
     gen = tmp_path / "gen"
     tclvm_cli("generate", "--out", gen)
     model = tmp_path / "m.tclvm"
@@ -71,7 +73,8 @@ def test_a_trial_file_is_filled_in_as_tclvm_reconstruct_does(tclvm_cli, tmp_path
     amc = sorted(glob.glob(str(gen / "**" / "*.amc"), recursive=True))[-1]
     out = tmp_path / "filled.amc"
     r = tclvm_cli("reconstruct", "--model", model, "--asf", asf, "--amc", amc, "--missing", "leg", "--from", "20",
-                  "--iterations", "50", *(["--dynamics-starts"] if starts else []), "--out", out)
+                  "--iterations", "50", *(["--dynamics-starts"] if starts else []), "--dynamics-choice", choice,
+                  "--out", out)
     sk = tclvm.read_asf(asf)
     motion = tclvm.read_amc(amc, sk)
     first = motion.frame_numbers.index(20)  # frame index; pose row first - 1
@@ -79,8 +82,10 @@ def test_a_trial_file_is_filled_in_as_tclvm_reconstruct_does(tclvm_cli, tmp_path
     leg = tclvm.missing_data_protocol().missing_sets["leg"]
     y[first - 1:, leg] = np.nan
     m = tclvm.Model.load(str(model))
-    filled, _, activity = m.reconstruct(y, procedure="authors", iterations=50, dynamics_starts=starts)
+    filled, _, activity = m.reconstruct(y, procedure="authors", iterations=50, dynamics_starts=starts,
+                                        dynamics_choice=choice)
     assert ("dynamics: %s " % activity) in r.stdout
+    assert ("RMS error of the columns hidden" in r.stdout) == (choice == "validation")
     assert ("starts: the path of inducing points" in r.stdout) == starts
     cli = tclvm.pose59(tclvm.read_amc(str(out), sk).channels)
     np.testing.assert_allclose(filled[first - 1:, leg], cli[first - 1:, leg], rtol=0, atol=1e-10)
@@ -105,6 +110,8 @@ def test_reconstruction_options_are_checked(table1_model, protocol):
         table1_model.reconstruct(y, procedure="joint")
     with pytest.raises(tclvm.Error, match=r"activity 'jog' is not in the model \(its activities: walk, run\)"):
         table1_model.reconstruct(y, activity="jog")
+    with pytest.raises(tclvm.Error, match=r"dynamics_choice 'posterior': accepted evidence, validation"):
+        table1_model.reconstruct(y, dynamics_choice="posterior")
     # Every frame lacks a column another frame has: no complete frame to choose the dynamics by.
     y[::2, 0] = np.nan
     y[1::2, 1] = np.nan

@@ -56,3 +56,15 @@ TEST_CASE("missing_data refuses two ways of choosing the starts at once", "[cli]
   CHECK(r.status == 2);
   CHECK_THAT(r.err, Contains("--point-starts 3 and --dynamics-starts choose the starts two ways"));
 }
+
+TEST_CASE("missing_data and crossval name the accepted ways of choosing the dynamics", "[cli]") {
+  const std::vector<std::pair<std::string, std::vector<std::string>>> runs{
+      {"missing_data", {"--method", "gplvm", "--dynamics-choice", "posterior"}},
+      {"crossval", {"--dynamics-choice", "posterior"}}};
+  for (const auto& [driver, args] : runs) {
+    INFO(driver);
+    const auto r = tclvm::test::run_program(std::string(TCLVM_DRIVERS_DIR) + "/" + driver, args);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.err, Contains("--dynamics-choice 'posterior': accepted evidence, validation"));
+  }
+}

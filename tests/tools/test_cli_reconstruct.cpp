@@ -104,8 +104,18 @@ TEST_CASE("tclvm reconstruct fills in a removed leg and keeps every present chan
                               "--from", "20", "--iterations", "30", "--out", (dir / "run.amc").string()});
   INFO(run.out << run.err);
   REQUIRE(run.status == 0);
-  CHECK_THAT(run.out, Contains("4 channel(s) removed") && Contains("-log evidence of the 18 complete frames: walk") &&
+  CHECK_THAT(run.out, Contains("4 channel(s) removed") && Contains("-log evidence of its 18 complete frames: walk") &&
                           Contains(" run "));
+  // The same trial with the dynamics chosen by validation: the removed channels rehearsed on
+  // the last complete frames under each activity's dynamics, their errors printed.
+  const auto validated = run_tclvm({"reconstruct", "--model", model, "--asf", asf, "--amc",
+                                    (dir / "gen" / "30fps" / "gen_10.amc").string(), "--missing", "rfemur,rtibia.rx",
+                                    "--from", "20", "--iterations", "30", "--dynamics-choice", "validation", "--out",
+                                    (dir / "run-validated.amc").string()});
+  INFO(validated.out << validated.err);
+  REQUIRE(validated.status == 0);
+  CHECK_THAT(validated.out, Contains("RMS error of the columns hidden from the last") &&
+                                Contains("of its 18 complete frames: walk") && Contains(" run "));
 
   // A trial recorded without the right shin and foot: their lines are in no frame. No
   // --missing: they are filled in every frame, everything else is copied.
@@ -163,6 +173,9 @@ TEST_CASE("tclvm reconstruct: bad input is a clear error", "[cli][reconstruct][e
   std::ofstream(other) << a;
   test::check_failed(run(model, other, "leg", "40"), Contains("does not match the model's 59-dim pose vector"));
   test::check_failed(run(static_model, asf, "leg", "40"), Contains("has no dynamics"));
+  test::check_failed(run_tclvm({"reconstruct", "--model", model, "--asf", asf, "--amc", amc, "--missing", "leg",
+                                "--from", "40", "--dynamics-choice", "likelihood", "--out", out}),
+                     Contains("--dynamics-choice 'likelihood': accepted evidence, validation"));
   test::check_failed(run_tclvm({"reconstruct", "--model", model, "--asf", asf, "--amc", amc, "--missing", "leg", "--out", out}),
                Contains("--from is required"));
   test::check_failed(run_tclvm({"reconstruct", "--model", model, "--asf", asf, "--amc", amc, "--out", out}),
