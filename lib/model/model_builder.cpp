@@ -330,6 +330,10 @@ void ModelSpec::validate() const {
     if (b.transitions && (!(b.transition_inverse_width > 0) || !(b.transition_variance > 0)))
       throw Error("model: " + who + ": transition inverse width and variance must be > 0");
   }
+  // The full GP has no inducing points: a placement asked for would be ignored silently.
+  if (model.inducing_placement == InducingPlacement::PerActivity && model.mapping.approx != Approximation::Fitc)
+    throw Error("model: inducing placement per-activity places FITC's inducing points; the full GP (approx full) "
+                "has none");
 }
 
 std::unique_ptr<LatentVariableModel> build_model(compute::Backend& backend, const ModelSpec& spec,
@@ -349,7 +353,7 @@ std::unique_ptr<LatentVariableModel> build_model(compute::Backend& backend, cons
                 std::to_string(Y.cols()) + " columns is constant): there is no motion to model");
   spec.validate();
   ModelConfig config = spec.model;
-  if (config.inducing_placement == InducingPlacement::PerActivity && config.mapping.approx == Approximation::Fitc) {
+  if (config.inducing_placement == InducingPlacement::PerActivity) {  // FITC's: validate() refuses it otherwise
     std::vector<std::string> activity(static_cast<std::size_t>(Y.rows()));  // "" where no sequence says
     for (const Sequence& s : sequences)
       for (Index t = s.start; t < s.start + s.length && t < Y.rows(); ++t) activity[t] = s.activity;

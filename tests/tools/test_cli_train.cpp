@@ -85,4 +85,10 @@ TEST_CASE("tclvm train --inducing-placement per-activity: shown by info, kept on
   CHECK(e.status == 1);
   CHECK_THAT(e.err, Contains("--inducing-placement spaced contradicts the model being resumed") &&
                         Contains("has per-activity"));
+  // The full GP has no inducing points to place: refused, not ignored.
+  const auto full = run_tclvm({"train", "--inducing-placement", "per-activity", "--approx", "full", "--iterations", "2",
+                               "--device", "cpu", "--out", (dir / "f.tclvm").string()});
+  CHECK(full.status == 1);
+  CHECK_THAT(full.err, Contains("inducing placement per-activity places FITC's inducing points") &&
+                           Contains("approx full"));
 }
