@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 #include <sys/wait.h>
+#include <vector>
 
 #include "support/csv_fields.h"
 #include "support/paths.h"
@@ -57,6 +58,20 @@ double authors_leg(const fs::path& csv, const std::string& label) {
     if (v.size() == 15 && v[8] == label) return std::stod(v[10]);
   }
   return -1.0;
+}
+
+// The GP-LVM rows of a crossval.csv, each checked to have the header's 15 fields.
+std::vector<std::vector<std::string>> gplvm_rows(const fs::path& csv) {
+  std::ifstream f(csv);
+  std::string line;
+  std::getline(f, line);
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(f, line)) {
+    auto v = test::csv_fields(line);
+    REQUIRE(v.size() == 15);
+    if (v[4] == "gplvm") rows.push_back(std::move(v));
+  }
+  return rows;
 }
 
 // A folder made with other settings is not resumed with these.
@@ -211,18 +226,9 @@ TEST_CASE("crossval --dynamics-starts labels its rows -d, names the dynamics of 
           "[crossval]") {
   const fs::path out = test::temp_dir("crossval_dynamics_starts") / "cv";
   run_variant("--dynamics-starts", "-d", out);
-  std::ifstream f(out / "crossval.csv");
-  std::string line;
-  std::getline(f, line);
-  int gplvm_rows = 0;
-  while (std::getline(f, line)) {
-    const auto v = test::csv_fields(line);
-    REQUIRE(v.size() == 15);
-    if (v[4] != "gplvm") continue;
-    ++gplvm_rows;
-    CHECK((v[9] == "walk" || v[9] == "run"));  // per-frame-d too: its starts follow the dynamics
-  }
-  CHECK(gplvm_rows == 3);
+  const auto rows = gplvm_rows(out / "crossval.csv");
+  CHECK(rows.size() == 3);
+  for (const auto& v : rows) CHECK((v[9] == "walk" || v[9] == "run"));  // per-frame-d too: its starts follow the dynamics
   check_not_resumed(kOneTrial, out);
   check_not_resumed(kOneTrial + " --dynamics-starts --metric-weights", out);
 }
@@ -246,13 +252,8 @@ TEST_CASE("crossval --dynamics-choice validation labels its rows -v, names each 
           "[crossval]") {
   const fs::path out = test::temp_dir("crossval_validation") / "cv";
   run_variant("--dynamics-choice validation", "-v", out);
-  std::ifstream f(out / "crossval.csv");
-  std::string line;
-  std::getline(f, line);
   int dynamics_rows = 0;
-  while (std::getline(f, line)) {
-    const auto v = test::csv_fields(line);
-    REQUIRE(v.size() == 15);
+  for (const auto& v : gplvm_rows(out / "crossval.csv")) {
     if (v[8] != "authors-v" && v[8] != "sequence-v") continue;
     ++dynamics_rows;
     // One activity when both sets chose it, else the leg's and the body's in that order.
