@@ -105,7 +105,7 @@ void write_summary(const std::vector<std::vector<std::string>>& rows, const fs::
   for (const auto& m : all.order) width = std::max(width, static_cast<int>(m.size()));
   std::vector<std::vector<std::string>> summary;
   for (const std::string activity : {"", "walk", "run"}) {
-    const ByMethod by = by_method(rows, activity);
+    const ByMethod by = activity.empty() ? all : by_method(rows, activity);  // all trials: grouped above
     const std::string label = activity.empty() ? "all" : activity + "s";
     for (const auto& m : by.order) summary.push_back(summarise_method(label, m, width, by.errors.at(m)));
   }
