@@ -7,6 +7,7 @@
 // Shapes are checked on every call; a mismatch throws tclvm::Error naming the operation,
 // the argument and both shapes.
 #include <Eigen/Dense>
+#include <atomic>
 #include <memory>
 #include <string>
 
@@ -27,6 +28,18 @@ struct BackendCounts {
   long bytes_up = 0, bytes_down = 0;
   long allocations = 0;                // buffers created: allocate(), upload() and internal ones
   long launches = 0;                   // device kernels and BLAS routines enqueued (0 on the CPU)
+};
+
+// The backend's own tally of the same: atomic, because the objective's terms may run on
+// several threads at once (util/concurrent_tasks.h).
+struct BackendCounters {
+  std::atomic<long> uploads{0}, downloads{0}, bytes_up{0}, bytes_down{0}, allocations{0}, launches{0};
+  BackendCounts snapshot() const {
+    return {uploads.load(), downloads.load(), bytes_up.load(), bytes_down.load(), allocations.load(), launches.load()};
+  }
+  void reset() {
+    for (std::atomic<long>* c : {&uploads, &downloads, &bytes_up, &bytes_down, &allocations, &launches}) c->store(0);
+  }
 };
 
 // A matrix living on a backend (device memory for OpenCL, host memory for the CPU).
@@ -76,8 +89,8 @@ class Backend {
   }
   // Waits for queued work; used by benchmarks.
   virtual void finish() = 0;
-  const BackendCounts& counts() const { return counts_; }
-  void reset_counts() { counts_ = {}; }
+  BackendCounts counts() const { return counts_.snapshot(); }
+  void reset_counts() { counts_.reset(); }
 
   // Fused FITC row passes (compute/fitc_passes.h) for outputs Y (N x D), M inducing points
   // in q dimensions; null where the backend has none (the CPU: its unfused products are
@@ -150,7 +163,7 @@ class Backend {
                            double* dalpha);
 
  protected:
-  BackendCounts counts_;
+  BackendCounters counts_;
   // The profiles other than the squared exponential (p is checked; the rest is not yet).
   virtual void profile_cross(const Profile& p, const DeviceMatrix& X, const DeviceMatrix& Z,
                              const Eigen::VectorXd& w, double variance, DeviceMatrix& K) = 0;

@@ -169,24 +169,55 @@ void GpMapping::upload(const Eigen::MatrixXd& X) {
 }
 
 double GpMapping::evaluate(const Eigen::MatrixXd& X, Eigen::MatrixXd* dX, Eigen::Ref<Eigen::VectorXd> dparams) {
+  if (!prepared_) {
+    compute(X, dX != nullptr);
+  } else if (prepared_->with_gradient != (dX != nullptr) || prepared_->X != &X) {
+    prepared_.reset();
+    throw Error("GpMapping::evaluate: called with another X or gradient request than prepare()");
+  }
+  prepared_.reset();
+  return accumulate(dX, dparams);
+}
+
+void GpMapping::prepare(const Eigen::MatrixXd& X, bool with_gradient, std::vector<std::function<void()>>& tasks) {
+  if (row_shared_) return;  // the shares' sums are collective calls: in evaluate(), in term order
+  prepared_ = Prepared{&X, with_gradient};
+  tasks.push_back([this, &X, with_gradient] {
+    compute(X, with_gradient);
+    finish_device_work();  // this thread's queue: the results are used on another thread
+  });
+}
+
+void GpMapping::discard_prepared() { prepared_.reset(); }
+
+// The likelihood and its gradients into this mapping's own buffers (value_, dXh_, dZh_, g_,
+// dYh_): nothing here touches the caller's dX, so that terms can run at once.
+void GpMapping::compute(const Eigen::MatrixXd& X, bool with_gradient) {
   upload(X);
+  if (!with_gradient) {
+    value_ = lik_->evaluate(Xd_, M_ > 0 ? &Zd_ : nullptr, *kernel_, log_beta_, nullptr);
+    return;
+  }
+  backend_.fill(0, dXd_);
+  if (M_ > 0) backend_.fill(0, dZd_);
+  g_ = likelihood::LikelihoodGradient{};
+  g_.dX = &dXd_;
+  g_.dZ = M_ > 0 ? &dZd_ : nullptr;
+  g_.dY = &dYh_;
+  value_ = lik_->evaluate(Xd_, g_.dZ ? &Zd_ : nullptr, *kernel_, log_beta_, &g_);
+  backend_.download(dXd_, dXh_);
+  if (M_ > 0) backend_.download(dZd_, dZh_);
+}
+
+// compute()'s results added into dX and written to dparams, in the order evaluate() always
+// added them.
+double GpMapping::accumulate(Eigen::MatrixXd* dX, Eigen::Ref<Eigen::VectorXd> dparams) {
   const Index nk = kernel_->num_params();
-  double value;
-  if (!dX) {
-    value = lik_->evaluate(Xd_, M_ > 0 ? &Zd_ : nullptr, *kernel_, log_beta_, nullptr);
-  } else {
-    backend_.fill(0, dXd_);
-    if (M_ > 0) backend_.fill(0, dZd_);
-    likelihood::LikelihoodGradient g;
-    g.dX = &dXd_;
-    g.dZ = M_ > 0 ? &dZd_ : nullptr;
-    g.dY = &dYh_;
-    value = lik_->evaluate(Xd_, g.dZ ? &Zd_ : nullptr, *kernel_, log_beta_, &g);
-    backend_.download(dXd_, dXh_);
+  double value = value_;
+  if (dX) {
     *dX += dXh_;
     Index o = 0;
     if (M_ > 0) {
-      backend_.download(dZd_, dZh_);
       if (tied()) {
         for (Index j = 0; j < M_; ++j) dX->row(tied_[j]) += dZh_.row(j);
       } else {
@@ -194,8 +225,8 @@ double GpMapping::evaluate(const Eigen::MatrixXd& X, Eigen::MatrixXd* dX, Eigen:
         o = M_ * q_;
       }
     }
-    dparams.segment(o, nk) = g.dparams;
-    dparams[o + nk] = g.dlog_beta;
+    dparams.segment(o, nk) = g_.dparams;
+    dparams[o + nk] = g_.dlog_beta;
     if (config_.hyperprior && adds_hyperprior_) dparams.segment(o, nk + 1).array() += 1.0;
     if (config_.learn_scales) {
       // d/d log s_j of -log p(Y' = Y0 diag(s)): sum_n dL/dY'(n, j) Y'(n, j); the Jacobian's
@@ -216,6 +247,7 @@ void GpMapping::set_row_share(likelihood::RowShare* share) {
                 to_string(config_.approx) + "')");
   fitc->set_row_share(share);
   adds_hyperprior_ = !share || share->adds_shared_terms();
+  row_shared_ = share != nullptr;
 }
 
 void GpMapping::predict(const Eigen::MatrixXd& X, const Eigen::MatrixXd& Xs, Eigen::MatrixXd& mean,

@@ -52,6 +52,12 @@ class GpMapping final : public ObjectiveTerm {
   std::vector<std::string> param_names() const override;
   double evaluate(const Eigen::MatrixXd& X, Eigen::MatrixXd* dX,
                   Eigen::Ref<Eigen::VectorXd> dparams) override;
+  // One task: the likelihood and its gradients (none under a row share, whose sums are
+  // collective calls).
+  void prepare(const Eigen::MatrixXd& X, bool with_gradient, std::vector<std::function<void()>>& tasks) override;
+  void discard_prepared() override;
+  // Waits for the work this thread queued on the mapping's backend (a task's last step).
+  void finish_device_work() { backend_.finish(); }
   void save(Archive& archive) const override;
   static std::unique_ptr<GpMapping> load(compute::Backend& backend, const Archive& a,
                                          const Eigen::MatrixXd& Y, Index q);
@@ -81,6 +87,7 @@ class GpMapping final : public ObjectiveTerm {
   // Makes this mapping one share of rows split across processes (likelihood/row_share.h):
   // FITC only; the hyperprior is then added by the share that adds the shared terms.
   void set_row_share(likelihood::RowShare* share);
+  bool row_shared() const { return row_shared_; }
 
   const GpMappingConfig& config() const { return config_; }
   bool tied() const { return !tied_.empty(); }
@@ -93,6 +100,8 @@ class GpMapping final : public ObjectiveTerm {
 
  private:
   void upload(const Eigen::MatrixXd& X);
+  void compute(const Eigen::MatrixXd& X, bool with_gradient);  // evaluate()'s costly part
+  double accumulate(Eigen::MatrixXd* dX, Eigen::Ref<Eigen::VectorXd> dparams);  // and the rest
   void apply_scales();  // the likelihood's outputs Y0 diag(s) at the current scales
   compute::Backend& backend_;
   GpMappingConfig config_;
@@ -109,6 +118,14 @@ class GpMapping final : public ObjectiveTerm {
   Eigen::VectorXd log_scales_;      // a (D; empty without learned scales), as the optimiser set it
   Eigen::RowVectorXd applied_scales_;  // the s the likelihood's outputs were last scaled by
   bool adds_hyperprior_ = true;  // false on all but one share of split rows
+  bool row_shared_ = false;
+  struct Prepared {
+    const Eigen::MatrixXd* X;
+    bool with_gradient;
+  };
+  std::optional<Prepared> prepared_;  // prepare()'s promise, kept by the next evaluate()
+  double value_ = 0;                  // compute()'s results
+  likelihood::LikelihoodGradient g_;
   compute::DeviceMatrix Xd_, Zd_, dXd_, dZd_;
   Eigen::MatrixXd dXh_, dZh_, dYh_;
 };

@@ -9,6 +9,7 @@
 #include "priors/gpdm_prior.h"
 #include "model/locally_linear_term.h"
 #include "model/model_validation.h"
+#include "util/concurrent_tasks.h"
 #include "util/error.h"
 
 namespace tclvm::model {
@@ -205,6 +206,7 @@ std::vector<std::string> LatentVariableModel::full_param_names() const {
 
 double LatentVariableModel::full_objective(const Eigen::VectorXd& theta, Eigen::VectorXd* grad) {
   set_full_params(theta);
+  prepare_terms(grad != nullptr);
   double value = 0;
   if (!grad) {
     Eigen::VectorXd none;
@@ -220,6 +222,21 @@ double LatentVariableModel::full_objective(const Eigen::VectorXd& theta, Eigen::
   }
   pack_latent_gradient(dX_, grad->head(latent_params() + back_constraints_.num_params()));
   return value;
+}
+
+// The terms' costly parts at once (objective_term.h, prepare()); the first failure in term
+// order is thrown, as evaluating one term after another would have.
+void LatentVariableModel::prepare_terms(bool with_gradient) {
+  std::vector<std::function<void()>> tasks;
+  for (auto& t : terms_) t->prepare(X_, with_gradient, tasks);
+  if (tasks.empty()) return;
+  backend_.finish();  // what this thread queued (set_params' writes) before other threads read it
+  try {
+    run_concurrently_or_throw(tasks);
+  } catch (...) {
+    for (auto& t : terms_) t->discard_prepared();
+    throw;
+  }
 }
 
 // Without fixed parameters the free vector is the full one, untouched.

@@ -145,6 +145,7 @@ class LatentVariableModel {
   std::vector<int> free_dims_;  // all of 0..q-1 without back-constraints
   FixedParameters fixed_;
   double full_objective(const Eigen::VectorXd& theta, Eigen::VectorXd* grad);
+  void prepare_terms(bool with_gradient);
   // dL/dX into the packed vector's head (its X columns and back-constraint parameters).
   void pack_latent_gradient(const Eigen::MatrixXd& dX, Eigen::Ref<Eigen::VectorXd> head) const;
   Index terms_num_params() const;

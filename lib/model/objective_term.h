@@ -7,6 +7,7 @@
 // WRITES dL/dtheta_t. dL/dX is the first-class output: a back-constraint that makes X a
 // function g(Y; A) chains through it without the terms knowing.
 #include <Eigen/Dense>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,17 @@ class ObjectiveTerm {
   // num_params() and is overwritten. Throws NumericalError rather than returning NaN.
   virtual double evaluate(const Eigen::MatrixXd& X, Eigen::MatrixXd* dX,
                           Eigen::Ref<Eigen::VectorXd> dparams) = 0;
+
+  // Optional: the costly part of the next evaluate() at X (with a gradient or without), as
+  // tasks that read X and write only the term's own state. The model runs every term's tasks
+  // at once (util/concurrent_tasks.h), then calls evaluate() with the same X in term order,
+  // which takes their results and only adds them up, into dX in the order it always does: so
+  // the objective and its gradient are the same to the last bit as one term after another.
+  // X must stay unchanged until that evaluate(). A term that appends nothing does all of its
+  // work in evaluate(), as before; after a failed task the model calls discard_prepared().
+  virtual void prepare(const Eigen::MatrixXd& /*X*/, bool /*with_gradient*/,
+                       std::vector<std::function<void()>>& /*tasks*/) {}
+  virtual void discard_prepared() {}
 
   // Everything needed to rebuild the term, under records "<name()>.*".
   virtual void save(Archive& archive) const = 0;

@@ -171,24 +171,49 @@ std::vector<std::string> GpdmPrior::param_names() const {
 
 double GpdmPrior::evaluate(const Eigen::MatrixXd& X, Eigen::MatrixXd* dX,
                            Eigen::Ref<Eigen::VectorXd> dparams) {
+  const bool prepared = prepared_for_ != nullptr;
+  if (prepared && (prepared_for_ != &X || prepared_gradient_ != (dX != nullptr))) {
+    prepared_for_ = nullptr;
+    throw Error("dynamics: evaluate() called with another X or gradient request than prepare()");
+  }
+  prepared_for_ = nullptr;
   double value = start_points(sequences_, X, config_.start_variance, dX);
   Index o = 0;
   for (auto& a : activities_) {
-    gather(a, X, a.Xin, a.Xout);
-    a.gp->set_outputs(a.Xout);
-    if (!dX) {
-      Eigen::VectorXd none;
-      value += a.gp->evaluate(a.Xin, nullptr, none);
-      continue;
-    }
-    a.dXin.setZero(a.Xin.rows(), a.Xin.cols());
-    Eigen::VectorXd full(a.gp->num_params());
-    value += a.gp->evaluate(a.Xin, &a.dXin, full);
+    if (!prepared) compute(a, X, dX != nullptr);
+    value += a.value;
+    if (!dX) continue;
     scatter_pair_gradient(a.pairs, a.dXin, a.gp->output_gradient(), config_.difference, *dX);
-    dparams.segment(o, a.held.num_free()) = a.held.gather(full);
+    dparams.segment(o, a.held.num_free()) = a.held.gather(a.dfull);
     o += a.held.num_free();
   }
   return value;
+}
+
+void GpdmPrior::prepare(const Eigen::MatrixXd& X, bool with_gradient, std::vector<std::function<void()>>& tasks) {
+  for (const auto& a : activities_)
+    if (a.gp->row_shared()) return;  // collective calls (MPI): in evaluate(), on this thread
+  prepared_for_ = &X;
+  prepared_gradient_ = with_gradient;
+  for (auto& a : activities_)
+    tasks.push_back([this, &a, &X, with_gradient] {
+      compute(a, X, with_gradient);
+      a.gp->finish_device_work();  // this thread's queue: the results are used on another thread
+    });
+}
+
+// One activity's GP on its pairs of X, into the activity's own buffers.
+void GpdmPrior::compute(Activity& a, const Eigen::MatrixXd& X, bool with_gradient) {
+  gather(a, X, a.Xin, a.Xout);
+  a.gp->set_outputs(a.Xout);
+  if (!with_gradient) {
+    Eigen::VectorXd none;
+    a.value = a.gp->evaluate(a.Xin, nullptr, none);
+    return;
+  }
+  a.dXin.setZero(a.Xin.rows(), a.Xin.cols());
+  a.dfull.resize(a.gp->num_params());
+  a.value = a.gp->evaluate(a.Xin, &a.dXin, a.dfull);
 }
 
 std::vector<std::string> GpdmPrior::activities() const {

@@ -59,6 +59,10 @@ class GpdmPrior final : public ObjectiveTerm {
   std::vector<std::string> param_names() const override;
   double evaluate(const Eigen::MatrixXd& X, Eigen::MatrixXd* dX,
                   Eigen::Ref<Eigen::VectorXd> dparams) override;
+  // One task per activity: its GP's likelihood and gradients (none when the GPs' rows are
+  // split across processes: their sums are collective calls).
+  void prepare(const Eigen::MatrixXd& X, bool with_gradient, std::vector<std::function<void()>>& tasks) override;
+  void discard_prepared() override { prepared_for_ = nullptr; }
   void save(Archive& archive) const override;
   static std::unique_ptr<GpdmPrior> load(compute::Backend& backend, const Archive& a,
                                          const Eigen::MatrixXd& X);
@@ -91,7 +95,10 @@ class GpdmPrior final : public ObjectiveTerm {
     // hyperparameters without learn_hyperparameters (free inducing inputs always move).
     FixedParameters held;
     Eigen::MatrixXd Xin, Xout, dXin;
+    double value = 0;          // the gp's value and full gradient of the last compute
+    Eigen::VectorXd dfull;
   };
+  void compute(Activity& a, const Eigen::MatrixXd& X, bool with_gradient);  // evaluate()'s costly part
   Activity& find(const std::string& activity);
   const Activity& find(const std::string& activity) const;
   void gather(const Activity& a, const Eigen::MatrixXd& X, Eigen::MatrixXd& Xin, Eigen::MatrixXd& Xout) const;
@@ -99,6 +106,8 @@ class GpdmPrior final : public ObjectiveTerm {
   DynamicsConfig config_;
   std::vector<Sequence> sequences_;
   std::vector<Activity> activities_;
+  const Eigen::MatrixXd* prepared_for_ = nullptr;  // prepare()'s X, until the next evaluate()
+  bool prepared_gradient_ = false;
 };
 
 // Sequences from consecutive blocks: lengths and activity labels in row order.

@@ -1,6 +1,7 @@
 #pragma once
 // A small GP-LVM with a GPDM prior for tests: a loop in D = 4 (two turns over N frames) as
-// two sequences of N/2, a walk and a run, on the CPU backend. Header-only (see backends.h).
+// two sequences of N/2, a walk and a run, on the CPU backend unless another is given.
+// Header-only (see backends.h).
 #include <cmath>
 #include <memory>
 
@@ -11,7 +12,8 @@
 namespace tclvm::test {
 
 inline std::unique_ptr<model::LatentVariableModel> loop_model_with_dynamics(Eigen::Index N, Eigen::Index inducing,
-                                                                            const model::DynamicsConfig& dc) {
+                                                                            const model::DynamicsConfig& dc,
+                                                                            compute::Backend& backend = cpu_backend()) {
   Eigen::MatrixXd Y(N, 4);
   for (Eigen::Index i = 0; i < N; ++i) {
     const double t = 4 * M_PI * static_cast<double>(i) / static_cast<double>(N);
@@ -22,8 +24,8 @@ inline std::unique_ptr<model::LatentVariableModel> loop_model_with_dynamics(Eige
   c.latent_dim = 2;
   c.inducing = inducing;
   c.mapping.beta = 50;
-  auto m = std::make_unique<model::LatentVariableModel>(cpu_backend(), c, Y, model::Normalisation{});
-  m->add_term(std::make_unique<model::GpdmPrior>(cpu_backend(), dc,
+  auto m = std::make_unique<model::LatentVariableModel>(backend, c, Y, model::Normalisation{});
+  m->add_term(std::make_unique<model::GpdmPrior>(backend, dc,
                                                  model::make_sequences({N / 2, N - N / 2}, {"walk", "run"}), m->X()));
   return m;
 }

@@ -34,7 +34,7 @@ std::size_t round_up(std::size_t n, std::size_t m) { return (n + m - 1) / m * m;
 using cl::LocalBytes;
 using cl::set_args;
 
-void check_clblast(BackendCounts& counts, clblast::StatusCode s, const char* routine) {
+void check_clblast(BackendCounters& counts, clblast::StatusCode s, const char* routine) {
   ++counts.launches;
   if (s != clblast::StatusCode::kSuccess)
     throw Error(std::string("compute::") + routine + ": CLBlast failed with status " +
@@ -114,8 +114,7 @@ void OpenClBackend::create_context_and_program() {
   cl_int err = CL_SUCCESS;
   context_ = clCreateContext(nullptr, 1, &device_, nullptr, nullptr, &err);
   cl::check(err, "clCreateContext");
-  queue_ = clCreateCommandQueue(context_, device_, 0, &err);
-  cl::check(err, "clCreateCommandQueue");
+  lane();  // the constructing thread's queue: a device that cannot make one fails here
 
   // One program from every embedded kernels/*.cl file, in file-name order; #line keeps
   // the compiler log's locations in terms of the original files.
@@ -134,18 +133,32 @@ void OpenClBackend::create_context_and_program() {
 OpenClBackend::~OpenClBackend() { release(); }
 
 void OpenClBackend::release() {
-  if (queue_) clFinish(queue_);
-  for (auto& [n, k] : kernels_) clReleaseKernel(k);
-  kernels_.clear();
-  if (scratch_) clReleaseMemObject(scratch_);
-  if (weights_) clReleaseMemObject(weights_);
+  for (auto& [id, l] : lanes_) {
+    if (l->queue) clFinish(l->queue);
+    for (auto& [n, k] : l->kernels) clReleaseKernel(k);
+    if (l->scratch) clReleaseMemObject(l->scratch);
+    if (l->weights) clReleaseMemObject(l->weights);
+    if (l->queue) clReleaseCommandQueue(l->queue);
+  }
+  lanes_.clear();
   if (program_) clReleaseProgram(program_);
-  if (queue_) clReleaseCommandQueue(queue_);
   if (context_) clReleaseContext(context_);
-  scratch_ = weights_ = nullptr;
   program_ = nullptr;
-  queue_ = nullptr;
   context_ = nullptr;
+}
+
+OpenClBackend::Lane& OpenClBackend::lane() {
+  std::lock_guard<std::mutex> lock(lanes_mutex_);
+  std::unique_ptr<Lane>& l = lanes_[std::this_thread::get_id()];
+  if (!l) {
+    auto made = std::make_unique<Lane>();
+    cl_int err = CL_SUCCESS;
+    made->queue = clCreateCommandQueue(context_, device_, 0, &err);
+    if (err != CL_SUCCESS) lanes_.erase(std::this_thread::get_id());
+    cl::check(err, "clCreateCommandQueue");
+    l = std::move(made);
+  }
+  return *l;
 }
 
 std::string OpenClBackend::name() const {
@@ -153,12 +166,13 @@ std::string OpenClBackend::name() const {
 }
 
 cl_kernel OpenClBackend::kernel(const char* n) {
-  auto it = kernels_.find(n);
-  if (it != kernels_.end()) return it->second;
+  Lane& l = lane();
+  auto it = l.kernels.find(n);
+  if (it != l.kernels.end()) return it->second;
   cl_int err = CL_SUCCESS;
   cl_kernel k = clCreateKernel(program_, n, &err);
   cl::check(err, (std::string("clCreateKernel ") + n).c_str());
-  kernels_[n] = k;
+  l.kernels[n] = k;
   return k;
 }
 
@@ -167,7 +181,7 @@ void OpenClBackend::launch(cl_kernel k, std::size_t dims, const std::size_t* glo
   for (std::size_t d = 0; d < dims; ++d)
     if (global[d] == 0) return;  // an empty matrix: nothing to do
   ++counts_.launches;
-  cl::check(clEnqueueNDRangeKernel(queue_, k, static_cast<cl_uint>(dims), nullptr, global, local, 0,
+  cl::check(clEnqueueNDRangeKernel(lane().queue, k, static_cast<cl_uint>(dims), nullptr, global, local, 0,
                                    nullptr, nullptr),
             "clEnqueueNDRangeKernel");
 }
@@ -178,44 +192,50 @@ void OpenClBackend::launch_1d(cl_kernel k, Index items) {
 }
 
 cl_mem OpenClBackend::scratch(std::size_t doubles) {
-  if (doubles > scratch_size_) {
-    if (scratch_) {
-      clFinish(queue_);
-      clReleaseMemObject(scratch_);
-      scratch_ = nullptr;
+  Lane& l = lane();
+  if (doubles > l.scratch_size) {
+    if (l.scratch) {
+      clFinish(l.queue);
+      clReleaseMemObject(l.scratch);
+      l.scratch = nullptr;
+      l.scratch_size = 0;
     }
     cl_int err = CL_SUCCESS;
-    scratch_size_ = std::max<std::size_t>(doubles, 1024);
-    scratch_ = clCreateBuffer(context_, CL_MEM_READ_WRITE, scratch_size_ * sizeof(double), nullptr, &err);
+    const std::size_t size = std::max<std::size_t>(doubles, 1024);
+    l.scratch = clCreateBuffer(context_, CL_MEM_READ_WRITE, size * sizeof(double), nullptr, &err);
     ++counts_.allocations;
     cl::check(err, "clCreateBuffer (scratch)");
+    l.scratch_size = size;
   }
-  return scratch_;
+  return l.scratch;
 }
 
 cl_mem OpenClBackend::weights(const Eigen::VectorXd& w) {
+  Lane& l = lane();
   const std::size_t n = static_cast<std::size_t>(std::max<Index>(1, w.size()));
-  if (n > weights_size_) {  // made once (per larger q), then rewritten: no buffer per call
-    if (weights_) {
-      clFinish(queue_);
-      clReleaseMemObject(weights_);
+  if (n > l.weights_size) {  // made once (per larger q), then rewritten: no buffer per call
+    if (l.weights) {
+      clFinish(l.queue);
+      clReleaseMemObject(l.weights);
+      l.weights = nullptr;
+      l.weights_size = 0;
     }
     cl_int err = CL_SUCCESS;
-    weights_ = clCreateBuffer(context_, CL_MEM_READ_ONLY, n * sizeof(double), nullptr, &err);
+    l.weights = clCreateBuffer(context_, CL_MEM_READ_ONLY, n * sizeof(double), nullptr, &err);
     cl::check(err, "clCreateBuffer (weights)");
     ++counts_.allocations;
-    weights_size_ = n;
+    l.weights_size = n;
   }
   if (w.size() > 0) {
     // Blocking: w is the caller's temporary. The in-order queue runs it after the kernels
     // already queued that read the previous weights.
-    cl::check(clEnqueueWriteBuffer(queue_, weights_, CL_TRUE, 0, w.size() * sizeof(double), w.data(), 0, nullptr,
+    cl::check(clEnqueueWriteBuffer(l.queue, l.weights, CL_TRUE, 0, w.size() * sizeof(double), w.data(), 0, nullptr,
                                    nullptr),
               "clEnqueueWriteBuffer (weights)");
     ++counts_.uploads;
     counts_.bytes_up += static_cast<long>(w.size() * sizeof(double));
   }
-  return weights_;
+  return l.weights;
 }
 
 Index OpenClBackend::compute_units() const {
@@ -232,7 +252,7 @@ cl_mem OpenClBackend::buffer(const DeviceMatrix& m, const char* op, const char* 
   return static_cast<ClStorage*>(m.storage())->mem;
 }
 
-void OpenClBackend::finish() { cl::check(clFinish(queue_), "clFinish"); }
+void OpenClBackend::finish() { cl::check(clFinish(lane().queue), "clFinish"); }
 
 // ---- memory --------------------------------------------------------------------------
 
@@ -248,7 +268,7 @@ DeviceMatrix OpenClBackend::allocate(Index rows, Index cols) {
                 name() + ": " + cl::error_name(err));
   // Zeros rather than stale memory: a NaN left over cannot leak through a beta = 0 product.
   const double zero = 0;
-  cl::check(clEnqueueFillBuffer(queue_, s->mem, &zero, sizeof zero, 0, n * sizeof(double), 0, nullptr, nullptr),
+  cl::check(clEnqueueFillBuffer(lane().queue, s->mem, &zero, sizeof zero, 0, n * sizeof(double), 0, nullptr, nullptr),
             "clEnqueueFillBuffer");
   return DeviceMatrix(this, rows, cols, std::move(s));
 }
@@ -277,12 +297,12 @@ void OpenClBackend::write(const Eigen::Ref<const Eigen::MatrixXd>& host, DeviceM
   ++counts_.uploads;
   counts_.bytes_up += static_cast<long>(m.size() * sizeof(double));
   if (host.outerStride() == host.rows()) {
-    cl::check(clEnqueueWriteBuffer(queue_, b, CL_TRUE, 0, m.size() * sizeof(double), host.data(), 0,
+    cl::check(clEnqueueWriteBuffer(lane().queue, b, CL_TRUE, 0, m.size() * sizeof(double), host.data(), 0,
                                    nullptr, nullptr),
               "clEnqueueWriteBuffer");
   } else {  // a block of a larger matrix: make it contiguous first
     const Eigen::MatrixXd packed = host;
-    cl::check(clEnqueueWriteBuffer(queue_, b, CL_TRUE, 0, m.size() * sizeof(double), packed.data(), 0,
+    cl::check(clEnqueueWriteBuffer(lane().queue, b, CL_TRUE, 0, m.size() * sizeof(double), packed.data(), 0,
                                    nullptr, nullptr),
               "clEnqueueWriteBuffer");
   }
@@ -294,7 +314,7 @@ void OpenClBackend::download(const DeviceMatrix& m, Eigen::MatrixXd& host) {
   if (m.size() == 0) return;
   ++counts_.downloads;
   counts_.bytes_down += static_cast<long>(m.size() * sizeof(double));
-  cl::check(clEnqueueReadBuffer(queue_, b, CL_TRUE, 0, m.size() * sizeof(double), host.data(), 0,
+  cl::check(clEnqueueReadBuffer(lane().queue, b, CL_TRUE, 0, m.size() * sizeof(double), host.data(), 0,
                                 nullptr, nullptr),
             "clEnqueueReadBuffer");
 }
@@ -303,14 +323,14 @@ void OpenClBackend::copy(const DeviceMatrix& src, DeviceMatrix& dst) {
   cl_mem s = buffer(src, "copy", "src"), d = buffer(dst, "copy", "dst");
   require_same_shape("copy", "src", src, "dst", dst);
   if (src.size() == 0 || s == d) return;
-  cl::check(clEnqueueCopyBuffer(queue_, s, d, 0, 0, src.size() * sizeof(double), 0, nullptr, nullptr),
+  cl::check(clEnqueueCopyBuffer(lane().queue, s, d, 0, 0, src.size() * sizeof(double), 0, nullptr, nullptr),
             "clEnqueueCopyBuffer");
 }
 
 void OpenClBackend::fill(double value, DeviceMatrix& m) {
   cl_mem b = buffer(m, "fill", "m");
   if (m.size() == 0) return;
-  cl::check(clEnqueueFillBuffer(queue_, b, &value, sizeof value, 0, m.size() * sizeof(double), 0, nullptr,
+  cl::check(clEnqueueFillBuffer(lane().queue, b, &value, sizeof value, 0, m.size() * sizeof(double), 0, nullptr,
                                 nullptr),
             "clEnqueueFillBuffer");
 }
@@ -346,30 +366,30 @@ void OpenClBackend::gemm(Transpose ta, Transpose tb, double alpha, const DeviceM
     } release{stack};
     check_clblast(counts_, clblast::GemmStridedBatched<double>(clblast::Layout::kColMajor, to_clblast(ta), to_clblast(tb), m,
                                                       n, kp, alpha, a, 0, A.rows(), a_stride, b, 0, B.rows(),
-                                                      b_stride, 0.0, stack, 0, m, m * n, slices, &queue_, nullptr),
+                                                      b_stride, 0.0, stack, 0, m, m * n, slices, &lane().queue, nullptr),
                   "gemm (sliced)");
     // C = beta C + [slice_0 ... slice_{S-1}] 1, the stack seen as an (m n) x S matrix.
     // CLBlast's gemv reads y even when beta = 0 (NaN * 0 = NaN): clear it first.
     if (beta == 0) fill(0, C);
     cl_mem ones = scratch(slices);
     const double one = 1;
-    cl::check(clEnqueueFillBuffer(queue_, ones, &one, sizeof one, 0, slices * sizeof(double), 0, nullptr, nullptr),
+    cl::check(clEnqueueFillBuffer(lane().queue, ones, &one, sizeof one, 0, slices * sizeof(double), 0, nullptr, nullptr),
               "clEnqueueFillBuffer");
     check_clblast(counts_, clblast::Gemv<double>(clblast::Layout::kColMajor, clblast::Transpose::kNo, m * n, slices, 1.0,
-                                        stack, 0, m * n, ones, 0, 1, beta, c, 0, 1, &queue_, nullptr),
+                                        stack, 0, m * n, ones, 0, 1, beta, c, 0, 1, &lane().queue, nullptr),
                   "gemm (slice sum)");
     if (rest > 0) {  // the last k - slices kp terms
       const std::size_t a_off = slices * a_stride, b_off = slices * b_stride;
       check_clblast(counts_, clblast::Gemm<double>(clblast::Layout::kColMajor, to_clblast(ta), to_clblast(tb), m, n, rest,
                                           alpha, a, a_off, A.rows(), b, b_off, B.rows(), 1.0, c, 0, C.rows(),
-                                          &queue_, nullptr),
+                                          &lane().queue, nullptr),
                     "gemm (slice rest)");
     }
-    clFinish(queue_);  // the stack is released on return
+    clFinish(lane().queue);  // the stack is released on return
     return;
   }
   check_clblast(counts_, clblast::Gemm<double>(clblast::Layout::kColMajor, to_clblast(ta), to_clblast(tb), m, n, k,
-                                      alpha, a, 0, A.rows(), b, 0, B.rows(), beta, c, 0, C.rows(), &queue_,
+                                      alpha, a, 0, A.rows(), b, 0, B.rows(), beta, c, 0, C.rows(), &lane().queue,
                                       nullptr),
                 "gemm");
 }
@@ -385,7 +405,7 @@ void OpenClBackend::syrk(Transpose t, double alpha, const DeviceMatrix& A, doubl
     return;
   }
   check_clblast(counts_, clblast::Syrk<double>(clblast::Layout::kColMajor, clblast::Triangle::kLower, to_clblast(t), n,
-                                      k, alpha, a, 0, A.rows(), beta, c, 0, n, &queue_, nullptr),
+                                      k, alpha, a, 0, A.rows(), beta, c, 0, n, &lane().queue, nullptr),
                 "syrk");
   // CLBlast writes the lower triangle only; the interface promises both.
   cl_kernel kr = kernel("tclvm_mirror_lower");
@@ -406,7 +426,7 @@ void OpenClBackend::gemv(Transpose t, double alpha, const DeviceMatrix& A, const
   }
   if (beta == 0) fill(0, y);  // CLBlast's gemv reads y even when beta = 0 (NaN * 0 = NaN)
   check_clblast(counts_, clblast::Gemv<double>(clblast::Layout::kColMajor, to_clblast(t), A.rows(), A.cols(), alpha, a,
-                                      0, A.rows(), xb, 0, 1, beta, yb, 0, 1, &queue_, nullptr),
+                                      0, A.rows(), xb, 0, 1, beta, yb, 0, 1, &lane().queue, nullptr),
                 "gemv");
 }
 
@@ -419,7 +439,7 @@ void OpenClBackend::trsm_lower(Transpose t, const DeviceMatrix& L, DeviceMatrix&
   if (B.size() == 0) return;
   check_clblast(counts_, clblast::Trsm<double>(clblast::Layout::kColMajor, clblast::Side::kLeft, clblast::Triangle::kLower,
                                       to_clblast(t), clblast::Diagonal::kNonUnit, B.rows(), B.cols(), 1.0, l, 0,
-                                      L.rows(), b, 0, B.rows(), &queue_, nullptr),
+                                      L.rows(), b, 0, B.rows(), &lane().queue, nullptr),
                 "trsm_lower");
 }
 
@@ -489,7 +509,7 @@ double OpenClBackend::reduce(long count, long stride, int mode, cl_mem A, cl_mem
   std::vector<double> host(groups);
   ++counts_.downloads;
   counts_.bytes_down += static_cast<long>(groups * sizeof(double));
-  cl::check(clEnqueueReadBuffer(queue_, partial, CL_TRUE, 0, groups * sizeof(double), host.data(), 0,
+  cl::check(clEnqueueReadBuffer(lane().queue, partial, CL_TRUE, 0, groups * sizeof(double), host.data(), 0,
                                 nullptr, nullptr),
             "clEnqueueReadBuffer (partial sums)");
   double s = 0;
@@ -602,7 +622,7 @@ void OpenClBackend::sqexp_contract(const DeviceMatrix& X, const DeviceMatrix& Z,
       host.resize((dc + 1) * block);
       ++counts_.downloads;
       counts_.bytes_down += static_cast<long>(host.size() * sizeof(double));
-      cl::check(clEnqueueReadBuffer(queue_, partial, CL_TRUE, dc * block * sizeof(double),
+      cl::check(clEnqueueReadBuffer(lane().queue, partial, CL_TRUE, dc * block * sizeof(double),
                                     host.size() * sizeof(double), host.data(), 0, nullptr, nullptr),
                 "clEnqueueReadBuffer (partial sums)");
       for (int c = 0; c < dc && dw; ++c) {

@@ -3,8 +3,17 @@
 // Dense linear algebra goes to CLBlast; element-wise ops, reductions and the fused
 // squared-exponential kernels are tclvm's own (kernels/*.cl, built as ONE program per
 // context, since PoCL compiles take seconds). The launches are in opencl_backend.cpp.
+//
+// Threads: each thread that calls the backend gets its own lane — command queue, kernel
+// objects (whose arguments are per object), scratch and weights buffers — so that the
+// objective's terms can run at once (util/concurrent_tasks.h) on distinct matrices. Work a
+// thread queued is ordered only within its lane: a matrix handed to another thread must be
+// finished first (finish(), on the thread that queued the work).
 #include <map>
+#include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 
 #include "compute/backend.h"
 #include "compute/opencl/cl_util.h"
@@ -72,7 +81,7 @@ class OpenClBackend final : public Backend {
 
   cl_context context() const { return context_; }
   cl_device_id device() const { return device_; }
-  cl_command_queue queue() const { return queue_; }
+  cl_command_queue queue() { return lane().queue; }  // the calling thread's
   // The device buffer of a matrix of this backend.
   cl_mem buffer(const DeviceMatrix& m, const char* op, const char* arg) const;
   // Seconds the program build took (PoCL: seconds cold, fast from its kernel cache).
@@ -99,16 +108,25 @@ class OpenClBackend final : public Backend {
   void cross_block(const char* op, const char* kernel_name, std::size_t rows_per_item, const DeviceMatrix& X,
                    const DeviceMatrix& Z, const Eigen::VectorXd& w, double variance, DeviceMatrix& K, Extra... extra);
 
+  // What one thread's calls use (above); made on the thread's first call, kept until the
+  // backend goes (the threads that call it are few: the constructing one and the process's
+  // task workers).
+  struct Lane {
+    cl_command_queue queue = nullptr;
+    std::map<std::string, cl_kernel> kernels;
+    cl_mem scratch = nullptr;
+    std::size_t scratch_size = 0;
+    cl_mem weights = nullptr;
+    std::size_t weights_size = 0;
+  };
+  Lane& lane();  // the calling thread's
+
   int platform_index_ = -1, device_index_ = -1;
   cl_context context_ = nullptr;
   cl_device_id device_ = nullptr;
-  cl_command_queue queue_ = nullptr;
   cl_program program_ = nullptr;
-  std::map<std::string, cl_kernel> kernels_;
-  cl_mem scratch_ = nullptr;
-  std::size_t scratch_size_ = 0;
-  cl_mem weights_ = nullptr;
-  std::size_t weights_size_ = 0;
+  std::mutex lanes_mutex_;
+  std::map<std::thread::id, std::unique_ptr<Lane>> lanes_;
   FitcTuning fitc_tuning_;
   std::string description_;
   double build_seconds_ = 0;
