@@ -46,6 +46,7 @@ LatentVariableModel::LatentVariableModel(compute::Backend& backend, const ModelC
                                          Eigen::MatrixXd Y, Normalisation normalisation)
     : backend_(backend), config_(config), Y_(std::move(Y)), norm_(std::move(normalisation)) {
   const Index N = Y_.rows(), q = config.latent_dim;
+  concurrent_tasks();  // a bad $TCLVM_THREADS is refused here, before any work, not mid-training
   if (q < 1) throw Error("model: latent dimension " + std::to_string(q) + " must be >= 1");
   if (norm_.bias.size() == 0) norm_.bias = Eigen::VectorXd::Zero(Y_.cols());
   if (norm_.scale.size() == 0) norm_.scale = Eigen::VectorXd::Ones(Y_.cols());

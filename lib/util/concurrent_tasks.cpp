@@ -114,7 +114,7 @@ bool set_concurrent_tasks(bool on) {
 }
 
 std::vector<std::exception_ptr> run_concurrently(const std::vector<std::function<void()>>& tasks) {
-  if (tasks.size() < 2 || !concurrent_tasks()) return run_in_order(tasks);
+  if (!concurrent_tasks() || tasks.size() < 2) return run_in_order(tasks);  // reads a bad $TCLVM_THREADS either way
   Pool& p = pool();
   std::unique_lock<std::mutex> busy(p.busy, std::try_to_lock);
   if (!busy.owns_lock()) return run_in_order(tasks);
