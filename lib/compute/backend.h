@@ -6,6 +6,11 @@
 // Conventions: every matrix is dense, column-major, double. Vectors are n x 1 matrices.
 // Shapes are checked on every call; a mismatch throws tclvm::Error naming the operation,
 // the argument and both shapes.
+//
+// Threads: a backend may be called from several threads at once, each on its own matrices
+// (the objective's terms at once, model/objective_term.h). The CPU backend keeps no state
+// between calls; OpenClBackend gives each thread its own queue (opencl_backend.h), so a
+// thread finishes its work (finish()) before another thread reads what it wrote.
 #include <Eigen/Dense>
 #include <atomic>
 #include <memory>
