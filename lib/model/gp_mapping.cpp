@@ -169,26 +169,20 @@ void GpMapping::upload(const Eigen::MatrixXd& X) {
 }
 
 double GpMapping::evaluate(const Eigen::MatrixXd& X, Eigen::MatrixXd* dX, Eigen::Ref<Eigen::VectorXd> dparams) {
-  if (!prepared_) {
-    compute(X, dX != nullptr);
-  } else if (prepared_->with_gradient != (dX != nullptr) || prepared_->X != &X) {
-    prepared_.reset();
-    throw Error("GpMapping::evaluate: called with another X or gradient request than prepare()");
-  }
-  prepared_.reset();
+  if (!prepared_.take(X, dX != nullptr, "GpMapping")) compute(X, dX != nullptr);
   return accumulate(dX, dparams);
 }
 
 void GpMapping::prepare(const Eigen::MatrixXd& X, bool with_gradient, std::vector<std::function<void()>>& tasks) {
   if (row_shared_) return;  // the shares' sums are collective calls: in evaluate(), in term order
-  prepared_ = Prepared{&X, with_gradient};
+  prepared_.promise(X, with_gradient);
   tasks.push_back([this, &X, with_gradient] {
     compute(X, with_gradient);
     finish_device_work();  // this thread's queue: the results are used on another thread
   });
 }
 
-void GpMapping::discard_prepared() { prepared_.reset(); }
+void GpMapping::discard_prepared() { prepared_.drop(); }
 
 // The likelihood and its gradients into this mapping's own buffers (value_, dXh_, dZh_, g_,
 // dYh_): nothing here touches the caller's dX, so that terms can run at once.

@@ -18,7 +18,6 @@
 // zero and a's gradient has no mean component. (GPmat's learnScales leaves that factor free
 // and adds -sum_j log scale_j once, not N times.)
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -119,11 +118,7 @@ class GpMapping final : public ObjectiveTerm {
   Eigen::RowVectorXd applied_scales_;  // the s the likelihood's outputs were last scaled by
   bool adds_hyperprior_ = true;  // false on all but one share of split rows
   bool row_shared_ = false;
-  struct Prepared {
-    const Eigen::MatrixXd* X;
-    bool with_gradient;
-  };
-  std::optional<Prepared> prepared_;  // prepare()'s promise, kept by the next evaluate()
+  PreparedEvaluation prepared_;  // prepare()'s promise, kept by the next evaluate()
   double value_ = 0;                  // compute()'s results
   likelihood::LikelihoodGradient g_;
   compute::DeviceMatrix Xd_, Zd_, dXd_, dZd_;

@@ -51,6 +51,32 @@ class ObjectiveTerm {
   virtual void save(Archive& archive) const = 0;
 };
 
+// What a term's prepare() promised: the X (by address) and the gradient request its next
+// evaluate() must come with. One place for the check both kinds of prepared terms make.
+class PreparedEvaluation {
+ public:
+  void promise(const Eigen::MatrixXd& X, bool with_gradient) {
+    X_ = &X;
+    with_gradient_ = with_gradient;
+  }
+  void drop() { X_ = nullptr; }
+  // Called first in evaluate(): true if prepare() ran for this very call, so its tasks'
+  // results are there to be taken; false if nothing was prepared (evaluate() computes). The
+  // promise is used up either way; a call other than the one promised throws.
+  bool take(const Eigen::MatrixXd& X, bool with_gradient, const std::string& term) {
+    const Eigen::MatrixXd* promised = X_;
+    X_ = nullptr;
+    if (!promised) return false;
+    if (promised != &X || with_gradient_ != with_gradient)
+      throw Error(term + ": evaluate() called with another X or gradient request than prepare()");
+    return true;
+  }
+
+ private:
+  const Eigen::MatrixXd* X_ = nullptr;
+  bool with_gradient_ = false;
+};
+
 // A term without parameters of its own (the Gaussian prior on X, the LLE prior): it says
 // so here once; set_params accepts the empty vector only.
 class ParameterFreeTerm : public ObjectiveTerm {

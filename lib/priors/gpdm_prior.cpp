@@ -171,12 +171,7 @@ std::vector<std::string> GpdmPrior::param_names() const {
 
 double GpdmPrior::evaluate(const Eigen::MatrixXd& X, Eigen::MatrixXd* dX,
                            Eigen::Ref<Eigen::VectorXd> dparams) {
-  const bool prepared = prepared_for_ != nullptr;
-  if (prepared && (prepared_for_ != &X || prepared_gradient_ != (dX != nullptr))) {
-    prepared_for_ = nullptr;
-    throw Error("dynamics: evaluate() called with another X or gradient request than prepare()");
-  }
-  prepared_for_ = nullptr;
+  const bool prepared = prepared_.take(X, dX != nullptr, "dynamics");
   double value = start_points(sequences_, X, config_.start_variance, dX);
   Index o = 0;
   for (auto& a : activities_) {
@@ -193,8 +188,7 @@ double GpdmPrior::evaluate(const Eigen::MatrixXd& X, Eigen::MatrixXd* dX,
 void GpdmPrior::prepare(const Eigen::MatrixXd& X, bool with_gradient, std::vector<std::function<void()>>& tasks) {
   for (const auto& a : activities_)
     if (a.gp->row_shared()) return;  // collective calls (MPI): in evaluate(), on this thread
-  prepared_for_ = &X;
-  prepared_gradient_ = with_gradient;
+  prepared_.promise(X, with_gradient);
   for (auto& a : activities_)
     tasks.push_back([this, &a, &X, with_gradient] {
       compute(a, X, with_gradient);

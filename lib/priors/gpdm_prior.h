@@ -62,7 +62,7 @@ class GpdmPrior final : public ObjectiveTerm {
   // One task per activity: its GP's likelihood and gradients (none when the GPs' rows are
   // split across processes: their sums are collective calls).
   void prepare(const Eigen::MatrixXd& X, bool with_gradient, std::vector<std::function<void()>>& tasks) override;
-  void discard_prepared() override { prepared_for_ = nullptr; }
+  void discard_prepared() override { prepared_.drop(); }
   void save(Archive& archive) const override;
   static std::unique_ptr<GpdmPrior> load(compute::Backend& backend, const Archive& a,
                                          const Eigen::MatrixXd& X);
@@ -106,8 +106,7 @@ class GpdmPrior final : public ObjectiveTerm {
   DynamicsConfig config_;
   std::vector<Sequence> sequences_;
   std::vector<Activity> activities_;
-  const Eigen::MatrixXd* prepared_for_ = nullptr;  // prepare()'s X, until the next evaluate()
-  bool prepared_gradient_ = false;
+  PreparedEvaluation prepared_;  // prepare()'s promise, kept by the next evaluate()
 };
 
 // Sequences from consecutive blocks: lengths and activity labels in row order.

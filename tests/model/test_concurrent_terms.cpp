@@ -6,23 +6,19 @@
 #include <random>
 
 #include "model/latent_variable_model.h"
+#include "priors/gpdm_prior.h"
 #include "support/backends.h"
+#include "support/concurrency_setting.h"
 #include "support/dynamics_model.h"
 #include "util/concurrent_tasks.h"
 #include "util/error.h"
 
 using namespace tclvm;
+using tclvm::test::ConcurrencySetting;
 using namespace tclvm::model;
 using Catch::Matchers::Contains;
 
 namespace {
-
-// Restores the process's setting when a test ends, passed or not.
-struct ConcurrencySetting {
-  bool before;
-  explicit ConcurrencySetting(bool on) : before(set_concurrent_tasks(on)) {}
-  ~ConcurrencySetting() { set_concurrent_tasks(before); }
-};
 
 struct Evaluation {
   double value, value_only;
@@ -127,4 +123,29 @@ TEST_CASE("a failing term's error is the first in term order, and the next evalu
   double sum = 0;
   for (const auto& [name, value] : m->term_values()) sum += value;
   CHECK(sum == Approx(one.value_only).epsilon(1e-12));
+}
+
+TEST_CASE("a prepared term refuses another X or gradient request, then evaluates afresh", "[model][threads]") {
+  DynamicsConfig dc;
+  dc.inducing = 5;
+  auto m = test::loop_model_with_dynamics(30, 6, dc);
+  GpMapping& mapping = m->mapping();
+  auto* dynamics = m->find_term<GpdmPrior>();
+  REQUIRE(dynamics);
+  const Eigen::MatrixXd X = m->X(), other = m->X();
+  for (ObjectiveTerm* term : {static_cast<ObjectiveTerm*>(&mapping), static_cast<ObjectiveTerm*>(dynamics)}) {
+    CAPTURE(term->name());
+    Eigen::VectorXd dparams(term->num_params());
+    Eigen::MatrixXd dX = Eigen::MatrixXd::Zero(X.rows(), X.cols());
+    const double alone = term->evaluate(X, &dX, dparams);
+    std::vector<std::function<void()>> tasks;
+    // Prepared for X with a gradient: another matrix, or no gradient, is refused ...
+    term->prepare(X, true, tasks);
+    CHECK_THROWS_WITH(term->evaluate(other, &dX, dparams), Contains("another X or gradient request"));
+    term->prepare(X, true, tasks);
+    CHECK_THROWS_WITH(term->evaluate(X, nullptr, dparams), Contains("another X or gradient request"));
+    // ... and the refusal used the promise up: the next evaluate() computes for itself.
+    dX.setZero();
+    CHECK(term->evaluate(X, &dX, dparams) == alone);
+  }
 }

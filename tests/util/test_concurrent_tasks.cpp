@@ -10,17 +10,13 @@
 #include <stdexcept>
 #include <thread>
 
+#include "support/concurrency_setting.h"
 #include "util/concurrent_tasks.h"
 
 using namespace tclvm;
+using tclvm::test::ConcurrencySetting;
 
 namespace {
-struct ConcurrencySetting {
-  bool before;
-  explicit ConcurrencySetting(bool on) : before(set_concurrent_tasks(on)) {}
-  ~ConcurrencySetting() { set_concurrent_tasks(before); }
-};
-
 // Three tasks that record the thread each ran on.
 std::vector<std::thread::id> threads_of_three_tasks() {
   std::vector<std::thread::id> ids(3);
