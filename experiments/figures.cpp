@@ -146,7 +146,7 @@ int figure1(compute::Backend& backend, const Options& o) {
   // (a) and (b) as the paper; "ref": the Fig. 3 hybrid model on the same data, for contrast.
   const std::vector<std::pair<std::string, std::string>> panels = {{"a", "gpdm"}, {"b", "bc-rbf"}, {"ref", "hybrid"}};
   for (const auto& [panel, kind] : panels) {
-    Trained t = train(backend, kind, set, o);
+    Trained t = train(backend, kind, set, d, o);
     write_latent(std::filesystem::path(o.out) / ("fig1" + panel + "_" + kind + ".csv"), *t.model, set);
     print_latent_measures(kind, t.model->X(), set);
     simulate(*t.model, set, d, profiles, o, "fig1" + panel + "_sim", "walk", start_points(t.model->X(), set).near, false);
@@ -162,7 +162,7 @@ int figure2(compute::Backend& backend, const Options& o) {
       {"d", "bc-rbf"}, {"e", "bc-topology"}, {"f", "bc-topology-transitions"}};
   std::vector<std::pair<std::string, Eigen::MatrixXd>> latents;
   for (const auto& [panel, kind] : panels) {
-    Trained t = train(backend, kind, set, o);
+    Trained t = train(backend, kind, set, d, o);
     write_latent(std::filesystem::path(o.out) / ("fig2" + panel + "_" + kind + ".csv"), *t.model, set);
     t.model->save((std::filesystem::path(o.out) / ("fig2" + panel + "_" + kind + ".tclvm")).string());
     latents.emplace_back(kind, t.model->X());
@@ -191,7 +191,7 @@ int figure3(compute::Backend& backend, const Options& o) {
                   " dimensions (train it on the same --data, --cycles, --subjects and --style)");
     std::printf("  hybrid                   loaded from %s\n", o.model.c_str());
   } else {
-    loaded = train(backend, "hybrid", set, o).model;
+    loaded = train(backend, "hybrid", set, d, o).model;
   }
   model::LatentVariableModel& m = *loaded;
   print_latent_measures("hybrid", m.X(), set);
@@ -259,6 +259,10 @@ int main(int argc, char** argv) {
        "Figs. 1 and 3: the hybrid's style features, pose or gait-style (cadence and phase), one latent "
        "dimension each: a comma-separated list puts the second on a fourth dimension (default: pose for one "
        "subject, gait-style,pose for several)")
+      ("pose-frame", po::value(&o.pose_frame),
+       "the poses the models learn: world (the protocol's vector as captured) or heading (the root's step and "
+       "turn in the body's heading frame, so trials going different ways share their steps; default: world for "
+       "one subject, heading for several)")
       ("device", po::value(&o.device), compute::kDeviceFlagHelp);
   try {
     po::variables_map vm;
@@ -277,6 +281,7 @@ int main(int argc, char** argv) {
     if (o.subjects < 1 || o.subjects > 20) throw Error("--subjects " + std::to_string(o.subjects) + " (accepted: 1-20)");
     if (o.subjects > 1 && o.figure == 2) throw Error("--subjects is for --figure 1 and 3 (Fig. 2 is one subject's 4 trials)");
     if (!o.style.empty()) parse_style(o.style);
+    if (!o.pose_frame.empty()) model::parse_pose_frame(o.pose_frame, "--pose-frame");
     std::filesystem::create_directories(o.out);
     auto backend = compute::make_backend(o.device);
     return o.figure == 1 ? figure1(*backend, o) : o.figure == 2 ? figure2(*backend, o) : figure3(*backend, o);

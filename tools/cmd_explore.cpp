@@ -157,6 +157,7 @@ int run_explore(const Args& args) {
   if (m->Y().cols() != mocap::kPose59Dim)
     throw Error(model_path + ": the model's data has " + std::to_string(m->Y().cols()) +
                 " columns; the explorer draws the 59-dim pose vector");
+  model::require_world_pose_frame(*m, model_path, "the explorer");
   const mocap::Skeleton skeleton = asf.empty() ? synth::cmu_topology_skeleton() : mocap::read_asf(asf);
   mocap::check_pose59_layout(skeleton);
 

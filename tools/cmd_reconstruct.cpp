@@ -134,6 +134,7 @@ int run_reconstruct(const Args& args) {
   if (model->Y().cols() != mocap::kPose59Dim)
     throw Error(model_path + ": the model was trained on " + std::to_string(model->Y().cols()) +
                 "-dim data, not the 59-dim pose vector of an ASF/AMC trial");
+  model::require_world_pose_frame(*model, model_path, "reconstruct");
   if (!model->find_term<model::GpdmPrior>())
     throw Error(model_path + ": the model has no dynamics; the authors' procedure needs them (train with --dynamics)");
 

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "mocap/pose59_heading.h"
 #include "data/generated.h"
 #include "data/latent_measures.h"
 #include "data/normalisation.h"
@@ -20,6 +21,9 @@ namespace tclvm::figures {
 using Eigen::Index;
 
 namespace {
+// The style priors' neighbours with several subjects (one subject: the paper_figure's 16).
+constexpr int kSeveralSubjectsNeighbours = 20;
+
 // Generated subjects first .. first + count - 1 (0-based; 0 has the reference body) with
 // `per_activity` walks and runs each, appended to d (whose skeleton stays, if it has one).
 void add_generated_subjects(data::Dataset& d, int first, int count, int per_activity, std::string& source) {
@@ -129,8 +133,16 @@ std::vector<model::Features> style_features(const Options& o) {
 
 Index hybrid_latent_dim(const Options& o) { return 2 + static_cast<Index>(style_features(o).size()); }
 
-Trained train(compute::Backend& backend, const std::string& kind, const data::GaitCycleSet& set, const Options& o) {
-  const auto norm = data::Normalisation::fit(set.Y);
+model::PoseFrame pose_frame_of(const Options& o) {
+  if (!o.pose_frame.empty()) return model::parse_pose_frame(o.pose_frame, "--pose-frame");
+  return o.subjects > 1 ? model::PoseFrame::Heading : model::PoseFrame::World;
+}
+
+Trained train(compute::Backend& backend, const std::string& kind, const data::GaitCycleSet& set,
+              const data::Dataset& d, const Options& o) {
+  const model::PoseFrame frame = pose_frame_of(o);
+  const Eigen::MatrixXd Y = frame == model::PoseFrame::Heading ? data::heading_frame_rows(set, d) : set.Y;
+  const auto norm = data::Normalisation::fit(Y);
   std::vector<Index> lengths(set.lengths.begin(), set.lengths.end());
   const auto seqs = model::make_sequences(lengths, set.activities);
   model::ModelSpec spec = model::ModelSpec::paper_figure(kind);
@@ -145,10 +157,24 @@ Trained train(compute::Backend& backend, const std::string& kind, const data::Ga
     for (std::size_t k = 1; k < styles.size(); ++k)
       std::printf("  and a style prior on %s on latent dimension %zu\n",
                   styles[k] == model::Features::Pose ? "the poses" : "the gait style", 3 + k);
+    if (o.subjects > 1) {
+      // Several people: the mapping learns a scale per pose column (with one noise level for
+      // all 59 it explained the legs' differences between people as noise: three generated
+      // subjects' walks came back at a knee range of 41-48 deg at their own latent points,
+      // against 50-61 in the data; 47-56 with the scales), and 20 neighbours reach like
+      // frames of other trials, which the style dimensions then hold apart (with 16 Fig. 5's
+      // speed varied 5 %; with 24 the paths were rougher, 0.99 against 0.49).
+      spec.model.mapping.learn_scales = true;
+      spec.locally_linear.neighbours = kSeveralSubjectsNeighbours;
+      std::printf("  several subjects: a learned scale per pose column, %d neighbours in the style priors\n",
+                  spec.locally_linear.neighbours);
+    }
   }
+  if (frame == model::PoseFrame::Heading && kind == "hybrid")
+    std::printf("  poses in the heading frame (the root's step and turn relative to the body)\n");
   Trained t;
-  t.model = model::build_model(backend, spec, norm.apply(set.Y),
-                               model::Normalisation{norm.bias.transpose(), norm.scale.transpose()}, seqs,
+  t.model = model::build_model(backend, spec, norm.apply(Y),
+                               model::Normalisation{norm.bias.transpose(), norm.scale.transpose(), frame}, seqs,
                                knowledge(set));
   optimise::TrainOptions to;
   to.lbfgs.max_iterations = o.iterations;
@@ -276,6 +302,7 @@ void print_reconstructed_gait(model::LatentVariableModel& m, const data::GaitCyc
   Eigen::MatrixXd mean;
   Eigen::VectorXd var;
   m.predict(m.X(), mean, var);
+  const bool heading = m.normalisation().pose_frame == model::PoseFrame::Heading;
   const long window = data::GaitMeasureOptions{}.window;
   for (const std::string a : {"walk", "run"}) {
     struct Range {
@@ -286,7 +313,9 @@ void print_reconstructed_gait(model::LatentVariableModel& m, const data::GaitCyc
     for (std::size_t t = 0; t < set.names.size(); start += set.lengths[t], ++t) {
       if (set.activities[t] != a || set.lengths[t] < window) continue;
       const data::GaitWindow y = data::gait_windows(set.Y.middleRows(start, window), *d.skeleton)[0];
-      const data::GaitWindow f = data::gait_windows(mean.middleRows(start, window), *d.skeleton)[0];
+      const Eigen::MatrixXd rows = mean.middleRows(start, window);
+      const data::GaitWindow f =
+          data::gait_windows(heading ? mocap::pose59_from_heading_frame(rows, 0) : rows, *d.skeleton)[0];
       data_speed.add(y.speed_kmh), data_knee.add(y.knee_range_deg);
       model_speed.add(f.speed_kmh), model_knee.add(f.knee_range_deg);
       ++trials;

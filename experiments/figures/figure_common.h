@@ -30,7 +30,14 @@ struct Options {
   int subjects = 1;  // Figs. 1 and 3: people in the training set (load_data)
   std::string style;  // the hybrid's style features, comma-separated ("pose", "gait-style,pose";
                       // "": style_features' default)
+  std::string pose_frame;  // "world", "heading" or "" (pose_frame_of's default)
 };
+
+// --pose-frame, else world for one subject and heading for several: their trials go
+// different ways (generated subjects: -73 to +71 degrees), and in the protocol's world-frame
+// vector a mapping that puts two trials' like frames at one latent point predicts the mean
+// of their steps, shorter than either (README: walks reconstructed at 0.7 of their speed).
+model::PoseFrame pose_frame_of(const Options& o);
 
 // The features of the hybrid model's style priors, one latent dimension each: dimension 1
 // takes the first, dimensions 4, 5, ... the others (2 and 3 are the phase's). --style, else
@@ -67,7 +74,9 @@ struct Trained {
 };
 
 // Trains ModelSpec::paper_figure(kind) on the cut cycles, printing one progress line.
-Trained train(compute::Backend& backend, const std::string& kind, const data::GaitCycleSet& set, const Options& o);
+// Trains on set's rows in pose_frame_of(o) (from d's trials, the set's source, for the heading frame).
+Trained train(compute::Backend& backend, const std::string& kind, const data::GaitCycleSet& set,
+              const data::Dataset& d, const Options& o);
 
 void write_latent(const std::filesystem::path& path, const model::LatentVariableModel& m,
                   const data::GaitCycleSet& set);

@@ -16,6 +16,7 @@ struct GaitCycleSet {
   Eigen::MatrixXd Y;                       // kept rows of every trial, stacked (original units)
   std::vector<std::string> names, activities;
   std::vector<long> lengths;               // rows per trial, in order
+  std::vector<long> first_rows;            // per trial: its first kept row (of the trial's own Y)
   Eigen::VectorXd phase;                   // per row, radians
   // Per row: its trial's gait cycles per frame over the kept rows (the phase's mean advance
   // over 2 pi), the cadence that tells walks from runs across people.
@@ -29,5 +30,11 @@ struct GaitCycleSet {
 // cycles <= 0 keeps every row of each trial. The skeleton is needed for captured trials
 // (contacts are detected from their channels; generated trials carry ground truth).
 GaitCycleSet gait_cycles(const Dataset& dataset, int cycles);
+
+// The kept rows of `set` (made by gait_cycles from `dataset`) in the heading frame
+// (mocap/pose59_heading.h), trial by trial: a trial's heading before its first kept row
+// comes from its channels (Trial::motion) and the rows before it. tclvm::Error when the
+// two do not match or a trial has no channels.
+Eigen::MatrixXd heading_frame_rows(const GaitCycleSet& set, const Dataset& dataset);
 
 }  // namespace tclvm::data

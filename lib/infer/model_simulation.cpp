@@ -5,6 +5,7 @@
 #include <random>
 
 #include "infer/model_posterior.h"
+#include "mocap/pose59_heading.h"
 #include "util/error.h"
 #include "util/lists.h"
 
@@ -96,6 +97,10 @@ ModelSimulation simulate_model(model::LatentVariableModel& model, const ModelSim
     sim.X = simulate_latent(acts, x0, sim.weights, so);
   }
   model.predict(sim.X, sim.poses, sim.variance);
+  // A sequence, so a heading-frame model's steps turn back into the protocol's vector here
+  // (its heading starts at 0, as a simulation's root does).
+  if (model.normalisation().pose_frame == model::PoseFrame::Heading)
+    sim.poses = mocap::pose59_from_heading_frame(sim.poses, 0);
   return sim;
 }
 

@@ -39,7 +39,7 @@ struct ModelSimulation {
   std::vector<std::string> activities;  // the model's, in weight-column order
   Eigen::MatrixXd weights;              // steps x activities
   Eigen::MatrixXd X;                    // (steps + 1) x q
-  Eigen::MatrixXd poses;                // (steps + 1) x D, original units
+  Eigen::MatrixXd poses;                // (steps + 1) x D, original units (a heading-frame model's: pose59)
   Eigen::VectorXd variance;             // the mapping's predictive variance per point
 };
 

@@ -14,6 +14,14 @@
 
 namespace tclvm::model {
 
+std::string to_string(PoseFrame f) { return f == PoseFrame::Heading ? "heading" : "world"; }
+
+PoseFrame parse_pose_frame(const std::string& s, const std::string& what) {
+  if (s == "world") return PoseFrame::World;
+  if (s == "heading") return PoseFrame::Heading;
+  throw Error(what + ": pose frame '" + s + "' (accepted: world, heading)");
+}
+
 Eigen::MatrixXd pca_latent(const Eigen::MatrixXd& Y, Index q) {
   if (q < 1 || q > Y.cols())
     throw Error("PCA initialisation: latent dimension " + std::to_string(q) + " must be in [1, D = " +
@@ -53,6 +61,9 @@ LatentVariableModel::LatentVariableModel(compute::Backend& backend, const ModelC
   if (norm_.bias.size() != Y_.cols() || norm_.scale.size() != Y_.cols())
     throw Error("model: normalisation has " + std::to_string(norm_.bias.size()) + "/" +
                 std::to_string(norm_.scale.size()) + " entries for D = " + std::to_string(Y_.cols()));
+  if (norm_.pose_frame == PoseFrame::Heading && Y_.cols() != 59)
+    throw Error("model: the heading pose frame is the 59-dim pose vector's, the data has " +
+                std::to_string(Y_.cols()) + " columns");
   X_ = config.init == Initialisation::Pca ? pca_latent(Y_, q) : random_latent(N, q, config.seed);
   Eigen::MatrixXd Z;
   std::vector<Index> tied;
@@ -301,6 +312,7 @@ Archive LatentVariableModel::to_archive() const {
   a.put("data.Y", Y_);
   a.put("data.bias", Eigen::MatrixXd(norm_.bias));
   a.put("data.scale", Eigen::MatrixXd(norm_.scale));
+  if (norm_.pose_frame != PoseFrame::World) a.put("data.pose_frame", to_string(norm_.pose_frame));
   a.put("latent.X", X_);
   save_back_constraints(a, back_constraints_);
   std::string names, kinds;
@@ -378,6 +390,8 @@ std::unique_ptr<LatentVariableModel> LatentVariableModel::rebuild(compute::Backe
     throw Error(a.source() + ": terms.names/terms.kinds are inconsistent (the first term must be gp_mapping)");
   c.x_prior_variance = 0;  // rebuilt from the file's terms below
   Normalisation n{a.vector("data.bias"), a.vector("data.scale")};
+  if (a.has("data.pose_frame"))  // files before it hold world-frame rows
+    n.pose_frame = parse_pose_frame(a.string("data.pose_frame"), a.source() + ": record 'data.pose_frame'");
   auto m = std::make_unique<LatentVariableModel>(backend, c, a.matrix("data.Y"), n);
   // The frames are the mapping's own record (loaded below); this says how they were chosen.
   // Files written before the placement was a choice have no record: evenly spaced.
@@ -419,6 +433,12 @@ std::unique_ptr<LatentVariableModel> LatentVariableModel::rebuild(compute::Backe
   // Files written before the own L-BFGS engine have no record (NLopt trained them).
   if (a.has("training.optimiser")) m->training.optimiser = a.string("training.optimiser");
   return m;
+}
+
+void require_world_pose_frame(const LatentVariableModel& m, const std::string& path, const std::string& who) {
+  if (m.normalisation().pose_frame != PoseFrame::World)
+    throw Error(path + ": the model's poses are in the " + to_string(m.normalisation().pose_frame) +
+                " frame (figures --pose-frame); " + who + " reads the pose vector as given: train it with --pose-frame world");
 }
 
 }  // namespace tclvm::model

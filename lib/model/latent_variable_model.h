@@ -19,9 +19,18 @@
 
 namespace tclvm::model {
 
+// What a model's rows are relative to the poses they came from, where a predicted sequence
+// turns back into motion: World, the vectors as given (the missing-data protocol's pose59,
+// or any data); Heading, pose59 in the body's heading frame (mocap/pose59_heading.h), so
+// that trials going different ways share their steps; simulate_model turns those back.
+enum class PoseFrame { World, Heading };
+std::string to_string(PoseFrame f);            // "world", "heading"
+PoseFrame parse_pose_frame(const std::string& s, const std::string& what);  // throws naming `what`
+
 // Y_raw = Y / scale + bias per column (scale = 1 / standard deviation), as lib/data does.
 struct Normalisation {
   Eigen::VectorXd bias, scale;  // D each
+  PoseFrame pose_frame = PoseFrame::World;  // Heading needs D = 59
 };
 
 struct ModelConfig {
@@ -153,5 +162,10 @@ class LatentVariableModel {
   Index latent_params() const { return X_.rows() * static_cast<Index>(free_dims_.size()); }
   static std::unique_ptr<LatentVariableModel> rebuild(compute::Backend& backend, const Archive& a);
 };
+
+// tclvm::Error naming `path` and `who` unless the model's rows are the poses as given
+// (PoseFrame::World): what compares them with a trial's own vectors (reconstruction) or
+// integrates them itself (the explorer's page) reads no heading frame.
+void require_world_pose_frame(const LatentVariableModel& m, const std::string& path, const std::string& who);
 
 }  // namespace tclvm::model

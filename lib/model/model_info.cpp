@@ -77,6 +77,9 @@ std::string describe_model(const Archive& a, const std::string& label) {
     s << "  learned output scales (geometric mean 1): min " << sc[lo] << " (column " << lo << "), median "
       << median << ", max " << sc[hi] << " (column " << hi << ")\n";
   }
+  if (a.has("data.pose_frame") && a.string("data.pose_frame") != "world")
+    s << "  poses in the " << a.string("data.pose_frame")
+      << " frame (mocap/pose59_heading.h): the root's step and turn relative to the body\n";
   std::string terms = a.string("terms.names");
   for (char& c : terms)
     if (c == '\n') c = ',';

@@ -81,6 +81,12 @@ class Checker {
       if (!(scale(j, 0) > 0))
         bad("data.scale", "entry " + std::to_string(j) + " is " + std::to_string(scale(j, 0)) +
                               ", expected > 0 (un-normalising divides by it)");
+    if (a_.has("data.pose_frame")) {
+      const std::string frame = a_.string("data.pose_frame");
+      if (frame != "world" && frame != "heading") bad("data.pose_frame", "is '" + frame + "', expected world or heading");
+      if (frame == "heading" && D != 59)
+        bad("data.pose_frame", "is heading, the 59-dim pose vector's frame, but data.Y has " + std::to_string(D) + " columns");
+    }
     shape("latent.X", finite_matrix("latent.X"), N, q, "N = rows of data.Y, q = model.latent_dim");
     mapping(N, q, D);
     back_constraints(N, q);

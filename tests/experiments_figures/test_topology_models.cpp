@@ -14,6 +14,8 @@
 #include "data/normalisation.h"
 #include "infer/model_simulation.h"
 #include "model/locally_linear_term.h"
+#include "model/model_info.h"
+#include "mocap/pose59_heading.h"
 #include "model/model_builder.h"
 #include "optimise/train.h"
 #include "support/paths.h"
@@ -365,4 +367,45 @@ TEST_CASE("the gait-style hybrid: cadence per trial, style starting walks apart 
   bad_rate.cycle_rate[3] = std::nan("");
   CHECK_THROWS_WITH(model::build_model(*cpu, spec, t.norm.apply(t.set.Y), {}, t.sequences, bad_rate),
                     Catch::Contains("the cycle rate of row 3"));
+}
+
+TEST_CASE("a heading-frame model keeps its frame in the file and simulates the protocol's vector", "[figures][heading]") {
+  auto cpu = compute::make_backend("cpu");
+  const Tiny t = tiny_gait(2, 2);
+  const Eigen::MatrixXd H = data::heading_frame_rows(t.set, t.data);
+  REQUIRE(H.rows() == t.set.Y.rows());
+  // Each trial's kept rows, turned into its own heading frame: the root steps forward.
+  CHECK((H.col(51).array() > 0).all());
+  const auto norm = data::Normalisation::fit(H);
+  auto m = model::build_model(*cpu, model::ModelSpec::paper_figure("hybrid"), norm.apply(H),
+                              model::Normalisation{norm.bias.transpose(), norm.scale.transpose(), model::PoseFrame::Heading},
+                              t.sequences, t.gait);
+  const auto path = (test::temp_dir("figures-heading") / "h.tclvm").string();
+  m->save(path);
+  auto back = model::LatentVariableModel::load(*cpu, path);
+  CHECK(back->normalisation().pose_frame == model::PoseFrame::Heading);
+  CHECK_THAT(model::describe_model_file(path), Catch::Contains("poses in the heading frame"));  // tclvm info
+  infer::ModelSimulationOptions so;
+  so.from = "run";
+  so.to = "walk";
+  so.steps = 40;
+  const auto sim = infer::simulate_model(*back, so);
+  Eigen::MatrixXd mean;
+  Eigen::VectorXd var;
+  back->predict(sim.X, mean, var);
+  CHECK((sim.poses - mocap::pose59_from_heading_frame(mean, 0)).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK((sim.poses - mean).cwiseAbs().maxCoeff() > 1e-6);  // the step columns differ
+  // What reads the rows as the protocol's vector refuses it, naming the file.
+  CHECK_THROWS_WITH(model::require_world_pose_frame(*back, path, "reconstruct"),
+                    Catch::Contains(path + ": the model's poses are in the heading frame") &&
+                        Catch::Contains("train it with --pose-frame world"));
+  CHECK_NOTHROW(model::require_world_pose_frame(*build(*cpu, "hybrid", t), path, "reconstruct"));
+  // The heading frame is the 59-dim vector's.
+  CHECK_THROWS_WITH(model::build_model(*cpu, model::ModelSpec::paper_figure("gpdm"), norm.apply(H).leftCols(4),
+                                       model::Normalisation{{}, {}, model::PoseFrame::Heading}, t.sequences),
+                    Catch::Contains("the heading pose frame is the 59-dim pose vector's, the data has 4 columns"));
+  // Gait cycles of another data set are refused.
+  data::Dataset other = t.data;
+  std::swap(other.trials[0], other.trials[1]);
+  CHECK_THROWS_WITH(data::heading_frame_rows(t.set, other), Catch::Contains("in the data set,"));
 }

@@ -190,4 +190,8 @@ TEST_CASE("each record is checked against the others on load, naming file and re
           "mapping.log_beta", "expected a finite number");
   refused(edited(dir, "iters", [](Archive& a) { a.put("training.iterations", std::int64_t(-3)); }), "training.iterations", "is -3");
   refused(edited(dir, "y", [](Archive& a) { a.put("data.Y", Eigen::MatrixXd::Zero(1, 4)); }), "data.Y", "at least 2 frames");
+  refused(edited(dir, "frame", [](Archive& a) { a.put("data.pose_frame", std::string("sideways")); }), "data.pose_frame",
+          "is 'sideways', expected world or heading");
+  refused(edited(dir, "frame4", [](Archive& a) { a.put("data.pose_frame", std::string("heading")); }), "data.pose_frame",
+          "the 59-dim pose vector's frame, but data.Y has 4 columns");
 }

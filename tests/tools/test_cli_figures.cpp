@@ -7,11 +7,24 @@
 #include <catch2/catch.hpp>
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "run_tclvm.h"
 #include "support/paths.h"
 
 using Catch::Contains;
+
+namespace {
+// Six criteria for Fig. 4 and three for Fig. 5, each printed [ok] or [FAIL]: all [ok].
+void check_every_criterion_holds(const std::string& out) {
+  long ok = 0;
+  for (auto p = out.find("[ok]"); p != std::string::npos; p = out.find("[ok]", p + 1)) ++ok;
+  CHECK(ok == 9);
+  CHECK_THAT(out, !Contains("[FAIL]"));
+  CHECK_THAT(out, Contains("Fig. 4 criteria hold, Fig. 5 criteria hold"));
+}
+}  // namespace
 
 TEST_CASE("figures --figure 3 on the generated gait: every Fig. 4 and Fig. 5 criterion holds", "[cli][figures]") {
   const auto out = tclvm::test::temp_dir("cli_figures").string();
@@ -22,12 +35,7 @@ TEST_CASE("figures --figure 3 on the generated gait: every Fig. 4 and Fig. 5 cri
   INFO(r.out << r.err);
   REQUIRE(r.status == 0);
   CHECK_THAT(r.out, Contains("embedded generated gait"));
-  // Six criteria for Fig. 4 and three for Fig. 5, each printed [ok] or [FAIL].
-  long ok = 0;
-  for (auto p = r.out.find("[ok]"); p != std::string::npos; p = r.out.find("[ok]", p + 1)) ++ok;
-  CHECK(ok == 9);
-  CHECK_THAT(r.out, !Contains("[FAIL]"));
-  CHECK_THAT(r.out, Contains("Fig. 4 criteria hold, Fig. 5 criteria hold"));
+  check_every_criterion_holds(r.out);
 }
 
 // Fig. 3's "different subjects": three generated people of different body proportions and
@@ -36,10 +44,12 @@ TEST_CASE("figures --figure 3 on the generated gait: every Fig. 4 and Fig. 5 cri
 // phase, the default for several subjects) every subject's runs lie well apart from its
 // walks, on the same side. With that one style dimension the sampled run of Fig. 5 lost its
 // flight phase (1 window of 6 ran); the poses' style prior on a fourth dimension (the default
-// for several subjects) keeps it running on the data, which is required here. Fig. 4's knee
-// range and stride, and Fig. 5's speed range, do not hold on several subjects (README) and
-// are printed only.
-TEST_CASE("figures --figure 3 --subjects 3: the style axis holds every subject's walks apart from its runs",
+// for several subjects) keeps it running. The subjects' trials go different ways (-73 to +71
+// degrees), and in the protocol's world-frame vector the mapping averaged their steps: the
+// walks came back at 0.7 of their speed and Fig. 4's late walk strode 73 % of a walk's, Fig.
+// 5's speed varied 7 %. In the heading frame (the default for several subjects), with a
+// learned scale per pose column and 20 neighbours, every criterion holds, which is required.
+TEST_CASE("figures --figure 3 --subjects 3: one cylinder for every subject, and every Fig. 4-5 criterion holds",
           "[cli][figures][subjects]") {
   const auto out = tclvm::test::temp_dir("cli_figures_subjects").string();
   const auto r = tclvm::test::run_program(
@@ -58,18 +68,21 @@ TEST_CASE("figures --figure 3 --subjects 3: the style axis holds every subject's
   }
   CHECK(subjects == 3);
   CHECK_THAT(r.out, Contains("and a style prior on the poses on latent dimension 4"));
-  const auto fig5 = r.out.find("  fig5: ");
-  REQUIRE(fig5 != std::string::npos);
-  const std::string sampled = r.out.substr(fig5);
-  CHECK_THAT(sampled, Contains("[ok] keeps running: 6 of 6 windows run with a flight phase"));
-  CHECK_THAT(sampled, Contains("[ok] on the data"));
-  CHECK_THAT(r.out.substr(0, fig5), Contains("[ok] on the data") && Contains("[ok] legs never frozen"));
+  CHECK_THAT(r.out, Contains("poses in the heading frame"));
+  check_every_criterion_holds(r.out);
 }
 
-TEST_CASE("figures --style names the accepted features", "[cli][figures]") {
-  const auto out = tclvm::test::temp_dir("cli_figures_style").string();
-  const auto r = tclvm::test::run_program(std::string(TCLVM_DRIVERS_DIR) + "/figures",
-                                          {"--figure", "3", "--style", "cos-phase", "--out", out});
-  CHECK(r.status == 1);
-  CHECK_THAT(r.err, Contains("--style 'cos-phase' (accepted: pose, gait-style, or a comma-separated list of them)"));
+TEST_CASE("figures names the accepted values of --style and --pose-frame", "[cli][figures]") {
+  const auto out = tclvm::test::temp_dir("cli_figures_flags").string();
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--style", "cos-phase"}, "--style 'cos-phase' (accepted: pose, gait-style, or a comma-separated list of them)"},
+      {{"--pose-frame", "sideways"}, "--pose-frame: pose frame 'sideways' (accepted: world, heading)"}};
+  for (const auto& [flag, message] : cases) {
+    std::vector<std::string> args = {"--figure", "3", "--out", out};
+    args.insert(args.end(), flag.begin(), flag.end());
+    const auto r = tclvm::test::run_program(std::string(TCLVM_DRIVERS_DIR) + "/figures", args);
+    INFO(flag[0]);
+    CHECK(r.status == 1);
+    CHECK_THAT(r.err, Contains(message));
+  }
 }
