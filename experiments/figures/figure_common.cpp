@@ -170,7 +170,7 @@ Trained train(compute::Backend& backend, const std::string& kind, const data::Ga
                   spec.locally_linear.neighbours);
     }
   }
-  if (frame == model::PoseFrame::Heading && kind == "hybrid")
+  if (frame == model::PoseFrame::Heading)
     std::printf("  poses in the heading frame (the root's step and turn relative to the body)\n");
   Trained t;
   t.model = model::build_model(backend, spec, norm.apply(Y),
