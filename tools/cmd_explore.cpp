@@ -157,7 +157,9 @@ int run_explore(const Args& args) {
   if (m->Y().cols() != mocap::kPose59Dim)
     throw Error(model_path + ": the model's data has " + std::to_string(m->Y().cols()) +
                 " columns; the explorer draws the 59-dim pose vector");
-  model::require_world_pose_frame(*m, model_path, "the explorer");
+  // A reconstruction compares a motion's own vectors with the model's rows: those must be
+  // the protocol's. Heading-frame rows the page turns back itself (pose59.js).
+  if (!reconstructions.empty()) model::require_world_pose_frame(*m, model_path, "explore --reconstruct");
   const mocap::Skeleton skeleton = asf.empty() ? synth::cmu_topology_skeleton() : mocap::read_asf(asf);
   mocap::check_pose59_layout(skeleton);
 
@@ -181,6 +183,7 @@ int run_explore(const Args& args) {
                                  .add("angle_channels", json_ints({angles.begin(), angles.end()}))
                                  .add("dropped_channels", json_ints({dropped.begin(), dropped.end()}))
                                  .add("channels", std::to_string(mocap::kCmuChannels))
+                                 .add("frame", json_string(model::to_string(m->normalisation().pose_frame)))
                                  .str();
   std::vector<std::string> paths;
   for (const auto& t : trajectories)

@@ -8,6 +8,11 @@
 #include <sstream>
 
 #include "compute/make_backend.h"
+#include "data/gait_cycles.h"
+#include "data/generated.h"
+#include "data/normalisation.h"
+#include "mocap/pose59_heading.h"
+#include "model/model_builder.h"
 #include "mocap/bvh.h"
 #include "mocap/kinematics.h"
 #include "mocap/motion.h"
@@ -317,4 +322,68 @@ TEST_CASE("a motion's latent path in the page is the library's per-frame reconst
   const Eigen::MatrixXd expected = infer::reconstruct_with_model(*m, pose, all, o).result.X;
   REQUIRE(X.rows() == expected.rows());
   CHECK((X - expected).cwiseAbs().maxCoeff() <= 1e-12);
+}
+
+TEST_CASE("a heading-frame model's trajectory plays in the page as the C++ motion, and --reconstruct refuses it",
+          "[explore][node][heading]") {
+  const std::string node = node_or_skip();
+  // A model of the generated gait's heading-frame rows (untrained: the page's arithmetic is
+  // what is checked), as `figures --subjects K` writes them.
+  synth::GaitOptions g;
+  g.walk_trials = 2;
+  g.run_trials = 1;
+  const data::Dataset d = data::dataset_from_gait(synth::generate_gait(g));
+  const data::GaitCycleSet set = data::gait_cycles(d, 1);
+  const Eigen::MatrixXd H = data::heading_frame_rows(set, d);
+  const auto norm = data::Normalisation::fit(H);
+  model::ModelSpec spec;
+  spec.model.latent_dim = 3;
+  spec.model.inducing = 20;
+  auto cpu = compute::make_backend("cpu");
+  auto m = model::build_model(*cpu, spec, norm.apply(H),
+                              model::Normalisation{norm.bias.transpose(), norm.scale.transpose(), model::PoseFrame::Heading},
+                              {});
+  const auto dir = temp_dir("explore-heading");
+  const std::string model_file = (dir / "h.tclvm").string(), csv = (dir / "path.csv").string();
+  m->save(model_file);
+  const Eigen::MatrixXd X = m->X().topRows(40);
+  {
+    std::ofstream f(csv);
+    f << "x0,x1,x2\n";
+    f.precision(17);
+    for (Eigen::Index r = 0; r < X.rows(); ++r) f << X(r, 0) << "," << X(r, 1) << "," << X(r, 2) << "\n";
+  }
+  const auto r = run_tclvm({"explore", "--model", model_file, "--out", (dir / "page").string(), "--trajectory", csv});
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  const auto page = dir / "page" / "explorer.html";
+  CHECK(page_data(page).at("pose59").at("frame").string() == "heading");
+  const auto js = run_program(node, {script_path("page_pose.js"), page.string(), "--trajectory", "0"});
+  INFO(js.err);
+  REQUIRE(js.status == 0);
+  const Json frames = Json::parse(js.out, "page_pose.js output").at("frames");
+  REQUIRE(frames.size() == 40);
+  Eigen::MatrixXd mean;
+  Eigen::VectorXd variance;
+  m->predict(X, mean, variance);
+  const Eigen::MatrixXd joints = mocap::ForwardKinematics(synth::cmu_topology_skeleton())
+                                     .joint_positions(mocap::pose59_to_channels(mocap::pose59_from_heading_frame(mean, 0), {}));
+  const Eigen::MatrixXd world = mocap::ForwardKinematics(synth::cmu_topology_skeleton())
+                                    .joint_positions(mocap::pose59_to_channels(mean, {}));
+  double worst = 0, as_world = 0;
+  for (Eigen::Index f = 0; f < 40; ++f) {
+    const Eigen::MatrixXd j = frames[static_cast<std::size_t>(f)].matrix();
+    for (Eigen::Index k = 0; k < j.rows(); ++k)
+      for (int c = 0; c < 3; ++c) {
+        worst = std::max(worst, std::abs(j(k, c) - joints(f, 3 * k + c)));
+        as_world = std::max(as_world, std::abs(j(k, c) - world(f, 3 * k + c)));
+      }
+  }
+  CHECK(worst <= 1e-9);
+  CHECK(as_world > 1);  // read as the protocol's rows the root would go elsewhere
+  const auto refused = run_tclvm({"explore", "--model", model_file, "--out", (dir / "page2").string(), "--reconstruct",
+                                  tiny_models().amc.string()});
+  CHECK(refused.status == 1);
+  CHECK_THAT(refused.err, Contains(model_file + ": the model's poses are in the heading frame") &&
+                              Contains("explore --reconstruct reads the pose vector as given"));
 }

@@ -15,7 +15,7 @@ tclvm.modelPose = (function () {
   // has no velocity to integrate): {mean (59), variance, channels (62), joints}.
   ModelPose.prototype.at = function (x) {
     const p = tclvm.gp.predict(this.data.posterior, x);
-    const channels = tclvm.pose59.toChannels([p.mean], this.data.pose59)[0];
+    const channels = tclvm.pose59.toChannels(this.protocolRows([p.mean], 0), this.data.pose59)[0];
     return { mean: p.mean, variance: p.variance, channels: channels, joints: this.fk.joints(channels) };
   };
 
@@ -24,7 +24,14 @@ tclvm.modelPose = (function () {
   // ry_degrees}; default the origin, heading 0). Returns joints per frame.
   ModelPose.prototype.along = function (points, start) {
     const means = points.map((x) => tclvm.gp.predict(this.data.posterior, x).mean);
-    return tclvm.pose59.toChannels(means, this.data.pose59, start).map((c) => this.fk.joints(c));
+    const rows = this.protocolRows(means, start ? start.ry_degrees : 0);
+    return tclvm.pose59.toChannels(rows, this.data.pose59, start).map((c) => this.fk.joints(c));
+  };
+
+  // The model's rows as the protocol's vector (a heading-frame model's turned back from the
+  // heading the sequence starts at, as simulate_model does).
+  ModelPose.prototype.protocolRows = function (rows, startRyDegrees) {
+    return this.data.pose59.frame === 'heading' ? tclvm.pose59.fromHeadingFrame(rows, startRyDegrees) : rows;
   };
 
   return { ModelPose };

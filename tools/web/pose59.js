@@ -4,7 +4,8 @@
 // branch nearest the previous frame), RX and RZ by atan2, bone angles from their asin
 // values; the six dropped channels stay 0. `layout` is what `tclvm explore` exported
 // (angle_channels, channels); the root's channels are TX TY TZ RX RY RZ = 0..5 in that
-// layout (tclvm explore checks the skeleton has it).
+// layout (tclvm explore checks the skeleton has it). A model of heading-frame rows
+// (layout.frame 'heading') has them turned back first, fromHeadingFrame.
 var tclvm = typeof tclvm !== 'undefined' ? tclvm : {};
 tclvm.pose59 = (function () {
   'use strict';
@@ -39,10 +40,29 @@ tclvm.pose59 = (function () {
     return out;
   }
 
+  // The heading frame undone (lib/mocap/pose59_heading.cpp: pose59_from_heading_frame):
+  // rows whose columns 50-51 are the root's step in the frame of the heading before it and
+  // 55, 58 the turn (sin, 1 - cos) -> the protocol's rows, from startRyDegrees.
+  function fromHeadingFrame(rows, startRyDegrees) {
+    let ry = startRyDegrees * DEG;
+    return rows.map((h) => {
+      if (h.length !== 59) throw new Error('pose vector has ' + h.length + ' values, expected 59');
+      const p = h.slice();
+      const side = h[50], ahead = h[51];
+      p[50] = -(side * Math.cos(ry) + ahead * Math.sin(ry));
+      p[51] = -(-side * Math.sin(ry) + ahead * Math.cos(ry));
+      const next = ry + Math.atan2(h[55], 1 - h[58]);
+      p[55] = Math.sin(ry) - Math.sin(next);
+      p[58] = Math.cos(ry) - Math.cos(next);
+      ry = next;
+      return p;
+    });
+  }
+
   // std::round (halves away from zero), which Math.round is not for negative halves.
   function roundHalfAway(v) {
     return v < 0 ? -Math.round(-v) : Math.round(v);
   }
 
-  return { toChannels };
+  return { toChannels, fromHeadingFrame };
 })();
