@@ -17,7 +17,7 @@ namespace tclvm::cli {
 
 namespace {
 // AMC files given to --data, each a trial (against --asf or the skeleton its header names).
-data::Dataset load_amc_files(const std::vector<std::string>& files, const std::string& asf) {
+data::Dataset load_amc_files(const std::vector<std::string>& files, const std::string& asf, bool keep_channels) {
   data::Dataset d;
   for (const auto& f : files) {
     if (extension_of(f) != ".amc")
@@ -30,6 +30,7 @@ data::Dataset load_amc_files(const std::vector<std::string>& files, const std::s
     t.name = std::filesystem::path(f).stem().string();
     t.activity = "unknown";
     t.Y = mocap::channels_to_pose59(m.channels);
+    if (keep_channels) t.motion = m;
     d.trials.push_back(std::move(t));
   }
   return d;
@@ -43,7 +44,7 @@ double file_bytes(const std::filesystem::path& f) {
 }  // namespace
 
 data::Dataset load_training_data(const std::vector<std::string>& data, const std::string& asf, std::string& source,
-                                 TrainRanks* ranks) {
+                                 TrainRanks* ranks, bool keep_channels) {
   data::Dataset ds;
   const bool files = data.size() > 1 || (data.size() == 1 && extension_of(data[0]) == ".amc");
   if (files) {
@@ -54,12 +55,13 @@ data::Dataset load_training_data(const std::vector<std::string>& data, const std
       const auto [first, last] = ranks->my_trials(weights);
       mine.assign(data.begin() + first, data.begin() + last);
     }
-    ds = load_amc_files(mine, asf);
+    ds = load_amc_files(mine, asf, keep_channels);
     source = std::to_string(data.size()) + " AMC file(s)";
   } else {
     const std::string flag = data.empty() ? "" : data[0];
     data::TrainingSetOptions o;
     o.cmu_label = "CMU subject 35 training trials";
+    o.keep_channels = keep_channels;
     const auto dir = ranks ? data::resolve_cmu35_dir(data.empty() ? std::nullopt : std::optional<std::string>(flag))
                            : std::nullopt;
     if (dir) {

@@ -12,7 +12,8 @@ namespace tclvm::cli {
 // generated gait (data::load_training_set); `source` says which, for the "data:" line.
 // With ranks, this rank reads only its block of them (balanced by file size, or frames)
 // and gets only those (the caller normalises and gathers them: TrainRanks).
+// keep_channels: each trial keeps its channels (Trial::motion), which the heading frame needs.
 data::Dataset load_training_data(const std::vector<std::string>& data, const std::string& asf, std::string& source,
-                                 TrainRanks* ranks);
+                                 TrainRanks* ranks, bool keep_channels = false);
 
 }  // namespace tclvm::cli

@@ -49,6 +49,10 @@ std::optional<int> parse_train_flags(const Args& args, TrainFlags& f) {
        "of the dynamics term (0: not; 1000 joint iterations leave them far from their optimum)")
       ("activities", po::value(&f.activities), "activity labels by trial number, e.g. \"walk:01-16,28,30-34 run:17-26\" (default: CMU-35's walk/run labels)")
       ("back-constraint", po::value(&cfg.back_constraint)->default_value("none"), "none | rbf:INVERSE_WIDTH | mlp:HIDDEN_UNITS: latent points as a function of the pose (section 5)")
+      ("pose-frame", po::value(&f.pose_frame)->default_value(f.pose_frame),
+       "world | heading: the poses as captured (the missing-data protocol's vector), or with the root's step and "
+       "turn relative to the body's heading, so that trials going different ways share their steps (for "
+       "simulation and the explorer; tclvm reconstruct refuses such a model)")
       ("out,o", po::value(&f.out), "model file to write (.tclvm)")
       ("device", po::value(&f.device), compute::kDeviceFlagHelp)
       ("seed", po::value(&cfg.seed)->default_value(1), "seed of the random initialisation")
@@ -81,6 +85,7 @@ std::optional<int> parse_train_flags(const Args& args, TrainFlags& f) {
     if (!value.defaulted()) f.given.insert(name);
   if (f.out.empty()) throw Error("--out is required (the model file to write)");
   cfg.validate(!f.activities.empty());  // a bad value fails before any data is read
+  model::parse_pose_frame(f.pose_frame, "--pose-frame");
   if (f.given.count("kernel") && !f.resume.empty())
     throw Error("--kernel cannot change the kernel of a resumed model (it is in the model file)");
   if (!f.resume.empty()) cfg.check_resume();
@@ -104,6 +109,7 @@ void check_resume_flags(const TrainFlags& f, const model::LatentVariableModel& m
   contradicts("inducing-placement", cfg.inducing_placement, model::to_string(c.inducing_placement));
   contradicts("seed", std::to_string(cfg.seed), std::to_string(c.seed));
   contradicts("beta", mocap::text::format_double(cfg.beta), mocap::text::format_double(c.mapping.beta));
+  contradicts("pose-frame", f.pose_frame, model::to_string(m.normalisation().pose_frame));
   if (cfg.free_inducing && c.tie_inducing)
     throw Error("--free-inducing contradicts the model being resumed (" + file + " has tied inducing points)");
   if (cfg.no_hyperprior && c.mapping.hyperprior)

@@ -15,6 +15,8 @@ namespace tclvm::cli {
 struct TrainFlags {
   std::vector<std::string> data;  // --data: a CMU-35 folder or AMC files (empty: the default source)
   std::string asf, out, device, resume, activities;
+  // --pose-frame: "world" (the pose vector as captured) or "heading" (data/heading_frame.h).
+  std::string pose_frame = "world";
   optimise::TrainConfig cfg;  // the model and run flags, shared with Python's tclvm.train
   bool check_gradients = false;
   std::set<std::string> given;  // the flags the command line set (not left at their default)

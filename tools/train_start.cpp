@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "data/activities.h"
+#include "data/heading_frame.h"
 #include "train_data.h"
 #include "util/error.h"
 
@@ -35,7 +36,11 @@ TrainStart resume_training(const TrainFlags& f, compute::Backend& backend) {
 
 TrainStart start_training(const TrainFlags& f, compute::Backend& backend, TrainRanks* ranks) {
   std::string source;
-  data::Dataset ds = load_training_data(f.data, f.asf, source, ranks);
+  const model::PoseFrame frame = model::parse_pose_frame(f.pose_frame, "--pose-frame");
+  data::Dataset ds = load_training_data(f.data, f.asf, source, ranks, frame == model::PoseFrame::Heading);
+  // Each trial from its own start heading, before the normalisation sees the rows (over MPI
+  // each rank turns its own trials).
+  if (frame == model::PoseFrame::Heading) data::to_heading_frame(ds);
   // Over MPI ranks each rank normalises its own trials with the statistics of all of
   // them (summed over the ranks, not gathered), and rank 0 gathers the normalised trials.
   std::optional<data::Normalisation> norm;
@@ -57,10 +62,11 @@ TrainStart start_training(const TrainFlags& f, compute::Backend& backend, TrainR
   std::vector<Eigen::Index> lengths;
   for (int i = 0; i < seqs.sequence_count(); ++i) lengths.push_back(seqs.length(i));
   TrainStart s;
-  s.model = norm ? f.cfg.build_normalised(backend, Y, *norm, lengths, seqs.activities)
-               : f.cfg.build(backend, Y, lengths, seqs.activities);
-  std::printf("data: %s, %ld frames x %ld dims, %zu trials\n", source.c_str(), static_cast<long>(Y.rows()),
-              static_cast<long>(Y.cols()), ds.trials.size());
+  s.model = norm ? f.cfg.build_normalised(backend, Y, *norm, lengths, seqs.activities, frame)
+               : f.cfg.build(backend, Y, lengths, seqs.activities, frame);
+  std::printf("data: %s, %ld frames x %ld dims, %zu trials%s\n", source.c_str(), static_cast<long>(Y.rows()),
+              static_cast<long>(Y.cols()), ds.trials.size(),
+              frame == model::PoseFrame::Heading ? " (poses in the heading frame)" : "");
   return s;
 }
 

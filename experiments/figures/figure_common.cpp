@@ -7,11 +7,12 @@
 #include <cstdio>
 #include <fstream>
 
-#include "mocap/pose59_heading.h"
+#include "data/heading_frame.h"
 #include "data/generated.h"
 #include "data/latent_measures.h"
 #include "data/normalisation.h"
 #include "data/training_set.h"
+#include "mocap/pose59_heading.h"
 #include "model/model_builder.h"
 #include "synth/gait.h"
 #include "util/error.h"

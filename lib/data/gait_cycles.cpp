@@ -4,8 +4,6 @@
 #include <cmath>
 
 #include "data/gait_analysis.h"
-#include "mocap/pose59.h"
-#include "mocap/pose59_heading.h"
 #include "util/error.h"
 
 namespace tclvm::data {
@@ -75,26 +73,6 @@ GaitCycleSet gait_cycles(const Dataset& dataset, int cycles) {
     at += b.rows();
   }
   return out;
-}
-
-Eigen::MatrixXd heading_frame_rows(const GaitCycleSet& set, const Dataset& dataset) {
-  if (set.names.size() != dataset.trials.size())
-    throw Error("heading frame: the gait cycles hold " + std::to_string(set.names.size()) + " trials, the data set " +
-                std::to_string(dataset.trials.size()));
-  Eigen::MatrixXd H(set.Y.rows(), set.Y.cols());
-  long at = 0;
-  for (std::size_t i = 0; i < set.names.size(); ++i) {
-    const Trial& t = dataset.trials[i];
-    if (t.name != set.names[i])
-      throw Error("heading frame: trial " + std::to_string(i) + " is " + t.name + " in the data set, " +
-                  set.names[i] + " in the gait cycles");
-    if (!t.motion) throw Error("heading frame: trial " + t.name + " has no channels to take its heading from");
-    const double start = mocap::pose59_start(t.motion->channels).ry_degrees;
-    H.middleRows(at, set.lengths[i]) =
-        mocap::pose59_to_heading_frame(t.Y, start).middleRows(set.first_rows[i], set.lengths[i]);
-    at += set.lengths[i];
-  }
-  return H;
 }
 
 }  // namespace tclvm::data

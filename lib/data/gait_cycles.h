@@ -31,10 +31,4 @@ struct GaitCycleSet {
 // (contacts are detected from their channels; generated trials carry ground truth).
 GaitCycleSet gait_cycles(const Dataset& dataset, int cycles);
 
-// The kept rows of `set` (made by gait_cycles from `dataset`) in the heading frame
-// (mocap/pose59_heading.h), trial by trial: a trial's heading before its first kept row
-// comes from its channels (Trial::motion) and the rows before it. tclvm::Error when the
-// two do not match or a trial has no channels.
-Eigen::MatrixXd heading_frame_rows(const GaitCycleSet& set, const Dataset& dataset);
-
 }  // namespace tclvm::data

@@ -17,7 +17,7 @@
 // columns 55, 58 the turn itself,
 //   55: sin(RY[t] - RY[t-1]),  58: 1 - cos(RY[t] - RY[t-1]),
 // both 0 when the heading holds. Every other column is the protocol's. Only models of the
-// motion's shape use it (the figures' topological models, `--pose-frame heading`); the
+// motion's shape use it (`figures --pose-frame` and `tclvm train --pose-frame heading`); the
 // missing-data protocol's Table 1 keeps its own vector.
 #include <Eigen/Dense>
 

@@ -438,7 +438,7 @@ std::unique_ptr<LatentVariableModel> LatentVariableModel::rebuild(compute::Backe
 void require_world_pose_frame(const LatentVariableModel& m, const std::string& path, const std::string& who) {
   if (m.normalisation().pose_frame != PoseFrame::World)
     throw Error(path + ": the model's poses are in the " + to_string(m.normalisation().pose_frame) +
-                " frame (figures --pose-frame); " + who + " reads the pose vector as given: train it with --pose-frame world");
+                " frame (--pose-frame of figures or tclvm train); " + who + " reads the pose vector as given: train it with --pose-frame world");
 }
 
 }  // namespace tclvm::model

@@ -124,18 +124,20 @@ TrainOptions TrainConfig::train_options(const std::string& checkpoint_path) cons
 
 std::unique_ptr<model::LatentVariableModel> TrainConfig::build(compute::Backend& backend, const Eigen::MatrixXd& Y_raw,
                                                                const std::vector<Eigen::Index>& lengths,
-                                                               const std::vector<std::string>& activities) const {
+                                                               const std::vector<std::string>& activities,
+                                                               model::PoseFrame frame) const {
   const auto norm = data::Normalisation::fit(Y_raw);
-  return build_normalised(backend, norm.apply(Y_raw), norm, lengths, activities);
+  return build_normalised(backend, norm.apply(Y_raw), norm, lengths, activities, frame);
 }
 
 std::unique_ptr<model::LatentVariableModel> TrainConfig::build_normalised(compute::Backend& backend,
                                                                           const Eigen::MatrixXd& Y,
                                                                           const data::Normalisation& norm,
                                                                           const std::vector<Eigen::Index>& lengths,
-                                                                          const std::vector<std::string>& activities) const {
+                                                                          const std::vector<std::string>& activities,
+                                                                          model::PoseFrame frame) const {
   auto m = model::build_model(backend, model_spec(), Y,
-                              model::Normalisation{norm.bias.transpose(), norm.scale.transpose()},
+                              model::Normalisation{norm.bias.transpose(), norm.scale.transpose(), frame},
                               model::make_sequences(lengths, activities));
   for (const auto& name : fix) m->fix(name);  // after the terms: their names exist now
   return m;

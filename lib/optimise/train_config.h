@@ -78,16 +78,19 @@ struct TrainConfig {
   // iterations and on SIGINT/SIGTERM, in segments of segment_length().
   TrainOptions train_options(const std::string& checkpoint_path) const;
   // A new model on raw data (N x D, consecutive sequences of the given lengths and activity
-  // labels), normalised per column by its mean and standard deviation as lib/data does.
+  // labels), normalised per column by its mean and standard deviation as lib/data does;
+  // `frame` says what the rows are (model::PoseFrame: Heading for data/heading_frame.h's).
   std::unique_ptr<model::LatentVariableModel> build(compute::Backend& backend, const Eigen::MatrixXd& Y_raw,
                                                     const std::vector<Eigen::Index>& lengths,
-                                                    const std::vector<std::string>& activities) const;
+                                                    const std::vector<std::string>& activities,
+                                                    model::PoseFrame frame = model::PoseFrame::World) const;
   // The same model from data normalised already by `norm` (Y = norm.apply(Y_raw)), as
   // training over MPI ranks fits it from every rank's statistics (parallel::fit_normalisation).
   std::unique_ptr<model::LatentVariableModel> build_normalised(compute::Backend& backend, const Eigen::MatrixXd& Y,
                                                                const data::Normalisation& norm,
                                                                const std::vector<Eigen::Index>& lengths,
-                                                               const std::vector<std::string>& activities) const;
+                                                               const std::vector<std::string>& activities,
+                                                               model::PoseFrame frame = model::PoseFrame::World) const;
 };
 
 }  // namespace tclvm::optimise

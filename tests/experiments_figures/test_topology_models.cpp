@@ -10,6 +10,7 @@
 #include "covariance/transition.h"
 #include "data/gait_criteria.h"
 #include "data/gait_cycles.h"
+#include "data/heading_frame.h"
 #include "data/generated.h"
 #include "data/normalisation.h"
 #include "infer/model_simulation.h"

@@ -9,6 +9,7 @@
 
 #include "compute/make_backend.h"
 #include "data/gait_cycles.h"
+#include "data/heading_frame.h"
 #include "data/generated.h"
 #include "data/normalisation.h"
 #include "mocap/pose59_heading.h"

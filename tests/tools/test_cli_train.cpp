@@ -92,3 +92,35 @@ TEST_CASE("tclvm train --inducing-placement per-activity: shown by info, kept on
   CHECK_THAT(full.err, Contains("inducing placement per-activity places FITC's inducing points") &&
                            Contains("approx full"));
 }
+
+TEST_CASE("tclvm train --pose-frame heading: the frame shown by info, kept on resume, simulated back, refused by "
+          "reconstruct", "[cli][train][heading]") {
+  const auto dir = tclvm::test::temp_dir("cli-heading");
+  const std::string model = (dir / "h.tclvm").string();
+  const auto r = run_tclvm({"train", "--pose-frame", "heading", "--dynamics", "gp", "--iterations", "5", "-M", "20",
+                            "--device", "cpu", "--out", model});
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Contains("12 trials (poses in the heading frame)"));
+  CHECK_THAT(run_tclvm({"info", model}).out, Contains("poses in the heading frame"));
+  const auto sim = run_tclvm({"simulate", "--model", model, "--from", "run", "--to", "walk", "--steps", "40", "--bvh",
+                              (dir / "h.bvh").string()});
+  INFO(sim.out << sim.err);
+  CHECK(sim.status == 0);
+  // The frame is the model's: a resume keeps it and refuses another.
+  CHECK(run_tclvm({"train", "--resume", model, "--pose-frame", "heading", "--iterations", "7", "--device", "cpu", "--out",
+                   model}).status == 0);
+  const auto e = run_tclvm({"train", "--resume", model, "--pose-frame", "world", "--iterations", "9", "--device", "cpu",
+                            "--out", model});
+  CHECK(e.status == 1);
+  CHECK_THAT(e.err, Contains("--pose-frame world contradicts the model being resumed") && Contains("has heading"));
+  // reconstruct compares a trial's own vectors with the model's rows: refused, naming the file.
+  REQUIRE(run_tclvm({"generate", "--out", (dir / "gen").string()}).status == 0);
+  const auto rec = run_tclvm({"reconstruct", "--model", model, "--asf", (dir / "gen" / "gen.asf").string(), "--amc",
+                              (dir / "gen" / "30fps" / "gen_08.amc").string(), "--missing", "leg", "--from", "40",
+                              "--out", (dir / "out.amc").string()});
+  CHECK(rec.status == 1);
+  CHECK_THAT(rec.err, Contains(model + ": the model's poses are in the heading frame"));
+  tclvm::test::check_tclvm_refuses({"train", "--pose-frame", "up", "--out", (dir / "x.tclvm").string()},
+                                   Contains("--pose-frame: pose frame 'up' (accepted: world, heading)"));
+}
