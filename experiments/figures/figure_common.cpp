@@ -7,8 +7,8 @@
 #include <cstdio>
 #include <fstream>
 
-#include "data/heading_frame.h"
 #include "data/generated.h"
+#include "data/heading_frame.h"
 #include "data/latent_measures.h"
 #include "data/normalisation.h"
 #include "data/training_set.h"

@@ -164,8 +164,8 @@ class LatentVariableModel {
 };
 
 // tclvm::Error naming `path` and `who` unless the model's rows are the poses as given
-// (PoseFrame::World): what compares them with a trial's own vectors (reconstruction) or
-// integrates them itself (the explorer's page) reads no heading frame.
+// (PoseFrame::World): reconstruction (tclvm reconstruct, explore --reconstruct) compares
+// them with a trial's own vectors, which are never in a heading frame.
 void require_world_pose_frame(const LatentVariableModel& m, const std::string& path, const std::string& who);
 
 }  // namespace tclvm::model
