@@ -18,6 +18,7 @@
 
 #include "compute/fitc_passes.h"
 #include "compute/profile.h"
+#include "util/eigen_blocking.h"
 
 namespace tclvm::compute {
 
@@ -73,6 +74,7 @@ class DeviceMatrix {
 
 class Backend {
  public:
+  Backend() { util::fix_eigen_blocking(); }  // the host's products sum alike on every CPU
   virtual ~Backend() = default;
   // "cpu" or "opencl:PLATFORM:DEVICE"
   virtual std::string name() const = 0;
