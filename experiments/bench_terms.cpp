@@ -56,8 +56,7 @@ int main(int argc, char** argv) try {
   if (repeats < 1) throw Error("--repeats must be at least 1, not " + std::to_string(repeats));
   const data::Sequences seqs = data::load_training_set(data).data.concatenate();
   const auto norm = data::Normalisation::fit(seqs.Y);
-  std::vector<Eigen::Index> lengths;
-  for (int i = 0; i < seqs.sequence_count(); ++i) lengths.push_back(seqs.length(i));
+  const std::vector<Eigen::Index> lengths = seqs.lengths();
   const auto sequences = model::make_sequences(lengths, seqs.activities);
   std::printf("data: %ld x %ld, %d sequences; model: published Table 1 configuration, q = %ld, M = %ld\n",
               static_cast<long>(seqs.Y.rows()), static_cast<long>(seqs.Y.cols()), seqs.sequence_count(),

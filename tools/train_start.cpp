@@ -59,8 +59,7 @@ TrainStart start_training(const TrainFlags& f, compute::Backend& backend, TrainR
   }
   const data::Sequences seqs = ds.concatenate();
   const Eigen::MatrixXd& Y = seqs.Y;
-  std::vector<Eigen::Index> lengths;
-  for (int i = 0; i < seqs.sequence_count(); ++i) lengths.push_back(seqs.length(i));
+  const std::vector<Eigen::Index> lengths = seqs.lengths();
   TrainStart s;
   s.model = norm ? f.cfg.build_normalised(backend, Y, *norm, lengths, seqs.activities, frame)
                : f.cfg.build(backend, Y, lengths, seqs.activities, frame);

@@ -101,8 +101,7 @@ TrainedGplvm::TrainedGplvm(const data::MissingDataProtocol& p, const GplvmOption
   s_->normalisation = p.normalisation;
   const data::Sequences train = p.training.concatenate();
   const Eigen::MatrixXd Y = p.normalisation.apply(train.Y);
-  std::vector<model::Index> lengths;
-  for (int i = 0; i < train.sequence_count(); ++i) lengths.push_back(train.length(i));
+  const std::vector<model::Index> lengths = train.lengths();
   const auto sequences = model::make_sequences(lengths, train.activities);
 
   model::ModelSpec spec = model::ModelSpec::published_table1(o.latent_dim, o.inducing);

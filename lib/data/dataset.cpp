@@ -7,6 +7,12 @@
 
 namespace tclvm::data {
 
+std::vector<Eigen::Index> Sequences::lengths() const {
+  std::vector<Eigen::Index> out;
+  for (int i = 0; i < sequence_count(); ++i) out.push_back(length(i));
+  return out;
+}
+
 int Sequences::sequence_of(long row) const {
   if (row < 0 || starts.empty() || row >= starts.back())
     throw Error("Sequences::sequence_of: row " + std::to_string(row) + " outside 0.." +

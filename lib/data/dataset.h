@@ -39,6 +39,7 @@ struct Sequences {
 
   int sequence_count() const { return static_cast<int>(names.size()); }
   long length(int i) const { return starts.at(i + 1) - starts.at(i); }
+  std::vector<Eigen::Index> lengths() const;  // length(i) for every sequence, in order
   // Index of the sequence holding row `row`.
   int sequence_of(long row) const;
 };

@@ -95,15 +95,15 @@ Eigen::MatrixXd channels_to_pose59(const Eigen::MatrixXd& channels) {
     const auto prev = channels.row(r);
     const auto cur = channels.row(r + 1);
     for (int j = 0; j < kPose59Angles; ++j) pose(r, j) = std::asin(std::sin(cur(angles[j]) * kDeg));
-    pose(r, 50) = prev(TX) - cur(TX);
-    pose(r, 51) = prev(TZ) - cur(TZ);
-    pose(r, 52) = cur(TY);
-    pose(r, 53) = std::sin(cur(RX) * kDeg);
-    pose(r, 54) = std::sin(cur(RZ) * kDeg);
-    pose(r, 55) = std::sin(prev(RY) * kDeg) - std::sin(cur(RY) * kDeg);
-    pose(r, 56) = std::cos(cur(RX) * kDeg);
-    pose(r, 57) = std::cos(cur(RZ) * kDeg);
-    pose(r, 58) = std::cos(prev(RY) * kDeg) - std::cos(cur(RY) * kDeg);
+    pose(r, kPose59StepX) = prev(TX) - cur(TX);
+    pose(r, kPose59StepZ) = prev(TZ) - cur(TZ);
+    pose(r, kPose59Height) = cur(TY);
+    pose(r, kPose59SinRx) = std::sin(cur(RX) * kDeg);
+    pose(r, kPose59SinRz) = std::sin(cur(RZ) * kDeg);
+    pose(r, kPose59DSinRy) = std::sin(prev(RY) * kDeg) - std::sin(cur(RY) * kDeg);
+    pose(r, kPose59CosRx) = std::cos(cur(RX) * kDeg);
+    pose(r, kPose59CosRz) = std::cos(cur(RZ) * kDeg);
+    pose(r, kPose59DCosRy) = std::cos(prev(RY) * kDeg) - std::cos(cur(RY) * kDeg);
   }
   return pose;
 }
@@ -131,18 +131,18 @@ Eigen::MatrixXd pose59_to_channels(const Eigen::MatrixXd& pose, const Pose59Star
     for (int j = 0; j < kPose59Angles; ++j) channels(r, angles[j]) = pose(r, j) / kDeg;
     if (dropped_defaults)
       for (int c : pose59_dropped_channels()) channels(r, c) = (*dropped_defaults)(c);
-    tx -= pose(r, 50);
-    tz -= pose(r, 51);
+    tx -= pose(r, kPose59StepX);
+    tz -= pose(r, kPose59StepZ);
     channels(r, TX) = tx;
     channels(r, TZ) = tz;
-    channels(r, TY) = pose(r, 52);
-    channels(r, RX) = std::atan2(pose(r, 53), pose(r, 56)) / kDeg;
-    channels(r, RZ) = std::atan2(pose(r, 54), pose(r, 57)) / kDeg;
+    channels(r, TY) = pose(r, kPose59Height);
+    channels(r, RX) = std::atan2(pose(r, kPose59SinRx), pose(r, kPose59CosRx)) / kDeg;
+    channels(r, RZ) = std::atan2(pose(r, kPose59SinRz), pose(r, kPose59CosRz)) / kDeg;
     // Integrate sin/cos of RY; atan2 gives the angle modulo 360, unwrapped so that the
     // heading turns continuously from the previous frame (a walk that turns past 180
     // degrees keeps turning instead of jumping).
-    sin_ry -= pose(r, 55);
-    cos_ry -= pose(r, 58);
+    sin_ry -= pose(r, kPose59DSinRy);
+    cos_ry -= pose(r, kPose59DCosRy);
     const double wrapped = std::atan2(sin_ry, cos_ry) / kDeg;
     ry = wrapped + 360.0 * std::round((ry - wrapped) / 360.0);
     channels(r, RY) = ry;

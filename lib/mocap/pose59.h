@@ -23,6 +23,10 @@ namespace tclvm::mocap {
 constexpr int kPose59Dim = 59;
 constexpr int kPose59Angles = 50;
 constexpr int kCmuChannels = 62;
+// The root's columns of the pose vector (the layout above): its step (TX, TZ differences),
+// its height, and the sin / cos terms of its angles.
+constexpr int kPose59StepX = 50, kPose59StepZ = 51, kPose59Height = 52, kPose59SinRx = 53, kPose59SinRz = 54,
+              kPose59DSinRy = 55, kPose59CosRx = 56, kPose59CosRz = 57, kPose59DCosRy = 58;
 
 // 0-based channel indices of the 50 angle columns, in column order.
 const std::array<int, kPose59Angles>& pose59_angle_channels();

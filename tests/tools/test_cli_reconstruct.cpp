@@ -28,8 +28,7 @@ namespace {
 std::string train_model(const std::filesystem::path& dir, bool dynamics) {
   const data::MissingDataProtocol p = data::generated_missing_data();
   const data::Sequences train = p.training.concatenate();
-  std::vector<Index> lengths;
-  for (int i = 0; i < train.sequence_count(); ++i) lengths.push_back(train.length(i));
+  const std::vector<Index> lengths = train.lengths();
   model::ModelSpec spec = model::ModelSpec::published_table1(3, 20);
   if (!dynamics) spec.dynamics = model::Dynamics::None;
   auto cpu = compute::make_backend("cpu");
