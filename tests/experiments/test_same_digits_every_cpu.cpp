@@ -5,7 +5,9 @@
 // the CPU's L1 size: with a 48 KiB L1 (an AMD EPYC of the AVX-512 kind) this training ended
 // elsewhere on both backends (OpenCL's M x M algebra is Eigen's on the host), and the same
 // binary trained Table 1 to other digits there than on an AVX2 EPYC (README, Performance).
-// PoCL's own code generation did not move them (AVX2 and AVX-512 kernels: the same bits).
+// PoCL's own code generation did not move them (AVX2 and AVX-512 kernels: the same bits);
+// the number of its compute units does (the fused passes' partial sums), so OpenCL's bits
+// are checked where it has the two of this project's machines.
 // When a change of the code moves these bits it moves the README's digits too: regenerate
 // those, then record these (the failure prints the new values).
 #include <catch2/catch.hpp>
@@ -13,6 +15,7 @@
 #include <cstdio>
 #include <string>
 
+#include "compute/opencl/opencl_backend.h"
 #include "data/generated.h"
 #include "model/model_builder.h"
 #include "optimise/train.h"
@@ -38,8 +41,7 @@ Bits trained(compute::Backend& b) {
   three.subjects = 3;
   const data::MissingDataProtocol p = data::generated_missing_data(three);
   const data::Sequences train = p.training.concatenate();
-  std::vector<model::Index> lengths;
-  for (int i = 0; i < train.sequence_count(); ++i) lengths.push_back(train.length(i));
+  const std::vector<model::Index> lengths = train.lengths();
   const model::Normalisation norm{p.normalisation.bias.transpose(), p.normalisation.scale.transpose()};
   auto m = model::build_model(b, model::ModelSpec::published_table1(3, 100), p.normalisation.apply(train.Y), norm,
                               model::make_sequences(lengths, train.activities));
@@ -81,5 +83,12 @@ TEST_CASE("the CPU backend trains to the recorded bits on every CPU", "[portable
 TEST_CASE("the OpenCL backend trains to the recorded bits on every CPU", "[portable][opencl]") {
   if (native_build()) TCLVM_SKIP("a native build (TCLVM_NATIVE) sums with this CPU's own vectors");
   TCLVM_REQUIRE_OPENCL_BACKEND(cl);
+  // The fused passes add their rows in compute units x 4 partial sums (opencl/tuning.cpp):
+  // the bits were recorded with 2 units, this project's machines' two cores.
+  const auto* device = dynamic_cast<const compute::OpenClBackend*>(cl);
+  REQUIRE(device);
+  if (device->compute_units() != 2)
+    TCLVM_SKIP("the device has " << device->compute_units()
+                                 << " compute units; the recorded bits are 2 units' (their partial sums)");
   check_bits(trained(*cl), {0x1.a979e4b8b8148p+16, 0x1.dc3d43c7fbee8p+31, -0x1.5e1b6544a89ffp+5, 0x1.73eb4b5920bafp+9});
 }
