@@ -7,7 +7,8 @@
 // blocks of 4 rows of a matrix can be read without bounds checks. They arrive as one
 // buffer per pass (one upload each):
 //   fac  = L_uu^-1 (MP x MP) | L_uu^-T (MP x MP) | s = L_uu^-1 1 (MP) | w (q)
-//   gfac = A^-1 (MP x MP) | c (MP x DP) | V alpha (MP x DP)      (the gradient pass only)
+//   gfac = A^-1 (MP x MP) | -c^T (DP x MP) | -V alpha (MP x DP)  (the gradient pass only;
+//          negated, so that their products are fitc_matvec's sums)
 //
 // Per-work-item workspace ("lanes" layout: element (j, r) at j * TCLVM_FITC_ROWS + r, the
 // step's 8-row groups contiguous) lives in global memory, TCLVM_FITC_ROWS x (a few MP) doubles
@@ -22,6 +23,9 @@
 #define TCLVM_FITC_QMAX 8   // the largest latent dimension q the passes take (registers)
 #endif
 #define TCLVM_FITC_GROUPS (TCLVM_FITC_ROWS / 8)
+// 8-row groups whose accumulators a product keeps at once (fitc_matvec): the largest of 4,
+// 2, 1 that divides the step's groups.
+#define TCLVM_FITC_GBLOCK (TCLVM_FITC_GROUPS % 4 == 0 ? 4 : TCLVM_FITC_GROUPS % 2 == 0 ? 2 : 1)
 
 // Rows [r0, r0 + 8) of column `col` of an n-row column-major matrix; 0 past row n.
 inline double8 fitc_load8(__global const double* col, const long r0, const long n) {
@@ -73,41 +77,51 @@ inline void fitc_cross8(const int g, const long r0, const long N, const int M, c
   }
 }
 
-// OUT(j, .) = init(j) + sum_l A(j, l) IN(l, .) for j < M and every row of the step, A
-// column-major with leading dimension MP. shape 0: all l; 1: l <= j (A lower triangular);
-// 2: l >= j (upper). Four j at a time share each load of IN (register blocking); the
-// triangular shapes sum over the block's union, the entries outside the triangle being A's
-// exact zeros. The step's 8-row groups run inside the loop over j blocks, so that the
-// block's columns of A (4 x M doubles) are read from memory once per step and from cache for
-// the other groups: at M = 500 the whole of A (2 MB) no longer streams past every 8 rows.
-// Each OUT(j, r) is summed over l in ascending order, as before this blocking.
-inline void fitc_matvec(const int M, const int MP, const int shape, __global const double* A,
+// OUT(j, .) = start(j, .) + sum_l A(j, l) IN(l, .) for j < NO and every row of the step,
+// l < NI, A column-major with leading dimension ld (at least NO rounded up to 4: rows read
+// past NO are padding). start is INIT(j, .) (a lanes matrix; it may be OUT itself) when INIT
+// is given, else init_scale init(j) when init is, else 0. shape 0: all l; 1: l <= j (A lower
+// triangular); 2: l >= j (upper). Register blocking: 4 j x TCLVM_FITC_GBLOCK 8-row groups of
+// accumulators per pass over l, sharing each load of IN among 4 j and each entry of A among
+// the groups; the accumulators are independent sums, so the FMAs do not wait on each other's
+// latency (4 alone keep one FMA unit of two busy). The triangular shapes sum over the block's
+// union, the entries outside the triangle being A's exact zeros. A block's columns of A
+// (4 x NI doubles) are read from memory once per step: at M = 500 the whole of A (2 MB) does
+// not stream past every 8 rows. Each OUT(j, r) is summed over l in ascending order.
+inline void fitc_matvec(const int NO, const int NI, const int ld, const int shape, __global const double* A,
                         __global const double* IN, __global double* OUT, __global const double* init,
-                        const double init_scale) {
-  for (int j0 = 0; j0 < M; j0 += 4) {
+                        const double init_scale, __global const double* INIT) {
+  for (int j0 = 0; j0 < NO; j0 += 4) {
     const int lo = shape == 2 ? j0 : 0;
-    const int hi = shape == 1 ? min(j0 + 4, M) : M;
-    for (int g = 0; g < TCLVM_FITC_GROUPS; ++g) {
-      double8 a0 = 0, a1 = 0, a2 = 0, a3 = 0;
-      if (init) {
-        a0 = init_scale * init[j0];
-        a1 = init_scale * init[j0 + 1];
-        a2 = init_scale * init[j0 + 2];
-        a3 = init_scale * init[j0 + 3];
-      }
+    const int hi = shape == 1 ? min(j0 + 4, NI) : NI;
+    for (int g0 = 0; g0 < TCLVM_FITC_GROUPS; g0 += TCLVM_FITC_GBLOCK) {
+      double8 acc[TCLVM_FITC_GBLOCK][4];
+#pragma unroll
+      for (int b = 0; b < TCLVM_FITC_GBLOCK; ++b)
+#pragma unroll
+        for (int i = 0; i < 4; ++i)
+          acc[b][i] = INIT   ? vload8(0, INIT + (j0 + i) * TCLVM_FITC_ROWS + 8 * (g0 + b))
+                      : init ? (double8)(init_scale * init[j0 + i])
+                             : (double8)(0.0);
       for (int l = lo; l < hi; ++l) {
-        const double8 x = vload8(0, IN + l * TCLVM_FITC_ROWS + 8 * g);
-        __global const double* a = A + j0 + (long)l * MP;
-        a0 += a[0] * x;
-        a1 += a[1] * x;
-        a2 += a[2] * x;
-        a3 += a[3] * x;
+        __global const double* a = A + j0 + (long)l * ld;
+        const double a0 = a[0], a1 = a[1], a2 = a[2], a3 = a[3];
+#pragma unroll
+        for (int b = 0; b < TCLVM_FITC_GBLOCK; ++b) {
+          const double8 x = vload8(0, IN + l * TCLVM_FITC_ROWS + 8 * (g0 + b));
+          acc[b][0] += a0 * x;
+          acc[b][1] += a1 * x;
+          acc[b][2] += a2 * x;
+          acc[b][3] += a3 * x;
+        }
       }
-      __global double* o = OUT + j0 * TCLVM_FITC_ROWS + 8 * g;
-      vstore8(a0, 0, o);
-      if (j0 + 1 < M) vstore8(a1, 0, o + TCLVM_FITC_ROWS);
-      if (j0 + 2 < M) vstore8(a2, 0, o + 2 * TCLVM_FITC_ROWS);
-      if (j0 + 3 < M) vstore8(a3, 0, o + 3 * TCLVM_FITC_ROWS);
+#pragma unroll
+      for (int b = 0; b < TCLVM_FITC_GBLOCK; ++b) {
+        __global double* o = OUT + j0 * TCLVM_FITC_ROWS + 8 * (g0 + b);
+#pragma unroll
+        for (int i = 0; i < 4; ++i)
+          if (j0 + i < NO) vstore8(acc[b][i], 0, o + i * TCLVM_FITC_ROWS);
+      }
     }
   }
 }
@@ -119,29 +133,49 @@ inline void fitc_transpose(const int M, const int MP, __global const double* S, 
     for (int j = 0; j < MP; ++j) ROWS[r * MP + j] = j < M ? S[j * TCLVM_FITC_ROWS + r] : 0.0;
 }
 
+// One tile of fitc_rank_update: rows j0..j0+3 of C by NV 8-column blocks from l0 (NV <= 4,
+// a constant where it is called: the tile's 4 x NV accumulators stay in registers).
+inline __attribute__((always_inline)) void fitc_rank_tile(const int M, const int LP, const int j0, const int l0,
+                                                          const int NV, __global const double* AT,
+                                                          __global const double* B, __global double* C) {
+  double8 c[4][4];
+#pragma unroll
+  for (int i = 0; i < 4; ++i)
+#pragma unroll
+    for (int v = 0; v < 4; ++v) c[i][v] = 0;
+  for (int r = 0; r < TCLVM_FITC_ROWS; ++r) {
+    __global const double* a = AT + j0 * TCLVM_FITC_ROWS + r;
+    const double a0 = a[0], a1 = a[TCLVM_FITC_ROWS], a2 = a[2 * TCLVM_FITC_ROWS], a3 = a[3 * TCLVM_FITC_ROWS];
+#pragma unroll
+    for (int v = 0; v < NV; ++v) {
+      const double8 b = vload8(0, B + r * LP + l0 + 8 * v);
+      c[0][v] += a0 * b;
+      c[1][v] += a1 * b;
+      c[2][v] += a2 * b;
+      c[3][v] += a3 * b;
+    }
+  }
+#pragma unroll
+  for (int i = 0; i < 4; ++i)
+    if (j0 + i < M)
+#pragma unroll
+      for (int v = 0; v < NV; ++v) {
+        __global double* o = C + (long)(j0 + i) * LP + l0 + 8 * v;
+        vstore8(vload8(0, o) + c[i][v], 0, o);
+      }
+}
+
 // C(j, l) += sum_r AT(j, r) B(r, l) over the step's rows, for j < M and l < LP (a multiple
 // of 8); C row-major (element (j, l) at j * LP + l), B row-major with leading dimension LP.
 // upper != 0: only the 8-column blocks that reach l >= j (C symmetric; the host mirrors).
-// Register blocking: 4 j x 8 l accumulators per pass over the rows.
+// Register blocking: tiles of 4 j x 32 l (16 independent accumulators sharing each load),
+// then 4 j x 8 l for the columns left. Each C(j, l) sums its rows in ascending order.
 inline void fitc_rank_update(const int M, const int LP, const int upper, __global const double* AT,
                              __global const double* B, __global double* C) {
   for (int j0 = 0; j0 < M; j0 += 4) {
-    for (int l0 = upper ? (j0 / 8) * 8 : 0; l0 < LP; l0 += 8) {
-      double8 c0 = 0, c1 = 0, c2 = 0, c3 = 0;
-      for (int r = 0; r < TCLVM_FITC_ROWS; ++r) {
-        const double8 b = vload8(0, B + r * LP + l0);
-        __global const double* a = AT + j0 * TCLVM_FITC_ROWS + r;
-        c0 += a[0] * b;
-        c1 += a[TCLVM_FITC_ROWS] * b;
-        c2 += a[2 * TCLVM_FITC_ROWS] * b;
-        c3 += a[3 * TCLVM_FITC_ROWS] * b;
-      }
-      __global double* c = C + (long)j0 * LP + l0;
-      vstore8(vload8(0, c) + c0, 0, c);
-      if (j0 + 1 < M) vstore8(vload8(0, c + LP) + c1, 0, c + LP);
-      if (j0 + 2 < M) vstore8(vload8(0, c + 2 * LP) + c2, 0, c + 2 * LP);
-      if (j0 + 3 < M) vstore8(vload8(0, c + 3 * LP) + c3, 0, c + 3 * LP);
-    }
+    int l0 = upper ? (j0 / 8) * 8 : 0;
+    for (; l0 + 32 <= LP; l0 += 32) fitc_rank_tile(M, LP, j0, l0, 4, AT, B, C);
+    for (; l0 < LP; l0 += 8) fitc_rank_tile(M, LP, j0, l0, 1, AT, B, C);
   }
 }
 

@@ -7,6 +7,7 @@
 // then contracts G_uf with the squared-exponential block back to X (its rows: written), to Z
 // and to the kernel's weights, variance and bias (partials), and accumulates
 //   VwV = sum_r w_r v_r v_r^T  and  sum_r g_r.
+// Y comes in the lanes layout, step by step (Ylanes: fitc_passes.cpp, do_set_outputs).
 // g_r goes to `gvec` (for the covariance's diag gradient) and, when dY is non-null,
 // alpha_r to dY (= dL/dY, N x D column-major).
 //
@@ -17,7 +18,7 @@ __kernel void tclvm_fitc_gradient(const long N, const int M, const int MP, const
                                   const int q, __global const double* X, __global const double* Z,
                                   __global const double* fac, const double variance, const double bias,
                                   __global const double* dKff, const double inv_beta,
-                                  __global const double* Y, __global const double* gfac, __global double* dX,
+                                  __global const double* Ylanes, __global const double* gfac, __global double* dX,
                                   __global double* gvec, __global double* dY,
                                   __global double* work, const long wstride,
                                   __global double* partial, const long pstride) {
@@ -27,8 +28,8 @@ __kernel void tclvm_fitc_gradient(const long N, const int M, const int MP, const
   __global const double* s = fac + 2 * MP * MP;
   __global const double* w = s + MP;
   __global const double* Ainv = gfac;
-  __global const double* c = gfac + MP * MP;
-  __global const double* Valpha = c + MP * DP;
+  __global const double* mcT = gfac + MP * MP;      // -c^T (DP x MP)
+  __global const double* mValpha = mcT + MP * DP;   // -V alpha (MP x DP)
   const long RS = TCLVM_FITC_ROWS;
   __global double* XT = work + p * wstride;      // QMAX x ROWS: x
   __global double* KT = XT + TCLVM_FITC_QMAX * RS;  // MP x ROWS: K_uf (sq.-exp. part)
@@ -49,69 +50,50 @@ __kernel void tclvm_fitc_gradient(const long N, const int M, const int MP, const
   for (int d = 0; d < TCLVM_FITC_QMAX; ++d) dw8[d] = 0;
   const long steps = (N + RS - 1) / RS;
   for (long step = p; step < steps; step += P) {
+    __global const double* Ystep = Ylanes + step * DP * RS;  // DP x ROWS, zero past D and N
     // The matrix products over the whole step (fitc_matvec: A read once per step), the
     // per-row work between them group by group.
     for (int g = 0; g < TCLVM_FITC_GROUPS; ++g) fitc_cross8(g, step * RS + 8 * g, N, M, q, X, Z, w, variance, XT, KT);
-    fitc_matvec(M, MP, 1, Linv, KT, VT, s, bias);  // v = L_uu^-1 (K_rbf + bias 1)
-    fitc_matvec(M, MP, 0, Ainv, VT, HT, 0, 0.0);   // A^-1 v
+    fitc_matvec(M, M, MP, 1, Linv, KT, VT, s, bias, 0);  // v = L_uu^-1 (K_rbf + bias 1)
+    fitc_matvec(M, M, MP, 0, Ainv, VT, HT, 0, 0.0, 0);   // A^-1 v
+    fitc_matvec(D, M, DP, 0, mcT, VT, AT, 0, 0.0, Ystep);  // y - c^T v (alpha before 1 / lambda)
+    // |v|^2 and v^T A^-1 v of every group in one pass over j: the groups' sums are
+    // independent chains (each still sums j in ascending order).
+    double8 qd[TCLVM_FITC_GROUPS], h[TCLVM_FITC_GROUPS];
+    for (int g = 0; g < TCLVM_FITC_GROUPS; ++g) qd[g] = h[g] = 0;
+    for (int j = 0; j < M; ++j)
+#pragma unroll
+      for (int g = 0; g < TCLVM_FITC_GROUPS; ++g) {
+        const double8 v = vload8(0, VT + j * RS + 8 * g);
+        qd[g] += v * v;
+        h[g] += v * vload8(0, HT + j * RS + 8 * g);
+      }
     for (int g = 0; g < TCLVM_FITC_GROUPS; ++g) {
       const long r0 = step * RS + 8 * g, o = 8 * g;
-      double8 qd = 0, h = 0;
-      for (int j = 0; j < M; ++j) {
-        const double8 v = vload8(0, VT + j * RS + o);
-        qd += v * v;
-        h += v * vload8(0, HT + j * RS + o);
-      }
       const double8 mask = fitc_mask8(r0, N);
-      const double8 lambda = select((double8)1.0, fitc_load8(dKff, r0, N) - qd + inv_beta, mask > 0);
+      const double8 lambda = select((double8)1.0, fitc_load8(dKff, r0, N) - qd[g] + inv_beta, mask > 0);
       const double8 inv = mask / lambda;  // 0 on padding rows: every term below vanishes there
       double8 aa = 0;
-      for (int d0 = 0; d0 < D; d0 += 4) {  // alpha, 4 outputs at a time (c is zero past D)
-        double8 a[4];
-        for (int i = 0; i < 4; ++i) a[i] = d0 + i < D ? fitc_load8(Y + (long)(d0 + i) * N, r0, N) : (double8)(0.0);
-        for (int j = 0; j < M; ++j) {
-          const double8 v = vload8(0, VT + j * RS + o);
-          __global const double* cj = c + j + (long)d0 * MP;
-          a[0] -= cj[0] * v;
-          a[1] -= cj[MP] * v;
-          a[2] -= cj[2 * MP] * v;
-          a[3] -= cj[3 * MP] * v;
-        }
-        for (int i = 0; i < 4; ++i) {
-          a[i] *= inv;
-          aa += a[i] * a[i];
-          vstore8(a[i], 0, AT + (d0 + i) * RS + o);
-          if (dY && d0 + i < D) fitc_store8(a[i], dY + (long)(d0 + i) * N, r0, N);
-        }
+      for (int d = 0; d < D; ++d) {  // alpha_r = (y_r - c^T v_r) / lambda_r
+        __global double* at = AT + d * RS + o;
+        const double8 a = inv * vload8(0, at);
+        aa += a * a;
+        vstore8(a, 0, at);
+        if (dY) fitc_store8(a, dY + (long)d * N, r0, N);
       }
-      const double8 wr = 0.5 * Dd * h * inv * inv + 0.5 * aa;
+      const double8 wr = 0.5 * Dd * h[g] * inv * inv + 0.5 * aa;
       const double8 gr = 0.5 * Dd * inv - wr;
       fitc_store8(gr, gvec, r0, N);
       sum_g += gr;
-      // L_uu^T G_uf = D A^-1 v / lambda - 2 g v - (V alpha) alpha, four j at a time: four
-      // independent sums over d (one alone waits on each add's latency) sharing each load of
-      // alpha; each r_j still sums d in ascending order. V alpha is zero on rows M..MP.
-      for (int j0 = 0; j0 < M; j0 += 4) {
-        double8 r[4];
-        for (int i = 0; i < 4; ++i) {
-          const int j = j0 + i;  // < MP; rows past M are workspace padding, never stored
-          r[i] = Dd * inv * vload8(0, HT + j * RS + o) - 2.0 * gr * vload8(0, VT + j * RS + o);
-        }
-        for (int d = 0; d < D; ++d) {
-          const double8 a = vload8(0, AT + d * RS + o);
-          __global const double* va = Valpha + j0 + (long)d * MP;
-          r[0] -= va[0] * a;
-          r[1] -= va[1] * a;
-          r[2] -= va[2] * a;
-          r[3] -= va[3] * a;
-        }
-        for (int i = 0; i < 4 && j0 + i < M; ++i) {
-          vstore8(r[i], 0, RT + (j0 + i) * RS + o);
-          vstore8(wr * vload8(0, VT + (j0 + i) * RS + o), 0, WT + (j0 + i) * RS + o);
-        }
+      for (int j = 0; j < M; ++j) {  // L_uu^T G_uf before its (V alpha) alpha part; w v
+        const double8 v = vload8(0, VT + j * RS + o);
+        vstore8(Dd * inv * vload8(0, HT + j * RS + o) - 2.0 * gr * v, 0, RT + j * RS + o);
+        vstore8(wr * v, 0, WT + j * RS + o);
       }
     }
-    fitc_matvec(M, MP, 2, LinvT, RT, GT, 0, 0.0);  // G_uf = L_uu^-T (...)
+    // L_uu^T G_uf = D A^-1 v / lambda - 2 g v - (V alpha) alpha (V alpha zero on rows M..MP)
+    fitc_matvec(M, D, MP, 0, mValpha, AT, RT, 0, 0.0, RT);
+    fitc_matvec(M, M, MP, 2, LinvT, RT, GT, 0, 0.0, 0);  // G_uf = L_uu^-T (...)
     for (int g = 0; g < TCLVM_FITC_GROUPS; ++g) {
       const long r0 = step * RS + 8 * g, o = 8 * g;
       double8 dx[TCLVM_FITC_QMAX];

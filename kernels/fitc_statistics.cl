@@ -37,16 +37,21 @@ __kernel void tclvm_fitc_statistics(const long N, const int M, const int MP, con
   for (long step = p; step < steps; step += P) {
     const long rs = step * TCLVM_FITC_ROWS;
     for (int g = 0; g < TCLVM_FITC_GROUPS; ++g) fitc_cross8(g, rs + 8 * g, N, M, q, X, Z, w, variance, XT, KT);
-    fitc_matvec(M, MP, 1, Linv, KT, VT, s, bias);  // v = L_uu^-1 (K_rbf + bias 1)
+    fitc_matvec(M, M, MP, 1, Linv, KT, VT, s, bias, 0);  // v = L_uu^-1 (K_rbf + bias 1)
+    // |v|^2 of every group in one pass over j: the groups' sums are independent chains (each
+    // still sums j in ascending order).
+    double8 qd[TCLVM_FITC_GROUPS];
+    for (int g = 0; g < TCLVM_FITC_GROUPS; ++g) qd[g] = 0;
+    for (int j = 0; j < M; ++j)
+#pragma unroll
+      for (int g = 0; g < TCLVM_FITC_GROUPS; ++g) {
+        const double8 v = vload8(0, VT + j * TCLVM_FITC_ROWS + 8 * g);
+        qd[g] += v * v;
+      }
     for (int g = 0; g < TCLVM_FITC_GROUPS; ++g) {
       const long r0 = rs + 8 * g;
-      double8 qd = 0;
-      for (int j = 0; j < M; ++j) {
-        const double8 v = vload8(0, VT + j * TCLVM_FITC_ROWS + 8 * g);
-        qd += v * v;
-      }
       const double8 mask = fitc_mask8(r0, N);
-      const double8 lambda = select((double8)1.0, fitc_load8(dKff, r0, N) - qd + inv_beta, mask > 0);
+      const double8 lambda = select((double8)1.0, fitc_load8(dKff, r0, N) - qd[g] + inv_beta, mask > 0);
       double lam[8];
       vstore8(lambda, 0, lam);
       for (int i = 0; i < 8; ++i)

@@ -44,7 +44,7 @@ OpenClFitcPasses::OpenClFitcPasses(OpenClBackend& b, const Eigen::MatrixXd& Y, I
   wstride_ = kQMax * R + 6 * MP_ * R + DP_ * R + R * MP_;
   pstride_ = M_ * (MP_ + std::max<Index>(DP_, q_)) + q_ + 8;
   const Index NP = (N_ + R - 1) / R * R;
-  Y_ = b.allocate(N_, D_);
+  Ylanes_ = b.allocate(NP * DP_, 1);
   Yrows_ = b.allocate(NP * DP_, 1);
   yy_ = b.allocate(N_, 1);
   fac_ = b.allocate(2 * MP_ * MP_ + MP_ + q_, 1);
@@ -60,7 +60,14 @@ OpenClFitcPasses::OpenClFitcPasses(OpenClBackend& b, const Eigen::MatrixXd& Y, I
 void OpenClFitcPasses::do_set_outputs(const Eigen::MatrixXd& Y) {
   Eigen::MatrixXd rows = Eigen::MatrixXd::Zero(DP_, Yrows_.rows() / DP_);  // column r = row r of Y
   rows.topLeftCorner(D_, N_) = Y.transpose();
-  b_.write(Y, Y_);
+  // The lanes layout of fitc_common.cl per step of R rows: element (d, r) of step t at
+  // t * DP * R + d * R + (r - t R), zero past D and N; the gradient pass reads a step's Y as
+  // one contiguous block instead of D column streams.
+  const Index R = tuning_.rows, steps = rows.cols() / R;
+  Eigen::MatrixXd lanes(DP_ * R, steps);
+  for (Index t = 0; t < steps; ++t)
+    Eigen::Map<Eigen::MatrixXd>(lanes.col(t).data(), R, DP_) = rows.middleCols(t * R, R).transpose();
+  b_.write(Eigen::Map<const Eigen::MatrixXd>(lanes.data(), Ylanes_.rows(), 1), Ylanes_);
   b_.write(Eigen::Map<const Eigen::MatrixXd>(rows.data(), Yrows_.rows(), 1), Yrows_);
   b_.write(Y.rowwise().squaredNorm(), yy_);
 }
@@ -111,8 +118,8 @@ FitcPassGradient OpenClFitcPasses::do_gradient(const FitcStatisticsArgs& s, cons
   gfac_h_.setZero();
   double* f = gfac_h_.data();
   pack(a.Ainv, MP_, f);
-  pack(a.c, MP_, f + MP_ * MP_);
-  pack(a.Valpha, MP_, f + MP_ * MP_ + MP_ * DP_);
+  pack(-a.c.transpose(), DP_, f + MP_ * MP_);  // negated: the kernel adds their products
+  pack(-a.Valpha, MP_, f + MP_ * MP_ + MP_ * DP_);
   b_.write(gfac_h_, gfac_);
   cl_kernel k = b_.kernel("tclvm_fitc_gradient");
   cl_mem dy = a.dY ? b_.buffer(*a.dY, "fitc gradient", "dY") : nullptr;
@@ -120,7 +127,7 @@ FitcPassGradient OpenClFitcPasses::do_gradient(const FitcStatisticsArgs& s, cons
                      static_cast<cl_int>(D_), static_cast<cl_int>(DP_), static_cast<cl_int>(q_),
                      b_.buffer(s.X, "fitc gradient", "X"), b_.buffer(s.Z, "fitc gradient", "Z"),
                      b_.buffer(fac_, "fitc", "fac"), s.k.variance, s.k.bias,
-                     b_.buffer(s.dKff, "fitc gradient", "dKff"), s.inv_beta, b_.buffer(Y_, "fitc", "Y"),
+                     b_.buffer(s.dKff, "fitc gradient", "dKff"), s.inv_beta, b_.buffer(Ylanes_, "fitc", "Y"),
                      b_.buffer(gfac_, "fitc", "gfac"), b_.buffer(a.dX, "fitc gradient", "dX"),
                      b_.buffer(a.g, "fitc gradient", "g"), dy, b_.buffer(work_, "fitc", "work"),
                      static_cast<cl_long>(wstride_), b_.buffer(partial_, "fitc", "partial"),

@@ -25,7 +25,7 @@ class OpenClFitcPasses final : public FitcPasses {
   Index N_, D_, M_, q_, MP_, DP_, items_;
   FitcTuning tuning_;
   Index wstride_, pstride_;
-  DeviceMatrix Y_, Yrows_, yy_;      // Y (N x D), Y row-major padded (NP x DP), |y_r|^2 (N)
+  DeviceMatrix Ylanes_, Yrows_, yy_;  // Y in steps' lanes (fitc_gradient.cl), row-major padded (NP x DP), |y_r|^2 (N)
   DeviceMatrix fac_, gfac_;          // the packed host factors (fitc_common.cl)
   DeviceMatrix work_, partial_, out_;
   Eigen::MatrixXd fac_h_, gfac_h_;   // host packing space
