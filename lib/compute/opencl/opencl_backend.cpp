@@ -19,6 +19,8 @@ constexpr std::size_t kLocal = 64;     // work-group size of tclvm's kernels (a 
 constexpr int kQChunk = 4;             // TCLVM_QCHUNK of sqexp.cl
 constexpr std::size_t kRows = 8;       // rows per work-item of sqexp.cl (double8)
 constexpr std::size_t kMaxGroups = 64;  // partial sums per reduction
+constexpr std::size_t kStageBytes = 1 << 20;      // writes up to this size do not wait (enqueue_write)
+constexpr std::size_t kStagedBytesMax = 16 << 20;  // ... nor do they while their copies stay below this
 constexpr std::size_t kMaxGemmSlices = 16;   // k-slices of a gemm with a long inner dimension
 constexpr std::size_t kGemmSliceFactor = 8;  // ... when k >= 8 max(m, n) per slice
 
@@ -227,11 +229,9 @@ cl_mem OpenClBackend::weights(const Eigen::VectorXd& w) {
     l.weights_size = n;
   }
   if (w.size() > 0) {
-    // Blocking: w is the caller's temporary. The in-order queue runs it after the kernels
-    // already queued that read the previous weights.
-    cl::check(clEnqueueWriteBuffer(l.queue, l.weights, CL_TRUE, 0, w.size() * sizeof(double), w.data(), 0, nullptr,
-                                   nullptr),
-              "clEnqueueWriteBuffer (weights)");
+    // The in-order queue runs it after the kernels already queued that read the previous
+    // weights (w itself is copied: it is the caller's temporary).
+    enqueue_write(l.weights, w.data(), static_cast<std::size_t>(w.size()), "clEnqueueWriteBuffer (weights)");
     ++counts_.uploads;
     counts_.bytes_up += static_cast<long>(w.size() * sizeof(double));
   }
@@ -252,7 +252,11 @@ cl_mem OpenClBackend::buffer(const DeviceMatrix& m, const char* op, const char* 
   return static_cast<ClStorage*>(m.storage())->mem;
 }
 
-void OpenClBackend::finish() { cl::check(clFinish(lane().queue), "clFinish"); }
+void OpenClBackend::finish() {
+  Lane& l = lane();
+  cl::check(clFinish(l.queue), "clFinish");
+  release_staged(l);
+}
 
 // ---- memory --------------------------------------------------------------------------
 
@@ -297,15 +301,33 @@ void OpenClBackend::write(const Eigen::Ref<const Eigen::MatrixXd>& host, DeviceM
   ++counts_.uploads;
   counts_.bytes_up += static_cast<long>(m.size() * sizeof(double));
   if (host.outerStride() == host.rows()) {
-    cl::check(clEnqueueWriteBuffer(lane().queue, b, CL_TRUE, 0, m.size() * sizeof(double), host.data(), 0,
-                                   nullptr, nullptr),
-              "clEnqueueWriteBuffer");
+    enqueue_write(b, host.data(), static_cast<std::size_t>(m.size()), "clEnqueueWriteBuffer");
   } else {  // a block of a larger matrix: make it contiguous first
     const Eigen::MatrixXd packed = host;
-    cl::check(clEnqueueWriteBuffer(lane().queue, b, CL_TRUE, 0, m.size() * sizeof(double), packed.data(), 0,
-                                   nullptr, nullptr),
-              "clEnqueueWriteBuffer");
+    enqueue_write(b, packed.data(), static_cast<std::size_t>(m.size()), "clEnqueueWriteBuffer");
   }
+}
+
+void OpenClBackend::enqueue_write(cl_mem b, const double* host, std::size_t n, const char* what) {
+  Lane& l = lane();
+  const std::size_t bytes = n * sizeof(double);
+  if (bytes > kStageBytes) {
+    cl::check(clEnqueueWriteBuffer(l.queue, b, CL_TRUE, 0, bytes, host, 0, nullptr, nullptr), what);
+    release_staged(l);
+    return;
+  }
+  if (l.staged_bytes + bytes > kStagedBytesMax) {  // many writes and no wait between: wait once
+    cl::check(clFinish(l.queue), "clFinish");
+    release_staged(l);
+  }
+  l.staged.emplace_back(host, host + n);
+  l.staged_bytes += bytes;
+  cl::check(clEnqueueWriteBuffer(l.queue, b, CL_FALSE, 0, bytes, l.staged.back().data(), 0, nullptr, nullptr), what);
+}
+
+void OpenClBackend::release_staged(Lane& l) {
+  l.staged.clear();
+  l.staged_bytes = 0;
 }
 
 void OpenClBackend::download(const DeviceMatrix& m, Eigen::MatrixXd& host) {
@@ -314,9 +336,10 @@ void OpenClBackend::download(const DeviceMatrix& m, Eigen::MatrixXd& host) {
   if (m.size() == 0) return;
   ++counts_.downloads;
   counts_.bytes_down += static_cast<long>(m.size() * sizeof(double));
-  cl::check(clEnqueueReadBuffer(lane().queue, b, CL_TRUE, 0, m.size() * sizeof(double), host.data(), 0,
-                                nullptr, nullptr),
+  Lane& l = lane();
+  cl::check(clEnqueueReadBuffer(l.queue, b, CL_TRUE, 0, m.size() * sizeof(double), host.data(), 0, nullptr, nullptr),
             "clEnqueueReadBuffer");
+  release_staged(l);
 }
 
 void OpenClBackend::copy(const DeviceMatrix& src, DeviceMatrix& dst) {
@@ -509,9 +532,11 @@ double OpenClBackend::reduce(long count, long stride, int mode, cl_mem A, cl_mem
   std::vector<double> host(groups);
   ++counts_.downloads;
   counts_.bytes_down += static_cast<long>(groups * sizeof(double));
-  cl::check(clEnqueueReadBuffer(lane().queue, partial, CL_TRUE, 0, groups * sizeof(double), host.data(), 0,
-                                nullptr, nullptr),
+  Lane& l = lane();
+  cl::check(clEnqueueReadBuffer(l.queue, partial, CL_TRUE, 0, groups * sizeof(double), host.data(), 0, nullptr,
+                                nullptr),
             "clEnqueueReadBuffer (partial sums)");
+  release_staged(l);
   double s = 0;
   for (double v : host) s += v;
   return s;

@@ -14,6 +14,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "compute/backend.h"
 #include "compute/opencl/cl_util.h"
@@ -118,8 +119,19 @@ class OpenClBackend final : public Backend {
     std::size_t scratch_size = 0;
     cl_mem weights = nullptr;
     std::size_t weights_size = 0;
+    // Host copies of the small writes in flight (enqueue_write): each must live until its
+    // write has run, which every blocking call on the (in-order) queue guarantees.
+    std::vector<std::vector<double>> staged;
+    std::size_t staged_bytes = 0;
   };
   Lane& lane();  // the calling thread's
+  // Writes n doubles from host to b without waiting: a small write (<= kStageBytes) goes from
+  // a copy kept in the lane, so that the caller's memory may change at once and the host
+  // need not wait for the kernels queued before it (each wait on PoCL costs ~50 us); a large
+  // one blocks, as a copy would double its memory.
+  void enqueue_write(cl_mem b, const double* host, std::size_t n, const char* what);
+  // After a blocking call on the lane's queue: every write queued before it has run.
+  static void release_staged(Lane& l);
 
   int platform_index_ = -1, device_index_ = -1;
   cl_context context_ = nullptr;
