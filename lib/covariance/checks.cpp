@@ -1,7 +1,9 @@
 #include "covariance/checks.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <vector>
 
 #include "util/error.h"
 
@@ -14,20 +16,42 @@ std::string num(double v) {
   return buf;
 }
 std::atomic<std::uint64_t> input_checks{0};
+thread_local std::vector<const DeviceMatrix*> trusted;  // CheckedInputs' matrices on this thread
+
+void check_finite(Backend& b, const std::string& who, const char* arg, const DeviceMatrix& X) {
+  input_checks.fetch_add(1, std::memory_order_relaxed);
+  if (!b.all_finite(X))
+    throw Error(who + ": argument " + arg + " (" + shape(X.rows(), X.cols()) +
+                ") contains NaN or infinite entries");
+}
 }  // namespace
 
 std::uint64_t input_checks_run() { return input_checks.load(std::memory_order_relaxed); }
 
+CheckedInputs::CheckedInputs(Backend& b, const std::string& who,
+                             std::initializer_list<std::pair<const char*, const DeviceMatrix*>> inputs)
+    : outer_(trusted.size()) {
+  try {
+    for (const auto& [arg, X] : inputs) {
+      if (!X || X->empty() || std::find(trusted.begin(), trusted.end(), X) != trusted.end()) continue;
+      check_finite(b, who, arg, *X);
+      trusted.push_back(X);
+    }
+  } catch (...) {  // no destructor runs for a constructor that throws
+    trusted.resize(outer_);
+    throw;
+  }
+}
+
+CheckedInputs::~CheckedInputs() { trusted.resize(outer_); }
+
 void check_input(Backend& b, const std::string& who, const char* arg, const DeviceMatrix& X,
                  Index dim) {
-  input_checks.fetch_add(1, std::memory_order_relaxed);
   if (X.empty()) throw Error(who + ": argument " + arg + " is an empty (unallocated) matrix");
   if (X.cols() != dim)
     throw Error(who + ": argument " + arg + " is " + shape(X.rows(), X.cols()) + ", expected " +
                 std::to_string(dim) + " columns (the covariance's input dimension)");
-  if (!b.all_finite(X))
-    throw Error(who + ": argument " + arg + " (" + shape(X.rows(), X.cols()) +
-                ") contains NaN or infinite entries");
+  if (std::find(trusted.begin(), trusted.end(), &X) == trusted.end()) check_finite(b, who, arg, X);
 }
 
 void check_block(const std::string& who, const char* arg, const DeviceMatrix& M, Index rows,

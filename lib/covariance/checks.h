@@ -3,6 +3,8 @@
 // right number of columns and no NaN/inf, output blocks of the right shape, hyperparameters
 // that are positive) and one block helper.
 #include <cstdint>
+#include <initializer_list>
+#include <utility>
 #include <string>
 
 #include "covariance/covariance.h"
@@ -13,10 +15,25 @@ namespace tclvm::covariance {
 // X has `dim` columns and only finite entries. `who` is "rbf.cross", `arg` is "X".
 void check_input(Backend& b, const std::string& who, const char* arg, const DeviceMatrix& X,
                  Index dim);
-// How many times check_input has run in this process: a test counts the checks one model
-// evaluation makes (each public block or gradient call checks its inputs once, however
-// many parts its covariance has).
+// How many finiteness checks of inputs (one device reduction each) have run in this process:
+// a test counts the checks one model evaluation makes (each public block or gradient call
+// checks its inputs once, however many parts its covariance has; within CheckedInputs, each
+// input once in all).
 std::uint64_t input_checks_run();
+// While one lives, check_input on this thread takes the matrices it names as checked: it
+// checks them (shape aside) once, here, instead of at every covariance call of a likelihood
+// evaluation that passes them on unchanged (each check is a device round trip). The
+// matrices must not change while it lives. `who` names the caller in the error.
+class CheckedInputs {
+ public:
+  CheckedInputs(Backend& b, const std::string& who, std::initializer_list<std::pair<const char*, const DeviceMatrix*>> inputs);
+  ~CheckedInputs();
+  CheckedInputs(const CheckedInputs&) = delete;
+  CheckedInputs& operator=(const CheckedInputs&) = delete;
+
+ private:
+  std::size_t outer_;  // how many matrices were trusted before this scope
+};
 // M is rows x cols.
 void check_block(const std::string& who, const char* arg, const DeviceMatrix& M, Index rows,
                  Index cols);

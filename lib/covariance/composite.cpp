@@ -1,5 +1,7 @@
 #include "covariance/composite.h"
 
+#include <optional>
+
 #include "covariance/checks.h"
 #include "util/error.h"
 
@@ -81,10 +83,14 @@ void Composite::block(Block which, Backend& b, const DeviceMatrix& X, const Devi
 void Composite::gradient(Block which, Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, Contraction c) const {
   // Part i's contraction with its share Gi, into the composite's outputs (dZ: the cross
   // block's alone) and its own segment of dparams.
+  // A sum's parts all take c.G: they share one sum(G) (e.g. rbf, bias and white on a diagonal
+  // block each need it), the outer composite's when this one is a part of a sum too.
+  std::optional<double> local_sum;
+  std::optional<double>* G_sum = c.G_sum ? c.G_sum : &local_sum;
   const auto part_gradient = [&](std::size_t i, const DeviceMatrix& Gi) {
     const Covariance& p = *parts_[i];
     const Contraction ci{Gi, c.dX, which == Block::Cross ? c.dZ : nullptr,
-                         c.dparams.segment(offset(i), p.num_params())};
+                         c.dparams.segment(offset(i), p.num_params()), &Gi == &c.G ? G_sum : nullptr};
     switch (which) {
       case Block::Cross: return part_cross_gradient(p, b, X, Z, ci);
       case Block::Square: return part_square_gradient(p, b, X, ci);

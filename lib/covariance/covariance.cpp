@@ -62,6 +62,12 @@ void Covariance::square_gradient(Backend& b, const DeviceMatrix& X, const Device
   do_square_gradient(b, X, {G, dX, nullptr, dparams});
 }
 
+double Covariance::sum_of_G(Backend& b, const Contraction& c) {
+  if (!c.G_sum) return b.sum(c.G);
+  if (!*c.G_sum) *c.G_sum = b.sum(c.G);
+  return **c.G_sum;
+}
+
 void Covariance::diag_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& g, DeviceMatrix* dX,
                                Eigen::Ref<Eigen::VectorXd> dparams) const {
   check_diag_gradient_args(b, name() + ".diag_gradient", X, g, dX, dparams, input_dim(), num_params());

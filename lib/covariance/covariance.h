@@ -12,6 +12,7 @@
 // composite's inputs are checked once per call, not once per part.
 #include <Eigen/Dense>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -73,7 +74,14 @@ class Covariance {
     DeviceMatrix* dX;
     DeviceMatrix* dZ;
     Eigen::Ref<Eigen::VectorXd> dparams;
+    // sum(G), once computed, when the parts of a sum share this G (Composite): each part
+    // that needs it takes it through sum_of_G, so that it is reduced (a device round trip)
+    // once. Null: no sharing.
+    std::optional<double>* G_sum = nullptr;
   };
+  // sum(c.G), from c.G_sum when a part sharing G has reduced it already (same bits: the
+  // same reduction of the same matrix).
+  static double sum_of_G(Backend& b, const Contraction& c);
 
   // The same contracts on arguments the public functions have checked. The square block
   // and its gradient default to the cross block with X in both arguments (and dZ = dX); a

@@ -23,7 +23,7 @@ void SingleVariance::set_params(const Eigen::VectorXd& p) {
 void SingleVariance::do_diag(Backend& b, const DeviceMatrix&, DeviceMatrix& d) const { b.fill(variance_, d); }
 
 void SingleVariance::do_diag_gradient(Backend& b, const DeviceMatrix&, Contraction c) const {
-  c.dparams[0] += variance_ * b.sum(c.G);
+  c.dparams[0] += variance_ * sum_of_G(b, c);
 }
 
 }  // namespace tclvm::covariance

@@ -17,7 +17,7 @@ void Stationary::do_cross_gradient(Backend& b, const DeviceMatrix& X, const Devi
 
 void Stationary::do_diag_gradient(Backend& b, const DeviceMatrix&, Contraction c) const {
   // k(x, x) = variance f(0) = variance for every profile: no dependence on X, w or alpha.
-  map_gradient(Eigen::VectorXd::Zero(dim_), b.sum(c.G), 0, c.dparams);
+  map_gradient(Eigen::VectorXd::Zero(dim_), sum_of_G(b, c), 0, c.dparams);
 }
 
 }  // namespace tclvm::covariance

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "covariance/checks.h"
 #include "likelihood/jitter_cholesky.h"
 #include "util/error.h"
 
@@ -85,6 +86,8 @@ void FitcLikelihood::check_shapes(const DeviceMatrix& X, const DeviceMatrix& Z) 
 double FitcLikelihood::evaluate(const DeviceMatrix& X, const DeviceMatrix* Z, const Covariance& k,
                                 double log_beta, LikelihoodGradient* grad) {
   if (!Z) throw Error("FitcLikelihood::evaluate: inducing inputs Z are required");
+  // X and Z go unchanged to every covariance call below: checked for NaN/inf once here.
+  const covariance::CheckedInputs checked(backend_, "FitcLikelihood::evaluate", {{"X", &X}, {"Z", Z}});
   factorise_inducing(*Z, k);
   if (!share_) {
     const double value = combine(row_statistics(X, *Z, k, log_beta));

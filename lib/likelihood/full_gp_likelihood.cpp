@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "covariance/checks.h"
 #include "likelihood/jitter_cholesky.h"
 #include "util/error.h"
 
@@ -24,6 +25,7 @@ double FullGpLikelihood::evaluate(const DeviceMatrix& X, const DeviceMatrix*, co
   const double beta = has_beta_ ? std::exp(log_beta) : 0;
   if (has_beta_ && !std::isfinite(log_beta)) throw NumericalError("FullGpLikelihood: log beta is not finite");
   Kinv_.resize(0, 0);
+  const covariance::CheckedInputs checked(b, "FullGpLikelihood::evaluate", {{"X", &X}});  // once, not per call below
   k.square(b, X, K_d_);
   b.download(K_d_, K_);
   if (has_beta_) K_.diagonal().array() += 1.0 / beta;

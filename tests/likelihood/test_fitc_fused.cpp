@@ -123,8 +123,11 @@ TEST_CASE("a fused FITC evaluation moves only M-sized results and makes no N x M
   // the downloads beyond the passes' two are K_uu and the covariance's diag-gradient sums;
   // the uploads include the passes' two factor buffers and the K_uu gradient, not L_uu^-1
   // (only the unfused stages read it from the device).
+  // The downloads are the waits: X and Z checked once each (covariance::CheckedInputs), K_uu,
+  // the two passes' sums, the diag gradient's one sum(g) that rbf, bias and white share
+  // (Covariance::sum_of_G), and K_uu's gradient contraction, bias sum and white trace.
   CHECK(n.allocations <= 2);
   CHECK(n.uploads <= 6);
-  CHECK(n.downloads <= 24);
+  CHECK(n.downloads <= 9);
   CHECK(n.launches <= 40);
 }

@@ -1,7 +1,10 @@
-// Check once at the boundary: one FITC evaluation checks each input of each covariance call
-// once, however many parts the covariance has (the composites call their parts' unchecked
-// do_*). Counted through covariance::input_checks_run().
+// Check once at the boundary: one FITC evaluation checks X and Z once each for NaN/inf,
+// however many covariance calls and kernel parts it makes (FitcLikelihood::evaluate opens a
+// covariance::CheckedInputs; the composites call their parts' unchecked do_*). Counted
+// through covariance::input_checks_run().
 #include <catch2/catch.hpp>
+
+#include <cmath>
 
 #include "covariance/checks.h"
 #include "covariance/registry.h"
@@ -31,17 +34,38 @@ std::uint64_t checks_of_one_evaluation(compute::Backend& b, const covariance::Co
 }
 }  // namespace
 
-TEST_CASE("one FITC evaluation checks its inputs once per call, not once per kernel part",
+TEST_CASE("one FITC evaluation checks X and Z once each, not once per covariance call or part",
           "[likelihood][fitc][covariance][errors]") {
-  auto& b = unfused_cpu_backend();
-  // Kuu (Z), Kuf (Z, X), diag Kff (X), and the three gradients with the same inputs.
-  const std::uint64_t per_evaluation = 1 + 2 + 1 + 2 + 1 + 1;
-  // The fused row passes compute K_uf and its contraction themselves: K_uu, diag K_ff and
-  // their gradients remain.
-  CHECK(checks_of_one_evaluation(cpu_backend(), *covariance::make_covariance("rbf", 2)) == 1 + 1 + 1 + 1);
-  CHECK(checks_of_one_evaluation(b, *covariance::make_covariance("rbf", 2)) == per_evaluation);
-  // Before the checks moved to the public entry points, this kernel made 3 x 8 = 24.
-  CHECK(checks_of_one_evaluation(b, *covariance::make_covariance("sum(rbf,bias,white)", 2)) == per_evaluation);
-  CHECK(checks_of_one_evaluation(b, *covariance::make_covariance("sum(product(rbf,linear),rbfard,white)", 2)) ==
-        per_evaluation);
+  // Every covariance call of an evaluation (K_uu, K_uf, diag K_ff and their gradients) takes
+  // the same X and Z, which FitcLikelihood::evaluate checks once each (covariance::CheckedInputs:
+  // each check is a device round trip). Before, each call checked its own: 1 + 2 + 1 + 2 + 1 + 1
+  // = 8 on the unfused stages, 4 on the fused passes; before that, this kernel's parts made 24.
+  for (compute::Backend* b : {&unfused_cpu_backend(), &cpu_backend()}) {
+    CHECK(checks_of_one_evaluation(*b, *covariance::make_covariance("rbf", 2)) == 2);
+    CHECK(checks_of_one_evaluation(*b, *covariance::make_covariance("sum(rbf,bias,white)", 2)) == 2);
+    CHECK(checks_of_one_evaluation(*b, *covariance::make_covariance("sum(product(rbf,linear),rbfard,white)", 2)) == 2);
+  }
+}
+
+TEST_CASE("a FITC evaluation still refuses NaN in X or Z by name, and checks again afterwards",
+          "[likelihood][fitc][covariance][errors]") {
+  auto& b = cpu_backend();
+  Eigen::MatrixXd X, Y;
+  make_data(30, 2, 3, 5, X, Y);
+  likelihood::FitcLikelihood lik(b, Y);
+  const auto k = covariance::make_covariance("sum(rbf,bias,white)", 2);
+  Eigen::MatrixXd Xn = X;
+  Xn(7, 1) = std::nan("");
+  const auto Xd = b.upload(X), Xnd = b.upload(Xn), Zd = b.upload(Eigen::MatrixXd(X.topRows(6))),
+             Znd = b.upload(Eigen::MatrixXd(Xn.topRows(8)));
+  using Catch::Matchers::Contains;
+  CHECK_THROWS_WITH(lik.evaluate(Xnd, &Zd, *k, std::log(10.0), nullptr),
+                    Contains("FitcLikelihood::evaluate") && Contains("argument X") && Contains("NaN"));
+  CHECK_THROWS_WITH(lik.evaluate(Xd, &Znd, *k, std::log(10.0), nullptr), Contains("argument Z") && Contains("NaN"));
+  // The refused evaluations left nothing trusted: a covariance call of its own checks again.
+  compute::DeviceMatrix K = b.allocate(30, 30);
+  CHECK_THROWS_WITH(k->square(b, Xnd, K), Contains("square") && Contains("NaN"));
+  const double value = lik.evaluate(Xd, &Zd, *k, std::log(10.0), nullptr);
+  CHECK(std::isfinite(value));
+  CHECK_THROWS_WITH(k->square(b, Xnd, K), Contains("square") && Contains("NaN"));
 }
