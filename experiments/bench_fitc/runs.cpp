@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <memory>
 
+#include "bench_fitc/device_peak.h"
 #include "bench_fitc/timing.h"
 #include "common/backends.h"
 #include "compute/make_backend.h"
@@ -102,11 +103,27 @@ std::string time_devices(const Workload& w, const Flags& f) {
   Rows rows(fitc_flops(w.Y.rows(), 100, w.Y.cols(), 3));
   std::printf("one evaluation: %.3g FLOP; 2-core DGEMM (Eigen, 1024^3) here now: %.1f GFLOP/s\n", rows.flops,
               two_core_dgemm_gflops());
+  // The OpenCL device's own limit (PoCL compiles for this CPU's vector units, the portable
+  // build's Eigen does not), when OpenCL is timed: the first OpenCL spec, else for `default`
+  // the first OpenCL device (auto may pick it).
+  double peak = 0;
+  for (const std::string& spec : f.devices) {
+    if (spec.rfind("opencl", 0) != 0 && spec != "default") continue;
+    std::string why;
+    peak = opencl_fma_peak_gflops(spec == "default" ? "opencl" : spec, why);
+    if (peak > 0)
+      std::printf("OpenCL device FMA peak (16 independent double8 FMA chains per compute unit) here now: %.1f GFLOP/s\n",
+                  peak);
+    break;
+  }
   std::printf("  %-36s %9s %9s %7s %8s\n", "device", "wall ms", "CPU ms", "ratio", "GFLOP/s");
   for (const std::string& spec : f.devices) time_device(spec, w.Y, f.reps, rows);
   std::printf("  (wall: median of %d; CPU: process CPU time per evaluation, all threads; ratio: wall / the first "
               "row's; a shared machine: compare ratios within this run)\n",
               f.reps);
+  if (peak > 0)
+    std::printf("  fastest: %.1f GFLOP/s, %.0f %% of the OpenCL device's FMA peak\n", rows.flops / rows.best_ms / 1e6,
+                100.0 * rows.flops / rows.best_ms / 1e6 / peak);
   return rows.fastest;
 }
 

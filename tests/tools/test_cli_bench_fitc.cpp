@@ -1,0 +1,35 @@
+// bench_fitc holds the fused passes' rate against the OpenCL device's own FMA peak, measured
+// in the same run (experiments/bench_fitc/device_peak.cpp): the line is printed and the share
+// is a rate the device can reach (at most 100 %), so a FLOP count or a peak kernel that the
+// compiler shortened would show.
+#include <catch2/catch.hpp>
+
+#include <regex>
+#include <string>
+
+#include "compute/devices.h"
+#include "run_tclvm.h"
+#include "support/env.h"
+#include "support/skip.h"
+
+using Catch::Matchers::Contains;
+
+TEST_CASE("bench_fitc prints the OpenCL device's FMA peak and the fused passes' share of it", "[cli][device]") {
+  bool fp64 = false;
+  for (const auto& d : tclvm::compute::list_opencl_devices()) fp64 = fp64 || d.fp64;
+  if (!fp64) {
+    if (tclvm::test::env_flag("TCLVM_REQUIRE_OPENCL")) FAIL("no OpenCL device with double precision");
+    TCLVM_SKIP("no OpenCL device with double precision: no peak to measure");
+  }
+  const auto r = tclvm::test::run_program(std::string(TCLVM_DRIVERS_DIR) + "/bench_fitc",
+                                          {"--device", "opencl", "--reps", "3", "--iterations", "0", "--no-scaling"});
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  std::smatch peak, share;
+  REQUIRE(std::regex_search(r.out, peak, std::regex(R"(FMA peak \(16 independent double8 FMA chains per compute unit\) here now: ([0-9.]+) GFLOP/s)")));
+  REQUIRE(std::regex_search(r.out, share, std::regex(R"(fastest: ([0-9.]+) GFLOP/s, ([0-9]+) % of the OpenCL device's FMA peak)")));
+  CHECK(std::stod(peak[1]) > 0);
+  CHECK(std::stod(share[1]) > 0);
+  CHECK(std::stoi(share[2]) <= 100);
+  CHECK_THAT(r.out, Contains("opencl:0:0 fused"));
+}
