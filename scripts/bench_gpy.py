@@ -16,15 +16,7 @@ noise, at D = all columns and D = 1; printed as analytic / finite difference.
 
 Input: a .npy (N x D, already normalised) or nothing (a generated stand-in of 2613 x 59:
 the time per evaluation depends on the shape only).
-
---interleave DEVICE (needs tclvm's Python module on sys.path, scripts/bench_gpy.sh adds it):
-tclvm's model of the same data and shape (tclvm.train, one iteration) on DEVICE (`default`:
-what a command gets without --device) and GPy's VarDTC are timed in alternating rounds (two
-warm calls, then five timed, of one, then of the other; every call at parameters not seen
-before), so that a shared machine's load falls on both alike; the ratio of the medians and
-the per-round ratios are printed.
 """
-import re
 import argparse
 import statistics
 import sys
@@ -80,35 +72,6 @@ def timed(m, reps, rng):
     return statistics.median(wall), statistics.fmean(cpu)
 
 
-def interleaved(m, tm, rounds, rng, warm=2, timed_calls=5):
-    """GPy's and tclvm's objective+gradient timed in alternating rounds (which goes first
-    alternates too): per round `warm` calls of one, untimed (caches and the device's threads
-    warm, as in training), then `timed_calls` timed, then the same for the other, so that a
-    shared machine's load falls on both alike. Returns the medians of all timed calls (wall
-    seconds) and the sorted per-round ratios of the medians (GPy / tclvm)."""
-    x0, t0 = m.optimizer_array.copy(), tm.params.copy()
-    gpy, tcl, ratios = [], [], []
-
-    def calls(f, theta0, n):
-        out = []
-        for i in range(n):
-            theta = theta0 + 1e-7 * rng.standard_normal(theta0.shape)
-            w = time.perf_counter()
-            f(theta)
-            out.append(time.perf_counter() - w)
-        return out[warm:]
-
-    run_gpy = lambda: calls(m._objective_grads, x0, warm + timed_calls)
-    run_tcl = lambda: calls(tm.objective_gradient, t0, warm + timed_calls)
-    for r in range(rounds):
-        g, t = (run_gpy(), run_tcl()) if r % 2 == 0 else reversed((run_tcl(), run_gpy()))
-        gpy += g
-        tcl += t
-        ratios.append(statistics.median(g) / statistics.median(t))
-    m.optimizer_array = x0
-    return statistics.median(gpy), statistics.median(tcl), sorted(ratios)
-
-
 def gradient_ratios(m, h=1e-5):
     """(name, analytic / central difference) for a latent and an inducing coordinate, each
     kernel hyperparameter and the noise, in the optimiser's (transformed) coordinates."""
@@ -150,8 +113,6 @@ def main():
     p.add_argument("--reps", type=int, default=20)
     p.add_argument("--tclvm", action="append", default=[], metavar="LABEL=WALL_MS,CPU_MS",
                    help="a tclvm device's ms per evaluation (bench_fitc's), for the ratios; repeatable")
-    p.add_argument("--interleave", action="append", default=[], metavar="DEVICE",
-                   help="time tclvm on DEVICE (cpu, opencl, default) in alternation with GPy's VarDTC; repeatable")
     a = p.parse_args()
     tclvm_rows = []
     for text in a.tclvm:
@@ -190,17 +151,6 @@ def main():
             cells = ", ".join(f"{label_of(n)} {v:.3f}" for n, v in r)
             verdict = "correct" if worst < 1e-3 else "WRONG"
             print(f"    gradient / finite difference, D = {d:2d}: {verdict} (worst {worst:.1e}): {cells}")
-        if kind == "vardtc":
-            for device in a.interleave:
-                import tclvm  # scripts/bench_gpy.sh puts the build's module on the path
-
-                tm = tclvm.train(Y, q=q, M=M, iterations=1, device="" if device == "default" else device)
-                backend = re.search(r"backend (\S+)\)", repr(tm))
-                rounds = max(2, a.reps // 5)
-                g, t, ratios = interleaved(m, tm, rounds, rng)
-                print(f"    tclvm {device} ({backend.group(1) if backend else '?'}) and GPy in {rounds} alternating rounds"
-                      f" of 5 timed calls each: GPy {1e3 * g:.1f} ms, tclvm {1e3 * t:.2f} ms (medians): {g / t:.2f}x;"
-                      f" per round {ratios[0]:.2f}-{ratios[-1]:.2f}x, median {statistics.median(ratios):.2f}x")
 
 
 if __name__ == "__main__":

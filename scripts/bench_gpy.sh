@@ -3,9 +3,7 @@
 # (scripts/gpy_env.sh), then times GPy's multi-output FITC and VarDTC sparse GP-LVMs
 # through the optimiser's own objective call, checks their gradients, and prints the ratio
 # to tclvm's CPU backend, OpenCL and its default device (what a command gets without
-# --device), all timed by bench_fitc in the same run; where the build's Python module imports,
-# also tclvm's default device and GPy's VarDTC in alternating rounds (scripts/bench_gpy.py
-# says how).
+# --device), all timed by bench_fitc in the same run (scripts/bench_gpy.py says how).
 #   scripts/bench_gpy.sh [--reps R] [--data Y.npy]
 # Env: GPY_VERSIONS (default "1.13.2 1.15.0": the last to need numpy < 2, and PyPI's newest
 #      here), BUILD (default build/), GPY_VENV_PREFIX (default .venv-gpy- in the checkout).
@@ -39,9 +37,5 @@ fi
 
 for version in ${GPY_VERSIONS:-1.13.2 1.15.0}; do
   python="$(gpy_python "$version")"
-  # tclvm's default device timed call by call in alternation with GPy, where the build's
-  # Python module imports in this venv (it is built for Debian's numpy 1.x: GPy 1.13's venv).
-  interleave=()
-  PYTHONPATH="$build/python" "$python" -c "import tclvm" 2>/dev/null && interleave=(--interleave default)
-  PYTHONPATH="$build/python${PYTHONPATH:+:$PYTHONPATH}" "$python" "$here/bench_gpy.py" "${tclvm_rows[@]}" "${interleave[@]}" "$@"
+  "$python" "$here/bench_gpy.py" "${tclvm_rows[@]}" "$@"
 done
