@@ -67,7 +67,9 @@ double opencl_fma_peak_gflops(const std::string& spec, std::string& why) {
   ocl::check(err, "clCreateBuffer (fma peak)");
   ocl::set_args(h.kernel, static_cast<cl_int>(kIterations), 0.999999, 1e-7, h.out);
   double best = 1e300;
-  for (int rep = 0; rep < 4; ++rep) {  // the first one only wakes the device's threads
+  // The best of ten after one that only wakes the device's threads: on a shared host a
+  // launch may find one core taken (about half the rate).
+  for (int rep = 0; rep < 11; ++rep) {
     const auto t0 = std::chrono::steady_clock::now();
     ocl::check(clEnqueueNDRangeKernel(cl->queue(), h.kernel, 1, nullptr, &items, &local, 0, nullptr, nullptr),
                "clEnqueueNDRangeKernel (fma peak)");

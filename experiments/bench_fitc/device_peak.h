@@ -7,7 +7,7 @@
 namespace tclvm::bench_fitc {
 
 // GFLOP/s of a kernel of 16 independent double8 FMA chains per work-item, one work-item per
-// compute unit, best of three launches on device `spec` (as compute::make_backend takes it);
+// compute unit, best of ten launches on device `spec` (as compute::make_backend takes it);
 // 0 with `why` set when there is no such OpenCL device.
 double opencl_fma_peak_gflops(const std::string& spec, std::string& why);
 
