@@ -14,6 +14,7 @@
 #include "compute/make_backend.h"
 #include "model/device_choice.h"
 #include "model/model_builder.h"
+#include "support/opencl_devices.h"
 #include "support/skip.h"
 #include "support/text.h"
 #include "util/error.h"
@@ -55,12 +56,6 @@ std::string fresh_cache_home(const std::string& tag) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();
-}
-
-bool has_fp64_device() {
-  for (const auto& d : compute::list_opencl_devices())
-    if (d.fp64) return true;
-  return false;
 }
 
 }  // namespace
@@ -142,7 +137,7 @@ TEST_CASE("auto times both backends, keeps the faster, caches it, and the model'
 
   const DeviceChoice c = place_on_fastest_device("auto", backend, m);
   CHECK(c.automatic);
-  if (!has_fp64_device()) {
+  if (!test::has_fp64_opencl_device()) {
     CHECK(c.spec == "cpu");
     CHECK_THAT(c.reason, Contains("only backend"));
     TCLVM_SKIP("no OpenCL device with double precision: nothing to compare the CPU backend with");
@@ -181,7 +176,7 @@ TEST_CASE("auto times both backends, keeps the faster, caches it, and the model'
 }
 
 TEST_CASE("the cache is what decides once written, and a broken cache file is ignored", "[model][device]") {
-  if (!has_fp64_device()) TCLVM_SKIP("no OpenCL device with double precision");
+  if (!test::has_fp64_opencl_device()) TCLVM_SKIP("no OpenCL device with double precision");
   const ScopedEnv cache("XDG_CACHE_HOME", fresh_cache_home("cache").c_str());
   auto backend = compute::make_backend("cpu");
   auto m = small_model(*backend);
@@ -221,7 +216,7 @@ TEST_CASE("the cache is what decides once written, and a broken cache file is ig
 }
 
 TEST_CASE("a cache that cannot be written costs only the cache", "[model][device]") {
-  if (!has_fp64_device()) TCLVM_SKIP("no OpenCL device with double precision");
+  if (!test::has_fp64_opencl_device()) TCLVM_SKIP("no OpenCL device with double precision");
   const std::string home = fresh_cache_home("unwritable");
   const std::string blocker = home + "/tclvm";
   std::ofstream(blocker) << "a file where the cache folder should be\n";
@@ -234,7 +229,7 @@ TEST_CASE("a cache that cannot be written costs only the cache", "[model][device
 }
 
 TEST_CASE("auto refuses a model that does not start on the CPU backend", "[model][device]") {
-  if (!has_fp64_device()) TCLVM_SKIP("no OpenCL device with double precision");
+  if (!test::has_fp64_opencl_device()) TCLVM_SKIP("no OpenCL device with double precision");
   auto backend = compute::make_backend("opencl");
   auto m = small_model(*backend);
   CHECK_THROWS_WITH(place_on_fastest_device("auto", backend, m), Contains("must start on the CPU backend"));

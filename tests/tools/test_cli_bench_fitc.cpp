@@ -7,20 +7,13 @@
 #include <regex>
 #include <string>
 
-#include "compute/devices.h"
 #include "run_tclvm.h"
-#include "support/env.h"
-#include "support/skip.h"
+#include "support/opencl_devices.h"
 
 using Catch::Matchers::Contains;
 
 TEST_CASE("bench_fitc prints the OpenCL device's FMA peak and the fused passes' share of it", "[cli][device]") {
-  bool fp64 = false;
-  for (const auto& d : tclvm::compute::list_opencl_devices()) fp64 = fp64 || d.fp64;
-  if (!fp64) {
-    if (tclvm::test::env_flag("TCLVM_REQUIRE_OPENCL")) FAIL("no OpenCL device with double precision");
-    TCLVM_SKIP("no OpenCL device with double precision: no peak to measure");
-  }
+  TCLVM_REQUIRE_FP64_OPENCL_DEVICE("no peak to measure");
   const auto r = tclvm::test::run_program(std::string(TCLVM_DRIVERS_DIR) + "/bench_fitc",
                                           {"--device", "opencl", "--reps", "3", "--iterations", "0", "--no-scaling"});
   INFO(r.out << r.err);

@@ -6,23 +6,17 @@
 
 #include <filesystem>
 
-#include "compute/devices.h"
 #include "run_tclvm.h"
 #include "support/env.h"
+#include "support/opencl_devices.h"
 #include "support/paths.h"
-#include "support/skip.h"
 #include "support/text.h"
 
 using Catch::Matchers::Contains;
 using tclvm::test::run_tclvm;
 
 TEST_CASE("tclvm devices --check lists the choice a training with --device auto cached", "[cli][device]") {
-  bool fp64 = false;
-  for (const auto& d : tclvm::compute::list_opencl_devices()) fp64 = fp64 || d.fp64;
-  if (!fp64) {
-    if (tclvm::test::env_flag("TCLVM_REQUIRE_OPENCL")) FAIL("no OpenCL device with double precision");
-    TCLVM_SKIP("no OpenCL device with double precision: auto has nothing to time or cache");
-  }
+  TCLVM_REQUIRE_FP64_OPENCL_DEVICE("auto has nothing to time or cache");
   const auto dir = tclvm::test::temp_dir("cli-devices");
   const std::string cache_home = (dir / "cache").string(), cache = cache_home + "/tclvm/device-choice.txt";
   tclvm::test::ScopedEnv xdg("XDG_CACHE_HOME"), device("TCLVM_DEVICE");
