@@ -1,15 +1,17 @@
-// Both backends' fused FITC passes (OpenCL: kernels/fitc_*.cl; CPU: cpu/fitc_passes.cpp, at
-// its default block and at 16 rows a block) against the CPU backend's unfused stages: value
+// Both backends' fused FITC passes (OpenCL: kernels/fitc_*.cl, at 32, 24 and 48 rows a step;
+// CPU: cpu/fitc_passes.cpp, at its default block and at 16 rows a block) against the CPU backend's unfused stages: value
 // and every gradient block to 1e-10 relative at awkward sizes (N not a multiple of a row
 // step or block, M = 1, M > N, q = 1..6), free and coincident (tied) inducing points, the
 // three kernels the passes take; and what one evaluation moves between host and device, counted.
 #include <catch2/catch.hpp>
 
 #include "compute/cpu/cpu_backend.h"
+#include "compute/make_backend.h"
 #include "covariance/rbf_ard.h"
 #include "likelihood/fitc_likelihood.h"
 #include "likelihood_helpers.h"
 #include "support/backends.h"
+#include "support/env.h"
 
 using namespace tclvm;
 using namespace tclvm::test;
@@ -38,12 +40,26 @@ double rel(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return (a - b).cwiseAbs().maxCoeff() / scale;
 }
 
+// An OpenCL backend whose passes take `rows` rows a step (TCLVM_FITC_TUNING while it is made:
+// the program is built with it), or null without a device.
+std::unique_ptr<compute::Backend> opencl_with_rows(int rows) {
+  if (!opencl_backend()) return nullptr;
+  ScopedEnv tuning("TCLVM_FITC_TUNING");
+  tuning.set("rows=" + std::to_string(rows));
+  return compute::make_backend("opencl");
+}
+
 // Every backend's passes: the CPU's at its default block and at 16 rows (many blocks, a
-// partial last one), and OpenCL's where a device exists.
+// partial last one), and OpenCL's where a device exists, at its default step (32 rows: 4 row
+// groups, fitc_matvec's accumulators for all 4 at once) and at 24 and 48 (3 groups, 1 at a
+// time; 6, 2 at a time).
 std::vector<std::pair<std::string, compute::Backend*>> fused_backends() {
   static compute::CpuBackend small_blocks(compute::CpuFitcOptions{true, 16});
+  static const std::unique_ptr<compute::Backend> cl24 = opencl_with_rows(24), cl48 = opencl_with_rows(48);
   std::vector<std::pair<std::string, compute::Backend*>> v = {{"cpu", &cpu_backend()}, {"cpu rows=16", &small_blocks}};
   if (compute::Backend* cl = opencl_backend()) v.emplace_back("opencl", cl);
+  if (cl24) v.emplace_back("opencl rows=24", cl24.get());
+  if (cl48) v.emplace_back("opencl rows=48", cl48.get());
   return v;
 }
 
