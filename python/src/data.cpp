@@ -24,8 +24,7 @@ namespace {
 // Trials concatenated as train() takes them: Y (rows of every trial), lengths, activities.
 py::dict sequences_dict(const data::Dataset& d) {
   const data::Sequences s = d.concatenate();
-  std::vector<long> lengths;
-  for (int i = 0; i < s.sequence_count(); ++i) lengths.push_back(s.length(i));
+  const std::vector<Eigen::Index> lengths = s.lengths();
   py::dict out;
   out["Y"] = to_numpy(Eigen::MatrixXd(s.Y));
   out["lengths"] = lengths;

@@ -334,11 +334,16 @@ void OpenClBackend::download(const DeviceMatrix& m, Eigen::MatrixXd& host) {
   cl_mem b = buffer(m, "download", "m");
   host.resize(m.rows(), m.cols());
   if (m.size() == 0) return;
+  read_blocking(b, 0, static_cast<std::size_t>(m.size()), host.data(), "clEnqueueReadBuffer");
+}
+
+void OpenClBackend::read_blocking(cl_mem b, std::size_t offset, std::size_t n, double* host, const char* what) {
   ++counts_.downloads;
-  counts_.bytes_down += static_cast<long>(m.size() * sizeof(double));
+  counts_.bytes_down += static_cast<long>(n * sizeof(double));
   Lane& l = lane();
-  cl::check(clEnqueueReadBuffer(l.queue, b, CL_TRUE, 0, m.size() * sizeof(double), host.data(), 0, nullptr, nullptr),
-            "clEnqueueReadBuffer");
+  cl::check(clEnqueueReadBuffer(l.queue, b, CL_TRUE, offset * sizeof(double), n * sizeof(double), host, 0, nullptr,
+                                nullptr),
+            what);
   release_staged(l);
 }
 
@@ -530,13 +535,7 @@ double OpenClBackend::reduce(long count, long stride, int mode, cl_mem A, cl_mem
   const std::size_t g = groups * kLocal;
   launch(k, 1, &g, &kLocal);
   std::vector<double> host(groups);
-  ++counts_.downloads;
-  counts_.bytes_down += static_cast<long>(groups * sizeof(double));
-  Lane& l = lane();
-  cl::check(clEnqueueReadBuffer(l.queue, partial, CL_TRUE, 0, groups * sizeof(double), host.data(), 0, nullptr,
-                                nullptr),
-            "clEnqueueReadBuffer (partial sums)");
-  release_staged(l);
+  read_blocking(partial, 0, groups, host.data(), "clEnqueueReadBuffer (partial sums)");
   double s = 0;
   for (double v : host) s += v;
   return s;
@@ -645,11 +644,7 @@ void OpenClBackend::sqexp_contract(const DeviceMatrix& X, const DeviceMatrix& Z,
     if (dw || (dvariance && d0 == 0)) {
       // The w and variance partial sums (dc + 1 blocks of m B) are few: add them on the host.
       host.resize((dc + 1) * block);
-      ++counts_.downloads;
-      counts_.bytes_down += static_cast<long>(host.size() * sizeof(double));
-      cl::check(clEnqueueReadBuffer(lane().queue, partial, CL_TRUE, dc * block * sizeof(double),
-                                    host.size() * sizeof(double), host.data(), 0, nullptr, nullptr),
-                "clEnqueueReadBuffer (partial sums)");
+      read_blocking(partial, dc * block, host.size(), host.data(), "clEnqueueReadBuffer (partial sums)");
       for (int c = 0; c < dc && dw; ++c) {
         double s = 0;
         for (std::size_t k = 0; k < block; ++k) s += host[c * block + k];

@@ -130,6 +130,9 @@ class OpenClBackend final : public Backend {
   // need not wait for the kernels queued before it (each wait on PoCL costs ~50 us); a large
   // one blocks, as a copy would double its memory.
   void enqueue_write(cl_mem b, const double* host, std::size_t n, const char* what);
+  // Reads n doubles from b at offset (in doubles) into host, waiting for the queue (counted as
+  // a download): the one way this backend reads, so that the staged writes are released.
+  void read_blocking(cl_mem b, std::size_t offset, std::size_t n, double* host, const char* what);
   // After a blocking call on the lane's queue: every write queued before it has run.
   static void release_staged(Lane& l);
 
