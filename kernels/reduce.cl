@@ -16,9 +16,10 @@ void tclvm_local_sum(__local double* scratch) {
 // mode 0: sum of A[k * stride], k < count      (sum, trace with stride n + 1)
 // mode 1: sum of A[k] * B[k]                    (dot)
 // mode 2: number of k with A[k] NaN or infinite (all_finite)
+// Work-group g writes partial[first + g] (several reductions share one buffer).
 __kernel void tclvm_reduce(const long count, const long stride, const int mode,
                            __global const double* A, __global const double* B,
-                           __global double* partial, __local double* scratch) {
+                           __global double* partial, const long first, __local double* scratch) {
   const long step = get_global_size(0);
   double acc = 0;
   for (long k = get_global_id(0); k < count; k += step) {
@@ -29,7 +30,7 @@ __kernel void tclvm_reduce(const long count, const long stride, const int mode,
   }
   scratch[get_local_id(0)] = acc;
   tclvm_local_sum(scratch);
-  if (get_local_id(0) == 0) partial[get_group_id(0)] = scratch[0];
+  if (get_local_id(0) == 0) partial[first + get_group_id(0)] = scratch[0];
 }
 
 // out[j] = sum_i A(i, j) B(i, j): one work-group per column. Global (L, cols), local (L, 1).

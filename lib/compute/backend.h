@@ -14,6 +14,7 @@
 #include <Eigen/Dense>
 #include <atomic>
 #include <memory>
+#include <vector>
 #include <string>
 
 #include "compute/fitc_passes.h"
@@ -136,6 +137,12 @@ class Backend {
   virtual double trace(const DeviceMatrix& A) = 0;  // A square
   // False when any entry is NaN or +-inf (the covariances' input check).
   virtual bool all_finite(const DeviceMatrix& A) = 0;
+  // all_finite of each matrix, in order; OpenCL waits once for all of them.
+  virtual std::vector<bool> all_finite_each(const std::vector<const DeviceMatrix*>& As) {
+    std::vector<bool> r;
+    for (const DeviceMatrix* A : As) r.push_back(all_finite(*A));
+    return r;
+  }
 
   // --- covariance primitives (fused device kernels) -------------------------------
   // Squared-exponential cross block, X (n x q), Z (m x q), K (n x m):

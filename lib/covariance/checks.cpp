@@ -18,11 +18,13 @@ std::string num(double v) {
 std::atomic<std::uint64_t> input_checks{0};
 thread_local std::vector<const DeviceMatrix*> trusted;  // CheckedInputs' matrices on this thread
 
+[[noreturn]] void not_finite(const std::string& who, const char* arg, const DeviceMatrix& X) {
+  throw Error(who + ": argument " + arg + " (" + shape(X.rows(), X.cols()) + ") contains NaN or infinite entries");
+}
+
 void check_finite(Backend& b, const std::string& who, const char* arg, const DeviceMatrix& X) {
   input_checks.fetch_add(1, std::memory_order_relaxed);
-  if (!b.all_finite(X))
-    throw Error(who + ": argument " + arg + " (" + shape(X.rows(), X.cols()) +
-                ") contains NaN or infinite entries");
+  if (!b.all_finite(X)) not_finite(who, arg, X);
 }
 }  // namespace
 
@@ -31,16 +33,22 @@ std::uint64_t input_checks_run() { return input_checks.load(std::memory_order_re
 CheckedInputs::CheckedInputs(Backend& b, const std::string& who,
                              std::initializer_list<std::pair<const char*, const DeviceMatrix*>> inputs)
     : outer_(trusted.size()) {
-  try {
-    for (const auto& [arg, X] : inputs) {
-      if (!X || X->empty() || std::find(trusted.begin(), trusted.end(), X) != trusted.end()) continue;
-      check_finite(b, who, arg, *X);
-      trusted.push_back(X);
-    }
-  } catch (...) {  // no destructor runs for a constructor that throws
-    trusted.resize(outer_);
-    throw;
+  std::vector<std::pair<const char*, const DeviceMatrix*>> todo;
+  std::vector<const DeviceMatrix*> matrices;
+  for (const auto& [arg, X] : inputs) {
+    if (!X || X->empty() || std::find(trusted.begin(), trusted.end(), X) != trusted.end() ||
+        std::find(matrices.begin(), matrices.end(), X) != matrices.end())
+      continue;
+    todo.emplace_back(arg, X);
+    matrices.push_back(X);
   }
+  if (todo.empty()) return;
+  // All of them at once (one device round trip); the first bad one in the list is named.
+  input_checks.fetch_add(todo.size(), std::memory_order_relaxed);
+  const std::vector<bool> finite = b.all_finite_each(matrices);
+  for (std::size_t i = 0; i < todo.size(); ++i)
+    if (!finite[i]) not_finite(who, todo[i].first, *todo[i].second);
+  trusted.insert(trusted.end(), matrices.begin(), matrices.end());
 }
 
 CheckedInputs::~CheckedInputs() { trusted.resize(outer_); }

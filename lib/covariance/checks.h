@@ -22,8 +22,9 @@ void check_input(Backend& b, const std::string& who, const char* arg, const Devi
 std::uint64_t input_checks_run();
 // While one lives, check_input on this thread takes the matrices it names as checked: it
 // checks them (shape aside) once, here, instead of at every covariance call of a likelihood
-// evaluation that passes them on unchanged (each check is a device round trip). The
-// matrices must not change while it lives. `who` names the caller in the error.
+// evaluation that passes them on unchanged (each check is a device round trip; these are
+// checked in one, Backend::all_finite_each). The matrices must not change while it lives.
+// `who` names the caller in the error (the first non-finite input in the list's order).
 class CheckedInputs {
  public:
   CheckedInputs(Backend& b, const std::string& who, std::initializer_list<std::pair<const char*, const DeviceMatrix*>> inputs);

@@ -38,6 +38,7 @@ struct FitcFactors {
   Eigen::MatrixXd Ainv;    // A^-1
   Eigen::MatrixXd c;       // A^-1 VLY                                (M x D)
   Eigen::MatrixXd Valpha;  // V alpha = VLY - (A - I) c, alpha = C^-1 Y  (M x D)
+  Eigen::MatrixXd VaVa;    // (V alpha)(V alpha)^T, for the K_uu gradient   (M x M)
   double value = 0;        // -log p(Y)
 };
 

@@ -5,6 +5,7 @@
 
 #include "covariance/checks.h"
 #include "likelihood/jitter_cholesky.h"
+#include "util/concurrent_tasks.h"
 #include "util/error.h"
 
 namespace tclvm::likelihood {
@@ -289,13 +290,21 @@ double FitcLikelihood::combine(const FitcStatistics& total) {
   jitter_cholesky(f.A, no_jitter, f.La, "FITC A = I + V Lambda^-1 V^T");
   if (no_jitter != 0)  // A's eigenvalues are >= 1: failing means broken inputs
     throw NumericalError("FITC A = I + V Lambda^-1 V^T is not positive definite");
-  f.c = f.La.triangularView<Eigen::Lower>().solve(total.VLY);
-  const double quad_A = f.c.squaredNorm();
-  f.La.transpose().triangularView<Eigen::Upper>().solveInPlace(f.c);
-  f.Ainv = Eigen::MatrixXd::Identity(M, M);
-  f.La.triangularView<Eigen::Lower>().solveInPlace(f.Ainv);
-  f.Ainv = (f.Ainv.transpose() * f.Ainv).eval();
-  f.Valpha = total.VLY - f.A * f.c + f.c;
+  // Two independent chains of about equal cost, on two threads (one core is idle here while
+  // the OpenCL device waits for them; each product is Eigen's own either way: the same bits).
+  double quad_A = 0;
+  run_concurrently_or_throw({[&] {
+                               f.c = f.La.triangularView<Eigen::Lower>().solve(total.VLY);
+                               quad_A = f.c.squaredNorm();
+                               f.La.transpose().triangularView<Eigen::Upper>().solveInPlace(f.c);
+                               f.Valpha = total.VLY - f.A * f.c + f.c;
+                               f.VaVa.noalias() = f.Valpha * f.Valpha.transpose();
+                             },
+                             [&] {
+                               f.Ainv = Eigen::MatrixXd::Identity(M, M);
+                               f.La.triangularView<Eigen::Lower>().solveInPlace(f.Ainv);
+                               f.Ainv = (f.Ainv.transpose() * f.Ainv).eval();
+                             }});
   const double logdetA = 2 * f.La.diagonal().array().log().sum();
   const double trace = total.yLy - quad_A;
   f.value = 0.5 * D * (total.rows * std::log(2 * M_PI) + logdetA + total.log_det_lambda) + 0.5 * trace;
@@ -367,7 +376,10 @@ void FitcLikelihood::finish_gradient(const FitcGradientSums& total, const Device
   const double D = static_cast<double>(Y_.cols());
   Eigen::MatrixXd AmI = f.A;
   AmI.diagonal().array() -= 1.0;
-  Eigen::MatrixXd inner = -D * f.Ainv - D * AmI + 2.0 * total.VwV - f.Valpha * f.Valpha.transpose();
+  // The product subtracted last, as Eigen evaluates "... - Valpha Valpha^T" itself (dst = the
+  // rest, then dst -= the product): the same bits with it made in combine.
+  Eigen::MatrixXd inner = -D * f.Ainv - D * AmI + 2.0 * total.VwV;
+  inner -= f.VaVa;
   inner.diagonal().array() += D;
   Eigen::MatrixXd GKuu = Linv.transpose() * inner * Linv;
   GKuu = (-0.25 * (GKuu + GKuu.transpose())).eval();  // eval: transpose aliasing

@@ -11,6 +11,7 @@
 #include "likelihood/fitc_likelihood.h"
 #include "likelihood_helpers.h"
 #include "support/backends.h"
+#include "support/concurrency_setting.h"
 #include "support/env.h"
 
 using namespace tclvm;
@@ -139,11 +140,52 @@ TEST_CASE("a fused FITC evaluation moves only M-sized results and makes no N x M
   // the downloads beyond the passes' two are K_uu and the covariance's diag-gradient sums;
   // the uploads include the passes' two factor buffers and the K_uu gradient, not L_uu^-1
   // (only the unfused stages read it from the device).
-  // The downloads are the waits: X and Z checked once each (covariance::CheckedInputs), K_uu,
-  // the two passes' sums, the diag gradient's one sum(g) that rbf, bias and white share
-  // (Covariance::sum_of_G), and K_uu's gradient contraction, bias sum and white trace.
+  // The downloads are the waits: X and Z checked together (covariance::CheckedInputs through
+  // Backend::all_finite_each), K_uu, the two passes' sums, the diag gradient's one sum(g) that
+  // rbf, bias and white share (Covariance::sum_of_G), and K_uu's gradient contraction, bias
+  // sum and white trace.
   CHECK(n.allocations <= 2);
   CHECK(n.uploads <= 6);
-  CHECK(n.downloads <= 9);
+  CHECK(n.downloads <= 8);
   CHECK(n.launches <= 40);
+}
+
+TEST_CASE("FITC's host algebra on two threads gives the bits of one", "[likelihood][fitc]") {
+  // combine() solves for c and forms A^-1 at once (util/concurrent_tasks.h); with the tasks
+  // off they run one after the other. Every output must be the same to the last bit.
+  const Eigen::Index N = 300, M = 40, q = 3, D = 7;
+  Eigen::MatrixXd X, Y;
+  make_data(N, q, D, 11, X, Y);
+  auto k = rbf_bias_white(3, 1.5, 1.0, 0.1, 0.01);
+  for (compute::Backend* b : test_backends()) {
+    INFO("backend " << b->name());
+    struct Out {
+      double value, dlog_beta;
+      Eigen::MatrixXd dX, dZ;
+      Eigen::VectorXd dparams;
+    };
+    const auto run = [&](bool concurrent) {
+      ConcurrencySetting s(concurrent);
+      likelihood::FitcLikelihood lik(*b, Y);
+      compute::DeviceMatrix Xd = b->upload(X), Zd = b->upload(X.topRows(M)), dX = b->allocate(N, q),
+                            dZ = b->allocate(M, q);
+      b->fill(0, dX);
+      b->fill(0, dZ);
+      likelihood::LikelihoodGradient g;
+      g.dX = &dX, g.dZ = &dZ;
+      Out o;
+      o.value = lik.evaluate(Xd, &Zd, *k, std::log(100.0), &g);
+      o.dlog_beta = g.dlog_beta;
+      o.dparams = g.dparams;
+      o.dX = b->download(dX);
+      o.dZ = b->download(dZ);
+      return o;
+    };
+    const Out one = run(false), two = run(true);
+    CHECK(one.value == two.value);
+    CHECK(one.dlog_beta == two.dlog_beta);
+    CHECK((one.dparams.array() == two.dparams.array()).all());
+    CHECK((one.dX.array() == two.dX.array()).all());
+    CHECK((one.dZ.array() == two.dZ.array()).all());
+  }
 }

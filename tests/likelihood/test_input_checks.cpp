@@ -49,23 +49,43 @@ TEST_CASE("one FITC evaluation checks X and Z once each, not once per covariance
 
 TEST_CASE("a FITC evaluation still refuses NaN in X or Z by name, and checks again afterwards",
           "[likelihood][fitc][covariance][errors]") {
-  auto& b = cpu_backend();
-  Eigen::MatrixXd X, Y;
-  make_data(30, 2, 3, 5, X, Y);
-  likelihood::FitcLikelihood lik(b, Y);
-  const auto k = covariance::make_covariance("sum(rbf,bias,white)", 2);
-  Eigen::MatrixXd Xn = X;
-  Xn(7, 1) = std::nan("");
-  const auto Xd = b.upload(X), Xnd = b.upload(Xn), Zd = b.upload(Eigen::MatrixXd(X.topRows(6))),
-             Znd = b.upload(Eigen::MatrixXd(Xn.topRows(8)));
-  using Catch::Matchers::Contains;
-  CHECK_THROWS_WITH(lik.evaluate(Xnd, &Zd, *k, std::log(10.0), nullptr),
-                    Contains("FitcLikelihood::evaluate") && Contains("argument X") && Contains("NaN"));
-  CHECK_THROWS_WITH(lik.evaluate(Xd, &Znd, *k, std::log(10.0), nullptr), Contains("argument Z") && Contains("NaN"));
-  // The refused evaluations left nothing trusted: a covariance call of its own checks again.
-  compute::DeviceMatrix K = b.allocate(30, 30);
-  CHECK_THROWS_WITH(k->square(b, Xnd, K), Contains("square") && Contains("NaN"));
-  const double value = lik.evaluate(Xd, &Zd, *k, std::log(10.0), nullptr);
-  CHECK(std::isfinite(value));
-  CHECK_THROWS_WITH(k->square(b, Xnd, K), Contains("square") && Contains("NaN"));
+  // On every backend: OpenCL checks X and Z in one round trip (Backend::all_finite_each), and
+  // still names the first bad one of the list (X before Z).
+  for (compute::Backend* bp : test_backends()) {
+    compute::Backend& b = *bp;
+    INFO("backend " << b.name());
+    Eigen::MatrixXd X, Y;
+    make_data(30, 2, 3, 5, X, Y);
+    likelihood::FitcLikelihood lik(b, Y);
+    const auto k = covariance::make_covariance("sum(rbf,bias,white)", 2);
+    Eigen::MatrixXd Xn = X;
+    Xn(7, 1) = std::nan("");
+    const auto Xd = b.upload(X), Xnd = b.upload(Xn), Zd = b.upload(Eigen::MatrixXd(X.topRows(6))),
+               Znd = b.upload(Eigen::MatrixXd(Xn.topRows(8)));
+    using Catch::Matchers::Contains;
+    CHECK_THROWS_WITH(lik.evaluate(Xnd, &Zd, *k, std::log(10.0), nullptr),
+                      Contains("FitcLikelihood::evaluate") && Contains("argument X") && Contains("NaN"));
+    CHECK_THROWS_WITH(lik.evaluate(Xd, &Znd, *k, std::log(10.0), nullptr), Contains("argument Z") && Contains("NaN"));
+    CHECK_THROWS_WITH(lik.evaluate(Xnd, &Znd, *k, std::log(10.0), nullptr), Contains("argument X (30x2)"));
+    // The refused evaluations left nothing trusted: a covariance call of its own checks again.
+    compute::DeviceMatrix K = b.allocate(30, 30);
+    CHECK_THROWS_WITH(k->square(b, Xnd, K), Contains("square") && Contains("NaN"));
+    const double value = lik.evaluate(Xd, &Zd, *k, std::log(10.0), nullptr);
+    CHECK(std::isfinite(value));
+    CHECK_THROWS_WITH(k->square(b, Xnd, K), Contains("square") && Contains("NaN"));
+  }
+}
+
+TEST_CASE("all_finite_each answers each matrix as all_finite does, on every backend", "[compute][errors]") {
+  for (compute::Backend* bp : test_backends()) {
+    compute::Backend& b = *bp;
+    INFO("backend " << b.name());
+    Eigen::MatrixXd good = Eigen::MatrixXd::Random(300, 7), nan = good, inf = good;
+    nan(299, 6) = std::nan("");  // the last entry: the last work-group's share
+    inf(0, 0) = -INFINITY;
+    const auto g = b.upload(good), n = b.upload(nan), i = b.upload(inf), e = b.allocate(0, 3);
+    CHECK(b.all_finite_each({&g, &n, &g, &i, &e}) == std::vector<bool>{true, false, true, false, true});
+    CHECK(b.all_finite_each({}).empty());
+    CHECK(b.all_finite_each({&n}) == std::vector<bool>{false});
+  }
 }

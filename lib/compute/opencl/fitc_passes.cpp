@@ -12,9 +12,11 @@ namespace {
 constexpr Index kQMax = 8;  // TCLVM_FITC_QMAX of fitc_common.cl
 Index round8(Index n) { return (n + 7) / 8 * 8; }
 
-// A column-major m x n matrix into the top-left of a padded column-major block (zeros
-// elsewhere): the kernels read 4-row blocks past M without bounds checks.
-void pack(const Eigen::MatrixXd& A, Index ld, double* out) {
+// A column-major m x n matrix (or an expression of one: no temporary) into the top-left of a
+// padded column-major block. The padding is zero from the host buffer's construction and
+// never written, so the kernels read 4-row blocks past M without bounds checks.
+template <class Derived>
+void pack(const Eigen::MatrixBase<Derived>& A, Index ld, double* out) {
   for (Index j = 0; j < A.cols(); ++j)
     for (Index i = 0; i < A.rows(); ++i) out[i + j * ld] = A(i, j);
 }
@@ -52,6 +54,7 @@ OpenClFitcPasses::OpenClFitcPasses(OpenClBackend& b, const Eigen::MatrixXd& Y, I
   work_ = b.allocate(items_ * wstride_, 1);
   partial_ = b.allocate(items_ * pstride_, 1);
   out_ = b.allocate(pstride_ + 2, 1);
+  // Zero once: each pass packs its factors over the same entries, the padding stays zero.
   fac_h_ = Eigen::MatrixXd::Zero(fac_.rows(), 1);
   gfac_h_ = Eigen::MatrixXd::Zero(gfac_.rows(), 1);
   set_outputs(Y);
@@ -83,7 +86,6 @@ void OpenClFitcPasses::sum_partials(Index count, bool min_pair) {
 
 FitcPassStatistics OpenClFitcPasses::do_statistics(const FitcStatisticsArgs& a) {
   const Eigen::MatrixXd& Linv = a.Linv;
-  fac_h_.setZero();
   double* f = fac_h_.data();
   pack(Linv, MP_, f);
   pack(Linv.transpose(), MP_, f + MP_ * MP_);
@@ -115,7 +117,6 @@ FitcPassStatistics OpenClFitcPasses::do_statistics(const FitcStatisticsArgs& a) 
 }
 
 FitcPassGradient OpenClFitcPasses::do_gradient(const FitcStatisticsArgs& s, const FitcGradientArgs& a) {
-  gfac_h_.setZero();
   double* f = gfac_h_.data();
   pack(a.Ainv, MP_, f);
   pack(-a.c.transpose(), DP_, f + MP_ * MP_);  // negated: the kernel adds their products

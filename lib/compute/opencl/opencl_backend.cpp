@@ -524,21 +524,31 @@ void OpenClBackend::column_dots(const DeviceMatrix& A, const DeviceMatrix& B, De
   launch(k, 2, global, local);
 }
 
-double OpenClBackend::reduce(long count, long stride, int mode, cl_mem A, cl_mem B) {
-  if (count == 0) return 0;
-  const std::size_t groups =
-      std::min(kMaxGroups, (static_cast<std::size_t>(count) + kLocal - 1) / kLocal);
-  cl_mem partial = scratch(groups);
+std::vector<double> OpenClBackend::reduce(const std::vector<ReduceJob>& jobs) {
+  std::vector<std::size_t> groups, first;
+  std::size_t total = 0;
+  for (const ReduceJob& j : jobs) {
+    groups.push_back(j.count == 0 ? 0 : std::min(kMaxGroups, (static_cast<std::size_t>(j.count) + kLocal - 1) / kLocal));
+    first.push_back(total);
+    total += groups.back();
+  }
+  std::vector<double> out(jobs.size(), 0.0);
+  if (total == 0) return out;
+  cl_mem partial = scratch(total);
   cl_kernel k = kernel("tclvm_reduce");
-  set_args(k, static_cast<cl_long>(count), static_cast<cl_long>(stride), static_cast<cl_int>(mode), A, B,
-           partial, LocalBytes{kLocal * sizeof(double)});
-  const std::size_t g = groups * kLocal;
-  launch(k, 1, &g, &kLocal);
-  std::vector<double> host(groups);
-  read_blocking(partial, 0, groups, host.data(), "clEnqueueReadBuffer (partial sums)");
-  double s = 0;
-  for (double v : host) s += v;
-  return s;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (groups[i] == 0) continue;
+    const ReduceJob& j = jobs[i];
+    set_args(k, static_cast<cl_long>(j.count), static_cast<cl_long>(j.stride), static_cast<cl_int>(j.mode), j.A, j.B,
+             partial, static_cast<cl_long>(first[i]), LocalBytes{kLocal * sizeof(double)});
+    const std::size_t g = groups[i] * kLocal;
+    launch(k, 1, &g, &kLocal);
+  }
+  std::vector<double> host(total);
+  read_blocking(partial, 0, total, host.data(), "clEnqueueReadBuffer (partial sums)");
+  for (std::size_t i = 0; i < jobs.size(); ++i)
+    for (std::size_t p = 0; p < groups[i]; ++p) out[i] += host[first[i] + p];
+  return out;
 }
 
 double OpenClBackend::sum(const DeviceMatrix& A) {
@@ -561,6 +571,18 @@ double OpenClBackend::trace(const DeviceMatrix& A) {
 bool OpenClBackend::all_finite(const DeviceMatrix& A) {
   cl_mem a = buffer(A, "all_finite", "A");
   return reduce(A.size(), 1, 2, a, a) == 0;
+}
+
+std::vector<bool> OpenClBackend::all_finite_each(const std::vector<const DeviceMatrix*>& As) {
+  std::vector<ReduceJob> jobs;
+  for (const DeviceMatrix* A : As) {
+    cl_mem a = buffer(*A, "all_finite", "A");
+    jobs.push_back({static_cast<long>(A->size()), 1, 2, a, a});
+  }
+  const std::vector<double> bad = reduce(jobs);
+  std::vector<bool> r;
+  for (double n : bad) r.push_back(n == 0);
+  return r;
 }
 
 void OpenClBackend::add_diagonal(double alpha, DeviceMatrix& A) {

@@ -64,6 +64,7 @@ class OpenClBackend final : public Backend {
   void add_diagonal(double alpha, DeviceMatrix& A) override;
   double trace(const DeviceMatrix& A) override;
   bool all_finite(const DeviceMatrix& A) override;
+  std::vector<bool> all_finite_each(const std::vector<const DeviceMatrix*>& As) override;
 
   void sqexp_cross(const DeviceMatrix& X, const DeviceMatrix& Z, const Eigen::VectorXd& w,
                    double variance, DeviceMatrix& K) override;
@@ -99,7 +100,17 @@ class OpenClBackend final : public Backend {
   void create_context_and_program();  // the constructor's steps after choosing the device
   void release();                     // every OpenCL object made so far (destructor, failed constructor)
   cl_mem weights(const Eigen::VectorXd& w);  // w in the backend's one small weights buffer
-  double reduce(long count, long stride, int mode, cl_mem A, cl_mem B);
+  // tclvm_reduce (kernels/reduce.cl) of each job, launched one after another into one
+  // scratch buffer and read with one wait; each job's partials added in a fixed order.
+  struct ReduceJob {
+    long count, stride;
+    int mode;
+    cl_mem A, B;
+  };
+  std::vector<double> reduce(const std::vector<ReduceJob>& jobs);
+  double reduce(long count, long stride, int mode, cl_mem A, cl_mem B) {
+    return reduce(std::vector<ReduceJob>{{count, stride, mode, A, B}})[0];
+  }
   // scale_columns / scale_rows: A's entries times v's (length entries) through kernel_name.
   void scale_by(const DeviceMatrix& v, Index length, DeviceMatrix& A, const char* op, const char* kernel_name);
   cl_mem scratch(std::size_t doubles);  // a reused device buffer of at least that size
