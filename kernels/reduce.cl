@@ -16,21 +16,33 @@ void tclvm_local_sum(__local double* scratch) {
 // mode 0: sum of A[k * stride], k < count      (sum, trace with stride n + 1)
 // mode 1: sum of A[k] * B[k]                    (dot)
 // mode 2: number of k with A[k] NaN or infinite (all_finite)
-// Work-group g writes partial[first + g] (several reductions share one buffer).
+// The sum is split into `groups` partials, partial[first + g] (several reductions share one
+// buffer). Partial g is formed as a work-group of TCLVM_REDUCE_LANES work-items would form it:
+// lane l sums A[k] for k = g LANES + l, then every step of groups * LANES, in ascending order;
+// then the lanes' tree (lane l += lane l + s for s = LANES / 2, ..., 1; tclvm_local_sum's
+// order). Here one work-item forms a whole partial in private memory, without barriers: the
+// same additions in the same order (the same bits), and PoCL's barriers and work-groups cost
+// it microseconds each. Partials g, g + (work-items), ... go to work-item g.
+#define TCLVM_REDUCE_LANES 64  // the host's kLocal: the tree's shape decides the bits
 __kernel void tclvm_reduce(const long count, const long stride, const int mode,
                            __global const double* A, __global const double* B,
-                           __global double* partial, const long first, __local double* scratch) {
-  const long step = get_global_size(0);
-  double acc = 0;
-  for (long k = get_global_id(0); k < count; k += step) {
-    const double a = A[k * stride];
-    if (mode == 0) acc += a;
-    else if (mode == 1) acc += a * B[k];
-    else acc += isfinite(a) ? 0.0 : 1.0;
+                           __global double* partial, const long first, const int groups) {
+  const long step = (long)groups * TCLVM_REDUCE_LANES;
+  for (int g = get_global_id(0); g < groups; g += get_global_size(0)) {
+    double acc[TCLVM_REDUCE_LANES];
+    for (int l = 0; l < TCLVM_REDUCE_LANES; ++l) acc[l] = 0;
+    for (long k0 = (long)g * TCLVM_REDUCE_LANES; k0 < count; k0 += step)
+      for (int l = 0; l < TCLVM_REDUCE_LANES && k0 + l < count; ++l) {
+        const long k = k0 + l;
+        const double a = A[k * stride];
+        if (mode == 0) acc[l] += a;
+        else if (mode == 1) acc[l] += a * B[k];
+        else acc[l] += isfinite(a) ? 0.0 : 1.0;
+      }
+    for (int s = TCLVM_REDUCE_LANES / 2; s > 0; s >>= 1)
+      for (int l = 0; l < s; ++l) acc[l] += acc[l + s];
+    partial[first + g] = acc[0];
   }
-  scratch[get_local_id(0)] = acc;
-  tclvm_local_sum(scratch);
-  if (get_local_id(0) == 0) partial[first + get_group_id(0)] = scratch[0];
 }
 
 // out[j] = sum_i A(i, j) B(i, j): one work-group per column. Global (L, cols), local (L, 1).

@@ -528,7 +528,8 @@ std::vector<double> OpenClBackend::reduce(const std::vector<ReduceJob>& jobs) {
   std::vector<std::size_t> groups, first;
   std::size_t total = 0;
   for (const ReduceJob& j : jobs) {
-    groups.push_back(j.count == 0 ? 0 : std::min(kMaxGroups, (static_cast<std::size_t>(j.count) + kLocal - 1) / kLocal));
+    const std::size_t most = j.max_groups ? j.max_groups : kMaxGroups;
+    groups.push_back(j.count == 0 ? 0 : std::min(most, (static_cast<std::size_t>(j.count) + kLocal - 1) / kLocal));
     first.push_back(total);
     total += groups.back();
   }
@@ -540,9 +541,12 @@ std::vector<double> OpenClBackend::reduce(const std::vector<ReduceJob>& jobs) {
     if (groups[i] == 0) continue;
     const ReduceJob& j = jobs[i];
     set_args(k, static_cast<cl_long>(j.count), static_cast<cl_long>(j.stride), static_cast<cl_int>(j.mode), j.A, j.B,
-             partial, static_cast<cl_long>(first[i]), LocalBytes{kLocal * sizeof(double)});
-    const std::size_t g = groups[i] * kLocal;
-    launch(k, 1, &g, &kLocal);
+             partial, static_cast<cl_long>(first[i]), static_cast<cl_int>(groups[i]));
+    // The partials' split is groups[i] (it decides the bits); one work-item forms a partial
+    // (kernels/reduce.cl), in one work-group per compute unit.
+    const std::size_t units = std::max<Index>(1, compute_units());
+    const std::size_t local = (groups[i] + units - 1) / units, global = local * units;
+    launch(k, 1, &global, &local);
   }
   std::vector<double> host(total);
   read_blocking(partial, 0, total, host.data(), "clEnqueueReadBuffer (partial sums)");
@@ -568,16 +572,14 @@ double OpenClBackend::trace(const DeviceMatrix& A) {
   return reduce(A.rows(), A.rows() + 1, 0, a, a);
 }
 
-bool OpenClBackend::all_finite(const DeviceMatrix& A) {
-  cl_mem a = buffer(A, "all_finite", "A");
-  return reduce(A.size(), 1, 2, a, a) == 0;
-}
+bool OpenClBackend::all_finite(const DeviceMatrix& A) { return all_finite_each({&A})[0]; }
 
 std::vector<bool> OpenClBackend::all_finite_each(const std::vector<const DeviceMatrix*>& As) {
   std::vector<ReduceJob> jobs;
   for (const DeviceMatrix* A : As) {
     cl_mem a = buffer(*A, "all_finite", "A");
-    jobs.push_back({static_cast<long>(A->size()), 1, 2, a, a});
+    // A count of non-finite entries is exact in any split: one partial per compute unit.
+    jobs.push_back({static_cast<long>(A->size()), 1, 2, a, a, static_cast<std::size_t>(compute_units())});
   }
   const std::vector<double> bad = reduce(jobs);
   std::vector<bool> r;

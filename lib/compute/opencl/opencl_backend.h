@@ -106,6 +106,7 @@ class OpenClBackend final : public Backend {
     long count, stride;
     int mode;
     cl_mem A, B;
+    std::size_t max_groups = 0;  // 0: kMaxGroups; the partials' split decides a sum's bits
   };
   std::vector<double> reduce(const std::vector<ReduceJob>& jobs);
   double reduce(long count, long stride, int mode, cl_mem A, cl_mem B) {

@@ -1,0 +1,63 @@
+// OpenCL's sums (kernels/reduce.cl) add their terms in one documented order: up to 64
+// partials, partial g the 64-lane tree of its lanes' strided sums, the partials added on the
+// host in order. The bits of every device sum (sum, trace, dot) follow from that order, and a
+// training's digits follow from those bits, so the order is pinned here bit for bit against
+// the same order on the host, at sizes around the lane and partial boundaries, whatever the
+// number of work-groups that forms the partials.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "support/backends.h"
+#include "support/random.h"
+
+using namespace tclvm::compute;
+using Eigen::MatrixXd;
+
+namespace {
+
+constexpr long kLanes = 64, kMaxPartials = 64;  // kLocal and kMaxGroups of opencl_backend.cpp
+
+// The sum over k < count in the device's order, add(lane, k) adding term k to its lane.
+template <class Add>
+double in_device_order(long count, Add add) {
+  const long partials = std::min(kMaxPartials, (count + kLanes - 1) / kLanes), step = partials * kLanes;
+  double total = 0;
+  for (long g = 0; g < partials; ++g) {
+    double lane[kLanes] = {};
+    for (long l = 0; l < kLanes; ++l)
+      for (long k = g * kLanes + l; k < count; k += step) add(lane[l], k);
+    for (long s = kLanes / 2; s > 0; s /= 2)
+      for (long l = 0; l < s; ++l) lane[l] += lane[l + s];
+    total += lane[0];
+  }
+  return total;
+}
+
+}  // namespace
+
+TEST_CASE("OpenCL's sum, trace and dot add in the documented order, bit for bit", "[compute][opencl]") {
+  TCLVM_REQUIRE_OPENCL_BACKEND(cl);
+  for (const long n : {1L, 63L, 64L, 65L, 4095L, 4096L, 4097L, 10001L, 300007L}) {
+    INFO("entries " << n);
+    // Terms of mixed sign and size, so that another order rounds differently.
+    MatrixXd a = tclvm::test::gaussian_matrix(n, 1, 5), b = tclvm::test::gaussian_matrix(n, 1, 6);
+    for (long i = 0; i < n; i += 7) a(i) *= 1e6;
+    const DeviceMatrix ad = cl->upload(a), bd = cl->upload(b);
+    CHECK(cl->sum(ad) == in_device_order(n, [&](double& lane, long k) { lane += a(k); }));
+    // The device's compiler may fuse a dot's product and add (OpenCL C contracts by default):
+    // with an FMA unit it does, so the sum is the same order of fused terms.
+    const double dot = cl->dot(ad, bd);
+    const double plain = in_device_order(n, [&](double& lane, long k) { lane += a(k) * b(k); }),
+                 fused = in_device_order(n, [&](double& lane, long k) { lane = std::fma(a(k), b(k), lane); });
+    CHECK((dot == plain || dot == fused));
+  }
+  for (const long m : {1L, 7L, 100L, 513L}) {
+    INFO("trace of " << m << " x " << m);
+    MatrixXd A = tclvm::test::gaussian_matrix(m, m, 7);
+    A.diagonal() *= 1e3;
+    const DeviceMatrix Ad = cl->upload(A);
+    CHECK(cl->trace(Ad) == in_device_order(m, [&](double& lane, long k) { lane += A(k, k); }));
+  }
+}
