@@ -101,59 +101,63 @@ __kernel void tclvm_sqexp_contract_dx(const long n, const long m, const int q, c
 //   partial[((c)      * m + j) * B + b] = sum_i t (X(i,d) - Z(j,d))     (dZ, c < dc)
 //   partial[((dc + c) * m + j) * B + b] = sum_i t (X(i,d) - Z(j,d))^2   (dw)
 //   partial[((2 dc)   * m + j) * B + b] = sum_i t                       (dvariance)
-// with t = G(i, j) K(i, j). Work-group (b, j) visits the 8-row groups b L + lid + k B L.
-// Global (L B, m), local (L, 1), L a power of two; scratch holds L (2 dc + 1) doubles.
+// with t = G(i, j) K(i, j). Partial (b, j) is formed as a work-group of L = TCLVM_SQEXP_LANES
+// lanes would form it: lane l visits the 8-row groups b L + l + k B L in ascending k (a
+// double8 sum, its horizontal sum, plus the scalar tail), then the lanes' tree (lane l +=
+// lane l + s for s = L / 2, ..., 1). One work-item forms a whole partial, without barriers:
+// the same additions in the same order as the work-group of L it replaced (the same bits),
+// and PoCL spends microseconds on each barrier and work-group. Global (B, m rounded up),
+// any local size; work-items past m do nothing.
+#define TCLVM_SQEXP_LANES 64  // the host's kLocal: the tree's shape decides the bits
 __kernel void tclvm_sqexp_contract_partial(const long n, const long m, const int q,
                                            const int d0, const int dc,
                                            __global const double* X, __global const double* Z,
                                            __constant double* w, const double variance,
-                                           __global const double* G, __global double* partial,
-                                           __local double* scratch) {
-  const int lid = get_local_id(0), L = get_local_size(0);
-  const long b = get_group_id(0), B = get_num_groups(0), j = get_global_id(1);
-  double8 az[TCLVM_QCHUNK], aw[TCLVM_QCHUNK], av = 0;
+                                           __global const double* G, __global double* partial) {
+  const long b = get_global_id(0), B = get_global_size(0), j = get_global_id(1);
+  if (j >= m) return;
+  const int L = TCLVM_SQEXP_LANES, nv = 2 * dc + 1;
   double zj[TCLVM_QCHUNK];
-  TCLVM_FOR_CHUNK(c) {
-    az[c] = aw[c] = 0;
-    zj[c] = Z[j + (d0 + c) * m];
-  }
-  double sz[TCLVM_QCHUNK], sw[TCLVM_QCHUNK], sv = 0;  // the scalar tail
-  TCLVM_FOR_CHUNK(c) sz[c] = sw[c] = 0;
-  for (long i0 = (b * L + lid) * 8; i0 < n; i0 += B * L * 8) {
-    if (i0 + 8 <= n) {
-      const double8 t = vload8(0, G + i0 + j * n) * tclvm_sqexp8(i0, j, n, m, q, X, Z, w, variance);
-      av += t;
-      TCLVM_FOR_CHUNK(c) {
-        const double8 diff = vload8(0, X + i0 + (d0 + c) * n) - zj[c];
-        az[c] += t * diff;
-        aw[c] += t * diff * diff;
-      }
-    } else {
-      for (long i = i0; i < n; ++i) {
-        const double t = G[i + j * n] * tclvm_sqexp(i, j, n, m, q, X, Z, w, variance);
-        sv += t;
+  TCLVM_FOR_CHUNK(c) zj[c] = Z[j + (d0 + c) * m];
+  double lane[(2 * TCLVM_QCHUNK + 1) * TCLVM_SQEXP_LANES];  // value v of lane l at v L + l
+  for (int lid = 0; lid < L; ++lid) {
+    double8 az[TCLVM_QCHUNK], aw[TCLVM_QCHUNK], av = 0;
+    double sz[TCLVM_QCHUNK], sw[TCLVM_QCHUNK], sv = 0;  // the scalar tail
+    TCLVM_FOR_CHUNK(c) {
+      az[c] = aw[c] = 0;
+      sz[c] = sw[c] = 0;
+    }
+    for (long i0 = (b * L + lid) * 8; i0 < n; i0 += B * L * 8) {
+      if (i0 + 8 <= n) {
+        const double8 t = vload8(0, G + i0 + j * n) * tclvm_sqexp8(i0, j, n, m, q, X, Z, w, variance);
+        av += t;
         TCLVM_FOR_CHUNK(c) {
-          const double diff = X[i + (d0 + c) * n] - zj[c];
-          sz[c] += t * diff;
-          sw[c] += t * diff * diff;
+          const double8 diff = vload8(0, X + i0 + (d0 + c) * n) - zj[c];
+          az[c] += t * diff;
+          aw[c] += t * diff * diff;
+        }
+      } else {
+        for (long i = i0; i < n; ++i) {
+          const double t = G[i + j * n] * tclvm_sqexp(i, j, n, m, q, X, Z, w, variance);
+          sv += t;
+          TCLVM_FOR_CHUNK(c) {
+            const double diff = X[i + (d0 + c) * n] - zj[c];
+            sz[c] += t * diff;
+            sw[c] += t * diff * diff;
+          }
         }
       }
     }
+    TCLVM_FOR_CHUNK(c) {
+      lane[c * L + lid] = tclvm_hsum8(az[c]) + sz[c];
+      lane[(dc + c) * L + lid] = tclvm_hsum8(aw[c]) + sw[c];
+    }
+    lane[2 * dc * L + lid] = tclvm_hsum8(av) + sv;
   }
-  const int nv = 2 * dc + 1;
-  TCLVM_FOR_CHUNK(c) {
-    scratch[c * L + lid] = tclvm_hsum8(az[c]) + sz[c];
-    scratch[(dc + c) * L + lid] = tclvm_hsum8(aw[c]) + sw[c];
-  }
-  scratch[2 * dc * L + lid] = tclvm_hsum8(av) + sv;
-  for (int s = L / 2; s > 0; s >>= 1) {
-    barrier(CLK_LOCAL_MEM_FENCE);
-    if (lid < s)
-      for (int v = 0; v < nv; ++v) scratch[v * L + lid] += scratch[v * L + lid + s];
-  }
-  barrier(CLK_LOCAL_MEM_FENCE);
-  if (lid == 0)
-    for (int v = 0; v < nv; ++v) partial[(v * m + j) * B + b] = scratch[v * L];
+  for (int s = L / 2; s > 0; s >>= 1)
+    for (int l = 0; l < s; ++l)
+      for (int v = 0; v < nv; ++v) lane[v * L + l] += lane[v * L + l + s];
+  for (int v = 0; v < nv; ++v) partial[(v * m + j) * B + b] = lane[v * L];
 }
 
 // dZ(j, d0 + c) += w[d0 + c] sum_b partial[(c m + j) B + b]. Global (m rounded up, dc).

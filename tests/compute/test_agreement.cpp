@@ -187,7 +187,7 @@ TEST_CASE("OpenCL matches CPU: fused squared-exponential kernels", "[compute][op
   std::mt19937 g(4);
   struct Size { Index n, m, q; };
   for (Size s : {Size{1, 1, 1}, Size{1, 5, 2}, Size{7, 1, 3}, Size{67, 13, 4}, Size{130, 65, 5},
-                 Size{1000, 3, 1}, Size{40, 9, 11}}) {
+                 Size{1000, 3, 1}, Size{40, 9, 11}, Size{9000, 70, 2}}) {  // the last: 3 row blocks
     const MatrixXd X = uniform_matrix(g, s.n, s.q), Z = uniform_matrix(g, s.m, s.q), G = uniform_matrix(g, s.n, s.m);
     VectorXd w = (uniform_matrix(g, s.q, 1).array() + 1.5).matrix();
     const double var = 0.8;

@@ -657,8 +657,12 @@ void OpenClBackend::sqexp_contract(const DeviceMatrix& X, const DeviceMatrix& Z,
     const std::size_t nv = 2 * dc + 1, block = static_cast<std::size_t>(m) * B;
     cl_mem partial = scratch(nv * block);
     set_args(kp, static_cast<cl_long>(n), static_cast<cl_long>(m), static_cast<cl_int>(q), static_cast<cl_int>(d0),
-             static_cast<cl_int>(dc), x, z, wb, variance, g, partial, LocalBytes{nv * kLocal * sizeof(double)});
-    const std::size_t global[2] = {B * kLocal, static_cast<std::size_t>(m)}, local[2] = {kLocal, 1};
+             static_cast<cl_int>(dc), x, z, wb, variance, g, partial);
+    // One work-item per partial (b, j) (kernels/sqexp.cl), the m of each b in about one
+    // work-group per compute unit (at most kLocal work-items, a size every device takes).
+    const std::size_t units = std::max<Index>(1, compute_units()),
+                      per_group = std::min(kLocal, (static_cast<std::size_t>(m) + units - 1) / units);
+    const std::size_t global[2] = {B, round_up(static_cast<std::size_t>(m), per_group)}, local[2] = {1, per_group};
     launch(kp, 2, global, local);
     if (dZ) {
       set_args(kz, static_cast<cl_long>(m), static_cast<cl_long>(B), static_cast<cl_int>(d0), partial, wb, dz);
