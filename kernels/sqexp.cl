@@ -121,6 +121,10 @@ __kernel void tclvm_sqexp_contract_partial(const long n, const long m, const int
   TCLVM_FOR_CHUNK(c) zj[c] = Z[j + (d0 + c) * m];
   double lane[(2 * TCLVM_QCHUNK + 1) * TCLVM_SQEXP_LANES];  // value v of lane l at v L + l
   for (int lid = 0; lid < L; ++lid) {
+    if ((b * L + lid) * 8 >= n) {  // a lane without rows holds exact zeros (the tree adds them)
+      for (int v = 0; v < nv; ++v) lane[v * L + lid] = 0;
+      continue;
+    }
     double8 az[TCLVM_QCHUNK], aw[TCLVM_QCHUNK], av = 0;
     double sz[TCLVM_QCHUNK], sw[TCLVM_QCHUNK], sv = 0;  // the scalar tail
     TCLVM_FOR_CHUNK(c) {
