@@ -636,12 +636,15 @@ void OpenClBackend::sqexp_contract(const DeviceMatrix& X, const DeviceMatrix& Z,
   // dX: one work-item per row, private sums over j.
   if (dX) {
     cl_kernel k = kernel("tclvm_sqexp_contract_dx");
-    const std::size_t global = round_up((n + kRows - 1) / kRows, kLocal);
+    // Work-groups of up to kLocal, at least one per compute unit when there are fewer items
+    // (K_uu's 100 rows are 13 items: one work-group would leave the other cores idle).
+    const std::size_t items = (n + kRows - 1) / kRows, units = std::max<Index>(1, compute_units());
+    const std::size_t local = std::min(kLocal, (items + units - 1) / units), global = round_up(items, local);
     for (int d0 = 0; d0 < q; d0 += kQChunk) {
       const cl_int dc = std::min(kQChunk, q - d0);
       set_args(k, static_cast<cl_long>(n), static_cast<cl_long>(m), static_cast<cl_int>(q),
                static_cast<cl_int>(d0), dc, x, z, wb, variance, g, dx);
-      launch(k, 1, &global, &kLocal);
+      launch(k, 1, &global, &local);
     }
   }
   if (!dZ && !dw && !dvariance) return;
