@@ -15,6 +15,7 @@
 #include "model/device_choice.h"
 #include "model/model_builder.h"
 #include "support/opencl_devices.h"
+#include "support/paths.h"
 #include "support/skip.h"
 #include "support/text.h"
 #include "util/error.h"
@@ -52,10 +53,7 @@ struct ScopedEnv {
 };
 
 std::string fresh_cache_home(const std::string& tag) {
-  const auto dir = std::filesystem::temp_directory_path() / ("tclvm_device_choice_" + tag + "_" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir.string();
+  return tclvm::test::temp_dir(("device_choice_" + tag).c_str()).string();
 }
 
 }  // namespace

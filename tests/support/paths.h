@@ -13,7 +13,8 @@ std::optional<std::filesystem::path> shared_data_dir();
 // <project>/tests/fixtures
 std::filesystem::path fixtures_dir();
 
-// A fresh, empty temporary directory (removed by the OS, not by the test).
+// A fresh, empty temporary directory, removed with its contents when the test process
+// exits (kept with $TCLVM_KEEP_TEST_DIRS=1).
 std::filesystem::path temp_dir(const char* tag);
 
 }  // namespace tclvm::test
