@@ -14,6 +14,7 @@
 #include <Eigen/Dense>
 #include <atomic>
 #include <memory>
+#include <utility>
 #include <vector>
 #include <string>
 
@@ -135,6 +136,8 @@ class Backend {
   // A(i,i) += alpha, A square (white noise, jitter).
   virtual void add_diagonal(double alpha, DeviceMatrix& A) = 0;
   virtual double trace(const DeviceMatrix& A) = 0;  // A square
+  // {sum(A), trace(A)}, the same values as the two calls; OpenCL waits once for both.
+  virtual std::pair<double, double> sum_and_trace(const DeviceMatrix& A) { return {sum(A), trace(A)}; }
   // False when any entry is NaN or +-inf (the covariances' input check).
   virtual bool all_finite(const DeviceMatrix& A) = 0;
   // all_finite of each matrix, in order; OpenCL waits once for all of them.

@@ -83,14 +83,24 @@ void Composite::block(Block which, Backend& b, const DeviceMatrix& X, const Devi
 void Composite::gradient(Block which, Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, Contraction c) const {
   // Part i's contraction with its share Gi, into the composite's outputs (dZ: the cross
   // block's alone) and its own segment of dparams.
-  // A sum's parts all take c.G: they share one sum(G) (e.g. rbf, bias and white on a diagonal
-  // block each need it), the outer composite's when this one is a part of a sum too.
-  std::optional<double> local_sum;
-  std::optional<double>* G_sum = c.G_sum ? c.G_sum : &local_sum;
+  // A sum's parts all take c.G: they share one sum(G) and one trace(G) (e.g. rbf, bias and
+  // white on a diagonal block each need the sum; bias and white on a square block the sum and
+  // the trace, reduced here in one round trip), the outer composite's when this one is a part
+  // of a sum too.
+  SharedReductions local;
+  SharedReductions* shared = c.shared ? c.shared : &local;
+  if (which == Block::Square && combination_ == Combination::Sum && !shared->sum && !shared->trace) {
+    const Reductions r = square_gradient_reductions();
+    if (r.sum && r.trace) {
+      const auto [sum, trace] = b.sum_and_trace(c.G);
+      shared->sum = sum;
+      shared->trace = trace;
+    }
+  }
   const auto part_gradient = [&](std::size_t i, const DeviceMatrix& Gi) {
     const Covariance& p = *parts_[i];
     const Contraction ci{Gi, c.dX, which == Block::Cross ? c.dZ : nullptr,
-                         c.dparams.segment(offset(i), p.num_params()), &Gi == &c.G ? G_sum : nullptr};
+                         c.dparams.segment(offset(i), p.num_params()), &Gi == &c.G ? shared : nullptr};
     switch (which) {
       case Block::Cross: return part_cross_gradient(p, b, X, Z, ci);
       case Block::Square: return part_square_gradient(p, b, X, ci);
@@ -114,6 +124,17 @@ void Composite::gradient(Block which, Backend& b, const DeviceMatrix& X, const D
       if (j != i) b.hadamard(Ks[j], Gi);
     part_gradient(i, Gi);
   }
+}
+
+Covariance::Reductions Composite::square_gradient_reductions() const {
+  Reductions r;
+  if (combination_ != Combination::Sum) return r;  // a product's parts take their own shares of G
+  for (const auto& p : parts_) {
+    const Reductions pr = p->square_gradient_reductions();
+    r.sum = r.sum || pr.sum;
+    r.trace = r.trace || pr.trace;
+  }
+  return r;
 }
 
 void Composite::do_cross(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, DeviceMatrix& K) const {

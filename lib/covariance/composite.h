@@ -32,6 +32,8 @@ class Composite final : public Covariance {
   Covariance& part(std::size_t i) { return *parts_.at(i); }
   // Where part i's parameters start in params().
   Index offset(std::size_t i) const;
+  // A sum's: its parts' together; a product's: none (its parts take their own shares).
+  Reductions square_gradient_reductions() const override;
 
  protected:
   void do_cross(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, DeviceMatrix& K) const override;

@@ -63,9 +63,15 @@ void Covariance::square_gradient(Backend& b, const DeviceMatrix& X, const Device
 }
 
 double Covariance::sum_of_G(Backend& b, const Contraction& c) {
-  if (!c.G_sum) return b.sum(c.G);
-  if (!*c.G_sum) *c.G_sum = b.sum(c.G);
-  return **c.G_sum;
+  if (!c.shared) return b.sum(c.G);
+  if (!c.shared->sum) c.shared->sum = b.sum(c.G);
+  return *c.shared->sum;
+}
+
+double Covariance::trace_of_G(Backend& b, const Contraction& c) {
+  if (!c.shared) return b.trace(c.G);
+  if (!c.shared->trace) c.shared->trace = b.trace(c.G);
+  return *c.shared->trace;
 }
 
 void Covariance::diag_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& g, DeviceMatrix* dX,

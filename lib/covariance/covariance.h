@@ -57,6 +57,12 @@ class Covariance {
   // (when non-null) and dL/dparams (always; size num_params()).
   void cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, const DeviceMatrix& G,
                       DeviceMatrix* dX, DeviceMatrix* dZ, Eigen::Ref<Eigen::VectorXd> dparams) const;
+  // Which reductions of G the square block's gradient takes (sum_of_G, trace_of_G): a sum
+  // kernel whose parts take both reduces them in one device round trip.
+  struct Reductions {
+    bool sum = false, trace = false;
+  };
+  virtual Reductions square_gradient_reductions() const { return {}; }
   // G (n x n) need not be symmetric; X enters both arguments.
   void square_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& G, DeviceMatrix* dX,
                        Eigen::Ref<Eigen::VectorXd> dparams) const;
@@ -69,19 +75,23 @@ class Covariance {
   // (dL/d diag, n x 1, for the diagonal), and where to ACCUMULATE (+=): dX and dZ when
   // non-null (dZ is the cross block's alone), dparams always. Passed by value: it holds
   // references, and a kernel writes through c.dparams.
+  // sum(G) and trace(G), once computed, when the parts of a sum share this G (Composite):
+  // each part that needs one takes it through sum_of_G / trace_of_G, so that it is reduced
+  // (a device round trip) once, and a sum whose parts need both reduces them in one.
+  struct SharedReductions {
+    std::optional<double> sum, trace;
+  };
   struct Contraction {
     const DeviceMatrix& G;
     DeviceMatrix* dX;
     DeviceMatrix* dZ;
     Eigen::Ref<Eigen::VectorXd> dparams;
-    // sum(G), once computed, when the parts of a sum share this G (Composite): each part
-    // that needs it takes it through sum_of_G, so that it is reduced (a device round trip)
-    // once. Null: no sharing.
-    std::optional<double>* G_sum = nullptr;
+    SharedReductions* shared = nullptr;  // null: no sharing
   };
-  // sum(c.G), from c.G_sum when a part sharing G has reduced it already (same bits: the
-  // same reduction of the same matrix).
+  // sum(c.G) and trace(c.G), from c.shared when a part sharing G has reduced them already
+  // (same bits: the same reduction of the same matrix).
   static double sum_of_G(Backend& b, const Contraction& c);
+  static double trace_of_G(Backend& b, const Contraction& c);
 
   // The same contracts on arguments the public functions have checked. The square block
   // and its gradient default to the cross block with X in both arguments (and dZ = dX); a
@@ -92,7 +102,7 @@ class Covariance {
   virtual void do_diag(Backend& b, const DeviceMatrix& X, DeviceMatrix& d) const = 0;
   virtual void do_cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, Contraction c) const = 0;
   virtual void do_square_gradient(Backend& b, const DeviceMatrix& X, Contraction c) const {
-    do_cross_gradient(b, X, X, {c.G, c.dX, c.dX, c.dparams});
+    do_cross_gradient(b, X, X, {c.G, c.dX, c.dX, c.dparams, c.shared});
   }
   virtual void do_diag_gradient(Backend& b, const DeviceMatrix& X, Contraction c) const = 0;
 

@@ -15,7 +15,7 @@ void White::do_square(Backend& b, const DeviceMatrix&, DeviceMatrix& K) const {
 void White::do_cross_gradient(Backend&, const DeviceMatrix&, const DeviceMatrix&, Contraction) const {}
 
 void White::do_square_gradient(Backend& b, const DeviceMatrix&, Contraction c) const {
-  c.dparams[0] += variance_ * b.trace(c.G);
+  c.dparams[0] += variance_ * trace_of_G(b, c);
 }
 
 }  // namespace tclvm::covariance

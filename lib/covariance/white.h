@@ -10,6 +10,7 @@ class White final : public SingleVariance {
  public:
   explicit White(Index input_dim, double variance = 1) : SingleVariance("white", input_dim, variance) {}
   std::unique_ptr<Covariance> clone() const override { return std::make_unique<White>(*this); }
+  Reductions square_gradient_reductions() const override { return {false, true}; }  // trace(G)
 
  protected:
   void do_cross(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, DeviceMatrix& K) const override;

@@ -61,3 +61,19 @@ TEST_CASE("OpenCL's sum, trace and dot add in the documented order, bit for bit"
     CHECK(cl->trace(Ad) == in_device_order(m, [&](double& lane, long k) { lane += A(k, k); }));
   }
 }
+
+TEST_CASE("sum_and_trace gives sum's and trace's bits, on every backend", "[compute]") {
+  for (Backend* b : tclvm::test::test_backends()) {
+    INFO(b->name());
+    for (const long m : {1L, 9L, 100L, 300L}) {
+      MatrixXd A = tclvm::test::gaussian_matrix(m, m, 9);
+      A.diagonal() *= 1e3;
+      const DeviceMatrix Ad = b->upload(A);
+      const auto [sum, trace] = b->sum_and_trace(Ad);
+      CHECK(sum == b->sum(Ad));
+      CHECK(trace == b->trace(Ad));
+    }
+    const DeviceMatrix wide = b->allocate(2, 3);
+    CHECK_THROWS_WITH(b->sum_and_trace(wide), Catch::Matchers::Contains("not square"));
+  }
+}

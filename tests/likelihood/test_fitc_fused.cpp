@@ -142,11 +142,11 @@ TEST_CASE("a fused FITC evaluation moves only M-sized results and makes no N x M
   // (only the unfused stages read it from the device).
   // The downloads are the waits: X and Z checked together (covariance::CheckedInputs through
   // Backend::all_finite_each), K_uu, the two passes' sums, the diag gradient's one sum(g) that
-  // rbf, bias and white share (Covariance::sum_of_G), and K_uu's gradient contraction, bias
-  // sum and white trace.
+  // rbf, bias and white share (Covariance::sum_of_G), and K_uu's gradient contraction and the
+  // bias sum with the white trace (Backend::sum_and_trace: one wait).
   CHECK(n.allocations <= 2);
   CHECK(n.uploads <= 6);
-  CHECK(n.downloads <= 8);
+  CHECK(n.downloads <= 7);
   CHECK(n.launches <= 40);
 }
 

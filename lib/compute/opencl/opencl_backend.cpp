@@ -572,6 +572,14 @@ double OpenClBackend::trace(const DeviceMatrix& A) {
   return reduce(A.rows(), A.rows() + 1, 0, a, a);
 }
 
+std::pair<double, double> OpenClBackend::sum_and_trace(const DeviceMatrix& A) {
+  cl_mem a = buffer(A, "sum_and_trace", "A");
+  if (A.rows() != A.cols()) shape_error("sum_and_trace", "A is " + shape_str(A) + ", not square");
+  const long n = A.rows();
+  const std::vector<double> r = reduce({{n * n, 1, 0, a, a}, {n, n + 1, 0, a, a}});
+  return {r[0], r[1]};
+}
+
 bool OpenClBackend::all_finite(const DeviceMatrix& A) { return all_finite_each({&A})[0]; }
 
 std::vector<bool> OpenClBackend::all_finite_each(const std::vector<const DeviceMatrix*>& As) {

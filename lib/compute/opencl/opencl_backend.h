@@ -65,6 +65,7 @@ class OpenClBackend final : public Backend {
   double trace(const DeviceMatrix& A) override;
   bool all_finite(const DeviceMatrix& A) override;
   std::vector<bool> all_finite_each(const std::vector<const DeviceMatrix*>& As) override;
+  std::pair<double, double> sum_and_trace(const DeviceMatrix& A) override;
 
   void sqexp_cross(const DeviceMatrix& X, const DeviceMatrix& Z, const Eigen::VectorXd& w,
                    double variance, DeviceMatrix& K) override;
