@@ -40,6 +40,9 @@ struct FitcPassGradient {
   double sum_GK = 0;    // sum G_uf .* K_rbf  (= variance dL/dvariance)
   double sum_G = 0;     // sum G_uf           (= dL/dbias)
   double sum_g = 0;     // sum_r g_r
+  // sum(g) as Backend::sum reduces the g written (the same bits), when the passes read it
+  // back with their own results (OpenCL: one device round trip fewer for the diag gradient).
+  std::optional<double> sum_g_reduced;
 };
 
 // $TCLVM_FITC_TUNING, the words "rows=R items=I local=L fused=0|1" (any subset), parsed in

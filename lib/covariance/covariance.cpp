@@ -75,9 +75,11 @@ double Covariance::trace_of_G(Backend& b, const Contraction& c) {
 }
 
 void Covariance::diag_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& g, DeviceMatrix* dX,
-                               Eigen::Ref<Eigen::VectorXd> dparams) const {
+                               Eigen::Ref<Eigen::VectorXd> dparams, const SharedReductions* known) const {
   check_diag_gradient_args(b, name() + ".diag_gradient", X, g, dX, dparams, input_dim(), num_params());
-  do_diag_gradient(b, X, {g, dX, nullptr, dparams});
+  if (!known) return do_diag_gradient(b, X, {g, dX, nullptr, dparams});
+  SharedReductions shared = *known;
+  do_diag_gradient(b, X, {g, dX, nullptr, dparams, &shared});
 }
 
 }  // namespace tclvm::covariance

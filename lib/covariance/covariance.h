@@ -57,6 +57,12 @@ class Covariance {
   // (when non-null) and dL/dparams (always; size num_params()).
   void cross_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& Z, const DeviceMatrix& G,
                       DeviceMatrix* dX, DeviceMatrix* dZ, Eigen::Ref<Eigen::VectorXd> dparams) const;
+  // sum(G) and trace(G), once computed, when the parts of a sum share this G (Composite):
+  // each part that needs one takes it through sum_of_G / trace_of_G, so that it is reduced
+  // (a device round trip) once, and a sum whose parts need both reduces them in one.
+  struct SharedReductions {
+    std::optional<double> sum, trace;
+  };
   // Which reductions of G the square block's gradient takes (sum_of_G, trace_of_G): a sum
   // kernel whose parts take both reduces them in one device round trip.
   struct Reductions {
@@ -67,20 +73,16 @@ class Covariance {
   void square_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& G, DeviceMatrix* dX,
                        Eigen::Ref<Eigen::VectorXd> dparams) const;
   // g (n x 1) = dL/d diag.
+  // known: sum(g) when the caller has it already, as Backend::sum reduces it (the same bits;
+  // the fused FITC passes reduce it with their own results, saving a device round trip).
   void diag_gradient(Backend& b, const DeviceMatrix& X, const DeviceMatrix& g, DeviceMatrix* dX,
-                     Eigen::Ref<Eigen::VectorXd> dparams) const;
+                     Eigen::Ref<Eigen::VectorXd> dparams, const SharedReductions* known = nullptr) const;
 
  protected:
   // A gradient contraction's arguments, as the do_* receive them: G = dL/dK of the block
   // (dL/d diag, n x 1, for the diagonal), and where to ACCUMULATE (+=): dX and dZ when
   // non-null (dZ is the cross block's alone), dparams always. Passed by value: it holds
   // references, and a kernel writes through c.dparams.
-  // sum(G) and trace(G), once computed, when the parts of a sum share this G (Composite):
-  // each part that needs one takes it through sum_of_G / trace_of_G, so that it is reduced
-  // (a device round trip) once, and a sum whose parts need both reduces them in one.
-  struct SharedReductions {
-    std::optional<double> sum, trace;
-  };
   struct Contraction {
     const DeviceMatrix& G;
     DeviceMatrix* dX;

@@ -272,7 +272,9 @@ FitcGradientSums FitcLikelihood::fused_gradient(const DeviceMatrix& X, const Cov
   }
   fused_kernel_->add_gradient(r, grad.dparams);
   FitcGradientSums sums{r.VwV, r.sum_g, Eigen::VectorXd::Zero(k.num_params())};
-  k.diag_gradient(b, X, g_d_, grad.dX, sums.ddiag);
+  covariance::Covariance::SharedReductions known;
+  known.sum = r.sum_g_reduced;  // sum(g), when the passes read it back with their results
+  k.diag_gradient(b, X, g_d_, grad.dX, sums.ddiag, r.sum_g_reduced ? &known : nullptr);
   return sums;
 }
 

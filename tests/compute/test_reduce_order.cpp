@@ -11,6 +11,7 @@
 
 #include "support/backends.h"
 #include "support/random.h"
+#include "compute/fitc_passes.h"
 
 using namespace tclvm::compute;
 using Eigen::MatrixXd;
@@ -75,5 +76,32 @@ TEST_CASE("sum_and_trace gives sum's and trace's bits, on every backend", "[comp
     }
     const DeviceMatrix wide = b->allocate(2, 3);
     CHECK_THROWS_WITH(b->sum_and_trace(wide), Catch::Matchers::Contains("not square"));
+  }
+}
+
+TEST_CASE("the fused FITC gradient pass reads back sum(g) with Backend::sum's bits", "[compute][fitc][opencl]") {
+  // The pass reduces the g it wrote with the backend's own reduction, into its results'
+  // buffer (FitcPassGradient::sum_g_reduced): the diag gradient then takes it without a
+  // round trip of its own, and must get the bits sum(g) would give. Row counts around the
+  // reduction's partial boundaries.
+  TCLVM_REQUIRE_OPENCL_BACKEND(cl);
+  for (const Index N : {Index(5), Index(64), Index(2613), Index(4097 * 2)}) {
+    INFO("N " << N);
+    const Index D = 3, M = 7, q = 2;
+    const MatrixXd Y = tclvm::test::gaussian_matrix(N, D, 21);
+    const auto passes = cl->make_fitc_passes(Y, M, q);
+    REQUIRE(passes);
+    const FitcCrossForm k{Eigen::VectorXd::Constant(q, 0.7), 1.3, 0.2};
+    const MatrixXd Linv = MatrixXd::Identity(M, M) * 0.9;
+    auto X = cl->upload(tclvm::test::gaussian_matrix(N, q, 22)), Z = cl->upload(tclvm::test::gaussian_matrix(M, q, 23));
+    auto dKff = cl->upload(MatrixXd::Constant(N, 1, 1.5));
+    passes->statistics({X, Z, dKff, k, Linv, 0.1});
+    auto dX = cl->allocate(N, q), g = cl->allocate(N, 1);
+    cl->fill(0, dX);
+    const MatrixXd Ainv = MatrixXd::Identity(M, M) * 0.5, c = tclvm::test::gaussian_matrix(M, D, 24),
+                   Valpha = tclvm::test::gaussian_matrix(M, D, 25);
+    const FitcPassGradient r = passes->gradient({Ainv, c, Valpha, dX, g, nullptr});
+    REQUIRE(r.sum_g_reduced);
+    CHECK(*r.sum_g_reduced == cl->sum(g));
   }
 }

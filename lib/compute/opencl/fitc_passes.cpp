@@ -53,7 +53,7 @@ OpenClFitcPasses::OpenClFitcPasses(OpenClBackend& b, const Eigen::MatrixXd& Y, I
   gfac_ = b.allocate(MP_ * MP_ + 2 * MP_ * DP_, 1);
   work_ = b.allocate(items_ * wstride_, 1);
   partial_ = b.allocate(items_ * pstride_, 1);
-  out_ = b.allocate(pstride_ + 2, 1);
+  out_ = b.allocate(pstride_ + 2 + OpenClBackend::kMaxPartials, 1);  // + the gradient pass's sum(g) partials
   // Zero once: each pass packs its factors over the same entries, the padding stays zero.
   fac_h_ = Eigen::MatrixXd::Zero(fac_.rows(), 1);
   gfac_h_ = Eigen::MatrixXd::Zero(gfac_.rows(), 1);
@@ -137,9 +137,13 @@ FitcPassGradient OpenClFitcPasses::do_gradient(const FitcStatisticsArgs& s, cons
   b_.launch(k, 1, &global, &local);
   const Index count = M_ * (MP_ + q_) + q_ + 3;  // VwV | dZ | dw | sum GK, sum G, sum g
   sum_partials(count, false);
+  // sum(g) for the covariance's diag gradient, as Backend::sum forms it, read with the rest.
+  const std::size_t g_first = static_cast<std::size_t>(pstride_ + 2),
+                    g_parts = b_.enqueue_sum(a.g, b_.buffer(out_, "fitc", "out"), g_first);
   const Eigen::MatrixXd out = b_.download(out_);
   const double* o = out.data();
   FitcPassGradient r;
+  r.sum_g_reduced = OpenClBackend::add_partials(o + g_first, g_parts);
   r.VwV = symmetric_from_rows(o, M_, MP_);
   r.dZ = Eigen::Map<const Eigen::MatrixXd>(o + M_ * MP_, M_, q_);
   r.dw = Eigen::Map<const Eigen::VectorXd>(o + M_ * (MP_ + q_), q_);

@@ -18,7 +18,7 @@ namespace {
 constexpr std::size_t kLocal = 64;     // work-group size of tclvm's kernels (a power of two)
 constexpr int kQChunk = 4;             // TCLVM_QCHUNK of sqexp.cl
 constexpr std::size_t kRows = 8;       // rows per work-item of sqexp.cl (double8)
-constexpr std::size_t kMaxGroups = 64;  // partial sums per reduction
+constexpr std::size_t kMaxGroups = OpenClBackend::kMaxPartials;  // partial sums per reduction
 constexpr std::size_t kStageBytes = 1 << 20;      // writes up to this size do not wait (enqueue_write)
 constexpr std::size_t kStagedBytesMax = 16 << 20;  // ... nor do they while their copies stay below this
 constexpr std::size_t kMaxGemmSlices = 16;   // k-slices of a gemm with a long inner dimension
@@ -524,34 +524,50 @@ void OpenClBackend::column_dots(const DeviceMatrix& A, const DeviceMatrix& B, De
   launch(k, 2, global, local);
 }
 
+std::size_t OpenClBackend::partials_of(const ReduceJob& j) {
+  const std::size_t most = j.max_groups ? j.max_groups : kMaxGroups;
+  return j.count == 0 ? 0 : std::min(most, (static_cast<std::size_t>(j.count) + kLocal - 1) / kLocal);
+}
+
+std::size_t OpenClBackend::enqueue_reduce(const ReduceJob& j, cl_mem out, std::size_t first) {
+  const std::size_t groups = partials_of(j);
+  if (groups == 0) return 0;
+  cl_kernel k = kernel("tclvm_reduce");
+  set_args(k, static_cast<cl_long>(j.count), static_cast<cl_long>(j.stride), static_cast<cl_int>(j.mode), j.A, j.B,
+           out, static_cast<cl_long>(first), static_cast<cl_int>(groups));
+  // The partials' split is `groups` (it decides the bits); one work-item forms a partial
+  // (kernels/reduce.cl), in one work-group per compute unit.
+  const std::size_t units = std::max<Index>(1, compute_units());
+  const std::size_t local = (groups + units - 1) / units, global = local * units;
+  launch(k, 1, &global, &local);
+  return groups;
+}
+
+double OpenClBackend::add_partials(const double* partials, std::size_t n) {
+  double s = 0;
+  for (std::size_t p = 0; p < n; ++p) s += partials[p];
+  return s;
+}
+
+std::size_t OpenClBackend::enqueue_sum(const DeviceMatrix& A, cl_mem out, std::size_t first) {
+  cl_mem a = buffer(A, "sum", "A");
+  return enqueue_reduce({static_cast<long>(A.size()), 1, 0, a, a}, out, first);
+}
+
 std::vector<double> OpenClBackend::reduce(const std::vector<ReduceJob>& jobs) {
-  std::vector<std::size_t> groups, first;
+  std::vector<std::size_t> first;
   std::size_t total = 0;
   for (const ReduceJob& j : jobs) {
-    const std::size_t most = j.max_groups ? j.max_groups : kMaxGroups;
-    groups.push_back(j.count == 0 ? 0 : std::min(most, (static_cast<std::size_t>(j.count) + kLocal - 1) / kLocal));
     first.push_back(total);
-    total += groups.back();
+    total += partials_of(j);
   }
   std::vector<double> out(jobs.size(), 0.0);
   if (total == 0) return out;
   cl_mem partial = scratch(total);
-  cl_kernel k = kernel("tclvm_reduce");
-  for (std::size_t i = 0; i < jobs.size(); ++i) {
-    if (groups[i] == 0) continue;
-    const ReduceJob& j = jobs[i];
-    set_args(k, static_cast<cl_long>(j.count), static_cast<cl_long>(j.stride), static_cast<cl_int>(j.mode), j.A, j.B,
-             partial, static_cast<cl_long>(first[i]), static_cast<cl_int>(groups[i]));
-    // The partials' split is groups[i] (it decides the bits); one work-item forms a partial
-    // (kernels/reduce.cl), in one work-group per compute unit.
-    const std::size_t units = std::max<Index>(1, compute_units());
-    const std::size_t local = (groups[i] + units - 1) / units, global = local * units;
-    launch(k, 1, &global, &local);
-  }
+  for (std::size_t i = 0; i < jobs.size(); ++i) enqueue_reduce(jobs[i], partial, first[i]);
   std::vector<double> host(total);
   read_blocking(partial, 0, total, host.data(), "clEnqueueReadBuffer (partial sums)");
-  for (std::size_t i = 0; i < jobs.size(); ++i)
-    for (std::size_t p = 0; p < groups[i]; ++p) out[i] += host[first[i] + p];
+  for (std::size_t i = 0; i < jobs.size(); ++i) out[i] = add_partials(host.data() + first[i], partials_of(jobs[i]));
   return out;
 }
 

@@ -66,6 +66,12 @@ class OpenClBackend final : public Backend {
   bool all_finite(const DeviceMatrix& A) override;
   std::vector<bool> all_finite_each(const std::vector<const DeviceMatrix*>& As) override;
   std::pair<double, double> sum_and_trace(const DeviceMatrix& A) override;
+  // sum(A)'s partials enqueued into out[first, first + the count returned), no wait (the
+  // fused FITC passes read them with their own results); add_partials adds them in the
+  // order that gives sum()'s bits. At most kMaxPartials.
+  static constexpr std::size_t kMaxPartials = 64;
+  std::size_t enqueue_sum(const DeviceMatrix& A, cl_mem out, std::size_t first);
+  static double add_partials(const double* partials, std::size_t n);
 
   void sqexp_cross(const DeviceMatrix& X, const DeviceMatrix& Z, const Eigen::VectorXd& w,
                    double variance, DeviceMatrix& K) override;
@@ -110,6 +116,8 @@ class OpenClBackend final : public Backend {
     std::size_t max_groups = 0;  // 0: kMaxGroups; the partials' split decides a sum's bits
   };
   std::vector<double> reduce(const std::vector<ReduceJob>& jobs);
+  static std::size_t partials_of(const ReduceJob& j);  // how many partials the job's sum has
+  std::size_t enqueue_reduce(const ReduceJob& j, cl_mem out, std::size_t first);  // no wait
   double reduce(long count, long stride, int mode, cl_mem A, cl_mem B) {
     return reduce(std::vector<ReduceJob>{{count, stride, mode, A, B}})[0];
   }
