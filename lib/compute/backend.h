@@ -32,7 +32,7 @@ class Backend;
 // What a backend did since reset_counts(): host <-> device transfers, buffers made and
 // work launched (the device-residency test reads them; a counting hook, not a profiler).
 struct BackendCounts {
-  long uploads = 0, downloads = 0;     // write() / upload() and download() calls
+  long uploads = 0, downloads = 0;     // write() / upload() calls; reads the host waits for
   long bytes_up = 0, bytes_down = 0;
   long allocations = 0;                // buffers created: allocate(), upload() and internal ones
   long launches = 0;                   // device kernels and BLAS routines enqueued (0 on the CPU)
@@ -146,6 +146,17 @@ class Backend {
     for (const DeviceMatrix* A : As) r.push_back(all_finite(*A));
     return r;
   }
+  // all_finite_each begun now and answered later: OpenCL queues the counts and their read
+  // without waiting, so that the answer comes with the next wait on this thread (a download
+  // the caller makes anyway) instead of a round trip of its own; the CPU backend answers at
+  // once. The matrices must not change before answer(); destroying an unanswered check
+  // waits for its read.
+  class FiniteCheck {
+   public:
+    virtual ~FiniteCheck() = default;
+    virtual std::vector<bool> answer() = 0;
+  };
+  virtual std::unique_ptr<FiniteCheck> all_finite_each_later(const std::vector<const DeviceMatrix*>& As);
 
   // --- covariance primitives (fused device kernels) -------------------------------
   // Squared-exponential cross block, X (n x q), Z (m x q), K (n x m):
@@ -189,5 +200,16 @@ class Backend {
                                 DeviceMatrix* dX, DeviceMatrix* dZ, Eigen::VectorXd* dw, double* dvariance,
                                 double* dalpha) = 0;
 };
+
+inline std::unique_ptr<Backend::FiniteCheck> Backend::all_finite_each_later(
+    const std::vector<const DeviceMatrix*>& As) {
+  struct Answered final : FiniteCheck {
+    std::vector<bool> finite;
+    std::vector<bool> answer() override { return finite; }
+  };
+  auto check = std::make_unique<Answered>();
+  check->finite = all_finite_each(As);
+  return check;
+}
 
 }  // namespace tclvm::compute

@@ -31,24 +31,31 @@ void check_finite(Backend& b, const std::string& who, const char* arg, const Dev
 std::uint64_t input_checks_run() { return input_checks.load(std::memory_order_relaxed); }
 
 CheckedInputs::CheckedInputs(Backend& b, const std::string& who,
-                             std::initializer_list<std::pair<const char*, const DeviceMatrix*>> inputs)
-    : outer_(trusted.size()) {
-  std::vector<std::pair<const char*, const DeviceMatrix*>> todo;
+                             std::initializer_list<std::pair<const char*, const DeviceMatrix*>> inputs, Answer when)
+    : outer_(trusted.size()), who_(who) {
   std::vector<const DeviceMatrix*> matrices;
   for (const auto& [arg, X] : inputs) {
     if (!X || X->empty() || std::find(trusted.begin(), trusted.end(), X) != trusted.end() ||
         std::find(matrices.begin(), matrices.end(), X) != matrices.end())
       continue;
-    todo.emplace_back(arg, X);
+    todo_.emplace_back(arg, X);
     matrices.push_back(X);
   }
-  if (todo.empty()) return;
-  // All of them at once (one device round trip); the first bad one in the list is named.
-  input_checks.fetch_add(todo.size(), std::memory_order_relaxed);
-  const std::vector<bool> finite = b.all_finite_each(matrices);
-  for (std::size_t i = 0; i < todo.size(); ++i)
-    if (!finite[i]) not_finite(who, todo[i].first, *todo[i].second);
+  if (todo_.empty()) return;
+  // All of them at once (one device round trip, or none of its own: Later); the first bad
+  // one in the list is named.
+  input_checks.fetch_add(todo_.size(), std::memory_order_relaxed);
+  pending_ = b.all_finite_each_later(matrices);
+  if (when == Answer::Now) confirm();
   trusted.insert(trusted.end(), matrices.begin(), matrices.end());
+}
+
+void CheckedInputs::confirm() {
+  if (!pending_) return;
+  const std::vector<bool> finite = pending_->answer();
+  pending_.reset();
+  for (std::size_t i = 0; i < todo_.size(); ++i)
+    if (!finite[i]) not_finite(who_, todo_[i].first, *todo_[i].second);
 }
 
 CheckedInputs::~CheckedInputs() { trusted.resize(outer_); }

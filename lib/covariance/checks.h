@@ -4,8 +4,10 @@
 // that are positive) and one block helper.
 #include <cstdint>
 #include <initializer_list>
+#include <memory>
 #include <utility>
 #include <string>
+#include <vector>
 
 #include "covariance/covariance.h"
 #include "util/parameters.h"
@@ -27,13 +29,25 @@ std::uint64_t input_checks_run();
 // `who` names the caller in the error (the first non-finite input in the list's order).
 class CheckedInputs {
  public:
-  CheckedInputs(Backend& b, const std::string& who, std::initializer_list<std::pair<const char*, const DeviceMatrix*>> inputs);
+  // Now: checked here (one device round trip). Later: the check is queued here and answered
+  // by confirm(), which the caller must call before it reads back anything computed from the
+  // inputs (FitcLikelihood calls it right after K_uu's download: the answer comes with that
+  // wait instead of a round trip of its own). The inputs count as checked from here on.
+  enum class Answer { Now, Later };
+  CheckedInputs(Backend& b, const std::string& who, std::initializer_list<std::pair<const char*, const DeviceMatrix*>> inputs,
+                Answer when = Answer::Now);
   ~CheckedInputs();
   CheckedInputs(const CheckedInputs&) = delete;
   CheckedInputs& operator=(const CheckedInputs&) = delete;
+  // Throws tclvm::Error naming the first non-finite input (Later; a no-op after Now or a
+  // second call).
+  void confirm();
 
  private:
   std::size_t outer_;  // how many matrices were trusted before this scope
+  std::string who_;
+  std::vector<std::pair<const char*, const DeviceMatrix*>> todo_;  // checked, in order
+  std::unique_ptr<Backend::FiniteCheck> pending_;
 };
 // M is rows x cols.
 void check_block(const std::string& who, const char* arg, const DeviceMatrix& M, Index rows,

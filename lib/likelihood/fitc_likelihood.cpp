@@ -87,9 +87,11 @@ void FitcLikelihood::check_shapes(const DeviceMatrix& X, const DeviceMatrix& Z) 
 double FitcLikelihood::evaluate(const DeviceMatrix& X, const DeviceMatrix* Z, const Covariance& k,
                                 double log_beta, LikelihoodGradient* grad) {
   if (!Z) throw Error("FitcLikelihood::evaluate: inducing inputs Z are required");
-  // X and Z go unchanged to every covariance call below: checked for NaN/inf once here.
-  const covariance::CheckedInputs checked(backend_, "FitcLikelihood::evaluate", {{"X", &X}, {"Z", Z}});
-  factorise_inducing(*Z, k);
+  // X and Z go unchanged to every covariance call below: checked for NaN/inf once, the
+  // answer read with K_uu (factorise_inducing confirms it before using anything read back).
+  covariance::CheckedInputs checked(backend_, "FitcLikelihood::evaluate", {{"X", &X}, {"Z", Z}},
+                                    covariance::CheckedInputs::Answer::Later);
+  factorise_inducing(*Z, k, &checked);
   if (!share_) {
     const double value = combine(row_statistics(X, *Z, k, log_beta));
     if (!grad) return value;
@@ -173,13 +175,15 @@ bool FitcLikelihood::take_part_without_rows(Backend& b, RowShare& share, const D
 // Stage 1. Every N x M product below is a gemm/syrk with an M x M matrix formed here on
 // the host (triangular solves with N right-hand sides are several times slower than gemm
 // on both backends).
-const FitcInducing& FitcLikelihood::factorise_inducing(const DeviceMatrix& Z, const Covariance& k) {
+const FitcInducing& FitcLikelihood::factorise_inducing(const DeviceMatrix& Z, const Covariance& k,
+                                                       covariance::CheckedInputs* checked) {
   const Index M = Z.rows();
   ensure_workspace(M, Z.cols());
   Backend& b = backend_;
   FitcInducing& u = inducing_;
   k.square(b, Z, Kuu_d_);
   b.download(Kuu_d_, u.Kuu);
+  if (checked) checked->confirm();  // NaN in X or Z named before K_uu is used
   if (jitter_cholesky(u.Kuu, jitter_, u.Lu, "FITC K_uu")) jitter_grew_ = true;
   u.Linv = Eigen::MatrixXd::Identity(M, M);
   u.Lu.triangularView<Eigen::Lower>().solveInPlace(u.Linv);

@@ -25,6 +25,7 @@
 #include <optional>
 
 #include "compute/fitc_passes.h"
+#include "covariance/checks.h"
 #include "likelihood/fitc_factors.h"
 #include "likelihood/fitc_fused_kernel.h"
 #include "likelihood/likelihood.h"
@@ -42,7 +43,10 @@ class FitcLikelihood final : public Likelihood {
   void posterior(Eigen::MatrixXd& W, Eigen::MatrixXd& Q) const override;
 
   // --- the stages (see above); each needs the one before it at the same parameters ---
-  const FitcInducing& factorise_inducing(const DeviceMatrix& Z, const Covariance& k);
+  // checked: inputs whose finiteness check is answered right after K_uu's download (with
+  // that wait), before anything read back is used.
+  const FitcInducing& factorise_inducing(const DeviceMatrix& Z, const Covariance& k,
+                                         covariance::CheckedInputs* checked = nullptr);
   FitcStatistics row_statistics(const DeviceMatrix& X, const DeviceMatrix& Z, const Covariance& k,
                                 double log_beta);
   double combine(const FitcStatistics& total);

@@ -140,13 +140,13 @@ TEST_CASE("a fused FITC evaluation moves only M-sized results and makes no N x M
   // the downloads beyond the passes' two are K_uu and the covariance's diag-gradient sums;
   // the uploads include the passes' two factor buffers and the K_uu gradient, not L_uu^-1
   // (only the unfused stages read it from the device).
-  // The downloads are the waits: X and Z checked together (covariance::CheckedInputs through
-  // Backend::all_finite_each), K_uu, the two passes' sums (the gradient pass's with the diag
+  // The downloads are the waits: K_uu (X and Z's NaN check read with it: covariance::
+  // CheckedInputs::Answer::Later), the two passes' sums (the gradient pass's with the diag
   // gradient's sum(g) that rbf, bias and white share: FitcPassGradient::sum_g_reduced), and
   // K_uu's gradient contraction and the bias sum with the white trace (Backend::sum_and_trace).
   CHECK(n.allocations <= 2);
   CHECK(n.uploads <= 6);
-  CHECK(n.downloads <= 6);
+  CHECK(n.downloads <= 5);
   CHECK(n.launches <= 40);
 }
 

@@ -89,3 +89,23 @@ TEST_CASE("all_finite_each answers each matrix as all_finite does, on every back
     CHECK(b.all_finite_each({&n}) == std::vector<bool>{false});
   }
 }
+
+TEST_CASE("all_finite_each_later answers as all_finite_each, after other work or never", "[compute][errors]") {
+  for (compute::Backend* bp : test_backends()) {
+    compute::Backend& b = *bp;
+    INFO("backend " << b.name());
+    Eigen::MatrixXd good = Eigen::MatrixXd::Random(500, 3), bad = good;
+    bad(123, 2) = std::nan("");
+    const auto g = b.upload(good), n = b.upload(bad);
+    auto check = b.all_finite_each_later({&g, &n, &g});
+    // Work queued after the check, and a wait, before the answer (the answer arrives with it).
+    compute::DeviceMatrix K = b.allocate(500, 500);
+    covariance::make_covariance("rbf", 3)->square(b, g, K);
+    Eigen::MatrixXd host;
+    b.download(K, host);
+    CHECK(check->answer() == std::vector<bool>{true, false, true});
+    // A check dropped unanswered waits for its read before freeing its memory.
+    for (int i = 0; i < 20; ++i) b.all_finite_each_later({&n, &g});
+    CHECK(b.all_finite_each({&g, &n}) == std::vector<bool>{true, false});
+  }
+}

@@ -599,16 +599,69 @@ std::pair<double, double> OpenClBackend::sum_and_trace(const DeviceMatrix& A) {
 bool OpenClBackend::all_finite(const DeviceMatrix& A) { return all_finite_each({&A})[0]; }
 
 std::vector<bool> OpenClBackend::all_finite_each(const std::vector<const DeviceMatrix*>& As) {
+  return all_finite_each_later(As)->answer();
+}
+
+namespace {
+// The non-finite counts' partials, read without waiting; answered when the read is done.
+class OpenClFiniteCheck final : public Backend::FiniteCheck {
+ public:
+  OpenClFiniteCheck(std::vector<std::size_t> partials, std::vector<double> host)
+      : partials_(std::move(partials)), host_(std::move(host)) {}
+  ~OpenClFiniteCheck() override {
+    if (read_) {  // the device must not write into host_ after it is freed
+      clWaitForEvents(1, &read_);
+      clReleaseEvent(read_);
+    }
+  }
+  cl_event* event() { return &read_; }
+  double* host() { return host_.data(); }
+  std::vector<bool> answer() override {
+    if (read_) {
+      const cl_int err = clWaitForEvents(1, &read_);
+      clReleaseEvent(read_);
+      read_ = nullptr;
+      cl::check(err, "clWaitForEvents (finiteness check)");
+    }
+    std::vector<bool> r;
+    std::size_t first = 0;
+    for (const std::size_t n : partials_) {
+      r.push_back(OpenClBackend::add_partials(host_.data() + first, n) == 0);
+      first += n;
+    }
+    return r;
+  }
+
+ private:
+  std::vector<std::size_t> partials_;
+  std::vector<double> host_;
+  cl_event read_ = nullptr;
+};
+}  // namespace
+
+std::unique_ptr<Backend::FiniteCheck> OpenClBackend::all_finite_each_later(const std::vector<const DeviceMatrix*>& As) {
   std::vector<ReduceJob> jobs;
+  std::vector<std::size_t> partials;
+  std::size_t total = 0;
   for (const DeviceMatrix* A : As) {
     cl_mem a = buffer(*A, "all_finite", "A");
     // A count of non-finite entries is exact in any split: one partial per compute unit.
     jobs.push_back({static_cast<long>(A->size()), 1, 2, a, a, static_cast<std::size_t>(compute_units())});
+    partials.push_back(partials_of(jobs.back()));
+    total += partials.back();
   }
-  const std::vector<double> bad = reduce(jobs);
-  std::vector<bool> r;
-  for (double n : bad) r.push_back(n == 0);
-  return r;
+  auto check = std::make_unique<OpenClFiniteCheck>(partials, std::vector<double>(total));
+  if (total == 0) return check;
+  // The lane's scratch buffer: the queue runs in order, so a later kernel that writes it runs
+  // after this read, and a scratch() that replaces it finishes the queue first.
+  cl_mem partial = scratch(total);
+  std::size_t first = 0;
+  for (std::size_t i = 0; i < jobs.size(); ++i) first += enqueue_reduce(jobs[i], partial, first);
+  counts_.bytes_down += static_cast<long>(total * sizeof(double));  // a read, but no wait
+  cl::check(clEnqueueReadBuffer(lane().queue, partial, CL_FALSE, 0, total * sizeof(double), check->host(), 0,
+                                nullptr, check->event()),
+            "clEnqueueReadBuffer (finiteness check)");
+  return check;
 }
 
 void OpenClBackend::add_diagonal(double alpha, DeviceMatrix& A) {

@@ -65,6 +65,7 @@ class OpenClBackend final : public Backend {
   double trace(const DeviceMatrix& A) override;
   bool all_finite(const DeviceMatrix& A) override;
   std::vector<bool> all_finite_each(const std::vector<const DeviceMatrix*>& As) override;
+  std::unique_ptr<FiniteCheck> all_finite_each_later(const std::vector<const DeviceMatrix*>& As) override;
   std::pair<double, double> sum_and_trace(const DeviceMatrix& A) override;
   // sum(A)'s partials enqueued into out[first, first + the count returned), no wait (the
   // fused FITC passes read them with their own results); add_partials adds them in the
