@@ -101,14 +101,16 @@ __kernel void tclvm_sqexp_contract_dx(const long n, const long m, const int q, c
 //   partial[((c)      * m + j) * B + b] = sum_i t (X(i,d) - Z(j,d))     (dZ, c < dc)
 //   partial[((dc + c) * m + j) * B + b] = sum_i t (X(i,d) - Z(j,d))^2   (dw)
 //   partial[((2 dc)   * m + j) * B + b] = sum_i t                       (dvariance)
-// with t = G(i, j) K(i, j). Partial (b, j) is formed as a work-group of L = TCLVM_SQEXP_LANES
+// with t = G(i, j) K(i, j). Partial (b, j) is formed as a work-group of L = TCLVM_LANES
 // lanes would form it: lane l visits the 8-row groups b L + l + k B L in ascending k (a
 // double8 sum, its horizontal sum, plus the scalar tail), then the lanes' tree (lane l +=
 // lane l + s for s = L / 2, ..., 1). One work-item forms a whole partial, without barriers:
 // the same additions in the same order as the work-group of L it replaced (the same bits),
 // and PoCL spends microseconds on each barrier and work-group. Global (B, m rounded up),
 // any local size; work-items past m do nothing.
-#define TCLVM_SQEXP_LANES 64  // the host's kLocal: the tree's shape decides the bits
+#ifndef TCLVM_LANES  // the host's OpenClBackend::kLanes, passed as a build option
+#error "TCLVM_LANES must be defined by the host (-DTCLVM_LANES): the lanes' tree decides the bits"
+#endif
 __kernel void tclvm_sqexp_contract_partial(const long n, const long m, const int q,
                                            const int d0, const int dc,
                                            __global const double* X, __global const double* Z,
@@ -116,10 +118,10 @@ __kernel void tclvm_sqexp_contract_partial(const long n, const long m, const int
                                            __global const double* G, __global double* partial) {
   const long b = get_global_id(0), B = get_global_size(0), j = get_global_id(1);
   if (j >= m) return;
-  const int L = TCLVM_SQEXP_LANES, nv = 2 * dc + 1;
+  const int L = TCLVM_LANES, nv = 2 * dc + 1;
   double zj[TCLVM_QCHUNK];
   TCLVM_FOR_CHUNK(c) zj[c] = Z[j + (d0 + c) * m];
-  double lane[(2 * TCLVM_QCHUNK + 1) * TCLVM_SQEXP_LANES];  // value v of lane l at v L + l
+  double lane[(2 * TCLVM_QCHUNK + 1) * TCLVM_LANES];  // value v of lane l at v L + l
   for (int lid = 0; lid < L; ++lid) {
     if ((b * L + lid) * 8 >= n) {  // a lane without rows holds exact zeros (the tree adds them)
       for (int v = 0; v < nv; ++v) lane[v * L + lid] = 0;

@@ -12,13 +12,14 @@
 #include "support/backends.h"
 #include "support/random.h"
 #include "compute/fitc_passes.h"
+#include "compute/opencl/opencl_backend.h"
 
 using namespace tclvm::compute;
 using Eigen::MatrixXd;
 
 namespace {
 
-constexpr long kLanes = 64, kMaxPartials = 64;  // kLocal and kMaxGroups of opencl_backend.cpp
+constexpr long kLanes = OpenClBackend::kLanes, kMaxPartials = OpenClBackend::kMaxPartials;
 
 // The sum over k < count in the device's order, add(lane, k) adding term k to its lane.
 template <class Add>

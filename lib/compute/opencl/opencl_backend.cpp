@@ -15,7 +15,7 @@
 namespace tclvm::compute {
 namespace {
 
-constexpr std::size_t kLocal = 64;     // work-group size of tclvm's kernels (a power of two)
+constexpr std::size_t kLocal = OpenClBackend::kLanes;  // work-group size of tclvm's kernels
 constexpr int kQChunk = 4;             // TCLVM_QCHUNK of sqexp.cl
 constexpr std::size_t kRows = 8;       // rows per work-item of sqexp.cl (double8)
 constexpr std::size_t kMaxGroups = OpenClBackend::kMaxPartials;  // partial sums per reduction
@@ -116,6 +116,7 @@ void OpenClBackend::create_context_and_program() {
   cl_int err = CL_SUCCESS;
   context_ = clCreateContext(nullptr, 1, &device_, nullptr, nullptr, &err);
   cl::check(err, "clCreateContext");
+  compute_units_ = cl::device_value<cl_uint>(device_, CL_DEVICE_MAX_COMPUTE_UNITS);
   lane();  // the constructing thread's queue: a device that cannot make one fails here
 
   // One program from every embedded kernels/*.cl file, in file-name order; #line keeps
@@ -125,7 +126,8 @@ void OpenClBackend::create_context_and_program() {
     source += "#line 1 \"" + file + "\"\n" + text + "\n";
   const std::string dev_name = cl::device_string(device_, CL_DEVICE_NAME);
   fitc_tuning_ = compute::fitc_tuning(dev_name, cl::device_value<cl_device_type>(device_, CL_DEVICE_TYPE) & CL_DEVICE_TYPE_GPU);
-  const std::string options = "-cl-std=CL1.2 -DTCLVM_QCHUNK=" + std::to_string(kQChunk) +
+  const std::string options = "-cl-std=CL1.2 -DTCLVM_LANES=" + std::to_string(kLocal) +
+                              " -DTCLVM_QCHUNK=" + std::to_string(kQChunk) +
                               " -DTCLVM_FITC_ROWS=" + std::to_string(fitc_tuning_.rows);
   const auto t0 = std::chrono::steady_clock::now();
   program_ = cl::build_program(context_, device_, source, options);
@@ -238,9 +240,7 @@ cl_mem OpenClBackend::weights(const Eigen::VectorXd& w) {
   return l.weights;
 }
 
-Index OpenClBackend::compute_units() const {
-  return cl::device_value<cl_uint>(device_, CL_DEVICE_MAX_COMPUTE_UNITS);
-}
+Index OpenClBackend::compute_units() const { return compute_units_; }
 
 std::unique_ptr<FitcPasses> OpenClBackend::make_fitc_passes(const Eigen::MatrixXd& Y, Index M, Index q) {
   if (!fitc_tuning_.fused || q < 1 || q > 8) return nullptr;  // 8: TCLVM_FITC_QMAX

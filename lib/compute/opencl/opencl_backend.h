@@ -71,6 +71,10 @@ class OpenClBackend final : public Backend {
   // fused FITC passes read them with their own results); add_partials adds them in the
   // order that gives sum()'s bits. At most kMaxPartials.
   static constexpr std::size_t kMaxPartials = 64;
+  // Work-group size of tclvm's kernels (a power of two), and the lanes of the barrier-free
+  // sums (kernels/reduce.cl, sqexp.cl: TCLVM_LANES, passed to the compiler from here): the
+  // lanes' tree decides a sum's bits.
+  static constexpr std::size_t kLanes = 64;
   std::size_t enqueue_sum(const DeviceMatrix& A, cl_mem out, std::size_t first);
   static double add_partials(const double* partials, std::size_t n);
 
@@ -161,6 +165,7 @@ class OpenClBackend final : public Backend {
   int platform_index_ = -1, device_index_ = -1;
   cl_context context_ = nullptr;
   cl_device_id device_ = nullptr;
+  Index compute_units_ = 1;  // CL_DEVICE_MAX_COMPUTE_UNITS, asked once (launch geometry)
   cl_program program_ = nullptr;
   std::mutex lanes_mutex_;
   std::map<std::thread::id, std::unique_ptr<Lane>> lanes_;
