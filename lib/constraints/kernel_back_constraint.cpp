@@ -1,6 +1,7 @@
 #include "constraints/kernel_back_constraint.h"
 
 #include "compute/cpu/cpu_backend.h"
+#include "covariance/transition.h"
 #include "util/error.h"
 #include "util/parameters.h"
 
@@ -48,26 +49,54 @@ KernelBackConstraint::KernelBackConstraint(std::vector<int> dims, Eigen::MatrixX
   b_ = Eigen::VectorXd::Zero(static_cast<Index>(dims_.size()));
 }
 
-KernelBackConstraint::KernelBackConstraint(std::vector<int> dims, std::vector<SimilarityTerm> terms)
-    : BackConstraint(std::move(dims)) {
+KernelBackConstraint::KernelBackConstraint(std::vector<int> dims, std::vector<SimilarityTerm> terms,
+                                           Combination combination)
+    : BackConstraint(std::move(dims)), combination_(combination) {
   if (dims_.empty()) throw Error("kernel back-constraint: no latent dimensions given");
   if (terms.empty()) throw Error("kernel back-constraint: no similarity terms given");
   F_ = std::move(terms[0].features);
   similarity_ = std::move(terms[0].similarity);
   check_term(F_, similarity_.get(), 0);
-  K_ = similarity_block(*similarity_, F_, F_);
   for (std::size_t t = 1; t < terms.size(); ++t) {
     check_term(terms[t].features, terms[t].similarity.get(), static_cast<Index>(t));
-    K_ += similarity_block(*terms[t].similarity, terms[t].features, terms[t].features);
     extra_.push_back(std::move(terms[t]));
   }
+  if (combination_ == Combination::TransitionsReplace) {
+    for (Index t = 0; t < num_terms(); ++t)
+      if (dynamic_cast<const covariance::TransitionSimilarity*>(&term_similarity(t))) {
+        if (transition_term_ >= 0)
+          throw Error("kernel back-constraint: transitions replacing the others needs one transition similarity, "
+                      "terms " + std::to_string(transition_term_) + " and " + std::to_string(t) + " are");
+        transition_term_ = t;
+      }
+    if (transition_term_ < 0)
+      throw Error("kernel back-constraint: transitions replacing the others needs a transition similarity term, "
+                  "none of the " + std::to_string(num_terms()) + " is");
+  }
+  std::vector<Eigen::MatrixXd> rows;
+  for (Index t = 0; t < num_terms(); ++t) rows.push_back(term_features(t));
+  K_ = similarity_to_training(rows);
   A_ = Eigen::MatrixXd::Zero(F_.rows(), static_cast<Index>(dims_.size()));
   b_ = Eigen::VectorXd::Zero(static_cast<Index>(dims_.size()));
 }
 
 KernelBackConstraint::KernelBackConstraint(const KernelBackConstraint& o)
-    : BackConstraint(o.dims_), F_(o.F_), similarity_(o.similarity_->clone()), K_(o.K_), A_(o.A_), b_(o.b_) {
+    : BackConstraint(o.dims_), F_(o.F_), similarity_(o.similarity_->clone()), combination_(o.combination_),
+      transition_term_(o.transition_term_), K_(o.K_), A_(o.A_), b_(o.b_) {
   for (const auto& t : o.extra_) extra_.push_back({t.features, t.similarity->clone()});
+}
+
+Eigen::MatrixXd KernelBackConstraint::similarity_to_training(const std::vector<Eigen::MatrixXd>& rows) const {
+  Eigen::MatrixXd K = Eigen::MatrixXd::Zero(rows[0].rows(), F_.rows());
+  for (Index t = 0; t < num_terms(); ++t)
+    if (t != transition_term_) K += similarity_block(term_similarity(t), rows[t], term_features(t));
+  if (transition_term_ >= 0) {
+    const auto& tr = dynamic_cast<const covariance::TransitionSimilarity&>(term_similarity(transition_term_));
+    const Eigen::VectorXd g_rows = tr.gate(rows[transition_term_]), g = tr.gate(term_features(transition_term_));
+    K = g_rows.asDiagonal() * K * g.asDiagonal();
+    K += similarity_block(tr, rows[transition_term_], term_features(transition_term_));
+  }
+  return K;
 }
 
 const Eigen::MatrixXd& KernelBackConstraint::term_features(Index t) const {
@@ -87,8 +116,15 @@ std::unique_ptr<BackConstraint> KernelBackConstraint::clone() const {
 }
 
 std::string KernelBackConstraint::name() const {
-  std::string s = "kernel(" + similarity_->name();
-  for (const auto& t : extra_) s += "+" + t.similarity->name();
+  // TransitionsReplace: "kernel(periodic|transition)", the others gated by the transitions.
+  std::string s = "kernel(";
+  bool first = true;
+  for (Index t = 0; t < num_terms(); ++t)
+    if (t != transition_term_) {
+      s += (first ? "" : "+") + term_similarity(t).name();
+      first = false;
+    }
+  if (transition_term_ >= 0) s += "|" + term_similarity(transition_term_).name();
   return s + ")";
 }
 
@@ -125,8 +161,14 @@ void KernelBackConstraint::fit(const Eigen::MatrixXd& X0) {
   for (std::size_t j = 0; j < dims_.size(); ++j) target.col(j) = X0.col(dims_[j]);
   b_ = target.colwise().mean().transpose();
   target.rowwise() -= b_.transpose();
+  // Where the transitions replace the other similarities they pin every contact of a set to
+  // one point, which the start (PCA's) puts apart: that part of the target the mapping
+  // cannot represent, and at ridge 1e-6 its near-null directions came back amplified
+  // (weights of 5e5 on two one-cycle trials, against 1e2 for the sum's). 1e-3 keeps them
+  // at the sum's scale.
+  const double ridge = combination_ == Combination::TransitionsReplace ? 1e-3 : 1e-6;
   Eigen::MatrixXd R = K_;
-  R.diagonal().array() += 1e-6 * K_.diagonal().mean();
+  R.diagonal().array() += ridge * K_.diagonal().mean();
   A_ = R.ldlt().solve(target);
 }
 
@@ -136,13 +178,10 @@ Eigen::MatrixXd KernelBackConstraint::map_new(const Eigen::MatrixXd& features) c
   if (features.cols() != cols)
     throw Error(name() + ": new features have " + std::to_string(features.cols()) +
                 " columns, expected " + std::to_string(cols) + " (the terms' features side by side)");
-  Eigen::MatrixXd Ks = similarity_block(*similarity_, features.leftCols(F_.cols()), F_);
-  Index at = F_.cols();
-  for (const auto& t : extra_) {
-    Ks += similarity_block(*t.similarity, features.middleCols(at, t.features.cols()), t.features);
-    at += t.features.cols();
-  }
-  return (Ks * A_).rowwise() + b_.transpose();
+  std::vector<Eigen::MatrixXd> rows;
+  for (Index t = 0, at = 0; t < num_terms(); at += term_features(t).cols(), ++t)
+    rows.push_back(features.middleCols(at, term_features(t).cols()));
+  return (similarity_to_training(rows) * A_).rowwise() + b_.transpose();
 }
 
 }  // namespace tclvm::constraints

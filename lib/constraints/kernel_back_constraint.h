@@ -4,7 +4,8 @@
 // with a similarity k on per-point features f whose hyperparameters are fixed (following
 // Lawrence & Quinonero-Candela): an RBF on the normalised poses, the periodic similarity
 // on the phase, the transition similarity (eq. 6) on the frame index, or sums and
-// products of them ("OR" and "AND" of similarities).
+// products of them ("OR" and "AND" of similarities), or the transitions replacing the
+// others at the transition frames.
 #include "constraints/back_constraint.h"
 #include "covariance/covariance.h"
 
@@ -25,8 +26,19 @@ class KernelBackConstraint : public BackConstraint {
   // white noise excluded, is the N x N similarity matrix, computed once on the host).
   KernelBackConstraint(std::vector<int> dims, Eigen::MatrixXd features,
                        std::unique_ptr<covariance::Covariance> similarity);
-  // The sum of the terms' similarity matrices (at least one term, all with N rows).
-  KernelBackConstraint(std::vector<int> dims, std::vector<SimilarityTerm> terms);
+  // How the terms' similarities combine. Sum: K = sum_t K_t ("OR", section 6.1).
+  // TransitionsReplace: one term is the transition similarity (eq. 6) and it replaces the
+  // others at its transition frames: K(i, j) = g_i g_j sum_{t != tr} K_t(i, j) + K_tr(i, j),
+  // g = TransitionSimilarity::gate of the frame index (0 at a transition frame). Added, eq. 6
+  // is one common offset for every transition frame of a set (K_tr = Phi Phi^T, a column per
+  // set): it moves a walk's contacts and a run's together and leaves their distance as the
+  // other similarities put it. Replacing, it maps every frame of a set to one latent point,
+  // and the frames near it part of the way (an "AND" of the others with "not a transition
+  // frame", "OR" the transitions).
+  enum class Combination { Sum, TransitionsReplace };
+  // The terms' similarity matrices combined (at least one term, all with N rows).
+  KernelBackConstraint(std::vector<int> dims, std::vector<SimilarityTerm> terms,
+                       Combination combination = Combination::Sum);
   KernelBackConstraint(const KernelBackConstraint& other);
 
   std::unique_ptr<BackConstraint> clone() const override;
@@ -37,7 +49,8 @@ class KernelBackConstraint : public BackConstraint {
   void set_params(const Eigen::VectorXd& params) override;
   std::vector<std::string> param_names() const override;
   // Ridge regression of X0(:, dims) on the similarity matrix (ridge 1e-6 of its mean
-  // diagonal, because a smooth similarity matrix is numerically singular).
+  // diagonal, because a smooth similarity matrix is numerically singular; 1e-3 where the
+  // transitions replace the others, kernel_back_constraint.cpp says why).
   void fit(const Eigen::MatrixXd& X0) override;
   // features: the terms' feature columns side by side, in term order.
   Eigen::MatrixXd map_new(const Eigen::MatrixXd& features) const override;
@@ -50,6 +63,7 @@ class KernelBackConstraint : public BackConstraint {
   Index num_terms() const { return 1 + static_cast<Index>(extra_.size()); }
   const Eigen::MatrixXd& term_features(Index t) const;
   const covariance::Covariance& term_similarity(Index t) const;
+  Combination combination() const { return combination_; }
 
  protected:
   Eigen::MatrixXd do_map() const override;
@@ -57,9 +71,14 @@ class KernelBackConstraint : public BackConstraint {
 
  private:
   void check_term(const Eigen::MatrixXd& F, const covariance::Covariance* k, Index t) const;
+  // The combined similarity of points whose features for term t are rows[t] to the training
+  // points (N columns).
+  Eigen::MatrixXd similarity_to_training(const std::vector<Eigen::MatrixXd>& rows) const;
   Eigen::MatrixXd F_;
   std::unique_ptr<covariance::Covariance> similarity_;
   std::vector<SimilarityTerm> extra_;  // terms 1.. of the sum
+  Combination combination_ = Combination::Sum;
+  Index transition_term_ = -1;  // TransitionsReplace: the transition similarity's term
   Eigen::MatrixXd K_;  // N x N, fixed
   Eigen::MatrixXd A_;  // N x k
   Eigen::VectorXd b_;  // k

@@ -52,6 +52,14 @@ void TransitionSimilarity::set_params(const Eigen::VectorXd& p) {
   variance_ = v;
 }
 
+Eigen::VectorXd TransitionSimilarity::gate(const Eigen::MatrixXd& t) const {
+  if (t.cols() != 1) throw Error("transition: gate: the frame index is one column, got " + std::to_string(t.cols()));
+  Eigen::VectorXd g = Eigen::VectorXd::Ones(t.rows());
+  for (Index m = 0; m < centres_.rows(); ++m)
+    g.array() *= 1.0 - (-0.5 * inverse_width_ * (t.col(0).array() - centres_(m, 0)).square()).exp();
+  return g;
+}
+
 DeviceMatrix TransitionSimilarity::features(Backend& b, const DeviceMatrix& t) const {
   const DeviceMatrix C = b.upload(centres_), A = b.upload(membership_);
   DeviceMatrix F = b.allocate(t.rows(), C.rows());

@@ -40,6 +40,12 @@ class TransitionSimilarity final : public Covariance {
     return s;
   }
 
+  // g(t) = prod_m (1 - RBF(t, t^_m)) over every transition frame (n values, on the host):
+  // exactly 0 at a transition frame, near 1 a few widths from all of them. The weight with
+  // which another similarity counts where transitions replace it
+  // (constraints::KernelBackConstraint::Combination::TransitionsReplace).
+  Eigen::VectorXd gate(const Eigen::MatrixXd& t) const;
+
   // Phi(t) (n x sets), the features the kernel is linear in.
   DeviceMatrix features(Backend& b, const DeviceMatrix& t) const;
 

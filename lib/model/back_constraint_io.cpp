@@ -40,6 +40,8 @@ void save_back_constraints(Archive& a, const BackConstraintSet& set) {
       save_similarity(a, p, kbr->similarity());
       // A sum of similarities on different features: terms 1.. under "termT.".
       if (kbr->num_terms() > 1) a.put(p + "terms", std::int64_t(kbr->num_terms()));
+      if (kbr->combination() == KernelBackConstraint::Combination::TransitionsReplace)
+        a.put(p + "transitions_replace", std::int64_t(1));  // absent: the sum (files before it)
       for (Index t = 1; t < kbr->num_terms(); ++t) {
         const std::string pt = p + "term" + std::to_string(t) + ".";
         a.put(pt + "features", kbr->term_features(t));
@@ -75,7 +77,12 @@ BackConstraintSet load_back_constraints(const Archive& a) {
         auto kt = load_similarity(a, pt, Ft.cols());
         terms.push_back({std::move(Ft), std::move(kt)});
       }
-      m = std::make_unique<KernelBackConstraint>(dims, std::move(terms));
+      const std::int64_t replace = a.has(p + "transitions_replace") ? a.integer(p + "transitions_replace") : 0;
+      if (replace != 0 && replace != 1)
+        throw Error(a.source() + ": " + p + "transitions_replace " + std::to_string(replace) + " is not 0 or 1");
+      m = std::make_unique<KernelBackConstraint>(dims, std::move(terms),
+                                                 replace ? KernelBackConstraint::Combination::TransitionsReplace
+                                                         : KernelBackConstraint::Combination::Sum);
     } else {
       throw Error(a.source() + ": " + p + "kind '" + kind + "' (known: mlp, kernel)");
     }

@@ -137,6 +137,10 @@ ModelSpec ModelSpec::paper_figure(const std::string& kind) {
     s.dim_back_constraints = {{{0}, Features::Pose, 0.02, transitions},
                               {{1}, Features::CosPhase, 4.0, transitions},
                               {{2}, Features::SinPhase, 4.0, transitions}};
+    // (f): the transition similarity replaces the others at the contacts. Added to them, as
+    // the paper writes it, it moved the same-foot contacts of walks and runs by under 10 %
+    // (CMU Fig. 2: right 1.49, left 1.15 against 1.44, 1.25 without it).
+    for (auto& b : s.dim_back_constraints) b.transitions_replace = transitions;
   } else {  // hybrid: LLE for the style, back-constraints for the content (section 6.3)
     s.locally_linear.dims = {{0, Features::Pose, false}};
     s.dim_back_constraints = {{{1}, Features::CosPhase, 4.0, true}, {{2}, Features::SinPhase, 4.0, true}};
@@ -210,8 +214,35 @@ void check_dim(int d, Index q, const std::string& who) {
     throw Error("model: " + who + " names latent dimension " + std::to_string(d) + " of q = " + std::to_string(q));
 }
 
+// The frame index t of the transition similarity (eq. 6). Where the transitions replace the
+// other similarities: each row's frame, the trials laid end to end `gap` frames apart, so
+// that no gate around a transition frame reaches into the next trial. The row index did: a
+// trial cut at heel strikes begins and ends on a contact, next to the neighbouring trial's,
+// and at a walk -> run boundary those are of different feet (on CMU Fig. 2 a right and a
+// left contact one row apart), so one was pinned part way to the other's point (right
+// contact gap 0.44 instead of 0). The gap is 10 of the RBF's widths (exp(-50) ~ 2e-22).
+// Where the similarities add (the hybrid's phase dimensions) the row index stays: the
+// neighbouring contacts then only add to a set's common offset, and the hybrid's Fig. 4 and
+// 5 were measured with it (with the trials apart, CMU-35 + two generated subjects' Fig. 4
+// froze its legs: a sensitivity of the simulations, issue #13).
+Eigen::MatrixXd transition_frame_index(Index N, const std::vector<Sequence>& sequences, double inverse_width,
+                                       bool trials_apart) {
+  const double gap = trials_apart ? std::ceil(10.0 / std::sqrt(inverse_width)) : 0.0;
+  std::vector<char> starts(static_cast<std::size_t>(N), 0);
+  for (const Sequence& s : sequences)
+    if (s.start > 0 && s.start < N) starts[static_cast<std::size_t>(s.start)] = 1;
+  Eigen::MatrixXd t(N, 1);
+  double offset = 0;
+  for (Index r = 0; r < N; ++r) {
+    if (starts[static_cast<std::size_t>(r)]) offset += gap;
+    t(r, 0) = static_cast<double>(r) + offset;
+  }
+  return t;
+}
+
 // Per-dimension back-constraints (section 6.1) with their features.
 constraints::BackConstraintSet dim_back_constraints(const ModelSpec& spec, const Eigen::MatrixXd& Y,
+                                                    const std::vector<Sequence>& sequences,
                                                     const GaitKnowledge& gait) {
   constraints::BackConstraintSet set;
   const Index N = Y.rows();
@@ -233,14 +264,19 @@ constraints::BackConstraintSet dim_back_constraints(const ModelSpec& spec, const
       terms.push_back({Eigen::MatrixXd(gait.phase), std::make_unique<covariance::Periodic>(embedding, b.inverse_width)});
     }
     if (b.transitions) {
+      const Eigen::MatrixXd t = transition_frame_index(N, sequences, b.transition_inverse_width, b.transitions_replace);
       std::vector<std::vector<double>> sets;
-      for (const auto& s : gait.transitions) sets.emplace_back(s.begin(), s.end());
-      Eigen::MatrixXd t(N, 1);
-      for (Index r = 0; r < N; ++r) t(r, 0) = static_cast<double>(r);
+      for (const auto& s : gait.transitions) {
+        sets.emplace_back();
+        for (Index r : s) sets.back().push_back(t(r, 0));
+      }
       terms.push_back({t, std::make_unique<covariance::TransitionSimilarity>(sets, b.transition_inverse_width,
                                                                             b.transition_variance)});
     }
-    set.add(std::make_unique<constraints::KernelBackConstraint>(b.dims, std::move(terms)));
+    set.add(std::make_unique<constraints::KernelBackConstraint>(
+        b.dims, std::move(terms),
+        b.transitions_replace ? constraints::KernelBackConstraint::Combination::TransitionsReplace
+                              : constraints::KernelBackConstraint::Combination::Sum));
   }
   return set;
 }
@@ -329,6 +365,9 @@ void ModelSpec::validate() const {
     if (!(b.inverse_width > 0)) throw Error("model: " + who + ": inverse width must be > 0");
     if (b.transitions && (!(b.transition_inverse_width > 0) || !(b.transition_variance > 0)))
       throw Error("model: " + who + ": transition inverse width and variance must be > 0");
+    if (b.transitions_replace && !b.transitions)
+      throw Error("model: " + who + ": transitions replacing the similarity at the transition frames needs the "
+                  "transition similarity (transitions)");
   }
   // The full GP has no inducing points: a placement asked for would be ignored silently.
   if (model.inducing_placement == InducingPlacement::PerActivity && model.mapping.approx != Approximation::Fitc)
@@ -371,7 +410,7 @@ std::unique_ptr<LatentVariableModel> build_model(compute::Backend& backend, cons
   if (!spec.locally_linear.dims.empty()) m->add_term(locally_linear_term(spec, Y, gait));
   constraints::BackConstraintSet bc;
   if (!spec.dim_back_constraints.empty()) {
-    bc = dim_back_constraints(spec, Y, gait);
+    bc = dim_back_constraints(spec, Y, sequences, gait);
   } else if (spec.back_constraint.kind == BackConstraintKind::Mlp) {
     bc.add(std::make_unique<constraints::MlpBackConstraint>(all, Y, spec.back_constraint.hidden_units, spec.model.seed));
   } else if (spec.back_constraint.kind == BackConstraintKind::Rbf) {

@@ -52,7 +52,8 @@ struct LocallyLinearSpec {
 
 // A kernel-regression back-constraint on some latent dimensions (section 6.1): an RBF on
 // the poses or the periodic similarity on cos / sin of the phase, optionally plus the
-// transition similarity (eq. 6) on the frame index (their matrices add: "OR").
+// transition similarity (eq. 6) on the frame index (their matrices add: "OR"; or the
+// transitions replace the others at the transition frames).
 struct DimBackConstraintSpec {
   std::vector<int> dims;
   Features features = Features::Pose;
@@ -60,6 +61,11 @@ struct DimBackConstraintSpec {
   bool transitions = false;
   double transition_inverse_width = 0.5;    // (frames^-2) RBF around each transition frame
   double transition_variance = 1;
+  // The transition similarity replaces the others at the transition frames instead of adding
+  // to them (constraints::KernelBackConstraint::Combination::TransitionsReplace): added, it
+  // is one common offset for every transition frame of a set and cannot bring a walk's
+  // contacts to a run's; replacing, it puts every frame of a set at one latent point.
+  bool transitions_replace = false;
 };
 
 struct ModelSpec {

@@ -69,6 +69,27 @@ void check_objective_gradient(model::LatentVariableModel& m) {
   CHECK(r.ok);
 }
 
+// The mapping's gradient at p against finite differences, through a quadratic of the latent
+// points X (q columns): L = sum W X + |X|^2 / 2.
+void check_mapping_gradient(const constraints::KernelBackConstraint& k, const Eigen::VectorXd& p, Index q) {
+  const Index N = k.num_points();
+  const Eigen::MatrixXd W = Eigen::MatrixXd::Random(N, q);
+  auto f = [&](const Eigen::VectorXd& theta, Eigen::VectorXd* g) {
+    constraints::KernelBackConstraint m = k;
+    m.set_params(theta);
+    Eigen::MatrixXd X = Eigen::MatrixXd::Zero(N, q);
+    m.map(X);
+    if (g) {
+      g->setZero(theta.size());
+      m.gradient(W + X, *g);
+    }
+    return (W.array() * X.array()).sum() + 0.5 * X.squaredNorm();
+  };
+  const auto r = check_gradient(f, p);
+  INFO(r.report(5));
+  CHECK(r.ok);
+}
+
 const model::LocallyLinearTerm* lle_term(const model::LatentVariableModel& m) {
   for (const auto& term : m.terms())
     if (auto* l = dynamic_cast<const model::LocallyLinearTerm*>(term.get())) return l;
@@ -95,8 +116,23 @@ TEST_CASE("every Fig. 2-3 model kind builds with its priors, back-constraints an
       const auto& cosmap = dynamic_cast<const constraints::KernelBackConstraint&>(*bc[1]);
       CHECK(cosmap.name().find("periodic") != std::string::npos);
       CHECK(cosmap.num_terms() == (kind == "bc-topology" ? 1 : 2));
+      // (f): the transitions replace the other similarities at the contacts, and their frame
+      // index keeps the trials apart (no gate reaches across a trial's boundary).
+      const bool replace = kind == "bc-topology-transitions";
+      CHECK((cosmap.combination() == constraints::KernelBackConstraint::Combination::TransitionsReplace) == replace);
+      if (replace) {
+        CHECK(cosmap.name() == "kernel(periodic_cos|transition)");
+        const Eigen::MatrixXd& frame = cosmap.term_features(1);
+        const Index second = t.sequences[1].start;
+        CHECK(frame(second, 0) - frame(second - 1, 0) >= 15);  // 10 widths of 1 / sqrt(0.5)
+        CHECK(frame(second + 1, 0) - frame(second, 0) == 1);
+      }
     } else if (kind == "hybrid") {
       REQUIRE(bc.size() == 2);
+      // The hybrid's similarities add, on the row index (what its simulations were measured with).
+      const auto& cosmap = dynamic_cast<const constraints::KernelBackConstraint&>(*bc[0]);
+      CHECK(cosmap.combination() == constraints::KernelBackConstraint::Combination::Sum);
+      CHECK(cosmap.term_features(1)(t.sequences[1].start, 0) == double(t.sequences[1].start));
       CHECK(m->free_dims() == std::vector<int>{0});
       CHECK(lle_term(*m)->prior().dims() == std::vector<int>{0});
     } else if (kind == "gpdm") {
@@ -160,22 +196,8 @@ TEST_CASE("a kernel back-constraint sums similarities on different features, exa
     const double expect = rbf(std::cos(0.7 * i), std::cos(0.7 * j), 2.0) + trans;
     CHECK(std::abs(kbr.similarity_matrix()(i, j) - expect) < 1e-12);
   }
-  const Eigen::MatrixXd W = Eigen::MatrixXd::Random(N, 3);
   Eigen::VectorXd p0 = Eigen::VectorXd::Random(kbr.num_params());
-  auto f = [&](const Eigen::VectorXd& p, Eigen::VectorXd* g) {
-    constraints::KernelBackConstraint m = kbr;
-    m.set_params(p);
-    Eigen::MatrixXd X = Eigen::MatrixXd::Zero(N, 3);
-    m.map(X);
-    if (g) {
-      g->setZero(p.size());
-      m.gradient(W + X, *g);
-    }
-    return (W.array() * X.array()).sum() + 0.5 * X.squaredNorm();
-  };
-  const auto r = check_gradient(f, p0);
-  INFO(r.report(5));
-  CHECK(r.ok);
+  check_mapping_gradient(kbr, p0, 3);
   // map_new on the training features (side by side) reproduces map().
   constraints::KernelBackConstraint fitted = kbr;
   fitted.set_params(p0);
@@ -194,6 +216,80 @@ TEST_CASE("a kernel back-constraint sums similarities on different features, exa
   CHECK_THROWS_WITH(constraints::KernelBackConstraint({0}, std::move(bad)), Catch::Contains("term 1: features have 5 rows"));
 }
 
+// Eq. 6 added to another similarity is Phi Phi^T, a column per transition set: a common
+// offset for every frame of a set, which leaves their distances as the other similarity
+// makes them. Replacing the other at the transition frames puts a set's frames at one
+// point, whatever the mapping's weights.
+TEST_CASE("transitions replacing a similarity put every frame of a set at one latent point", "[figures][kbr]") {
+  // Contacts 15 frames apart: every RBF of width 1.4 frames is below 1e-24 at the next one.
+  const Index N = 60;
+  Eigen::MatrixXd phase(N, 1), frame(N, 1);
+  for (Index i = 0; i < N; ++i) phase(i, 0) = 0.21 * i, frame(i, 0) = double(i);
+  const std::vector<std::vector<double>> sets = {{5, 35}, {20, 50}};
+  const auto make = [&](constraints::KernelBackConstraint::Combination c) {
+    std::vector<constraints::SimilarityTerm> terms;
+    terms.push_back({phase, std::make_unique<covariance::Periodic>(covariance::Periodic::Embedding::Cos, 2.0)});
+    terms.push_back({frame, std::make_unique<covariance::TransitionSimilarity>(sets, 0.5, 1.0)});
+    constraints::KernelBackConstraint k({0}, std::move(terms), c);
+    k.set_params(Eigen::VectorXd::Random(k.num_params()));
+    return k;
+  };
+  using C = constraints::KernelBackConstraint::Combination;
+  const auto replace = make(C::TransitionsReplace), sum = make(C::Sum);
+  CHECK(replace.name() == "kernel(periodic_cos|transition)");
+  CHECK(sum.name() == "kernel(periodic_cos+transition)");
+  // The gate: 0 at a transition frame, 1 - exp(-0.25 d^2) d frames from one, near 1 far away.
+  const covariance::TransitionSimilarity trans(sets, 0.5, 1.0);
+  const Eigen::VectorXd g = trans.gate(frame);
+  CHECK(g[5] == 0.0);
+  CHECK(g[50] == 0.0);
+  CHECK(g[6] == Approx(1 - std::exp(-0.25)).epsilon(1e-9));
+  CHECK(g[33] == Approx(1 - std::exp(-1.0)).epsilon(1e-9));
+  CHECK(g[12] > 0.99);
+  // K(i, j) = g_i g_j K_periodic(i, j) + K_transition(i, j), computed independently.
+  const auto rbf = [](double a, double b, double w) { return std::exp(-0.5 * w * (a - b) * (a - b)); };
+  const auto phi = [&](double t, const std::vector<double>& s) {
+    double v = 0;
+    for (double c : s) v += rbf(t, c, 0.5);
+    return v;
+  };
+  for (auto [i, j] : {std::pair<Index, Index>{5, 35}, {6, 9}, {12, 12}, {33, 50}}) {
+    double tr = 0;
+    for (const auto& s : sets) tr += phi(double(i), s) * phi(double(j), s);
+    const double expect = g[i] * g[j] * rbf(std::cos(0.21 * i), std::cos(0.21 * j), 2.0) + tr;
+    CHECK(std::abs(replace.similarity_matrix()(i, j) - expect) < 1e-12);
+  }
+  // Mapped: one point per set with the transitions replacing, apart with them added.
+  Eigen::MatrixXd Xr = Eigen::MatrixXd::Zero(N, 1), Xs = Xr;
+  replace.map(Xr);
+  sum.map(Xs);
+  for (const auto& set : sets) {
+    for (double f : set) CHECK(std::abs(Xr(Index(f), 0) - Xr(Index(set[0]), 0)) < 1e-12);
+    CHECK(std::abs(Xs(Index(set[1]), 0) - Xs(Index(set[0]), 0)) > 1e-3);
+  }
+  CHECK(std::abs(Xr(5, 0) - Xr(20, 0)) > 1e-3);  // the two sets stay apart
+  // map_new on the training features reproduces map(); the gradient is exact.
+  Eigen::MatrixXd both(N, 2);
+  both << phase, frame;
+  CHECK((replace.map_new(both) - Xr).cwiseAbs().maxCoeff() < 1e-10);
+  check_mapping_gradient(replace, replace.params(), 1);
+  // It needs exactly one transition similarity among the terms.
+  std::vector<constraints::SimilarityTerm> none;
+  none.push_back({phase, std::make_unique<covariance::Periodic>()});
+  CHECK_THROWS_WITH(constraints::KernelBackConstraint({0}, std::move(none), C::TransitionsReplace),
+                    Catch::Contains("needs a transition similarity term, none of the 1 is"));
+  std::vector<constraints::SimilarityTerm> two;
+  two.push_back({frame, std::make_unique<covariance::TransitionSimilarity>(sets)});
+  two.push_back({frame, std::make_unique<covariance::TransitionSimilarity>(sets)});
+  CHECK_THROWS_WITH(constraints::KernelBackConstraint({0}, std::move(two), C::TransitionsReplace),
+                    Catch::Contains("terms 0 and 1 are"));
+  CHECK_THROWS_WITH(trans.gate(both), Catch::Contains("one column, got 2"));
+  // And a spec asking for it without the transitions is refused by name.
+  auto spec = model::ModelSpec::paper_figure("bc-topology");
+  spec.dim_back_constraints[0].transitions_replace = true;
+  CHECK_THROWS_WITH(spec.validate(), Catch::Contains("back-constraint 0: transitions replacing the similarity"));
+}
+
 TEST_CASE("a model with summed back-constraints saves and loads to the same latent points and objective", "[figures][io]") {
   auto cpu = compute::make_backend("cpu");
   const Tiny t = tiny_gait(1, 1);
@@ -205,7 +301,9 @@ TEST_CASE("a model with summed back-constraints saves and loads to the same late
   m->save(path);
   auto back = model::LatentVariableModel::load(*cpu, path);
   REQUIRE(back->back_constraints().mappings().size() == 3);
-  CHECK(dynamic_cast<const constraints::KernelBackConstraint&>(*back->back_constraints().mappings()[2]).num_terms() == 2);
+  const auto& sinmap = dynamic_cast<const constraints::KernelBackConstraint&>(*back->back_constraints().mappings()[2]);
+  CHECK(sinmap.num_terms() == 2);
+  CHECK(sinmap.combination() == constraints::KernelBackConstraint::Combination::TransitionsReplace);
   CHECK((back->X() - m->X()).cwiseAbs().maxCoeff() < 1e-12);
   CHECK(std::abs(back->objective(back->params(), nullptr) - value) < 1e-8 * std::abs(value));
 }

@@ -6,6 +6,7 @@
 // the figure's model missed its knee range (78 % of 80 %) and Fig. 5 its flight phase.
 #include <catch2/catch.hpp>
 
+#include <cstdio>
 #include <string>
 #include <utility>
 #include <vector>
@@ -85,6 +86,51 @@ TEST_CASE("figures --figure 3 --subjects 3: one cylinder for every subject, Fig.
     fig5_held += s.out.find("Fig. 5 criteria hold") != std::string::npos;
   }
   CHECK(fig5_held >= 3);
+}
+
+namespace {
+// The same-foot contact gaps (right, left) printed on the model's measures line (the one
+// of its lines that says "roughness").
+std::pair<double, double> contact_gaps(const std::string& out, const std::string& kind) {
+  std::string line;
+  for (auto p = out.find("\n  " + kind + " "); p != std::string::npos && line.empty();
+       p = out.find("\n  " + kind + " ", p + 1)) {
+    const std::string l = out.substr(p + 1, out.find('\n', p + 1) - p - 1);
+    if (l.find(" roughness ") != std::string::npos) line = l;
+  }
+  INFO(kind);
+  const auto at = line.find("same-foot contact gap right");
+  REQUIRE(at != std::string::npos);
+  double right = -1, left = -1;
+  REQUIRE(std::sscanf(line.c_str() + at, "same-foot contact gap right %lf left %lf", &right, &left) == 2);
+  return {right, left};
+}
+}  // namespace
+
+// Fig. 2 (c) and (f): "both models ensure that the transition points are proximal". The LL
+// model's transitions (eq. 7) and the back-constrained one's (eq. 6, replacing the other
+// similarities at the contacts) bring a walk's contacts onto the runs' of the same foot;
+// the same models without transitions (b, e) leave them apart.
+TEST_CASE("figures --figure 2 on the generated gait: the transition models put same-foot contacts together",
+          "[cli][figures]") {
+  const auto out = tclvm::test::temp_dir("cli_figures_fig2").string();
+  const auto r = tclvm::test::run_program(
+      "env", {"-u", "TCLVM_DATA", std::string(TCLVM_DRIVERS_DIR) + "/figures", "--figure", "2", "--device", "cpu",
+              "--out", out});
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  for (const char* kind : {"ll-topology-transitions", "bc-topology-transitions"}) {
+    INFO(kind);
+    const auto [right, left] = contact_gaps(r.out, kind);
+    CHECK(right < 0.05);
+    CHECK(left < 0.05);
+  }
+  for (const char* kind : {"ll-topology", "bc-topology"}) {
+    INFO(kind);
+    const auto [right, left] = contact_gaps(r.out, kind);
+    CHECK(right > 0.2);
+    CHECK(left > 0.2);
+  }
 }
 
 TEST_CASE("figures names the accepted values of --style and --pose-frame", "[cli][figures]") {
