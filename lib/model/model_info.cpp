@@ -103,10 +103,13 @@ std::string describe_model(const Archive& a, const std::string& label) {
       s << "  back-constraint " << k << ": " << kind;
       if (kind == "mlp") s << " (" << a.integer(p + "hidden_units") << " hidden units)";
       if (kind == "kernel") {
-        // A sum of similarities on different features (e.g. periodic + transition).
+        // Similarities on different features (e.g. periodic + transition).
         s << " (" << a.string(p + "similarity.kind");
         const std::int64_t terms = a.has(p + "terms") ? a.integer(p + "terms") : 1;
         for (std::int64_t t = 1; t < terms; ++t) s << " + " << a.string(p + "term" + std::to_string(t) + ".similarity.kind");
+        // KernelBackConstraint::Combination::TransitionsReplace.
+        if (a.has(p + "transitions_replace") && a.integer(p + "transitions_replace") == 1)
+          s << ", the transitions replacing the others at their frames";
         s << ")";
       }
       s << " on latent dimension(s)";

@@ -304,6 +304,9 @@ TEST_CASE("a model with summed back-constraints saves and loads to the same late
   const auto& sinmap = dynamic_cast<const constraints::KernelBackConstraint&>(*back->back_constraints().mappings()[2]);
   CHECK(sinmap.num_terms() == 2);
   CHECK(sinmap.combination() == constraints::KernelBackConstraint::Combination::TransitionsReplace);
+  CHECK_THAT(model::describe_model_file(path),
+             Catch::Contains("back-constraint 2: kernel (periodic + transition, the transitions replacing the others "
+                             "at their frames) on latent dimension(s) 2"));
   CHECK((back->X() - m->X()).cwiseAbs().maxCoeff() < 1e-12);
   CHECK(std::abs(back->objective(back->params(), nullptr) - value) < 1e-8 * std::abs(value));
 }
