@@ -73,6 +73,7 @@ std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
     std::cout << opts;
     return 0;
   }
+  if (f.reps < 1) throw Error("--reps " + std::to_string(f.reps) + " must be at least 1 (evaluations per median)");
   if (vm.count("data")) f.data = data;
   f.devices = split(devices, "--device");
   f.sizes = parse_sizes(sizes);

@@ -26,3 +26,12 @@ TEST_CASE("bench_fitc prints the OpenCL device's FMA peak and the fused passes' 
   CHECK(std::stoi(share[2]) <= 100);
   CHECK_THAT(r.out, Contains("opencl:0:0 fused"));
 }
+
+// A median of no evaluations has no value: refused by name before anything is timed (it read
+// past an empty vector).
+TEST_CASE("bench_fitc refuses --reps below 1", "[cli]") {
+  const auto r = tclvm::test::run_program(std::string(TCLVM_DRIVERS_DIR) + "/bench_fitc",
+                                          {"--device", "cpu", "--reps", "0", "--iterations", "0", "--no-scaling"});
+  CHECK(r.status != 0);
+  CHECK_THAT(r.err, Contains("--reps 0 must be at least 1"));
+}
