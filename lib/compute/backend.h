@@ -14,6 +14,7 @@
 #include <Eigen/Dense>
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <utility>
 #include <vector>
 #include <string>
@@ -136,8 +137,23 @@ class Backend {
   // A(i,i) += alpha, A square (white noise, jitter).
   virtual void add_diagonal(double alpha, DeviceMatrix& A) = 0;
   virtual double trace(const DeviceMatrix& A) = 0;  // A square
-  // {sum(A), trace(A)}, the same values as the two calls; OpenCL waits once for both.
-  virtual std::pair<double, double> sum_and_trace(const DeviceMatrix& A) { return {sum(A), trace(A)}; }
+  // sum(A) and trace(A) (A square; each when asked) begun now and answered later, the same
+  // values as sum() and trace(): OpenCL queues both and their read without waiting, so that
+  // the answer comes with the next wait on this thread (the K_uu gradient's contraction
+  // read, when a sum kernel's bias and white take them) instead of a round trip of its own;
+  // the CPU backend answers at once. A must not change before answer(); destroying an
+  // unanswered one waits for its read.
+  class PendingReductions {
+   public:
+    virtual ~PendingReductions() = default;
+    virtual std::pair<std::optional<double>, std::optional<double>> answer() = 0;  // {sum, trace}
+  };
+  virtual std::unique_ptr<PendingReductions> sum_and_trace_later(const DeviceMatrix& A, bool sum, bool trace);
+  // {sum(A), trace(A)} at once.
+  std::pair<double, double> sum_and_trace(const DeviceMatrix& A) {
+    const auto [s, t] = sum_and_trace_later(A, true, true)->answer();
+    return {*s, *t};
+  }
   // False when any entry is NaN or +-inf (the covariances' input check).
   virtual bool all_finite(const DeviceMatrix& A) = 0;
   // all_finite of each matrix, in order; OpenCL waits once for all of them.
@@ -200,6 +216,18 @@ class Backend {
                                 DeviceMatrix* dX, DeviceMatrix* dZ, Eigen::VectorXd* dw, double* dvariance,
                                 double* dalpha) = 0;
 };
+
+inline std::unique_ptr<Backend::PendingReductions> Backend::sum_and_trace_later(const DeviceMatrix& A, bool s,
+                                                                              bool t) {
+  struct Answered final : PendingReductions {
+    std::pair<std::optional<double>, std::optional<double>> values;
+    std::pair<std::optional<double>, std::optional<double>> answer() override { return values; }
+  };
+  auto r = std::make_unique<Answered>();
+  if (s) r->values.first = sum(A);
+  if (t) r->values.second = trace(A);
+  return r;
+}
 
 inline std::unique_ptr<Backend::FiniteCheck> Backend::all_finite_each_later(
     const std::vector<const DeviceMatrix*>& As) {

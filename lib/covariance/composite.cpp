@@ -85,17 +85,15 @@ void Composite::gradient(Block which, Backend& b, const DeviceMatrix& X, const D
   // block's alone) and its own segment of dparams.
   // A sum's parts all take c.G: they share one sum(G) and one trace(G) (e.g. rbf, bias and
   // white on a diagonal block each need the sum; bias and white on a square block the sum and
-  // the trace, reduced here in one round trip), the outer composite's when this one is a part
-  // of a sum too.
+  // the trace), the outer composite's when this one is a part of a sum too. On a square
+  // block the ones its parts take are queued here and answered when the first part asks:
+  // after the rbf part's contraction has read its own results, with no wait of their own.
   SharedReductions local;
   SharedReductions* shared = c.shared ? c.shared : &local;
-  if (which == Block::Square && combination_ == Combination::Sum && !shared->sum && !shared->trace) {
+  if (which == Block::Square && combination_ == Combination::Sum && !shared->sum && !shared->trace &&
+      !shared->pending) {
     const Reductions r = square_gradient_reductions();
-    if (r.sum && r.trace) {
-      const auto [sum, trace] = b.sum_and_trace(c.G);
-      shared->sum = sum;
-      shared->trace = trace;
-    }
+    if (r.sum || r.trace) shared->pending = b.sum_and_trace_later(c.G, r.sum, r.trace);
   }
   const auto part_gradient = [&](std::size_t i, const DeviceMatrix& Gi) {
     const Covariance& p = *parts_[i];

@@ -62,14 +62,27 @@ void Covariance::square_gradient(Backend& b, const DeviceMatrix& X, const Device
   do_square_gradient(b, X, {G, dX, nullptr, dparams});
 }
 
+namespace {
+// The queued reductions' answers, once (the first part that needs one asks).
+void answer_pending(Covariance::SharedReductions& s) {
+  if (!s.pending) return;
+  const auto [sum, trace] = s.pending->answer();
+  s.pending.reset();
+  if (sum) s.sum = sum;
+  if (trace) s.trace = trace;
+}
+}  // namespace
+
 double Covariance::sum_of_G(Backend& b, const Contraction& c) {
   if (!c.shared) return b.sum(c.G);
+  answer_pending(*c.shared);
   if (!c.shared->sum) c.shared->sum = b.sum(c.G);
   return *c.shared->sum;
 }
 
 double Covariance::trace_of_G(Backend& b, const Contraction& c) {
   if (!c.shared) return b.trace(c.G);
+  answer_pending(*c.shared);
   if (!c.shared->trace) c.shared->trace = b.trace(c.G);
   return *c.shared->trace;
 }

@@ -62,6 +62,8 @@ class Covariance {
   // (a device round trip) once, and a sum whose parts need both reduces them in one.
   struct SharedReductions {
     std::optional<double> sum, trace;
+    // Queued and not yet read (Backend::sum_and_trace_later): sum and trace once answered.
+    std::shared_ptr<compute::Backend::PendingReductions> pending;
   };
   // Which reductions of G the square block's gradient takes (sum_of_G, trace_of_G): a sum
   // kernel whose parts take both reduces them in one device round trip.

@@ -74,6 +74,23 @@ TEST_CASE("sum_and_trace gives sum's and trace's bits, on every backend", "[comp
       const auto [sum, trace] = b->sum_and_trace(Ad);
       CHECK(sum == b->sum(Ad));
       CHECK(trace == b->trace(Ad));
+      // Queued, answered after other work that reads (and reuses the scratch buffer): the
+      // same bits, and only the reductions asked for.
+      const DeviceMatrix other = b->upload(tclvm::test::gaussian_matrix(2 * m, 3, 4));
+      auto only_trace = b->sum_and_trace_later(Ad, false, true), only_sum = b->sum_and_trace_later(Ad, true, false);
+      const double s_other = b->sum(other);
+      CHECK(s_other == b->sum(other));
+      const auto [s1, t1] = only_trace->answer();
+      const auto [s2, t2] = only_sum->answer();
+      CHECK(!s1);
+      REQUIRE(t1);
+      CHECK(*t1 == trace);
+      REQUIRE(s2);
+      CHECK(*s2 == sum);
+      CHECK(!t2);
+      // Dropped unanswered: its read is waited for, nothing else changes.
+      for (int i = 0; i < 5; ++i) b->sum_and_trace_later(Ad, true, true);
+      CHECK(b->sum(Ad) == sum);
     }
     const DeviceMatrix wide = b->allocate(2, 3);
     CHECK_THROWS_WITH(b->sum_and_trace(wide), Catch::Matchers::Contains("not square"));

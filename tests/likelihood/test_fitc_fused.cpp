@@ -143,10 +143,12 @@ TEST_CASE("a fused FITC evaluation moves only M-sized results and makes no N x M
   // The downloads are the waits: K_uu (X and Z's NaN check read with it: covariance::
   // CheckedInputs::Answer::Later), the two passes' sums (the gradient pass's with the diag
   // gradient's sum(g) that rbf, bias and white share: FitcPassGradient::sum_g_reduced), and
-  // K_uu's gradient contraction and the bias sum with the white trace (Backend::sum_and_trace).
+  // K_uu's gradient contraction, the bias sum and white trace read with it (queued before it:
+  // Backend::sum_and_trace_later, answered after the contraction's read, a wait only if not
+  // done by then).
   CHECK(n.allocations <= 2);
   CHECK(n.uploads <= 6);
-  CHECK(n.downloads <= 5);
+  CHECK(n.downloads <= 4);
   CHECK(n.launches <= 40);
 }
 

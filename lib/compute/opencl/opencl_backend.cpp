@@ -588,45 +588,42 @@ double OpenClBackend::trace(const DeviceMatrix& A) {
   return reduce(A.rows(), A.rows() + 1, 0, a, a);
 }
 
-std::pair<double, double> OpenClBackend::sum_and_trace(const DeviceMatrix& A) {
-  cl_mem a = buffer(A, "sum_and_trace", "A");
-  if (A.rows() != A.cols()) shape_error("sum_and_trace", "A is " + shape_str(A) + ", not square");
-  const long n = A.rows();
-  const std::vector<double> r = reduce({{n * n, 1, 0, a, a}, {n, n + 1, 0, a, a}});
-  return {r[0], r[1]};
-}
-
-bool OpenClBackend::all_finite(const DeviceMatrix& A) { return all_finite_each({&A})[0]; }
-
-std::vector<bool> OpenClBackend::all_finite_each(const std::vector<const DeviceMatrix*>& As) {
-  return all_finite_each_later(As)->answer();
-}
-
-namespace {
-// The non-finite counts' partials, read without waiting; answered when the read is done.
-class OpenClFiniteCheck final : public Backend::FiniteCheck {
+// Reductions queued with their read and not waited for; their sums when the read is done.
+// A wait still needed then is counted as a download (the host waited for the device); one
+// answered after a later blocking read is free.
+class OpenClBackend::QueuedSums {
  public:
-  OpenClFiniteCheck(std::vector<std::size_t> partials, std::vector<double> host)
-      : partials_(std::move(partials)), host_(std::move(host)) {}
-  ~OpenClFiniteCheck() override {
+  QueuedSums(std::vector<std::size_t> partials, BackendCounters& counts) : partials_(std::move(partials)), counts_(counts) {
+    std::size_t total = 0;
+    for (const std::size_t n : partials_) total += n;
+    host_.resize(total);
+  }
+  ~QueuedSums() {
     if (read_) {  // the device must not write into host_ after it is freed
       clWaitForEvents(1, &read_);
       clReleaseEvent(read_);
     }
   }
+  QueuedSums(const QueuedSums&) = delete;
+  QueuedSums& operator=(const QueuedSums&) = delete;
   cl_event* event() { return &read_; }
   double* host() { return host_.data(); }
-  std::vector<bool> answer() override {
+  std::size_t total() const { return host_.size(); }
+  // Job i's sum, its partials added as reduce() adds them (the same bits).
+  std::vector<double> sums() {
     if (read_) {
+      cl_int status = CL_COMPLETE;
+      clGetEventInfo(read_, CL_EVENT_COMMAND_EXECUTION_STATUS, sizeof status, &status, nullptr);
+      if (status != CL_COMPLETE) ++counts_.downloads;
       const cl_int err = clWaitForEvents(1, &read_);
       clReleaseEvent(read_);
       read_ = nullptr;
-      cl::check(err, "clWaitForEvents (finiteness check)");
+      cl::check(err, "clWaitForEvents (queued sums)");
     }
-    std::vector<bool> r;
+    std::vector<double> r;
     std::size_t first = 0;
     for (const std::size_t n : partials_) {
-      r.push_back(OpenClBackend::add_partials(host_.data() + first, n) == 0);
+      r.push_back(add_partials(host_.data() + first, n));
       first += n;
     }
     return r;
@@ -635,33 +632,85 @@ class OpenClFiniteCheck final : public Backend::FiniteCheck {
  private:
   std::vector<std::size_t> partials_;
   std::vector<double> host_;
+  BackendCounters& counts_;
   cl_event read_ = nullptr;
+};
+
+std::unique_ptr<OpenClBackend::QueuedSums> OpenClBackend::reduce_later(const std::vector<ReduceJob>& jobs) {
+  std::vector<std::size_t> partials;
+  for (const ReduceJob& j : jobs) partials.push_back(partials_of(j));
+  auto q = std::make_unique<QueuedSums>(partials, counts_);
+  if (q->total() == 0) return q;
+  // The lane's scratch buffer: the queue runs in order, so a later kernel that writes it runs
+  // after this read, and a scratch() that replaces it finishes the queue first.
+  cl_mem partial = scratch(q->total());
+  std::size_t first = 0;
+  for (const ReduceJob& j : jobs) first += enqueue_reduce(j, partial, first);
+  counts_.bytes_down += static_cast<long>(q->total() * sizeof(double));  // a read, but no wait
+  cl::check(clEnqueueReadBuffer(lane().queue, partial, CL_FALSE, 0, q->total() * sizeof(double), q->host(), 0,
+                                nullptr, q->event()),
+            "clEnqueueReadBuffer (queued sums)");
+  return q;
+}
+
+namespace {
+class OpenClPendingReductions final : public Backend::PendingReductions {
+ public:
+  OpenClPendingReductions(std::unique_ptr<OpenClBackend::QueuedSums> q, bool sum, bool trace)
+      : q_(std::move(q)), sum_(sum), trace_(trace) {}
+  std::pair<std::optional<double>, std::optional<double>> answer() override {
+    const std::vector<double> v = q_->sums();
+    std::pair<std::optional<double>, std::optional<double>> r;
+    if (sum_) r.first = v[0];
+    if (trace_) r.second = v[sum_ ? 1 : 0];
+    return r;
+  }
+
+ private:
+  std::unique_ptr<OpenClBackend::QueuedSums> q_;
+  bool sum_, trace_;
+};
+
+// The non-finite counts of each matrix: finite where the count is 0.
+class OpenClFiniteCheck final : public Backend::FiniteCheck {
+ public:
+  explicit OpenClFiniteCheck(std::unique_ptr<OpenClBackend::QueuedSums> q) : q_(std::move(q)) {}
+  std::vector<bool> answer() override {
+    std::vector<bool> r;
+    for (const double count : q_->sums()) r.push_back(count == 0);
+    return r;
+  }
+
+ private:
+  std::unique_ptr<OpenClBackend::QueuedSums> q_;
 };
 }  // namespace
 
+std::unique_ptr<Backend::PendingReductions> OpenClBackend::sum_and_trace_later(const DeviceMatrix& A, bool sum,
+                                                                              bool trace) {
+  cl_mem a = buffer(A, "sum_and_trace", "A");
+  if (A.rows() != A.cols()) shape_error("sum_and_trace", "A is " + shape_str(A) + ", not square");
+  const long n = A.rows();
+  std::vector<ReduceJob> jobs;
+  if (sum) jobs.push_back({n * n, 1, 0, a, a});  // sum()'s job
+  if (trace) jobs.push_back({n, n + 1, 0, a, a});  // trace()'s
+  return std::make_unique<OpenClPendingReductions>(reduce_later(jobs), sum, trace);
+}
+
+bool OpenClBackend::all_finite(const DeviceMatrix& A) { return all_finite_each({&A})[0]; }
+
+std::vector<bool> OpenClBackend::all_finite_each(const std::vector<const DeviceMatrix*>& As) {
+  return all_finite_each_later(As)->answer();
+}
+
 std::unique_ptr<Backend::FiniteCheck> OpenClBackend::all_finite_each_later(const std::vector<const DeviceMatrix*>& As) {
   std::vector<ReduceJob> jobs;
-  std::vector<std::size_t> partials;
-  std::size_t total = 0;
   for (const DeviceMatrix* A : As) {
     cl_mem a = buffer(*A, "all_finite", "A");
     // A count of non-finite entries is exact in any split: one partial per compute unit.
     jobs.push_back({static_cast<long>(A->size()), 1, 2, a, a, static_cast<std::size_t>(compute_units())});
-    partials.push_back(partials_of(jobs.back()));
-    total += partials.back();
   }
-  auto check = std::make_unique<OpenClFiniteCheck>(partials, std::vector<double>(total));
-  if (total == 0) return check;
-  // The lane's scratch buffer: the queue runs in order, so a later kernel that writes it runs
-  // after this read, and a scratch() that replaces it finishes the queue first.
-  cl_mem partial = scratch(total);
-  std::size_t first = 0;
-  for (std::size_t i = 0; i < jobs.size(); ++i) first += enqueue_reduce(jobs[i], partial, first);
-  counts_.bytes_down += static_cast<long>(total * sizeof(double));  // a read, but no wait
-  cl::check(clEnqueueReadBuffer(lane().queue, partial, CL_FALSE, 0, total * sizeof(double), check->host(), 0,
-                                nullptr, check->event()),
-            "clEnqueueReadBuffer (finiteness check)");
-  return check;
+  return std::make_unique<OpenClFiniteCheck>(reduce_later(jobs));
 }
 
 void OpenClBackend::add_diagonal(double alpha, DeviceMatrix& A) {

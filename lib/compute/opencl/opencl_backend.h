@@ -66,7 +66,7 @@ class OpenClBackend final : public Backend {
   bool all_finite(const DeviceMatrix& A) override;
   std::vector<bool> all_finite_each(const std::vector<const DeviceMatrix*>& As) override;
   std::unique_ptr<FiniteCheck> all_finite_each_later(const std::vector<const DeviceMatrix*>& As) override;
-  std::pair<double, double> sum_and_trace(const DeviceMatrix& A) override;
+  std::unique_ptr<PendingReductions> sum_and_trace_later(const DeviceMatrix& A, bool sum, bool trace) override;
   // sum(A)'s partials enqueued into out[first, first + the count returned), no wait (the
   // fused FITC passes read them with their own results); add_partials adds them in the
   // order that gives sum()'s bits. At most kMaxPartials.
@@ -77,6 +77,8 @@ class OpenClBackend final : public Backend {
   static constexpr std::size_t kLanes = 64;
   std::size_t enqueue_sum(const DeviceMatrix& A, cl_mem out, std::size_t first);
   static double add_partials(const double* partials, std::size_t n);
+  // Reductions queued with their read, answered later (opencl_backend.cpp).
+  class QueuedSums;
 
   void sqexp_cross(const DeviceMatrix& X, const DeviceMatrix& Z, const Eigen::VectorXd& w,
                    double variance, DeviceMatrix& K) override;
@@ -126,6 +128,9 @@ class OpenClBackend final : public Backend {
   double reduce(long count, long stride, int mode, cl_mem A, cl_mem B) {
     return reduce(std::vector<ReduceJob>{{count, stride, mode, A, B}})[0];
   }
+  // The jobs enqueued into the scratch buffer and its read queued without a wait: their
+  // sums when the read is done (QueuedSums).
+  std::unique_ptr<QueuedSums> reduce_later(const std::vector<ReduceJob>& jobs);
   // scale_columns / scale_rows: A's entries times v's (length entries) through kernel_name.
   void scale_by(const DeviceMatrix& v, Index length, DeviceMatrix& A, const char* op, const char* kernel_name);
   cl_mem scratch(std::size_t doubles);  // a reused device buffer of at least that size
