@@ -256,7 +256,8 @@ int main(int argc, char** argv) {
       ("subjects", po::value(&o.subjects)->default_value(1),
        "Figs. 1 and 3: people in the training set (> 1: CMU-35 with --data, plus generated subjects)")
       ("style", po::value(&o.style),
-       "Figs. 1 and 3: the hybrid's style features, pose or gait-style (cadence and phase), one latent "
+       "Figs. 1 and 3: the hybrid's style features, pose, gait-style (cadence and phase) or gait-speed (cadence, "
+       "speed and phase), one latent "
        "dimension each: a comma-separated list puts the second on a fourth dimension (default: pose for one "
        "subject, gait-style,pose for several)")
       ("pose-frame", po::value(&o.pose_frame),

@@ -98,6 +98,7 @@ model::GaitKnowledge knowledge(const data::GaitCycleSet& set) {
   model::GaitKnowledge k;
   k.phase = set.phase;
   k.cycle_rate = set.cycle_rate;
+  k.step_length = set.step_length;
   k.transitions = {std::vector<Index>(set.right_contacts.begin(), set.right_contacts.end()),
                    std::vector<Index>(set.left_contacts.begin(), set.left_contacts.end())};
   return k;
@@ -106,7 +107,8 @@ model::GaitKnowledge knowledge(const data::GaitCycleSet& set) {
 
 std::vector<model::Features> parse_style(const std::string& style) {
   // The features a style dimension may be (the phase features are the topology's, not a style).
-  constexpr std::array<model::Features, 2> kStyles{model::Features::Pose, model::Features::GaitStyle};
+  constexpr std::array<model::Features, 3> kStyles{model::Features::Pose, model::Features::GaitStyle,
+                                                   model::Features::GaitSpeed};
   std::string accepted;
   for (const auto s : kStyles) accepted += model::to_string(s) + ", ";
   std::vector<model::Features> f;
@@ -153,11 +155,14 @@ Trained train(compute::Backend& backend, const std::string& kind, const data::Ga
     for (std::size_t k = 1; k < styles.size(); ++k)  // after the phase's dimensions 2 and 3
       spec.locally_linear.dims.push_back({static_cast<int>(2 + k), styles[k], false});
     spec.model.latent_dim = hybrid_latent_dim(o);
-    if (styles[0] == model::Features::GaitStyle)
-      std::printf("  hybrid's style prior on the gait style (each trial's cadence and the phase), not the poses\n");
+    const auto described = [](model::Features f) {
+      return f == model::Features::Pose        ? "the poses"
+             : f == model::Features::GaitStyle ? "the gait style (each trial's cadence and the phase)"
+                                               : "the gait style and speed (each trial's cadence and speed, and the phase)";
+    };
+    if (styles[0] != model::Features::Pose) std::printf("  hybrid's style prior on %s, not the poses\n", described(styles[0]));
     for (std::size_t k = 1; k < styles.size(); ++k)
-      std::printf("  and a style prior on %s on latent dimension %zu\n",
-                  styles[k] == model::Features::Pose ? "the poses" : "the gait style", 3 + k);
+      std::printf("  and a style prior on %s on latent dimension %zu\n", described(styles[k]), 3 + k);
     if (o.subjects > 1) {
       // Several people: the mapping learns a scale per pose column (with one noise level for
       // all 59 it explained the legs' differences between people as noise: three generated

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "data/gait_analysis.h"
+#include "mocap/pose59.h"
 #include "util/error.h"
 
 namespace tclvm::data {
@@ -64,6 +65,9 @@ GaitCycleSet gait_cycles(const Dataset& dataset, int cycles) {
     }
     out.cycle_rate.conservativeResize(total + n);
     out.cycle_rate.segment(total, n).setConstant(advance / (2 * kPi * static_cast<double>(std::max(1L, n - 1))));
+    const auto steps = t.Y.block(first, mocap::kPose59StepX, n, 2);  // dTX, dTZ side by side
+    out.step_length.conservativeResize(total + n);
+    out.step_length.segment(total, n).setConstant(steps.rowwise().norm().mean());
     total += n;
   }
   out.Y.resize(total, blocks.front().cols());

@@ -21,6 +21,10 @@ struct GaitCycleSet {
   // Per row: its trial's gait cycles per frame over the kept rows (the phase's mean advance
   // over 2 pi), the cadence that tells walks from runs across people.
   Eigen::VectorXd cycle_rate;
+  // Per row: its trial's mean root step per frame over the kept rows (|(dTX, dTZ)| of the
+  // pose vector, the data's length units), which with the cadence tells a fast run from a
+  // slow one.
+  Eigen::VectorXd step_length;
   std::vector<long> right_contacts, left_contacts;  // rows of Y
   std::vector<long> trial_of_row;          // index into names per row
 };

@@ -158,21 +158,27 @@ ModelSpec ModelSpec::paper_figure(const std::string& kind) {
 namespace {
 bool uses_phase(Features features) { return features != Features::Pose; }
 
+// A per-row quantity of the gait that must be positive and finite for every row.
+void require_positive_rows(const Eigen::VectorXd& v, Index N, const std::string& who, const std::string& what,
+                           const std::string& unit) {
+  if (v.size() != N)
+    throw Error("model: " + who + " needs the " + what + " of every row: it has " + std::to_string(v.size()) +
+                " entries, the data " + std::to_string(N) + " rows");
+  for (Index r = 0; r < N; ++r)
+    if (!(v[r] > 0) || !std::isfinite(v[r]))
+      throw Error("model: " + who + ": the " + what + " of row " + std::to_string(r) + " is " + std::to_string(v[r]) +
+                  " (" + unit + " must be > 0)");
+}
+
 void require_gait(const GaitKnowledge& gait, Index N, const std::string& who, bool transitions,
-                  bool cycle_rate = false) {
+                  Features features = Features::Pose) {
   if (gait.empty()) throw Error("model: " + who + " needs the gait knowledge (phase and transition sets)");
   if (gait.phase.size() != N)
     throw Error("model: the gait phase has " + std::to_string(gait.phase.size()) + " entries, the data " +
                 std::to_string(N) + " rows");
-  if (cycle_rate) {
-    if (gait.cycle_rate.size() != N)
-      throw Error("model: " + who + " needs the cycle rate of every row: it has " +
-                  std::to_string(gait.cycle_rate.size()) + " entries, the data " + std::to_string(N) + " rows");
-    for (Index r = 0; r < N; ++r)
-      if (!(gait.cycle_rate[r] > 0) || !std::isfinite(gait.cycle_rate[r]))
-        throw Error("model: " + who + ": the cycle rate of row " + std::to_string(r) + " is " +
-                    std::to_string(gait.cycle_rate[r]) + " (gait cycles per frame must be > 0)");
-  }
+  if (is_gait_style(features)) require_positive_rows(gait.cycle_rate, N, who, "cycle rate", "gait cycles per frame");
+  if (features == Features::GaitSpeed)
+    require_positive_rows(gait.step_length, N, who, "step length", "the root's mean step per frame");
   if (transitions) {
     if (gait.transitions.empty()) throw Error("model: " + who + " needs transition sets, none given");
     for (std::size_t s = 0; s < gait.transitions.size(); ++s) {
@@ -199,13 +205,24 @@ Eigen::MatrixXd phase_feature(const GaitKnowledge& gait, Features features) {
 // cadence. w = 2 puts walks and runs (log 1.5 = 0.41 apart) 0.8 apart, beyond the phase
 // spacing of 16 neighbours (about 0.5), so no neighbourhood joins a walk to a run, while
 // trials within 10-20 % of one cadence share neighbourhoods.
-constexpr double kGaitStyleCadenceWeight = 2.0;
-Eigen::MatrixXd gait_style_features(const GaitKnowledge& gait) {
+// Features::GaitSpeed adds w log(speed / its mean), the trial's mean root step per frame, at
+// the cadence's weight: within an activity the trials' cadences are alike (the generated
+// runs' within 2 %), so the cadence cannot order them; their speeds differ by up to 25 %
+// (8.4-10.6 km/h), and with the speed a frame's neighbours are the same moment of trials of
+// like speed, and the style dimension orders the runs by it (three generated subjects:
+// correlation 0.90 with the trial's speed, against 0.09 on the cadence alone).
+constexpr double kGaitStyleCadenceWeight = 2.0, kGaitStyleSpeedWeight = 2.0;
+Eigen::MatrixXd gait_style_features(const GaitKnowledge& gait, Features features) {
   const Eigen::ArrayXd log_rate = gait.cycle_rate.array().log();
-  Eigen::MatrixXd F(gait.phase.size(), 3);
+  const bool speed = features == Features::GaitSpeed;
+  Eigen::MatrixXd F(gait.phase.size(), speed ? 4 : 3);
   F.col(0) = kGaitStyleCadenceWeight * (log_rate - log_rate.mean()).matrix();
   F.col(1) = gait.phase.array().cos().matrix();
   F.col(2) = gait.phase.array().sin().matrix();
+  if (speed) {
+    const Eigen::ArrayXd log_speed = gait.step_length.array().log();
+    F.col(3) = kGaitStyleSpeedWeight * (log_speed - log_speed.mean()).matrix();
+  }
   return F;
 }
 
@@ -250,12 +267,12 @@ constraints::BackConstraintSet dim_back_constraints(const ModelSpec& spec, const
     const auto& b = spec.dim_back_constraints[i];
     const std::string who = "back-constraint " + std::to_string(i);
     if (uses_phase(b.features) || b.transitions)
-      require_gait(gait, N, who, b.transitions, b.features == Features::GaitStyle);
+      require_gait(gait, N, who, b.transitions, b.features);
     std::vector<constraints::SimilarityTerm> terms;
     if (b.features == Features::Pose) {
       terms.push_back({Y, std::make_unique<covariance::Rbf>(Y.cols(), b.inverse_width)});
-    } else if (b.features == Features::GaitStyle) {
-      Eigen::MatrixXd F = gait_style_features(gait);
+    } else if (is_gait_style(b.features)) {
+      Eigen::MatrixXd F = gait_style_features(gait, b.features);
       terms.push_back({F, std::make_unique<covariance::Rbf>(F.cols(), b.inverse_width)});
     } else {
       // The periodic similarity takes the phase itself and embeds it (cos or sin).
@@ -291,7 +308,7 @@ std::unique_ptr<LocallyLinearTerm> locally_linear_term(const ModelSpec& spec, co
     const auto& d = ll.dims[i];
     const std::string who = "locally linear prior on dimension " + std::to_string(d.dim);
     if (uses_phase(d.features) || d.transitions)
-      require_gait(gait, Y.rows(), who, d.transitions, d.features == Features::GaitStyle);
+      require_gait(gait, Y.rows(), who, d.transitions, d.features);
     priors::LocallyLinearOptions o;
     o.neighbours = ll.neighbours;
     o.regularisation = ll.regularisation;
@@ -299,7 +316,7 @@ std::unique_ptr<LocallyLinearTerm> locally_linear_term(const ModelSpec& spec, co
     if (d.transitions)
       for (const auto& s : gait.transitions) o.transition_sets.emplace_back(s.begin(), s.end());
     const Eigen::MatrixXd F = d.features == Features::Pose        ? Y
-                              : d.features == Features::GaitStyle ? gait_style_features(gait)
+                              : is_gait_style(d.features)         ? gait_style_features(gait, d.features)
                                                                   : phase_feature(gait, d.features);
     dims.push_back(d.dim);
     weights.push_back(priors::locally_linear_weights(F, o));
@@ -317,8 +334,8 @@ void initialise_phase_dims(LatentVariableModel& m, const ModelSpec& spec, const 
   };
   const auto put = [&](int d, Features features) {
     if (features == Features::Pose) return;
-    const bool style = features == Features::GaitStyle;
-    require_gait(gait, X.rows(), "a " + to_string(features) + " latent dimension", false, style);
+    const bool style = is_gait_style(features);
+    require_gait(gait, X.rows(), "a " + to_string(features) + " latent dimension", false, features);
     const double sd = std::max(1e-3, sd_of(X.col(d)));
     if (style) {
       // The style dimension starts along the cadence, walks at one end and runs at the other
@@ -330,7 +347,7 @@ void initialise_phase_dims(LatentVariableModel& m, const ModelSpec& spec, const 
       // subjects), inside the dynamics' length scale 1. At PCA's own scale they end 1.96
       // apart, and Fig. 4's run -> walk crosses two length scales of empty latent space:
       // the legs freeze (knee range 17 % of a walk's, against 56 % at a quarter).
-      const Eigen::VectorXd f = gait_style_features(gait).col(0);
+      const Eigen::VectorXd f = gait_style_features(gait, features).col(0);  // the cadence
       X.col(d) = 0.25 * sd / std::max(1e-12, sd_of(f)) * (f.array() - f.mean()).matrix();
     } else {
       X.col(d) = sd * phase_feature(gait, features);

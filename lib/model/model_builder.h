@@ -32,6 +32,8 @@ struct GaitKnowledge {
   // N: gait cycles per frame of each row's trial (Features::GaitStyle needs it; may be empty
   // otherwise).
   Eigen::VectorXd cycle_rate;
+  // N: each row's trial's mean root step per frame (Features::GaitSpeed needs it).
+  Eigen::VectorXd step_length;
   bool empty() const { return phase.size() == 0; }
 };
 

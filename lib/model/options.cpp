@@ -11,10 +11,11 @@ constexpr Names<Initialisation, 2> kInitialisations{{{Initialisation::Pca, "pca"
 constexpr Names<InducingPlacement, 2> kInducingPlacements{
     {{InducingPlacement::Spaced, "spaced"}, {InducingPlacement::PerActivity, "per-activity"}}};
 constexpr Names<Dynamics, 3> kDynamics{{{Dynamics::None, "none"}, {Dynamics::Gp, "gp"}, {Dynamics::GpFitc, "gp-fitc"}}};
-constexpr Names<Features, 4> kFeatures{{{Features::Pose, "pose"},
+constexpr Names<Features, 5> kFeatures{{{Features::Pose, "pose"},
                                         {Features::CosPhase, "cos-phase"},
                                         {Features::SinPhase, "sin-phase"},
-                                        {Features::GaitStyle, "gait-style"}}};
+                                        {Features::GaitStyle, "gait-style"},
+                                        {Features::GaitSpeed, "gait-speed"}}};
 }  // namespace
 
 std::string to_string(Approximation a) { return name_of(kApproximations, a); }

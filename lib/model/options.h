@@ -24,8 +24,12 @@ enum class Dynamics { None, Gp, GpFitc };
 // What a per-dimension prior or back-constraint is defined on: the normalised poses Y
 // (Euclidean distance), cos(phase) (eq. 8, g^cos of section 6.1), sin(phase) (eq. 9), or
 // the gait style: the trial's cadence with the phase (GaitKnowledge::cycle_rate), which tells
-// walks from runs whoever moves (model_builder.cpp, gait_style_features).
-enum class Features { Pose, CosPhase, SinPhase, GaitStyle };
+// walks from runs whoever moves (model_builder.cpp, gait_style_features), or the gait style
+// with the trial's speed (GaitKnowledge::step_length), which also orders one activity's
+// trials by how fast they go.
+enum class Features { Pose, CosPhase, SinPhase, GaitStyle, GaitSpeed };
+// The features computed per trial from the gait (cadence, and speed): GaitStyle, GaitSpeed.
+inline bool is_gait_style(Features f) { return f == Features::GaitStyle || f == Features::GaitSpeed; }
 // The back-constraint on every latent dimension (section 5): none, kernel regression with
 // an RBF on the normalised poses, or an MLP (BackConstraintSpec holds its parameter).
 enum class BackConstraintKind { None, Rbf, Mlp };

@@ -51,10 +51,14 @@ Tiny tiny_gait(int walks, int runs) {
   return t;
 }
 
-std::unique_ptr<model::LatentVariableModel> build(compute::Backend& b, const std::string& kind, const Tiny& t) {
-  return model::build_model(b, model::ModelSpec::paper_figure(kind), t.norm.apply(t.set.Y),
+std::unique_ptr<model::LatentVariableModel> build(compute::Backend& b, const model::ModelSpec& spec, const Tiny& t) {
+  return model::build_model(b, spec, t.norm.apply(t.set.Y),
                             model::Normalisation{t.norm.bias.transpose(), t.norm.scale.transpose()}, t.sequences,
                             t.gait);
+}
+
+std::unique_ptr<model::LatentVariableModel> build(compute::Backend& b, const std::string& kind, const Tiny& t) {
+  return build(b, model::ModelSpec::paper_figure(kind), t);
 }
 
 // The model's whole objective against finite differences, every parameter named.
@@ -447,9 +451,7 @@ TEST_CASE("the gait-style hybrid: cadence per trial, style starting walks apart 
   t.gait.cycle_rate = t.set.cycle_rate;
   model::ModelSpec spec = model::ModelSpec::paper_figure("hybrid");
   spec.locally_linear.dims.at(0).features = model::Features::GaitStyle;
-  auto m = model::build_model(*cpu, spec, t.norm.apply(t.set.Y),
-                              model::Normalisation{t.norm.bias.transpose(), t.norm.scale.transpose()}, t.sequences,
-                              t.gait);
+  auto m = build(*cpu, spec, t);
   // Runs have the higher cadence, so every run starts above every walk on the style axis.
   double walk_max = -1e300, run_min = 1e300;
   for (Index r = 0; r < m->X().rows(); ++r) {
@@ -469,6 +471,51 @@ TEST_CASE("the gait-style hybrid: cadence per trial, style starting walks apart 
   bad_rate.cycle_rate[3] = std::nan("");
   CHECK_THROWS_WITH(model::build_model(*cpu, spec, t.norm.apply(t.set.Y), {}, t.sequences, bad_rate),
                     Catch::Contains("the cycle rate of row 3"));
+}
+
+// The gait style with the trial's speed (Features::GaitSpeed): each trial's mean root step
+// per frame, which orders one activity's trials by how fast they go.
+TEST_CASE("the gait-speed hybrid: step length per trial, the style prior on cadence and speed, exact gradient",
+          "[figures][builder][gait-style]") {
+  auto cpu = compute::make_backend("cpu");
+  Tiny t = tiny_gait(2, 2);
+  // The step length is the trial's mean |(dTX, dTZ)|, the same on each of its rows; a run's
+  // is longer than a walk's (generated walks 3-6 km/h, runs 8-11 km/h).
+  double walk_max = 0, run_min = 1e300;
+  long start = 0;
+  for (std::size_t i = 0; i < t.set.lengths.size(); start += t.set.lengths[i], ++i) {
+    const long n = t.set.lengths[i];
+    double mean = 0;
+    for (long r = start; r < start + n; ++r) mean += std::hypot(t.set.Y(r, 50), t.set.Y(r, 51));
+    mean /= double(n);
+    CHECK(t.set.step_length[start] == Approx(mean).epsilon(1e-12));
+    CHECK(t.set.step_length[start + n - 1] == t.set.step_length[start]);
+    if (t.set.activities[i] == "run")
+      run_min = std::min(run_min, mean);
+    else
+      walk_max = std::max(walk_max, mean);
+  }
+  CHECK(run_min > walk_max);
+  t.gait.cycle_rate = t.set.cycle_rate;
+  t.gait.step_length = t.set.step_length;
+  model::ModelSpec spec = model::ModelSpec::paper_figure("hybrid");
+  spec.locally_linear.dims.at(0).features = model::Features::GaitSpeed;
+  auto m = build(*cpu, spec, t);
+  check_objective_gradient(*m);
+  // Its LLE weights differ from the cadence-only style's: the speed changes the neighbours.
+  model::ModelSpec cadence = spec;
+  cadence.locally_linear.dims.at(0).features = model::Features::GaitStyle;
+  auto c = build(*cpu, cadence, t);
+  CHECK(m->objective(m->params(), nullptr) != c->objective(m->params(), nullptr));
+  // Without the step lengths, or with an absurd one, the builder names what is wrong.
+  model::GaitKnowledge no_steps = t.gait;
+  no_steps.step_length.resize(0);
+  CHECK_THROWS_WITH(model::build_model(*cpu, spec, t.norm.apply(t.set.Y), {}, t.sequences, no_steps),
+                    Catch::Contains("needs the step length of every row"));
+  model::GaitKnowledge bad_step = t.gait;
+  bad_step.step_length[5] = 0;
+  CHECK_THROWS_WITH(model::build_model(*cpu, spec, t.norm.apply(t.set.Y), {}, t.sequences, bad_step),
+                    Catch::Contains("the step length of row 5 is 0"));
 }
 
 TEST_CASE("a heading-frame model keeps its frame in the file and simulates the protocol's vector", "[figures][heading]") {

@@ -17,8 +17,12 @@ TEST_CASE("options: each name parses back to its value", "[options]") {
   for (Initialisation i : {Initialisation::Pca, Initialisation::Random})
     CHECK(parse_initialisation(to_string(i), "--init") == i);
   for (Dynamics d : {Dynamics::None, Dynamics::Gp, Dynamics::GpFitc}) CHECK(parse_dynamics(to_string(d), "--dynamics") == d);
-  for (Features f : {Features::Pose, Features::CosPhase, Features::SinPhase, Features::GaitStyle})
+  for (Features f : {Features::Pose, Features::CosPhase, Features::SinPhase, Features::GaitStyle, Features::GaitSpeed})
     CHECK(parse_features(to_string(f), "features") == f);
+  CHECK(to_string(Features::GaitSpeed) == "gait-speed");
+  CHECK(is_gait_style(Features::GaitStyle));
+  CHECK(is_gait_style(Features::GaitSpeed));
+  CHECK(!is_gait_style(Features::Pose));
   CHECK(to_string(Dynamics::GpFitc) == "gp-fitc");
   CHECK(to_string(Features::CosPhase) == "cos-phase");
   CHECK(to_string(Features::GaitStyle) == "gait-style");

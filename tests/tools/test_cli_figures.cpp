@@ -25,6 +25,25 @@ void check_every_criterion_holds(const std::string& out) {
   CHECK_THAT(out, !Contains("[FAIL]"));
   CHECK_THAT(out, Contains("Fig. 4 criteria hold, Fig. 5 criteria hold"));
 }
+
+// Figs. 4-5 re-run from the model trained in `out` (three generated subjects, the style
+// flags `style`) at seeds 1-8: Fig. 4 (a mean simulation) must hold at every one; returns
+// at how many all three Fig. 5 criteria held.
+long fig5_held_at_seeds(const std::string& out, const std::vector<std::string>& style) {
+  long held = 0;
+  for (int seed = 1; seed <= 8; ++seed) {
+    std::vector<std::string> args = {"-u", "TCLVM_DATA", std::string(TCLVM_DRIVERS_DIR) + "/figures", "--figure", "3",
+                                     "--subjects", "3", "--device", "cpu", "--model", out + "/fig3_hybrid.tclvm",
+                                     "--seed", std::to_string(seed), "--out", out + "/seed" + std::to_string(seed)};
+    args.insert(args.end(), style.begin(), style.end());
+    const auto s = tclvm::test::run_program("env", args);
+    INFO("seed " << seed << ": " << s.out << s.err);
+    REQUIRE(s.status == 0);
+    CHECK_THAT(s.out, Contains("Fig. 4 criteria hold,"));
+    held += s.out.find("Fig. 5 criteria hold") != std::string::npos;
+  }
+  return held;
+}
 }  // namespace
 
 TEST_CASE("figures --figure 3 on the generated gait: every Fig. 4 and Fig. 5 criterion holds", "[cli][figures]") {
@@ -74,18 +93,7 @@ TEST_CASE("figures --figure 3 --subjects 3: one cylinder for every subject, Fig.
   CHECK(subjects == 3);
   CHECK_THAT(r.out, Contains("and a style prior on the poses on latent dimension 4"));
   CHECK_THAT(r.out, Contains("poses in the heading frame"));
-  long fig5_held = 0;
-  for (int seed = 1; seed <= 8; ++seed) {
-    const auto s = tclvm::test::run_program(
-        "env", {"-u", "TCLVM_DATA", std::string(TCLVM_DRIVERS_DIR) + "/figures", "--figure", "3", "--subjects", "3",
-                "--device", "cpu", "--model", out + "/fig3_hybrid.tclvm", "--seed", std::to_string(seed), "--out",
-                out + "/seed" + std::to_string(seed)});
-    INFO("seed " << seed << ": " << s.out << s.err);
-    REQUIRE(s.status == 0);
-    CHECK_THAT(s.out, Contains("Fig. 4 criteria hold,"));
-    fig5_held += s.out.find("Fig. 5 criteria hold") != std::string::npos;
-  }
-  CHECK(fig5_held >= 3);
+  CHECK(fig5_held_at_seeds(out, {}) >= 3);
 }
 
 namespace {
@@ -133,10 +141,35 @@ TEST_CASE("figures --figure 2 on the generated gait: the transition models put s
   }
 }
 
+// Fig. 5's "different running styles and speeds" with the speed in the style prior (--style
+// gait-speed,pose): the style axis orders the runs by their speed, and a sampled run varies
+// its speed along it. On three generated subjects every criterion holds at the default seed
+// and Fig. 5 at 7 of seeds 1-8 when measured (seed 7: one window without a flight phase),
+// against 3 of 8 on the cadence alone; at least 6 are required.
+TEST_CASE("figures --figure 3 --subjects 3 --style gait-speed,pose: runs ordered by speed, Fig. 5 at 6 of 8 seeds",
+          "[cli][figures][subjects]") {
+  const auto out = tclvm::test::temp_dir("cli_figures_speed").string();
+  const std::vector<std::string> style = {"--style", "gait-speed,pose"};
+  std::vector<std::string> args = {"-u", "TCLVM_DATA", std::string(TCLVM_DRIVERS_DIR) + "/figures", "--figure", "3",
+                                   "--subjects", "3", "--device", "cpu", "--out", out};
+  args.insert(args.end(), style.begin(), style.end());
+  const auto r = tclvm::test::run_program("env", args);
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Contains("hybrid's style prior on the gait style and speed"));
+  const auto at = r.out.find("of the 6 runs: ");
+  REQUIRE(at != std::string::npos);
+  const auto corr = r.out.find("correlation with the trial's speed ", at);
+  REQUIRE(corr != std::string::npos);
+  CHECK(std::stod(r.out.substr(corr + 35)) > 0.7);  // 0.90 when measured; 0.09 on the cadence alone
+  check_every_criterion_holds(r.out);
+  CHECK(fig5_held_at_seeds(out, style) >= 6);
+}
+
 TEST_CASE("figures names the accepted values of --style and --pose-frame", "[cli][figures]") {
   const auto out = tclvm::test::temp_dir("cli_figures_flags").string();
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
-      {{"--style", "cos-phase"}, "--style 'cos-phase' (accepted: pose, gait-style, or a comma-separated list of them)"},
+      {{"--style", "cos-phase"}, "--style 'cos-phase' (accepted: pose, gait-style, gait-speed, or a comma-separated list of them)"},
       {{"--pose-frame", "sideways"}, "--pose-frame: pose frame 'sideways' (accepted: world, heading)"}};
   for (const auto& [flag, message] : cases) {
     std::vector<std::string> args = {"--figure", "3", "--out", out};
