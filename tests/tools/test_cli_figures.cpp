@@ -26,16 +26,25 @@ void check_every_criterion_holds(const std::string& out) {
   CHECK_THAT(out, Contains("Fig. 4 criteria hold, Fig. 5 criteria hold"));
 }
 
-// Figs. 4-5 re-run from the model trained in `out` (three generated subjects, the style
-// flags `style`) at seeds 1-8: Fig. 4 (a mean simulation) must hold at every one; returns
-// at how many all three Fig. 5 criteria held.
-long fig5_held_at_seeds(const std::string& out, const std::vector<std::string>& style) {
+// figures --figure 3 on the CPU backend into `out` with the training flags `flags` (the data,
+// subjects, style; without --data the embedded generated gait).
+tclvm::test::Run figure3(const std::string& out, const std::vector<std::string>& flags) {
+  std::vector<std::string> args = {"-u", "TCLVM_DATA", std::string(TCLVM_DRIVERS_DIR) + "/figures", "--figure", "3",
+                                   "--device", "cpu", "--out", out};
+  args.insert(args.end(), flags.begin(), flags.end());
+  return tclvm::test::run_program("env", args);
+}
+
+// Figs. 4-5 re-run from the model trained in `out` (with the training flags `flags`: the
+// data, subjects, style) at seeds 1-8: Fig. 4 (a mean simulation) must hold at every one;
+// returns at how many all three Fig. 5 criteria held.
+long fig5_held_at_seeds(const std::string& out, const std::vector<std::string>& flags) {
   long held = 0;
   for (int seed = 1; seed <= 8; ++seed) {
     std::vector<std::string> args = {"-u", "TCLVM_DATA", std::string(TCLVM_DRIVERS_DIR) + "/figures", "--figure", "3",
-                                     "--subjects", "3", "--device", "cpu", "--model", out + "/fig3_hybrid.tclvm",
+                                     "--device", "cpu", "--model", out + "/fig3_hybrid.tclvm",
                                      "--seed", std::to_string(seed), "--out", out + "/seed" + std::to_string(seed)};
-    args.insert(args.end(), style.begin(), style.end());
+    args.insert(args.end(), flags.begin(), flags.end());
     const auto s = tclvm::test::run_program("env", args);
     INFO("seed " << seed << ": " << s.out << s.err);
     REQUIRE(s.status == 0);
@@ -93,7 +102,7 @@ TEST_CASE("figures --figure 3 --subjects 3: one cylinder for every subject, Fig.
   CHECK(subjects == 3);
   CHECK_THAT(r.out, Contains("and a style prior on the poses on latent dimension 4"));
   CHECK_THAT(r.out, Contains("poses in the heading frame"));
-  CHECK(fig5_held_at_seeds(out, {}) >= 3);
+  CHECK(fig5_held_at_seeds(out, {"--subjects", "3"}) >= 3);
 }
 
 namespace {
@@ -149,11 +158,8 @@ TEST_CASE("figures --figure 2 on the generated gait: the transition models put s
 TEST_CASE("figures --figure 3 --subjects 3 --style gait-speed,pose: runs ordered by speed, Fig. 5 at 6 of 8 seeds",
           "[cli][figures][subjects]") {
   const auto out = tclvm::test::temp_dir("cli_figures_speed").string();
-  const std::vector<std::string> style = {"--style", "gait-speed,pose"};
-  std::vector<std::string> args = {"-u", "TCLVM_DATA", std::string(TCLVM_DRIVERS_DIR) + "/figures", "--figure", "3",
-                                   "--subjects", "3", "--device", "cpu", "--out", out};
-  args.insert(args.end(), style.begin(), style.end());
-  const auto r = tclvm::test::run_program("env", args);
+  const std::vector<std::string> flags = {"--subjects", "3", "--style", "gait-speed,pose"};
+  const auto r = figure3(out, flags);
   INFO(r.out << r.err);
   REQUIRE(r.status == 0);
   CHECK_THAT(r.out, Contains("hybrid's style prior on the gait style and speed"));
@@ -163,7 +169,25 @@ TEST_CASE("figures --figure 3 --subjects 3 --style gait-speed,pose: runs ordered
   REQUIRE(corr != std::string::npos);
   CHECK(std::stod(r.out.substr(corr + 35)) > 0.7);  // 0.90 when measured; 0.09 on the cadence alone
   check_every_criterion_holds(r.out);
-  CHECK(fig5_held_at_seeds(out, style) >= 6);
+  CHECK(fig5_held_at_seeds(out, flags) >= 6);
+}
+
+// The same style prior on CMU-35 alone, whose ten runs span only 11.4-12.8 km/h: with the
+// poses' style prior (the default) Fig. 5 varies its speed by 2-5 % at every seed; ordered by
+// speed (correlation 0.98) it varied by 21-36 % on the data at 4 of seeds 1-8 when measured
+// (2, 4, 6, 8; the others lost a flight phase), and Fig. 4 held at every seed. At least 3
+// of 8 are required.
+TEST_CASE("figures --figure 3 --data CMU-35 --style gait-speed,pose: Fig. 5's speed varies on the data at 3 of 8 seeds",
+          "[cli][figures][data]") {
+  TCLVM_REQUIRE_SHARED_DATA(data);
+  const auto out = tclvm::test::temp_dir("cli_figures_cmu_speed").string();
+  const std::vector<std::string> flags = {"--data", data.string(), "--style", "gait-speed,pose"};
+  const auto r = figure3(out, flags);
+  INFO(r.out << r.err);
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Contains("CMU subject 35"));
+  CHECK_THAT(r.out, Contains("Fig. 4 criteria hold,"));
+  CHECK(fig5_held_at_seeds(out, flags) >= 3);
 }
 
 TEST_CASE("figures names the accepted values of --style and --pose-frame", "[cli][figures]") {
