@@ -149,11 +149,6 @@ class Backend {
     virtual std::pair<std::optional<double>, std::optional<double>> answer() = 0;  // {sum, trace}
   };
   virtual std::unique_ptr<PendingReductions> sum_and_trace_later(const DeviceMatrix& A, bool sum, bool trace);
-  // {sum(A), trace(A)} at once.
-  std::pair<double, double> sum_and_trace(const DeviceMatrix& A) {
-    const auto [s, t] = sum_and_trace_later(A, true, true)->answer();
-    return {*s, *t};
-  }
   // False when any entry is NaN or +-inf (the covariances' input check).
   virtual bool all_finite(const DeviceMatrix& A) = 0;
   // all_finite of each matrix, in order; OpenCL waits once for all of them.

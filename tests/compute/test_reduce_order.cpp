@@ -71,7 +71,10 @@ TEST_CASE("sum_and_trace gives sum's and trace's bits, on every backend", "[comp
       MatrixXd A = tclvm::test::gaussian_matrix(m, m, 9);
       A.diagonal() *= 1e3;
       const DeviceMatrix Ad = b->upload(A);
-      const auto [sum, trace] = b->sum_and_trace(Ad);
+      const auto [s0, t0] = b->sum_and_trace_later(Ad, true, true)->answer();
+      REQUIRE(s0);
+      REQUIRE(t0);
+      const double sum = *s0, trace = *t0;
       CHECK(sum == b->sum(Ad));
       CHECK(trace == b->trace(Ad));
       // Queued, answered after other work that reads (and reuses the scratch buffer): the
@@ -93,7 +96,7 @@ TEST_CASE("sum_and_trace gives sum's and trace's bits, on every backend", "[comp
       CHECK(b->sum(Ad) == sum);
     }
     const DeviceMatrix wide = b->allocate(2, 3);
-    CHECK_THROWS_WITH(b->sum_and_trace(wide), Catch::Matchers::Contains("not square"));
+    CHECK_THROWS_WITH(b->sum_and_trace_later(wide, true, true), Catch::Matchers::Contains("not square"));
   }
 }
 

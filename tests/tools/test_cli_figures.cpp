@@ -26,10 +26,11 @@ void check_every_criterion_holds(const std::string& out) {
   CHECK_THAT(out, Contains("Fig. 4 criteria hold, Fig. 5 criteria hold"));
 }
 
-// figures --figure 3 on the CPU backend into `out` with the training flags `flags` (the data,
-// subjects, style; without --data the embedded generated gait).
-tclvm::test::Run figure3(const std::string& out, const std::vector<std::string>& flags) {
-  std::vector<std::string> args = {"-u", "TCLVM_DATA", std::string(TCLVM_DRIVERS_DIR) + "/figures", "--figure", "3",
+// figures --figure F on the CPU backend into `out` with `flags` (the data, subjects, style, a
+// trained --model and --seed; without --data, and TCLVM_DATA unset, the embedded generated
+// gait).
+tclvm::test::Run figures(const char* figure, const std::string& out, const std::vector<std::string>& flags) {
+  std::vector<std::string> args = {"-u", "TCLVM_DATA", std::string(TCLVM_DRIVERS_DIR) + "/figures", "--figure", figure,
                                    "--device", "cpu", "--out", out};
   args.insert(args.end(), flags.begin(), flags.end());
   return tclvm::test::run_program("env", args);
@@ -41,11 +42,9 @@ tclvm::test::Run figure3(const std::string& out, const std::vector<std::string>&
 long fig5_held_at_seeds(const std::string& out, const std::vector<std::string>& flags) {
   long held = 0;
   for (int seed = 1; seed <= 8; ++seed) {
-    std::vector<std::string> args = {"-u", "TCLVM_DATA", std::string(TCLVM_DRIVERS_DIR) + "/figures", "--figure", "3",
-                                     "--device", "cpu", "--model", out + "/fig3_hybrid.tclvm",
-                                     "--seed", std::to_string(seed), "--out", out + "/seed" + std::to_string(seed)};
+    std::vector<std::string> args = {"--model", out + "/fig3_hybrid.tclvm", "--seed", std::to_string(seed)};
     args.insert(args.end(), flags.begin(), flags.end());
-    const auto s = tclvm::test::run_program("env", args);
+    const auto s = figures("3", out + "/seed" + std::to_string(seed), args);
     INFO("seed " << seed << ": " << s.out << s.err);
     REQUIRE(s.status == 0);
     CHECK_THAT(s.out, Contains("Fig. 4 criteria hold,"));
@@ -58,9 +57,7 @@ long fig5_held_at_seeds(const std::string& out, const std::vector<std::string>& 
 TEST_CASE("figures --figure 3 on the generated gait: every Fig. 4 and Fig. 5 criterion holds", "[cli][figures]") {
   const auto out = tclvm::test::temp_dir("cli_figures").string();
   // Without TCLVM_DATA the driver trains on the embedded generated gait.
-  const auto r = tclvm::test::run_program(
-      "env", {"-u", "TCLVM_DATA", std::string(TCLVM_DRIVERS_DIR) + "/figures", "--figure", "3", "--device", "cpu",
-              "--out", out});
+  const auto r = figures("3", out, {});
   INFO(r.out << r.err);
   REQUIRE(r.status == 0);
   CHECK_THAT(r.out, Contains("embedded generated gait"));
@@ -85,9 +82,7 @@ TEST_CASE("figures --figure 3 on the generated gait: every Fig. 4 and Fig. 5 cri
 TEST_CASE("figures --figure 3 --subjects 3: one cylinder for every subject, Fig. 4 at every seed, Fig. 5 at 3 of 8",
           "[cli][figures][subjects]") {
   const auto out = tclvm::test::temp_dir("cli_figures_subjects").string();
-  const auto r = tclvm::test::run_program(
-      "env", {"-u", "TCLVM_DATA", std::string(TCLVM_DRIVERS_DIR) + "/figures", "--figure", "3", "--subjects", "3",
-              "--device", "cpu", "--out", out});
+  const auto r = figures("3", out, {"--subjects", "3"});
   INFO(r.out << r.err);
   REQUIRE(r.status == 0);
   long subjects = 0;
@@ -131,9 +126,7 @@ std::pair<double, double> contact_gaps(const std::string& out, const std::string
 TEST_CASE("figures --figure 2 on the generated gait: the transition models put same-foot contacts together",
           "[cli][figures]") {
   const auto out = tclvm::test::temp_dir("cli_figures_fig2").string();
-  const auto r = tclvm::test::run_program(
-      "env", {"-u", "TCLVM_DATA", std::string(TCLVM_DRIVERS_DIR) + "/figures", "--figure", "2", "--device", "cpu",
-              "--out", out});
+  const auto r = figures("2", out, {});
   INFO(r.out << r.err);
   REQUIRE(r.status == 0);
   for (const char* kind : {"ll-topology-transitions", "bc-topology-transitions"}) {
@@ -159,7 +152,7 @@ TEST_CASE("figures --figure 3 --subjects 3 --style gait-speed,pose: runs ordered
           "[cli][figures][subjects]") {
   const auto out = tclvm::test::temp_dir("cli_figures_speed").string();
   const std::vector<std::string> flags = {"--subjects", "3", "--style", "gait-speed,pose"};
-  const auto r = figure3(out, flags);
+  const auto r = figures("3", out, flags);
   INFO(r.out << r.err);
   REQUIRE(r.status == 0);
   CHECK_THAT(r.out, Contains("hybrid's style prior on the gait style and speed"));
@@ -182,7 +175,7 @@ TEST_CASE("figures --figure 3 --data CMU-35 --style gait-speed,pose: Fig. 5's sp
   TCLVM_REQUIRE_SHARED_DATA(data);
   const auto out = tclvm::test::temp_dir("cli_figures_cmu_speed").string();
   const std::vector<std::string> flags = {"--data", data.string(), "--style", "gait-speed,pose"};
-  const auto r = figure3(out, flags);
+  const auto r = figures("3", out, flags);
   INFO(r.out << r.err);
   REQUIRE(r.status == 0);
   CHECK_THAT(r.out, Contains("CMU subject 35"));

@@ -554,23 +554,6 @@ std::size_t OpenClBackend::enqueue_sum(const DeviceMatrix& A, cl_mem out, std::s
   return enqueue_reduce({static_cast<long>(A.size()), 1, 0, a, a}, out, first);
 }
 
-std::vector<double> OpenClBackend::reduce(const std::vector<ReduceJob>& jobs) {
-  std::vector<std::size_t> first;
-  std::size_t total = 0;
-  for (const ReduceJob& j : jobs) {
-    first.push_back(total);
-    total += partials_of(j);
-  }
-  std::vector<double> out(jobs.size(), 0.0);
-  if (total == 0) return out;
-  cl_mem partial = scratch(total);
-  for (std::size_t i = 0; i < jobs.size(); ++i) enqueue_reduce(jobs[i], partial, first[i]);
-  std::vector<double> host(total);
-  read_blocking(partial, 0, total, host.data(), "clEnqueueReadBuffer (partial sums)");
-  for (std::size_t i = 0; i < jobs.size(); ++i) out[i] = add_partials(host.data() + first[i], partials_of(jobs[i]));
-  return out;
-}
-
 double OpenClBackend::sum(const DeviceMatrix& A) {
   cl_mem a = buffer(A, "sum", "A");
   return reduce(A.size(), 1, 0, a, a);
@@ -589,8 +572,9 @@ double OpenClBackend::trace(const DeviceMatrix& A) {
 }
 
 // Reductions queued with their read and not waited for; their sums when the read is done.
-// A wait still needed then is counted as a download (the host waited for the device); one
-// answered after a later blocking read is free.
+// Answered before any later download, the host waits for this read: that counts as a
+// download; answered after one (which the in-order queue ran it before), it is free. The
+// rule, not the event's state at the time, decides, so the counts do not depend on timing.
 class OpenClBackend::QueuedSums {
  public:
   QueuedSums(std::vector<std::size_t> partials, BackendCounters& counts) : partials_(std::move(partials)), counts_(counts) {
@@ -606,15 +590,15 @@ class OpenClBackend::QueuedSums {
   }
   QueuedSums(const QueuedSums&) = delete;
   QueuedSums& operator=(const QueuedSums&) = delete;
+  // After the read is queued: the downloads so far.
+  void queued() { downloads_before_ = counts_.downloads.load(); }
   cl_event* event() { return &read_; }
   double* host() { return host_.data(); }
   std::size_t total() const { return host_.size(); }
   // Job i's sum, its partials added as reduce() adds them (the same bits).
   std::vector<double> sums() {
     if (read_) {
-      cl_int status = CL_COMPLETE;
-      clGetEventInfo(read_, CL_EVENT_COMMAND_EXECUTION_STATUS, sizeof status, &status, nullptr);
-      if (status != CL_COMPLETE) ++counts_.downloads;
+      if (counts_.downloads.load() == downloads_before_) ++counts_.downloads;
       const cl_int err = clWaitForEvents(1, &read_);
       clReleaseEvent(read_);
       read_ = nullptr;
@@ -633,6 +617,7 @@ class OpenClBackend::QueuedSums {
   std::vector<std::size_t> partials_;
   std::vector<double> host_;
   BackendCounters& counts_;
+  long downloads_before_ = 0;
   cl_event read_ = nullptr;
 };
 
@@ -650,7 +635,18 @@ std::unique_ptr<OpenClBackend::QueuedSums> OpenClBackend::reduce_later(const std
   cl::check(clEnqueueReadBuffer(lane().queue, partial, CL_FALSE, 0, q->total() * sizeof(double), q->host(), 0,
                                 nullptr, q->event()),
             "clEnqueueReadBuffer (queued sums)");
+  q->queued();
   return q;
+}
+
+std::vector<double> OpenClBackend::reduce(const std::vector<ReduceJob>& jobs) {
+  // The queued path answered at once: one wait (a download), after which every write
+  // queued before it has run, so the staged copies can go (as after read_blocking).
+  const auto q = reduce_later(jobs);
+  const bool waits = q->total() > 0;
+  std::vector<double> sums = q->sums();
+  if (waits) release_staged(lane());
+  return sums;
 }
 
 namespace {
