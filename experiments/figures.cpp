@@ -15,7 +15,9 @@
 //                                  its log predictive variance over the topology plane, and
 //                                  the simulations of Figs. 4 (run -> walk) and 5 (run styles)
 //                                  with their gait per 30-frame window against the paper's
-//                                  claims: CSVs, fig4.bvh, fig5.bvh and the model file
+//                                  claims: CSVs, fig4.bvh, fig5.bvh and the model file;
+//                                  --seeds 1-8 samples Fig. 5 again at each seed and counts
+//                                  where its criteria hold
 //
 // Data: --data DIR (CMU subject 35: trials 01, 02 walks and 17, 18 runs for Fig. 2; walks
 // 01-09 and runs 17-26 for Figs. 1 and 3) or TCLVM_DATA, else the embedded generated gait.
@@ -33,6 +35,7 @@
 #include "figures/figure_common.h"
 #include "mocap/bvh.h"
 #include "util/error.h"
+#include "util/lists.h"
 
 namespace po = boost::program_options;
 using namespace tclvm;
@@ -102,11 +105,10 @@ Starts start_points(const Eigen::MatrixXd& X, const data::GaitCycleSet& set) {
   return s;
 }
 
-// Simulates run -> `to` from training row x0row, writes NAME_latent.csv and NAME.bvh, prints
-// its gait and the criteria of the figure; returns whether they hold.
-bool simulate(model::LatentVariableModel& m, const data::GaitCycleSet& set, const data::Dataset& d,
-              const std::vector<data::GaitProfile>& profiles, const Options& o, const std::string& name,
-              const std::string& to, Index x0row, bool sample) {
+// The simulation of Figs. 4-5 (and Fig. 1's): run -> `to` from training row x0row, sampled
+// at `seed` or the mixture's mean.
+infer::ModelSimulation run_simulation(model::LatentVariableModel& m, const Options& o, const std::string& to,
+                                      Index x0row, bool sample, unsigned seed) {
   infer::ModelSimulationOptions so;
   so.from = "run";
   so.to = to;
@@ -115,9 +117,17 @@ bool simulate(model::LatentVariableModel& m, const data::GaitCycleSet& set, cons
   so.transition_length = o.transition_length;
   so.sample = sample;
   so.noise = "free";  // the style dimension wanders, the phase dimensions follow the mean
-  so.seed = o.seed;
+  so.seed = seed;
   so.x0 = Eigen::RowVectorXd(m.X().row(x0row));
-  const infer::ModelSimulation s = infer::simulate_model(m, so);
+  return infer::simulate_model(m, so);
+}
+
+// Simulates run -> `to` from training row x0row, writes NAME_latent.csv and NAME.bvh, prints
+// its gait and the criteria of the figure; returns whether they hold.
+bool simulate(model::LatentVariableModel& m, const data::GaitCycleSet& set, const data::Dataset& d,
+              const std::vector<data::GaitProfile>& profiles, const Options& o, const std::string& name,
+              const std::string& to, Index x0row, bool sample) {
+  const infer::ModelSimulation s = run_simulation(m, o, to, x0row, sample, o.seed);
   const std::filesystem::path out(o.out);
   write_simulation(out / (name + "_latent.csv"), s, nearest_activity(m.X(), set, s.X));
   mocap::write_bvh(out / (name + ".bvh"), data::bvh_from_poses(s.poses, {}, 30.0, d.skeleton));
@@ -126,6 +136,25 @@ bool simulate(model::LatentVariableModel& m, const data::GaitCycleSet& set, cons
               sample ? " sampled" : " mean");
   const data::SimulatedGait g = simulated_gait(m, s, d, profiles);
   return print_gait(name, g, to == "walk" ? data::run_to_walk_criteria(g, profiles) : data::running_styles_criteria(g));
+}
+
+// --seeds: Fig. 5 sampled again from the same start at each seed (no files), one line a
+// seed with its criteria, then at how many all of them held. A sampled run is a draw: one
+// seed's pass or failure says little of what the model does, the count over several does.
+void fig5_at_seeds(model::LatentVariableModel& m, const data::Dataset& d, const std::vector<data::GaitProfile>& profiles,
+                   const Options& o, Index x0row) {
+  std::vector<std::string> held;
+  for (const int seed : o.seeds) {
+    const infer::ModelSimulation s = run_simulation(m, o, "run", x0row, true, static_cast<unsigned>(seed));
+    const std::vector<data::Criterion> c = data::running_styles_criteria(simulated_gait(m, s, d, profiles));
+    std::string line;
+    for (const auto& k : c) line += std::string(line.empty() ? "" : "; ") + (k.ok ? "" : "FAIL ") + k.detail;
+    const bool ok = data::all_ok(c);
+    std::printf("  fig5 seed %d: %s  (%s)\n", seed, ok ? "hold" : "FAIL", line.c_str());
+    if (ok) held.push_back(std::to_string(seed));
+  }
+  std::printf("Fig. 5 sampled at %zu seeds: every criterion held at %zu%s%s%s\n", o.seeds.size(), held.size(),
+              held.empty() ? "" : " (seeds ", join(held).c_str(), held.empty() ? "" : ")");
 }
 
 void print_profiles(const std::vector<data::GaitProfile>& profiles) {
@@ -230,6 +259,7 @@ int figure3(compute::Backend& backend, const Options& o) {
   const bool fig4 = simulate(m, set, d, profiles, o, "fig4", "walk", s.near, false);
   const bool fig5 = simulate(m, set, d, profiles, o, "fig5", "run", s.far, true);
   std::printf("Fig. 4 criteria %s, Fig. 5 criteria %s\n", fig4 ? "hold" : "FAIL", fig5 ? "hold" : "FAIL");
+  if (!o.seeds.empty()) fig5_at_seeds(m, d, profiles, o, s.far);
   std::printf("wrote %s/fig3_{latent,variance}.csv, fig4/fig5 _latent.csv and .bvh, fig3_hybrid.tclvm\n", o.out.c_str());
   return plot_figure("fig3", o, "fig3b.png");
 }
@@ -238,6 +268,7 @@ int figure3(compute::Backend& backend, const Options& o) {
 
 int main(int argc, char** argv) {
   Options o;
+  std::string seeds;
   po::options_description opts("figures --figure 1|2|3 --out DIR: the paper's Figs. 1-5 (latent spaces, simulation)");
   opts.add_options()("help,h", "this help")
       ("figure", po::value(&o.figure), "1 (GPDM and back-constrained GPDM on 9 walks + 10 runs), 2 (six models on "
@@ -253,6 +284,9 @@ int main(int argc, char** argv) {
       ("transition-length", po::value(&o.transition_length)->default_value(20),
        "Fig. 4: steps of the ramp (about a run stride: a longer blend of the two cycles freezes the legs)")
       ("seed", po::value(&o.seed)->default_value(5), "Fig. 5: sampling seed")
+      ("seeds", po::value(&seeds),
+       "Fig. 5: also sample it at each of these seeds (comma-separated, ranges A-B: 1-8) and count where its "
+       "criteria hold")
       ("subjects", po::value(&o.subjects)->default_value(1),
        "Figs. 1 and 3: people in the training set (> 1: CMU-35 with --data, plus generated subjects)")
       ("style", po::value(&o.style),
@@ -278,6 +312,10 @@ int main(int argc, char** argv) {
     if (o.iterations < 1) throw Error("--iterations must be >= 1");
     if (!o.model.empty() && o.figure != 3) throw Error("--model is for --figure 3 (its hybrid model)");
     if (o.steps < 1) throw Error("--steps must be >= 1");
+    if (vm.count("seeds")) {
+      if (o.figure != 3) throw Error("--seeds is for --figure 3 (Fig. 5's sampled run)");
+      o.seeds = experiments::parse_int_list("seeds", seeds, 0, 1 << 30);
+    }
     if (o.cycles < -1) throw Error("--cycles must be >= 0");
     if (o.subjects < 1 || o.subjects > 20) throw Error("--subjects " + std::to_string(o.subjects) + " (accepted: 1-20)");
     if (o.subjects > 1 && o.figure == 2) throw Error("--subjects is for --figure 1 and 3 (Fig. 2 is one subject's 4 trials)");

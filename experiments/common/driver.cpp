@@ -18,20 +18,32 @@ int run_driver(const std::string& driver, int (*run)(int, char**), int argc, cha
 }
 
 std::vector<int> parse_int_list(const std::string& flag, const std::string& text, int lo, int hi) {
-  std::vector<int> out;
-  std::stringstream ss(text);
-  for (std::string item; std::getline(ss, item, ',');) {
+  const auto bad = [&](const std::string& item, const std::string& why) {
+    return Error("--" + flag + " " + text + ": expected a comma-separated list of integers or ranges A-B in [" +
+                 std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + item + "'" + why);
+  };
+  const auto number = [&](const std::string& item, const std::string& part) {
     std::size_t used = 0;
     int v = 0;
     try {
-      v = std::stoi(item, &used);
+      v = std::stoi(part, &used);
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used == 0 || used != item.size() || v < lo || v > hi)
-      throw Error("--" + flag + " " + text + ": expected a comma-separated list of integers in [" + std::to_string(lo) +
-                  ", " + std::to_string(hi) + "], got '" + item + "'");
-    out.push_back(v);
+    if (used == 0 || used != part.size() || v < lo || v > hi) throw bad(item, "");
+    return v;
+  };
+  std::vector<int> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) {
+    const std::size_t dash = item.find('-', 1);
+    if (dash == std::string::npos) {
+      out.push_back(number(item, item));
+      continue;
+    }
+    const int a = number(item, item.substr(0, dash)), b = number(item, item.substr(dash + 1));
+    if (a > b) throw bad(item, " (a range's first end is the smaller)");
+    for (int v = a; v <= b; ++v) out.push_back(v);
   }
   if (out.empty()) throw Error("--" + flag + ": empty list");
   return out;

@@ -11,7 +11,6 @@
 
 namespace tclvm::experiments {
 
-// "3,4,5" -> {3, 4, 5}; throws naming --flag, the text and the accepted range.
 // Parses a driver's flags into vm. Returns the exit code when the driver is to stop
 // (0 after --help, 2 after a bad flag, printed with the options), else nothing.
 std::optional<int> parse_driver_flags(const std::string& driver, int argc, const char* const* argv,
@@ -22,6 +21,8 @@ std::optional<int> parse_driver_flags(const std::string& driver, int argc, const
 // stderr for an exception it threw.
 int run_driver(const std::string& driver, int (*run)(int, char**), int argc, char** argv);
 
+// "3,4,5" -> {3, 4, 5}; "1-4,7" -> {1, 2, 3, 4, 7} (a range A-B, A <= B, both ends in); throws
+// naming --flag, the text and the accepted range. lo >= 0 (a '-' after a digit is a range).
 std::vector<int> parse_int_list(const std::string& flag, const std::string& text, int lo, int hi);
 
 // --reconstruction's comma-separated list of procedures ("authors,per-frame", "all") into

@@ -27,6 +27,7 @@ struct Options {
   long steps = 200;
   long transition_start = 30, transition_length = 20;
   unsigned seed = 5;
+  std::vector<int> seeds;  // Fig. 5: further sampling seeds to count its criteria over (--seeds)
   int subjects = 1;  // Figs. 1 and 3: people in the training set (load_data)
   std::string style;  // the hybrid's style features, comma-separated ("pose", "gait-style,pose";
                       // "": style_features' default)

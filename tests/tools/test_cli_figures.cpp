@@ -36,20 +36,29 @@ tclvm::test::Run figures(const char* figure, const std::string& out, const std::
   return tclvm::test::run_program("env", args);
 }
 
-// Figs. 4-5 re-run from the model trained in `out` (with the training flags `flags`: the
-// data, subjects, style) at seeds 1-8: Fig. 4 (a mean simulation) must hold at every one;
-// returns at how many all three Fig. 5 criteria held.
+// Fig. 5 re-sampled at seeds 1-8 (--seeds) from the model trained in `out` (with the training
+// flags `flags`: the data, subjects, style); Fig. 4, a mean simulation, must hold. Returns at
+// how many seeds all three Fig. 5 criteria held, the driver's count checked against its
+// per-seed lines.
 long fig5_held_at_seeds(const std::string& out, const std::vector<std::string>& flags) {
-  long held = 0;
+  std::vector<std::string> args = {"--model", out + "/fig3_hybrid.tclvm", "--seeds", "1-8"};
+  args.insert(args.end(), flags.begin(), flags.end());
+  const auto s = figures("3", out + "/seeds", args);
+  INFO(s.out << s.err);
+  REQUIRE(s.status == 0);
+  CHECK_THAT(s.out, Contains("Fig. 4 criteria hold,"));
+  long lines = 0, held = 0;
   for (int seed = 1; seed <= 8; ++seed) {
-    std::vector<std::string> args = {"--model", out + "/fig3_hybrid.tclvm", "--seed", std::to_string(seed)};
-    args.insert(args.end(), flags.begin(), flags.end());
-    const auto s = figures("3", out + "/seed" + std::to_string(seed), args);
-    INFO("seed " << seed << ": " << s.out << s.err);
-    REQUIRE(s.status == 0);
-    CHECK_THAT(s.out, Contains("Fig. 4 criteria hold,"));
-    held += s.out.find("Fig. 5 criteria hold") != std::string::npos;
+    const std::string line = "  fig5 seed " + std::to_string(seed) + ": ";
+    lines += s.out.find(line) != std::string::npos;
+    held += s.out.find(line + "hold") != std::string::npos;
   }
+  CHECK(lines == 8);
+  long count = -1;
+  const auto at = s.out.find("Fig. 5 sampled at 8 seeds: every criterion held at ");
+  REQUIRE(at != std::string::npos);
+  REQUIRE(std::sscanf(s.out.c_str() + at, "Fig. 5 sampled at 8 seeds: every criterion held at %ld", &count) == 1);
+  CHECK(count == held);
   return held;
 }
 }  // namespace
@@ -74,12 +83,12 @@ TEST_CASE("figures --figure 3 on the generated gait: every Fig. 4 and Fig. 5 cri
 // degrees), and in the protocol's world-frame vector the mapping averaged their steps: the
 // walks came back at 0.7 of their speed and Fig. 4's late walk strode 73 % of a walk's, Fig.
 // 5's speed varied 7 %. In the heading frame (the default for several subjects), with a
-// learned scale per pose column and 20 neighbours, Fig. 4 (a mean simulation) holds every
-// criterion at every seed, which is required. Fig. 5 is a sampled run, and on this small
+// learned scale per pose column and 20 neighbours, Fig. 4 (a mean simulation, the same at
+// every seed) holds every criterion, which is required. Fig. 5 is a sampled run, and on this small
 // model whether its speed varies by 15 % is the draw's: all three of its criteria held at 3
 // of seeds 1-8 both when Eigen's blocking was a 32 KiB and a 48 KiB L1's (other seeds each
 // time; util/eigen_blocking.h), so at least 3 of 8 are required, not the default seed's.
-TEST_CASE("figures --figure 3 --subjects 3: one cylinder for every subject, Fig. 4 at every seed, Fig. 5 at 3 of 8",
+TEST_CASE("figures --figure 3 --subjects 3: one cylinder for every subject, Fig. 4, Fig. 5 at 3 of 8 seeds",
           "[cli][figures][subjects]") {
   const auto out = tclvm::test::temp_dir("cli_figures_subjects").string();
   const auto r = figures("3", out, {"--subjects", "3"});
@@ -168,8 +177,8 @@ TEST_CASE("figures --figure 3 --subjects 3 --style gait-speed,pose: runs ordered
 // The same style prior on CMU-35 alone, whose ten runs span only 11.4-12.8 km/h: with the
 // poses' style prior (the default) Fig. 5 varies its speed by 2-5 % at every seed; ordered by
 // speed (correlation 0.98) it varied by 21-36 % on the data at 4 of seeds 1-8 when measured
-// (2, 4, 6, 8; the others lost a flight phase), and Fig. 4 held at every seed. At least 3
-// of 8 are required.
+// (2, 4, 6, 8; the others lost a flight phase), and Fig. 4 held. At least 3 of 8 are
+// required.
 TEST_CASE("figures --figure 3 --data CMU-35 --style gait-speed,pose: Fig. 5's speed varies on the data at 3 of 8 seeds",
           "[cli][figures][data]") {
   TCLVM_REQUIRE_SHARED_DATA(data);
@@ -183,16 +192,24 @@ TEST_CASE("figures --figure 3 --data CMU-35 --style gait-speed,pose: Fig. 5's sp
   CHECK(fig5_held_at_seeds(out, flags) >= 3);
 }
 
-TEST_CASE("figures names the accepted values of --style and --pose-frame", "[cli][figures]") {
+TEST_CASE("figures names the accepted values of --style, --pose-frame and --seeds", "[cli][figures]") {
   const auto out = tclvm::test::temp_dir("cli_figures_flags").string();
+  const std::string seeds = "expected a comma-separated list of integers or ranges A-B in [0, 1073741824], got ";
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
       {{"--style", "cos-phase"}, "--style 'cos-phase' (accepted: pose, gait-style, gait-speed, or a comma-separated list of them)"},
-      {{"--pose-frame", "sideways"}, "--pose-frame: pose frame 'sideways' (accepted: world, heading)"}};
+      {{"--pose-frame", "sideways"}, "--pose-frame: pose frame 'sideways' (accepted: world, heading)"},
+      {{"--seeds", "8-1"}, "--seeds 8-1: " + seeds + "'8-1' (a range's first end is the smaller)"},
+      {{"--seeds", "1,x"}, "--seeds 1,x: " + seeds + "'x'"},
+      {{"--seeds", "1-"}, "--seeds 1-: " + seeds + "'1-'"},
+      {{"--seeds", "-3"}, "--seeds -3: " + seeds + "'-3'"},
+      {{"--seeds", ""}, "--seeds: empty list"},
+      {{"--figure", "2", "--seeds", "1-8"}, "--seeds is for --figure 3 (Fig. 5's sampled run)"}};
   for (const auto& [flag, message] : cases) {
-    std::vector<std::string> args = {"--figure", "3", "--out", out};
+    std::vector<std::string> args = {"--out", out};
+    if (flag[0] != "--figure") args.insert(args.end(), {"--figure", "3"});
     args.insert(args.end(), flag.begin(), flag.end());
     const auto r = tclvm::test::run_program(std::string(TCLVM_DRIVERS_DIR) + "/figures", args);
-    INFO(flag[0]);
+    INFO(flag[0] << " " << flag[1]);
     CHECK(r.status == 1);
     CHECK_THAT(r.err, Contains(message));
   }
