@@ -29,9 +29,21 @@ std::unique_ptr<Covariance> periodic_on(Index q, Periodic::Embedding e) {
   return std::make_unique<Periodic>(e);
 }
 
-// Composites save "parts" and each part under "part<i>." (Composite::save).
+// Composites save "parts" and each part under "part<i>." (Composite::save). A damaged file
+// must not nest them deep enough to run the stack out: at most kMaxPartDepth levels, as the
+// spec grammar allows (spec.cpp).
+constexpr int kMaxPartDepth = 32;
+int part_depth(const std::string& prefix) {
+  int n = 0;
+  for (std::size_t at = prefix.find(".part"); at != std::string::npos; at = prefix.find(".part", at + 1)) ++n;
+  return n;
+}
+
 template <Composite::Combination C>
 std::unique_ptr<Covariance> load_composite(const RecordReader& r, const std::string& p, Index q) {
+  if (part_depth(p) >= kMaxPartDepth)
+    throw Error(r.source() + ": " + p.substr(0, 60) + "...: parts nested more than " + std::to_string(kMaxPartDepth) +
+                " deep");
   const std::int64_t n = r.integer(p + "parts");
   if (n < 1 || n > 64) throw Error(r.source() + ": " + p + "parts " + std::to_string(n) + " is not in [1, 64]");
   Parts parts;

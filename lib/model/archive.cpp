@@ -235,7 +235,9 @@ Archive Archive::parse(const std::string& buf, const std::string& path) {
         r.pos += n;
         break;
     }
-    a.records_[name] = std::move(rec);
+    // A record named twice: which one the model gets would be the container's accident.
+    if (!a.records_.emplace(name, std::move(rec)).second)
+      throw Error(path + ": corrupt model file: record '" + name + "' appears twice");
   }
   if (r.pos != buf.size())
     throw Error(path + ": corrupt model file: " + std::to_string(buf.size() - r.pos) +

@@ -1,9 +1,11 @@
 #include "model/model_validation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
 
+#include "model/kernel_spec.h"
 #include "model/options.h"
 #include "util/error.h"
 
@@ -12,6 +14,20 @@ namespace tclvm::model {
 namespace {
 
 using Index = Eigen::Index;
+
+// Log-parameters (noise precision, kernel hyperparameters): exp() overflows past 709.
+constexpr double kLogLimit = 700;
+const std::string kLogWhy = "a log-parameter in [-700, 700] (exp overflows past 709)";
+// Latent coordinates and inducing inputs: a latent space is O(1) in scale (its prior is
+// N(0, I)); far past any trained one, distances overflow.
+constexpr double kLatentLimit = 1e8;
+const std::string kLatentWhy = "a latent coordinate of magnitude <= 1e8";
+// Data values, their offsets and scales (|y| <= 1e100; scales >= 1e-100): squares and
+// quotients of them must stay finite.
+constexpr double kDataLimit = 1e100;
+const std::string kDataWhy = "a value of magnitude <= 1e100";
+// Jitter added to a covariance's diagonal before its Cholesky.
+constexpr double kJitterLimit = 1e6;
 
 class Checker {
  public:
@@ -52,6 +68,43 @@ class Checker {
     if (!std::isfinite(v)) bad(name, "is " + std::to_string(v) + ", expected a finite number");
     return v;
   }
+  // A flag saved as 0 or 1.
+  bool flag(const std::string& name) const { return integer_in(name, 0, 1) == 1; }
+  // A number in [lo, hi] (finite numbers can still be absurd: a log-parameter of 1e308 makes
+  // beta inf and training "converge" on an objective of 1e308).
+  double in_range(const std::string& name, double lo, double hi, const std::string& why) const {
+    const double v = finite(name);
+    if (v < lo || v > hi) bad(name, "is " + std::to_string(v) + ", expected " + why);
+    return v;
+  }
+  // Every entry finite and of magnitude <= limit.
+  Eigen::MatrixXd bounded_matrix(const std::string& name, double limit, const std::string& why) const {
+    Eigen::MatrixXd m = finite_matrix(name);
+    for (Index j = 0; j < m.cols(); ++j)
+      for (Index i = 0; i < m.rows(); ++i)
+        if (std::abs(m(i, j)) > limit)
+          bad(name, "entry (" + std::to_string(i) + ", " + std::to_string(j) + ") is " + std::to_string(m(i, j)) +
+                        ", expected " + why);
+    return m;
+  }
+  // A kernel spec record that builds (covariance/spec.cpp's grammar) and takes `params`'s
+  // values, each a log-parameter exp() can take.
+  void kernel(const std::string& spec, const std::string& params, const std::string& names, Index input_dim) const {
+    std::unique_ptr<covariance::Covariance> k;
+    try {
+      k = make_kernel(a_.string(spec), input_dim);
+    } catch (const Error& e) {
+      bad(spec, e.what());
+    }
+    const Eigen::MatrixXd p = bounded_matrix(params, kLogLimit, kLogWhy);
+    if (p.size() != k->num_params())
+      bad(params, "has " + std::to_string(p.size()) + " values, the kernel (" + spec + ") takes " +
+                      std::to_string(k->num_params()));
+    if (!a_.has(names)) return;  // written for a reader, not read back: files may lack it
+    std::string expected;
+    for (const auto& n : k->param_names()) expected += (expected.empty() ? "" : "\n") + n;
+    if (a_.string(names) != expected) bad(names, "does not name the kernel's parameters (" + spec + ")");
+  }
   // Latent dimensions named by a prior or a back-constraint: each in [0, q), none twice
   // within `taken` (shared by all back-constraints: a dimension has one mapping).
   Approximation approximation(const std::string& name) const {
@@ -70,27 +123,29 @@ class Checker {
   }
 
   void run() {
-    const Eigen::MatrixXd Y = finite_matrix("data.Y");
+    const Eigen::MatrixXd Y = bounded_matrix("data.Y", kDataLimit, kDataWhy);
     const Index N = Y.rows(), D = Y.cols();
     if (N < 2 || D < 1) bad("data.Y", "is " + std::to_string(N) + "x" + std::to_string(D) + ", expected at least 2 frames and 1 dimension");
     const Index q = integer_in("model.latent_dim", 1, D);
-    const Eigen::MatrixXd bias = finite_matrix("data.bias"), scale = finite_matrix("data.scale");
+    const Eigen::MatrixXd bias = bounded_matrix("data.bias", kDataLimit, kDataWhy),
+                          scale = bounded_matrix("data.scale", kDataLimit, kDataWhy);
     shape("data.bias", bias, D, 1, "one per column of data.Y");
     shape("data.scale", scale, D, 1, "one per column of data.Y");
     for (Index j = 0; j < D; ++j)
-      if (!(scale(j, 0) > 0))
+      if (!(scale(j, 0) >= 1 / kDataLimit))
         bad("data.scale", "entry " + std::to_string(j) + " is " + std::to_string(scale(j, 0)) +
-                              ", expected > 0 (un-normalising divides by it)");
+                              ", expected >= 1e-100 (normalising divides by it)");
     if (a_.has("data.pose_frame")) {
       const std::string frame = a_.string("data.pose_frame");
       if (frame != "world" && frame != "heading") bad("data.pose_frame", "is '" + frame + "', expected world or heading");
       if (frame == "heading" && D != 59)
         bad("data.pose_frame", "is heading, the 59-dim pose vector's frame, but data.Y has " + std::to_string(D) + " columns");
     }
-    shape("latent.X", finite_matrix("latent.X"), N, q, "N = rows of data.Y, q = model.latent_dim");
+    shape("latent.X", bounded_matrix("latent.X", kLatentLimit, kLatentWhy), N, q, "N = rows of data.Y, q = model.latent_dim");
+    if (a_.has("model.tie_inducing")) flag("model.tie_inducing");
     mapping(N, q, D);
     back_constraints(N, q);
-    if (a_.has("dynamics.approx")) dynamics(N);
+    if (a_.has("dynamics.approx")) dynamics(N, q);
     if (a_.has("lle.dims")) locally_linear(N, q);
     integer_in("training.iterations", 0, std::numeric_limits<long>::max());
     integer_in("training.segment_length", 0, std::numeric_limits<long>::max());
@@ -102,19 +157,23 @@ class Checker {
   void mapping(Index N, Index q, Index D) {
     const Approximation approx = approximation("mapping.approx");
     if (a_.has("mapping.learn_scales") && integer_in("mapping.learn_scales", 0, 1) == 1)
-      shape("mapping.log_scales", finite_matrix("mapping.log_scales"), D, 1, "one per output column (D = columns of data.Y)");
-    finite_matrix("mapping.kernel_params");
-    finite("mapping.log_beta");
+      shape("mapping.log_scales", bounded_matrix("mapping.log_scales", kLogLimit, kLogWhy), D, 1,
+            "one per output column (D = columns of data.Y)");
+    kernel("mapping.kernel", "mapping.kernel_params", "mapping.kernel_param_names", q);
+    in_range("mapping.log_beta", -kLogLimit, kLogLimit, kLogWhy);
     positive("mapping.initial_beta");
-    const double jitter = finite("mapping.jitter");
-    if (jitter < 0) bad("mapping.jitter", "is " + std::to_string(jitter) + ", expected >= 0");
-    const Eigen::MatrixXd Z = finite_matrix("mapping.Z");
+    if (a_.has("mapping.hyperprior")) flag("mapping.hyperprior");
+    jitter("mapping.jitter");
+    const Eigen::MatrixXd Z = bounded_matrix("mapping.Z", kLatentLimit, kLatentWhy);
     const auto tied = a_.ints("mapping.tied_indices");
     if (approx == Approximation::Full) {
       if (!tied.empty()) bad("mapping.tied_indices", "has " + std::to_string(tied.size()) + " entries, an exact GP (mapping.approx full) has no inducing points");
       if (Z.rows() != 0) bad("mapping.Z", "has " + std::to_string(Z.rows()) + " rows, an exact GP (mapping.approx full) has no inducing points");
       return;
     }
+    if (a_.has("model.tie_inducing") && flag("model.tie_inducing") == tied.empty())
+      bad("mapping.tied_indices", "has " + std::to_string(tied.size()) + " entries, but model.tie_inducing says the " +
+                                      "inducing points are " + (tied.empty() ? "tied to frames" : "free"));
     const Index M = tied.empty() ? Z.rows() : static_cast<Index>(tied.size());
     if (M < 1 || M > N)
       bad(tied.empty() ? "mapping.Z" : "mapping.tied_indices",
@@ -160,11 +219,22 @@ class Checker {
     }
   }
 
-  void dynamics(Index N) {
+  void jitter(const std::string& name) const {
+    in_range(name, 0, kJitterLimit, "a jitter in [0, 1e6]");
+  }
+
+  void dynamics(Index N, Index q) {
     const std::string p = "dynamics.";
     if (approximation(p + "approx") == Approximation::Fitc) integer_in(p + "inducing", 1, N);  // per activity, at most its pairs
     positive(p + "start_variance");
     positive(p + "beta");
+    for (const char* f : {"difference", "hyperprior", "tie_inducing", "learn_hyperparameters"})
+      if (a_.has(p + f)) flag(p + f);
+    try {
+      make_kernel(a_.string(p + "kernel"), q);
+    } catch (const Error& e) {
+      bad(p + "kernel", e.what());
+    }
     const auto starts = a_.ints(p + "sequence_starts"), lengths = a_.ints(p + "sequence_lengths");
     if (starts.empty()) bad(p + "sequence_starts", "is empty: dynamics need at least one sequence");
     if (lengths.size() != starts.size())
@@ -175,6 +245,32 @@ class Checker {
         bad(p + "sequence_starts", "sequence " + std::to_string(i) + " covers rows [" + std::to_string(starts[i]) +
                                        ", " + std::to_string(starts[i]) + " + " + std::to_string(lengths[i]) +
                                        "), outside the N = " + std::to_string(N) + " frames of data.Y");
+    // A frame belongs to one sequence: overlapping ones would train a dynamics on another
+    // activity's frames (and pair a frame with a successor across trials).
+    std::vector<std::pair<std::int64_t, std::size_t>> order;
+    for (std::size_t i = 0; i < starts.size(); ++i) order.emplace_back(starts[i], i);
+    std::sort(order.begin(), order.end());
+    for (std::size_t k = 1; k < order.size(); ++k) {
+      const std::size_t a = order[k - 1].second, b = order[k].second;
+      if (starts[a] + lengths[a] > starts[b])
+        bad(p + "sequence_starts", "sequences " + std::to_string(a) + " (rows [" + std::to_string(starts[a]) + ", " +
+                                       std::to_string(starts[a] + lengths[a]) + ")) and " + std::to_string(b) +
+                                       " (from row " + std::to_string(starts[b]) + ") overlap");
+    }
+    // Each activity's GP: its hyperparameters (log) and jitter.
+    std::set<std::string> activities;
+    const std::string labels = a_.string(p + "sequence_activities");
+    for (std::size_t at = 0; at <= labels.size();) {
+      const std::size_t nl = labels.find('\n', at);
+      activities.insert(labels.substr(at, nl == std::string::npos ? std::string::npos : nl - at));
+      if (nl == std::string::npos) break;
+      at = nl + 1;
+    }
+    for (const std::string& a : activities) {
+      if (!a_.has(p + a + ".params")) continue;  // the loader names a missing one
+      bounded_matrix(p + a + ".params", kLogLimit, kLogWhy);
+      if (a_.has(p + a + ".jitter")) jitter(p + a + ".jitter");
+    }
   }
 
   void locally_linear(Index N, Index q) {

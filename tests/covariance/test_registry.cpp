@@ -118,6 +118,20 @@ TEST_CASE("a bad kernel spec names where it goes wrong and what was expected", "
   CHECK_THROWS_WITH(make_covariance("periodic", 3), Contains("input dimension 1"));
   CHECK_THROWS_WITH(make_covariance("transition", 1), Contains("transition sets"));
   CHECK_THROWS_WITH(make_covariance("rbf", 0), Contains("input dimension must be >= 1"));
+  // Nested past the grammar's depth or longer than its length (a damaged model file's
+  // mapping.kernel, 50000 levels deep, ran the stack out): refused, the spec quoted short.
+  const auto nested = [](int depth) {
+    std::string t;
+    for (int i = 0; i < depth; ++i) t += "sum(";
+    t += "rbf";
+    for (int i = 0; i < depth; ++i) t += ")";
+    return t;
+  };
+  CHECK(make_covariance(nested(32), 2)->num_params() == 2);
+  CHECK_THROWS_WITH(make_covariance(nested(33), 2), Contains("parts nested more than 32 deep"));
+  CHECK_THROWS_WITH(make_covariance(nested(50000), 2),
+                    Contains("longer than 4096 characters") && Contains("... (250003 characters)"));
+  CHECK_THROWS_WITH(make_covariance("sum(" + std::string(5000, ' ') + "rbf)", 2), Contains("longer than 4096"));
 }
 
 TEST_CASE("a covariance saves itself and loads through the registry", "[covariance][registry]") {
@@ -139,6 +153,17 @@ TEST_CASE("a covariance saves itself and loads through the registry", "[covarian
   MemoryRecords bad;
   bad.put("x.kind", std::string("nope"));
   CHECK_THROWS_WITH(load_covariance(bad, "x.", 1), Contains("memory: x.kind") && Contains("unknown kernel 'nope'"));
+
+  // Composites nested past the spec grammar's depth in the records: refused by name.
+  MemoryRecords deep;
+  std::string at = "x.";
+  for (int i = 0; i < 40; ++i, at += "part0.") {
+    deep.put(at + "kind", std::string("sum"));
+    deep.put(at + "parts", std::int64_t{1});
+  }
+  deep.put(at + "kind", std::string("bias"));
+  deep.put(at + "params", Eigen::MatrixXd::Zero(1, 1));
+  CHECK_THROWS_WITH(load_covariance(deep, "x.", 1), Contains("parts nested more than 32 deep"));
 }
 
 TEST_CASE("a kernel added from a test file alone composes through the registry", "[covariance][registry][gradient]") {

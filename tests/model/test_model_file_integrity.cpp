@@ -143,6 +143,21 @@ TEST_CASE("each refusal of the model-file container, on its own", "[model][file]
     fix_crc(e);
     CHECK_THROWS_WITH(Archive::load(write(dir, "neg", e)), Contains("impossible shape -5x"));
   }
+  SECTION("a record twice") {  // the first record's bytes again at the end, the header counting it
+    std::int64_t rows, cols;
+    std::memcpy(&rows, &b[rows_at], 8);
+    std::memcpy(&cols, &b[rows_at + 8], 8);
+    const std::size_t size = 4 + len + 1 + 16 + static_cast<std::size_t>(b[type_at] == 3 ? rows : rows * cols * 8);
+    std::string e = b + b.substr(32, size);
+    std::uint64_t count, payload;
+    std::memcpy(&count, &e[16], 8);
+    std::memcpy(&payload, &e[24], 8);
+    put_u64(e, 16, count + 1);
+    put_u64(e, 24, payload + size);
+    fix_crc(e);
+    CHECK_THROWS_WITH(Archive::load(write(dir, "twice", e)),
+                      Contains("record '" + b.substr(36, len) + "' appears twice"));
+  }
   SECTION("a record longer than the payload") {
     std::string e = b;
     put_u64(e, rows_at, 1u << 20);
@@ -179,7 +194,7 @@ TEST_CASE("each record is checked against the others on load, naming file and re
   refused(edited(dir, "bcf", [](Archive& a) { a.put("back_constraint.0.features", Eigen::MatrixXd::Zero(19, 4)); }),
           "back_constraint.0.features", "expected N = 20 rows");
   refused(edited(dir, "scale", [](Archive& a) { a.put("data.scale", Eigen::MatrixXd(Eigen::Vector4d(1, 0, 1, 1))); }), "data.scale",
-          "entry 1 is 0.000000, expected > 0");
+          "entry 1 is 0.000000, expected >= 1e-100");
   refused(edited(dir, "bias", [](Archive& a) { a.put("data.bias", Eigen::MatrixXd::Zero(3, 1)); }), "data.bias", "is 3x1, expected 4x1");
   refused(edited(dir, "q", [](Archive& a) { a.put("model.latent_dim", std::int64_t(5)); }), "model.latent_dim", "expected an integer in [1, 4]");
   refused(edited(dir, "seq", [](Archive& a) { a.put_ints("dynamics.sequence_lengths", {12, 9}); }), "dynamics.sequence_starts",
@@ -194,4 +209,79 @@ TEST_CASE("each record is checked against the others on load, naming file and re
           "is 'sideways', expected world or heading");
   refused(edited(dir, "frame4", [](Archive& a) { a.put("data.pose_frame", std::string("heading")); }), "data.pose_frame",
           "the 59-dim pose vector's frame, but data.Y has 4 columns");
+}
+
+// Finite but absurd values and structure the fuzzing found accepted (a log_beta of 1e308
+// trained to "convergence" at an objective of 1e308; overlapping sequences trained the run
+// dynamics on walk frames; a kernel nested 50000 deep ran the stack out).
+TEST_CASE("absurd values, bad flags, overlapping sequences and bad kernels are refused on load", "[model][file][integrity]") {
+  const auto dir = test::temp_dir("integrity_absurd");
+  const auto refused = [&](const std::string& path, const std::string& record, const std::string& what) {
+    INFO(record);
+    const std::string head = path + ": record '" + record + "'";
+    CHECK_THROWS_WITH(LatentVariableModel::load(test::cpu_backend(), path), Contains(head) && Contains(what));
+  };
+  const auto scaled = [](const std::string& name, Index i, double v) {
+    return [=](Archive& a) {
+      Eigen::MatrixXd m = a.matrix(name);
+      m(i, 0) = v;
+      a.put(name, m);
+    };
+  };
+  refused(edited(dir, "beta", [](Archive& a) { a.put("mapping.log_beta", 1e308); }), "mapping.log_beta",
+          "expected a log-parameter in [-700, 700]");
+  refused(edited(dir, "beta2", [](Archive& a) { a.put("mapping.log_beta", -800.0); }), "mapping.log_beta", "is -800");
+  refused(edited(dir, "kp", scaled("mapping.kernel_params", 0, 710)), "mapping.kernel_params", "entry (0, 0) is 710");
+  refused(edited(dir, "kn", [](Archive& a) { a.put("mapping.kernel_params", Eigen::MatrixXd::Zero(2, 1)); }),
+          "mapping.kernel_params", "has 2 values, the kernel (mapping.kernel) takes");
+  refused(edited(dir, "ks", [](Archive& a) { a.put("mapping.kernel", std::string("sum(rbf,matern7)")); }), "mapping.kernel",
+          "unknown kernel 'matern7'");
+  std::string deep;
+  for (int i = 0; i < 50000; ++i) deep += "sum(";
+  deep += "rbf" + std::string(50000, ')');
+  refused(edited(dir, "kdeep", [&](Archive& a) { a.put("mapping.kernel", deep); }), "mapping.kernel", "longer than 4096");
+  refused(edited(dir, "jit", [](Archive& a) { a.put("mapping.jitter", 1e300); }), "mapping.jitter", "a jitter in [0, 1e6]");
+  refused(edited(dir, "x", [](Archive& a) {
+            Eigen::MatrixXd X = a.matrix("latent.X");
+            X(0, 0) = 1e308;
+            a.put("latent.X", X);
+          }),
+          "latent.X", "a latent coordinate of magnitude <= 1e8");
+  refused(edited(dir, "z", [](Archive& a) {
+            Eigen::MatrixXd Z = a.matrix("mapping.Z");
+            Z(2, 1) = -1e12;
+            a.put("mapping.Z", Z);
+          }),
+          "mapping.Z", "entry (2, 1)");
+  refused(edited(dir, "tie", [](Archive& a) { a.put("model.tie_inducing", std::int64_t(2)); }), "model.tie_inducing",
+          "expected an integer in [0, 1]");
+  refused(edited(dir, "hyp", [](Archive& a) { a.put("mapping.hyperprior", std::int64_t(5)); }), "mapping.hyperprior",
+          "expected an integer in [0, 1]");
+  refused(edited(dir, "diff", [](Archive& a) { a.put("dynamics.difference", std::int64_t(7)); }), "dynamics.difference",
+          "expected an integer in [0, 1]");
+  refused(edited(dir, "djit", [](Archive& a) { a.put("dynamics.walk.jitter", std::nan("")); }), "dynamics.walk.jitter",
+          "expected a finite number");
+  refused(edited(dir, "djit2", [](Archive& a) { a.put("dynamics.run.jitter", -1.0); }), "dynamics.run.jitter",
+          "a jitter in [0, 1e6]");
+  refused(edited(dir, "dp", scaled("dynamics.walk.params", 1, -1e9)), "dynamics.walk.params", "entry (1, 0)");
+  refused(edited(dir, "dk", [](Archive& a) { a.put("dynamics.kernel", std::string("sum(rbf")); }), "dynamics.kernel",
+          "expected ',' or ')'");
+  refused(edited(dir, "overlap", [](Archive& a) {
+            a.put_ints("dynamics.sequence_starts", {0, 10});
+            a.put_ints("dynamics.sequence_lengths", {12, 8});
+          }),
+          "dynamics.sequence_starts", "sequences 0 (rows [0, 12)) and 1 (from row 10) overlap");
+  refused(edited(dir, "ybig", scaled("data.Y", 3, 1e300)), "data.Y", "a value of magnitude <= 1e100");
+  refused(edited(dir, "stiny", scaled("data.scale", 0, 1e-320)), "data.scale", "expected >= 1e-100");
+  refused(edited(dir, "ls", [](Archive& a) {
+            a.put("mapping.learn_scales", std::int64_t(1));
+            a.put("mapping.log_scales", Eigen::MatrixXd(Eigen::Vector4d(1000, 0, 0, 0)));
+          }),
+          "mapping.log_scales", "entry (0, 0) is 1000");
+  refused(edited(dir, "names", [](Archive& a) { a.put("mapping.kernel_param_names", std::string("a\nb\nc\nd")); }),
+          "mapping.kernel_param_names", "does not name the kernel's parameters");
+  refused(edited(dir, "tied0", [](Archive& a) { a.put("model.tie_inducing", std::int64_t(0)); }, false),
+          "mapping.tied_indices", "but model.tie_inducing says the inducing points are free");
+  refused(edited(dir, "tied1", [](Archive& a) { a.put("model.tie_inducing", std::int64_t(1)); }), "mapping.tied_indices",
+          "has 0 entries, but model.tie_inducing says the inducing points are tied to frames");
 }
