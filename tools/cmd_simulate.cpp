@@ -49,7 +49,7 @@ int run_simulate(const Args& args) {
       ("model", po::value(&model_path), "model file (.tclvm) with GPDM dynamics, required")
       ("from", po::value(&from), "activity to start in (one of the model's), required")
       ("to", po::value(&to), "activity to transition to (default: --from, no transition)")
-      ("steps", po::value(&steps)->default_value(200), "simulated steps (>= 1)")
+      ("steps", po::value(&steps)->default_value(200), "simulated steps (1 to 1000000)")
       ("transition-start", po::value(&start)->default_value(60), "step at which the weights start moving to --to")
       ("transition-length", po::value(&length)->default_value(60), "steps the linear ramp from --from to --to takes")
       ("sample", "draw each step from the mixture's predictive instead of following its mean")
@@ -69,8 +69,9 @@ int run_simulate(const Args& args) {
   if (model_path.empty()) throw Error("--model is required (a model file written by tclvm train or the figure drivers)");
   if (from.empty()) throw Error("--from is required (the activity to start in)");
   if (bvh.empty()) throw Error("--bvh is required (the BVH file to write)");
-  // Each step keeps a pose and a latent point: past 10^7 steps the memory runs out.
-  if (steps < 1 || steps > 10'000'000) throw Error("--steps " + std::to_string(steps) + ": must be >= 1 and at most 10000000");
+  const long most = infer::ModelSimulationOptions::kMaxSteps;  // memory: model_simulation.h
+  if (steps < 1 || steps > most)
+    throw Error("--steps " + std::to_string(steps) + ": must be >= 1 and at most " + std::to_string(most));
   if (start < 0) throw Error("--transition-start " + std::to_string(start) + ": must be >= 0");
   if (length < 0) throw Error("--transition-length " + std::to_string(length) + ": must be >= 0");
   if (!(fps > 0) || !std::isfinite(fps)) throw Error("--fps " + mocap::text::format_double(fps) + ": must be > 0 and finite");

@@ -31,6 +31,9 @@ double process_noise_variance(model::GpdmPrior& dyn, const DynamicsPredictive& a
 }  // namespace
 
 ModelSimulation simulate_model(model::LatentVariableModel& model, const ModelSimulationOptions& o) {
+  if (o.steps < 1 || o.steps > ModelSimulationOptions::kMaxSteps)
+    throw Error("simulation: " + std::to_string(o.steps) + " steps, need 1 to " +
+                std::to_string(ModelSimulationOptions::kMaxSteps));
   model::GpdmPrior& dyn = model_dynamics(model);
   ModelSimulation sim;
   sim.activities = dyn.activities();

@@ -15,9 +15,12 @@
 namespace tclvm::infer {
 
 struct ModelSimulationOptions {
+  // The most steps a simulation takes: each keeps a latent point, a pose and, written out,
+  // about 1.2 KB of BVH text (10^6 steps, 9 hours at 30 fps, took 3.3 GB; 10^7 ran out of memory).
+  static constexpr Index kMaxSteps = 1'000'000;
   std::string from;              // activity held first
   std::string to;                // activity ramped to (may equal `from`)
-  Index steps = 200;
+  Index steps = 200;             // in [1, kMaxSteps]
   Index transition_start = 60;
   Index transition_length = 60;
   double to_weight = 1;          // weight of `to` after the ramp (< 1: a blend with `from`)

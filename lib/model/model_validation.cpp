@@ -15,9 +15,11 @@ namespace {
 
 using Index = Eigen::Index;
 
-// Log-parameters (noise precision, kernel hyperparameters): exp() overflows past 709.
-constexpr double kLogLimit = 700;
-const std::string kLogWhy = "a log-parameter in [-700, 700] (exp overflows past 709)";
+// Log-parameters (noise precision, kernel hyperparameters): exp() of them positive and
+// finite, as covariance::positive_from_log requires (about [-745.13, 709.78]; training can
+// take a white variance down to the smallest double).
+bool usable_log(double v) { return std::isfinite(v) && std::exp(v) > 0 && std::isfinite(std::exp(v)); }
+const std::string kLogWhy = "a log-parameter whose exp is positive and finite (about -745 to 709)";
 // Latent coordinates and inducing inputs: a latent space is O(1) in scale (its prior is
 // N(0, I)); far past any trained one, distances overflow.
 constexpr double kLatentLimit = 1e8;
@@ -79,10 +81,16 @@ class Checker {
   }
   // Every entry finite and of magnitude <= limit.
   Eigen::MatrixXd bounded_matrix(const std::string& name, double limit, const std::string& why) const {
+    return checked_matrix(name, [limit](double v) { return std::abs(v) <= limit; }, why);
+  }
+  // Every entry a log-parameter (usable_log).
+  Eigen::MatrixXd log_matrix(const std::string& name) const { return checked_matrix(name, usable_log, kLogWhy); }
+  template <class Ok>
+  Eigen::MatrixXd checked_matrix(const std::string& name, Ok ok, const std::string& why) const {
     Eigen::MatrixXd m = finite_matrix(name);
     for (Index j = 0; j < m.cols(); ++j)
       for (Index i = 0; i < m.rows(); ++i)
-        if (std::abs(m(i, j)) > limit)
+        if (!ok(m(i, j)))
           bad(name, "entry (" + std::to_string(i) + ", " + std::to_string(j) + ") is " + std::to_string(m(i, j)) +
                         ", expected " + why);
     return m;
@@ -96,7 +104,7 @@ class Checker {
     } catch (const Error& e) {
       bad(spec, e.what());
     }
-    const Eigen::MatrixXd p = bounded_matrix(params, kLogLimit, kLogWhy);
+    const Eigen::MatrixXd p = log_matrix(params);
     if (p.size() != k->num_params())
       bad(params, "has " + std::to_string(p.size()) + " values, the kernel (" + spec + ") takes " +
                       std::to_string(k->num_params()));
@@ -157,10 +165,11 @@ class Checker {
   void mapping(Index N, Index q, Index D) {
     const Approximation approx = approximation("mapping.approx");
     if (a_.has("mapping.learn_scales") && integer_in("mapping.learn_scales", 0, 1) == 1)
-      shape("mapping.log_scales", bounded_matrix("mapping.log_scales", kLogLimit, kLogWhy), D, 1,
+      shape("mapping.log_scales", log_matrix("mapping.log_scales"), D, 1,
             "one per output column (D = columns of data.Y)");
     kernel("mapping.kernel", "mapping.kernel_params", "mapping.kernel_param_names", q);
-    in_range("mapping.log_beta", -kLogLimit, kLogLimit, kLogWhy);
+    if (!usable_log(finite("mapping.log_beta")))
+      bad("mapping.log_beta", "is " + std::to_string(a_.scalar("mapping.log_beta")) + ", expected " + kLogWhy);
     positive("mapping.initial_beta");
     if (a_.has("mapping.hyperprior")) flag("mapping.hyperprior");
     jitter("mapping.jitter");
@@ -268,7 +277,7 @@ class Checker {
     }
     for (const std::string& a : activities) {
       if (!a_.has(p + a + ".params")) continue;  // the loader names a missing one
-      bounded_matrix(p + a + ".params", kLogLimit, kLogWhy);
+      log_matrix(p + a + ".params");
       if (a_.has(p + a + ".jitter")) jitter(p + a + ".jitter");
     }
   }

@@ -229,8 +229,14 @@ TEST_CASE("absurd values, bad flags, overlapping sequences and bad kernels are r
     };
   };
   refused(edited(dir, "beta", [](Archive& a) { a.put("mapping.log_beta", 1e308); }), "mapping.log_beta",
-          "expected a log-parameter in [-700, 700]");
+          "expected a log-parameter whose exp is positive and finite");
   refused(edited(dir, "beta2", [](Archive& a) { a.put("mapping.log_beta", -800.0); }), "mapping.log_beta", "is -800");
+  // -745.13: exp of it is the smallest double, which training can reach; it loads.
+  CHECK_NOTHROW(LatentVariableModel::load(test::cpu_backend(), edited(dir, "kp745", [](Archive& a) {
+    Eigen::MatrixXd p = a.matrix("mapping.kernel_params");
+    p(0, 0) = -745.133;
+    a.put("mapping.kernel_params", p);
+  })));
   refused(edited(dir, "kp", scaled("mapping.kernel_params", 0, 710)), "mapping.kernel_params", "entry (0, 0) is 710");
   refused(edited(dir, "kn", [](Archive& a) { a.put("mapping.kernel_params", Eigen::MatrixXd::Zero(2, 1)); }),
           "mapping.kernel_params", "has 2 values, the kernel (mapping.kernel) takes");

@@ -90,3 +90,7 @@ def test_simulation_is_the_commands(tclvm_cli, tmp_path):
     assert py_bvh.read_bytes() == cli_bvh.read_bytes()
     with pytest.raises(tclvm.Error, match="activity 'jog' is not in the model"):
         m.simulate("jog")
+    # 10^7 steps ran the CLI out of memory: the library refuses past 10^6, for every caller.
+    for steps in (0, 10**9):
+        with pytest.raises(tclvm.Error, match=f"simulation: {steps} steps, need 1 to 1000000"):
+            m.simulate("run", steps=steps)

@@ -87,7 +87,7 @@ TEST_CASE("tclvm numeric flags out of range are refused naming the flag", "[cli]
       {{"info", "--fps", "nan", "x.amc"}, "--fps nan: must be > 0 and finite"},
       {{"generate", "--seed", "-1", "--out", out}, "--seed -1: must be in"},
       {{"generate", "--fps", "1000", "--out", out}, "--fps 1000: must be in [10, 240]"},
-      {{"simulate", "--model", out, "--from", "walk", "--bvh", out, "--steps", "2000000000"}, "--steps 2000000000: must be >= 1 and at most 10000000"},
+      {{"simulate", "--model", out, "--from", "walk", "--bvh", out, "--steps", "2000000000"}, "--steps 2000000000: must be >= 1 and at most 1000000"},
       {{"info", "--fps", "-30", "x.amc"}, "--fps -30: must be > 0 and finite, at most 10000"},
       {{"info", "--fps", "1e300", "x.amc"}, "at most 10000"},
       // The value as the user typed it: std::to_string would print 1e-300 as 0.000000.
