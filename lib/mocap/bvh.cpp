@@ -259,7 +259,27 @@ Bvh read_bvh(const std::filesystem::path& file) {
   return parse_bvh(text::read_file(file, "BVH motion"), file.string());
 }
 
+namespace {
+// What format_bvh writes must read back (parse_bvh takes numbers only): a scale of 1e308
+// made offsets of inf, written as "inf" and then refused by the reader.
+void require_finite(const Bvh& bvh) {
+  for (const BvhJoint& j : bvh.joints)
+    if (!j.offset.allFinite())
+      throw Error("BVH: joint '" + j.name + "' has OFFSET " + text::format_double(j.offset.x()) + " " +
+                  text::format_double(j.offset.y()) + " " + text::format_double(j.offset.z()) +
+                  ", not finite (lengths scaled past the range of a double?)");
+  if (!(bvh.frame_time > 0) || !std::isfinite(bvh.frame_time))
+    throw Error("BVH: frame time " + text::format_double(bvh.frame_time) + ", expected a finite number > 0");
+  for (long f = 0; f < bvh.frames.rows(); ++f)
+    for (long c = 0; c < bvh.frames.cols(); ++c)
+      if (!std::isfinite(bvh.frames(f, c)))
+        throw Error("BVH: frame " + std::to_string(f + 1) + ", channel " + std::to_string(c + 1) + " is " +
+                    text::format_double(bvh.frames(f, c)) + ", not finite");
+}
+}  // namespace
+
 std::string format_bvh(const Bvh& bvh) {
+  require_finite(bvh);
   std::string out = "HIERARCHY\n";
   auto vec = [](const Eigen::Vector3d& v) {
     return text::format_double(v.x()) + " " + text::format_double(v.y()) + " " + text::format_double(v.z());

@@ -133,6 +133,25 @@ TEST_CASE("malformed BVH input is reported with file, line and what was expected
   CHECK(parse_bvh(crlf, "crlf.bvh").frames(0, 2) == 3.0);
 }
 
+// What the writer writes reads back: `tclvm export --scale 1e308` wrote offsets of "inf",
+// which the reader then refused.
+TEST_CASE("the BVH writer refuses offsets, frame times and channel values that are not finite", "[bvh]") {
+  const std::string text =
+      "HIERARCHY\nROOT r\n{\n OFFSET 0 0 0\n CHANNELS 3 Xposition Yposition Zposition\n End Site\n {\n  OFFSET 0 1 0\n }\n}\n"
+      "MOTION\nFrames: 2\nFrame Time: 0.1\n1 2 3\n4 5 6\n";
+  const Bvh good = parse_bvh(text, "good.bvh");
+  CHECK(parse_bvh(format_bvh(good), "again.bvh").frames == good.frames);
+  Bvh b = good;
+  b.joints[1].offset.y() = INFINITY;
+  CHECK_THROWS_WITH(format_bvh(b), Catch::Matchers::Contains("joint 'r/End Site' has OFFSET 0 inf 0, not finite"));
+  b = good;
+  b.frames(1, 2) = NAN;
+  CHECK_THROWS_WITH(format_bvh(b), Catch::Matchers::Contains("BVH: frame 2, channel 3 is nan, not finite"));
+  b = good;
+  b.frame_time = INFINITY;
+  CHECK_THROWS_WITH(format_bvh(b), Catch::Matchers::Contains("BVH: frame time inf, expected a finite number > 0"));
+}
+
 TEST_CASE("BVH export reproduces the Acclaim joint positions of a fixture with axis rotations", "[bvh]") {
   const Skeleton s = chain_fixture();
   const ForwardKinematics fk(s);
