@@ -25,7 +25,7 @@ int run_export(const Args& args) {
       ("amc", po::value(&amc), "motion (.amc), required")
       ("bvh", po::value(&bvh), "BVH file to write, required")
       ("scale", po::value(&scale)->default_value(1.0), "multiply every length (0.056444: CMU ASF units to metres)")
-      ("fps", po::value(&fps)->default_value(0), "frame rate for the BVH Frame Time (default: 30 in a 30fps/ folder, else 120)");
+      ("fps", po::value(&fps)->default_value(0), "frame rate for the BVH Frame Time (default: R in a folder named Rfps/, e.g. 30fps/, else 120)");
   const auto vm = parse_options_or_help(args, opts);
   if (!vm) return 0;  // --help
   if (amc.empty()) throw Error("--amc is required (the motion to export)");

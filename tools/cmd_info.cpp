@@ -123,7 +123,7 @@ int run_info(const Args& args) {
   opts.add_options()("help,h", "this help")
       ("file", po::value(&file), "the file (.asf, .amc, .bvh)")
       ("asf", po::value(&r.asf), "skeleton to read an AMC file against (default: the ASF its header names, next to it or one folder up)")
-      ("fps", po::value(&r.fps)->default_value(0), "frame rate of an AMC file (default: 30 in a 30fps/ folder, else 120)");
+      ("fps", po::value(&r.fps)->default_value(0), "frame rate of an AMC file (default: R in a folder named Rfps/, e.g. 30fps/, else 120)");
   po::positional_options_description pos;
   pos.add("file", 1);
   const auto vm = parse_options(args, opts, &pos);

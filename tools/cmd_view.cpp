@@ -26,8 +26,8 @@ int run_view(const Args& args) {
       ("motion", po::value(&motions), "motion file (.bvh or .amc), one or two (also positional)")
       ("out", po::value(&out), "HTML page to write, required")
       ("asf", po::value(&asf), "skeleton of the AMC motions (default: the ASF each AMC's header names)")
-      ("fps", po::value(&fps)->default_value(0), "frame rate (default: the BVH's Frame Time; AMC: 30 in a 30fps/ "
-                                                 "folder, else 120)");
+      ("fps", po::value(&fps)->default_value(0), "frame rate (default: the BVH's Frame Time; AMC: R in a folder "
+                                                 "named Rfps/, e.g. 30fps/, else 120)");
   po::positional_options_description pos;
   pos.add("motion", -1);
   const auto vm = parse_options_or_help(args, opts, &pos);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -71,8 +72,15 @@ fs::path skeleton_for_amc(const fs::path& amc, const std::string& asf_flag) {
 
 std::pair<double, std::string> amc_frame_rate(const fs::path& amc, double fps_flag) {
   if (fps_flag > 0) return {fps_flag, "from --fps"};
-  const fs::path parent = fs::absolute(amc).parent_path().filename();
-  if (parent == "30fps") return {30.0, "assumed: in a 30fps/ folder; AMC files do not store it, --fps to override"};
+  // A folder named for its rate, "<rate>fps": CMU's 30fps/, tclvm generate --fps R's.
+  const std::string parent = fs::absolute(amc).parent_path().filename().string();
+  if (parent.size() > 3 && parent.compare(parent.size() - 3, 3, "fps") == 0) {
+    const std::string number = parent.substr(0, parent.size() - 3);
+    char* end = nullptr;
+    const double rate = std::strtod(number.c_str(), &end);
+    if (end == number.c_str() + number.size() && rate >= 1 && rate <= 10000)
+      return {rate, "assumed: in a " + parent + "/ folder; AMC files do not store it, --fps to override"};
+  }
   return {120.0, "assumed: the CMU capture rate; AMC files do not store it, --fps to override"};
 }
 

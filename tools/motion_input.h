@@ -31,9 +31,9 @@ std::string extension_of(const std::filesystem::path& file);
 // CMU layout: 35.asf beside 30fps/). tclvm::Error asking for --asf when neither works.
 std::filesystem::path skeleton_for_amc(const std::filesystem::path& amc, const std::string& asf_flag);
 
-// AMC files do not store their frame rate: `fps_flag` when > 0, else 30 for a file in a
-// folder named "30fps" (the CMU layout), else 120 (the CMU capture rate). The string says
-// which rule applied.
+// AMC files do not store their frame rate: `fps_flag` when > 0, else R for a file in a
+// folder named "<R>fps" (the CMU layout's 30fps/, tclvm generate --fps R's), else 120 (the
+// CMU capture rate). The string says which rule applied.
 std::pair<double, std::string> amc_frame_rate(const std::filesystem::path& amc, double fps_flag);
 
 }  // namespace tclvm::cli

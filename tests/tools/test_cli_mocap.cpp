@@ -135,6 +135,23 @@ TEST_CASE("tclvm generate --subjects writes one skeleton per subject and the sub
   CHECK_THAT(bad.err, Contains("--subjects 0: must be in [1, 20]"));
 }
 
+// The trials' folder names their rate, which the readers take when --fps is not given:
+// at --fps 120 generate wrote 30fps/, and info, export and view read them at 30 fps.
+TEST_CASE("tclvm generate --fps R writes Rfps/, which info reads as R fps", "[cli]") {
+  const auto dir = tclvm::test::temp_dir("cli-generate-fps");
+  const auto r = run_tclvm({"generate", "--out", dir.string(), "--fps", "120", "--walks", "1", "--runs", "0"});
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Contains("1 trials in 120fps/"));
+  CHECK_FALSE(fs::exists(dir / "30fps"));
+  const auto amc = dir / "120fps" / "gen_01.amc";
+  REQUIRE(fs::is_regular_file(amc));
+  CHECK_THAT(run_tclvm({"info", amc.string()}).out, Contains("120 fps (assumed: in a 120fps/ folder"));
+  CHECK_THAT(run_tclvm({"info", amc.string(), "--fps", "60"}).out, Contains("60 fps (from --fps)"));
+  const auto cmu = run_tclvm({"generate", "--out", (dir / "c").string(), "--layout", "cmu35", "--fps", "60"});
+  CHECK(cmu.status == 1);
+  CHECK_THAT(cmu.err, Contains("--layout cmu35 --fps 60: CMU's layout holds its trials at 30 fps in 30fps/"));
+}
+
 TEST_CASE("tclvm export writes a BVH whose joints match the AMC forward kinematics", "[cli]") {
   const auto dir = tclvm::test::temp_dir("cli-export");
   REQUIRE(run_tclvm({"generate", "--out", dir.string()}).status == 0);
