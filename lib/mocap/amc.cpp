@@ -130,6 +130,13 @@ class AmcParser {
       if (number < prev)
         fail("frame number " + std::to_string(number) + " after frame " + std::to_string(prev) +
              ": expected increasing frame numbers");
+      // Frames are a time series: every reader (dynamics, speed, the frame rate) takes the
+      // next frame as 1/fps later, so a gap would join the motion across it silently.
+      if (number != prev + 1)
+        fail("frame number " + std::to_string(number) + " after frame " + std::to_string(prev) + ": " +
+             (number - 1 > prev + 1 ? "frames " + std::to_string(prev + 1) + "-" + std::to_string(number - 1) + " are"
+                                    : "frame " + std::to_string(prev + 1) + " is") +
+             " missing (expected consecutive frame numbers)");
     }
     frame_numbers_.push_back(number);
     frame_line_ = line_;

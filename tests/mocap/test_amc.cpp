@@ -220,6 +220,15 @@ TEST_CASE("amc error: decreasing frame numbers", "[amc][error]") {
   require_parse_error(kHeader + "5\n" + kFrame1.substr(2) + kFrame1, 8, "frame number 1 after frame 5: expected increasing");
 }
 
+// A gap joined the motion across it silently (fuzzing: frames 40-89 cut out, trained and
+// reconstructed as if 39 -> 90 were one frame apart).
+TEST_CASE("amc error: a gap in the frame numbers", "[amc][error]") {
+  const std::string frame2 = "2" + kFrame1.substr(1), frame4 = "4" + kFrame1.substr(1), frame9 = "9" + kFrame1.substr(1);
+  require_parse_error(kHeader + kFrame1 + frame4, 8, "frame number 4 after frame 1: frames 2-3 are missing (expected consecutive");
+  require_parse_error(kHeader + kFrame1 + frame2 + "3" + kFrame1.substr(1) + frame9, 18, "frames 4-8 are missing");
+  require_parse_error(kHeader + kFrame1 + "3" + kFrame1.substr(1), 8, "frame number 3 after frame 1: frame 2 is missing");
+}
+
 TEST_CASE("amc error: non-integer frame number", "[amc][error]") {
   require_parse_error(kHeader + kFrame1 + "2.5\n", 8, "expected an integer frame number, got '2.5'");
 }
