@@ -7,6 +7,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "mocap/text.h"
 #include "util/error.h"
 
 namespace fs = std::filesystem;
@@ -47,9 +48,17 @@ std::string extension_of(const fs::path& file) {
 
 fs::path skeleton_for_amc(const fs::path& amc, const std::string& asf_flag) {
   if (!asf_flag.empty()) return asf_flag;
-  std::ifstream in(amc);
+  // A missing or unreadable file is said so (not as a file that names no skeleton). The
+  // header is in the first lines: read 4 KB (a CR-only file is one long line).
+  std::ifstream file = mocap::text::open_for_reading(amc, "AMC motion");
+  std::string head(4096, '\0');
+  file.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(file.gcount()));
+  if (head.rfind("\xEF\xBB\xBF", 0) == 0) head.erase(0, 3);  // a UTF-8 byte-order mark
+  std::istringstream in(head);
   std::string line, named;
   for (int n = 0; n < 20 && std::getline(in, line); ++n) {
+    line = line.substr(0, line.find('\r'));  // CRLF, or a file of CR-only line ends
     if (line.rfind("#!OML:ASF", 0) == 0) {
       named = line.substr(9);
       named.erase(0, named.find_first_not_of(" \t"));
@@ -57,13 +66,16 @@ fs::path skeleton_for_amc(const fs::path& amc, const std::string& asf_flag) {
       // Windows paths in CMU headers (F:\VICON\...\rory3.ASF): keep the file name.
       const auto slash = named.find_last_of("/\\");
       if (slash != std::string::npos) named = named.substr(slash + 1);
+      if (named.size() > 255) named.clear();  // no file name is that long: not a usable header
       break;
     }
   }
   if (!named.empty()) {
     const fs::path dir = amc.parent_path().empty() ? fs::path(".") : amc.parent_path();
-    for (const fs::path& candidate : {dir / named, dir / ".." / named})
-      if (fs::is_regular_file(candidate)) return candidate.lexically_normal();
+    for (const fs::path& candidate : {dir / named, dir / ".." / named}) {
+      std::error_code ec;
+      if (fs::is_regular_file(candidate, ec)) return candidate.lexically_normal();
+    }
   }
   throw Error(amc.string() + ": an AMC file is read against its skeleton; give --asf SKELETON.asf" +
               (named.empty() ? std::string(" (the file names none in a '#!OML:ASF' header)")

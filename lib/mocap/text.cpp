@@ -80,12 +80,16 @@ std::string format_double(double v) {
   return std::string(buf, ptr);
 }
 
-std::string read_file(const std::filesystem::path& file, const char* what) {
+std::ifstream open_for_reading(const std::filesystem::path& file, const char* what) {
   {
-    // An ifstream opens a directory and reads nothing: say what it is, not "empty file".
     std::error_code ec;
-    if (std::filesystem::is_directory(file, ec))
+    const auto status = std::filesystem::status(file, ec);
+    // An ifstream opens a directory and reads nothing: say what it is, not "empty file".
+    if (std::filesystem::is_directory(status))
       throw Error(std::string("cannot read ") + what + " '" + file.string() + "': it is a directory, expected a file");
+    // A FIFO or a device would block the read or never end.
+    if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+      throw Error(std::string("cannot read ") + what + " '" + file.string() + "': not a regular file");
   }
   std::ifstream in(file, std::ios::binary);
   if (!in) {
@@ -94,10 +98,19 @@ std::string read_file(const std::filesystem::path& file, const char* what) {
     throw Error(std::string("cannot read ") + what + " '" + file.string() + "': " +
                 (exists ? "file exists but cannot be opened" : "no such file"));
   }
+  return in;
+}
+
+std::string read_file(const std::filesystem::path& file, const char* what) {
+  std::ifstream in = open_for_reading(file, what);
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw Error(std::string("error while reading ") + what + " '" + file.string() + "'");
-  return ss.str();
+  std::string text = ss.str();
+  // A UTF-8 byte-order mark (editors on Windows write one) is not part of the text: with it
+  // the first line's keyword ("#!OML:ASF", "HIERARCHY") was not recognised.
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
+  return text;
 }
 
 void write_file(const std::filesystem::path& file, const std::string& content, const char* what) {

@@ -3,6 +3,7 @@
 // splitting that accepts CRLF, whitespace tokens, strict number parsing, and the
 // shortest decimal form of a double that reads back to the same double.
 #include <filesystem>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -35,6 +36,9 @@ std::string format_double(double v);
 // The whole file; tclvm::Error naming the path (and `what`, e.g. "ASF skeleton") when it
 // cannot be read or is a directory.
 std::string read_file(const std::filesystem::path& file, const char* what);
+// The file opened for reading (binary); tclvm::Error naming `what` and the file when it is
+// missing, a directory, not a regular file (a FIFO would block) or unreadable.
+std::ifstream open_for_reading(const std::filesystem::path& file, const char* what);
 
 // Writes text to file atomically (util/safe_file.h); tclvm::Error naming the path on failure.
 void write_file(const std::filesystem::path& file, const std::string& text, const char* what);

@@ -1,9 +1,12 @@
 // The motion-capture subcommands through the built binary: info, export, resample,
 // generate; --help, unknown flags and bad values.
 #include <catch2/catch.hpp>
+#include <sys/stat.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "mocap/bvh.h"
 #include "mocap/kinematics.h"
@@ -69,6 +72,37 @@ TEST_CASE("tclvm info dispatches on the extension and lists the accepted kinds",
 }
 
 // (No ";" in test names: CTest splits the discovered name there and runs nothing.)
+// Found by fuzzing: a missing AMC (no --asf) was reported as a file that names no skeleton;
+// a CR-only file's header ran to the end of the file and came back as a path too long; a
+// UTF-8 byte-order mark hid the header; a FIFO blocked info forever.
+TEST_CASE("tclvm info on a missing AMC, a FIFO, CR-only line ends and a byte-order mark", "[cli][hostile]") {
+  const auto dir = tclvm::test::temp_dir("cli-info-odd");
+  REQUIRE(run_tclvm({"generate", "--out", dir.string(), "--walks", "1", "--runs", "0"}).status == 0);
+  const auto missing = run_tclvm({"info", (dir / "30fps" / "none.amc").string()});
+  CHECK(missing.status == 1);
+  CHECK_THAT(missing.err, Contains("cannot read AMC motion '" + (dir / "30fps" / "none.amc").string() + "': no such file"));
+  std::string text;
+  {
+    std::ifstream in(dir / "30fps" / "gen_01.amc", std::ios::binary);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  std::string cr = text;
+  std::replace(cr.begin(), cr.end(), '\n', '\r');
+  std::ofstream(dir / "30fps" / "cr.amc", std::ios::binary) << cr;
+  std::ofstream(dir / "30fps" / "bom.amc", std::ios::binary) << "\xEF\xBB\xBF" + text;
+  for (const char* name : {"cr.amc", "bom.amc"}) {
+    const auto r = run_tclvm({"info", (dir / "30fps" / name).string()});
+    INFO(name << ": " << r.err);
+    CHECK(r.status == 0);
+    CHECK_THAT(r.out, Contains("read against " + (dir / "gen.asf").lexically_normal().string()) && Contains("frames: "));
+  }
+  const auto fifo = dir / "30fps" / "pipe.amc";
+  REQUIRE(mkfifo(fifo.c_str(), 0600) == 0);
+  const auto blocked = run_tclvm({"info", fifo.string()});
+  CHECK(blocked.status == 1);
+  CHECK_THAT(blocked.err, Contains("'" + fifo.string() + "': not a regular file"));
+}
+
 TEST_CASE("tclvm generate writes the generated gait with its ground truth, cmu35 layout", "[cli]") {
   const auto dir = tclvm::test::temp_dir("cli-generate");
   REQUIRE(run_tclvm({"generate", "--out", dir.string(), "--layout", "cmu35", "--noise", "0"}).status == 0);
