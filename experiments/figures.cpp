@@ -28,6 +28,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 
 #include "common/driver.h"
 #include "compute/make_backend.h"
@@ -269,6 +270,7 @@ int figure3(compute::Backend& backend, const Options& o) {
 int main(int argc, char** argv) {
   Options o;
   std::string seeds;
+  long long seed = 5;  // into o.seed once checked: the parser wraps -3 into an unsigned
   po::options_description opts("figures --figure 1|2|3 --out DIR: the paper's Figs. 1-5 (latent spaces, simulation)");
   opts.add_options()("help,h", "this help")
       ("figure", po::value(&o.figure), "1 (GPDM and back-constrained GPDM on 9 walks + 10 runs), 2 (six models on "
@@ -283,7 +285,7 @@ int main(int argc, char** argv) {
       ("transition-start", po::value(&o.transition_start)->default_value(30), "Fig. 4: step the run -> walk ramp starts")
       ("transition-length", po::value(&o.transition_length)->default_value(20),
        "Fig. 4: steps of the ramp (about a run stride: a longer blend of the two cycles freezes the legs)")
-      ("seed", po::value(&o.seed)->default_value(5), "Fig. 5: sampling seed")
+      ("seed", po::value(&seed)->default_value(5), "Fig. 5: sampling seed")
       ("seeds", po::value(&seeds),
        "Fig. 5: also sample it at each of these seeds (comma-separated, ranges A-B: 1-8) and count where its "
        "criteria hold")
@@ -307,7 +309,16 @@ int main(int argc, char** argv) {
       std::cout << opts << "\n";
       return 0;
     }
+    if (!vm.count("figure")) throw Error("--figure is required (1, 2 or 3)");
     if (o.figure < 1 || o.figure > 3) throw Error("--figure " + std::to_string(o.figure) + " (accepted: 1, 2, 3)");
+    if (seed < 0 || seed > std::numeric_limits<unsigned>::max())
+      throw Error("--seed " + std::to_string(seed) + ": must be in [0, " +
+                  std::to_string(std::numeric_limits<unsigned>::max()) + "]");
+    o.seed = static_cast<unsigned>(seed);
+    // Checked here, not by the simulation after training (its message named no flag).
+    if (o.transition_start < 0) throw Error("--transition-start " + std::to_string(o.transition_start) + ": must be >= 0");
+    if (o.transition_length < 0)
+      throw Error("--transition-length " + std::to_string(o.transition_length) + ": must be >= 0");
     if (o.out.empty()) throw Error("--out is required (the folder to write to)");
     if (o.iterations < 1) throw Error("--iterations must be >= 1");
     if (!o.model.empty() && o.figure != 3) throw Error("--model is for --figure 3 (its hybrid model)");

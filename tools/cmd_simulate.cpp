@@ -2,9 +2,11 @@
 // from a trained model's mixture of activity dynamics (section 6.4, Figs. 4-5), the
 // mapping's mean pose at every simulated latent point, written as BVH (and the latent
 // trajectory as CSV).
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "commands.h"
@@ -43,7 +45,7 @@ int run_simulate(const Args& args) {
       "mixture of activity dynamics");
   std::string model_path, from, to, bvh, csv, x0_text, device, noise;
   long steps = 200, start = 60, length = 60;
-  unsigned seed = 1;
+  long long seed = 1;  // checked into an unsigned below: the parser wraps -3 into one
   double fps = 30;
   opts.add_options()("help,h", "this help")
       ("model", po::value(&model_path), "model file (.tclvm) with GPDM dynamics, required")
@@ -77,6 +79,14 @@ int run_simulate(const Args& args) {
   if (!(fps > 0) || !std::isfinite(fps)) throw Error("--fps " + mocap::text::format_double(fps) + ": must be > 0 and finite");
   if (noise != "predictive" && noise != "process" && noise != "free")
     throw Error("--noise '" + noise + "' (accepted: predictive, process, free)");
+  if (seed < 0 || seed > std::numeric_limits<unsigned>::max())
+    throw Error("--seed " + std::to_string(seed) + ": must be in [0, " +
+                std::to_string(std::numeric_limits<unsigned>::max()) + "]");
+  // Flags that only a sampled simulation reads: given without --sample they would do nothing.
+  if (!vm->count("sample"))
+    for (const char* f : {"seed", "noise"})
+      if (!(*vm)[f].defaulted()) throw Error(std::string("--") + f + " applies to --sample (a sampled simulation)");
+  if (vm->count("x0") && x0_text.empty()) throw Error("--x0 is empty: give the start point's coordinates, e.g. 0.5,-1,0.2");
   auto backend = compute::make_backend(device);
   auto model = model::LatentVariableModel::load(*backend, model_path);
   infer::ModelSimulationOptions o;
@@ -86,7 +96,7 @@ int run_simulate(const Args& args) {
   o.transition_start = start;
   o.transition_length = length;
   o.sample = vm->count("sample") > 0;
-  o.seed = seed;
+  o.seed = static_cast<unsigned>(seed);
   o.noise = noise;
   if (!x0_text.empty()) o.x0 = parse_point(x0_text);
   const infer::ModelSimulation sim = infer::simulate_model(*model, o);

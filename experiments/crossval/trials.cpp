@@ -36,7 +36,11 @@ std::vector<std::size_t> choose(const std::string& text, const std::vector<int>&
   for (int n : experiments::parse_int_list("trials", text, 1, 1000)) {
     const auto it = std::find(numbers.begin(), numbers.end(), n);
     if (it == numbers.end()) throw Error("--trials: the data has no trial " + std::to_string(n));
-    chosen.push_back(static_cast<std::size_t>(it - numbers.begin()));
+    const auto k = static_cast<std::size_t>(it - numbers.begin());
+    // Held out twice, a trial would be counted twice in the summary.
+    if (std::find(chosen.begin(), chosen.end(), k) != chosen.end())
+      throw Error("--trials " + text + ": trial " + std::to_string(n) + " is named twice");
+    chosen.push_back(k);
   }
   return chosen;
 }

@@ -152,6 +152,9 @@ TEST_CASE("crossval holds out each chosen trial, summarises walks and runs apart
   const Output bad = crossval("--trials 99 --no-plots", out);
   CHECK(bad.status != 0);
   CHECK_THAT(bad.text, Contains("no trial 99"));
+  const Output twice = crossval("--trials 8,10,8 --no-plots", out);  // summarised as two rows of trial 8
+  CHECK(twice.status != 0);
+  CHECK_THAT(twice.text, Contains("--trials 8,10,8: trial 8 is named twice"));
 }
 
 TEST_CASE("crossval --diagnostics adds the mapping's error floor and normalised nearest neighbour per trial, unmixed",

@@ -192,7 +192,7 @@ TEST_CASE("figures --figure 3 --data CMU-35 --style gait-speed,pose: Fig. 5's sp
   CHECK(fig5_held_at_seeds(out, flags) >= 3);
 }
 
-TEST_CASE("figures names the accepted values of --style, --pose-frame and --seeds", "[cli][figures]") {
+TEST_CASE("figures names the accepted values of its flags and refuses bad ones before training", "[cli][figures]") {
   const auto out = tclvm::test::temp_dir("cli_figures_flags").string();
   const std::string seeds = "expected a comma-separated list of integers or ranges A-B in [0, 1073741824], got ";
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
@@ -203,7 +203,10 @@ TEST_CASE("figures names the accepted values of --style, --pose-frame and --seed
       {{"--seeds", "1-"}, "--seeds 1-: " + seeds + "'1-'"},
       {{"--seeds", "-3"}, "--seeds -3: " + seeds + "'-3'"},
       {{"--seeds", ""}, "--seeds: empty list"},
-      {{"--figure", "2", "--seeds", "1-8"}, "--seeds is for --figure 3 (Fig. 5's sampled run)"}};
+      {{"--figure", "2", "--seeds", "1-8"}, "--seeds is for --figure 3 (Fig. 5's sampled run)"},
+      {{"--seed", "-3"}, "--seed -3: must be in [0, 4294967295]"},
+      {{"--transition-length", "-3"}, "--transition-length -3: must be >= 0"},
+      {{"--transition-start", "-1"}, "--transition-start -1: must be >= 0"}};
   for (const auto& [flag, message] : cases) {
     std::vector<std::string> args = {"--out", out};
     if (flag[0] != "--figure") args.insert(args.end(), {"--figure", "3"});
@@ -213,4 +216,7 @@ TEST_CASE("figures names the accepted values of --style, --pose-frame and --seed
     CHECK(r.status == 1);
     CHECK_THAT(r.err, Contains(message));
   }
+  const auto none = tclvm::test::run_program(std::string(TCLVM_DRIVERS_DIR) + "/figures", {"--out", out});
+  CHECK(none.status == 1);
+  CHECK_THAT(none.err, Contains("--figure is required (1, 2 or 3)"));
 }

@@ -103,6 +103,16 @@ TEST_CASE("tclvm simulate rejects models without dynamics, unknown activities an
   CHECK_THAT(r.err, Contains("start point has 2 coordinates, the latent space 3"));
   r = run_tclvm({"simulate", "--model", model, "--bvh", bvh});
   CHECK_THAT(r.err, Contains("--from is required"));
+  // Found by fuzzing: a negative seed wrapped into an unsigned one; the sampling flags were
+  // ignored without --sample; an empty --x0 meant the default start.
+  r = run_tclvm({"simulate", "--model", model, "--from", "run", "--bvh", bvh, "--sample", "--seed", "-3"});
+  CHECK_THAT(r.err, Contains("--seed -3: must be in [0, 4294967295]"));
+  r = run_tclvm({"simulate", "--model", model, "--from", "run", "--bvh", bvh, "--noise", "free"});
+  CHECK_THAT(r.err, Contains("--noise applies to --sample"));
+  r = run_tclvm({"simulate", "--model", model, "--from", "run", "--bvh", bvh, "--seed", "4"});
+  CHECK_THAT(r.err, Contains("--seed applies to --sample"));
+  r = run_tclvm({"simulate", "--model", model, "--from", "run", "--bvh", bvh, "--x0", ""});
+  CHECK_THAT(r.err, Contains("--x0 is empty"));
   r = run_tclvm({"simulate", "--model", model, "--from", "run", "--bvh", bvh, "--frobnicate"});
   CHECK(r.status != 0);
   CHECK_THAT(r.err, Contains("frobnicate"));
