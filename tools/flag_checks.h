@@ -10,9 +10,10 @@ namespace tclvm::cli {
 void check_flag_range(const std::string& flag, long value, long lo, long hi, const std::string& why = "");
 
 // --fps of the motion commands (info, export, view): 0 takes the file's or the folder's
-// rate; anything else must be a frame rate (finite, > 0, at most kMaxFramesPerSecond).
-// NaN must not pass as 0 (every comparison with it is false).
-inline constexpr double kMaxFramesPerSecond = 10000;
+// rate; anything else must be a frame rate in [kMinFramesPerSecond, kMaxFramesPerSecond]
+// (1e-308 wrote a BVH Frame Time of 1e308). NaN must not pass as 0 (every comparison with
+// it is false).
+inline constexpr double kMinFramesPerSecond = 0.01, kMaxFramesPerSecond = 10000;
 void check_fps_flag(double fps);
 
 }  // namespace tclvm::cli

@@ -84,6 +84,12 @@ std::optional<int> parse_train_flags(const Args& args, TrainFlags& f) {
   for (const auto& [name, value] : vm)
     if (!value.defaulted()) f.given.insert(name);
   if (f.out.empty()) throw Error("--out is required (the model file to write)");
+  // -1 is the config's "not given" (then --checkpoint-every's, or 100); given, it is refused
+  // as every other negative count is.
+  if (f.given.count("restart-every") && cfg.restart_every < 0)
+    throw Error("--restart-every " + std::to_string(cfg.restart_every) + ": must be >= 0 (0: one L-BFGS run)");
+  if (f.given.count("dynamics-inducing") && cfg.dynamics != "gp-fitc")
+    throw Error("--dynamics-inducing applies to --dynamics gp-fitc (the FITC dynamics), not --dynamics " + cfg.dynamics);
   cfg.validate(!f.activities.empty());  // a bad value fails before any data is read
   model::parse_pose_frame(f.pose_frame, "--pose-frame");
   if (f.given.count("kernel") && !f.resume.empty())

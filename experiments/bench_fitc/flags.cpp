@@ -26,6 +26,27 @@ std::vector<std::string> split(const std::string& list, const char* flag) {
   return out;
 }
 
+// A device list: each entry a spec make_backend takes, or "default" (a device that is not
+// there is timed as unavailable; a misspelt one is refused: it ran as "unavailable", exit 0).
+std::vector<std::string> device_specs(const std::string& list, const char* flag) {
+  std::vector<std::string> out = split(list, flag);
+  for (const std::string& d : out) {
+    bool ok = d == "default" || d == "auto" || d == "cpu" || d == "opencl";
+    if (!ok && d.rfind("opencl:", 0) == 0) {
+      const std::string rest = d.substr(7);
+      const auto colon = rest.find(':');
+      const auto digits = [](const std::string& t) {
+        return !t.empty() && t.find_first_not_of("0123456789") == std::string::npos;
+      };
+      ok = colon != std::string::npos && digits(rest.substr(0, colon)) && digits(rest.substr(colon + 1));
+    }
+    if (!ok)
+      throw Error(std::string(flag) + ": '" + d +
+                  "' is not a device (accepted: default, auto, cpu, opencl, opencl:PLATFORM:DEVICE)");
+  }
+  return out;
+}
+
 // --sizes: "N:M,N:M", both positive integers.
 std::vector<std::pair<long, long>> parse_sizes(const std::string& list) {
   std::vector<std::pair<long, long>> sizes;
@@ -74,10 +95,13 @@ std::optional<int> parse_flags(int argc, char** argv, Flags& f) {
     return 0;
   }
   if (f.reps < 1) throw Error("--reps " + std::to_string(f.reps) + " must be at least 1 (evaluations per median)");
+  if (f.iterations < 0) throw Error("--iterations " + std::to_string(f.iterations) + " must be >= 0 (0: skip)");
+  if (f.scaling_iterations < 0)
+    throw Error("--scaling-iterations " + std::to_string(f.scaling_iterations) + " must be >= 0 (0: none)");
   if (vm.count("data")) f.data = data;
-  f.devices = split(devices, "--device");
+  f.devices = device_specs(devices, "--device");
   f.sizes = parse_sizes(sizes);
-  if (!scaling_devices.empty()) f.scaling_devices = split(scaling_devices, "--scaling-device");
+  if (!scaling_devices.empty()) f.scaling_devices = device_specs(scaling_devices, "--scaling-device");
   return std::nullopt;
 }
 

@@ -6,6 +6,8 @@
 
 #include <regex>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "run_tclvm.h"
 #include "support/opencl_devices.h"
@@ -34,4 +36,23 @@ TEST_CASE("bench_fitc refuses --reps below 1", "[cli]") {
                                           {"--device", "cpu", "--reps", "0", "--iterations", "0", "--no-scaling"});
   CHECK(r.status != 0);
   CHECK_THAT(r.err, Contains("--reps 0 must be at least 1"));
+}
+
+// Found by fuzzing: a misspelt device ran as "unavailable" and exited 0; negative iteration
+// counts passed.
+TEST_CASE("bench_fitc refuses a device that is not a spec and negative iteration counts", "[cli]") {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--device", "cpu,bogus"}, "--device: 'bogus' is not a device (accepted: default, auto, cpu, opencl"},
+      {{"--device", "opencl:0:x"}, "--device: 'opencl:0:x' is not a device"},
+      {{"--device", "cpu", "--scaling-device", "gpu"}, "--scaling-device: 'gpu' is not a device"},
+      {{"--device", "cpu", "--iterations", "-1"}, "--iterations -1 must be >= 0"},
+      {{"--device", "cpu", "--scaling-iterations", "-1"}, "--scaling-iterations -1 must be >= 0"}};
+  for (const auto& [flags, message] : cases) {
+    std::vector<std::string> args = flags;
+    args.insert(args.end(), {"--reps", "1", "--no-scaling"});
+    const auto r = tclvm::test::run_program(std::string(TCLVM_DRIVERS_DIR) + "/bench_fitc", args);
+    INFO(flags[1]);
+    CHECK(r.status != 0);
+    CHECK_THAT(r.err, Contains(message));
+  }
 }

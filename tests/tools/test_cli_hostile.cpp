@@ -84,6 +84,11 @@ TEST_CASE("tclvm numeric flags out of range are refused naming the flag", "[cli]
       {{"train", "--beta", "1e-300", "--out", out}, "--beta 1e-300: must be in [1e-8, 1e8]"},
       {{"train", "--beta", "nan", "--out", out}, "--beta nan"},
       {{"train", "--checkpoint-every", "-1", "--out", out}, "--checkpoint-every -1: must be >= 0"},
+      // -1 is the config's "not given": typed, it is refused like -5 (it was taken as the default).
+      {{"train", "--restart-every", "-1", "--out", out}, "--restart-every -1: must be >= 0"},
+      {{"train", "--dynamics", "gp", "--dynamics-inducing", "5", "--out", out},
+       "--dynamics-inducing applies to --dynamics gp-fitc (the FITC dynamics), not --dynamics gp"},
+      {{"export", "--fps", "1e-308", "--amc", "x.amc", "--bvh", out}, "--fps 1e-308: must be at least 0.01 frames a second"},
       {{"info", "--fps", "nan", "x.amc"}, "--fps nan: must be > 0 and finite"},
       {{"generate", "--seed", "-1", "--out", out}, "--seed -1: must be in"},
       {{"generate", "--fps", "1000", "--out", out}, "--fps 1000: must be in [10, 240]"},
