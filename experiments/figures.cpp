@@ -36,6 +36,7 @@
 #include "figures/figure_common.h"
 #include "mocap/bvh.h"
 #include "util/error.h"
+#include "util/safe_file.h"
 #include "util/lists.h"
 
 namespace po = boost::program_options;
@@ -332,7 +333,7 @@ int main(int argc, char** argv) {
     if (o.subjects > 1 && o.figure == 2) throw Error("--subjects is for --figure 1 and 3 (Fig. 2 is one subject's 4 trials)");
     if (!o.style.empty()) parse_style(o.style);
     if (!o.pose_frame.empty()) model::parse_pose_frame(o.pose_frame, "--pose-frame");
-    std::filesystem::create_directories(o.out);
+    create_output_folder(o.out, "--out");
     auto backend = compute::make_backend(o.device);
     return o.figure == 1 ? figure1(*backend, o) : o.figure == 2 ? figure2(*backend, o) : figure3(*backend, o);
   } catch (const po::error& e) {

@@ -227,7 +227,7 @@ int run_explore(const Args& args) {
       web_page("page.html", "tclvm explore: " + std::filesystem::path(model_path).filename().string(),
                {"linalg.js", "gp.js", "pose59.js", "kinematics.js", "model_pose.js", "skeleton_view.js", "player.js",
                 "explore.js"}, data);
-  std::filesystem::create_directories(out);
+  create_output_folder(out, "--out");
   const auto file = std::filesystem::path(out) / "explorer.html";
   write_file_atomically(file.string(), page, "HTML page");
   std::printf("wrote %s (%ld training points, q = %ld, %ld %s inputs, %zu trajector%s, %.0f kB): open it in a browser\n",

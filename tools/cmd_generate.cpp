@@ -97,6 +97,7 @@ int run_generate(const Args& args) {
   }
   synth::GeneratedGait g = synth::generate_gait(o);
   const fs::path dir(out);
+  create_output_folder(out, "--out");
   fs::create_directories(dir / rate_dir);
   fs::create_directories(dir / "ground_truth");
   const bool several = g.subjects.size() > 1;

@@ -25,6 +25,7 @@
 #include "priors/gpdm_prior.h"
 #include "motion_input.h"
 #include "util/error.h"
+#include "util/safe_file.h"
 
 namespace po = boost::program_options;
 
@@ -41,6 +42,10 @@ std::vector<int> missing_columns(const std::string& text) {
   std::set<int> cols;
   std::stringstream list(text);
   for (std::string item; std::getline(list, item, ',');) {
+    for (const auto& set : data::protocol_missing_sets())
+      if (set.name == item)
+        throw Error("--missing '" + text + "': '" + item + "' is a whole set of the protocol: give it alone (--missing " +
+                    item + "), or list bones and DOFs");
     bool found = false;
     for (int c = 0; c < mocap::kPose59Angles; ++c)
       if (names[c] == item || names[c].rfind(item + ".", 0) == 0) cols.insert(c), found = true;
@@ -97,6 +102,9 @@ int run_reconstruct(const Args& args) {
   check_flag_range("iterations", iterations, 1, std::numeric_limits<int>::max(), "NLopt counts evaluations in an int");
   const infer::DynamicsCriterion criterion = infer::parse_dynamics_criterion(dynamics_choice, "--dynamics-choice");
   const std::vector<int> removed = missing.empty() ? std::vector<int>{} : missing_columns(missing);
+  // Before the optimisation, not after it: a --bvh that is a folder failed once the AMC was written.
+  check_writable_output(out, "--out");
+  if (!bvh.empty()) check_writable_output(bvh, "--bvh");
 
   const mocap::Skeleton skeleton = mocap::read_asf(asf);
   try {

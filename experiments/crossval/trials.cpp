@@ -8,6 +8,7 @@
 #include "data/cmu35.h"
 #include "data/training_set.h"
 #include "util/error.h"
+#include "util/safe_file.h"
 
 namespace fs = std::filesystem;
 
@@ -59,6 +60,7 @@ Plan plan_trials(const Flags& f) {
     std::cout << "no --data and no TCLVM_DATA: using the embedded generated gait\n";
   }
   plan.chosen = choose(f.trials, numbers, plan.all.trials.size());
+  create_output_folder(plan.out.string(), "--out");
   fs::create_directories(plan.out / "trials");
   const experiments::GplvmOptions& g = f.gplvm;
   std::cout << "data: " << plan.source << ", " << plan.all.trials.size() << " trials; holding out "

@@ -71,6 +71,25 @@ void check_writable_output(const std::string& path, const std::string& flag) {
   check_folder(path, flag);
 }
 
+void create_output_folder(const std::string& path, const std::string& flag) {
+  if (path.empty()) throw Error(flag + ": empty folder name");
+  std::error_code ec;
+  const fs::path target = fs::absolute(path, ec);
+  // The deepest part of the path that exists must be a folder: a file there cannot hold one.
+  for (fs::path p = target; !p.empty(); p = p.parent_path()) {
+    const auto st = fs::status(p, ec);
+    if (fs::exists(st)) {
+      if (!fs::is_directory(st))
+        throw Error(flag + " " + path + ": " + (p == target ? std::string("is a file") : "'" + p.string() + "' is a file") +
+                    ", not a folder (the outputs go into a folder)");
+      break;
+    }
+    if (p == p.parent_path()) break;
+  }
+  fs::create_directories(path, ec);
+  if (ec) throw Error(flag + " " + path + ": cannot create the folder: " + ec.message());
+}
+
 void write_file_atomically(const std::string& path, std::string_view content, const char* what) {
   const std::string who = std::string(what);
   check_target(path, who);

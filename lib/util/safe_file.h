@@ -18,6 +18,11 @@ void write_file_atomically(const std::string& path, std::string_view content, co
 // `flag` (e.g. "--out") and the path otherwise.
 void check_writable_output(const std::string& path, const std::string& flag);
 
+// Creates the folder `path` (and its parents) for a command's outputs; nothing when it is one
+// already. tclvm::Error naming `flag` (e.g. "--out") and the path when it, or a parent, is a
+// file, or the folder cannot be made (std::filesystem's own error named neither).
+void create_output_folder(const std::string& path, const std::string& flag);
+
 // An exclusive advisory lock (flock) on `path + ".lock"`, held while the object lives, so
 // two jobs writing the same output refuse rather than race. The lock file is removed on
 // release. tclvm::Error naming the path when another process holds it.

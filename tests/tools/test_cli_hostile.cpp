@@ -161,3 +161,23 @@ TEST_CASE("tclvm info on a directory or an inconsistent model names the file", "
   CHECK(isdir.status == 1);
   CHECK_THAT(isdir.err, Contains((dir / "m.tclvm").string() + ": is a directory"));
 }
+
+// Found by fuzzing: an --out folder that is a file (or under one) gave std::filesystem's
+// "cannot create directories: Not a directory [m.tclvm]"; now the flag and what is wrong.
+TEST_CASE("commands writing into an --out folder refuse a file there by name", "[cli][hostile][writes]") {
+  const auto dir = tclvm::test::temp_dir("cli-out-folder");
+  const std::string file = (dir / "plain.txt").string();
+  std::ofstream(file) << "not a folder\n";
+  const std::string drivers = TCLVM_DRIVERS_DIR;
+  const std::vector<std::pair<tclvm::test::Run, std::string>> runs = {
+      {run_tclvm({"generate", "--out", file}), "--out " + file + ": is a file, not a folder"},
+      {run_tclvm({"generate", "--out", file + "/sub"}), "--out " + file + "/sub: '" + file + "' is a file, not a folder"},
+      {tclvm::test::run_program(drivers + "/figures", {"--figure", "3", "--out", file}), "--out " + file + ": is a file"},
+      {tclvm::test::run_program(drivers + "/crossval", {"--out", file, "--trials", "1"}), "--out " + file + ": is a file"}};
+  for (const auto& [r, message] : runs) {
+    INFO(r.err);
+    CHECK(r.status == 1);
+    CHECK_THAT(r.err, Contains(message));
+  }
+  CHECK(tclvm::test::read_all(file) == "not a folder\n");
+}

@@ -158,6 +158,14 @@ TEST_CASE("tclvm reconstruct: bad input is a clear error", "[cli][reconstruct][e
   };
   test::check_failed(run(model, asf, "rfemur,rfoo", "40"), Contains("'rfoo' is not a channel") && Contains("rtibia"));
   test::check_failed(run(model, asf, "root.ty", "40"), Contains("'root.ty' is not a channel"));
+  // A set in a list: said so (it was "'leg' is not a channel ... (accepted: leg, ...)").
+  test::check_failed(run(model, asf, "leg,body", "40"),
+                     Contains("'leg' is a whole set of the protocol: give it alone (--missing leg)"));
+  // The outputs are checked before the optimisation (a --bvh folder failed after the AMC was written).
+  test::check_failed(run_tclvm({"reconstruct", "--model", model, "--asf", asf, "--amc", amc, "--missing", "leg", "--from",
+                                "40", "--iterations", "5", "--out", out, "--bvh", dir.string()}),
+                     Contains("--bvh") && Contains(dir.string()));
+  CHECK_FALSE(std::filesystem::exists(out));
   test::check_failed(run(model, asf, "leg", "100000"), Contains("--from 100000: outside the trial"));
   test::check_failed(run(model, asf, "leg", "1"), Contains("--from 1: outside the trial") && Contains("at the earliest"));
   // One complete pose row cannot tell walk from run.
