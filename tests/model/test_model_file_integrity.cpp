@@ -60,6 +60,14 @@ void put_u32(std::string& b, std::size_t at, std::uint32_t v) { std::memcpy(&b[a
 void fix_crc(std::string& b) {
   put_u32(b, 12, crc32(reinterpret_cast<const unsigned char*>(b.data()) + 32, b.size() - 32));
 }
+// The model file at `path` is refused on load and by `tclvm info`, naming the file, the
+// record and `what` is wrong with it.
+void refused(const std::string& path, const std::string& record, const std::string& what) {
+  INFO(record);
+  const std::string head = path + ": record '" + record + "'";
+  CHECK_THROWS_WITH(LatentVariableModel::load(test::cpu_backend(), path), Contains(head) && Contains(what));
+  CHECK_THROWS_WITH(describe_model_file(path), Contains(head) && Contains(what));  // tclvm info
+}
 }  // namespace
 
 TEST_CASE("a good model file loads, and models with empty records round-trip", "[model][file][integrity]") {
@@ -168,12 +176,6 @@ TEST_CASE("each refusal of the model-file container, on its own", "[model][file]
 
 TEST_CASE("each record is checked against the others on load, naming file and record", "[model][file][integrity]") {
   const auto dir = test::temp_dir("integrity_records");
-  const auto refused = [&](const std::string& path, const std::string& record, const std::string& what) {
-    INFO(record);
-    const std::string head = path + ": record '" + record + "'";
-    CHECK_THROWS_WITH(LatentVariableModel::load(test::cpu_backend(), path), Contains(head) && Contains(what));
-    CHECK_THROWS_WITH(describe_model_file(path), Contains(head) && Contains(what));  // tclvm info
-  };
   refused(edited(dir, "x0", [](Archive& a) { a.put("latent.X", Eigen::MatrixXd(0, 2)); }), "latent.X", "is 0x2, expected 20x2");
   refused(edited(dir, "xnan", [](Archive& a) {
             Eigen::MatrixXd X = a.matrix("latent.X");
@@ -216,11 +218,6 @@ TEST_CASE("each record is checked against the others on load, naming file and re
 // dynamics on walk frames; a kernel nested 50000 deep ran the stack out).
 TEST_CASE("absurd values, bad flags, overlapping sequences and bad kernels are refused on load", "[model][file][integrity]") {
   const auto dir = test::temp_dir("integrity_absurd");
-  const auto refused = [&](const std::string& path, const std::string& record, const std::string& what) {
-    INFO(record);
-    const std::string head = path + ": record '" + record + "'";
-    CHECK_THROWS_WITH(LatentVariableModel::load(test::cpu_backend(), path), Contains(head) && Contains(what));
-  };
   const auto scaled = [](const std::string& name, Index i, double v) {
     return [=](Archive& a) {
       Eigen::MatrixXd m = a.matrix(name);
