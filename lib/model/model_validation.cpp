@@ -153,6 +153,7 @@ class Checker {
     if (a_.has("model.tie_inducing")) flag("model.tie_inducing");
     mapping(N, q, D);
     back_constraints(N, q);
+    if (a_.has("x_prior.variance")) in_range("x_prior.variance", 1 / kDataLimit, kDataLimit, "a variance in [1e-100, 1e100]");
     if (a_.has("dynamics.approx")) dynamics(N, q);
     if (a_.has("lle.dims")) locally_linear(N, q);
     integer_in("training.iterations", 0, std::numeric_limits<long>::max());
@@ -235,8 +236,8 @@ class Checker {
   void dynamics(Index N, Index q) {
     const std::string p = "dynamics.";
     if (approximation(p + "approx") == Approximation::Fitc) integer_in(p + "inducing", 1, N);  // per activity, at most its pairs
-    positive(p + "start_variance");
-    positive(p + "beta");
+    in_range(p + "start_variance", 1 / kDataLimit, kDataLimit, "a variance in [1e-100, 1e100]");
+    in_range(p + "beta", 1 / kDataLimit, kDataLimit, "a precision in [1e-100, 1e100]");
     for (const char* f : {"difference", "hyperprior", "tie_inducing", "learn_hyperparameters"})
       if (a_.has(p + f)) flag(p + f);
     try {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "util/error.h"
 #include "util/lists.h"
@@ -41,11 +42,30 @@ GpdmPrior::GpdmPrior(compute::Backend& backend, const DynamicsConfig& config,
     : config_(config), sequences_(std::move(sequences)) {
   if (!(config.start_variance > 0))
     throw Error("dynamics: start variance must be > 0, got " + std::to_string(config.start_variance));
-  for (const auto& s : sequences_)
+  for (const auto& s : sequences_) {
     if (s.length < 1 || s.start < 0 || s.start + s.length > X.rows())
       throw Error("dynamics: sequence rows [" + std::to_string(s.start) + ", " +
                   std::to_string(s.start + s.length) + ") outside the " + std::to_string(X.rows()) +
                   " latent points");
+    // The model file keeps the labels one a line: an empty one or one with a line break
+    // would come back as other labels (the file could not be loaded again).
+    if (s.activity.empty() || s.activity.find_first_of("\n\r") != std::string::npos)
+      throw Error("dynamics: activity label '" + s.activity + "' of the sequence at row " + std::to_string(s.start) +
+                  ": a label must be non-empty, without line breaks");
+  }
+  // An activity whose sequences are all single frames has no pair to learn its dynamics
+  // from: it would be left out without a word (and then be unknown to simulate).
+  {
+    std::set<std::string> labels, learnable;
+    for (const auto& s : sequences_) {
+      labels.insert(s.activity);
+      if (s.length >= 2) learnable.insert(s.activity);
+    }
+    for (const auto& l : labels)
+      if (!learnable.count(l))
+        throw Error("dynamics: activity '" + l + "' has no sequence of 2 frames or more, so no dynamics to learn; "
+                    "give it longer sequences, or label those frames with another activity");
+  }
   for (auto& ap : model::activity_pairs(sequences_)) {
     Activity a;
     a.name = std::move(ap.name);

@@ -1,6 +1,6 @@
 // tclvm.Model: load and save, the objective and its gradient, the posterior at latent
 // points, reconstruction of NaN-marked values, simulation. Computation runs without the
-// GIL (other Python threads go on; one model is not to be used by two threads at once).
+// GIL (other Python threads go on) under the model's lock (bindings.h: ModelCall).
 #include <pybind11/stl.h>
 
 #include "arrays.h"
@@ -21,7 +21,7 @@ std::vector<std::string> dynamics_activities(Lvm& m) {
 }
 
 std::string describe(const Model& pm) {
-  const Lvm& m = *pm.model;
+  const Lvm& m = pm.get();
   const auto& c = m.config();
   std::string s = "tclvm.Model(" + model::to_string(c.mapping.approx) + ", N = " + std::to_string(m.Y().rows()) +
                   ", D = " + std::to_string(m.Y().cols()) + ", q = " + std::to_string(c.latent_dim);
@@ -41,21 +41,51 @@ Model from_file_bytes(const py::bytes& data, const std::string& device) {
 }
 
 // The objective at theta (default: the model's parameters), the model's own parameters
-// left as they were.
+// left as they were, also when theta is refused (they stayed at the refused theta, and the
+// model could be neither evaluated nor saved and loaded again).
 std::pair<double, Eigen::VectorXd> objective_at(Model& pm, const std::optional<py::array>& theta, bool gradient) {
-  Lvm& m = *pm.model;
-  Eigen::VectorXd t = theta ? Eigen::VectorXd(vector_view(*theta, "theta", m.num_params())) : m.params();
-  const Eigen::VectorXd before = m.params();
+  Lvm& m = pm.get();
+  const Eigen::VectorXd t = theta ? Eigen::VectorXd(vector_view(*theta, "theta", m.num_params())) : Eigen::VectorXd();
   Eigen::VectorXd g;
   double f;
   {
-    py::gil_scoped_release nogil;
-    f = m.objective(t, gradient ? &g : nullptr);
+    ModelCall call(pm);
+    const Eigen::VectorXd before = m.params();
+    try {
+      f = m.objective(theta ? t : before, gradient ? &g : nullptr);
+    } catch (...) {
+      m.set_params(before);
+      throw;
+    }
     m.set_params(before);
   }
   return {f, std::move(g)};
 }
+
+// The model file's bytes, read under the model's lock.
+py::bytes model_bytes(const Model& pm) {
+  std::string bytes;
+  {
+    ModelCall call(pm);
+    bytes = pm.get().to_archive().bytes();
+  }
+  return py::bytes(bytes);
+}
+
+// A path argument: std::string takes an embedded NUL, which the file system would cut the
+// name at (save("a\0b") wrote "a"); refused, as Python's open() refuses it.
+const std::string& path_arg(const std::string& path, const char* name) {
+  if (path.find('\0') != std::string::npos) throw py::value_error(std::string(name) + ": embedded null byte");
+  return path;
+}
 }  // namespace
+
+Lvm& Model::get() const {
+  if (!model || !lock)
+    throw Error("tclvm.Model: this model holds nothing (made with Model.__new__, or its unpickling failed); "
+                "get one from tclvm.train, Model.load or Model.from_bytes");
+  return *model;
+}
 
 void bind_model(py::module_& mod) {
   py::class_<optimise::Summary>(mod, "Summary", "How a training run ended (optimise/lbfgs.h).")
@@ -79,16 +109,20 @@ void bind_model(py::module_& mod) {
           [](const std::string& path, const std::string& device) {
             Model pm;
             pm.backend = compute::make_backend(device);
-            pm.model = Lvm::load(*pm.backend, path);
+            pm.model = Lvm::load(*pm.backend, path_arg(path, "path"));
             return pm;
           },
           py::arg("path"), py::arg("device") = "",
           "Reads a model file (.tclvm) onto a device: 'cpu', 'opencl', 'opencl:P:D', '' for the default.")
-      .def("save", [](const Model& pm, const std::string& path) { pm.model->save(path); }, py::arg("path"),
-           "Writes the model file (atomically: a temporary file renamed over `path`).")
       .def(
-          "to_bytes", [](const Model& pm) { return py::bytes(pm.model->to_archive().bytes()); },
-          "The model file's bytes, as save() writes them (what pickle stores).")
+          "save",
+          [](const Model& pm, const std::string& path) {
+            path_arg(path, "path");
+            ModelCall call(pm);
+            pm.get().save(path);
+          },
+          py::arg("path"), "Writes the model file (atomically: a temporary file renamed over `path`).")
+      .def("to_bytes", &model_bytes, "The model file's bytes, as save() writes them (what pickle stores).")
       .def_static(
           "from_bytes",
           [](const py::bytes& data, const std::string& device) { return from_file_bytes(data, device); },
@@ -96,45 +130,62 @@ void bind_model(py::module_& mod) {
           "A model from a model file's bytes (to_bytes(), or a file read in), checked as load() checks a file.")
       // Pickle (and copy.deepcopy) through the model file: the unpickled model is on the
       // default device ($TCLVM_DEVICE), as a loaded one, and has no session summary.
-      .def(py::pickle([](const Model& pm) { return py::bytes(pm.model->to_archive().bytes()); },
+      // __reduce__ (tclvm._model_from_bytes(bytes), a Python function: pickle refers to it by
+      // name) serves every protocol: pybind11's own pickling
+      // aborted the interpreter under protocols 0 and 1; __setstate__ still reads the
+      // pickles it wrote.
+      .def("__reduce__",
+           [](py::object self) {
+             return py::make_tuple(py::module_::import("tclvm").attr("_model_from_bytes"),
+                                   py::make_tuple(model_bytes(self.cast<const Model&>())));
+           })
+      .def(py::pickle([](const Model& pm) { return model_bytes(pm); },
                       [](const py::bytes& data) { return from_file_bytes(data, ""); }))
       .def("__repr__", &describe)
-      .def_property_readonly("X", [](py::object self) { return readonly_view(self.cast<Model&>().model->X(), self); },
+      .def_property_readonly("X", [](py::object self) { return readonly_view(self.cast<Model&>().get().X(), self); },
                              "latent points, N x q (a read-only view)")
-      .def_property_readonly("Y", [](py::object self) { return readonly_view(self.cast<Model&>().model->Y(), self); },
+      .def_property_readonly("Y", [](py::object self) { return readonly_view(self.cast<Model&>().get().Y(), self); },
                              "the training data, normalised, N x D (a read-only view)")
-      .def_property_readonly("bias", [](py::object self) { return readonly_view(self.cast<Model&>().model->normalisation().bias, self); },
+      .def_property_readonly("bias", [](py::object self) { return readonly_view(self.cast<Model&>().get().normalisation().bias, self); },
                              "per-column mean of the raw training data: raw = Y / scale + bias")
-      .def_property_readonly("scale", [](py::object self) { return readonly_view(self.cast<Model&>().model->normalisation().scale, self); },
+      .def_property_readonly("scale", [](py::object self) { return readonly_view(self.cast<Model&>().get().normalisation().scale, self); },
                              "per-column 1 / standard deviation of the raw training data")
-      .def_property_readonly("latent_dim", [](const Model& pm) { return pm.model->config().latent_dim; })
-      .def_property_readonly("approx", [](const Model& pm) { return model::to_string(pm.model->config().mapping.approx); })
-      .def_property_readonly("kernel", [](const Model& pm) { return pm.model->config().mapping.kernel; })
-      .def_property_readonly("inducing", [](const Model& pm) { return pm.model->config().inducing; })
+      .def_property_readonly("latent_dim", [](const Model& pm) { return pm.get().config().latent_dim; })
+      .def_property_readonly("approx", [](const Model& pm) { return model::to_string(pm.get().config().mapping.approx); })
+      .def_property_readonly("kernel", [](const Model& pm) { return pm.get().config().mapping.kernel; })
+      .def_property_readonly("inducing", [](const Model& pm) { return pm.get().config().inducing; })
       .def_property_readonly("terms", [](const Model& pm) {
         std::vector<std::string> names;
-        for (const auto& t : pm.model->terms()) names.push_back(t->name());
+        for (const auto& t : pm.get().terms()) names.push_back(t->name());
         return names;
       })
-      .def_property_readonly("activities", [](const Model& pm) { return dynamics_activities(*pm.model); },
+      .def_property_readonly("activities", [](const Model& pm) { return dynamics_activities(pm.get()); },
                              "activities with dynamics (empty without dynamics)")
       .def_property_readonly("backend", [](const Model& pm) { return pm.backend->name(); })
       .def_property_readonly(
           "device_choice", [](const Model& pm) { return pm.device_choice; },
           "Why a trained model runs on its backend: what device='auto' (the default) timed, or that the device "
           "was named; empty for a loaded model.")
-      .def_property_readonly("num_params", [](const Model& pm) { return pm.model->num_params(); })
-      .def_property_readonly("params", [](const Model& pm) { return to_numpy(pm.model->params()); },
+      .def_property_readonly("num_params", [](const Model& pm) { return pm.get().num_params(); })
+      .def_property_readonly("params",
+                             [](const Model& pm) {
+                               Eigen::VectorXd theta;
+                               {
+                                 ModelCall call(pm);
+                                 theta = pm.get().params();
+                               }
+                               return to_numpy(std::move(theta));
+                             },
                              "the packed parameter vector theta (a copy)")
-      .def_property_readonly("param_names", [](const Model& pm) { return pm.model->param_names(); })
-      .def_property_readonly("fixed_names", [](const Model& pm) { return pm.model->fixed_names(); },
+      .def_property_readonly("param_names", [](const Model& pm) { return pm.get().param_names(); })
+      .def_property_readonly("fixed_names", [](const Model& pm) { return pm.get().fixed_names(); },
                              "the parameters held fixed (train(fix=...), tclvm train --fix): not in params")
       .def_property_readonly("output_scales",
-                             [](const Model& pm) { return to_numpy(Eigen::VectorXd(pm.model->mapping().output_scales().transpose())); },
+                             [](const Model& pm) { return to_numpy(Eigen::VectorXd(pm.get().mapping().output_scales().transpose())); },
                              "the learned output scale of each column (train(learn_scales=True)); ones without them")
-      .def_property_readonly("jitter", [](const Model& pm) { return pm.model->mapping().likelihood().jitter(); })
+      .def_property_readonly("jitter", [](const Model& pm) { return pm.get().mapping().likelihood().jitter(); })
       .def_property_readonly("training", [](const Model& pm) {
-        const auto& t = pm.model->training;
+        const auto& t = pm.get().training;
         py::dict d;
         d["iterations"] = t.iterations;
         d["objective"] = t.objective;
@@ -163,12 +214,12 @@ void bind_model(py::module_& mod) {
       .def(
           "predict",
           [](Model& pm, const py::array& Xs) {
-            Eigen::MatrixXd x = matrix_view(Xs, "X", pm.model->config().latent_dim);
+            Eigen::MatrixXd x = matrix_view(Xs, "X", pm.get().config().latent_dim);
             Eigen::MatrixXd mean;
             Eigen::VectorXd var;
             {
-              py::gil_scoped_release nogil;
-              pm.model->predict(x, mean, var);
+              ModelCall call(pm);
+              pm.get().predict(x, mean, var);
             }
             return py::make_tuple(to_numpy(std::move(mean)), to_numpy(std::move(var)));
           },
@@ -179,7 +230,7 @@ void bind_model(py::module_& mod) {
           "reconstruct",
           [](Model& pm, const py::array& Y, const std::string& procedure, const std::string& activity, long iterations,
              bool dynamics_starts, const std::string& dynamics_choice) {
-            const Eigen::MatrixXd y = matrix_view(Y, "Y", pm.model->Y().cols(), 1, Missing::NanMarks);
+            const Eigen::MatrixXd y = matrix_view(Y, "Y", pm.get().Y().cols(), 1, Missing::NanMarks);
             infer::Observed observed;
             observed.mask = y.array().isNaN() == false;
             infer::ModelReconstructionOptions o;
@@ -190,8 +241,8 @@ void bind_model(py::module_& mod) {
             o.dynamics_choice = infer::parse_dynamics_criterion(dynamics_choice, "dynamics_choice");
             infer::ModelReconstruction r;
             {
-              py::gil_scoped_release nogil;
-              r = infer::reconstruct_with_model(*pm.model, y, observed, o);
+              ModelCall call(pm);
+              r = infer::reconstruct_with_model(pm.get(), y, observed, o);
             }
             return py::make_tuple(to_numpy(std::move(r.result.Y)), to_numpy(std::move(r.result.X)), r.activity);
           },
@@ -221,11 +272,11 @@ void bind_model(py::module_& mod) {
             o.sample = sample;
             o.seed = seed;
             o.noise = noise;
-            if (x0) o.x0 = Eigen::RowVectorXd(vector_view(*x0, "x0", pm.model->config().latent_dim).transpose());
+            if (x0) o.x0 = Eigen::RowVectorXd(vector_view(*x0, "x0", pm.get().config().latent_dim).transpose());
             infer::ModelSimulation s;
             {
-              py::gil_scoped_release nogil;
-              s = infer::simulate_model(*pm.model, o);
+              ModelCall call(pm);
+              s = infer::simulate_model(pm.get(), o);
             }
             py::dict d;
             d["activities"] = s.activities;

@@ -4,6 +4,7 @@
 // SIGINT handler (installed for the run in place of Python's), which stops training
 // after the current iteration and writes the checkpoint.
 #include <csignal>
+#include <utility>
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
@@ -14,6 +15,7 @@
 #include "optimise/train.h"
 #include "optimise/train_config.h"
 #include "util/error.h"
+#include "util/safe_file.h"
 
 namespace tclvm::python {
 
@@ -43,6 +45,11 @@ Model train(const optimise::TrainConfig& cfg, const std::optional<py::array>& Y,
             const std::string& resume, const py::object& progress) {
   const bool labelled = !activities.empty();
   cfg.validate(labelled);
+  for (const auto& [name, path] : {std::pair<const char*, const std::string*>{"out", &out}, {"resume", &resume}})
+    if (path->find('\0') != std::string::npos) throw py::value_error(std::string("train: ") + name + ": embedded null byte");
+  // Before any work, as tclvm train does: a bad out= was reported once training had ended,
+  // and the trained model was lost.
+  if (!out.empty()) check_writable_output(out, "out");
   Model pm;
   pm.backend = model::make_backend_for_model(device);  // auto: the CPU backend until the model is built
   if (!resume.empty()) {

@@ -39,6 +39,30 @@ def train_options():
 
 # What a run sets rather than the model: left to the caller of published_table1().
 _RUN_OPTIONS = ("iterations", "seed", "checkpoint_every", "fix", "optimiser")
+# What train(resume=...) takes: how the run goes on, not what the model is (fix: the
+# library checks it against what the file holds fixed).
+_RESUME_OPTIONS = ("iterations", "checkpoint_every", "restart_every", "optimiser", "dynamics_fit", "fix")
+# Options train(resume=...) takes when they say what the file's model is (as tclvm train
+# takes --latent-dim, --inducing, --approx that agree with it), by the Model property.
+_RESUME_AGREEING = {"latent_dim": "latent_dim", "inducing": "inducing", "approx": "approx"}
+
+
+def _check_resume_options(resume, config, given):
+    """Refuses the options that would change a resumed model (they were ignored silently;
+    tclvm train refuses them too)."""
+    loaded = None
+    for name in sorted(given):
+        if name in _RESUME_OPTIONS:
+            continue
+        if name in _RESUME_AGREEING:
+            loaded = loaded or Model.load(resume, device="cpu")
+            have = getattr(loaded, _RESUME_AGREEING[name])
+            if getattr(config, name) != have:
+                raise ValueError("train(resume=%r): %s = %r contradicts the model being resumed (it has %r); drop the "
+                                 "option, or train a new model" % (resume, given[name], getattr(config, name), have))
+            continue
+        raise ValueError("train(resume=%r): %s cannot be given with resume (the model being resumed keeps its own; "
+                         "options that go on with it: %s)" % (resume, given[name], ", ".join(_RESUME_OPTIONS)))
 
 
 def published_table1(q=3, M=100):
@@ -54,6 +78,11 @@ def published_table1(q=3, M=100):
     """
     options = _fields(TrainConfig.published_table1(q, M))
     return {k: v for k, v in options.items() if k not in _RUN_OPTIONS}
+
+
+def _model_from_bytes(data):
+    """What a pickled Model is rebuilt by (Model.__reduce__): Model.from_bytes on the default device."""
+    return Model.from_bytes(data)
 
 
 class TrainingInterrupted(KeyboardInterrupt):
@@ -93,17 +122,33 @@ def train(Y=None, *, lengths=None, activities=None, device="", out=None, resume=
     """
     config = TrainConfig()
     accepted = train_options()
+    given = {}
     for key, value in options.items():
         name = _ALIASES.get(key, key)
         if name not in accepted:
             raise TypeError("train() got an unknown option '%s' (accepted: %s)"
                             % (key, ", ".join(sorted(list(accepted) + list(_ALIASES)))))
+        if name in given:  # M=5, inducing=7: one would win silently
+            raise TypeError("train() got option %s twice (as %s and %s)" % (name, given[name], key))
+        given[name] = key
+        # True is an int to Python: iterations=True would train 1 iteration.
+        if isinstance(value, bool) and not isinstance(accepted[name], bool):
+            raise TypeError("train() option %s = %r: expected %s" % (key, value, type(accepted[name]).__name__))
         try:
             setattr(config, name, value)
         except TypeError:
             raise TypeError("train() option %s = %r: expected %s" % (
                 key, value, type(accepted[name]).__name__)) from None
-    model = _core.train(config, Y, list(lengths or []), list(activities or []), device,
+    if resume is not None:
+        _check_resume_options(str(resume), config, given)
+        if lengths is not None or activities is not None:
+            raise ValueError("train(resume=%r): lengths and activities cannot be given with resume (the model being "
+                             "resumed keeps its sequences)" % str(resume))
+    if isinstance(activities, (str, bytes)):
+        raise TypeError("train() activities: a list of labels, one per sequence, not a string (%r)" % (activities,))
+    lengths = [] if lengths is None else [int(n) for n in lengths]
+    activities = [] if activities is None else list(activities)
+    model = _core.train(config, Y, lengths, activities, device,
                         "" if out is None else str(out), "" if resume is None else str(resume),
                         progress)
     if model.summary.interrupted:

@@ -287,4 +287,9 @@ TEST_CASE("absurd values, bad flags, overlapping sequences and bad kernels are r
           "mapping.tied_indices", "but model.tie_inducing says the inducing points are free");
   refused(edited(dir, "tied1", [](Archive& a) { a.put("model.tie_inducing", std::int64_t(1)); }), "mapping.tied_indices",
           "has 0 entries, but model.tie_inducing says the inducing points are tied to frames");
+  // Loaded, these gave a non-finite objective (Python fuzzing).
+  refused(edited(dir, "xprior", [](Archive& a) { a.put("x_prior.variance", 1e308); }), "x_prior.variance",
+          "a variance in [1e-100, 1e100]");
+  refused(edited(dir, "start", [](Archive& a) { a.put("dynamics.start_variance", 1e-320); }), "dynamics.start_variance",
+          "a variance in [1e-100, 1e100]");
 }
