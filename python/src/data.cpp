@@ -192,15 +192,19 @@ void bind_data(py::module_& mod) {
           "removed values, normalised with the training statistics.");
   mod.def(
       "missing_data_protocol",
-      [](const std::string& data, int test_trial) {
+      [](const std::string& data, std::optional<int> test_trial) {
         if (const auto dir = cmu_dir(data)) {
           data::MissingDataOptions o;
-          o.test_trial = test_trial;
+          o.test_trial = test_trial.value_or(29);
           return data::cmu35_missing_data(*dir, o);
         }
+        // As missing_data --test-sequence: on the generated gait it was ignored silently.
+        if (test_trial)
+          throw py::value_error("missing_data_protocol: test_trial applies to CMU data only (the generated gait holds "
+                                "out its last walk); pass data=DIR");
         return data::generated_missing_data();
       },
-      py::arg("data") = "", py::arg("test_trial") = 29,
+      py::arg("data") = "", py::arg("test_trial") = py::none(),
       "Table 1's protocol on CMU subject 35 (data: the folder, or $TCLVM_DATA; test trial 35_NN) or, without "
       "either, on the embedded generated gait.");
 }

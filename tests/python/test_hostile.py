@@ -132,3 +132,10 @@ def test_out_is_checked_before_training_and_paths_with_nul_are_refused(model, tm
         with pytest.raises(ValueError, match="embedded null byte"):
             call()
     assert not (tmp_path / "a").exists()
+
+
+def test_a_test_trial_on_the_generated_gait_is_refused(monkeypatch):
+    monkeypatch.delenv("TCLVM_DATA", raising=False)
+    with pytest.raises(ValueError, match="test_trial applies to CMU data only"):
+        tclvm.missing_data_protocol(test_trial=5)
+    assert "generated" in tclvm.missing_data_protocol().source
