@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "flag_checks.h"
 #include "compute/make_backend.h"
 #include "data/simulated_motion.h"
 #include "infer/model_simulation.h"
@@ -79,9 +80,7 @@ int run_simulate(const Args& args) {
   if (!(fps > 0) || !std::isfinite(fps)) throw Error("--fps " + mocap::text::format_double(fps) + ": must be > 0 and finite");
   if (noise != "predictive" && noise != "process" && noise != "free")
     throw Error("--noise '" + noise + "' (accepted: predictive, process, free)");
-  if (seed < 0 || seed > std::numeric_limits<unsigned>::max())
-    throw Error("--seed " + std::to_string(seed) + ": must be in [0, " +
-                std::to_string(std::numeric_limits<unsigned>::max()) + "]");
+  check_flag_range("seed", static_cast<long>(seed), 0, std::numeric_limits<unsigned>::max());
   // Flags that only a sampled simulation reads: given without --sample they would do nothing.
   if (!vm->count("sample"))
     for (const char* f : {"seed", "noise"})
