@@ -36,6 +36,7 @@
 #include "figures/figure_common.h"
 #include "mocap/bvh.h"
 #include "util/error.h"
+#include "util/flag_range.h"
 #include "util/safe_file.h"
 #include "util/lists.h"
 
@@ -312,10 +313,7 @@ int main(int argc, char** argv) {
     }
     if (!vm.count("figure")) throw Error("--figure is required (1, 2 or 3)");
     if (o.figure < 1 || o.figure > 3) throw Error("--figure " + std::to_string(o.figure) + " (accepted: 1, 2, 3)");
-    if (seed < 0 || seed > std::numeric_limits<unsigned>::max())
-      throw Error("--seed " + std::to_string(seed) + ": must be in [0, " +
-                  std::to_string(std::numeric_limits<unsigned>::max()) + "]");
-    o.seed = static_cast<unsigned>(seed);
+    o.seed = seed_from_flag(seed);
     // Checked here, not by the simulation after training (its message named no flag).
     if (o.transition_start < 0) throw Error("--transition-start " + std::to_string(o.transition_start) + ": must be >= 0");
     if (o.transition_length < 0)

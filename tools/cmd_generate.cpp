@@ -67,9 +67,7 @@ int run_generate(const Args& args) {
   if (layout != "gen" && layout != "cmu35") throw Error("--layout '" + layout + "': accepted gen, cmu35");
   o.turning = !(*vm)["straight"].as<bool>();
   // Each flag's range named by the flag (generate_gait's own checks name its fields).
-  if (seed < 0 || seed > static_cast<long long>(std::numeric_limits<unsigned>::max()))
-    throw Error("--seed " + std::to_string(seed) + ": must be in [0, " + std::to_string(std::numeric_limits<unsigned>::max()) + "]");
-  o.seed = static_cast<unsigned>(seed);
+  o.seed = seed_from_flag(seed);
   check_flag_range("subjects", o.subjects, 1, 20);
   check_flag_range("walks", o.walk_trials, 0, 99);
   check_flag_range("runs", o.run_trials, 0, 99);

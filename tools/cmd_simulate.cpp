@@ -80,7 +80,7 @@ int run_simulate(const Args& args) {
   if (!(fps > 0) || !std::isfinite(fps)) throw Error("--fps " + mocap::text::format_double(fps) + ": must be > 0 and finite");
   if (noise != "predictive" && noise != "process" && noise != "free")
     throw Error("--noise '" + noise + "' (accepted: predictive, process, free)");
-  check_flag_range("seed", static_cast<long>(seed), 0, std::numeric_limits<unsigned>::max());
+  const unsigned sample_seed = seed_from_flag(seed);
   // Flags that only a sampled simulation reads: given without --sample they would do nothing.
   if (!vm->count("sample"))
     for (const char* f : {"seed", "noise"})
@@ -95,8 +95,8 @@ int run_simulate(const Args& args) {
   o.transition_start = start;
   o.transition_length = length;
   o.sample = vm->count("sample") > 0;
-  o.seed = static_cast<unsigned>(seed);
   o.noise = noise;
+  o.seed = sample_seed;
   if (!x0_text.empty()) o.x0 = parse_point(x0_text);
   const infer::ModelSimulation sim = infer::simulate_model(*model, o);
   if (sim.poses.cols() != mocap::kPose59Dim)

@@ -7,12 +7,6 @@
 
 namespace tclvm::cli {
 
-void check_flag_range(const std::string& flag, long value, long lo, long hi, const std::string& why) {
-  if (value < lo || value > hi)
-    throw Error("--" + flag + " " + std::to_string(value) + ": must be in [" + std::to_string(lo) + ", " +
-                std::to_string(hi) + "]" + (why.empty() ? "" : " (" + why + ")"));
-}
-
 void check_fps_flag(double fps) {
   if (fps == 0) return;
   if (!(fps > 0 && fps <= kMaxFramesPerSecond) || !std::isfinite(fps))

@@ -4,10 +4,11 @@
 // the option parser lets NaN through a double and wraps nothing: it is all checked here).
 #include <string>
 
+#include "util/flag_range.h"
+
 namespace tclvm::cli {
 
-// tclvm::Error "--FLAG VALUE: must be in [lo, hi]" (plus `why`, when given) unless lo <= value <= hi.
-void check_flag_range(const std::string& flag, long value, long lo, long hi, const std::string& why = "");
+using tclvm::check_flag_range;  // util/flag_range.h, shared with the drivers and the config
 
 // --fps of the motion commands (info, export, view): 0 takes the file's or the folder's
 // rate; anything else must be a frame rate in [kMinFramesPerSecond, kMaxFramesPerSecond]

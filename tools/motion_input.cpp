@@ -50,12 +50,7 @@ fs::path skeleton_for_amc(const fs::path& amc, const std::string& asf_flag) {
   if (!asf_flag.empty()) return asf_flag;
   // A missing or unreadable file is said so (not as a file that names no skeleton). The
   // header is in the first lines: read 4 KB (a CR-only file is one long line).
-  std::ifstream file = mocap::text::open_for_reading(amc, "AMC motion");
-  std::string head(4096, '\0');
-  file.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(file.gcount()));
-  if (head.rfind("\xEF\xBB\xBF", 0) == 0) head.erase(0, 3);  // a UTF-8 byte-order mark
-  std::istringstream in(head);
+  std::istringstream in(mocap::text::read_head(amc, 4096, "AMC motion"));
   std::string line, named;
   for (int n = 0; n < 20 && std::getline(in, line); ++n) {
     line = line.substr(0, line.find('\r'));  // CRLF, or a file of CR-only line ends

@@ -1,6 +1,7 @@
 // tclvm train's flags (train_flags.h).
 #include "train_flags.h"
 
+#include <algorithm>
 #include <boost/program_options.hpp>
 #include <iostream>
 #include <sstream>
@@ -92,8 +93,6 @@ std::optional<int> parse_train_flags(const Args& args, TrainFlags& f) {
     throw Error("--dynamics-inducing applies to --dynamics gp-fitc (the FITC dynamics), not --dynamics " + cfg.dynamics);
   cfg.validate(!f.activities.empty());  // a bad value fails before any data is read
   model::parse_pose_frame(f.pose_frame, "--pose-frame");
-  if (f.given.count("kernel") && !f.resume.empty())
-    throw Error("--kernel cannot change the kernel of a resumed model (it is in the model file)");
   if (!f.resume.empty()) cfg.check_resume();
   return std::nullopt;
 }
@@ -101,38 +100,25 @@ std::optional<int> parse_train_flags(const Args& args, TrainFlags& f) {
 void check_resume_flags(const TrainFlags& f, const model::LatentVariableModel& m) {
   const optimise::TrainConfig& cfg = f.cfg;
   const std::string& file = f.resume;
-  const auto contradicts = [&](const char* flag, const std::string& asked, const std::string& stored) {
-    if (f.given.count(flag) && asked != stored)
-      throw Error("--" + std::string(flag) + " " + asked + " contradicts the model being resumed (" + file +
-                  " has " + stored + "); drop the flag, or train a new model without --resume");
+  std::set<std::string> fields;  // the flags given, as the config's field names
+  for (std::string flag : f.given) {
+    std::replace(flag.begin(), flag.end(), '-', '_');
+    fields.insert(flag);
+  }
+  const auto flag_of = [](std::string field) {
+    std::replace(field.begin(), field.end(), '_', '-');
+    return "--" + field;
   };
-  const auto& c = m.config();
-  contradicts("latent-dim", std::to_string(cfg.latent_dim), std::to_string(c.latent_dim));
-  contradicts("approx", cfg.approx, model::to_string(c.mapping.approx));
-  if (c.mapping.approx == model::Approximation::Fitc)
-    contradicts("inducing", std::to_string(cfg.inducing), std::to_string(c.inducing));
-  contradicts("init", cfg.init, model::to_string(c.init));
-  contradicts("inducing-placement", cfg.inducing_placement, model::to_string(c.inducing_placement));
-  contradicts("seed", std::to_string(cfg.seed), std::to_string(c.seed));
-  contradicts("beta", mocap::text::format_double(cfg.beta), mocap::text::format_double(c.mapping.beta));
-  contradicts("pose-frame", f.pose_frame, model::to_string(m.normalisation().pose_frame));
-  if (cfg.free_inducing && c.tie_inducing)
-    throw Error("--free-inducing contradicts the model being resumed (" + file + " has tied inducing points)");
-  if (cfg.no_hyperprior && c.mapping.hyperprior)
-    throw Error("--no-hyperprior contradicts the model being resumed (" + file + " has the eq. 5 hyperprior)");
-  if (cfg.no_latent_prior && c.x_prior_variance > 0)
-    throw Error("--no-latent-prior contradicts the model being resumed (" + file + " has the N(0, I) latent prior)");
-  if (cfg.learn_scales && !c.mapping.learn_scales)
-    throw Error("--learn-scales contradicts the model being resumed (" + file + " has no learned output scales)");
-  for (const char* flag : {"data", "asf", "dynamics", "dynamics-inducing", "activities", "back-constraint"})
+  cfg.check_resume_against(m, file, fields, {flag_of, "--resume"});
+  // The pose frame is the data's, not the config's (only the command line reads motion files).
+  const std::string frame = model::to_string(m.normalisation().pose_frame);
+  if (f.given.count("pose-frame") && f.pose_frame != frame)
+    throw Error("--pose-frame " + f.pose_frame + " contradicts the model being resumed (" + file + " has " + frame +
+                "); drop it, or train a new model without --resume");
+  for (const char* flag : {"data", "asf", "activities"})
     if (f.given.count(flag))
       throw Error("--" + std::string(flag) + " cannot be given with --resume: the model being resumed (" + file +
                   ") keeps its own data and structure; drop the flag");
-  for (const auto& [flag, on] : {std::pair<const char*, bool>{"dynamics-diff", cfg.dynamics_diff},
-                                 std::pair<const char*, bool>{"fixed-dynamics", cfg.fixed_dynamics}})
-    if (on)
-      throw Error("--" + std::string(flag) + " cannot be given with --resume: the model being resumed (" + file +
-                  ") keeps its own dynamics; drop the flag");
 }
 
 }  // namespace tclvm::cli

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "compute/make_backend.h"
 #include "util/error.h"
 
 namespace po = boost::program_options;
@@ -31,18 +32,12 @@ std::vector<std::string> split(const std::string& list, const char* flag) {
 std::vector<std::string> device_specs(const std::string& list, const char* flag) {
   std::vector<std::string> out = split(list, flag);
   for (const std::string& d : out) {
-    bool ok = d == "default" || d == "auto" || d == "cpu" || d == "opencl";
-    if (!ok && d.rfind("opencl:", 0) == 0) {
-      const std::string rest = d.substr(7);
-      const auto colon = rest.find(':');
-      const auto digits = [](const std::string& t) {
-        return !t.empty() && t.find_first_not_of("0123456789") == std::string::npos;
-      };
-      ok = colon != std::string::npos && digits(rest.substr(0, colon)) && digits(rest.substr(colon + 1));
+    if (d == "default") continue;
+    try {
+      compute::parse_device_spec(d);
+    } catch (const Error& e) {
+      throw Error(std::string(flag) + ": " + e.what() + " (or default: the device a command picks)");
     }
-    if (!ok)
-      throw Error(std::string(flag) + ": '" + d +
-                  "' is not a device (accepted: default, auto, cpu, opencl, opencl:PLATFORM:DEVICE)");
   }
   return out;
 }

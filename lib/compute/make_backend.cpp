@@ -54,22 +54,33 @@ std::string device_report() {
   return s;
 }
 
-std::unique_ptr<Backend> make_backend(const std::string& spec) {
-  const std::string s = spec.empty() ? default_backend_choice().spec : spec;
-  // "auto" is decided per model once it is built (model/device_choice.h), which starts it
-  // on the CPU backend; without a model to time, auto is the CPU backend.
-  if (s == "cpu" || s == "auto") return std::make_unique<CpuBackend>();
-  if (s == "opencl") return std::make_unique<OpenClBackend>();
+DeviceSpec parse_device_spec(const std::string& s) {
+  if (s == "cpu") return {DeviceSpec::Kind::Cpu};
+  if (s == "auto") return {DeviceSpec::Kind::Auto};
+  if (s == "opencl") return {DeviceSpec::Kind::OpenCl};
   if (s.rfind("opencl:", 0) == 0) {
     const std::string rest = s.substr(7);
     const auto colon = rest.find(':');
-    int p = -1, d = -1;
-    if (colon == std::string::npos || !parse_index(rest.substr(0, colon), p) ||
-        !parse_index(rest.substr(colon + 1), d))
+    DeviceSpec d{DeviceSpec::Kind::OpenClIndexed};
+    if (colon == std::string::npos || !parse_index(rest.substr(0, colon), d.platform) ||
+        !parse_index(rest.substr(colon + 1), d.device))
       throw Error("device '" + s + "': expected opencl:PLATFORM:DEVICE with two indices; " + kAccepted);
-    return std::make_unique<OpenClBackend>(p, d);
+    return d;
   }
   throw Error("device '" + s + "': not a device spec; " + kAccepted);
+}
+
+std::unique_ptr<Backend> make_backend(const std::string& spec) {
+  const DeviceSpec d = parse_device_spec(spec.empty() ? default_backend_choice().spec : spec);
+  switch (d.kind) {
+    // "auto" is decided per model once it is built (model/device_choice.h), which starts it
+    // on the CPU backend; without a model to time, auto is the CPU backend.
+    case DeviceSpec::Kind::Cpu:
+    case DeviceSpec::Kind::Auto: return std::make_unique<CpuBackend>();
+    case DeviceSpec::Kind::OpenCl: return std::make_unique<OpenClBackend>();
+    case DeviceSpec::Kind::OpenClIndexed: return std::make_unique<OpenClBackend>(d.platform, d.device);
+  }
+  throw Error("device '" + spec + "': not a device spec; " + kAccepted);
 }
 
 }  // namespace tclvm::compute

@@ -13,6 +13,15 @@ namespace tclvm::compute {
 // Throws tclvm::Error naming the spec and what is accepted/available.
 std::unique_ptr<Backend> make_backend(const std::string& spec = "");
 
+// A non-empty spec read without opening anything (what make_backend would make), so that a
+// command can refuse a misspelt device before its work: one grammar, here.
+struct DeviceSpec {
+  enum class Kind { Cpu, Auto, OpenCl, OpenClIndexed } kind = Kind::Auto;
+  int platform = -1, device = -1;  // OpenClIndexed only
+};
+// Throws tclvm::Error naming the spec and what is accepted.
+DeviceSpec parse_device_spec(const std::string& spec);
+
 // The help text of every --device flag.
 inline constexpr const char* kDeviceFlagHelp =
     "auto | cpu | opencl | opencl:PLATFORM:DEVICE (default $TCLVM_DEVICE, else auto: the faster backend for this "

@@ -101,16 +101,30 @@ std::ifstream open_for_reading(const std::filesystem::path& file, const char* wh
   return in;
 }
 
+namespace {
+// A UTF-8 byte-order mark (editors on Windows write one) is not part of the text: with it
+// the first line's keyword ("#!OML:ASF", "HIERARCHY") was not recognised.
+std::string without_byte_order_mark(std::string text) {
+  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
+  return text;
+}
+}  // namespace
+
 std::string read_file(const std::filesystem::path& file, const char* what) {
   std::ifstream in = open_for_reading(file, what);
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw Error(std::string("error while reading ") + what + " '" + file.string() + "'");
-  std::string text = ss.str();
-  // A UTF-8 byte-order mark (editors on Windows write one) is not part of the text: with it
-  // the first line's keyword ("#!OML:ASF", "HIERARCHY") was not recognised.
-  if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
-  return text;
+  return without_byte_order_mark(ss.str());
+}
+
+std::string read_head(const std::filesystem::path& file, std::size_t bytes, const char* what) {
+  std::ifstream in = open_for_reading(file, what);
+  std::string head(bytes, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  if (in.bad()) throw Error(std::string("error while reading ") + what + " '" + file.string() + "'");
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  return without_byte_order_mark(std::move(head));
 }
 
 void write_file(const std::filesystem::path& file, const std::string& content, const char* what) {

@@ -36,6 +36,9 @@ std::string format_double(double v);
 // The whole file; tclvm::Error naming the path (and `what`, e.g. "ASF skeleton") when it
 // cannot be read or is a directory.
 std::string read_file(const std::filesystem::path& file, const char* what);
+// The first `bytes` bytes of a file (fewer when it is shorter), as read_file reads them: for a
+// header, without reading a whole motion file.
+std::string read_head(const std::filesystem::path& file, std::size_t bytes, const char* what);
 // The file opened for reading (binary); tclvm::Error naming `what` and the file when it is
 // missing, a directory, not a regular file (a FIFO would block) or unreadable.
 std::ifstream open_for_reading(const std::filesystem::path& file, const char* what);

@@ -84,6 +84,28 @@ std::int64_t Archive::integer(const std::string& name) const {
   return r.i[0];
 }
 std::string Archive::string(const std::string& name) const { return get(name, Type::String).s; }
+
+void Archive::put_lines(const std::string& name, const std::vector<std::string>& lines) {
+  std::string joined;
+  for (std::size_t k = 0; k < lines.size(); ++k) {
+    if (lines[k].find('\n') != std::string::npos)
+      throw Error("archive record '" + name + "': line " + std::to_string(k) + " holds a line break");
+    joined += (k ? "\n" : "") + lines[k];
+  }
+  put(name, joined);
+}
+
+std::vector<std::string> Archive::lines(const std::string& name) const {
+  const std::string& s = get(name, Type::String).s;
+  std::vector<std::string> out;
+  if (s.empty()) return out;
+  for (std::size_t at = 0;;) {
+    const std::size_t nl = s.find('\n', at);
+    out.push_back(s.substr(at, nl == std::string::npos ? std::string::npos : nl - at));
+    if (nl == std::string::npos) return out;
+    at = nl + 1;
+  }
+}
 std::vector<std::string> Archive::names() const {
   std::vector<std::string> n;
   for (const auto& [k, v] : records_) n.push_back(k);

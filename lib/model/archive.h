@@ -31,6 +31,9 @@ class Archive {
   void put_ints(const std::string& name, const std::vector<std::int64_t>& v);
   void put(const std::string& name, std::int64_t v);
   void put(const std::string& name, const std::string& s);
+  // A list of labels as one string record, a line each (none may hold a line break; an empty
+  // list is the empty string).
+  void put_lines(const std::string& name, const std::vector<std::string>& lines);
 
   bool has(const std::string& name) const { return records_.count(name) != 0; }
   // Each throws tclvm::Error naming the record, the file and what it held instead.
@@ -40,6 +43,8 @@ class Archive {
   std::vector<std::int64_t> ints(const std::string& name) const;
   std::int64_t integer(const std::string& name) const;
   std::string string(const std::string& name) const;
+  // What put_lines wrote: the string record split at its line breaks.
+  std::vector<std::string> lines(const std::string& name) const;
   std::vector<std::string> names() const;
   // Names of the form prefix + "...".
   std::vector<std::string> names_with_prefix(const std::string& prefix) const;

@@ -315,19 +315,15 @@ Archive LatentVariableModel::to_archive() const {
   if (norm_.pose_frame != PoseFrame::World) a.put("data.pose_frame", to_string(norm_.pose_frame));
   a.put("latent.X", X_);
   save_back_constraints(a, back_constraints_);
-  std::string names, kinds;
+  std::vector<std::string> names, kinds;
   for (auto& t : terms_) {
-    names += (names.empty() ? "" : "\n") + t->name();
-    kinds += (kinds.empty() ? "" : "\n") + t->kind();
+    names.push_back(t->name());
+    kinds.push_back(t->kind());
     t->save(a);
   }
-  a.put("terms.names", names);
-  a.put("terms.kinds", kinds);
-  if (!fixed_.empty()) {
-    std::string fixed;
-    for (const auto& n : fixed_.names()) fixed += (fixed.empty() ? "" : "\n") + n;
-    a.put("parameters.fixed", fixed);
-  }
+  a.put_lines("terms.names", names);
+  a.put_lines("terms.kinds", kinds);
+  if (!fixed_.empty()) a.put_lines("parameters.fixed", fixed_.names());
   a.put("training.iterations", training.iterations);
   a.put("training.objective", training.objective);
   a.put("training.segment_length", training.segment_length);
@@ -343,20 +339,6 @@ std::unique_ptr<LatentVariableModel> LatentVariableModel::load(compute::Backend&
   return from_archive(backend, Archive::load(path));
 }
 
-static std::vector<std::string> split_lines(const std::string& s) {
-  std::vector<std::string> v;
-  std::string cur;
-  for (char c : s) {
-    if (c == '\n') {
-      v.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  if (!cur.empty()) v.push_back(cur);
-  return v;
-}
 
 std::unique_ptr<LatentVariableModel> LatentVariableModel::from_archive(compute::Backend& backend, const Archive& a) {
   if (a.string("model.kind") != "gplvm")
@@ -384,8 +366,8 @@ std::unique_ptr<LatentVariableModel> LatentVariableModel::rebuild(compute::Backe
   c.mapping.kernel = a.string("mapping.kernel");
   c.mapping.hyperprior = a.integer("mapping.hyperprior") != 0;
   c.mapping.beta = a.scalar("mapping.initial_beta");
-  const auto names = split_lines(a.string("terms.names"));
-  const auto kinds = split_lines(a.string("terms.kinds"));
+  const auto names = a.lines("terms.names");
+  const auto kinds = a.lines("terms.kinds");
   if (names.size() != kinds.size() || names.empty() || kinds[0] != "gp_mapping")
     throw Error(a.source() + ": terms.names/terms.kinds are inconsistent (the first term must be gp_mapping)");
   c.x_prior_variance = 0;  // rebuilt from the file's terms below
@@ -423,7 +405,7 @@ std::unique_ptr<LatentVariableModel> LatentVariableModel::rebuild(compute::Backe
   }
   // Files before fixing existed have no record: nothing fixed.
   if (a.has("parameters.fixed"))
-    for (const auto& n : split_lines(a.string("parameters.fixed"))) m->fixed_.fix(n, m->full_param_names());
+    for (const auto& n : a.lines("parameters.fixed")) m->fixed_.fix(n, m->full_param_names());
   m->training.iterations = a.integer("training.iterations");
   m->training.objective = a.scalar("training.objective");
   m->training.segment_length = a.integer("training.segment_length");

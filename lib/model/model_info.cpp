@@ -21,12 +21,17 @@ double latent_spread(const Eigen::MatrixXd& X) {
   return std::sqrt((X.rowwise() - X.colwise().mean()).rowwise().squaredNorm().mean());
 }
 
+// The dynamics' activities in the order their first sequence comes.
+std::vector<std::string> distinct_activities(const Archive& a) {
+  std::vector<std::string> acts;
+  for (const std::string& l : a.lines("dynamics.sequence_activities"))
+    if (std::find(acts.begin(), acts.end(), l) == acts.end()) acts.push_back(l);
+  return acts;
+}
+
 // Each activity's dynamics GP: its parameters are [free Z | kernel log-parameters | log beta].
 void describe_dynamics(std::ostream& s, const Archive& a, Eigen::Index q) {
-  std::stringstream lines(a.string("dynamics.sequence_activities"));
-  std::vector<std::string> acts;
-  for (std::string l; std::getline(lines, l);)
-    if (std::find(acts.begin(), acts.end(), l) == acts.end()) acts.push_back(l);
+  const std::vector<std::string> acts = distinct_activities(a);
   const auto kernel = make_kernel(a.string("dynamics.kernel"), q);
   const Eigen::Index k = kernel->num_params();
   for (const auto& act : acts) {
@@ -87,10 +92,8 @@ std::string describe_model(const Archive& a, const std::string& label) {
   if (a.has("x_prior.variance")) s << "  latent prior: N(0, " << a.scalar("x_prior.variance") << " I) on every point\n";
   else s << "  latent prior: none\n";
   if (a.has("dynamics.approx")) {
-    std::string acts = a.string("dynamics.sequence_activities"), distinct;
-    std::stringstream lines(acts);
-    for (std::string l; std::getline(lines, l);)
-      if (("," + distinct + ",").find("," + l + ",") == std::string::npos) distinct += (distinct.empty() ? "" : ",") + l;
+    std::string distinct;
+    for (const std::string& l : distinct_activities(a)) distinct += (distinct.empty() ? "" : ",") + l;
     s << "  dynamics: GPDM " << a.string("dynamics.approx") << " (" << a.string("dynamics.kernel")
       << (a.integer("dynamics.difference") ? ", outputs x[t+1] - x[t]" : ", outputs x[t+1]") << "), "
       << a.ints("dynamics.sequence_starts").size() << " sequences, one dynamics per activity: " << distinct << "\n";
@@ -118,10 +121,9 @@ std::string describe_model(const Archive& a, const std::string& label) {
     }
   if (a.has("parameters.fixed")) {
     // Latent coordinates X[i,d] counted rather than listed (a whole column is N of them).
-    std::stringstream lines(a.string("parameters.fixed"));
     std::string named;
     long latent = 0;
-    for (std::string l; std::getline(lines, l);)
+    for (const std::string& l : a.lines("parameters.fixed"))
       if (l.rfind("X[", 0) == 0) ++latent;
       else named += (named.empty() ? "" : ", ") + l;
     s << "  fixed parameters (held at their value): " << named;

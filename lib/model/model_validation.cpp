@@ -268,14 +268,8 @@ class Checker {
                                        " (from row " + std::to_string(starts[b]) + ") overlap");
     }
     // Each activity's GP: its hyperparameters (log) and jitter.
-    std::set<std::string> activities;
-    const std::string labels = a_.string(p + "sequence_activities");
-    for (std::size_t at = 0; at <= labels.size();) {
-      const std::size_t nl = labels.find('\n', at);
-      activities.insert(labels.substr(at, nl == std::string::npos ? std::string::npos : nl - at));
-      if (nl == std::string::npos) break;
-      at = nl + 1;
-    }
+    const std::vector<std::string> labels = a_.lines(p + "sequence_activities");
+    const std::set<std::string> activities(labels.begin(), labels.end());
     for (const std::string& a : activities) {
       if (!a_.has(p + a + ".params")) continue;  // the loader names a missing one
       log_matrix(p + a + ".params");

@@ -9,6 +9,7 @@
 #include "model/kernel_spec.h"
 #include "model/options.h"
 #include "util/error.h"
+#include "util/flag_range.h"
 
 namespace tclvm::optimise {
 
@@ -38,9 +39,7 @@ void TrainConfig::validate(bool activity_labels) const {
   // variance is absurd and exp(log beta) overflows during training (1e-300 ended at inf).
   if (!(beta >= 1e-8 && beta <= 1e8))
     throw Error("--beta " + mocap::text::format_double(beta) + ": must be in [1e-8, 1e8] (noise precision of unit-variance data)");
-  if (seed < 0 || seed > static_cast<long long>(std::numeric_limits<unsigned>::max()))
-    throw Error("--seed " + std::to_string(seed) + ": must be in [0, " +
-                std::to_string(std::numeric_limits<unsigned>::max()) + "]");
+  seed_from_flag(seed);
   parse_lbfgs_engine(optimiser, "--optimiser");
   model::parse_approximation(approx, "--approx");
   model::parse_initialisation(init, "--init");
@@ -57,6 +56,42 @@ void TrainConfig::validate(bool activity_labels) const {
 
 void TrainConfig::check_resume() const {
   if (!fix.empty()) throw Error("--fix cannot change what a resumed model holds fixed (it is in the model file)");
+}
+
+void TrainConfig::check_resume_against(const model::LatentVariableModel& m, const std::string& file,
+                                       const std::set<std::string>& given, const OptionNames& names) const {
+  const model::ModelConfig& c = m.config();
+  const auto contradicts = [&](const char* field, const std::string& asked, const std::string& stored) {
+    if (given.count(field) && asked != stored)
+      throw Error(names.option(field) + " " + asked + " contradicts the model being resumed (" + file + " has " +
+                  stored + "); drop it, or train a new model without " + names.resume);
+  };
+  // A switch names what the file has: tclvm train gives one only on (--learn-scales), Python
+  // also off (learn_scales=False).
+  const auto contradicts_switch = [&](const char* field, bool asked, bool stored, const std::string& has,
+                                      const std::string& has_not) {
+    if (given.count(field) && asked != stored)
+      throw Error(names.option(field) + (asked ? "" : " false") + " contradicts the model being resumed (" + file +
+                  " has " + (stored ? has : has_not) + "); drop it, or train a new model without " + names.resume);
+  };
+  contradicts("latent_dim", std::to_string(latent_dim), std::to_string(c.latent_dim));
+  contradicts("approx", approx, model::to_string(c.mapping.approx));
+  if (c.mapping.approx == model::Approximation::Fitc)
+    contradicts("inducing", std::to_string(inducing), std::to_string(c.inducing));
+  contradicts("init", init, model::to_string(c.init));
+  contradicts("inducing_placement", inducing_placement, model::to_string(c.inducing_placement));
+  contradicts("seed", std::to_string(seed), std::to_string(c.seed));
+  contradicts("beta", mocap::text::format_double(beta), mocap::text::format_double(c.mapping.beta));
+  contradicts_switch("free_inducing", free_inducing, !c.tie_inducing, "free inducing points", "tied inducing points");
+  contradicts_switch("no_hyperprior", no_hyperprior, !c.mapping.hyperprior, "no eq. 5 hyperprior", "the eq. 5 hyperprior");
+  contradicts_switch("no_latent_prior", no_latent_prior, !(c.x_prior_variance > 0), "no latent prior",
+                     "the N(0, I) latent prior");
+  contradicts_switch("learn_scales", learn_scales, c.mapping.learn_scales, "learned output scales",
+                     "no learned output scales");
+  for (const char* field : {"kernel", "dynamics", "dynamics_inducing", "dynamics_diff", "fixed_dynamics", "back_constraint"})
+    if (given.count(field))
+      throw Error(names.option(field) + " cannot be given with " + names.resume + ": the model being resumed (" + file +
+                  ") keeps its own kernel, dynamics and back-constraint; drop it");
 }
 
 model::ModelSpec TrainConfig::model_spec() const {

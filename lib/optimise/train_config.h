@@ -5,7 +5,9 @@
 // front ends cannot drift apart. The choices stay text here, as both front ends take them;
 // model/options.h parses them. Messages name the CLI flag; the Python keyword is the
 // flag's name with '_' for '-' (--latent-dim: latent_dim).
+#include <functional>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -65,6 +67,20 @@ struct TrainConfig {
   void validate(bool activity_labels = false) const;
   // A resumed model keeps what its file holds fixed: --fix with a resume is refused.
   void check_resume() const;
+  // How a front end names what it was given: `tclvm train`'s "--latent-dim" and "--resume",
+  // Python's "q" (the keyword as the caller wrote it) and "resume=".
+  struct OptionNames {
+    std::function<std::string(const std::string& field)> option;  // a field's name ("latent_dim")
+    std::string resume;
+  };
+  // A resumed training continues the model in `file`: of the fields the caller set (`given`,
+  // by field name), one that says what the model is must agree with the file (latent_dim,
+  // inducing, approx, init, seed, beta, the priors...), one that would change its structure
+  // (kernel, dynamics, back-constraint) is refused, and the run's own (iterations,
+  // checkpoint_every, restart_every, optimiser, dynamics_fit) go on. Throws tclvm::Error
+  // naming the option as the front end spells it; both front ends call this one check.
+  void check_resume_against(const model::LatentVariableModel& m, const std::string& file,
+                            const std::set<std::string>& given, const OptionNames& names) const;
   model::ModelSpec model_spec() const;
   // Segments (lbfgs.h) are what make a resumed run exact: a signal rolls back to the start of
   // the current one. Without --checkpoint-every a run still has them, of this length, so that

@@ -287,15 +287,15 @@ void GpdmPrior::save(Archive& ar) const {
   ar.put(p + "beta", config_.beta);
   ar.put(p + "start_variance", config_.start_variance);
   std::vector<std::int64_t> starts, lengths;
-  std::string labels;
+  std::vector<std::string> labels;
   for (const auto& s : sequences_) {
     starts.push_back(s.start);
     lengths.push_back(s.length);
-    labels += (labels.empty() ? "" : "\n") + s.activity;
+    labels.push_back(s.activity);
   }
   ar.put_ints(p + "sequence_starts", starts);
   ar.put_ints(p + "sequence_lengths", lengths);
-  ar.put(p + "sequence_activities", labels);
+  ar.put_lines(p + "sequence_activities", labels);
   for (const auto& a : activities_) {
     ar.put(p + a.name + ".params", Eigen::MatrixXd(a.gp->params()));
     ar.put(p + a.name + ".jitter", a.gp->likelihood().jitter());
@@ -320,17 +320,7 @@ std::unique_ptr<GpdmPrior> GpdmPrior::load(compute::Backend& backend, const Arch
   c.start_variance = ar.scalar(p + "start_variance");
   const auto starts = ar.ints(p + "sequence_starts");
   const auto lengths = ar.ints(p + "sequence_lengths");
-  std::vector<std::string> labels;
-  {
-    const std::string s = ar.string(p + "sequence_activities");
-    std::size_t at = 0;
-    while (at <= s.size()) {
-      const std::size_t nl = s.find('\n', at);
-      labels.push_back(s.substr(at, nl == std::string::npos ? std::string::npos : nl - at));
-      if (nl == std::string::npos) break;
-      at = nl + 1;
-    }
-  }
+  const std::vector<std::string> labels = ar.lines(p + "sequence_activities");
   if (starts.size() != lengths.size() || labels.size() != starts.size())
     throw Error(ar.source() + ": dynamics sequence records disagree (" + std::to_string(starts.size()) +
                 " starts, " + std::to_string(lengths.size()) + " lengths, " +

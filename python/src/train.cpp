@@ -4,6 +4,8 @@
 // SIGINT handler (installed for the run in place of Python's), which stops training
 // after the current iteration and writes the checkpoint.
 #include <csignal>
+#include <map>
+#include <set>
 #include <utility>
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
@@ -42,7 +44,7 @@ struct ProgressRelay {
 
 Model train(const optimise::TrainConfig& cfg, const std::optional<py::array>& Y, std::vector<Index> lengths,
             std::vector<std::string> activities, const std::string& device, const std::string& out,
-            const std::string& resume, const py::object& progress) {
+            const std::string& resume, const std::map<std::string, std::string>& given, const py::object& progress) {
   const bool labelled = !activities.empty();
   cfg.validate(labelled);
   for (const auto& [name, path] : {std::pair<const char*, const std::string*>{"out", &out}, {"resume", &resume}})
@@ -56,6 +58,15 @@ Model train(const optimise::TrainConfig& cfg, const std::optional<py::array>& Y,
     if (Y) throw py::value_error("train: give either Y (a new model) or resume (a model file to continue), not both");
     cfg.check_resume();
     pm.model = model::LatentVariableModel::load(*pm.backend, resume);
+    // The check tclvm train --resume makes, naming each option as the caller wrote it (q, M).
+    std::set<std::string> fields;
+    for (const auto& [field, keyword] : given) fields.insert(field);
+    try {
+      cfg.check_resume_against(*pm.model, resume, fields,
+                               {[&](const std::string& field) { return given.at(field); }, "resume="});
+    } catch (const Error& e) {
+      throw py::value_error(e.what());
+    }
   } else {
     if (!Y) throw py::value_error("train: Y (N x D training data) is required unless resume is given");
     const Eigen::MatrixXd y = matrix_view(*Y, "Y", -1, 2);
@@ -134,7 +145,7 @@ void bind_train(py::module_& mod) {
                   "The published Table 1 model's options (the missing_data driver's model).");
 
   mod.def("train", &train, py::arg("config"), py::arg("Y"), py::arg("lengths"), py::arg("activities"),
-          py::arg("device"), py::arg("out"), py::arg("resume"), py::arg("progress"),
+          py::arg("device"), py::arg("out"), py::arg("resume"), py::arg("given"), py::arg("progress"),
           "Low-level training entry; use tclvm.train(Y, **options).");
 }
 

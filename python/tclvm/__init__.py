@@ -39,32 +39,6 @@ def train_options():
 
 # What a run sets rather than the model: left to the caller of published_table1().
 _RUN_OPTIONS = ("iterations", "seed", "checkpoint_every", "fix", "optimiser")
-# What train(resume=...) takes: how the run goes on, not what the model is (fix: the
-# library checks it against what the file holds fixed).
-_RESUME_OPTIONS = ("iterations", "checkpoint_every", "restart_every", "optimiser", "dynamics_fit", "fix")
-# Options train(resume=...) takes when they say what the file's model is (as tclvm train
-# takes --latent-dim, --inducing, --approx that agree with it), by the Model property.
-_RESUME_AGREEING = {"latent_dim": "latent_dim", "inducing": "inducing", "approx": "approx"}
-
-
-def _check_resume_options(resume, config, given):
-    """Refuses the options that would change a resumed model (they were ignored silently;
-    tclvm train refuses them too)."""
-    loaded = None
-    for name in sorted(given):
-        if name in _RESUME_OPTIONS:
-            continue
-        if name in _RESUME_AGREEING:
-            loaded = loaded or Model.load(resume, device="cpu")
-            have = getattr(loaded, _RESUME_AGREEING[name])
-            if getattr(config, name) != have:
-                raise ValueError("train(resume=%r): %s = %r contradicts the model being resumed (it has %r); drop the "
-                                 "option, or train a new model" % (resume, given[name], getattr(config, name), have))
-            continue
-        raise ValueError("train(resume=%r): %s cannot be given with resume (the model being resumed keeps its own; "
-                         "options that go on with it: %s)" % (resume, given[name], ", ".join(_RESUME_OPTIONS)))
-
-
 def published_table1(q=3, M=100):
     """The published Table 1 model at latent dimension q with M inducing points, as train()'s
     keyword options: the missing_data driver's model (C++ ModelSpec::published_table1: FITC
@@ -140,7 +114,6 @@ def train(Y=None, *, lengths=None, activities=None, device="", out=None, resume=
             raise TypeError("train() option %s = %r: expected %s" % (
                 key, value, type(accepted[name]).__name__)) from None
     if resume is not None:
-        _check_resume_options(str(resume), config, given)
         if lengths is not None or activities is not None:
             raise ValueError("train(resume=%r): lengths and activities cannot be given with resume (the model being "
                              "resumed keeps its sequences)" % str(resume))
@@ -150,7 +123,7 @@ def train(Y=None, *, lengths=None, activities=None, device="", out=None, resume=
     activities = [] if activities is None else list(activities)
     model = _core.train(config, Y, lengths, activities, device,
                         "" if out is None else str(out), "" if resume is None else str(resume),
-                        progress)
+                        given, progress)
     if model.summary.interrupted:
         where = (" and wrote %s; continue with tclvm.train(resume=%r, out=%r, iterations=%d, "
                  "checkpoint_every=%d)" % (out, str(out), str(out), config.iterations,

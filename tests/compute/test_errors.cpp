@@ -50,6 +50,19 @@ TEST_CASE("device specs: missing or malformed devices are errors listing what ex
   CHECK(make_backend("cpu")->name() == "cpu");
 }
 
+TEST_CASE("device specs are read without opening a device, in the grammar make_backend takes", "[compute][errors]") {
+  CHECK(parse_device_spec("cpu").kind == DeviceSpec::Kind::Cpu);
+  CHECK(parse_device_spec("auto").kind == DeviceSpec::Kind::Auto);
+  CHECK(parse_device_spec("opencl").kind == DeviceSpec::Kind::OpenCl);
+  const DeviceSpec d = parse_device_spec("opencl:12:3");  // need not exist: nothing is opened
+  CHECK(d.kind == DeviceSpec::Kind::OpenClIndexed);
+  CHECK(d.platform == 12);
+  CHECK(d.device == 3);
+  for (const char* bad : {"", "gpu", "opencl:", "opencl:0", "opencl:0:", "opencl::1", "opencl:0:x", "opencl:-1:0",
+                          "opencl:0:1:2", "opencl:99999:0", "CPU", " cpu"})
+    CHECK_THROWS_WITH(parse_device_spec(bad), Contains("device '" + std::string(bad) + "'") && Contains("accepted"));
+}
+
 TEST_CASE("the device report lists every backend and marks the default", "[compute][devices]") {
   const std::string r = device_report();
   CHECK(r.find("cpu  Eigen") == 0);

@@ -12,6 +12,23 @@ using namespace tclvm;
 using namespace tclvm::model;
 using Catch::Matchers::Contains;
 
+TEST_CASE("archive records: a list of labels, a line each, reads back as written", "[model][archive]") {
+  Archive a;
+  a.put_lines("walks", {"walk", "run", "walk fast"});
+  a.put_lines("none", {});
+  a.put_lines("one", {"x"});
+  CHECK(a.string("walks") == "walk\nrun\nwalk fast");
+  CHECK(a.lines("walks") == std::vector<std::string>{"walk", "run", "walk fast"});
+  CHECK(a.lines("none").empty());
+  CHECK(a.lines("one") == std::vector<std::string>{"x"});
+  const Archive b = Archive::parse(a.bytes(), "bytes");
+  CHECK(b.lines("walks") == a.lines("walks"));
+  // A label holding a line break would read back as two: refused when written.
+  CHECK_THROWS_WITH(a.put_lines("bad", {"ok", "two\nlines"}), Contains("'bad'") && Contains("line 1 holds a line break"));
+  CHECK_FALSE(a.has("bad"));
+  CHECK_THROWS_WITH(a.lines("missing"), Contains("missing"));
+}
+
 TEST_CASE("archive records: listing by name and by prefix", "[model][archive]") {
   Archive a;
   a.put("mapping.kernel", std::string("rbf"));

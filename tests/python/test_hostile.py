@@ -101,16 +101,23 @@ def test_resume_refuses_options_that_would_change_the_model(tmp_path):
     Y = tclvm.generated_gait()["Y"][:200]
     out = str(tmp_path / "r.tclvm")
     tclvm.train(Y, M=10, q=2, iterations=2, out=out)
-    for options, message in ((dict(M=50), r"M = 50 contradicts the model being resumed \(it has 10\)"),
-                             (dict(q=7), r"q = 7 contradicts"),
-                             (dict(kernel="rbf"), "kernel cannot be given with resume"),
-                             (dict(beta=5.0), "beta cannot be given with resume"),
-                             (dict(dynamics="gp-fitc"), "dynamics cannot be given with resume")):
+    # The library's check, the one tclvm train --resume makes, naming the option as written.
+    for options, message in ((dict(M=50), r"M 50 contradicts the model being resumed \(.*r.tclvm has 10\)"),
+                             (dict(q=7), r"q 7 contradicts"),
+                             (dict(latent_dim=7), r"latent_dim 7 contradicts"),
+                             (dict(beta=5.0), r"beta 5 contradicts .* has 1000\)"),
+                             (dict(seed=3), r"seed 3 contradicts"),
+                             (dict(free_inducing=True), r"free_inducing contradicts .* has tied inducing points"),
+                             (dict(learn_scales=True), r"learn_scales contradicts .* has no learned output scales"),
+                             (dict(kernel="rbf"), "kernel cannot be given with resume="),
+                             (dict(dynamics="gp-fitc"), "dynamics cannot be given with resume=")):
         with pytest.raises(ValueError, match=message):
             tclvm.train(resume=out, iterations=4, **options)
     with pytest.raises(ValueError, match="lengths and activities cannot be given with resume"):
         tclvm.train(resume=out, iterations=4, lengths=[200])
-    assert tclvm.train(resume=out, iterations=4, M=10, q=2).training["iterations"] == 4
+    # Options that agree with the file, and the run's own, go on.
+    assert tclvm.train(resume=out, iterations=4, M=10, q=2, beta=1000.0, seed=1,
+                       dynamics_fit=0).training["iterations"] == 4
 
 
 def test_options_given_twice_or_as_booleans_are_refused():

@@ -42,9 +42,9 @@ TEST_CASE("bench_fitc refuses --reps below 1", "[cli]") {
 // counts passed.
 TEST_CASE("bench_fitc refuses a device that is not a spec and negative iteration counts", "[cli]") {
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
-      {{"--device", "cpu,bogus"}, "--device: 'bogus' is not a device (accepted: default, auto, cpu, opencl"},
-      {{"--device", "opencl:0:x"}, "--device: 'opencl:0:x' is not a device"},
-      {{"--device", "cpu", "--scaling-device", "gpu"}, "--scaling-device: 'gpu' is not a device"},
+      {{"--device", "cpu,bogus"}, "--device: device 'bogus': not a device spec; accepted: auto, cpu, opencl"},
+      {{"--device", "opencl:0:x"}, "--device: device 'opencl:0:x': expected opencl:PLATFORM:DEVICE with two indices"},
+      {{"--device", "cpu", "--scaling-device", "gpu"}, "--scaling-device: device 'gpu': not a device spec"},
       {{"--device", "cpu", "--iterations", "-1"}, "--iterations -1 must be >= 0"},
       {{"--device", "cpu", "--scaling-iterations", "-1"}, "--scaling-iterations -1 must be >= 0"}};
   for (const auto& [flags, message] : cases) {

@@ -63,6 +63,8 @@ TEST_CASE("tclvm train --resume continues to the asked total with the uninterrup
            {"--latent-dim", "5", "--latent-dim 5 contradicts the model being resumed"},
            {"--inducing", "7", "--inducing 7 contradicts"},
            {"--approx", "full", "--approx full contradicts"},
+           {"--beta", "5", "--beta 5 contradicts"},
+           {"--dynamics", "gp", "--dynamics cannot be given with --resume"},
            {"--data", "x.amc", "--data cannot be given with --resume"}}) {
     const auto e = run_tclvm({"train", "--resume", part, "--iterations", "40", flag, value, "--device", "cpu", "--out", part});
     INFO(flag);

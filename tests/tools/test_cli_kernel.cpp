@@ -25,7 +25,7 @@ TEST_CASE("tclvm train --kernel trains and saves a nested kernel spec", "[cli][t
   INFO(more.out << more.err);
   CHECK(more.status == 0);
   tclvm::test::check_tclvm_refuses({"train", "--resume", model, "--kernel", "rbf", "--out", model},
-                                   Contains("--kernel cannot change the kernel of a resumed model"));
+                                   Contains("--kernel cannot be given with --resume") && Contains("keeps its own kernel"));
 }
 
 TEST_CASE("tclvm train --kernel rejects a bad spec naming the place and the known kernels", "[cli][train][kernel]") {
