@@ -27,15 +27,30 @@ Eigen::MatrixXd pca_latent(const Eigen::MatrixXd& Y, Index q) {
     throw Error("PCA initialisation: latent dimension " + std::to_string(q) + " must be in [1, D = " +
                 std::to_string(Y.cols()) + "]");
   const Eigen::MatrixXd Yc = Y.rowwise() - Y.colwise().mean();
-  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Yc.transpose() * Yc);
-  Eigen::MatrixXd X(Y.rows(), q);
+  const Index N = Y.rows(), D = Y.cols();
+  // The principal directions v_k: eigenvectors of the D x D scatter Ycᵀ Yc, or, with fewer
+  // rows than columns, Ycᵀ u_k for the eigenvectors u_k of the N x N Gram matrix Yc Ycᵀ (the
+  // same directions; the scatter's solver is cubic in D: 10 rows of D = 4000 took 95 s).
+  Eigen::MatrixXd V(D, q);
+  if (N < D) {
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Yc * Yc.transpose());
+    for (Index k = 0; k < q; ++k) {
+      V.col(k) = k < N ? Eigen::VectorXd(Yc.transpose() * es.eigenvectors().col(N - 1 - k)) : Eigen::VectorXd::Zero(D);
+      const double norm = V.col(k).norm();
+      if (norm > 0) V.col(k) /= norm;  // rank < q: a zero direction, a zero column, as below
+    }
+  } else {
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(Yc.transpose() * Yc);
+    for (Index k = 0; k < q; ++k) V.col(k) = es.eigenvectors().col(D - 1 - k);  // ascending order
+  }
+  Eigen::MatrixXd X(N, q);
   for (Index k = 0; k < q; ++k) {
-    Eigen::VectorXd v = es.eigenvectors().col(Y.cols() - 1 - k);  // ascending order
+    Eigen::VectorXd v = V.col(k);
     Index imax;
     v.cwiseAbs().maxCoeff(&imax);
     if (v[imax] < 0) v = -v;
     X.col(k) = Yc * v;
-    const double sd = std::sqrt(X.col(k).squaredNorm() / std::max<Index>(Y.rows() - 1, 1));
+    const double sd = std::sqrt(X.col(k).squaredNorm() / std::max<Index>(N - 1, 1));
     if (sd > 0) X.col(k) /= sd;
   }
   return X;

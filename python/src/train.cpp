@@ -24,16 +24,19 @@ namespace tclvm::python {
 namespace {
 // The Python callback, called with the GIL; an exception it raises stops training like
 // Ctrl-C (SIGINT to the library's handler, so the checkpoint is written) and is raised
-// again when train() returns.
+// again when train() returns. Each iteration also runs the Python signal handlers that
+// became due (signal.alarm's, SIGUSR1's...: Python runs them only when it holds the GIL, so
+// they waited for train() to return); an exception one raises stops training the same way.
 struct ProgressRelay {
   py::object callback;
   bool failed = false;
 
   void operator()(const optimise::Progress& p) {
-    if (callback.is_none() || failed) return;
+    if (failed) return;
     py::gil_scoped_acquire gil;
     try {
-      callback(p);
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+      if (!callback.is_none()) callback(p);
     } catch (py::error_already_set& e) {
       failed = true;
       e.restore();  // raised again by train() below

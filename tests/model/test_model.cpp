@@ -152,6 +152,27 @@ TEST_CASE("PCA initialisation has unit-variance, uncorrelated columns", "[model]
   const Eigen::MatrixXd X = pca_latent(Y, 2);
   const Eigen::MatrixXd C = X.transpose() * X / 59.0;
   CHECK((C - Eigen::MatrixXd::Identity(2, 2)).cwiseAbs().maxCoeff() < 1e-10);
+  // Fewer rows than columns: found through the N x N Gram matrix, the same principal
+  // components as the D x D scatter gives (compared with the SVD of the centred data).
+  Eigen::MatrixXd W = Eigen::MatrixXd::Random(12, 300);
+  W.col(7) *= 30;  // a leading direction well apart from the rest
+  const Eigen::MatrixXd Xw = pca_latent(W, 3);
+  const Eigen::MatrixXd Wc = W.rowwise() - W.colwise().mean();
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Wc, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  for (Eigen::Index k = 0; k < 3; ++k) {
+    Eigen::VectorXd v = svd.matrixV().col(k);
+    Eigen::Index imax;
+    v.cwiseAbs().maxCoeff(&imax);
+    if (v[imax] < 0) v = -v;
+    const Eigen::VectorXd expect = Wc * v / (svd.singularValues()[k] / std::sqrt(11.0));
+    CHECK((Xw.col(k) - expect).cwiseAbs().maxCoeff() < 1e-8);
+  }
+  // Rank 1 data asked for 2 components: finite, the first the data's own line.
+  const Eigen::MatrixXd R1 = Eigen::VectorXd::LinSpaced(4, 0, 3) * Eigen::RowVectorXd::LinSpaced(9, 1, 2);
+  const Eigen::MatrixXd X1 = pca_latent(R1, 2);
+  CHECK(X1.allFinite());
+  const Eigen::VectorXd line = Eigen::VectorXd::LinSpaced(4, -1.5, 1.5) / std::sqrt(5.0 / 3.0);
+  CHECK((X1.col(0) - line).cwiseAbs().maxCoeff() < 1e-10);
   CHECK(random_latent(10, 2, 3) == random_latent(10, 2, 3));
   CHECK(random_latent(10, 2, 3) != random_latent(10, 2, 4));
 }

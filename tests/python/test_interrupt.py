@@ -112,3 +112,40 @@ def test_training_releases_the_gil(Y):
     longest = max(b - a for a, b in zip(ticks, ticks[1:]))
     assert len(ticks) > 20 and longest < 0.5 * seconds, (len(ticks), longest, seconds)
     assert result["model"].training["iterations"] == 40
+
+
+def test_python_signal_handlers_run_during_training(Y, tmp_path):
+    # Python runs its handlers only where it holds the GIL: before, they waited for train()
+    # to return (one call for any number of signals), so signal.alarm could not stop it.
+    calls = []
+    previous = signal.signal(signal.SIGALRM, lambda signum, frame: calls.append(time.monotonic()))
+    try:
+        signal.setitimer(signal.ITIMER_REAL, 0.02, 0.02)
+        start = time.monotonic()
+        tclvm.train(Y, M=20, iterations=60)
+        end = time.monotonic()
+        signal.setitimer(signal.ITIMER_REAL, 0)
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+    assert len(calls) >= 3 and calls[0] < end - 0.01, (len(calls), end - start)
+
+    class Alarm(Exception):
+        pass
+
+    def alarm(signum, frame):
+        raise Alarm("time is up")
+
+    out = tmp_path / "alarm.tclvm"
+    previous = signal.signal(signal.SIGALRM, alarm)
+    try:
+        signal.setitimer(signal.ITIMER_REAL, 0.3)
+        start = time.monotonic()
+        with pytest.raises(Alarm, match="time is up"):
+            tclvm.train(Y, M=10, iterations=100000, out=str(out))
+        assert time.monotonic() - start < 30
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+    # Stopped as by Ctrl-C: the checkpoint is written.
+    assert tclvm.Model.load(str(out)).training["termination"] == "SIGNAL"
