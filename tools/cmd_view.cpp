@@ -16,6 +16,10 @@ namespace po = boost::program_options;
 
 namespace tclvm::cli {
 
+namespace {
+constexpr std::size_t kLargePageBytes = 64u << 20;  // above this, view says the page may not load
+}  // namespace
+
 int run_view(const Args& args) {
   po::options_description opts(
       "tclvm view MOTION.bvh|.amc [MOTION2.bvh|.amc] --out page.html: animated skeletons in a browser page");
@@ -48,6 +52,13 @@ int run_view(const Args& args) {
   write_file_atomically(out, page, "HTML page");
   std::printf("wrote %s (%zu motion%s, %.0f kB): open it in a browser\n", out.c_str(), motions.size(),
               motions.size() > 1 ? "s side by side" : "", page.size() / 1024.0);
+  // Every frame's joint positions are in the page: an hour of 120 fps capture made 400 MB,
+  // which browsers load slowly or not at all.
+  if (page.size() > kLargePageBytes)
+    std::fprintf(stderr,
+                 "note: the page is %.0f MB; a browser may load it slowly or not at all (fewer frames: an AMC thins with tclvm resample "
+                 "--amc IN --every N --out OUT)\n",
+                 page.size() / (1024.0 * 1024.0));
   return 0;
 }
 

@@ -122,6 +122,10 @@ Eigen::MatrixXd pose59_to_channels(const Eigen::MatrixXd& pose, const Pose59Star
   if (dropped_defaults && dropped_defaults->size() != kCmuChannels)
     throw Error("pose59_to_channels: dropped_defaults must have " + std::to_string(kCmuChannels) + " values, got " +
                 std::to_string(dropped_defaults->size()));
+  // A non-finite start would make every frame's root NaN or Inf, silently.
+  if (!std::isfinite(start.tx) || !std::isfinite(start.tz) || !std::isfinite(start.ry_degrees))
+    throw Error("pose59_to_channels: the start (tx " + std::to_string(start.tx) + ", tz " + std::to_string(start.tz) +
+                ", ry " + std::to_string(start.ry_degrees) + " degrees) must be finite");
   const long N = pose.rows();
   Eigen::MatrixXd channels = Eigen::MatrixXd::Zero(N, kCmuChannels);
   const auto& angles = pose59_angle_channels();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <set>
 
 #include "model/kernel_spec.h"
@@ -151,6 +152,7 @@ class Checker {
     }
     shape("latent.X", bounded_matrix("latent.X", kLatentLimit, kLatentWhy), N, q, "N = rows of data.Y, q = model.latent_dim");
     if (a_.has("model.tie_inducing")) flag("model.tie_inducing");
+    terms();
     mapping(N, q, D);
     back_constraints(N, q);
     if (a_.has("x_prior.variance")) in_range("x_prior.variance", 1 / kDataLimit, kDataLimit, "a variance in [1e-100, 1e100]");
@@ -163,6 +165,26 @@ class Checker {
   }
 
  private:
+  // One term of each kind, named as it saves its records: a renamed term was loaded from the
+  // records of its kind's name, a second of a kind as the first again (unknown kinds are the
+  // loader's to name).
+  void terms() const {
+    const std::vector<std::string> names = a_.lines("terms.names"), kinds = a_.lines("terms.kinds");
+    const std::map<std::string, std::string> record_name{
+        {"gp_mapping", "mapping"}, {"gaussian_prior", "x_prior"}, {"locally_linear", "lle"}, {"gpdm", "dynamics"}};
+    if (names.size() != kinds.size())
+      bad("terms.names", "has " + std::to_string(names.size()) + " names for " + std::to_string(kinds.size()) +
+                             " kinds in terms.kinds");
+    for (std::size_t i = 0; i < kinds.size(); ++i) {
+      const auto known = record_name.find(kinds[i]);
+      if (known != record_name.end() && names[i] != known->second)
+        bad("terms.names", "names term " + std::to_string(i) + " (of kind '" + kinds[i] + "') '" + names[i] +
+                               "', expected '" + known->second + "'");
+      for (std::size_t j = 0; j < i; ++j)
+        if (kinds[j] == kinds[i]) bad("terms.kinds", "has kind '" + kinds[i] + "' twice, expected one term of each kind");
+    }
+  }
+
   void mapping(Index N, Index q, Index D) {
     const Approximation approx = approximation("mapping.approx");
     if (a_.has("mapping.learn_scales") && integer_in("mapping.learn_scales", 0, 1) == 1)

@@ -14,6 +14,9 @@ Summary train(model::LatentVariableModel& model, const TrainOptions& options,
     throw Error("train: checkpoint_every = " + std::to_string(options.lbfgs.checkpoint_every) +
                 " needs a checkpoint path");
   Eigen::VectorXd x = model.params();
+  if (x.size() == 0)
+    throw Error("train: every parameter of the model is held fixed (" + std::to_string(model.fixed_names().size()) +
+                " by --fix), nothing is left to train; fix fewer (a glob such as \"mapping.*\" or \"dynamics.*\")");
   // Unless set, give the engine the objective per data value (-log p / (N D)): O(1) gradients.
   LbfgsOptions lbfgs = options.lbfgs;
   if (lbfgs.objective_scale == 1.0 && options.scale_by_data_size)

@@ -122,6 +122,9 @@ TEST_CASE("pose59: bad shapes are errors naming the shape", "[pose59]") {
   CHECK_THROWS_WITH(channels_to_pose59(Eigen::MatrixXd::Zero(5, 61)), Contains("62 channels") && Contains("5 x 61"));
   CHECK_THROWS_WITH(channels_to_pose59(Eigen::MatrixXd::Zero(1, 62)), Contains("at least 2 frames"));
   CHECK_THROWS_WITH(pose59_to_channels(Eigen::MatrixXd::Zero(3, 58), {}), Contains("59 columns") && Contains("3 x 58"));
+  // A NaN start made every root channel NaN without a word.
+  CHECK_THROWS_WITH(pose59_to_channels(Eigen::MatrixXd::Zero(3, 59), {0, std::nan(""), 0}), Contains("must be finite"));
+  CHECK_THROWS_WITH(pose59_to_channels(Eigen::MatrixXd::Zero(3, 59), {0, 0, INFINITY}), Contains("must be finite"));
   CHECK_THROWS_WITH(pose59_to_channels(Eigen::MatrixXd::Zero(3, 59), {}, Eigen::RowVectorXd::Zero(5)),
                     Contains("62 values"));
 }

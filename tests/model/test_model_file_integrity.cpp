@@ -287,6 +287,16 @@ TEST_CASE("absurd values, bad flags, overlapping sequences and bad kernels are r
           "mapping.tied_indices", "but model.tie_inducing says the inducing points are free");
   refused(edited(dir, "tied1", [](Archive& a) { a.put("model.tie_inducing", std::int64_t(1)); }), "mapping.tied_indices",
           "has 0 entries, but model.tie_inducing says the inducing points are tied to frames");
+  // A renamed term was loaded from its kind's own records; a kind twice as the first again.
+  refused(edited(dir, "tname", [](Archive& a) { a.put_lines("terms.names", {"mapping", "x_prior", "lle"}); }),
+          "terms.names", "names term 2 (of kind 'gpdm') 'lle', expected 'dynamics'");
+  refused(edited(dir, "tkind", [](Archive& a) {
+            a.put_lines("terms.names", {"mapping", "dynamics", "dynamics"});
+            a.put_lines("terms.kinds", {"gp_mapping", "gpdm", "gpdm"});
+          }),
+          "terms.kinds", "has kind 'gpdm' twice");
+  refused(edited(dir, "tcount", [](Archive& a) { a.put_lines("terms.names", {"mapping"}); }), "terms.names",
+          "has 1 names for 3 kinds");
   // Loaded, these gave a non-finite objective (Python fuzzing).
   refused(edited(dir, "xprior", [](Archive& a) { a.put("x_prior.variance", 1e308); }), "x_prior.variance",
           "a variance in [1e-100, 1e100]");

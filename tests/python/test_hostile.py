@@ -146,3 +146,11 @@ def test_a_test_trial_on_the_generated_gait_is_refused(monkeypatch):
     with pytest.raises(ValueError, match="test_trial applies to CMU data only"):
         tclvm.missing_data_protocol(test_trial=5)
     assert "generated" in tclvm.missing_data_protocol().source
+
+
+def test_every_parameter_fixed_and_a_nan_start_are_refused_by_name():
+    Y = tclvm.generated_gait()["Y"][:60]
+    with pytest.raises(tclvm.Error, match="every parameter of the model is held fixed"):
+        tclvm.train(Y, M=5, iterations=2, fix=["*"])
+    with pytest.raises(tclvm.Error, match="must be finite"):
+        tclvm.pose59_to_channels(np.zeros((3, 59)), (0.0, float("nan"), 0.0))

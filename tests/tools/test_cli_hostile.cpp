@@ -88,6 +88,9 @@ TEST_CASE("tclvm numeric flags out of range are refused naming the flag", "[cli]
       {{"train", "--checkpoint-every", "-1", "--out", out}, "--checkpoint-every -1: must be >= 0"},
       // -1 is the config's "not given": typed, it is refused like -5 (it was taken as the default).
       {{"train", "--restart-every", "-1", "--out", out}, "--restart-every -1: must be >= 0"},
+      // Every parameter fixed: NLopt's "empty parameter vector" named neither --fix nor the cause.
+      {{"train", "--fix", "*", "-M", "5", "--iterations", "2", "--device", "cpu", "--out", out},
+       "every parameter of the model is held fixed"},
       {{"train", "--dynamics", "gp", "--dynamics-inducing", "5", "--out", out},
        "--dynamics-inducing applies to --dynamics gp-fitc (the FITC dynamics), not --dynamics gp"},
       {{"export", "--fps", "1e-308", "--amc", "x.amc", "--bvh", out}, "--fps 1e-308: must be at least 0.01 frames a second"},
