@@ -16,25 +16,13 @@ Without --data (or $TCLVM_DATA) it runs on the embedded generated gait.
 import argparse
 import os
 import subprocess
-import sys
 import tempfile
 import time
 
-root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(root, "tools"))
-import numpy_python  # noqa: E402
+from example_setup import ROOT as root, import_tclvm  # noqa: E402
 
-numpy_python.require("numpy")
+tclvm = import_tclvm("table1.py")
 import numpy as np  # noqa: E402
-
-try:
-    import tclvm  # pip install . (or PYTHONPATH=build/python)
-except ImportError:
-    sys.path.insert(0, os.path.join(root, "build", "python"))  # the build tree's module
-    try:
-        import tclvm
-    except ImportError as e:
-        sys.exit(f"table1.py: cannot import tclvm ({e}); build it (bash scripts/build.sh) or pip install .")
 
 a = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 a.add_argument("--data", default="", help="CMU subject-35 folder (default $TCLVM_DATA, else the generated gait)")

@@ -1,6 +1,6 @@
 #pragma once
 // The pieces of the tclvm._core extension, one file each: errors (module.cpp), the model
-// and training (model.cpp), the data path (data.cpp).
+// and training (model.cpp), the data path (data.cpp), BVH files (bvh.cpp).
 #include <memory>
 #include <mutex>
 #include <string>
@@ -46,5 +46,6 @@ struct ModelCall {
 void bind_model(pybind11::module_& m);
 void bind_train(pybind11::module_& m);
 void bind_data(pybind11::module_& m);
+void bind_bvh(pybind11::module_& m);
 
 }  // namespace tclvm::python

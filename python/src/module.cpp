@@ -29,4 +29,5 @@ PYBIND11_MODULE(_core, m) {
   tclvm::python::bind_model(m);
   tclvm::python::bind_train(m);
   tclvm::python::bind_data(m);
+  tclvm::python::bind_bvh(m);
 }

@@ -13,7 +13,7 @@ train() takes the options of `tclvm train` as keyword arguments (the flag's name
 """
 from ._core import (Error, ParseError, NumericalError, Model, Summary, Progress, TrainConfig,
                     read_asf, read_amc, write_amc, pose59, pose59_start, pose59_to_channels,
-                    pose59_column_names, check_pose59_layout, write_bvh, write_pose_bvh,
+                    pose59_column_names, check_pose59_layout, write_bvh, write_pose_bvh, Bvh, read_bvh,
                     generated_gait, cmu35_training, MissingDataProtocol, missing_data_protocol,
                     __version__)
 from . import _core
@@ -21,7 +21,7 @@ from . import _core
 __all__ = ["train", "TrainingInterrupted", "train_options", "published_table1", "Error", "ParseError", "NumericalError",
            "Model", "Summary", "Progress", "read_asf", "read_amc", "write_amc", "pose59",
            "pose59_start", "pose59_to_channels", "pose59_column_names", "check_pose59_layout",
-           "write_bvh", "write_pose_bvh", "generated_gait", "cmu35_training",
+           "write_bvh", "write_pose_bvh", "Bvh", "read_bvh", "generated_gait", "cmu35_training",
            "MissingDataProtocol", "missing_data_protocol"]
 
 # The short names `tclvm train` also accepts (-q, -M).
