@@ -120,9 +120,11 @@ def test_python_signal_handlers_run_during_training(Y, tmp_path):
     calls = []
     previous = signal.signal(signal.SIGALRM, lambda signum, frame: calls.append(time.monotonic()))
     try:
-        signal.setitimer(signal.ITIMER_REAL, 0.02, 0.02)
+        # No progress callback (Python code of one would run the handlers itself); 400
+        # iterations take well over the 3 alarms' 0.03 s on any machine.
+        signal.setitimer(signal.ITIMER_REAL, 0.01, 0.01)
         start = time.monotonic()
-        tclvm.train(Y, M=20, iterations=60)
+        tclvm.train(Y, M=20, iterations=400)
         end = time.monotonic()
         signal.setitimer(signal.ITIMER_REAL, 0)
     finally:
