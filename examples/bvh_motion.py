@@ -4,12 +4,12 @@ from the dynamics and write it on their skeleton.
     /usr/bin/python3 examples/bvh_motion.py --activity walk a.bvh b.bvh --activity run c.bvh [--out out/bvh]
 
 Every file is one trial; all must share one hierarchy (the same joints and channels). The
-pose vector of a frame is its channels as written (rotations in degrees, unwrapped along the
-trial so that 179 -> -179 is a step of 2 degrees), except the root's horizontal position,
-which becomes its step from the previous frame: a walk's position grows without bound, its
-steps repeat. Model.simulate runs the first activity's dynamics from its first trial's first
-frame; the steps are summed back into positions and the frames written as a BVH of the first
-file's hierarchy (tclvm.Bvh), which any BVH tool opens. Without files it writes BVHs of the
+pose vector of a frame is tclvm train --data *.bvh's (Bvh.pose(), lib/mocap/bvh_pose.h): its
+channels as written (rotations in degrees, unwrapped along the trial so that 179 -> -179 is
+a step of 2 degrees), except the root's horizontal position (BVH's Y is up), which becomes
+its step from the previous frame: a walk's position grows without bound, its steps repeat.
+Model.simulate runs the first activity's dynamics from its first trial's first frame, and
+Bvh.with_poses sums the steps back into the first file's hierarchy, which any BVH tool opens. Without files it writes BVHs of the
 embedded generated gait (tclvm.write_pose_bvh: the CMU-35 topology) and uses those.
 """
 import argparse
@@ -26,7 +26,6 @@ import numpy as np  # noqa: E402
 a = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
 a.add_argument("--activity", nargs="+", action="append", metavar=("LABEL", "FILE"), default=[],
                help="an activity label and its BVH files (repeat per activity)")
-a.add_argument("--up", choices=["x", "y", "z"], default="y", help="the vertical axis (BVH's usual: y)")
 a.add_argument("--iterations", type=int, default=300, help="L-BFGS iterations")
 a.add_argument("--steps", type=int, default=200, help="frames to simulate")
 a.add_argument("--out", default="out/bvh", help="folder for the model and the simulated BVH")
@@ -47,24 +46,6 @@ def generated_files(folder):
     return files
 
 
-def features(b, horizontal):
-    """T x C channels -> (T-1) x C pose vectors: the root's horizontal position as steps."""
-    f = b.frames.copy()
-    rot = [i for i, n in enumerate(b.channel_names) if n.endswith("rotation")]
-    f[:, rot] = np.degrees(np.unwrap(np.radians(f[:, rot]), axis=0))
-    steps = np.diff(f[:, horizontal], axis=0)
-    pose = f[1:].copy()
-    pose[:, horizontal] = steps
-    return pose
-
-
-def channels(pose, start, horizontal):
-    """The inverse from the root's position at the frame before the first: steps summed."""
-    f = pose.copy()
-    f[:, horizontal] = start + np.cumsum(pose[:, horizontal], axis=0)
-    return f
-
-
 files = [(group[0], path) for group in args.activity for path in group[1:]]
 tmp = None
 if not files:
@@ -79,9 +60,9 @@ for act, b, path in motions:
     if b.frames.shape[0] < 3:
         sys.exit("bvh_motion.py: %s has %d frames; a trial needs 3 or more" % (path, b.frames.shape[0]))
 root_name = first.node_names[0]
-horizontal = [first.channel_names.index("%s.%sposition" % (root_name, axis.upper()))
-              for axis in "xyz" if axis != args.up]
-poses = [features(b, horizontal) for _, b, _ in motions]
+horizontal = [first.channel_names.index("%s.%sposition" % (root_name, axis))
+              for axis in "XZ" if "%s.%sposition" % (root_name, axis) in first.channel_names]
+poses = [b.pose() for _, b, _ in motions]
 Y = np.vstack(poses)
 lengths = [len(p) for p in poses]
 labels = [act for act, _, _ in motions]
@@ -97,10 +78,8 @@ print("trained %d iterations in %.1f s: objective %.2f" % (m.training["iteration
                                                           m.training["objective"]))
 
 activity = labels[0]
-start = motions[0][1].frames[0, horizontal]
 sim = m.simulate(activity, steps=args.steps, x0=m.X[0])
-out = first.copy()
-out.frames = channels(sim["poses"], start, horizontal)
+out = first.with_poses(sim["poses"])
 path = os.path.join(args.out, "sim_%s.bvh" % activity)
 out.write(path)
 

@@ -38,7 +38,8 @@ tclvm_module(likelihood DEPS tclvm_covariance)
 set(prior_terms priors/gaussian_prior.cpp priors/gpdm_prior.cpp)
 tclvm_module(priors DEPS tclvm_covariance EXCLUDE ${prior_terms})
 tclvm_module(constraints DEPS tclvm_covariance)
-tclvm_module(model DEPS tclvm_likelihood tclvm_priors tclvm_constraints EXTRA_SOURCES ${prior_terms})
+# model -> mocap: a model file keeps the BVH hierarchy its rows come from (mocap/bvh_pose.h).
+tclvm_module(model DEPS tclvm_likelihood tclvm_priors tclvm_constraints tclvm_mocap EXTRA_SOURCES ${prior_terms})
 tclvm_module(optimise DEPS tclvm_model tclvm_data NLopt::nlopt_cxx)
 tclvm_module(infer DEPS tclvm_model tclvm_optimise)
 

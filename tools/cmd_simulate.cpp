@@ -14,6 +14,8 @@
 #include "compute/make_backend.h"
 #include "data/simulated_motion.h"
 #include "infer/model_simulation.h"
+#include "mocap/bvh.h"
+#include "mocap/bvh_pose.h"
 #include "mocap/text.h"
 #include "model/latent_variable_model.h"
 #include "motion_input.h"
@@ -63,7 +65,7 @@ int run_simulate(const Args& args) {
        "motion stays on the learned cycles)")
       ("x0", po::value(&x0_text), "start point, comma-separated latent coordinates (default: the first training "
                                  "frame of --from)")
-      ("fps", po::value(&fps)->default_value(30), "frame rate written to the BVH")
+      ("fps", po::value(&fps)->default_value(30), "frame rate written to the BVH (a model trained on BVH files: theirs unless given)")
       ("device", po::value(&device), (std::string(compute::kDeviceFlagHelp) + "; auto is the CPU backend here (auto times training's objective, not this command's work)").c_str())
       ("bvh", po::value(&bvh), "BVH file to write, required")
       ("csv", po::value(&csv), "also write the latent trajectory: step, x0..x{q-1}, weights, pose variance");
@@ -99,10 +101,21 @@ int run_simulate(const Args& args) {
   o.seed = sample_seed;
   if (!x0_text.empty()) o.x0 = parse_point(x0_text);
   const infer::ModelSimulation sim = infer::simulate_model(*model, o);
-  if (sim.poses.cols() != mocap::kPose59Dim)
-    throw Error(model_path + ": the model's data has " + std::to_string(sim.poses.cols()) +
-                " columns, a BVH needs the 59-dim pose vector");
-  mocap::write_bvh(bvh, data::bvh_from_poses(sim.poses, {}, fps));
+  const std::string& hierarchy = model->normalisation().bvh_hierarchy;
+  if (!hierarchy.empty()) {
+    // Trained on BVH files: the motion on their hierarchy (the root's steps summed from 0),
+    // at their frame rate unless --fps is given.
+    mocap::Bvh out = mocap::bvh_hierarchy_from_text(hierarchy, model_path + ": record 'data.bvh_hierarchy'");
+    out.frames = mocap::bvh_frames_from_pose(out, sim.poses);
+    if (!(*vm)["fps"].defaulted()) out.frame_time = 1 / fps;
+    fps = 1 / out.frame_time;
+    mocap::write_bvh(bvh, out);
+  } else {
+    if (sim.poses.cols() != mocap::kPose59Dim)
+      throw Error(model_path + ": the model's data has " + std::to_string(sim.poses.cols()) +
+                  " columns, a BVH needs the 59-dim pose vector or a model trained on BVH files");
+    mocap::write_bvh(bvh, data::bvh_from_poses(sim.poses, {}, fps));
+  }
   if (!csv.empty()) {
     std::ostringstream f;  // written at once, atomically, as every file tclvm writes
     f << "step";

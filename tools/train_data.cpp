@@ -1,12 +1,15 @@
 // The training trials of tclvm train's --data (train_data.h).
 #include "train_data.h"
 
+#include <cstdio>
 #include <filesystem>
 #include <optional>
 
 #include "data/cmu35.h"
 #include "data/data_source.h"
 #include "data/training_set.h"
+#include "mocap/bvh.h"
+#include "mocap/bvh_pose.h"
 #include "mocap/motion.h"
 #include "mocap/pose59.h"
 #include "mocap/skeleton.h"
@@ -21,7 +24,7 @@ data::Dataset load_amc_files(const std::vector<std::string>& files, const std::s
   data::Dataset d;
   for (const auto& f : files) {
     if (extension_of(f) != ".amc")
-      throw Error("--data " + f + ": expected a CMU-35 folder or .amc files (got '" + extension_of(f) + "')");
+      throw Error("--data " + f + ": expected a CMU-35 folder, .amc files or .bvh files (got '" + extension_of(f) + "')");
     const mocap::Skeleton sk = mocap::read_asf(skeleton_for_amc(f, asf));
     mocap::check_pose59_layout(sk);
     const mocap::Motion m = mocap::read_amc(f, sk);
@@ -31,6 +34,37 @@ data::Dataset load_amc_files(const std::vector<std::string>& files, const std::s
     t.activity = "unknown";
     t.Y = mocap::channels_to_pose59(m.channels);
     if (keep_channels) t.motion = m;
+    d.trials.push_back(std::move(t));
+  }
+  return d;
+}
+
+// BVH files given to --data, each a trial named bvh_NN by its place in the list (so that
+// --activities "walk:1-2 run:3" labels them), all with one set of joints and channels (the
+// offsets may differ, as two people's do); the pose vector is mocap/bvh_pose.h's.
+data::Dataset load_bvh_files(const std::vector<std::string>& files, const std::string& asf, std::size_t first_number) {
+  if (!asf.empty()) throw Error("--asf is for AMC files; a BVH file holds its own hierarchy");
+  data::Dataset d;
+  std::vector<std::string> layout;  // "joint.channel" of the first file
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const mocap::Bvh b = mocap::read_bvh(files[i]);
+    std::vector<std::string> channels;
+    for (const auto& j : b.joints)
+      for (const auto c : j.channels) channels.push_back(j.name + "." + mocap::bvh_channel_name(c));
+    if (i == 0) {
+      layout = channels;
+      d.bvh_hierarchy = mocap::bvh_hierarchy_text(b);
+    } else if (channels != layout) {
+      throw Error("--data " + files[i] + ": its joints and channels are not those of " + files[0] + " (" +
+                  std::to_string(channels.size()) + " against " + std::to_string(layout.size()) +
+                  " channels); every BVH file of a model has one hierarchy");
+    }
+    data::Trial t;
+    char name[32];
+    std::snprintf(name, sizeof name, "bvh_%02zu", first_number + i);
+    t.name = name;
+    t.activity = "unknown";
+    t.Y = mocap::bvh_to_pose(b, files[i]);
     d.trials.push_back(std::move(t));
   }
   return d;
@@ -46,17 +80,31 @@ double file_bytes(const std::filesystem::path& f) {
 data::Dataset load_training_data(const std::vector<std::string>& data, const std::string& asf, std::string& source,
                                  TrainRanks* ranks, bool keep_channels) {
   data::Dataset ds;
-  const bool files = data.size() > 1 || (data.size() == 1 && extension_of(data[0]) == ".amc");
+  const bool files = data.size() > 1 || (data.size() == 1 && (extension_of(data[0]) == ".amc" ||
+                                                               extension_of(data[0]) == ".bvh"));
   if (files) {
+    const bool bvh = extension_of(data[0]) == ".bvh";
+    for (const auto& f : data)
+      if ((extension_of(f) == ".bvh") != bvh)
+        throw Error("--data " + f + ": give AMC files or BVH files, not both (" + data[0] + " is " +
+                    (bvh ? "a BVH" : "an AMC") + " file)");
     std::vector<std::string> mine = data;
+    std::size_t first_file = 0;
     if (ranks) {
       std::vector<double> weights;
       for (const auto& f : data) weights.push_back(file_bytes(f));
       const auto [first, last] = ranks->my_trials(weights);
       mine.assign(data.begin() + first, data.begin() + last);
+      first_file = static_cast<std::size_t>(first);
     }
-    ds = load_amc_files(mine, asf, keep_channels);
-    source = std::to_string(data.size()) + " AMC file(s)";
+    if (bvh) {
+      if (keep_channels) throw Error("--pose-frame heading is for the CMU pose vector; BVH poses stay in the world frame");
+      ds = load_bvh_files(mine, asf, first_file + 1);
+      source = std::to_string(data.size()) + " BVH file(s) (trials bvh_01.. in the order given)";
+    } else {
+      ds = load_amc_files(mine, asf, keep_channels);
+      source = std::to_string(data.size()) + " AMC file(s)";
+    }
   } else {
     const std::string flag = data.empty() ? "" : data[0];
     data::TrainingSetOptions o;

@@ -19,7 +19,7 @@ std::optional<int> parse_train_flags(const Args& args, TrainFlags& f) {
   po::options_description opts("tclvm train: fit a GP-LVM to motion data and save it");
   optimise::TrainConfig& cfg = f.cfg;
   opts.add_options()("help,h", "this help")
-      ("data", po::value(&f.data)->multitoken(), "CMU-35 folder (or one holding cmu35/; its 31 training trials), or AMC files; default $TCLVM_DATA, else the embedded generated gait")
+      ("data", po::value(&f.data)->multitoken(), "CMU-35 folder (or one holding cmu35/; its 31 training trials), or AMC files, or BVH files of one hierarchy (trials bvh_01.. in the order given); default $TCLVM_DATA, else the embedded generated gait")
       ("asf", po::value(&f.asf), "skeleton for AMC files given to --data (default: the ASF each header names)")
       ("latent-dim,q", po::value(&cfg.latent_dim)->default_value(3), "latent dimension q")
       ("inducing,M", po::value(&cfg.inducing)->default_value(100), "inducing points M (FITC)")

@@ -41,6 +41,7 @@ TrainStart start_training(const TrainFlags& f, compute::Backend& backend, TrainR
   // Each trial from its own start heading, before the normalisation sees the rows (over MPI
   // each rank turns its own trials).
   if (frame == model::PoseFrame::Heading) data::to_heading_frame(ds);
+  const std::string bvh_hierarchy = ds.bvh_hierarchy;  // BVH files: the rows' hierarchy
   // Over MPI ranks each rank normalises its own trials with the statistics of all of
   // them (summed over the ranks, not gathered), and rank 0 gathers the normalised trials.
   std::optional<data::Normalisation> norm;
@@ -63,6 +64,7 @@ TrainStart start_training(const TrainFlags& f, compute::Backend& backend, TrainR
   TrainStart s;
   s.model = norm ? f.cfg.build_normalised(backend, Y, *norm, lengths, seqs.activities, frame)
                : f.cfg.build(backend, Y, lengths, seqs.activities, frame);
+  if (!bvh_hierarchy.empty()) s.model->set_bvh_hierarchy(bvh_hierarchy);
   std::printf("data: %s, %ld frames x %ld dims, %zu trials%s\n", source.c_str(), static_cast<long>(Y.rows()),
               static_cast<long>(Y.cols()), ds.trials.size(),
               frame == model::PoseFrame::Heading ? " (poses in the heading frame)" : "");

@@ -55,6 +55,9 @@ struct Dataset {
   std::vector<Trial> trials;
   // The skeleton every trial's channels belong to (for rendering and export).
   std::optional<mocap::Skeleton> skeleton;
+  // Trials read from BVH files: their (first file's) hierarchy as BVH text without frames
+  // (mocap/bvh_pose.h); the trials' rows are its pose vectors. Empty otherwise.
+  std::string bvh_hierarchy;
   // Common column count of every trial (0 when empty); tclvm::Error when trials differ.
   int dim() const;
   long frame_count() const;  // rows over all trials

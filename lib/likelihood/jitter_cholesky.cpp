@@ -1,5 +1,6 @@
 #include "likelihood/jitter_cholesky.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -13,7 +14,7 @@ bool jitter_cholesky(const Eigen::MatrixXd& K, double& jitter, Eigen::MatrixXd& 
     throw NumericalError(what + " contains NaN or infinite entries (parameters diverged?)");
   const double mean_diag = std::abs(K.diagonal().mean());
   const double first = 1e-10 * std::max(mean_diag, 1e-300);
-  const double last = 1e-2 * std::max(mean_diag, 1e-300);
+  const double last = std::min(1e-2 * std::max(mean_diag, 1e-300), kMaxJitter);
   bool grew = false;
   double j = jitter;
   Eigen::MatrixXd A;
@@ -29,7 +30,7 @@ bool jitter_cholesky(const Eigen::MatrixXd& K, double& jitter, Eigen::MatrixXd& 
         << j << " (mean diagonal " << mean_diag << ")";
       throw NumericalError(s.str());
     }
-    j = j < first ? first : j * 10;
+    j = std::min(j < first ? first : j * 10, last);  // never past kMaxJitter
     grew = true;
   }
   L = llt.matrixL();

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "mocap/bvh_pose.h"
 #include "model/back_constraint_io.h"
 #include "priors/gaussian_prior.h"
 #include "priors/gpdm_prior.h"
@@ -328,6 +329,7 @@ Archive LatentVariableModel::to_archive() const {
   a.put("data.bias", Eigen::MatrixXd(norm_.bias));
   a.put("data.scale", Eigen::MatrixXd(norm_.scale));
   if (norm_.pose_frame != PoseFrame::World) a.put("data.pose_frame", to_string(norm_.pose_frame));
+  if (!norm_.bvh_hierarchy.empty()) a.put("data.bvh_hierarchy", norm_.bvh_hierarchy);
   a.put("latent.X", X_);
   save_back_constraints(a, back_constraints_);
   std::vector<std::string> names, kinds;
@@ -346,6 +348,15 @@ Archive LatentVariableModel::to_archive() const {
   a.put("training.dynamics_fit", training.dynamics_fit);
   a.put("training.optimiser", training.optimiser);
   return a;
+}
+
+void LatentVariableModel::set_bvh_hierarchy(const std::string& hierarchy) {
+  const mocap::Bvh h = mocap::bvh_hierarchy_from_text(hierarchy, "BVH hierarchy");
+  if (h.channel_count() != Y_.cols())
+    throw Error("model: the BVH hierarchy has " + std::to_string(h.channel_count()) + " channels, the data " +
+                std::to_string(Y_.cols()) + " columns");
+  if (norm_.pose_frame != PoseFrame::World) throw Error("model: BVH pose vectors are in the world frame only");
+  norm_.bvh_hierarchy = hierarchy;
 }
 
 void LatentVariableModel::save(const std::string& path) const { to_archive().save(path); }
@@ -389,6 +400,7 @@ std::unique_ptr<LatentVariableModel> LatentVariableModel::rebuild(compute::Backe
   Normalisation n{a.vector("data.bias"), a.vector("data.scale")};
   if (a.has("data.pose_frame"))  // files before it hold world-frame rows
     n.pose_frame = parse_pose_frame(a.string("data.pose_frame"), a.source() + ": record 'data.pose_frame'");
+  if (a.has("data.bvh_hierarchy")) n.bvh_hierarchy = a.string("data.bvh_hierarchy");  // checked by the validation
   auto m = std::make_unique<LatentVariableModel>(backend, c, a.matrix("data.Y"), n);
   // The frames are the mapping's own record (loaded below); this says how they were chosen.
   // Files written before the placement was a choice have no record: evenly spaced.

@@ -31,6 +31,10 @@ PoseFrame parse_pose_frame(const std::string& s, const std::string& what);  // t
 struct Normalisation {
   Eigen::VectorXd bias, scale;  // D each
   PoseFrame pose_frame = PoseFrame::World;  // Heading needs D = 59
+  // The rows are the pose vectors of BVH motion of this hierarchy (mocap/bvh_pose.h; BVH text
+  // without frames, record 'data.bvh_hierarchy'), so that simulated motion is written on it;
+  // empty for the 59-dim CMU vector and other data.
+  std::string bvh_hierarchy;
 };
 
 struct ModelConfig {
@@ -113,6 +117,9 @@ class LatentVariableModel {
   void set_X(const Eigen::MatrixXd& X);
   const Eigen::MatrixXd& Y() const { return Y_; }
   const Normalisation& normalisation() const { return norm_; }
+  // Says the rows are BVH pose vectors of `hierarchy` (Normalisation::bvh_hierarchy);
+  // tclvm::Error when its channels are not the data's columns.
+  void set_bvh_hierarchy(const std::string& hierarchy);
   const ModelConfig& config() const { return config_; }
   compute::Backend& backend() { return backend_; }
 

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <vector>
 
+#include "mocap/bvh_pose.h"
 #include "model/archive.h"
 #include "model/gp_mapping.h"
 #include "model/kernel_spec.h"
@@ -81,6 +82,12 @@ std::string describe_model(const Archive& a, const std::string& label) {
     const double median = n % 2 ? sorted[n / 2] : 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]);
     s << "  learned output scales (geometric mean 1): min " << sc[lo] << " (column " << lo << "), median "
       << median << ", max " << sc[hi] << " (column " << hi << ")\n";
+  }
+  if (a.has("data.bvh_hierarchy")) {
+    const mocap::Bvh h = mocap::bvh_hierarchy_from_text(a.string("data.bvh_hierarchy"), label);
+    s << "  poses: the channels of a BVH hierarchy of " << h.joints.size() << " nodes (ROOT " << h.joints[0].name
+      << "), " << h.channel_count() << " channels, the root's horizontal position as steps (mocap/bvh_pose.h); "
+      << "tclvm simulate writes on it\n";
   }
   if (a.has("data.pose_frame") && a.string("data.pose_frame") != "world")
     s << "  poses in the " << a.string("data.pose_frame")

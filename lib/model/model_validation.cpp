@@ -6,6 +6,8 @@
 #include <map>
 #include <set>
 
+#include "likelihood/jitter_cholesky.h"
+#include "mocap/bvh_pose.h"
 #include "model/kernel_spec.h"
 #include "model/options.h"
 #include "util/error.h"
@@ -29,8 +31,8 @@ const std::string kLatentWhy = "a latent coordinate of magnitude <= 1e8";
 // quotients of them must stay finite.
 constexpr double kDataLimit = 1e100;
 const std::string kDataWhy = "a value of magnitude <= 1e100";
-// Jitter added to a covariance's diagonal before its Cholesky.
-constexpr double kJitterLimit = 1e6;
+// Jitter added to a covariance's diagonal before its Cholesky: at most what training gives.
+constexpr double kJitterLimit = likelihood::kMaxJitter;
 
 class Checker {
  public:
@@ -150,6 +152,7 @@ class Checker {
       if (frame == "heading" && D != 59)
         bad("data.pose_frame", "is heading, the 59-dim pose vector's frame, but data.Y has " + std::to_string(D) + " columns");
     }
+    if (a_.has("data.bvh_hierarchy")) bvh_hierarchy(D);
     shape("latent.X", bounded_matrix("latent.X", kLatentLimit, kLatentWhy), N, q, "N = rows of data.Y, q = model.latent_dim");
     if (a_.has("model.tie_inducing")) flag("model.tie_inducing");
     terms();
@@ -165,6 +168,22 @@ class Checker {
   }
 
  private:
+  // The BVH hierarchy whose channels the rows are (mocap/bvh_pose.h): it parses, and its
+  // channels are the data's columns, in the world frame.
+  void bvh_hierarchy(Index D) const {
+    const std::string record = "data.bvh_hierarchy";
+    std::int64_t channels = 0;
+    try {
+      channels = mocap::bvh_hierarchy_from_text(a_.string(record), "the hierarchy").channel_count();
+    } catch (const Error& e) {
+      bad(record, std::string("is not a BVH hierarchy (") + e.what() + ")");
+    }
+    if (channels != D)
+      bad(record, "has " + std::to_string(channels) + " channels, data.Y " + std::to_string(D) + " columns");
+    if (a_.has("data.pose_frame") && a_.string("data.pose_frame") != "world")
+      bad(record, "goes with the world pose frame, data.pose_frame is " + a_.string("data.pose_frame"));
+  }
+
   // One term of each kind, named as it saves its records: a renamed term was loaded from the
   // records of its kind's name, a second of a kind as the first again (unknown kinds are the
   // loader's to name).

@@ -10,6 +10,7 @@
 #include "arrays.h"
 #include "bindings.h"
 #include "mocap/bvh.h"
+#include "mocap/bvh_pose.h"
 #include "util/error.h"
 
 namespace tclvm::python {
@@ -77,6 +78,21 @@ void bind_bvh(py::module_& mod) {
             mocap::write_bvh(path, b);
           },
           py::arg("path"), "Writes the file atomically (the hierarchy as read, the frames as they are now).")
+      .def(
+          "pose",
+          [](const mocap::Bvh& b) { return to_numpy(mocap::bvh_to_pose(b, "Bvh.pose")); },
+          "The (T-1) x channels pose vectors `tclvm train --data *.bvh` trains on (mocap/bvh_pose.h): the channels "
+          "as written, rotations unwrapped, the root's Xposition and Zposition as steps, the first frame dropped.")
+      .def(
+          "with_poses",
+          [](const mocap::Bvh& b, const py::array& pose) {
+            mocap::Bvh out = b;
+            out.frames = mocap::bvh_frames_from_pose(b, matrix_view(pose, "pose", b.channel_count(), 0));
+            return out;
+          },
+          py::arg("pose"),
+          "A copy of this hierarchy whose frames are the inverse of pose() (e.g. Model.simulate's poses of a model "
+          "trained on pose()): the root's steps summed from 0.")
       .def("copy", [](const mocap::Bvh& b) { return b; }, "An independent copy (e.g. to give it other frames).")
       .def("__repr__", [](const mocap::Bvh& b) {
         char fps[32];

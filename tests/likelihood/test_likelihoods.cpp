@@ -2,6 +2,8 @@
 // differences, FITC with Z = X equal to the exact GP, and both backends agreeing.
 #include <catch2/catch.hpp>
 
+#include "likelihood/jitter_cholesky.h"
+
 #include "likelihood/fitc_likelihood.h"
 #include "likelihood/full_gp_likelihood.h"
 #include "likelihood_helpers.h"
@@ -98,6 +100,23 @@ TEST_CASE("OpenCL and CPU likelihoods agree to 1e-9", "[likelihood][opencl]") {
     CHECK(std::abs(vc - vo) <= 1e-9 * std::abs(vc));
     CHECK((gc - go).cwiseAbs().maxCoeff() <= 1e-9 * gc.cwiseAbs().maxCoeff());
   }
+}
+
+TEST_CASE("jitter never grows past kMaxJitter, what a model file may record", "[likelihood][jitter]") {
+  // A diverged variance (1e16 on the diagonal) used to take a jitter of 1e14, and training
+  // wrote a model file its own loader refused (a jitter in [0, 1e6]).
+  Eigen::MatrixXd K = Eigen::MatrixXd::Constant(3, 3, 1e16);
+  K(0, 1) = K(1, 0) = 2e16;  // not positive definite at any jitter <= 1e6
+  double jitter = 0;
+  Eigen::MatrixXd L;
+  CHECK_THROWS_AS(likelihood::jitter_cholesky(K, jitter, L, "K_big"), NumericalError);
+  CHECK_THROWS_WITH(likelihood::jitter_cholesky(K, jitter, L, "K_big"), Catch::Matchers::Contains("K_big") && Catch::Matchers::Contains("jitter 1e+06"));
+  // A matrix that a jitter up to the cap mends still gets it.
+  Eigen::MatrixXd S = Eigen::MatrixXd::Constant(2, 2, 1e8);  // singular, mean diagonal 1e8
+  jitter = 0;
+  CHECK(likelihood::jitter_cholesky(S, jitter, L, "S"));
+  CHECK(jitter > 0);
+  CHECK(jitter <= likelihood::kMaxJitter);
 }
 
 TEST_CASE("a singular K_uu gets jitter, recorded, broken input is a NumericalError", "[likelihood][jitter]") {

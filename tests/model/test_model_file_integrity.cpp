@@ -287,6 +287,15 @@ TEST_CASE("absurd values, bad flags, overlapping sequences and bad kernels are r
           "mapping.tied_indices", "but model.tie_inducing says the inducing points are free");
   refused(edited(dir, "tied1", [](Archive& a) { a.put("model.tie_inducing", std::int64_t(1)); }), "mapping.tied_indices",
           "has 0 entries, but model.tie_inducing says the inducing points are tied to frames");
+  // A BVH hierarchy that does not parse, or whose channels are not the data's columns.
+  refused(edited(dir, "bvh", [](Archive& a) { a.put("data.bvh_hierarchy", std::string("HIERARCHY\nROOT")); }),
+          "data.bvh_hierarchy", "is not a BVH hierarchy");
+  refused(edited(dir, "bvhc", [](Archive& a) {
+            a.put("data.bvh_hierarchy", std::string("HIERARCHY\nROOT r\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n "
+                                                    "End Site\n {\n OFFSET 0 1 0\n }\n}\nMOTION\nFrames: 0\n"
+                                                    "Frame Time: 0.1\n"));
+          }),
+          "data.bvh_hierarchy", "has 1 channels, data.Y 4 columns");
   // A renamed term was loaded from its kind's own records; a kind twice as the first again.
   refused(edited(dir, "tname", [](Archive& a) { a.put_lines("terms.names", {"mapping", "x_prior", "lle"}); }),
           "terms.names", "names term 2 (of kind 'gpdm') 'lle', expected 'dynamics'");

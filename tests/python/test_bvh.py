@@ -116,3 +116,22 @@ def test_the_example_refuses_files_of_different_hierarchies(gait_bvh, tmp_path):
                         gait_bvh, TWO_JOINT, "--out", str(tmp_path)], capture_output=True, text=True,
                        env=dict(os.environ, PYTHONPATH=os.path.dirname(tclvm.__path__[0])))
     assert r.returncode != 0 and "has another hierarchy" in r.stderr
+
+
+def test_pose_is_the_commands_pose_vector_and_with_poses_its_inverse(gait_bvh):
+    b = tclvm.read_bvh(gait_bvh)
+    pose = b.pose()
+    assert pose.shape == (b.frames.shape[0] - 1, b.channel_count)
+    root = b.node_names[0]
+    x, z, y = (b.channel_names.index(root + "." + a + "position") for a in "XZY")
+    np.testing.assert_allclose(pose[:, x], np.diff(b.frames[:, x]), rtol=0, atol=1e-12)  # steps
+    np.testing.assert_array_equal(pose[:, y], b.frames[1:, y])  # the height as written
+    back = b.with_poses(pose)
+    assert back.channel_names == b.channel_names and back.frames.shape == pose.shape
+    # The root's steps summed from 0; every rotation the same angle (mod 360) as the file's.
+    np.testing.assert_allclose(back.frames[:, x], b.frames[1:, x] - b.frames[0, x], rtol=0, atol=1e-9)
+    rot = [i for i, n in enumerate(b.channel_names) if n.endswith("rotation")]
+    turn = np.remainder(back.frames[:, rot] - b.frames[1:, rot] + 180, 360) - 180
+    np.testing.assert_allclose(turn, 0, atol=1e-9)
+    with pytest.raises(ValueError, match="pose"):
+        b.with_poses(np.zeros((3, b.channel_count + 1)))
