@@ -1,6 +1,7 @@
 // The training trials of tclvm train's --data (train_data.h).
 #include "train_data.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -42,11 +43,13 @@ data::Dataset load_amc_files(const std::vector<std::string>& files, const std::s
 // BVH files given to --data, each a trial named bvh_NN by its place in the list (so that
 // --activities "walk:1-2 run:3" labels them), all with one set of joints and channels (the
 // offsets may differ, as two people's do); the pose vector is mocap/bvh_pose.h's.
-data::Dataset load_bvh_files(const std::vector<std::string>& files, const std::string& asf, std::size_t first_number) {
+data::Dataset load_bvh_files(const std::vector<std::string>& files, const std::string& asf) {
   if (!asf.empty()) throw Error("--asf is for AMC files; a BVH file holds its own hierarchy");
   data::Dataset d;
   std::vector<std::string> layout;  // "joint.channel" of the first file
   for (std::size_t i = 0; i < files.size(); ++i) {
+    if (extension_of(files[i]) != ".bvh")
+      throw Error("--data " + files[i] + ": expected .bvh files, as the others (got '" + extension_of(files[i]) + "')");
     const mocap::Bvh b = mocap::read_bvh(files[i]);
     std::vector<std::string> channels;
     for (const auto& j : b.joints)
@@ -61,7 +64,7 @@ data::Dataset load_bvh_files(const std::vector<std::string>& files, const std::s
     }
     data::Trial t;
     char name[32];
-    std::snprintf(name, sizeof name, "bvh_%02zu", first_number + i);
+    std::snprintf(name, sizeof name, "bvh_%02zu", i + 1);
     t.name = name;
     t.activity = "unknown";
     t.Y = mocap::bvh_to_pose(b, files[i]);
@@ -83,23 +86,23 @@ data::Dataset load_training_data(const std::vector<std::string>& data, const std
   const bool files = data.size() > 1 || (data.size() == 1 && (extension_of(data[0]) == ".amc" ||
                                                                extension_of(data[0]) == ".bvh"));
   if (files) {
-    const bool bvh = extension_of(data[0]) == ".bvh";
-    for (const auto& f : data)
-      if ((extension_of(f) == ".bvh") != bvh)
-        throw Error("--data " + f + ": give AMC files or BVH files, not both (" + data[0] + " is " +
-                    (bvh ? "a BVH" : "an AMC") + " file)");
+    const auto given = [&](const char* ext) {
+      return std::count_if(data.begin(), data.end(), [&](const std::string& f) { return extension_of(f) == ext; });
+    };
+    const bool bvh = given(".bvh") > 0;
+    if (bvh && given(".amc") > 0) throw Error("--data: give AMC files or BVH files, not both");
+    // Each rank would check only its own files' hierarchy against each other's.
+    if (bvh && ranks) throw Error("--data: BVH files train in one process (over MPI ranks, give AMC files or a folder)");
     std::vector<std::string> mine = data;
-    std::size_t first_file = 0;
     if (ranks) {
       std::vector<double> weights;
       for (const auto& f : data) weights.push_back(file_bytes(f));
       const auto [first, last] = ranks->my_trials(weights);
       mine.assign(data.begin() + first, data.begin() + last);
-      first_file = static_cast<std::size_t>(first);
     }
     if (bvh) {
       if (keep_channels) throw Error("--pose-frame heading is for the CMU pose vector; BVH poses stay in the world frame");
-      ds = load_bvh_files(mine, asf, first_file + 1);
+      ds = load_bvh_files(mine, asf);
       source = std::to_string(data.size()) + " BVH file(s) (trials bvh_01.. in the order given)";
     } else {
       ds = load_amc_files(mine, asf, keep_channels);

@@ -56,6 +56,8 @@ TEST_CASE("tclvm train on BVH files, simulated back onto their hierarchy", "[cli
   const std::string amc = (dir / "g" / "30fps" / "gen_01.amc").string(), out_model = (dir / "x.tclvm").string();
   tclvm::test::check_tclvm_refuses({"train", "--data", files[0], amc, "--out", out_model},
                                    Contains("give AMC files or BVH files, not both"));
+  tclvm::test::check_tclvm_refuses({"train", "--data", files[0], (dir / "g" / "trials.csv").string(), "--out", out_model},
+                                   Contains("trials.csv: expected .bvh files, as the others (got '.csv')"));
   const std::string other = (tclvm::test::fixtures_dir() / "small" / "two_joint.bvh").string();
   tclvm::test::check_tclvm_refuses({"train", "--data", files[0], other, "--out", out_model},
                                    Contains("its joints and channels are not those of") && Contains("7 against 96"));
