@@ -9,7 +9,9 @@ channels as written (rotations in degrees, unwrapped along the trial so that 179
 a step of 2 degrees), except the root's horizontal position (BVH's Y is up), which becomes
 its step from the previous frame: a walk's position grows without bound, its steps repeat.
 Model.simulate runs the first activity's dynamics from its first trial's first frame, and
-Bvh.with_poses sums the steps back into the first file's hierarchy, which any BVH tool opens. Without files it writes BVHs of the
+Bvh.with_poses sums the steps back into the first file's hierarchy, which any BVH tool opens.
+The model file keeps that hierarchy (train(bvh=...)), so `tclvm simulate --model
+out/bvh/bvh_model.tclvm --from walk --bvh out.bvh` writes on it too. Without files it writes BVHs of the
 embedded generated gait (tclvm.write_pose_bvh: the CMU-35 topology) and uses those.
 """
 import argparse
@@ -73,7 +75,7 @@ print("read %d BVH files: %d nodes, %d channels, %d frames (%s)" % (len(motions)
 os.makedirs(args.out, exist_ok=True)
 t0 = time.time()
 m = tclvm.train(Y, lengths=lengths, activities=labels, q=3, M=min(100, Y.shape[0]), dynamics="gp",
-                iterations=args.iterations, seed=1, out=os.path.join(args.out, "bvh_model.tclvm"))
+                iterations=args.iterations, seed=1, out=os.path.join(args.out, "bvh_model.tclvm"), bvh=first)
 print("trained %d iterations in %.1f s: objective %.2f" % (m.training["iterations"], time.time() - t0,
                                                           m.training["objective"]))
 

@@ -13,6 +13,8 @@
 #include "arrays.h"
 #include "bindings.h"
 #include "compute/make_backend.h"
+#include "mocap/bvh.h"
+#include "mocap/bvh_pose.h"
 #include "model/device_choice.h"
 #include "optimise/train.h"
 #include "optimise/train_config.h"
@@ -47,7 +49,8 @@ struct ProgressRelay {
 
 Model train(const optimise::TrainConfig& cfg, const std::optional<py::array>& Y, std::vector<Index> lengths,
             std::vector<std::string> activities, const std::string& device, const std::string& out,
-            const std::string& resume, const std::map<std::string, std::string>& given, const py::object& progress) {
+            const std::string& resume, const std::map<std::string, std::string>& given,
+            const std::optional<mocap::Bvh>& bvh, const py::object& progress) {
   const bool labelled = !activities.empty();
   cfg.validate(labelled);
   for (const auto& [name, path] : {std::pair<const char*, const std::string*>{"out", &out}, {"resume", &resume}})
@@ -59,6 +62,7 @@ Model train(const optimise::TrainConfig& cfg, const std::optional<py::array>& Y,
   pm.backend = model::make_backend_for_model(device);  // auto: the CPU backend until the model is built
   if (!resume.empty()) {
     if (Y) throw py::value_error("train: give either Y (a new model) or resume (a model file to continue), not both");
+    if (bvh) throw py::value_error("train: bvh with resume: the model being resumed keeps its own hierarchy");
     cfg.check_resume();
     pm.model = model::LatentVariableModel::load(*pm.backend, resume);
     // The check tclvm train --resume makes, naming each option as the caller wrote it (q, M).
@@ -87,6 +91,8 @@ Model train(const optimise::TrainConfig& cfg, const std::optional<py::array>& Y,
       throw py::value_error("train: " + std::to_string(activities.size()) + " activity labels for " +
                             std::to_string(lengths.size()) + " sequences");
     pm.model = cfg.build(*pm.backend, y, lengths, activities);
+    // Y holds Bvh.pose() rows: the model file keeps the hierarchy, as tclvm train --data *.bvh's does.
+    if (bvh) pm.model->set_bvh_hierarchy(mocap::bvh_hierarchy_text(*bvh));
   }
   pm.device_choice = model::place_on_fastest_device(device, pm.backend, pm.model).reason;
   if (cfg.checkpoint_every > 0 && out.empty())
@@ -148,7 +154,7 @@ void bind_train(py::module_& mod) {
                   "The published Table 1 model's options (the missing_data driver's model).");
 
   mod.def("train", &train, py::arg("config"), py::arg("Y"), py::arg("lengths"), py::arg("activities"),
-          py::arg("device"), py::arg("out"), py::arg("resume"), py::arg("given"), py::arg("progress"),
+          py::arg("device"), py::arg("out"), py::arg("resume"), py::arg("given"), py::arg("bvh"), py::arg("progress"),
           "Low-level training entry; use tclvm.train(Y, **options).");
 }
 

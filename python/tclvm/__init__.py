@@ -70,7 +70,7 @@ class TrainingInterrupted(KeyboardInterrupt):
 
 
 def train(Y=None, *, lengths=None, activities=None, device="", out=None, resume=None, progress=None,
-          **options):
+          bvh=None, **options):
     """Trains a GP-LVM on Y (N x D float64, C or Fortran order; raw values, normalised per
     column here as `tclvm train` does) and returns a tclvm.Model.
 
@@ -82,6 +82,8 @@ def train(Y=None, *, lengths=None, activities=None, device="", out=None, resume=
     resume      a model/checkpoint file to continue (instead of Y); iterations is the total
     progress    called with a tclvm.Progress after every iteration; an exception it raises
                 stops training (the checkpoint is written) and is raised here
+    bvh         a tclvm.Bvh whose pose() rows Y holds: the model file keeps its hierarchy, so that
+                `tclvm simulate` writes the model's motion on it (as after tclvm train --data *.bvh)
     **options   `tclvm train`'s flags: latent_dim (q), inducing (M), approx, kernel,
                 dynamics, dynamics_diff, dynamics_inducing, fixed_dynamics, back_constraint,
                 free_inducing, inducing_placement ('spaced' or 'per-activity'), init, beta, no_hyperprior, no_latent_prior, learn_scales, seed, iterations,
@@ -123,7 +125,7 @@ def train(Y=None, *, lengths=None, activities=None, device="", out=None, resume=
     activities = [] if activities is None else list(activities)
     model = _core.train(config, Y, lengths, activities, device,
                         "" if out is None else str(out), "" if resume is None else str(resume),
-                        given, progress)
+                        given, bvh, progress)
     if model.summary.interrupted:
         where = (" and wrote %s; continue with tclvm.train(resume=%r, out=%r, iterations=%d, "
                  "checkpoint_every=%d)" % (out, str(out), str(out), config.iterations,

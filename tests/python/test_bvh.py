@@ -111,6 +111,20 @@ def test_the_example_trains_on_bvh_files_and_writes_motion_on_their_skeleton(gai
     assert tclvm.Model.load(str(tmp_path / "out" / "bvh_model.tclvm")).activities == ["walk", "run"]
 
 
+def test_a_model_trained_with_bvh_keeps_the_hierarchy_for_the_command(gait_bvh, tmp_path, tclvm_cli):
+    b = tclvm.read_bvh(gait_bvh)
+    out = str(tmp_path / "m.tclvm")
+    tclvm.train(b.pose(), M=10, iterations=5, dynamics="gp", out=out, bvh=b)
+    assert "poses: the channels of a BVH hierarchy of 38 nodes" in tclvm_cli("info", out).stdout
+    sim = str(tmp_path / "sim.bvh")
+    tclvm_cli("simulate", "--model", out, "--from", "unknown", "--steps", "20", "--bvh", sim)
+    assert tclvm.read_bvh(sim).channel_names == b.channel_names
+    with pytest.raises(tclvm.Error, match="the BVH hierarchy has 96 channels, the data 95 columns"):
+        tclvm.train(b.pose()[:, :95], M=10, iterations=2, bvh=b)
+    with pytest.raises(ValueError, match="bvh with resume"):
+        tclvm.train(resume=out, iterations=6, bvh=b)
+
+
 def test_the_example_refuses_files_of_different_hierarchies(gait_bvh, tmp_path):
     r = subprocess.run([sys.executable, os.path.join(ROOT, "examples", "bvh_motion.py"), "--activity", "walk",
                         gait_bvh, TWO_JOINT, "--out", str(tmp_path)], capture_output=True, text=True,
