@@ -61,9 +61,7 @@ for act, b, path in motions:
         sys.exit("bvh_motion.py: %s has another hierarchy than %s (its channels differ)" % (path, motions[0][2]))
     if b.frames.shape[0] < 3:
         sys.exit("bvh_motion.py: %s has %d frames; a trial needs 3 or more" % (path, b.frames.shape[0]))
-root_name = first.node_names[0]
-horizontal = [first.channel_names.index("%s.%sposition" % (root_name, axis))
-              for axis in "XZ" if "%s.%sposition" % (root_name, axis) in first.channel_names]
+horizontal = first.root_steps  # the root's Xposition, Zposition columns
 poses = [b.pose() for _, b, _ in motions]
 Y = np.vstack(poses)
 lengths = [len(p) for p in poses]

@@ -105,7 +105,7 @@ int run_simulate(const Args& args) {
   if (!hierarchy.empty()) {
     // Trained on BVH files: the motion on their hierarchy (the root's steps summed from 0),
     // at their frame rate unless --fps is given.
-    mocap::Bvh out = mocap::bvh_hierarchy_from_text(hierarchy, model_path + ": record 'data.bvh_hierarchy'");
+    mocap::Bvh out = mocap::parse_bvh(hierarchy, model_path + ": record 'data.bvh_hierarchy'");
     out.frames = mocap::bvh_frames_from_pose(out, sim.poses);
     if (!(*vm)["fps"].defaulted()) out.frame_time = 1 / fps;
     fps = 1 / out.frame_time;

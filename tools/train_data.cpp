@@ -51,9 +51,7 @@ data::Dataset load_bvh_files(const std::vector<std::string>& files, const std::s
     if (extension_of(files[i]) != ".bvh")
       throw Error("--data " + files[i] + ": expected .bvh files, as the others (got '" + extension_of(files[i]) + "')");
     const mocap::Bvh b = mocap::read_bvh(files[i]);
-    std::vector<std::string> channels;
-    for (const auto& j : b.joints)
-      for (const auto c : j.channels) channels.push_back(j.name + "." + mocap::bvh_channel_name(c));
+    const std::vector<std::string> channels = b.channel_names();
     if (i == 0) {
       layout = channels;
       d.bvh_hierarchy = mocap::bvh_hierarchy_text(b);

@@ -177,6 +177,13 @@ int Bvh::channel_count() const {
   return n;
 }
 
+std::vector<std::string> Bvh::channel_names() const {
+  std::vector<std::string> out;
+  for (const auto& j : joints)
+    for (const auto c : j.channels) out.push_back(j.name + "." + bvh_channel_name(c));
+  return out;
+}
+
 int Bvh::find_joint(const std::string& name) const {
   for (size_t j = 0; j < joints.size(); ++j)
     if (!joints[j].end_site && joints[j].name == name) return static_cast<int>(j);

@@ -41,6 +41,8 @@ struct Bvh {
   Eigen::MatrixXd frames;        // frames x channel_count(), as in the MOTION section
 
   int channel_count() const;
+  // "<joint>.<channel>" (e.g. "Hips.Zrotation") of every column of frames, in order.
+  std::vector<std::string> channel_names() const;
   // Index of the joint (not End Site) with this name, or -1.
   int find_joint(const std::string& name) const;
 };

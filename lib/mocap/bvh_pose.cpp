@@ -54,11 +54,11 @@ Eigen::MatrixXd bvh_frames_from_pose(const Bvh& hierarchy, const Eigen::MatrixXd
 }
 
 std::string bvh_hierarchy_text(const Bvh& bvh) {
-  Bvh h = bvh;
+  Bvh h;  // without copying the frames
+  h.joints = bvh.joints;
+  h.frame_time = bvh.frame_time;
   h.frames.resize(0, bvh.channel_count());
   return format_bvh(h);
 }
-
-Bvh bvh_hierarchy_from_text(const std::string& text, const std::string& source) { return parse_bvh(text, source); }
 
 }  // namespace tclvm::mocap

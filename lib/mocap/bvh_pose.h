@@ -27,8 +27,8 @@ Eigen::MatrixXd bvh_to_pose(const Bvh& bvh, const std::string& what);
 // reads as the same angles). tclvm::Error when the columns are not the hierarchy's channels.
 Eigen::MatrixXd bvh_frames_from_pose(const Bvh& hierarchy, const Eigen::MatrixXd& pose);
 
-// The hierarchy alone (no frames) as BVH text, the form a model file keeps it in, and back.
+// The hierarchy alone (no frames) as BVH text, the form a model file keeps it in (parse_bvh
+// reads it back).
 std::string bvh_hierarchy_text(const Bvh& bvh);
-Bvh bvh_hierarchy_from_text(const std::string& text, const std::string& source);
 
 }  // namespace tclvm::mocap

@@ -351,7 +351,7 @@ Archive LatentVariableModel::to_archive() const {
 }
 
 void LatentVariableModel::set_bvh_hierarchy(const std::string& hierarchy) {
-  const mocap::Bvh h = mocap::bvh_hierarchy_from_text(hierarchy, "BVH hierarchy");
+  const mocap::Bvh h = mocap::parse_bvh(hierarchy, "BVH hierarchy");
   if (h.channel_count() != Y_.cols())
     throw Error("model: the BVH hierarchy has " + std::to_string(h.channel_count()) + " channels, the data " +
                 std::to_string(Y_.cols()) + " columns");
@@ -392,10 +392,8 @@ std::unique_ptr<LatentVariableModel> LatentVariableModel::rebuild(compute::Backe
   c.mapping.kernel = a.string("mapping.kernel");
   c.mapping.hyperprior = a.integer("mapping.hyperprior") != 0;
   c.mapping.beta = a.scalar("mapping.initial_beta");
-  const auto names = a.lines("terms.names");
+  const auto names = a.lines("terms.names");  // one term of each kind, the mapping first: validated
   const auto kinds = a.lines("terms.kinds");
-  if (names.size() != kinds.size() || names.empty() || kinds[0] != "gp_mapping")
-    throw Error(a.source() + ": terms.names/terms.kinds are inconsistent (the first term must be gp_mapping)");
   c.x_prior_variance = 0;  // rebuilt from the file's terms below
   Normalisation n{a.vector("data.bias"), a.vector("data.scale")};
   if (a.has("data.pose_frame"))  // files before it hold world-frame rows

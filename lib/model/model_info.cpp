@@ -84,7 +84,7 @@ std::string describe_model(const Archive& a, const std::string& label) {
       << median << ", max " << sc[hi] << " (column " << hi << ")\n";
   }
   if (a.has("data.bvh_hierarchy")) {
-    const mocap::Bvh h = mocap::bvh_hierarchy_from_text(a.string("data.bvh_hierarchy"), label);
+    const mocap::Bvh h = mocap::parse_bvh(a.string("data.bvh_hierarchy"), label);
     s << "  poses: the channels of a BVH hierarchy of " << h.joints.size() << " nodes (ROOT " << h.joints[0].name
       << "), " << h.channel_count() << " channels, the root's horizontal position as steps (mocap/bvh_pose.h); "
       << "tclvm simulate writes on it\n";

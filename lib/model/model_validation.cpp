@@ -174,7 +174,7 @@ class Checker {
     const std::string record = "data.bvh_hierarchy";
     std::int64_t channels = 0;
     try {
-      channels = mocap::bvh_hierarchy_from_text(a_.string(record), "the hierarchy").channel_count();
+      channels = mocap::parse_bvh(a_.string(record), "the hierarchy").channel_count();
     } catch (const Error& e) {
       bad(record, std::string("is not a BVH hierarchy (") + e.what() + ")");
     }
@@ -191,6 +191,9 @@ class Checker {
     const std::vector<std::string> names = a_.lines("terms.names"), kinds = a_.lines("terms.kinds");
     const std::map<std::string, std::string> record_name{
         {"gp_mapping", "mapping"}, {"gaussian_prior", "x_prior"}, {"locally_linear", "lle"}, {"gpdm", "dynamics"}};
+    if (kinds.empty() || kinds[0] != "gp_mapping")
+      bad("terms.kinds", "starts with '" + (kinds.empty() ? std::string() : kinds[0]) +
+                             "', expected gp_mapping (the mapping is the first term)");
     if (names.size() != kinds.size())
       bad("terms.names", "has " + std::to_string(names.size()) + " names for " + std::to_string(kinds.size()) +
                              " kinds in terms.kinds");

@@ -16,13 +16,6 @@
 namespace tclvm::python {
 
 namespace {
-std::vector<std::string> channel_names(const mocap::Bvh& b) {
-  std::vector<std::string> out;
-  for (const auto& j : b.joints)
-    for (const auto c : j.channels) out.push_back(j.name + "." + mocap::bvh_channel_name(c));
-  return out;
-}
-
 void set_frames(mocap::Bvh& b, const py::array& frames) {
   b.frames = matrix_view(frames, "frames", b.channel_count(), 0);
 }
@@ -44,7 +37,9 @@ void bind_bvh(py::module_& mod) {
       .def_property("frame_time", [](const mocap::Bvh& b) { return b.frame_time; }, &set_frame_time,
                     "seconds per frame")
       .def_property_readonly("channel_count", &mocap::Bvh::channel_count)
-      .def_property_readonly("channel_names", &channel_names, "'<joint>.<channel>', e.g. 'Hips.Zrotation', in column order")
+      .def_property_readonly("channel_names", &mocap::Bvh::channel_names, "'<joint>.<channel>', e.g. 'Hips.Zrotation', in column order")
+      .def_property_readonly("root_steps", &mocap::bvh_root_steps,
+                             "the columns of the ROOT's Xposition and Zposition, which pose() turns into steps")
       .def_property_readonly("node_names", [](const mocap::Bvh& b) {
         std::vector<std::string> n;
         for (const auto& j : b.joints) n.push_back(j.name);

@@ -45,10 +45,10 @@ TEST_CASE("a BVH hierarchy is kept as text without frames and read back", "[moca
   const Bvh b = two_joint();
   const std::string text = bvh_hierarchy_text(b);
   CHECK_THAT(text, Contains("Frames: 0"));
-  const Bvh h = bvh_hierarchy_from_text(text, "record");
+  const Bvh h = parse_bvh(text, "record");
   CHECK(h.channel_count() == b.channel_count());
   CHECK(h.joints.size() == b.joints.size());
   CHECK(h.frame_time == b.frame_time);
   CHECK(h.frames.rows() == 0);
-  CHECK_THROWS_WITH(bvh_hierarchy_from_text("HIERARCHY\nROOT x\n{\n", "record"), Contains("record:"));
+  CHECK_THROWS_WITH(parse_bvh("HIERARCHY\nROOT x\n{\n", "record"), Contains("record:"));
 }

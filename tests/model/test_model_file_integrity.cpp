@@ -304,6 +304,8 @@ TEST_CASE("absurd values, bad flags, overlapping sequences and bad kernels are r
             a.put_lines("terms.kinds", {"gp_mapping", "gpdm", "gpdm"});
           }),
           "terms.kinds", "has kind 'gpdm' twice");
+  refused(edited(dir, "tfirst", [](Archive& a) { a.put_lines("terms.kinds", {"gpdm", "gaussian_prior", "gp_mapping"}); }),
+          "terms.kinds", "starts with 'gpdm', expected gp_mapping");
   refused(edited(dir, "tcount", [](Archive& a) { a.put_lines("terms.names", {"mapping"}); }), "terms.names",
           "has 1 names for 3 kinds");
   // Loaded, these gave a non-finite objective (Python fuzzing).

@@ -32,6 +32,7 @@ def test_a_hand_written_file_reads_as_written():
                                "hips.Xrotation", "hips.Yrotation", "knee.Xrotation"]
     np.testing.assert_array_equal(b.frames, [[0, 5, 0, 0, 0, 0, 0], [0, 5, 0, 90, 0, 0, 90]])
     assert b.frame_time == 0.04 and b.channel_count == 7
+    assert b.root_steps == [0, 2]  # hips Xposition, Zposition
     assert repr(b) == "tclvm.Bvh(3 nodes, 7 channels, 2 frames at 25 fps)"
     # Frame 0: the rest pose, the hips at OFFSET + position; the knee 2 below, its end 3 more.
     p = b.positions()
